@@ -1,0 +1,13 @@
+"""Component FMUs: model math in ``fmus.models``, thin pythonfmu shells in ``fmus.components``.
+
+``COMPONENTS`` maps each built-in FMU name (its FMI model identifier) to the shell script it is built from.
+"""
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+
+COMPONENTS: dict[str, Path] = {
+    "LinearStateSpace": ROOT / "components" / "linear_state_space_fmu.py",
+    "GainSum": ROOT / "components" / "gain_sum_fmu.py",
+    "SignalSource": ROOT / "components" / "signal_source_fmu.py",
+}

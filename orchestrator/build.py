@@ -1,0 +1,210 @@
+"""Build the component FMUs from ``fmus/`` with pythonfmu into a content-addressed cache.
+
+Each FMU bundles the shell base class and the model modules its script imports (followed transitively through
+relative imports) under a package name unique to that FMU and source hash, ``qcs_<id>_<hash>``: pythonfmu FMUs
+share one interpreter, so two FMUs bundling a module of the same name would otherwise run one another's code.
+The cache key is a hash of every bundled source, the pythonfmu version and the bundle format, so an FMU is
+rebuilt exactly when something it contains changed. Builds are written to a temporary file and renamed, so
+concurrent campaign workers never see a half-written FMU.
+"""
+from __future__ import annotations
+
+import ast
+import hashlib
+import json
+import os
+import re
+import shutil
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import UserError
+
+BUNDLE_FORMAT = 1
+FMUS_ROOT = Path(__file__).resolve().parent.parent / "fmus"
+_IMPORT_LINE = re.compile(r"^(\s*)(from|import)\s+fmus(\.|\s)", re.MULTILINE)
+
+
+def cache_dir() -> Path:
+    """Where built FMUs live: $QCS_FMU_CACHE, else $XDG_CACHE_HOME/quadrotor-cosim/fmus (~/.cache by default)."""
+    env = os.environ.get("QCS_FMU_CACHE")
+    if env:
+        return Path(env).expanduser().resolve()
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return (base / "quadrotor-cosim" / "fmus").resolve()
+
+
+@dataclass(frozen=True)
+class BuildResult:
+    model_identifier: str
+    path: Path
+    source_hash: str
+    rebuilt: bool
+
+
+def builtin_components() -> dict[str, Path]:
+    from fmus import COMPONENTS
+    return dict(COMPONENTS)
+
+
+def _module_file(dotted: str) -> Path:
+    parts = dotted.split(".")
+    assert parts[0] == "fmus"
+    base = FMUS_ROOT.joinpath(*parts[1:])
+    if base.with_suffix(".py").is_file():
+        return base.with_suffix(".py")
+    if (base / "__init__.py").is_file():
+        return base / "__init__.py"
+    raise UserError(f"the FMU sources import {dotted!r}, which is not a module under {FMUS_ROOT}")
+
+
+def _imports_of(path: Path, package: str) -> set[str]:
+    """Dotted names of the ``fmus`` modules that ``path`` (a module of ``package``) imports."""
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - node.level + 1]
+                module = ".".join(base + ([node.module] if node.module else []))
+            else:
+                module = node.module or ""
+            if module == "fmus" or module.startswith("fmus."):
+                for alias in node.names:
+                    candidate = f"{module}.{alias.name}"
+                    try:
+                        _module_file(candidate)
+                        found.add(candidate)
+                    except UserError:
+                        found.add(module)
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith("fmus."):
+                    found.add(alias.name)
+    return {m for m in found if m != "fmus"}
+
+
+def bundled_modules(script: Path) -> list[str]:
+    """All ``fmus`` modules the script needs, transitively, in a stable order."""
+    todo = sorted(_imports_of(script, "fmus.components"))
+    seen: set[str] = set()
+    while todo:
+        mod = todo.pop()
+        if mod in seen:
+            continue
+        seen.add(mod)
+        path = _module_file(mod)
+        package = mod if path.name == "__init__.py" else mod.rsplit(".", 1)[0]
+        todo.extend(sorted(_imports_of(path, package) - seen))
+        # Importing fmus.models.x also imports the package fmus.models itself.
+        parts = mod.split(".")
+        for i in range(2, len(parts)):
+            parent = ".".join(parts[:i])
+            if parent not in seen:
+                todo.append(parent)
+    return sorted(seen)
+
+
+def _model_identifier(script: Path) -> str:
+    tree = ast.parse(script.read_text(encoding="utf-8"))
+    names = [n.name for n in tree.body if isinstance(n, ast.ClassDef)
+             and any(isinstance(b, ast.Name) and b.id == "FmuShell" for b in n.bases)]
+    if len(names) != 1:
+        raise UserError(f"{script}: expected exactly one class deriving from FmuShell, found {names or 'none'}")
+    return names[0]
+
+
+def source_hash(script: Path) -> str:
+    import pythonfmu
+
+    h = hashlib.sha256()
+    h.update(f"bundle-format={BUNDLE_FORMAT};pythonfmu={pythonfmu.__version__}\n".encode())
+    h.update(b"script\0" + script.read_bytes())
+    for mod in bundled_modules(script):
+        h.update(f"\0{mod}\0".encode() + _module_file(mod).read_bytes())
+    return h.hexdigest()
+
+
+def build_fmu(script: Path, cache: Path | None = None, *, force: bool = False) -> BuildResult:
+    """Build one FMU from a shell script (cached by content hash); validate it; return its path."""
+    script = Path(script).resolve()
+    if not script.is_file():
+        raise UserError(f"FMU source script {script} does not exist")
+    cache = cache or cache_dir()
+    model_id = _model_identifier(script)
+    digest = source_hash(script)
+    target = cache / f"{model_id}-{digest[:16]}.fmu"
+    if target.exists() and not force:
+        return BuildResult(model_id, target, digest, rebuilt=False)
+    cache.mkdir(parents=True, exist_ok=True)
+
+    from pythonfmu import FmuBuilder
+
+    package = f"qcs_{model_id.lower()}_{digest[:10]}"
+    with tempfile.TemporaryDirectory(prefix="qcs_build_") as tmp:
+        stage = Path(tmp) / "stage"
+        (stage / package).mkdir(parents=True)
+        (stage / package / "__init__.py").write_text(
+            f'"""Private copy of the fmus package bundled into {model_id} (source hash {digest[:16]})."""\n')
+        for mod in bundled_modules(script):
+            src = _module_file(mod)
+            rel = src.relative_to(FMUS_ROOT)
+            dst = stage / package / rel
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dst)
+            init = dst.parent / "__init__.py"
+            if not init.exists():
+                init.write_text("")
+        (stage / "qcs_build.json").write_text(json.dumps(
+            {"model_identifier": model_id, "source_hash": digest, "version": _project_version()}))
+        staged_script = stage / f"{package}_fmu.py"
+        text = script.read_text(encoding="utf-8")
+        staged_script.write_text(_IMPORT_LINE.sub(lambda m: f"{m.group(1)}{m.group(2)} {package}{m.group(3)}", text))
+        partial = cache / f".{model_id}-{digest[:16]}.{os.getpid()}.partial.fmu"
+        sys_path_before = list(sys.path)
+        try:
+            FmuBuilder.build_FMU(staged_script, dest=partial,
+                                 project_files=[stage / package, stage / "qcs_build.json"],
+                                 needsExecutionTool="false", canGetAndSetFMUstate="true",
+                                 canSerializeFMUstate="true")
+        except Exception as exc:  # pythonfmu reports model errors as plain exceptions
+            partial.unlink(missing_ok=True)
+            raise UserError(f"building {model_id} from {script} failed: {type(exc).__name__}: {exc}") from exc
+        finally:
+            sys.path[:] = sys_path_before
+        problems = validate(partial)
+        if problems:
+            partial.unlink(missing_ok=True)
+            raise UserError(f"{model_id} built from {script} does not validate:\n  " + "\n  ".join(problems))
+        os.replace(partial, target)
+    return BuildResult(model_id, target, digest, rebuilt=True)
+
+
+def validate(fmu_path: Path) -> list[str]:
+    """Messages of ``fmpy validate`` for an FMU (empty when clean)."""
+    from fmpy.validation import validate_fmu
+
+    return [str(p) for p in validate_fmu(str(fmu_path))]
+
+
+def build_all(cache: Path | None = None, *, force: bool = False) -> list[BuildResult]:
+    return [build_fmu(script, cache, force=force) for script in builtin_components().values()]
+
+
+def builtin_fmu_path(name: str, cache: Path | None = None) -> Path:
+    """Path of a built-in FMU, building it first if the cache lacks the current version."""
+    components = builtin_components()
+    if name not in components:
+        raise KeyError(name)
+    return build_fmu(components[name], cache).path
+
+
+def _project_version() -> str:
+    try:
+        from importlib.metadata import version
+        return version("quadrotor-cosim")
+    except Exception:
+        return "0+unknown"

@@ -1,0 +1,313 @@
+"""The one module that touches FMI: model descriptions, instances, and fast real-valued get/set.
+
+Everything above this layer (system, master, observers) deals in names, value references and numpy arrays.
+The hot path calls the raw ctypes functions FMPy loaded, with argument arrays built once per port: FMPy's
+``setReal``/``getReal`` rebuild ctypes arrays from Python lists on every call, which costs more than the
+pythonfmu callback itself for a dozen values (see shared/notes/fmi-pitfalls.md).
+"""
+from __future__ import annotations
+
+import atexit
+import ctypes
+import re
+import shutil
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import UserError
+
+_INDEXED = re.compile(r"^(?P<base>.+)\[(?P<index>\d+(?:,\d+)*)\]$")
+
+FMI2_STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
+
+
+class FmuCallError(Exception):
+    """An FMI call returned error/fatal/discard; carries the FMU's log text."""
+
+    def __init__(self, instance: str, function: str, status: int, log: list[str]):
+        self.instance, self.function, self.status, self.log = instance, function, status, log
+        text = "\n".join(log[-20:]) if log else "(the FMU logged nothing)"
+        super().__init__(f"{function} returned {FMI2_STATUS.get(status, status)} in {instance}; FMU log:\n{text}")
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str
+    vr: int
+    type: str  # Real | Integer | Boolean | String | Enumeration
+    causality: str
+    variability: str
+    initial: str | None
+    start: str | None
+    description: str
+
+
+@dataclass
+class FmuModel:
+    """An FMI 2.0 co-simulation FMU: its parsed model description and extracted folder."""
+
+    path: Path
+    guid: str
+    model_identifier: str
+    model_name: str
+    generation_tool: str
+    variables: dict[str, Variable]
+    #: output name -> names of the inputs it depends on directly (None: undeclared, i.e. all inputs)
+    output_dependencies: dict[str, tuple[str, ...] | None]
+    unzip_dir: Path | None = field(default=None, repr=False)
+
+    def by_causality(self, causality: str) -> list[Variable]:
+        return [v for v in self.variables.values() if v.causality == causality]
+
+    def vector(self, name: str, causality: str | None = None) -> list[Variable] | None:
+        """Members name[1]..name[n] of a structured vector, in index order; None if there are none."""
+        members = []
+        for v in self.variables.values():
+            m = _INDEXED.match(v.name)
+            if m and m.group("base") == name and "," not in m.group("index"):
+                if causality is None or v.causality == causality:
+                    members.append((int(m.group("index")), v))
+        if not members:
+            return None
+        members.sort(key=lambda p: p[0])
+        if [i for i, _ in members] != list(range(1, len(members) + 1)):
+            return None
+        return [v for _, v in members]
+
+    def feedthrough_inputs(self) -> set[str]:
+        """Inputs on which some output depends directly."""
+        inputs = {v.name for v in self.by_causality("input")}
+        if not self.output_dependencies:
+            return set()
+        result: set[str] = set()
+        for deps in self.output_dependencies.values():
+            result |= inputs if deps is None else set(deps)
+        return result & inputs
+
+    def extract(self) -> Path:
+        if self.unzip_dir is None:
+            self.unzip_dir = _extract(self.path)
+        return self.unzip_dir
+
+
+def load_model(path: Path) -> FmuModel:
+    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 co-simulation FMU."""
+    from fmpy import read_model_description
+
+    path = Path(path)
+    if not path.is_file():
+        raise UserError(f"FMU file {path} does not exist")
+    try:
+        md = read_model_description(str(path), validate=False)
+    except (zipfile.BadZipFile, KeyError, OSError, ValueError, Exception) as exc:
+        raise UserError(f"{path} is not a readable FMU: {type(exc).__name__}: {exc}") from None
+    if md.fmiVersion != "2.0":
+        raise UserError(f"{path} is an FMI {md.fmiVersion} FMU; this master imports FMI 2.0 co-simulation FMUs")
+    if md.coSimulation is None:
+        raise UserError(f"{path} has no co-simulation interface (model exchange only); "
+                        "export it for co-simulation")
+    variables = {}
+    for v in md.modelVariables:
+        variables[v.name] = Variable(v.name, int(v.valueReference), v.type, v.causality or "local",
+                                     v.variability or "continuous", v.initial,
+                                     None if v.start is None else str(v.start), v.description or "")
+    deps: dict[str, tuple[str, ...] | None] = {}
+    for unknown in md.outputs:
+        deps[unknown.variable.name] = (None if unknown.dependencies is None
+                                       else tuple(d.name for d in unknown.dependencies))
+    return FmuModel(path.resolve(), md.guid, md.coSimulation.modelIdentifier, md.modelName,
+                    md.generationTool or "", variables, deps)
+
+
+_extracted: dict[tuple[str, float], Path] = {}
+_extract_root: Path | None = None
+
+
+def _extract(path: Path) -> Path:
+    # One extraction per FMU file and process: campaigns instantiate the same FMU many times.
+    global _extract_root
+    key = (str(path.resolve()), path.stat().st_mtime)
+    if key in _extracted:
+        return _extracted[key]
+    if _extract_root is None:
+        _extract_root = Path(tempfile.mkdtemp(prefix="qcs_fmus_"))
+        atexit.register(shutil.rmtree, _extract_root, True)
+    from fmpy import extract
+
+    target = _extract_root / f"{len(_extracted)}_{path.stem}"
+    extract(str(path), str(target))
+    _extracted[key] = target
+    return target
+
+
+def coerce_value(var: Variable, value: Any) -> Any:
+    """Check and convert a scenario value for an FMU variable; raise ValueError with what was expected."""
+    t = var.type
+    if t == "Real":
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f"expected a number for Real variable {var.name!r}, got {value!r}")
+        return float(value)
+    if t in ("Integer", "Enumeration"):
+        if isinstance(value, bool) or not (isinstance(value, int) or (isinstance(value, float) and value.is_integer())):
+            raise ValueError(f"expected an integer for {t} variable {var.name!r}, got {value!r}")
+        return int(value)
+    if t == "Boolean":
+        if not isinstance(value, bool):
+            raise ValueError(f"expected true or false for Boolean variable {var.name!r}, got {value!r}")
+        return value
+    if t == "String":
+        if not isinstance(value, str):
+            raise ValueError(f"expected a string for String variable {var.name!r}, got {value!r}")
+        return value
+    raise ValueError(f"variables of type {t} are not supported")
+
+
+class RealPort:
+    """A fixed list of Real value references with a ctypes value buffer and a numpy view of it."""
+
+    __slots__ = ("vrs", "n", "vr_array", "buffer", "values")
+
+    def __init__(self, vrs: list[int]):
+        self.vrs = np.asarray(vrs, dtype=np.uint32)
+        self.n = len(vrs)
+        self.vr_array = (ctypes.c_uint * self.n)(*vrs)
+        self.buffer = (ctypes.c_double * self.n)()
+        self.values = np.ctypeslib.as_array(self.buffer) if self.n else np.zeros(0)
+
+
+class FmuInstance:
+    """One instance of an FmuModel, with its log; the master holds one per component."""
+
+    def __init__(self, model: FmuModel, instance_name: str):
+        from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+        from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE
+        from fmpy import calloc, free
+
+        self.model = model
+        self.name = instance_name
+        self.log: list[str] = []
+        self._slave = FMU2Slave(guid=model.guid, unzipDirectory=str(model.extract()),
+                                modelIdentifier=model.model_identifier, instanceName=instance_name)
+
+        def logger(env, name, status, category, message):
+            text = message.decode("utf-8", "replace") if message else ""
+            self.log.append(f"[{FMI2_STATUS.get(status, status)}] {text}")
+
+        # Keep references: ctypes callbacks must outlive the instance.
+        self._logger = fmi2CallbackLoggerTYPE(logger)
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = self._logger
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        self._callbacks.stepFinished = fmi2StepFinishedTYPE()
+        self._alive = False
+        try:
+            self._slave.instantiate(callbacks=self._callbacks, loggingOn=True)
+        except Exception as exc:
+            raise FmuCallError(instance_name, "fmi2Instantiate", 3, self.log + [str(exc)]) from None
+        self._alive = True
+        self._component = self._slave.component
+        f = self._slave._functions
+        self._get_real = f["fmi2GetReal"]
+        self._set_real = f["fmi2SetReal"]
+        self._do_step = f["fmi2DoStep"]
+
+    # -------------------------------------------------------------- lifecycle
+    def _check(self, function: str, status: int) -> None:
+        if status > 1:
+            if status == 4:
+                self._alive = False  # a fatal instance must not be called again (pythonfmu frees it)
+            raise FmuCallError(self.name, function, status, self.log)
+
+    def setup_experiment(self, start_time: float, stop_time: float) -> None:
+        self._call(self._slave.setupExperiment, "fmi2SetupExperiment", startTime=start_time, stopTime=stop_time)
+
+    def enter_initialization_mode(self) -> None:
+        self._call(self._slave.enterInitializationMode, "fmi2EnterInitializationMode")
+
+    def exit_initialization_mode(self) -> None:
+        self._call(self._slave.exitInitializationMode, "fmi2ExitInitializationMode")
+
+    def _call(self, fn, name: str, **kwargs) -> None:
+        from fmpy.fmi1 import FMICallException
+
+        try:
+            fn(**kwargs)
+        except FMICallException as exc:
+            self._check(name, int(getattr(exc, "status", 3)))
+
+    def set_values(self, values: dict[str, Any]) -> None:
+        """Set typed values by variable name (parameters, start values) outside the hot path."""
+        from fmpy.fmi1 import FMICallException
+
+        groups: dict[str, tuple[list[int], list[Any]]] = {}
+        for name, value in values.items():
+            var = self.model.variables[name]
+            kind = "Integer" if var.type == "Enumeration" else var.type
+            vrs, vals = groups.setdefault(kind, ([], []))
+            vrs.append(var.vr)
+            vals.append(value)
+        setters = {"Real": self._slave.setReal, "Integer": self._slave.setInteger,
+                   "Boolean": self._slave.setBoolean,
+                   "String": lambda vr, v: self._slave.setString(vr, [s.encode("utf-8") for s in v])}
+        for kind, (vrs, vals) in groups.items():
+            try:
+                setters[kind](vrs, vals)
+            except FMICallException as exc:
+                self._check(f"fmi2Set{kind}", int(getattr(exc, "status", 3)))
+
+    def get_real_by_name(self, names: list[str]) -> list[float]:
+        return list(self._slave.getReal([self.model.variables[n].vr for n in names]))
+
+    # -------------------------------------------------------------- hot path
+    def read(self, port: RealPort) -> np.ndarray:
+        """fmi2GetReal into the port's buffer; returns the numpy view (valid until the next read)."""
+        status = self._get_real(self._component, port.vr_array, port.n, port.buffer)
+        if status > 1:
+            self._check("fmi2GetReal", status)
+        return port.values
+
+    def write(self, port: RealPort) -> None:
+        """fmi2SetReal of the port's buffer (fill ``port.values`` first)."""
+        status = self._set_real(self._component, port.vr_array, port.n, port.buffer)
+        if status > 1:
+            self._check("fmi2SetReal", status)
+
+    def write_subset(self, port: RealPort, index: np.ndarray) -> None:
+        vrs = np.ascontiguousarray(port.vrs[index])
+        vals = np.ascontiguousarray(port.values[index])
+        status = self._set_real(self._component, vrs.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)), len(index),
+                                vals.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+        if status > 1:
+            self._check("fmi2SetReal", status)
+
+    def do_step(self, t: float, h: float) -> None:
+        status = self._do_step(self._component, t, h, 1)
+        if status > 1:
+            self._check("fmi2DoStep", status)
+
+    # -------------------------------------------------------------- state, teardown
+    def get_state(self):
+        return self._slave.getFMUstate()
+
+    def set_state(self, state) -> None:
+        self._slave.setFMUstate(state)
+
+    def close(self) -> None:
+        """Terminate and free; safe to call twice and after a failure."""
+        if not self._alive:
+            return
+        self._alive = False
+        try:
+            self._slave.terminate()
+        except Exception:
+            pass  # an instance that failed may refuse terminate; freeing it is what matters
+        try:
+            self._slave.freeInstance()
+        except Exception:
+            pass

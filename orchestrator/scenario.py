@@ -1,0 +1,221 @@
+"""Scenario files: YAML, validated against a schema, with errors that name the file, line and key path.
+
+A scenario says *what is connected*: components (an FMU, its parameters, start values and step), connections
+(with their communication delay), how long to run and what to record. How it is stepped is master.py's job.
+See README.md, "Scenario format", for the keys.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from .errors import ScenarioError, UserError, did_you_mean
+
+NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+class ComponentSpec(_Strict):
+    fmu: str = Field(description="built-in FMU name (see `orchestrator fmus`) or path to an FMI 2.0 CS FMU, "
+                                 "relative to the scenario file")
+    step: float | None = Field(None, gt=0, description="communication step [s], a multiple of base_step")
+    parameters: dict[str, Any] = Field(default_factory=dict)
+    start: dict[str, Any] = Field(default_factory=dict)
+    direct_feedthrough: bool | None = Field(
+        None, description="override the FMU's declared output dependencies: false = no output depends "
+                          "directly on an input, true = every output depends on every input")
+    description: str | None = None
+
+
+class ConnectionSpec(_Strict):
+    source: str = Field(alias="from")
+    to: str
+    delay: float = Field(0.0, ge=0, description="communication delay [s]")
+    initial: float | list[float] | None = Field(
+        None, description="value the input receives before the first delayed sample arrives "
+                          "(default: the source's output after initialization)")
+    description: str | None = None
+
+
+class RecordSpec(_Strict):
+    interval: float | None = Field(None, gt=0, description="recording interval [s], a multiple of base_step")
+    variables: list[str] | Literal["all"] = "all"
+
+
+class Scenario(_Strict):
+    name: str | None = None
+    description: str | None = None
+    thesis: str | None = Field(None, description="where in the thesis this scenario comes from")
+    stop_time: float = Field(gt=0)
+    base_step: float = Field(gt=0)
+    start_time: float = 0.0
+    algorithm: Literal["gauss-seidel", "jacobi"] = "gauss-seidel"
+    delay_rounding: Literal["error", "nearest"] = "error"
+    seed: int = 0
+    divergence_limit: float | None = Field(
+        None, gt=0, description="end the run as diverged when a connected or recorded signal exceeds this "
+                                "magnitude")
+    components: dict[str, ComponentSpec] = Field(min_length=1)
+    connections: list[ConnectionSpec] = Field(default_factory=list)
+    record: RecordSpec = Field(default_factory=RecordSpec)
+
+    @field_validator("components")
+    @classmethod
+    def _names(cls, value: dict[str, ComponentSpec]) -> dict[str, ComponentSpec]:
+        for name in value:
+            if not NAME.match(name):
+                raise ValueError(f"component name {name!r} must be an identifier (letters, digits, _)")
+        return value
+
+
+_FIELDS = {
+    (): Scenario, ("components", "*"): ComponentSpec, ("connections", "*"): ConnectionSpec, ("record",): RecordSpec,
+}
+
+
+class LoadedScenario:
+    """A validated scenario with where it came from (for relative paths, errors and the scenario hash)."""
+
+    def __init__(self, spec: Scenario, path: Path, lines: dict[tuple, int], raw: dict, overrides: list[str]):
+        self.spec, self.path, self.lines, self.raw, self.overrides = spec, path, lines, raw, overrides
+
+    @property
+    def name(self) -> str:
+        return self.spec.name or self.path.stem
+
+    def error(self, key: tuple, problem: str) -> ScenarioError:
+        return ScenarioError(str(self.path), _key_text(key), problem, _line_of(self.lines, key))
+
+    def hash(self) -> str:
+        """sha256 of the effective scenario (file content after --set overrides), canonical JSON."""
+        text = json.dumps(self.raw, sort_keys=True, separators=(",", ":"), default=str)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def load_scenario(path: str | Path, overrides: list[str] | None = None) -> LoadedScenario:
+    path = Path(path)
+    if not path.is_file():
+        raise UserError(f"scenario file {path} does not exist")
+    text = path.read_text(encoding="utf-8")
+    raw, lines = _load_yaml(text, str(path))
+    if not isinstance(raw, dict):
+        raise ScenarioError(str(path), "", f"expected a mapping of scenario keys at the top level, got "
+                                           f"{type(raw).__name__}")
+    overrides = list(overrides or [])
+    for item in overrides:
+        _apply_override(raw, item, str(path))
+    try:
+        spec = Scenario.model_validate(raw)
+    except ValidationError as exc:
+        raise _format_validation_error(exc, str(path), lines) from None
+    return LoadedScenario(spec, path.resolve(), lines, raw, overrides)
+
+
+def _apply_override(raw: dict, item: str, file: str) -> None:
+    """--set comp.name=value: a parameter (or start value, if the scenario has it there) of a component."""
+    if "=" not in item or "." not in item.split("=", 1)[0]:
+        raise UserError(f"--set {item!r}: expected COMPONENT.NAME=VALUE, e.g. --set plant.A=[[-1.0]]")
+    target, text = item.split("=", 1)
+    comp, name = target.split(".", 1)
+    components = raw.get("components") or {}
+    if comp not in components:
+        raise UserError(f"--set {item!r}: {file} has no component {comp!r}{did_you_mean(comp, components)}")
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise UserError(f"--set {item!r}: the value is not valid YAML: {exc}") from None
+    entry = components[comp] if isinstance(components[comp], dict) else {}
+    section = "start" if name in (entry.get("start") or {}) else "parameters"
+    entry.setdefault(section, {})
+    if entry[section] is None:
+        entry[section] = {}
+    entry[section][name] = value
+
+
+# ---------------------------------------------------------------------- YAML with line numbers
+def _load_yaml(text: str, file: str) -> tuple[Any, dict[tuple, int]]:
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"{file}:{mark.line + 1}" if mark else file
+        raise UserError(f"{where}: not valid YAML: {getattr(exc, 'problem', None) or exc}") from None
+    if node is None:
+        raise ScenarioError(file, "", "the file is empty; expected a scenario mapping")
+    lines: dict[tuple, int] = {}
+    loader = yaml.SafeLoader("")
+    return _construct(node, (), lines, loader, file), lines
+
+
+def _construct(node, path: tuple, lines: dict, loader, file: str) -> Any:
+    lines[path] = node.start_mark.line + 1
+    if isinstance(node, yaml.MappingNode):
+        out: dict = {}
+        for key_node, value_node in node.value:
+            key = loader.construct_object(key_node, deep=True)
+            if key in out:
+                raise ScenarioError(file, _key_text(path + (key,)), "key given twice", key_node.start_mark.line + 1)
+            out[key] = _construct(value_node, path + (key,), lines, loader, file)
+            lines[path + (key,)] = key_node.start_mark.line + 1
+        return out
+    if isinstance(node, yaml.SequenceNode):
+        return [_construct(v, path + (i,), lines, loader, file) for i, v in enumerate(node.value)]
+    return loader.construct_object(node, deep=True)
+
+
+def _key_text(key: tuple) -> str:
+    out = ""
+    for part in key:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _line_of(lines: dict[tuple, int], key: tuple) -> int | None:
+    key = tuple(key)
+    while key not in lines and key:
+        key = key[:-1]
+    return lines.get(key)
+
+
+def _format_validation_error(exc: ValidationError, file: str, lines: dict) -> ScenarioError:
+    messages = []
+    first_key: tuple = ()
+    for err in exc.errors()[:6]:
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p in ("list[float]", "float", "list[str]",
+                                                                              "literal['all']")))
+        if not messages:
+            first_key = loc
+        got = err.get("input")
+        kind = err["type"]
+        if kind == "extra_forbidden":
+            allowed = _allowed_keys(loc[:-1])
+            msg = f"unknown key{did_you_mean(str(loc[-1]), allowed)}; allowed here: {', '.join(sorted(allowed))}"
+        elif kind == "missing":
+            msg = "required key is missing"
+        else:
+            msg = f"{err['msg']}, got {got!r}"
+        line = _line_of(lines, loc)
+        messages.append(f"{file}:{line}: {_key_text(loc)}: {msg}" if line else f"{file}: {_key_text(loc)}: {msg}")
+    if len(exc.errors()) > 6:
+        messages.append(f"... and {len(exc.errors()) - 6} more problems")
+    error = ScenarioError(file, _key_text(first_key), "", _line_of(lines, first_key))
+    error.args = ("\n".join(messages),)
+    return error
+
+
+def _allowed_keys(loc: tuple) -> list[str]:
+    pattern = tuple("*" if isinstance(p, int) or (len(loc) >= 2 and i == 1 and loc[0] == "components") else p
+                    for i, p in enumerate(loc))
+    model = _FIELDS.get(pattern)
+    if model is None:
+        return []
+    return [f.alias or name for name, f in model.model_fields.items()]

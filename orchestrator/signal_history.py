@@ -1,0 +1,35 @@
+"""The delay lines of all connections: one ring buffer of every connected output on the base grid.
+
+Row ``k & mask`` holds the channel values the rest of the system sees at t_k. A connection with a delay of d
+base steps reads d rows back, so every delay costs one index computation, not a buffer of its own. Rows for
+times before the start are filled with each channel's initial value (the connection's ``initial`` or the
+source's output after initialization), which is what a delayed input receives until its first sample arrives.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+class SignalHistory:
+    def __init__(self, n_channels: int, max_lookback: int):
+        size = 1
+        while size < max_lookback + 2:
+            size *= 2
+        self.size = size
+        self.mask = size - 1
+        self.data = np.zeros((size, max(n_channels, 1)))
+
+    def fill_before_start(self, initial_row: np.ndarray, explicit: dict[int, float]) -> None:
+        """Row 0 holds the outputs after initialization; every earlier row gets the initial values."""
+        self.data[:] = initial_row
+        for channel, value in explicit.items():
+            self.data[1:, channel] = value
+
+    def carry(self, k: int) -> np.ndarray:
+        """Hold every channel from t_k into t_{k+1} (zero-order hold); returns row k+1 to be overwritten."""
+        nxt = self.data[(k + 1) & self.mask]
+        nxt[:] = self.data[k & self.mask]
+        return nxt
+
+    def row(self, k: int) -> np.ndarray:
+        return self.data[k & self.mask]

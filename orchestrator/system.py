@@ -1,0 +1,331 @@
+"""System description: a scenario resolved against its FMUs (what is connected, with which delays and rates).
+
+Resolution checks every name against the FMU's model description (with close-match suggestions), expands
+vector connections (``plant.y`` -> ``plant.y[1]``..``plant.y[n]``), puts delays and steps on the base grid, and
+works out which inputs feed directly through to outputs, which decides the Gauss-Seidel step order and
+whether a cycle is an algebraic loop.
+"""
+from __future__ import annotations
+
+import hashlib
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .build import builtin_components, build_fmu
+from .errors import UserError, did_you_mean
+from .fmu import FmuModel, Variable, coerce_value, load_model
+from .scenario import LoadedScenario
+
+_INDEX = re.compile(r"^(?P<base>[^\[\]]+)\[(?P<index>[\d,]+)\]$")
+GRID_TOL = 1e-9
+
+
+@dataclass
+class Component:
+    name: str
+    model: FmuModel
+    step: float
+    step_ratio: int  # step / base_step
+    values: dict[str, Any]  # parameters and start values set before initialization, by variable name
+    feedthrough_inputs: set[str]
+    seed: int | None = None
+
+
+@dataclass
+class Connection:
+    source: str  # component
+    source_var: Variable
+    target: str
+    target_var: Variable
+    delay: float  # seconds, on the grid (after rounding, if asked)
+    delay_steps: int  # base steps
+    requested_delay: float
+    initial: float | None
+    feedthrough: bool  # the target input feeds directly through to an output
+    index: int  # position of the scenario connection this came from
+
+    @property
+    def label(self) -> str:
+        return f"{self.source}.{self.source_var.name} -> {self.target}.{self.target_var.name}"
+
+
+@dataclass
+class System:
+    scenario: LoadedScenario
+    components: dict[str, Component]
+    connections: list[Connection]
+    base_step: float
+    n_steps: int
+    start_time: float
+    algorithm: str
+    record_every: int  # base steps
+    record: list[tuple[str, Variable]]
+    order: list[str]  # execution (and initialization) order
+    notes: list[str] = field(default_factory=list)  # reported roundings and choices
+
+
+def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
+    spec = loaded.spec
+    err = loaded.error
+    base = spec.base_step
+    n_steps = _multiple(spec.stop_time - spec.start_time, base)
+    if n_steps is None:
+        raise err(("stop_time",), f"stop_time - start_time = {spec.stop_time - spec.start_time:g} s is not a "
+                                   f"multiple of base_step = {base:g} s")
+    notes: list[str] = []
+
+    components: dict[str, Component] = {}
+    for name, cspec in spec.components.items():
+        model = _resolve_fmu(loaded, name, cspec.fmu, fmu_cache)
+        step = cspec.step if cspec.step is not None else base
+        ratio = _multiple(step, base)
+        if ratio is None or ratio < 1:
+            raise err(("components", name, "step"), f"step {step:g} s is not a positive multiple of "
+                                                   f"base_step {base:g} s")
+        values: dict[str, Any] = {}
+        for section, allowed in (("parameters", ("parameter",)), ("start", ("input", "local", "output"))):
+            for key, value in getattr(cspec, section).items():
+                for var_name, v in _expand_value(loaded, (("components", name, section, key)), key, value):
+                    var = _lookup(loaded, ("components", name, section, key), model, var_name, allowed, name)
+                    try:
+                        values[var.name] = coerce_value(var, v)
+                    except ValueError as exc:
+                        raise err(("components", name, section, key), str(exc)) from None
+        seed = None
+        if "seed" in model.variables and model.variables["seed"].causality == "parameter" and "seed" not in values:
+            # Every random source is seeded from the scenario: one stream per component, stable across runs.
+            digest = hashlib.sha256(f"{spec.seed}:{name}".encode()).digest()
+            seed = int.from_bytes(digest[:4], "little") & 0x7FFFFFFF
+            values["seed"] = seed
+        if cspec.direct_feedthrough is None:
+            ft = model.feedthrough_inputs()
+        elif cspec.direct_feedthrough:
+            ft = {v.name for v in model.by_causality("input")}
+        else:
+            ft = set()
+        components[name] = Component(name, model, ratio * base, ratio, values, ft, seed)
+
+    connections: list[Connection] = []
+    driven: dict[tuple[str, str], str] = {}
+    for i, c in enumerate(spec.connections):
+        key = ("connections", i)
+        src_comp, src_vars = _endpoint(loaded, key + ("from",), c.source, components, "output")
+        dst_comp, dst_vars = _endpoint(loaded, key + ("to",), c.to, components, "input")
+        if len(src_vars) != len(dst_vars):
+            raise err(key, f"{c.source} has {len(src_vars)} element(s) but {c.to} has {len(dst_vars)}; connect "
+                           f"matching vectors or name single elements such as {c.source}[1]")
+        target = components[dst_comp]
+        steps = c.delay / base
+        ratio = target.step_ratio
+        on_grid = _multiple(c.delay, target.step)
+        if on_grid is None:
+            if spec.delay_rounding == "error":
+                raise err(key + ("delay",), f"delay {c.delay:g} s is not a multiple of the receiving component "
+                                            f"{dst_comp!r}'s step {target.step:g} s; change the delay or set "
+                                            f"delay_rounding: nearest")
+            on_grid = int(round(c.delay / target.step))
+            notes.append(f"connection {i} ({c.source} -> {c.to}): delay {c.delay:g} s rounded to "
+                         f"{on_grid * target.step:g} s (multiple of {dst_comp}'s step {target.step:g} s)")
+        steps = on_grid * ratio
+        initial = c.initial
+        if isinstance(initial, list) and len(initial) != len(dst_vars):
+            raise err(key + ("initial",), f"{len(initial)} initial values for {len(dst_vars)} element(s)")
+        for j, (sv, tv) in enumerate(zip(src_vars, dst_vars)):
+            if tv.type != "Real" or sv.type != "Real":
+                raise err(key, f"only Real variables can be connected ({sv.name}: {sv.type}, {tv.name}: {tv.type})")
+            if (dst_comp, tv.name) in driven:
+                raise err(key + ("to",), f"input {dst_comp}.{tv.name} is already driven by {driven[(dst_comp, tv.name)]}")
+            driven[(dst_comp, tv.name)] = f"{src_comp}.{sv.name}"
+            init = initial[j] if isinstance(initial, list) else initial
+            connections.append(Connection(src_comp, sv, dst_comp, tv, steps * base, steps, c.delay,
+                                          None if init is None else float(init), tv.name in target.feedthrough_inputs, i))
+
+    order = _execution_order(loaded, components, connections, spec.algorithm)
+
+    every = base if spec.record.interval is None else spec.record.interval
+    record_every = _multiple(every, base)
+    if record_every is None:
+        raise err(("record", "interval"), f"interval {every:g} s is not a multiple of base_step {base:g} s")
+    record: list[tuple[str, Variable]] = []
+    if spec.record.variables == "all":
+        for name, comp in components.items():
+            record.extend((name, v) for v in comp.model.by_causality("output") if v.type == "Real")
+    else:
+        for k, item in enumerate(spec.record.variables):
+            comp, vars_ = _endpoint(loaded, ("record", "variables", k), item, components, None)
+            for v in vars_:
+                if v.type != "Real":
+                    raise err(("record", "variables", k), f"{comp}.{v.name} is {v.type}; only Real variables are "
+                                                          "recorded")
+                if (comp, v) not in record:
+                    record.append((comp, v))
+    return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
+                  record_every, record, order, notes)
+
+
+def _multiple(value: float, unit: float) -> int | None:
+    ratio = value / unit
+    n = round(ratio)
+    return n if abs(ratio - n) <= GRID_TOL * max(1.0, abs(ratio)) else None
+
+
+def _resolve_fmu(loaded: LoadedScenario, name: str, ref: str, cache: Path | None) -> FmuModel:
+    key = ("components", name, "fmu")
+    builtins = builtin_components()
+    if ref in builtins:
+        path = build_fmu(builtins[ref], cache).path
+    else:
+        path = Path(ref).expanduser()
+        if not path.is_absolute():
+            path = loaded.path.parent / path
+        if not path.is_file():
+            looks_like_name = "/" not in ref and not ref.endswith(".fmu")
+            hint = did_you_mean(ref, builtins) if looks_like_name else ""
+            raise loaded.error(key, f"{ref!r} is neither a built-in FMU{hint} nor an existing file "
+                                    f"(looked for {path}); built-in FMUs: {', '.join(builtins)}")
+    try:
+        return load_model(path)
+    except UserError as exc:
+        raise loaded.error(key, str(exc)) from None
+
+
+def _expand_value(loaded, key, name: str, value: Any) -> list[tuple[str, Any]]:
+    """A list value sets a vector name[i]; a list of lists a matrix name[i,j] (1-based)."""
+    if isinstance(value, list) and _INDEX.match(name) is None:
+        if value and all(isinstance(r, list) for r in value):
+            return [(f"{name}[{i + 1},{j + 1}]", x) for i, row in enumerate(value) for j, x in enumerate(row)]
+        if any(isinstance(x, (list, dict)) for x in value):
+            raise loaded.error(key, "expected a number, a list of numbers (vector) or a list of lists (matrix)")
+        return [(f"{name}[{i + 1}]", x) for i, x in enumerate(value)]
+    if isinstance(value, dict):
+        raise loaded.error(key, f"expected a value, got a mapping {value!r}")
+    return [(name, value)]
+
+
+def _lookup(loaded, key, model: FmuModel, var_name: str, causalities: tuple[str, ...], comp: str) -> Variable:
+    var = model.variables.get(var_name)
+    if var is None:
+        candidates = sorted({_base_name(v.name) for v in model.variables.values() if v.causality in causalities}
+                            | {v.name for v in model.variables.values() if v.causality in causalities})
+        raise loaded.error(key, f"{comp} ({model.model_identifier}) has no variable {var_name!r}"
+                                f"{did_you_mean(var_name, candidates) or did_you_mean(_base_name(var_name), candidates)}")
+    if var.causality not in causalities:
+        raise loaded.error(key, f"{comp}.{var_name} is a {var.causality} variable; expected "
+                                f"{' or '.join(causalities)}")
+    if causalities == ("input", "local", "output") and var.causality != "input" and var.initial not in ("exact", "approx"):
+        raise loaded.error(key, f"{comp}.{var_name} has no settable start value (initial={var.initial})")
+    return var
+
+
+def _base_name(name: str) -> str:
+    m = _INDEX.match(name)
+    return m.group("base") if m else name
+
+
+def _endpoint(loaded, key, ref: str, components: dict[str, Component], causality: str | None):
+    if not isinstance(ref, str) or "." not in ref:
+        raise loaded.error(key, f"expected COMPONENT.VARIABLE, got {ref!r}")
+    comp, var_name = ref.split(".", 1)
+    if comp not in components:
+        raise loaded.error(key, f"no component {comp!r}{did_you_mean(comp, components)}; components: "
+                                f"{', '.join(components)}")
+    model = components[comp].model
+    wanted = ("output",) if causality == "output" else ("input",) if causality == "input" else (
+        "output", "input", "local", "parameter")
+    if var_name in model.variables:
+        var = model.variables[var_name]
+        if var.causality not in wanted:
+            raise loaded.error(key, f"{comp}.{var_name} is a {var.causality} variable; expected "
+                                    f"{' or '.join(wanted)}")
+        return comp, [var]
+    members = model.vector(var_name)
+    if members and all(m.causality in wanted for m in members):
+        return comp, members
+    candidates = sorted({_base_name(v.name) for v in model.variables.values() if v.causality in wanted}
+                        | {v.name for v in model.variables.values() if v.causality in wanted})
+    raise loaded.error(key, f"{comp} ({model.model_identifier}) has no {'/'.join(wanted)} variable {var_name!r}"
+                            f"{did_you_mean(var_name, candidates)}")
+
+
+def _execution_order(loaded, components: dict[str, Component], connections: list[Connection],
+                     algorithm: str) -> list[str]:
+    """Data-flow order: a component comes after the sources of its undelayed feedthrough inputs.
+
+    Inputs that do not feed through are sampled at the start of the step (the value the source had before this
+    macro step), so they impose no order; a delayed connection reads a value that is already final. A cycle
+    left over is an algebraic loop, which Gauss-Seidel cannot order; Jacobi steps all in declaration order.
+    """
+    names = list(components)
+    if algorithm == "jacobi":
+        return names
+    edges: dict[str, set[str]] = {n: set() for n in names}
+    via: dict[tuple[str, str], Connection] = {}
+    for c in connections:
+        if c.feedthrough and c.delay_steps == 0:
+            edges[c.source].add(c.target)
+            via.setdefault((c.source, c.target), c)
+    # Kahn's algorithm, ties broken by declaration order so the order is deterministic and readable.
+    indegree = {n: 0 for n in names}
+    for s in names:
+        for t in edges[s]:
+            indegree[t] += 1
+    ready = [n for n in names if indegree[n] == 0]
+    order: list[str] = []
+    while ready:
+        ready.sort(key=names.index)
+        n = ready.pop(0)
+        order.append(n)
+        for t in sorted(edges[n], key=names.index):
+            indegree[t] -= 1
+            if indegree[t] == 0:
+                ready.append(t)
+    if len(order) < len(names):
+        cycle = _find_cycle([n for n in names if n not in order], edges)
+        path = " -> ".join(via[(a, b)].label for a, b in zip(cycle, cycle[1:] + cycle[:1]))
+        first = via[(cycle[0], cycle[1 % len(cycle)])]
+        raise loaded.error(("connections", first.index),
+                           f"algebraic loop: {path} (each of these inputs feeds directly through to an output). "
+                           "Put a delay on one of these connections, declare direct_feedthrough: false for a "
+                           "component that has none, or use algorithm: jacobi")
+    return order
+
+
+def _find_cycle(nodes: list[str], edges: dict[str, set[str]]) -> list[str]:
+    node_set = set(nodes)
+    for start in nodes:
+        stack = [(start, [start])]
+        while stack:
+            n, path = stack.pop()
+            for t in sorted(edges[n] & node_set):
+                if t == start:
+                    return path
+                if t not in path:
+                    stack.append((t, path + [t]))
+    return nodes
+
+
+def connection_lag(system: System, c: Connection) -> int:
+    """Base steps of lag the master algorithm adds to a connection on top of its configured delay.
+
+    Gauss-Seidel delivers the exact sampled-data interconnection: 0. Jacobi gives a feedthrough input the
+    source's value from the start of the macro step instead of its end: 1 step. Inputs that do not feed through
+    read the start-of-step value under both algorithms: 0.
+    """
+    return 1 if (system.algorithm == "jacobi" and c.feedthrough) else 0
+
+
+def describe_connection(system: System, c: Connection) -> dict[str, Any]:
+    lag = connection_lag(system, c)
+    target = system.components[c.target]
+    return {
+        "from": f"{c.source}.{c.source_var.name}", "to": f"{c.target}.{c.target_var.name}",
+        "delay_s": c.delay, "requested_delay_s": c.requested_delay, "delay_steps": c.delay_steps,
+        "feedthrough_input": c.feedthrough, "algorithmic_lag_steps": lag,
+        "algorithmic_lag_s": lag * system.base_step, "receiver_step_s": target.step,
+        "source_step_s": system.components[c.source].step,
+        "total_latency_s": c.delay + lag * system.base_step,
+        "initial": c.initial,
+    }
+
