@@ -254,7 +254,7 @@ class FmuInstance:
             vals.append(value)
         setters = {"Real": self._slave.setReal, "Integer": self._slave.setInteger,
                    "Boolean": self._slave.setBoolean,
-                   "String": lambda vr, v: self._slave.setString(vr, [s.encode("utf-8") for s in v])}
+                   "String": self._slave.setString}
         for kind, (vrs, vals) in groups.items():
             try:
                 setters[kind](vrs, vals)

@@ -139,7 +139,8 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                 raise err(key + ("to",), f"input {dst_comp}.{tv.name} is already driven by {driven[(dst_comp, tv.name)]}")
             driven[(dst_comp, tv.name)] = f"{src_comp}.{sv.name}"
             init = initial[j] if isinstance(initial, list) else initial
-            connections.append(Connection(src_comp, sv, dst_comp, tv, steps * base, steps, c.delay,
+            delay = c.delay if _multiple(c.delay, target.step) is not None else on_grid * target.step
+            connections.append(Connection(src_comp, sv, dst_comp, tv, delay, steps, c.delay,
                                           None if init is None else float(init), tv.name in target.feedthrough_inputs, i))
 
     order = _execution_order(loaded, components, connections, spec.algorithm)
@@ -209,8 +210,10 @@ def _lookup(loaded, key, model: FmuModel, var_name: str, causalities: tuple[str,
     if var is None:
         candidates = sorted({_base_name(v.name) for v in model.variables.values() if v.causality in causalities}
                             | {v.name for v in model.variables.values() if v.causality in causalities})
-        raise loaded.error(key, f"{comp} ({model.model_identifier}) has no variable {var_name!r}"
-                                f"{did_you_mean(var_name, candidates) or did_you_mean(_base_name(var_name), candidates)}")
+        bases = sorted({_base_name(c) for c in candidates})
+        hint = (did_you_mean(_base_name(var_name), bases) if _INDEX.match(var_name) else "") or did_you_mean(
+            var_name, candidates)
+        raise loaded.error(key, f"{comp} ({model.model_identifier}) has no variable {var_name!r}{hint}")
     if var.causality not in causalities:
         raise loaded.error(key, f"{comp}.{var_name} is a {var.causality} variable; expected "
                                 f"{' or '.join(causalities)}")

@@ -1,0 +1,37 @@
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+PROBE_SOURCE = ROOT / "tests" / "fmu_sources" / "probe_fmu.py"
+
+
+@pytest.fixture(scope="session", autouse=True)
+def fmu_cache(tmp_path_factory):
+    """Build FMUs into a fresh cache once per test session (QCS_FMU_CACHE overrides, to reuse one)."""
+    if "QCS_FMU_CACHE" not in os.environ:
+        os.environ["QCS_FMU_CACHE"] = str(tmp_path_factory.mktemp("fmu_cache"))
+    return Path(os.environ["QCS_FMU_CACHE"])
+
+
+@pytest.fixture(scope="session")
+def probe_fmu(fmu_cache):
+    from orchestrator.build import build_fmu
+
+    return build_fmu(PROBE_SOURCE).path
+
+
+@pytest.fixture
+def write_scenario(tmp_path):
+    """Write a scenario YAML text to a file and return its path."""
+    counter = {"n": 0}
+
+    def write(text: str, name: str | None = None) -> Path:
+        counter["n"] += 1
+        path = tmp_path / (name or f"scenario_{counter['n']}.yaml")
+        path.write_text(text)
+        return path
+
+    return write
