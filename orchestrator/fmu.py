@@ -265,6 +265,14 @@ class FmuInstance:
         return list(self._slave.getReal([self.model.variables[n].vr for n in names]))
 
     # -------------------------------------------------------------- hot path
+    def raw_calls(self):
+        """(component, fmi2SetReal, fmi2GetReal, fmi2DoStep): the C functions for a caller's own hot loop,
+        which must check each returned status and call ``fail`` when it is above warning."""
+        return self._component, self._set_real, self._get_real, self._do_step
+
+    def fail(self, function: str, status: int) -> None:
+        self._check(function, status)
+
     def read(self, port: RealPort) -> np.ndarray:
         """fmi2GetReal into the port's buffer; returns the numpy view (valid until the next read)."""
         status = self._get_real(self._component, port.vr_array, port.n, port.buffer)

@@ -21,6 +21,7 @@ write. Observers are called only at the steps they ask for.
 """
 from __future__ import annotations
 
+import ctypes
 import time
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -42,9 +43,9 @@ class Observer(Protocol):
 class StopRun(Exception):
     """Raised by an observer to end the run (diverged, user limit) with a status and reason."""
 
-    def __init__(self, status: str, reason: str, component: str | None = None):
+    def __init__(self, status: str, reason: str, component: str | None = None, time: float | None = None):
         super().__init__(reason)
-        self.status, self.reason, self.component = status, reason, component
+        self.status, self.reason, self.component, self.time = status, reason, component, time
 
 
 @dataclass
@@ -59,11 +60,12 @@ class Outcome:
 
 
 class _Runner:
-    """Everything the loop needs to step one component, resolved once."""
+    """Everything the loop needs to step one component, resolved once (FMI calls prebound)."""
 
     __slots__ = ("name", "comp", "inst", "ratio", "h", "in_port", "in_cols", "in_offsets", "uniform_offset",
-                 "last", "changed", "out_port", "out_slice", "out_cols", "publish_later", "record_port",
-                 "record_cols")
+                 "gather", "in_a", "in_b", "last", "changed", "out_port", "out_slice", "out_cols",
+                 "publish_later", "record_port", "c", "set_real", "get_real", "do_step", "in_ptrs", "out_ptrs",
+                 "last_bytes")
 
     def __init__(self, comp: Component, inst: FmuInstance):
         self.name = comp.name
@@ -73,13 +75,16 @@ class _Runner:
         self.h = comp.step
         self.publish_later = bool(comp.step_ratio > 1 and not comp.feedthrough_inputs)
         self.record_port = None
-        self.record_cols = None
+        self.c, self.set_real, self.get_real, self.do_step = inst.raw_calls()
 
 
 class Master:
-    def __init__(self, system: System, observers: list[Observer] | None = None):
+    def __init__(self, system: System, observers: list[Observer] | None = None, recorder=None):
         self.system = system
         self.observers = list(observers or [])
+        #: Recording is part of the loop rather than an observer: it may happen every step, and a Python call
+        #: per step and variable would cost more than the FMU step itself.
+        self.recorder = recorder
         self.instances: dict[str, FmuInstance] = {}
         self.outcome = Outcome()
         self.k = 0
@@ -151,6 +156,14 @@ class Master:
             r.in_cols = np.array([ch for ch, _, _ in ins], dtype=np.intp)
             r.in_offsets = np.array([off for _, off, _ in ins], dtype=np.intp)
             r.uniform_offset = int(r.in_offsets[0]) if len(ins) and np.all(r.in_offsets == r.in_offsets[0]) else None
+            # gather: 0 no inputs, 1 one row and contiguous columns (a slice), 2 one row, 3 rows differ
+            cols = [ch for ch, _, _ in ins]
+            if not ins:
+                r.gather = 0
+            elif r.uniform_offset is not None and cols == list(range(cols[0], cols[0] + len(cols))):
+                r.gather, r.in_a, r.in_b = 1, cols[0], cols[0] + len(cols)
+            else:
+                r.gather = 2 if r.uniform_offset is not None else 3
             r.last = np.full(len(ins), np.nan)
             r.changed = np.zeros(len(ins), dtype=bool)
             chans = self._per_comp[name]
@@ -163,6 +176,20 @@ class Master:
                 r.record_port = RealPort([v.vr for v in rec])
             self.runners.append(r)
         self._runner_of = {r.name: r for r in self.runners}
+        self._pending: dict[int, list] = {}
+        # FMI reads and writes go straight between the FMU and the rows of the history where the columns are
+        # contiguous: one pointer per ring row, computed once (the history array is never reallocated).
+        data = self.history.data
+        dptr = ctypes.POINTER(ctypes.c_double)
+        for r in self.runners:
+            r.last_bytes = b""
+            r.in_ptrs = ([ctypes.cast(data[i, r.in_a:].ctypes.data, dptr) for i in range(data.shape[0])]
+                         if r.gather == 1 else None)
+            r.out_ptrs = ([ctypes.cast(data[i, r.out_slice.start:].ctypes.data, dptr) for i in range(data.shape[0])]
+                          if r.out_slice is not None and not r.publish_later else None)
+        # Holding values from one row to the next is needed only for components slower than the base step.
+        self._carry = any(r.ratio > 1 and r.out_port.n for r in self.runners)
+        self._plan_recording()
 
     def _initialize(self) -> None:
         t0 = self.system.start_time
@@ -206,6 +233,9 @@ class Master:
         try:
             self._instantiate()
             self._initialize()
+            if self.recorder is not None:
+                self.recorder.count = 0
+                self.record_now(0)
             for obs in self.observers:
                 obs.start(self)
             self._notify(0)
@@ -226,7 +256,7 @@ class Master:
             out.time = self.time(self.k)
         except StopRun as exc:
             out.status, out.reason, out.component = exc.status, exc.reason, exc.component
-            out.time = self.time(self.k)
+            out.time = exc.time if exc.time is not None else self.time(self.k)
         except KeyboardInterrupt:
             out.status, out.reason = "interrupted", "interrupted by the user (Ctrl-C)"
             out.time = self.time(self.k)
@@ -252,64 +282,121 @@ class Master:
             obs.observe(self, k)
 
     def _advance(self, k0: int, k1: int) -> None:
-        """Macro steps k0 .. k1-1. The hot loop of the whole tool."""
-        hist = self.history
-        data = hist.data
-        mask = hist.mask
+        """Macro steps k0 .. k1-1. The hot loop of the whole tool: every lookup is local, and reads and writes
+        go straight between FMU and history where the columns allow it."""
+        data = self.history.data
+        mask = self.history.mask
         runners = self.runners
         t0 = self.system.start_time
         h = self.system.base_step
-        pending: dict[int, list] = self.__dict__.setdefault("_pending", {})
-        not_equal = np.not_equal
-        for k in range(k0, k1):
-            self.k = k
-            nxt = data[(k + 1) & mask]
-            nxt[:] = data[k & mask]
-            if pending:
-                for cols, values in pending.pop(k + 1, ()):
-                    nxt[cols] = values
-            t = t0 + k * h
-            for r in runners:
-                if k % r.ratio:
-                    continue
-                if r.in_port.n:
-                    if r.uniform_offset is not None:
-                        vals = data[(k + r.uniform_offset) & mask, r.in_cols]
+        pending = self._pending
+        carry = self._carry
+        not_equal, count_nonzero = np.not_equal, np.count_nonzero
+        rec = self.recorder
+        if rec is not None:
+            rec_every, rec_data, rec_cols, rec_pos, rec_only = (rec.every, rec.data, self._rec_cols, self._rec_pos,
+                                                                self._rec_only)
+            rec_slices = self._rec_slices
+            rec_next = (k0 // rec_every + 1) * rec_every
+        else:
+            rec_next = -1
+        k = k0
+        try:
+            for k in range(k0, k1):
+                row_next = (k + 1) & mask
+                if carry:
+                    data[row_next] = data[k & mask]
+                if pending:
+                    for cols, values in pending.pop(k + 1, ()):
+                        data[row_next, cols] = values
+                t = t0 + k * h
+                for r in runners:
+                    if r.ratio != 1 and k % r.ratio:
+                        continue
+                    g = r.gather
+                    if g:
+                        port = r.in_port
+                        if g == 1:
+                            row_in = (k + r.uniform_offset) & mask
+                            vals = data[row_in, r.in_a:r.in_b]
+                            source = r.in_ptrs[row_in]
+                        else:
+                            vals = port.values
+                            source = port.buffer
+                            if g == 2:
+                                data[(k + r.uniform_offset) & mask].take(r.in_cols, out=vals)
+                            else:
+                                vals[:] = data[(k + r.in_offsets) & mask, r.in_cols]
+                        current = vals.tobytes()
+                        if current != r.last_bytes:  # something changed: set exactly what changed
+                            if count_nonzero(not_equal(vals, r.last, out=r.changed)) == port.n:
+                                status = r.set_real(r.c, port.vr_array, port.n, source)
+                                if status > 1:
+                                    r.inst.fail("fmi2SetReal", status)
+                            else:
+                                port.values[:] = vals
+                                r.inst.write_subset(port, np.flatnonzero(r.changed))
+                            r.last[:] = vals
+                            r.last_bytes = current
+                    status = r.do_step(r.c, t, r.h, 1)
+                    if status > 1:
+                        r.inst.fail("fmi2DoStep", status)
+                    port = r.out_port
+                    if port.n:
+                        if r.out_ptrs is not None:
+                            status = r.get_real(r.c, port.vr_array, port.n, r.out_ptrs[row_next])
+                            if status > 1:
+                                r.inst.fail("fmi2GetReal", status)
+                            continue
+                        status = r.get_real(r.c, port.vr_array, port.n, port.buffer)
+                        if status > 1:
+                            r.inst.fail("fmi2GetReal", status)
+                        if r.publish_later:
+                            pending.setdefault(k + r.ratio, []).append((r.out_cols, port.values.copy()))
+                        else:
+                            data[row_next, r.out_cols] = port.values
+                if k + 1 == rec_next:
+                    row = rec_data[rec.count]
+                    row[0] = t0 + (k + 1) * h
+                    if rec_slices is not None:
+                        row[rec_slices[0]] = data[row_next, rec_slices[1]]
                     else:
-                        vals = data[(k + r.in_offsets) & mask, r.in_cols]
-                    changed = not_equal(vals, r.last, out=r.changed)
-                    if changed.all():
-                        r.in_port.values[:] = vals
-                        r.inst.write(r.in_port)
-                        r.last[:] = vals
-                    elif changed.any():
-                        r.in_port.values[:] = vals
-                        r.inst.write_subset(r.in_port, np.flatnonzero(changed))
-                        r.last[:] = vals
-                r.inst.do_step(t, r.h)
-                if r.out_port.n:
-                    values = r.inst.read(r.out_port)
-                    if r.publish_later:
-                        pending.setdefault(k + r.ratio, []).append((r.out_cols, values.copy()))
-                    elif r.out_slice is not None:
-                        nxt[r.out_slice] = values
-                    else:
-                        nxt[r.out_cols] = values
+                        row[rec_pos] = data[row_next, rec_cols]
+                    for r, positions in rec_only:
+                        row[positions] = r.inst.read(r.record_port)
+                    rec.count += 1
+                    rec_next += rec_every
+        except BaseException:
+            self.k = k  # the failing macro step: its start time is when the run ended
+            raise
         self.k = k1
 
-    # ------------------------------------------------------------------ for observers
-    def record_frame(self, k: int, out: np.ndarray) -> None:
-        """Fill ``out`` with the recorded variables at step k (the current one) in System.record order."""
-        row = self.history.row(k)
-        fetched: dict[str, np.ndarray] = {}
+    def _plan_recording(self) -> None:
+        rec_cols, rec_pos = [], []
+        only: dict[str, list[int]] = {}
         for i, (comp, var, ch, pos) in enumerate(self.record_sources):
             if ch is not None:
-                out[i] = row[ch]
+                rec_cols.append(ch)
+                rec_pos.append(1 + i)
             else:
-                if comp not in fetched:
-                    r = self._runner_of[comp]
-                    fetched[comp] = r.inst.read(r.record_port).copy()
-                out[i] = fetched[comp][pos]
+                only.setdefault(comp, []).append(1 + i)
+        self._rec_cols = np.array(rec_cols, dtype=np.intp)
+        self._rec_pos = np.array(rec_pos, dtype=np.intp)
+        self._rec_only = [(self._runner_of[c], np.array(p, dtype=np.intp)) for c, p in only.items()]
+        self._rec_slices = None
+        if rec_cols and rec_cols == list(range(rec_cols[0], rec_cols[0] + len(rec_cols))) and \
+                rec_pos == list(range(rec_pos[0], rec_pos[0] + len(rec_pos))):
+            self._rec_slices = (slice(rec_pos[0], rec_pos[-1] + 1), slice(rec_cols[0], rec_cols[-1] + 1))
+
+    def record_now(self, k: int) -> None:
+        """Record step k outside the loop (the initial state)."""
+        rec = self.recorder
+        row = rec.data[rec.count]
+        row[0] = self.time(k)
+        row[self._rec_pos] = self.history.row(k)[self._rec_cols]
+        for r, positions in self._rec_only:
+            row[positions] = r.inst.read(r.record_port)
+        rec.count += 1
 
     def channel_row(self, k: int) -> np.ndarray:
         return self.history.row(k)

@@ -22,30 +22,17 @@ def _next_multiple(k: int, every: int) -> int:
 
 
 class Recorder:
-    """Records System.record at every ``record_every`` base steps into a preallocated array."""
+    """Holds the recording: System.record every ``every`` base steps, in a preallocated array.
+
+    The master fills it from inside its loop (see Master._advance), so recording every step costs one
+    vectorized copy per step, not a Python call per variable.
+    """
 
     def __init__(self, every: int, n_steps: int, labels: list[str]):
         self.every = every
         self.labels = labels
         self.data = np.full((n_steps // every + 1, 1 + len(labels)), np.nan)
         self.count = 0
-
-    def start(self, master: "Master") -> None:
-        self.count = 0
-
-    def next_step(self, k: int) -> int | None:
-        return _next_multiple(k, self.every)
-
-    def observe(self, master: "Master", k: int) -> None:
-        if k % self.every:
-            return
-        row = self.data[self.count]
-        row[0] = master.time(k)
-        master.record_frame(k, row[1:])
-        self.count += 1
-
-    def finish(self, master: "Master", outcome: Outcome) -> None:
-        pass
 
     @property
     def rows(self) -> np.ndarray:
@@ -55,42 +42,56 @@ class Recorder:
 class DivergenceGuard:
     """Ends the run when a connected or recorded value is NaN/inf (failed) or beyond a limit (diverged).
 
-    Checked every ``every`` base steps (the recording interval, at most 10 steps) on all channels and the
-    latest recorded frame, so a blow-up is caught before it poisons the FMUs downstream for long.
+    Every ``every`` base steps it checks all recorded rows since its last check (so the reported time is exact
+    to the recording interval) and the current value of every connection channel.
     """
 
-    def __init__(self, every: int, limit: float | None, recorder: Recorder | None):
-        self.every = max(1, min(every, 10))
+    def __init__(self, limit: float | None, recorder: Recorder | None, every: int = 50):
+        self.every = every
         self.limit = limit
         self.recorder = recorder
+        self._checked = 0
 
     def start(self, master: "Master") -> None:
-        pass
+        self._checked = 0
 
     def next_step(self, k: int) -> int | None:
         return _next_multiple(k, self.every)
 
     def observe(self, master: "Master", k: int) -> None:
+        rec = self.recorder
+        if rec is not None and rec.count > self._checked:
+            block = rec.data[self._checked: rec.count, 1:]
+            try:
+                self._check_block(master, block, rec.data[self._checked: rec.count, 0], rec.labels)
+            except StopRun as stop:
+                # keep the recording up to and including the first bad row; what follows is its aftermath
+                rec.count = self._checked + stop.row + 1
+                raise
+            self._checked = rec.count
         row = master.channel_row(k)
-        values = [(row, None)]
-        if self.recorder is not None and self.recorder.count and k % self.recorder.every == 0:
-            values.append((self.recorder.data[self.recorder.count - 1, 1:], self.recorder.labels))
-        for vec, labels in values:
-            if not vec.size:
-                continue
-            total = float(np.abs(vec).max()) if vec.size else 0.0
-            if math.isfinite(total) and (self.limit is None or total <= self.limit):
-                continue
-            bad = ~np.isfinite(vec)
-            if bad.any():
-                i = int(np.flatnonzero(bad)[0])
-                label = master.channel_label(i) if labels is None else labels[i]
-                raise StopRun("failed", f"non-finite value {vec[i]} in {label} at t = {master.time(k):.6g} s",
-                              label.split(".")[0])
-            i = int(np.argmax(np.abs(vec)))
-            label = master.channel_label(i) if labels is None else labels[i]
-            raise StopRun("diverged", f"|{label}| = {abs(vec[i]):.6g} exceeds divergence_limit {self.limit:g} at "
-                                      f"t = {master.time(k):.6g} s", label.split(".")[0])
+        self._check_block(master, row[None, :], np.array([master.time(k)]), None)
+
+    def _check_block(self, master, block: np.ndarray, times: np.ndarray, labels) -> None:
+        if not block.size:
+            return
+        peak = float(np.abs(block).max())
+        if math.isfinite(peak) and (self.limit is None or peak <= self.limit):
+            return
+        bad = ~np.isfinite(block)
+        if not bad.any():
+            bad = np.abs(block) > self.limit
+        i, j = np.argwhere(bad)[0]
+        label = master.channel_label(j) if labels is None else labels[j]
+        value, t = block[i, j], times[i]
+        component = label.split(".")[0]
+        if not math.isfinite(value):
+            stop = StopRun("failed", f"non-finite value {value} in {label} at t = {t:.6g} s", component, t)
+        else:
+            stop = StopRun("diverged", f"|{label}| = {abs(value):.6g} exceeds divergence_limit {self.limit:g} at "
+                                       f"t = {t:.6g} s", component, t)
+        stop.row = int(i)
+        raise stop
 
     def finish(self, master: "Master", outcome: Outcome) -> None:
         pass

@@ -34,10 +34,10 @@ class RunResult:
 def simulate(system: System, progress: bool | None = False) -> tuple[Master, Recorder, Outcome]:
     labels = [f"{c}.{v.name}" for c, v in system.record]
     recorder = Recorder(system.record_every, system.n_steps, labels)
-    observers = [recorder, DivergenceGuard(system.record_every, system.scenario.spec.divergence_limit, recorder)]
+    observers = [DivergenceGuard(system.scenario.spec.divergence_limit, recorder)]
     if progress is not False:
         observers.append(ProgressBar(system.n_steps, progress))
-    master = Master(system, observers)
+    master = Master(system, observers, recorder)
     outcome = master.run()
     return master, recorder, outcome
 
