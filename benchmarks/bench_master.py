@@ -47,14 +47,20 @@ record:
 """
 
 
+def _initialized(model, name: str):
+    inst = FmuInstance(model, name)
+    inst.setup_experiment(0.0, 1e9)
+    inst.enter_initialization_mode()
+    inst.exit_initialization_mode()
+    vr_in = [model.variables[f"u[{i + 1}]"].vr for i in range(N)]
+    vr_out = [model.variables[f"y[{i + 1}]"].vr for i in range(N)]
+    return inst, vr_in, vr_out
+
+
 def bench_bare(model, steps: int) -> float:
-    inst = FmuInstance(model, "bare")
-    s = inst._slave
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    s.exitInitializationMode()
-    vr_in = (ctypes.c_uint * N)(*[model.variables[f"u[{i + 1}]"].vr for i in range(N)])
-    vr_out = (ctypes.c_uint * N)(*[model.variables[f"y[{i + 1}]"].vr for i in range(N)])
+    inst, vr_in, vr_out = _initialized(model, "bare")
+    vr_in = (ctypes.c_uint * N)(*vr_in)
+    vr_out = (ctypes.c_uint * N)(*vr_out)
     buf = (ctypes.c_double * N)()
     set_real, get_real, do_step, c = inst._set_real, inst._get_real, inst._do_step, inst._component
     t = 0.0
@@ -70,13 +76,8 @@ def bench_bare(model, steps: int) -> float:
 
 
 def bench_naive(model, steps: int) -> float:
-    inst = FmuInstance(model, "naive")
+    inst, vr_in, vr_out = _initialized(model, "naive")
     s = inst._slave
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    s.exitInitializationMode()
-    vr_in = [model.variables[f"u[{i + 1}]"].vr for i in range(N)]
-    vr_out = [model.variables[f"y[{i + 1}]"].vr for i in range(N)]
     values = [0.0] * N
     t = 0.0
     t0 = time.perf_counter()

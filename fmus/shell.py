@@ -44,6 +44,7 @@ class FmuShell(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._inputs: list[str] = []
+        self._arrays: list[str] = []  # attributes backing vector/matrix variables; part of the FMU state
         self._outputs: dict[str, tuple[str, ...] | None] = {}
         self._read_build_info()
 
@@ -73,6 +74,7 @@ class FmuShell(Fmi2Slave):
         """Real vector or matrix parameter ``name[i]`` / ``name[i,j]`` backed by ``array`` (kept on self)."""
         array = np.asarray(array, dtype=float).copy()
         setattr(self, name, array)
+        self._arrays.append(name)
         for index in np.ndindex(*array.shape):
             self.register_variable(Real(
                 _structured_name(name, index), causality=Fmi2Causality.parameter,
@@ -88,6 +90,7 @@ class FmuShell(Fmi2Slave):
 
     def add_vector_input(self, name: str, size: int, description: str) -> np.ndarray:
         setattr(self, name, np.zeros(size))
+        self._arrays.append(name)
         for i in range(size):
             full = _structured_name(name, (i,))
             self._inputs.append(full)
@@ -107,6 +110,7 @@ class FmuShell(Fmi2Slave):
     def add_vector_output(self, name: str, size: int, description: str,
                           depends_on: Iterable[str] | None = ()) -> np.ndarray:
         setattr(self, name, np.zeros(size))
+        self._arrays.append(name)
         deps = None if depends_on is None else tuple(depends_on)
         for i in range(size):
             full = _structured_name(name, (i,))
@@ -148,12 +152,16 @@ class FmuShell(Fmi2Slave):
 
     def _get_fmu_state(self) -> dict[str, Any]:
         state = super()._get_fmu_state()
-        return {"variables": state, "hidden": {name: copy.deepcopy(getattr(self, name)) for name in self.hidden_state}}
+        names = list(self.hidden_state) + self._arrays
+        return {"variables": state, "hidden": {name: copy.deepcopy(getattr(self, name)) for name in names}}
 
     def _set_fmu_state(self, state: dict[str, Any]) -> None:
         super()._set_fmu_state(state["variables"])
         for name, value in state["hidden"].items():
-            setattr(self, name, copy.deepcopy(value))
+            if name in self._arrays:
+                getattr(self, name)[...] = value  # in place: models and closures hold these arrays
+            else:
+                setattr(self, name, copy.deepcopy(value))
 
     @staticmethod
     def _fmu_state_to_bytes(state: dict[str, Any]) -> bytes:

@@ -171,3 +171,28 @@ def test_same_inputs_same_bits(write_scenario):
     a = _step_through_gain(write_scenario, delay=0.07)
     b = _step_through_gain(write_scenario, delay=0.07)
     assert a.rows.tobytes() == b.rows.tobytes()
+
+
+def test_fmu_state_restores_hidden_model_state():
+    """getFMUstate/setFMUstate bring back the state-space block's integrator state, not only its variables."""
+    from orchestrator.build import build_fmu, builtin_components
+    from orchestrator.fmu import FmuInstance, RealPort, load_model
+
+    model = load_model(build_fmu(builtin_components()["LinearStateSpace"]).path)
+    inst = FmuInstance(model, "lss")
+    inst.setup_experiment(0.0, 10.0)
+    inst.set_values({"A[1,1]": -1.0, "B[1,1]": 1.0, "C[1,1]": 1.0, "x0[1]": 2.0})
+    inst.enter_initialization_mode()
+    inst.exit_initialization_mode()
+    u, x = RealPort([model.variables["u[1]"].vr]), RealPort([model.variables["x[1]"].vr])
+    u.values[0] = 0.5
+    inst.write(u)
+    inst.do_step(0.0, 0.1)
+    state = inst.get_state()
+    inst.do_step(0.1, 0.1)
+    after_two = inst.read(x)[0]
+    inst.set_state(state)
+    assert inst.read(x)[0] == pytest.approx(0.5 + 1.5 * np.exp(-0.1), rel=1e-12)
+    inst.do_step(0.1, 0.1)
+    assert inst.read(x)[0] == after_two
+    inst.close()
