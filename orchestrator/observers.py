@@ -117,8 +117,7 @@ class ProgressBar:
 
     def observe(self, master: "Master", k: int) -> None:
         if self.bar is not None:
-            self.bar.n = k
-            self.bar.refresh()
+            self.bar.update(k - self.bar.n)  # update() honours mininterval; refresh() would redraw each time
 
     def finish(self, master: "Master", outcome: Outcome) -> None:
         if self.bar is not None:

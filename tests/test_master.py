@@ -196,3 +196,26 @@ def test_fmu_state_restores_hidden_model_state():
     inst.do_step(0.1, 0.1)
     assert inst.read(x)[0] == after_two
     inst.close()
+
+
+def test_seeds_derive_from_the_scenario_seed(write_scenario, probe_fmu):
+    def run(seed, explicit=""):
+        path = write_scenario(f"""
+stop_time: 0.02
+base_step: 0.01
+seed: {seed}
+components:
+  a: {{fmu: {probe_fmu}}}
+  b: {{fmu: {probe_fmu}{explicit}}}
+record:
+  variables: [a.seed_seen, b.seed_seen]
+""")
+        r = run_scenario(path, write=False)
+        return r.column("a.seed_seen")[-1], r.column("b.seed_seen")[-1]
+
+    a1, b1 = run(1)
+    assert a1 != b1  # one stream per component
+    assert run(1) == (a1, b1)  # same scenario seed, same component seeds
+    a2, b2 = run(2)
+    assert a2 != a1 and b2 != b1
+    assert run(1, ", parameters: {seed: 42}")[1] == 42  # an explicit seed is left alone

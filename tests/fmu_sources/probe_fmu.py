@@ -20,6 +20,7 @@ class QcsTestProbe(FmuShell):
         self.add_parameter("fail_at", -1.0, "raise in do_step when t >= fail_at (negative: never)")
         self.add_parameter("nan_at", -1.0, "output NaN from this time on (negative: never)")
         self.add_parameter("fail_in_init", False, "raise when leaving initialization mode")
+        self.add_parameter("seed", 0, "random seed (the master derives it from the scenario's seed)")
         self.counts = [0] * N
         self.u = [0.0] * N
         for i in range(N):
@@ -30,6 +31,7 @@ class QcsTestProbe(FmuShell):
         self.y = self.add_vector_output("y", N, "echo of u (direct feedthrough)", depends_on=["u"])
         self.sets = self.add_vector_output("sets", N, "number of times each input was set", depends_on=[])
         self.add_output("time", "time at the end of the last step", depends_on=[])
+        self.add_output("seed_seen", "the seed parameter as received", depends_on=[])
 
     def _set(self, i, v):
         self.u[i] = v
@@ -38,6 +40,7 @@ class QcsTestProbe(FmuShell):
     def initialize(self):
         if self.fail_in_init:
             raise RuntimeError("probe asked to fail in initialization")
+        self.seed_seen = float(self.seed)
         self._outputs_at(0.0)
 
     def step(self, current_time, step_size):
