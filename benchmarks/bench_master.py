@@ -8,6 +8,9 @@ the same process and run, interleaved, best of several repeats:
 * naive: FMPy's setReal/getReal with Python lists, and doStep;
 * master: orchestrator.master.Master (delay lines, scheduling, changed-only setting, recording, divergence
   guard, all included), per macro step;
+* master_loop_without_fmi: the master loop with the FMI calls replaced by no-ops. The values then never
+  change, so the changed-input detection takes its fast path (one bytes comparison): a lower bound of the
+  master's own cost, not all of it;
 * libcosim: the same FMU and self-connection under libcosim (C++), for comparison.
 
 Run: python benchmarks/bench_master.py [--steps 20000] [--repeats 5] [--json out.json]
@@ -91,7 +94,9 @@ def bench_naive(model, steps: int) -> float:
     return dt / steps
 
 
-def bench_master(scenario: Path, steps: int) -> tuple[float, dict]:
+def bench_master(scenario: Path, steps: int, stub_fmi: bool = False) -> tuple[float, dict]:
+    """Per-step cost of the master loop; with stub_fmi the three FMI calls are no-op Python functions, which
+    isolates the master's own bookkeeping (the stubs' call cost, about 0.2 us, is included)."""
     from orchestrator.master import Master
     from orchestrator.observers import DivergenceGuard, Recorder
     from orchestrator.scenario import load_scenario
@@ -105,6 +110,9 @@ def bench_master(scenario: Path, steps: int) -> tuple[float, dict]:
     master._instantiate()
     master._initialize()
     master.record_now(0)
+    if stub_fmi:
+        for r in master.runners:
+            r.set_real = r.get_real = r.do_step = _no_op
     for obs in master.observers:
         obs.start(master)
     t0 = time.perf_counter()
@@ -122,6 +130,10 @@ def bench_master(scenario: Path, steps: int) -> tuple[float, dict]:
     for inst in master.instances.values():
         inst.close()
     return dt / steps, counts
+
+
+def _no_op(*args) -> int:
+    return 0
 
 
 def bench_libcosim(fmu: Path, steps: int) -> float | None:
@@ -157,12 +169,14 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         scenario = Path(tmp) / "bench.yaml"
         scenario.write_text(scenario_text(fmu, args.steps * H))
-        results: dict[str, list[float]] = {"bare": [], "naive": [], "master": [], "libcosim": []}
+        results: dict[str, list[float]] = {"bare": [], "naive": [], "master": [], "master_loop_without_fmi": [],
+                                           "libcosim": []}
         bench_bare(model, 1000)  # warm-up: first instantiation in a process is slow
         for _ in range(args.repeats):
             results["bare"].append(bench_bare(model, args.steps))
             results["naive"].append(bench_naive(model, args.steps))
             results["master"].append(bench_master(scenario, args.steps)[0])
+            results["master_loop_without_fmi"].append(bench_master(scenario, args.steps, stub_fmi=True)[0])
             if len(results["libcosim"]) < 3:  # about 10x slower; three repeats are plenty
                 lc = bench_libcosim(fmu, args.steps)
                 if lc is not None:
