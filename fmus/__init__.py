@@ -10,4 +10,6 @@ COMPONENTS: dict[str, Path] = {
     "LinearStateSpace": ROOT / "components" / "linear_state_space_fmu.py",
     "GainSum": ROOT / "components" / "gain_sum_fmu.py",
     "SignalSource": ROOT / "components" / "signal_source_fmu.py",
+    "QuadrotorPlant": ROOT / "components" / "quadrotor_plant_fmu.py",
+    "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
 }

@@ -97,12 +97,27 @@ class RigidBody:
         phi, theta, _ = self.eta
         return euler_rate_matrix(phi, theta) @ self.omega  # (2.8)
 
-    def derivative(self, x: np.ndarray, thrust: float, torque: np.ndarray, force_n: np.ndarray) -> np.ndarray:
+    def derivative(self, x: np.ndarray, thrust: float, torque: np.ndarray, force_n: np.ndarray,
+                   gyro_momentum: float = 0.0, rate_disturbance: np.ndarray | None = None,
+                   drag: float = 0.0, air_velocity_n: np.ndarray | None = None) -> np.ndarray:
         v, q, w = x[3:6], x[6:10], x[10:13]
         r = rotation_from_quaternion(q)
         f_b = np.array([0.0, 0.0, -thrust])  # (2.3)
+        if drag:
+            # body drag F_drag^b = -[kappa v1^b, kappa v2^b, 0] on the velocity relative to the air (Section 2.1.1)
+            v_rel_b = r.T @ (v if air_velocity_n is None else v - air_velocity_n)
+            f_b = f_b - drag * np.array([v_rel_b[0], v_rel_b[1], 0.0])
         v_dot = self.g * N3 + (r @ f_b + force_n) / self.m  # (2.2b), with an optional external force in N
+        if gyro_momentum:
+            # tau_g^b = sum_i delta_i J_r Omega_i [theta_dot, -phi_dot, 0] (Section 2.1.2), Euler rates from (2.8)
+            phi, theta = math.atan2(r[2, 1], r[2, 2]), -math.asin(max(-1.0, min(1.0, r[2, 0])))
+            phi_dot = w[0] + math.sin(phi) * math.tan(theta) * w[1] + math.cos(phi) * math.tan(theta) * w[2]
+            theta_dot = math.cos(phi) * w[1] - math.sin(phi) * w[2]
+            torque = torque + gyro_momentum * np.array([theta_dot, -phi_dot, 0.0])
         w_dot = self.J_inv @ (-np.cross(w, self.J @ w) + torque)  # (2.6)
+        if rate_disturbance is not None:
+            # Section 3.4 adds wind turbulence "as a disturbance to the rotational rates": it turns the attitude
+            w = w + rate_disturbance
         q0, q1, q2, q3 = q
         q_dot = 0.5 * np.array([-q1 * w[0] - q2 * w[1] - q3 * w[2],  # quaternion kinematics, Section 2.1.2
                                 q0 * w[0] - q3 * w[1] + q2 * w[2],
@@ -110,19 +125,27 @@ class RigidBody:
                                 -q2 * w[0] + q1 * w[1] + q0 * w[2]])
         return np.concatenate([v, v_dot, q_dot, w_dot])  # (2.2a) p_dot = v
 
-    def advance(self, h: float, thrust: float, torque=(0.0, 0.0, 0.0), force_n=(0.0, 0.0, 0.0)) -> None:
+    def advance(self, h: float, thrust: float, torque=(0.0, 0.0, 0.0), force_n=(0.0, 0.0, 0.0), *,
+                gyro_momentum: float = 0.0, rate_disturbance=None, drag: float = 0.0, air_velocity_n=None) -> None:
         """Integrate over h with the inputs held, in equal RK4 sub-steps no longer than max_substep."""
         torque = np.asarray(torque, dtype=float)
         force_n = np.asarray(force_n, dtype=float)
+        if rate_disturbance is not None:
+            rate_disturbance = np.asarray(rate_disturbance, dtype=float)
+            if not rate_disturbance.any():
+                rate_disturbance = None
+        if air_velocity_n is not None:
+            air_velocity_n = np.asarray(air_velocity_n, dtype=float)
+        args = (thrust, torque, force_n, gyro_momentum, rate_disturbance, drag, air_velocity_n)
         n = max(1, math.ceil(h / self.max_substep - 1e-9))
         dt = h / n
         x = self.state
         f = self.derivative
         for _ in range(n):
-            k1 = f(x, thrust, torque, force_n)
-            k2 = f(x + 0.5 * dt * k1, thrust, torque, force_n)
-            k3 = f(x + 0.5 * dt * k2, thrust, torque, force_n)
-            k4 = f(x + dt * k3, thrust, torque, force_n)
+            k1 = f(x, *args)
+            k2 = f(x + 0.5 * dt * k1, *args)
+            k3 = f(x + 0.5 * dt * k2, *args)
+            k4 = f(x + dt * k3, *args)
             x = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
             x[6:10] /= np.linalg.norm(x[6:10])  # keep |q| = 1 against integration drift
         self.state = x

@@ -1,0 +1,89 @@
+"""Inner loop: PID on Euler angles, Section 3.3.2 (3.15), with the variants the thesis uses.
+
+torque_mode
+    virtual_control  (3.15) gives the virtual control tau_bar (an angular acceleration of eta); the torque
+                     follows from tau_bar = W_dot w + W(-J^-1 w x Jw + J^-1 tau) - E3 eta_ddot_d (Section 3.3.2)
+                     solved for tau.
+    simplified       tau = J (tau_bar + eta_ddot_d), "tau^b ~ J tau_bar" of the experiments (Section 3.5).
+    pd_feedforward   tau = -k_eta (eta - eta_d) - k_omega (eta_dot - eta_dot_d) + eta_ddot_d of Section 3.4, with
+                     the gains read as torques per radian: with J = diag(0.03, 0.03, 0.05), k_eta = 4 and
+                     k_omega = 1.2 this is an 11.5 rad/s, well damped loop (see thesis-errata.md; read as angular
+                     accelerations the cascade is unstable).
+In every mode the yaw channel is the PID (4.41a) with the feed-forward psi_ddot_d; roll and pitch reference
+rates are optional inputs (the thesis treats them as the disturbances d1, d2 and leaves them out, so they
+default to zero). Anti-windup: the integral is clamped to +-integral_limit and is not integrated further while
+the torque is limited in the direction that would grow it.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .rigid_body import euler_rate_matrix
+
+TORQUE_MODES = ("virtual_control", "simplified", "pd_feedforward")
+
+
+def wrap_angle(a):
+    return (np.asarray(a) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class AttitudePid:
+    def __init__(self, kp, ki, kd, inertia=(0.03, 0.03, 0.05), torque_mode: str = "pd_feedforward",
+                 integral_limit=(math.inf,) * 3, torque_limit=(math.inf,) * 3):
+        if torque_mode not in TORQUE_MODES:
+            raise ValueError(f"torque_mode {torque_mode!r} is not one of {', '.join(TORQUE_MODES)}")
+        self.kp, self.ki, self.kd = (np.asarray(k, dtype=float).reshape(3) for k in (kp, ki, kd))
+        if np.any(self.kp < 0) or np.any(self.ki < 0) or np.any(self.kd < 0):
+            raise ValueError("PID gains must be >= 0")
+        self.J = np.diag(inertia) if np.ndim(inertia) == 1 else np.asarray(inertia, dtype=float)
+        self.mode = torque_mode
+        self.integral_limit = np.asarray(integral_limit, dtype=float).reshape(3)
+        self.torque_limit = np.asarray(torque_limit, dtype=float).reshape(3)
+        self.integral = np.zeros(3)
+        self._saturated = np.zeros(3)  # sign of the torque limit hit at the last evaluation
+
+    def errors(self, eta, omega, eta_d, eta_d_dot):
+        e_eta = wrap_angle(np.asarray(eta, dtype=float) - eta_d)  # e_eta = eta - eta_d, yaw wrapped
+        phi, theta, _ = eta
+        e_omega = euler_rate_matrix(phi, theta) @ omega - eta_d_dot  # e_omega = W w - eta_dot_d (Section 3.3.2)
+        return e_eta, e_omega
+
+    def advance(self, h: float, eta, omega, eta_d, eta_d_dot) -> None:
+        """Integrate e_eta over a held step (conditional integration as anti-windup)."""
+        e_eta, _ = self.errors(eta, omega, eta_d, eta_d_dot)
+        # integrating e grows -ki*integral in the direction -sign(e); skip where that pushes further into a limit
+        grows_into_limit = (self._saturated != 0) & (np.sign(-e_eta) == self._saturated)
+        self.integral = np.where(grows_into_limit, self.integral, self.integral + h * e_eta)
+        self.integral = np.clip(self.integral, -self.integral_limit, self.integral_limit)
+
+    def torque(self, eta, omega, eta_d, eta_d_dot, eta_d_ddot) -> np.ndarray:
+        eta, omega = np.asarray(eta, dtype=float), np.asarray(omega, dtype=float)
+        eta_d_ddot = np.asarray(eta_d_ddot, dtype=float)
+        e_eta, e_omega = self.errors(eta, omega, eta_d, eta_d_dot)
+        pid = -self.kp * e_eta - self.ki * self.integral - self.kd * e_omega  # (3.15), (4.41a)
+        if self.mode == "pd_feedforward":
+            tau = pid + eta_d_ddot  # Section 3.4 inner loop, gains in N m per rad and per rad/s
+        elif self.mode == "simplified":
+            tau = self.J @ (pid + eta_d_ddot)  # Section 3.5: tau^b ~ J tau_bar
+        else:
+            tau = self._torque_from_virtual(pid + eta_d_ddot, eta, omega)
+        limited = np.clip(tau, -self.torque_limit, self.torque_limit)
+        self._saturated = np.sign(tau - limited)
+        return limited
+
+    def _torque_from_virtual(self, accel, eta, omega) -> np.ndarray:
+        """Solve tau_bar + E3 eta_ddot_d = W_dot w + W J^-1 (-w x Jw + tau) for tau (Section 3.3.2)."""
+        phi, theta, _ = eta
+        w_mat = euler_rate_matrix(phi, theta)
+        phi_dot, theta_dot, _ = w_mat @ omega
+        sp, cp, tt, ct = math.sin(phi), math.cos(phi), math.tan(theta), math.cos(theta)
+        sec2 = 1.0 / (ct * ct)
+        # dW/dt from (2.8), differentiating each entry in phi and theta
+        w_dot = np.array([
+            [0.0, cp * tt * phi_dot + sp * sec2 * theta_dot, -sp * tt * phi_dot + cp * sec2 * theta_dot],
+            [0.0, -sp * phi_dot, -cp * phi_dot],
+            [0.0, (cp * phi_dot + sp * tt * theta_dot) / ct, (-sp * phi_dot + cp * tt * theta_dot) / ct]])
+        omega_dot = np.linalg.solve(w_mat, accel - w_dot @ omega)
+        return self.J @ omega_dot + np.cross(omega, self.J @ omega)

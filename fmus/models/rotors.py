@@ -1,0 +1,82 @@
+"""Rotors of the x-configuration quadrotor, Section 2.1.2: thrust/torque mixer (2.7), its inverse, motor lag,
+and the rotor-inertia torques tau_g and tau_r the thesis adds in simulation (Section 3.4, "Unmodelled dynamics").
+
+Rotor i produces f_i = c_f Omega_i^2 along -b3 and a drag torque c_tau Omega_i^2 about b3 whose sign delta_i is
++1 for the counter-clockwise rotors 3, 4 and -1 for rotors 1, 2, as the third row of (2.7) implies.
+c_f and c_tau are not given in the thesis; the defaults (c_f = 8.5e-6 N s^2, c_tau/c_f = 0.016 m) are typical of
+a 1.6 kg quadrotor and put hover near 680 rad/s. Both are parameters.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+DELTA = np.array([-1.0, -1.0, 1.0, 1.0])  # drag-torque sign of each rotor, from the third row of (2.7)
+
+
+def mixer_matrix(arm_length: float, alpha: float) -> np.ndarray:
+    """[T, tau1, tau2, tau3] = M f for rotor thrusts f, (2.7) with alpha_i = alpha for all rotors."""
+    a = arm_length / math.sqrt(2.0)
+    return np.array([[1.0, 1.0, 1.0, 1.0],
+                     [-a, a, a, -a],  # (2.7) first row: (f2 + f3 - f1 - f4) l / sqrt 2
+                     [a, -a, a, -a],  # (2.7) second row: (f1 + f3 - f2 - f4) l / sqrt 2
+                     [-alpha, -alpha, alpha, alpha]])  # (2.7) third row: alpha3 f3 + alpha4 f4 - alpha1 f1 - alpha2 f2
+
+
+class Rotors:
+    """Rotor speeds as a state (with optional first-order motor lag and speed limits) and the forces they make."""
+
+    def __init__(self, arm_length: float = 0.25, thrust_coefficient: float = 8.5e-6, torque_ratio: float = 0.016,
+                 rotor_inertia: float = 2e-4, time_constant: float = 0.0, speed_min: float = 0.0,
+                 speed_max: float = math.inf, initial_speeds=None):
+        if thrust_coefficient <= 0:
+            raise ValueError(f"thrust_coefficient must be positive, got {thrust_coefficient}")
+        if time_constant < 0 or speed_min < 0 or speed_max <= speed_min:
+            raise ValueError(f"need motor_time_constant >= 0 and 0 <= rotor_speed_min < rotor_speed_max, got "
+                             f"{time_constant}, {speed_min}, {speed_max}")
+        self.c_f = float(thrust_coefficient)
+        self.mix = mixer_matrix(arm_length, torque_ratio)
+        self.unmix = np.linalg.inv(self.mix)
+        self.J_r = float(rotor_inertia)
+        self.tau_m = float(time_constant)
+        self.speed_min, self.speed_max = float(speed_min), float(speed_max)
+        self.speeds = np.zeros(4) if initial_speeds is None else np.array(initial_speeds, dtype=float)
+        self.accelerations = np.zeros(4)
+        self.mean_speeds = self.speeds.copy()
+
+    def speeds_for(self, thrust: float, torque) -> np.ndarray:
+        """Inverse mixer: rotor speeds that produce (T, tau^b); negative thrusts are clipped to zero."""
+        f = self.unmix @ np.array([thrust, torque[0], torque[1], torque[2]])
+        return np.sqrt(np.maximum(f, 0.0) / self.c_f)
+
+    def hold_speeds(self, thrust: float) -> np.ndarray:
+        return self.speeds_for(thrust, (0.0, 0.0, 0.0))
+
+    def advance(self, command: np.ndarray, h: float) -> None:
+        """Move the speeds toward the (limited) command over h: exact first-order lag, or at once without lag."""
+        target = np.clip(command, self.speed_min, self.speed_max)
+        before = self.speeds.copy()
+        if self.tau_m > 0.0:
+            decay = math.exp(-h / self.tau_m)
+            self.speeds = target + (before - target) * decay
+            # the exact mean of the exponential approach over the step: what the forces see on average
+            self.mean_speeds = target + (before - target) * (self.tau_m / h) * (1.0 - decay)
+        else:
+            self.speeds = target
+            self.mean_speeds = target
+        # the mean acceleration over the step drives the reaction torque tau_r
+        self.accelerations = (self.speeds - before) / h
+
+    def thrust_and_torque(self) -> tuple[float, np.ndarray]:
+        """(T, tau_f^b) produced by the current speeds, through f_i = c_f Omega_i^2 and (2.7)."""
+        out = self.mix @ (self.c_f * self.speeds ** 2)
+        return float(out[0]), out[1:]
+
+    def gyroscopic_momentum(self) -> float:
+        """sum_i delta_i J_r Omega_i: tau_g^b = h [theta_dot, -phi_dot, 0] (Section 2.1.2)."""
+        return float(self.J_r * (DELTA @ self.speeds))
+
+    def reaction_torque(self) -> np.ndarray:
+        """tau_r^b = sum_i delta_i J_r Omega_i_dot b3 (Section 2.1.2)."""
+        return np.array([0.0, 0.0, self.J_r * float(DELTA @ self.accelerations)])
