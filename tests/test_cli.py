@@ -1,6 +1,7 @@
 """The build and fmus commands."""
 import json
 
+from orchestrator.build import builtin_components
 from orchestrator.cli import main
 
 
@@ -13,7 +14,7 @@ def test_fmus_lists_variables(capsys):
 def test_fmus_json(capsys):
     assert main(["fmus", "--json"]) == 0
     listing = json.loads(capsys.readouterr().out)
-    assert set(listing) == {"LinearStateSpace", "GainSum", "SignalSource"}
+    assert set(listing) == set(builtin_components()) >= {"LinearStateSpace", "GainSum", "SignalSource"}
     names = {v["name"]: v for v in listing["SignalSource"]["variables"]}
     assert names["y"]["causality"] == "output" and names["shape"]["start"] == "step"
 
@@ -28,6 +29,5 @@ def test_build_reports_cached_and_copies(tmp_path, capsys):
     capsys.readouterr()
     assert main(["build", "--out", str(tmp_path / "fmus")]) == 0
     out = capsys.readouterr().out
-    assert out.count("cached") == 3  # nothing changed since the first build: nothing is rebuilt
-    assert sorted(p.name for p in (tmp_path / "fmus").iterdir()) == ["GainSum.fmu", "LinearStateSpace.fmu",
-                                                                     "SignalSource.fmu"]
+    assert out.count("cached") == len(builtin_components())  # nothing changed since: nothing is rebuilt
+    assert sorted(p.name for p in (tmp_path / "fmus").iterdir()) == sorted(f"{n}.fmu" for n in builtin_components())
