@@ -12,4 +12,5 @@ COMPONENTS: dict[str, Path] = {
     "SignalSource": ROOT / "components" / "signal_source_fmu.py",
     "QuadrotorPlant": ROOT / "components" / "quadrotor_plant_fmu.py",
     "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
+    "Reference": ROOT / "components" / "reference_fmu.py",
 }

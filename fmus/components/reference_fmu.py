@@ -1,0 +1,75 @@
+"""FMU shell of the outer-loop reference trajectories (fmus.models.references)."""
+import numpy as np
+
+from fmus.models.references import build_reference
+from fmus.shell import FmuShell
+
+MAX_VERTICES = 8  # FMI variables are fixed at build time: vertices[1..8, 1..3], of which n_vertices are used
+
+# Default vertices: the triangle of Section 3.5.2 (NED, m).
+_TRIANGLE_3_5_2 = [[0.5, 0.5, -1.2], [-0.5, 0.5, -1.2], [-0.5, -0.5, -1.2]]
+
+
+class Reference(FmuShell):
+    """Reference p_d, v_d, a_d, psi_d, psi_d_dot, psi_d_ddot for the outer loop (NED, yaw in rad).
+
+    trajectory: hover (point) | line (point -> end_point) | triangle (3 vertices) | polyline (n_vertices
+    vertices) | circle (radius, center, phase0, direction); line/triangle/polyline/circle move at ``speed``.
+    After a step ending at t the outputs are the reference at t; after initialization, at the start time.
+    """
+
+    description = "Outer-loop reference: hover, line, triangle, polyline or circle, with height and yaw sinusoids"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.add_parameter("trajectory", "hover", "hover | line | triangle | polyline | circle")
+        self.add_array_parameter("point", np.array([0.0, 0.0, -1.2]), "hover point / line start [m] (NED)")
+        self.add_array_parameter("end_point", np.array([0.0, 0.0, -1.2]), "line end point [m] (NED)")
+        vertices = np.zeros((MAX_VERTICES, 3))
+        vertices[:3] = _TRIANGLE_3_5_2
+        self.add_array_parameter("vertices", vertices, "polyline vertices [i, j]: vertex i, coordinate j [m]")
+        self.add_parameter("n_vertices", 3, f"number of vertices used (2..{MAX_VERTICES}; 3 for triangle)")
+        self.add_parameter("speed", 0.1, "speed along line, polyline and circle [m/s]")
+        self.add_parameter("repeat", "loop", "after the last vertex: hold | back_and_forth | loop")
+        self.add_parameter("radius", 1.0, "circle radius [m]")
+        self.add_array_parameter("center", np.array([0.0, 0.0, -1.2]), "circle centre [m] (NED)")
+        self.add_parameter("phase0", 0.0, "circle start angle from n1 [rad]")
+        self.add_parameter("direction", 1, "circle direction: +1 from n1 towards n2, -1 the other way")
+        self.add_parameter("start_time", 0.0, "the reference holds its first point before this time [s]")
+        self.add_parameter("height_amplitude", 0.0, "amplitude of the sinusoid added to p3 [m]")
+        self.add_parameter("height_omega", 0.0, "angular frequency of the height sinusoid [rad/s]")
+        self.add_parameter("yaw", 0.0, "constant yaw reference (offset of the yaw sinusoid) [rad]")
+        self.add_parameter("yaw_amplitude", 0.0, "amplitude of the yaw sinusoid [rad]")
+        self.add_parameter("yaw_omega", 0.0, "angular frequency of the yaw sinusoid [rad/s]")
+        self.add_vector_output("p_d", 3, "reference position [m] (NED)", depends_on=[])
+        self.add_vector_output("v_d", 3, "reference velocity [m/s]", depends_on=[])
+        self.add_vector_output("a_d", 3, "reference acceleration [m/s^2] (zero on polyline edges)", depends_on=[])
+        self.add_output("psi_d", "reference yaw [rad]", depends_on=[])
+        self.add_output("psi_d_dot", "reference yaw rate [rad/s]", depends_on=[])
+        self.add_output("psi_d_ddot", "reference yaw acceleration [rad/s^2]", depends_on=[])
+        self.model = None
+        self._t0 = 0.0
+
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._t0 = float(start_time)
+
+    def initialize(self):
+        if not 2 <= int(self.n_vertices) <= MAX_VERTICES:
+            raise ValueError(f"n_vertices must be between 2 and {MAX_VERTICES}, got {self.n_vertices}")
+        self.model = build_reference(
+            self.trajectory, point=self.point, end_point=self.end_point, vertices=self.vertices,
+            n_vertices=int(self.n_vertices), speed=self.speed, repeat=self.repeat, radius=self.radius,
+            center=self.center, phase0=self.phase0, direction=int(self.direction), start_time=self.start_time,
+            yaw=self.yaw, yaw_amplitude=self.yaw_amplitude, yaw_omega=self.yaw_omega,
+            height_amplitude=self.height_amplitude, height_omega=self.height_omega)
+        self._update_outputs(self._t0)
+
+    def step(self, current_time, step_size):
+        self._update_outputs(current_time + step_size)
+
+    def _update_outputs(self, t):
+        s = self.model.sample(t)
+        self.p_d[:] = s.p
+        self.v_d[:] = s.v
+        self.a_d[:] = s.a
+        self.psi_d, self.psi_d_dot, self.psi_d_ddot = s.psi, s.psi_dot, s.psi_ddot
