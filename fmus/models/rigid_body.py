@@ -12,7 +12,6 @@ import math
 
 import numpy as np
 
-N3 = np.array([0.0, 0.0, 1.0])
 
 
 def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
@@ -60,6 +59,7 @@ class RigidBody:
         if self.J.shape != (3, 3) or np.any(np.linalg.eigvalsh(0.5 * (self.J + self.J.T)) <= 0):
             raise ValueError("inertia must be a positive definite 3x3 matrix or three positive moments")
         self.J_inv = np.linalg.inv(self.J)
+        self._j, self._j_inv = self.J.tolist(), self.J_inv.tolist()
         self.g = float(g)
         if max_substep <= 0:
             raise ValueError(f"max_substep must be positive, got {max_substep}")
@@ -97,55 +97,73 @@ class RigidBody:
         phi, theta, _ = self.eta
         return euler_rate_matrix(phi, theta) @ self.omega  # (2.8)
 
-    def derivative(self, x: np.ndarray, thrust: float, torque: np.ndarray, force_n: np.ndarray,
-                   gyro_momentum: float = 0.0, rate_disturbance: np.ndarray | None = None,
-                   drag: float = 0.0, air_velocity_n: np.ndarray | None = None) -> np.ndarray:
-        v, q, w = x[3:6], x[6:10], x[10:13]
-        r = rotation_from_quaternion(q)
-        f_b = np.array([0.0, 0.0, -thrust])  # (2.3)
+    def derivative(self, x, thrust: float, torque, force_n, gyro_momentum: float = 0.0, rate_disturbance=None,
+                   drag: float = 0.0, air_velocity_n=None) -> list[float]:
+        """State derivative, written with plain floats: for 13 states this is several times faster than numpy."""
+        px, py, pz, vx, vy, vz, q0, q1, q2, q3, wx, wy, wz = x
+        # R (body to N) from the quaternion, Section 2.1.2
+        r00, r01, r02 = 1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)
+        r10, r11, r12 = 2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1 * q1 + q3 * q3), 2 * (q2 * q3 - q0 * q1)
+        r20, r21, r22 = 2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2)
+        fb1, fb2, fb3 = 0.0, 0.0, -thrust  # (2.3)
         if drag:
             # body drag F_drag^b = -[kappa v1^b, kappa v2^b, 0] on the velocity relative to the air (Section 2.1.1)
-            v_rel_b = r.T @ (v if air_velocity_n is None else v - air_velocity_n)
-            f_b = f_b - drag * np.array([v_rel_b[0], v_rel_b[1], 0.0])
-        v_dot = self.g * N3 + (r @ f_b + force_n) / self.m  # (2.2b), with an optional external force in N
+            ax, ay, az = (vx, vy, vz) if air_velocity_n is None else (
+                vx - air_velocity_n[0], vy - air_velocity_n[1], vz - air_velocity_n[2])
+            fb1 -= drag * (r00 * ax + r10 * ay + r20 * az)
+            fb2 -= drag * (r01 * ax + r11 * ay + r21 * az)
+        m = self.m
+        # (2.2b) m v_dot = m g n3 + R F^b, plus an optional external force in N
+        ax = (r00 * fb1 + r01 * fb2 + r02 * fb3 + force_n[0]) / m
+        ay = (r10 * fb1 + r11 * fb2 + r12 * fb3 + force_n[1]) / m
+        az = self.g + (r20 * fb1 + r21 * fb2 + r22 * fb3 + force_n[2]) / m
+        t1, t2, t3 = torque[0], torque[1], torque[2]
         if gyro_momentum:
             # tau_g^b = sum_i delta_i J_r Omega_i [theta_dot, -phi_dot, 0] (Section 2.1.2), Euler rates from (2.8)
-            phi, theta = math.atan2(r[2, 1], r[2, 2]), -math.asin(max(-1.0, min(1.0, r[2, 0])))
-            phi_dot = w[0] + math.sin(phi) * math.tan(theta) * w[1] + math.cos(phi) * math.tan(theta) * w[2]
-            theta_dot = math.cos(phi) * w[1] - math.sin(phi) * w[2]
-            torque = torque + gyro_momentum * np.array([theta_dot, -phi_dot, 0.0])
-        w_dot = self.J_inv @ (-np.cross(w, self.J @ w) + torque)  # (2.6)
+            phi, theta = math.atan2(r21, r22), -math.asin(max(-1.0, min(1.0, r20)))
+            sp, cp, tt = math.sin(phi), math.cos(phi), math.tan(theta)
+            t1 += gyro_momentum * (cp * wy - sp * wz)
+            t2 -= gyro_momentum * (wx + sp * tt * wy + cp * tt * wz)
+        j = self._j
+        hx, hy, hz = j[0][0] * wx + j[0][1] * wy + j[0][2] * wz, j[1][0] * wx + j[1][1] * wy + j[1][2] * wz, \
+            j[2][0] * wx + j[2][1] * wy + j[2][2] * wz
+        # (2.6) J w_dot = -w x Jw + tau
+        c1, c2, c3 = t1 - (wy * hz - wz * hy), t2 - (wz * hx - wx * hz), t3 - (wx * hy - wy * hx)
+        ji = self._j_inv
+        dwx, dwy, dwz = ji[0][0] * c1 + ji[0][1] * c2 + ji[0][2] * c3, ji[1][0] * c1 + ji[1][1] * c2 + ji[1][2] * c3, \
+            ji[2][0] * c1 + ji[2][1] * c2 + ji[2][2] * c3
         if rate_disturbance is not None:
             # Section 3.4 adds wind turbulence "as a disturbance to the rotational rates": it turns the attitude
-            w = w + rate_disturbance
-        q0, q1, q2, q3 = q
-        q_dot = 0.5 * np.array([-q1 * w[0] - q2 * w[1] - q3 * w[2],  # quaternion kinematics, Section 2.1.2
-                                q0 * w[0] - q3 * w[1] + q2 * w[2],
-                                q3 * w[0] + q0 * w[1] - q1 * w[2],
-                                -q2 * w[0] + q1 * w[1] + q0 * w[2]])
-        return np.concatenate([v, v_dot, q_dot, w_dot])  # (2.2a) p_dot = v
+            wx, wy, wz = wx + rate_disturbance[0], wy + rate_disturbance[1], wz + rate_disturbance[2]
+        # quaternion kinematics q_dot = 1/2 q (x) [0, w], Section 2.1.2; (2.2a) p_dot = v
+        return [vx, vy, vz, ax, ay, az,
+                0.5 * (-q1 * wx - q2 * wy - q3 * wz), 0.5 * (q0 * wx - q3 * wy + q2 * wz),
+                0.5 * (q3 * wx + q0 * wy - q1 * wz), 0.5 * (-q2 * wx + q1 * wy + q0 * wz),
+                dwx, dwy, dwz]
 
     def advance(self, h: float, thrust: float, torque=(0.0, 0.0, 0.0), force_n=(0.0, 0.0, 0.0), *,
                 gyro_momentum: float = 0.0, rate_disturbance=None, drag: float = 0.0, air_velocity_n=None) -> None:
         """Integrate over h with the inputs held, in equal RK4 sub-steps no longer than max_substep."""
-        torque = np.asarray(torque, dtype=float)
-        force_n = np.asarray(force_n, dtype=float)
+        torque = [float(t) for t in torque]
+        force_n = [float(f) for f in force_n]
         if rate_disturbance is not None:
-            rate_disturbance = np.asarray(rate_disturbance, dtype=float)
-            if not rate_disturbance.any():
+            rate_disturbance = [float(d) for d in rate_disturbance]
+            if not any(rate_disturbance):
                 rate_disturbance = None
         if air_velocity_n is not None:
-            air_velocity_n = np.asarray(air_velocity_n, dtype=float)
-        args = (thrust, torque, force_n, gyro_momentum, rate_disturbance, drag, air_velocity_n)
+            air_velocity_n = [float(a) for a in air_velocity_n]
+        args = (float(thrust), torque, force_n, float(gyro_momentum), rate_disturbance, float(drag), air_velocity_n)
         n = max(1, math.ceil(h / self.max_substep - 1e-9))
         dt = h / n
-        x = self.state
+        half, sixth = 0.5 * dt, dt / 6.0
+        x = self.state.tolist()
         f = self.derivative
         for _ in range(n):
             k1 = f(x, *args)
-            k2 = f(x + 0.5 * dt * k1, *args)
-            k3 = f(x + 0.5 * dt * k2, *args)
-            k4 = f(x + dt * k3, *args)
-            x = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-            x[6:10] /= np.linalg.norm(x[6:10])  # keep |q| = 1 against integration drift
-        self.state = x
+            k2 = f([a + half * b for a, b in zip(x, k1)], *args)
+            k3 = f([a + half * b for a, b in zip(x, k2)], *args)
+            k4 = f([a + dt * b for a, b in zip(x, k3)], *args)
+            x = [a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
+            norm = math.sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
+            x[6], x[7], x[8], x[9] = x[6] / norm, x[7] / norm, x[8] / norm, x[9] / norm  # keep |q| = 1
+        self.state = np.array(x)
