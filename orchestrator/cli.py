@@ -33,6 +33,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar (default: when stderr is a terminal)")
     r.add_argument("--no-progress", dest="progress", action="store_false")
+    r.add_argument("--plot", action="store_true",
+                   help="draw the thesis figures into the results folder after the run (also after a failed run)")
 
     b = sub.add_parser("build", help="build every component FMU into the cache (only what changed)")
     b.add_argument("--force", action="store_true", help="rebuild even when the cache is current")
@@ -41,13 +43,20 @@ def _parser() -> argparse.ArgumentParser:
     f = sub.add_parser("fmus", help="list the built-in FMUs and their variables")
     f.add_argument("name", nargs="?", help="show only this FMU")
     f.add_argument("--json", action="store_true", help="machine-readable output")
+
+    pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of a "
+                                     "results folder into it")
+    pl.add_argument("results", type=Path, help="results folder written by 'orchestrator run'")
+    pl.add_argument("--only", nargs="+", action="extend", metavar="NAME",
+                    help="draw only these figures: trajectory_3d plane_p1p2 positions tracking_error "
+                         "euler_angles thrust")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"run": _run, "build": _build, "fmus": _fmus}[args.command](args)
+        return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot}[args.command](args)
     except UserError as exc:
         print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
         return exc.exit_code
@@ -64,10 +73,41 @@ def _run(args) -> int:
     print(f"{result.system.scenario.name}: {o.status} at t = {o.time:.6g} s after {o.steps} steps, "
           f"wall {o.wall_time:.3f} s" + (f", real-time factor {rtf:.1f}" if rtf else ""))
     print(f"results: {result.out_dir}")
+    if args.plot and result.out_dir is not None:
+        try:
+            _plot_folder(result.out_dir)
+        except UserError as exc:  # nothing quadrotor-like to plot does not fail the run
+            print(f"note: nothing plotted: {exc}", file=sys.stderr)
     if o.status != "completed":
         print(f"orchestrator run: {o.status}: {o.reason}", file=sys.stderr)
         return 130 if o.status == "interrupted" else EXIT_FAILED_RUN
     return 0
+
+
+def _plot(args) -> int:
+    _plot_folder(args.results, args.only)
+    return 0
+
+
+def _plot_folder(folder: Path, only: list[str] | None = None) -> None:
+    """Plot a results folder, print the files written; what was skipped goes to stderr as notes."""
+    import logging
+
+    from .plots import plot_results
+
+    log = logging.getLogger("orchestrator.plots")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("note: %(message)s"))
+    level = log.level
+    log.addHandler(handler)
+    log.setLevel(logging.INFO)
+    try:
+        files = plot_results(folder, only=only)
+    finally:
+        log.removeHandler(handler)
+        log.setLevel(level)
+    for path in files:
+        print(path)
 
 
 def _build(args) -> int:
