@@ -13,4 +13,5 @@ COMPONENTS: dict[str, Path] = {
     "QuadrotorPlant": ROOT / "components" / "quadrotor_plant_fmu.py",
     "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
     "Reference": ROOT / "components" / "reference_fmu.py",
+    "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
 }

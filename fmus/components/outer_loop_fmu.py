@@ -1,0 +1,93 @@
+"""FMU shell of the outer-loop controllers (fmus.models.outer_loop): thrust and roll/pitch references."""
+import math
+
+import numpy as np
+from pythonfmu.enums import Fmi2Status
+
+from fmus.models.outer_loop import NPsiLinearController, OuterLoopInputs, check_nested_conditions, make_controller
+from fmus.shell import FmuShell
+
+# Table 3.3 (k1, k2, M2, b = 0.1613 rather than the printed 0.1614, L = 0.99 M) and, for the third level of the
+# integral controller, Table 3.4 (k3, M3, L3 = 0.95 M3); K = -[2I, 3I] of Section 4.5.1 in coordinates (4.43).
+_M2 = 3.8163
+_M1 = 0.1613 * 0.99 * _M2
+_M3 = 4.5
+_CONTROL_DEPS = ["p", "v", "eta", "p_d", "v_d", "a_d"]
+
+
+class OuterLoop(FmuShell):
+    """Nested-saturation (Chapters 3 and 5) or linear (Chapter 4) outer loop; a sampled controller.
+
+    Each step advances the integrator (if any) over the step with the inputs held, then computes the outputs
+    from the current inputs (zero computation delay). omega and psi_dot only drive the integrator, so no output
+    depends on them directly. For the integral controllers set all three levels (Table 3.4 with property 5:
+    M2 = b L3, M1 = b L2); failed design conditions of Theorem 3.1 / Remark 3.3 are logged as warnings.
+    T_max is 0 for npsi_linear, which has no thrust bound.
+    """
+
+    description = "Outer-loop controller: nested saturation in B or N^psi, or u = Kx in N^psi (thesis Ch. 3-5)"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.add_parameter("controller", "body_nested",
+                           "body_nested | body_nested_integral | body_tracking | npsi_nested | npsi_linear")
+        self.add_parameter("saturation", "smooth", "smooth (3.18) | hard")
+        self.add_parameter("mass", 1.6, "vehicle mass m [kg]")
+        self.add_parameter("g", 9.8, "gravity [m/s^2]")
+        self.add_parameter("integral", False, "integral term for npsi_nested and body_tracking (Remark 3.3)")
+        for name, value, what in (("k1", 0.9, "innermost gain"), ("k2", 0.8, "middle gain"),
+                                  ("k3", 3.6, "outer gain (integral controllers)")):
+            self.add_array_parameter(name, np.full(3, value), f"{what}, per axis (Remark 3.4)")
+        for level, m in ((1, _M1), (2, _M2), (3, _M3)):
+            ratio = 0.95 if level == 3 else 0.99
+            self.add_array_parameter(f"M{level}", np.full(3, m), f"bound of Sigma_{level}, per axis")
+            self.add_array_parameter(f"L{level}", np.full(3, ratio * m), f"linear bound of Sigma_{level}, per axis")
+        self.add_array_parameter("K", np.hstack([-2.0 * np.eye(3), -3.0 * np.eye(3)]),
+                                 "gain of npsi_linear, u = K [p^psi; v^psi] (4.43)")
+        self.add_vector_input("p", 3, "measured position in N [m]")
+        self.add_vector_input("v", 3, "measured velocity in N [m/s]")
+        self.add_vector_input("eta", 3, "measured attitude [phi, theta, psi] [rad]")
+        self.add_vector_input("omega", 3, "measured body rates omega^b [rad/s] (body-frame integrator)")
+        self.add_input("psi_dot", 0.0, "measured yaw rate [rad/s] (N^psi integrator)")
+        self.add_vector_input("p_d", 3, "reference position in N [m]")
+        self.add_vector_input("v_d", 3, "reference velocity in N [m/s]")
+        self.add_vector_input("a_d", 3, "reference acceleration in N [m/s^2]")
+        self.add_input("psi_d", 0.0, "reference yaw [rad]")
+        self.add_output("T", "thrust [N]", depends_on=_CONTROL_DEPS)
+        self.add_output("phi_d", "roll reference [rad]", depends_on=_CONTROL_DEPS)
+        self.add_output("theta_d", "pitch reference [rad]", depends_on=_CONTROL_DEPS)
+        self.add_output("psi_d_out", "yaw reference passed to the inner loop [rad]", depends_on=["psi_d"])
+        self.add_output("phi_m", "roll bound implied by the saturation levels [rad]", depends_on=[])
+        self.add_output("theta_m", "pitch bound implied by the saturation levels [rad]", depends_on=[])
+        self.add_output("T_max", "thrust bound implied by the saturation levels [N] (0: none)", depends_on=[])
+        self.add_vector_output("u", 3, "virtual control of the controller's frame [m/s^2]", depends_on=_CONTROL_DEPS)
+        self.hidden_state = ("model",)
+        self.model = None
+
+    def initialize(self):
+        gains = [self.k1, self.k2, self.k3]
+        M, L = [self.M1, self.M2, self.M3], [self.L1, self.L2, self.L3]
+        self.model = make_controller(str(self.controller), gains=gains, M=M, L=L, K=self.K,
+                                     saturation=str(self.saturation), mass=float(self.mass), g=float(self.g),
+                                     integral=bool(self.integral))
+        if not isinstance(self.model, NPsiLinearController):
+            n = len(self.model.k)
+            design = check_nested_conditions(M[:n], L[:n], gains[:n])
+            for c in design.failed():
+                self.log(f"OuterLoop: design condition {c}", Fmi2Status.warning)
+        self.phi_m, self.theta_m = self.model.phi_m, self.model.theta_m
+        self.T_max = self.model.T_max if math.isfinite(self.model.T_max) else 0.0
+        self._update_outputs()
+
+    def step(self, current_time, step_size):
+        self.model.step(step_size, self._inputs_now())
+        self._update_outputs()
+
+    def _inputs_now(self) -> OuterLoopInputs:
+        return OuterLoopInputs(p=self.p, v=self.v, eta=self.eta, omega=self.omega, psi_dot=float(self.psi_dot),
+                               p_d=self.p_d, v_d=self.v_d, a_d=self.a_d, psi_d=float(self.psi_d))
+
+    def _update_outputs(self):
+        out = self.model.output(self._inputs_now())
+        self.T, self.phi_d, self.theta_d, self.psi_d_out = out.T, out.phi_d, out.theta_d, out.psi_d
+        self.u[:] = out.u

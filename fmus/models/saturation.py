@@ -1,0 +1,87 @@
+"""Saturation functions of the nested-saturation controllers (Sections 3.3.1, 3.4 and 5.2).
+
+Both functions act componentwise on numpy arrays, with per-component linear-region bounds ``L`` and output
+bounds ``M`` (broadcast against ``x``), and satisfy the properties listed under (3.6) and (5.3): continuous and
+nondecreasing, ``x sigma(x) > 0`` for ``x != 0``, ``sigma(x) = x`` for ``|x| <= L``, ``|sigma(x)| <= M``.
+
+* :func:`hard_saturation` clips at ``M``; it is linear up to ``M``, so any ``L <= M`` is a valid linear bound.
+* :func:`smooth_saturation` is (3.18):
+  ``sigma(x) = sign(x) (L + (beta - beta e^{-2(|x|-L)}) / (1 + (2 beta - 1) e^{-2(|x|-L)}))`` for ``|x| > L``,
+  ``beta = M - L``.
+
+The printed (3.18) was checked rather than trusted, and it is right as printed. With ``d = |x| - L`` and
+``e = exp(-2d)`` the tail is ``f(d) = beta (1 - e) / (1 + (2 beta - 1) e)``:
+
+* ``f(0) = 0``, so sigma is continuous at ``|x| = L``;
+* ``f'(d) = 4 beta^2 e / (1 + (2 beta - 1) e)^2 > 0`` (the denominator is at least ``min(1, 2 beta) > 0``),
+  so sigma is strictly increasing outside the linear region, and ``f'(0) = 1``: sigma is C1 at ``|x| = L``;
+* ``f(d) -> beta`` as ``d -> inf`` and ``f(d) < beta`` for every finite ``d``, so ``|sigma| < M`` and
+  ``sigma -> M``;
+* it is not C2: the second derivative jumps from 0 to ``2 (beta - 1) / beta`` at ``|x| = L`` (the ``2`` in the
+  exponent is not scaled with ``beta``), harmless for the Lyapunov arguments, which need continuity only.
+
+``L == M`` (``beta = 0``) makes the smooth function the hard one, which is how a component with no smooth
+transition is written.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+KINDS = ("smooth", "hard")
+
+
+def check_levels(L, M, *, smooth: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Validated float arrays ``(L, M)``; ``0 < L <= M`` (the smooth form needs ``L < M`` or ``L == M``)."""
+    L = np.asarray(L, dtype=float)
+    M = np.asarray(M, dtype=float)
+    if not np.all(np.isfinite(L)) or not np.all(np.isfinite(M)):
+        raise ValueError(f"saturation levels must be finite, got L = {L}, M = {M}")
+    if np.any(L <= 0.0):
+        raise ValueError(f"saturation linear bounds L must be positive, got L = {L}")
+    if np.any(L > M):
+        raise ValueError(f"saturation needs L <= M componentwise, got L = {L}, M = {M}"
+                         + ("" if not smooth else " (L == M means a hard corner)"))
+    return L, M
+
+
+def hard_saturation(x, M) -> np.ndarray:
+    """sign(x) min(|x|, M), componentwise."""
+    M = np.asarray(M, dtype=float)
+    return np.clip(np.asarray(x, dtype=float), -M, M)
+
+
+def smooth_saturation(x, L, M) -> np.ndarray:
+    """(3.18), componentwise; linear on ``|x| <= L``, tends to ``M``; C1 (see the module docstring)."""
+    x = np.asarray(x, dtype=float)
+    L = np.asarray(L, dtype=float)
+    beta = np.asarray(M, dtype=float) - L
+    ax = np.abs(x)
+    # d >= 0 on the branch where it is used, so the exponential never overflows
+    e = np.exp(-2.0 * np.maximum(ax - L, 0.0))
+    # (3.18) rearranged: L + beta (1 - e) / D = M - 2 beta^2 e / D, D = 1 + (2 beta - 1) e; subtracting a small
+    # decreasing term from M keeps the rounded result nondecreasing, which L + tail does not (1-ulp dips)
+    denom = np.where(beta > 0.0, 1.0 + (2.0 * beta - 1.0) * e, 1.0)  # beta = 0 (hard corner): gap is 0
+    gap = 2.0 * beta * beta * e / denom
+    return np.where(ax <= L, x, np.sign(x) * (L + beta - gap))
+
+
+class Saturation:
+    """Sigma_i of (3.6): componentwise saturation with per-component levels ``L``, ``M``.
+
+    ``kind`` is ``"smooth"`` (3.18) or ``"hard"`` (clip at ``M``; ``L`` is then only the linear bound used by
+    the design conditions of Remark 3.2).
+    """
+
+    def __init__(self, L, M, kind: str = "smooth"):
+        if kind not in KINDS:
+            raise ValueError(f"unknown saturation {kind!r}: allowed values are {', '.join(KINDS)}")
+        self.kind = kind
+        self.L, self.M = check_levels(L, M, smooth=kind == "smooth")
+
+    def __call__(self, x) -> np.ndarray:
+        if self.kind == "hard":
+            return hard_saturation(x, self.M)
+        return smooth_saturation(x, self.L, self.M)
+
+    def __repr__(self) -> str:
+        return f"Saturation(L={self.L.tolist()}, M={self.M.tolist()}, kind={self.kind!r})"
