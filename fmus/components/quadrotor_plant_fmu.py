@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+from pythonfmu.enums import Fmi2Status
 
 from fmus.models.quadrotor_plant import QuadrotorPlantModel
 from fmus.models.rigid_body import RigidBody
@@ -63,6 +64,12 @@ class QuadrotorPlant(FmuShell):
                                          rotor_torques=bool(self.rotor_inertia_torques),
                                          drag=self.drag_coefficient, ideal_attitude=bool(self.ideal_attitude),
                                          motor_model=motor_model)
+        if self.rotor_inertia_torques and self.motor_time_constant == 0 and self.input_mode == "thrust_torque":
+            # Without motor dynamics the rotor speeds jump every step and tau_r = J_r sum delta dOmega/dt becomes a
+            # momentum kick per step; with the Section 3.4 yaw gains that kick alone destabilises the loop.
+            self.log("QuadrotorPlant: rotor_inertia_torques without a motor model (motor_time_constant = 0): "
+                     "tau_r is an impulse per communication step; set motor_time_constant (e.g. 0.03 s)",
+                     Fmi2Status.warning)
         self._update_outputs()
 
     def step(self, current_time, step_size):

@@ -36,8 +36,13 @@ class QuadrotorPlantModel:
         self.rotor_torques = rotor_torques
         self.drag = float(drag)
         self.ideal_attitude = ideal_attitude
-        # Rotor speeds are simulated when something depends on them; otherwise T and tau act exactly.
+        # Rotor speeds are simulated when something depends on them. The rotors *produce* the forces only when
+        # driven by speeds or when a motor model (lag, limits) is on; driven by T and tau, the commanded T and tau
+        # act exactly and the speeds of the inverse mixer only feed tau_g and tau_r, which is how Section 3.4 adds
+        # them to the model ("this model error is included in the simulation by including tau_g and tau_r").
         self.uses_rotors = (input_mode == "rotor_speeds" or rotor_torques or motor_model) and not ideal_attitude
+        self.rotors_actuate = (input_mode == "rotor_speeds" or motor_model) and not ideal_attitude
+        self._first_step = True
         self.rate_disturbance = np.zeros(3)
         self.eta_dot_ideal = np.zeros(3)
         if self.uses_rotors:
@@ -63,14 +68,18 @@ class QuadrotorPlantModel:
             r = self.rotors
             command = (np.asarray(rotor_command, dtype=float) if self.input_mode == "rotor_speeds"
                        else r.speeds_for(thrust, torque))
+            if self._first_step and r.tau_m == 0.0:
+                # the rotors were spinning for the first command already: no start-up impulse in tau_r
+                r.speeds = np.clip(command, r.speed_min, r.speed_max)
+            self._first_step = False
             r.advance(command, h)
             end = r.speeds
-            # forces over the step from the mean speed over the step (exact without lag, O(h^2) with it)
-            r.speeds = r.mean_speeds
-            thrust, torque = r.thrust_and_torque()
+            r.speeds = r.mean_speeds  # the mean speed over the step (exact without lag, O(h^2) with it)
+            if self.rotors_actuate:
+                thrust, torque = r.thrust_and_torque()
             if self.rotor_torques:
                 gyro = r.gyroscopic_momentum()
-                torque = torque + r.reaction_torque()
+                torque = np.asarray(torque, dtype=float) + r.reaction_torque()
             r.speeds = end
         body.advance(h, thrust, torque, force_n, gyro_momentum=gyro, rate_disturbance=self.rate_disturbance,
                      drag=self.drag, air_velocity_n=wind_velocity)
