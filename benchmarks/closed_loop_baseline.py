@@ -33,7 +33,8 @@ class HoverResult:
 
 
 def section_3_4_hover(stop_time: float = 20.0, h: float = 0.001, outer_ratio: int = 1,
-                      rotor_inertia_torques: bool = True, record_every: int = 10) -> HoverResult:
+                      rotor_inertia_torques: bool = True, motor_time_constant: float = 0.03,
+                      record_every: int = 10) -> HoverResult:
     """Table 3.3 gains, p(0) = [-1, -1, -0.8], p_d = [0, 0, -1.2], psi_d = 17 deg; outer/ref every outer_ratio steps."""
     ref = build_reference("hover", point=(0.0, 0.0, -1.2), yaw=math.radians(17.0))
     L2 = 0.99 * M2
@@ -42,8 +43,10 @@ def section_3_4_hover(stop_time: float = 20.0, h: float = 0.001, outer_ratio: in
                             M=[[M1] * 3, [M2] * 3, [4.5] * 3], L=[[0.99 * M1] * 3, [L2] * 3, [0.95 * 4.5] * 3],
                             saturation="smooth", mass=1.6, g=9.8)
     inner = AttitudePid([4.0] * 3, [0.0] * 3, [1.2] * 3, (0.03, 0.03, 0.05), "pd_feedforward")
+    # as scenarios/chapter3/section_3_4_hover.yaml: rotor torques through a 30 ms motor lag
     plant = QuadrotorPlantModel(RigidBody(1.6, (0.03, 0.03, 0.05), 9.8, 0.001, p0=(-1.0, -1.0, -0.8)),
-                                Rotors(0.25, 8.5e-6, 0.016, 0.0002), rotor_torques=rotor_inertia_torques)
+                                Rotors(0.25, 8.5e-6, 0.016, 0.0002, time_constant=motor_time_constant),
+                                rotor_torques=rotor_inertia_torques, motor_model=motor_time_constant > 0)
     zero3, zero4 = np.zeros(3), np.zeros(4)
     n = int(round(stop_time / h))
     h_outer = outer_ratio * h
@@ -92,6 +95,6 @@ def section_3_4_hover(stop_time: float = 20.0, h: float = 0.001, outer_ratio: in
 
 
 if __name__ == "__main__":
-    r = section_3_4_hover(rotor_inertia_torques=False)
+    r = section_3_4_hover()
     e = np.linalg.norm(r.p - [0, 0, -1.2], axis=1)
     print(f"error at 7 s {e[r.t >= 7][0]:.4f} m, at 20 s {e[-1]:.2e} m, wall {r.wall_time:.2f} s")

@@ -121,10 +121,22 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Loade
 
 
 def _apply_override(raw: dict, item: str, file: str) -> None:
-    """--set comp.name=value: a parameter (or start value, if the scenario has it there) of a component."""
-    if "=" not in item or "." not in item.split("=", 1)[0]:
-        raise UserError(f"--set {item!r}: expected COMPONENT.NAME=VALUE, e.g. --set plant.A=[[-1.0]]")
+    """--set comp.name=value: a parameter (or start value, if the scenario has it there) of a component;
+    --set key=value: a top-level scenario key such as stop_time."""
+    if "=" not in item:
+        raise UserError(f"--set {item!r}: expected COMPONENT.NAME=VALUE (e.g. --set plant.A=[[-1.0]]) or "
+                        f"KEY=VALUE for a top-level key (e.g. --set stop_time=5)")
     target, text = item.split("=", 1)
+    if "." not in target:
+        if target in ("components", "connections", "record") or target not in Scenario.model_fields:
+            allowed = [k for k in Scenario.model_fields if k not in ("components", "connections", "record")]
+            raise UserError(f"--set {item!r}: {target!r} is not a top-level key that --set can change"
+                            f"{did_you_mean(target, allowed)}; those are: {', '.join(allowed)}")
+        try:
+            raw[target] = yaml.safe_load(text)
+        except yaml.YAMLError as exc:
+            raise UserError(f"--set {item!r}: the value is not valid YAML: {exc}") from None
+        return
     comp, name = target.split(".", 1)
     components = raw.get("components") or {}
     if comp not in components:

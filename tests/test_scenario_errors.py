@@ -108,6 +108,10 @@ def test_bad_set_override(write_scenario, capsys):
     assert "no component 'ctrll' (did you mean 'ctrl'?)" in err
     err = _error(write_scenario, capsys, GOOD, "--set", "nonsense")
     assert "expected COMPONENT.NAME=VALUE" in err
+    err = _error(write_scenario, capsys, GOOD, "--set", "stop_tme=3")
+    assert "'stop_tme' is not a top-level key" in err and "did you mean 'stop_time'" in err
+    err = _error(write_scenario, capsys, GOOD, "--set", "stop_time=soon")
+    assert "stop_time: Input should be a valid number" in err
 
 
 def test_set_override_applies(write_scenario, tmp_path):
@@ -119,6 +123,8 @@ def test_set_override_applies(write_scenario, tmp_path):
     assert changed.column("ctrl.y[1]")[0] == pytest.approx(-0.5)
     assert base.column("ctrl.y[1]")[0] == pytest.approx(-2.0)
     assert changed.summary["scenario"]["sha256"] != base.summary["scenario"]["sha256"]
+    short = run_scenario(path, write=False, overrides=["stop_time=0.5"])
+    assert short.time[-1] == pytest.approx(0.5)
 
 
 def test_missing_scenario_and_bad_flag_from_a_real_process(tmp_path):
