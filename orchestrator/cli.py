@@ -44,6 +44,21 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("name", nargs="?", help="show only this FMU")
     f.add_argument("--json", action="store_true", help="machine-readable output")
 
+    d = sub.add_parser("design", help="nested-saturation levels from roll/pitch/thrust bounds (Remark 3.2), "
+                                      "with conditions (3.7)-(3.9) and (3.12) checked")
+    d.add_argument("--theta-max", type=float, required=True, metavar="DEG", help="pitch bound theta_m [deg]")
+    d.add_argument("--phi-max", type=float, required=True, metavar="DEG", help="roll bound phi_m [deg]")
+    d.add_argument("--thrust-max", type=float, required=True, metavar="N", help="thrust bound T_m [N]")
+    d.add_argument("--mass", type=float, default=1.6, help="mass [kg] (default 1.6, Table 3.1)")
+    d.add_argument("--g", type=float, default=9.8, help="gravity [m/s^2] (default 9.8)")
+    d.add_argument("--b", type=float, default=0.1613, help="M_i = b L_(i+1), 0 < b < 1/(1+3 sqrt 3) (default 0.1613)")
+    d.add_argument("--ratio", type=float, default=0.99, help="L = ratio M at every level (default 0.99)")
+    d.add_argument("--levels", type=int, choices=(2, 3), default=2, help="2: (3.6); 3: integral form (3.11)")
+    d.add_argument("--gains", type=float, nargs="+", metavar="K", help="k1 k2 [k3] to check k2 > k1/4 and (3.12)")
+    d.add_argument("--per-axis", action="store_true", help="outer levels u_m per axis instead of all equal to "
+                                                          "min u_m (Section 3.4 uses equal levels)")
+    d.add_argument("--json", action="store_true", help="machine-readable output")
+
     pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of a "
                                      "results folder into it")
     pl.add_argument("results", type=Path, help="results folder written by 'orchestrator run'")
@@ -56,7 +71,7 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot}[args.command](args)
+        return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot, "design": _design}[args.command](args)
     except UserError as exc:
         print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
         return exc.exit_code
@@ -82,6 +97,40 @@ def _run(args) -> int:
         print(f"orchestrator run: {o.status}: {o.reason}", file=sys.stderr)
         return 130 if o.status == "interrupted" else EXIT_FAILED_RUN
     return 0
+
+
+def _design(args) -> int:
+    """Remark 3.2; exit 0 when every condition holds, 1 when one fails (the report says which)."""
+    import math
+
+    from fmus.models.outer_loop import design_nested_saturation
+
+    if args.gains is not None and len(args.gains) != args.levels:
+        raise UserError(f"--gains: {args.levels} levels need {args.levels} gains (k1 .. k{args.levels}), got "
+                        f"{len(args.gains)}")
+    try:
+        design = design_nested_saturation(math.radians(args.theta_max), math.radians(args.phi_max),
+                                          args.thrust_max, mass=args.mass, g=args.g, b=args.b, ratio=args.ratio,
+                                          levels=args.levels, equal_levels=not args.per_axis, gains=args.gains)
+    except ValueError as exc:
+        raise UserError(f"design: {exc}") from None
+    levels = {f"level {i + 1}": {"M": design.M[i].tolist(), "L": design.L[i].tolist()} for i in range(len(design.M))}
+    if args.json:
+        print(json.dumps({"u_m": None if design.u_m is None else design.u_m.tolist(), "b": design.b,
+                          "a": design.a, "a_range": list(design.a_range), "levels": levels, "ok": design.ok,
+                          "conditions": [{"name": c.name, "statement": c.statement, "lhs": c.lhs, "rhs": c.rhs,
+                                          "holds": c.holds} for c in design.conditions]}, indent=2))
+    else:
+        print(f"u_m = {design.u_m.tolist()}  (Remark 3.2: g s_theta_m, g c_theta_m s_phi_m, T_m/m - g)")
+        for name, lv in levels.items():
+            print(f"{name}: M = {[round(x, 6) for x in lv['M']]}, L = {[round(x, 6) for x in lv['L']]}")
+        print(f"b = {design.b:g}, a = {design.a:.6g} (admissible {design.a_range[0]:.6g} < a <= "
+              f"{design.a_range[1]:.6g})")
+        for c in design.conditions:
+            print(f"  {c}")
+        print("all conditions hold" if design.ok else
+              "FAILED: " + ", ".join(c.name for c in design.conditions if not c.holds))
+    return 0 if design.ok else EXIT_FAILED_RUN
 
 
 def _plot(args) -> int:

@@ -1,5 +1,8 @@
 """The build and fmus commands."""
 import json
+import math
+
+import pytest
 
 from orchestrator.build import builtin_components
 from orchestrator.cli import main
@@ -31,3 +34,21 @@ def test_build_reports_cached_and_copies(tmp_path, capsys):
     out = capsys.readouterr().out
     assert out.count("cached") == len(builtin_components())  # nothing changed since: nothing is rebuilt
     assert sorted(p.name for p in (tmp_path / "fmus").iterdir()) == sorted(f"{n}.fmu" for n in builtin_components())
+
+
+def test_design_command_reports_conditions(capsys):
+    """Remark 3.2 from the Section 3.4 bounds: b = 0.1613 satisfies (3.7)-(3.9), the printed 0.1614 does not."""
+    bounds = ["design", "--theta-max", "22.918", "--phi-max", "25.011", "--thrust-max", "21.786"]
+    assert main(bounds + ["--gains", "0.9", "0.8"]) == 0
+    assert "all conditions hold" in capsys.readouterr().out
+    assert main(bounds + ["--b", "0.1614", "--json"]) == 1
+    report = json.loads(capsys.readouterr().out)
+    failed = {c["name"] for c in report["conditions"] if not c["holds"]}
+    assert "b bound" in failed and report["ok"] is False
+    assert report["levels"]["level 2"]["M"][0] == pytest.approx(9.8 * math.sin(math.radians(22.918)), rel=1e-4)
+
+
+def test_design_command_bad_input(capsys):
+    assert main(["design", "--theta-max", "20", "--phi-max", "20", "--thrust-max", "20", "--levels", "3",
+                 "--gains", "1", "2"]) == 2
+    assert "3 levels need 3 gains" in capsys.readouterr().err

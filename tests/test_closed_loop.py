@@ -118,3 +118,21 @@ def test_section_5_4_hover_with_delay_converges(name):
     delay = {c["to"]: c["delay_s"] for c in r.summary["connections"]}
     assert delay["outer.p[1]"] == float(name[-3:]) / 1000
     assert np.linalg.norm(vec(r, "plant.p")[-1] - [0.0, 0.0, -1.0]) < 0.01
+
+
+def test_multirate_cosimulation_equals_the_plain_python_loop(tmp_path):
+    """Outer loop and reference at 10 ms, the rest at 1 ms: the master's hold and publication rules match the
+    single-loop implementation of the same rates."""
+    import yaml
+
+    from benchmarks.closed_loop_baseline import section_3_4_hover
+
+    raw = yaml.safe_load((CH3 / "section_3_4_hover.yaml").read_text())
+    raw["stop_time"] = 5.0
+    raw["components"]["outer"]["step"] = raw["components"]["ref"]["step"] = 0.01
+    path = tmp_path / "multirate.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    r = run_scenario(path, write=False)
+    base = section_3_4_hover(stop_time=5.0, outer_ratio=10, record_every=10)
+    assert np.abs(base.p - vec(r, "plant.p")).max() < 1e-9
+    assert np.abs(base.eta - vec(r, "plant.eta")).max() < 1e-9

@@ -1,0 +1,112 @@
+"""Section 3.4 hover (reference, outer loop, inner loop, plant; 20 s): co-simulation against one Python loop.
+
+The baseline (benchmarks/closed_loop_baseline.py) steps the same model classes at the same rates with the
+master's Gauss-Seidel semantics in a single loop; tests/test_closed_loop.py checks that both give the same
+trajectory. Two configurations (issue 3 targets):
+  * every component at 1 ms             target: co-simulation <= 3x the baseline
+  * outer loop and reference at 10 ms   target: co-simulation <= 2x the baseline at the same rates
+Where the co-simulation's time goes is measured in an extra, instrumented run: the time inside the FMI calls
+(which includes the model math the FMUs run) and the master's own bookkeeping (everything else); the model
+math alone is the baseline's time.
+
+Run: python benchmarks/bench_closed_loop.py [--stop 20] [--repeats 3] [--json out.json]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from benchmarks.closed_loop_baseline import section_3_4_hover  # noqa: E402
+from orchestrator.master import Master  # noqa: E402
+from orchestrator.observers import DivergenceGuard, Recorder  # noqa: E402
+from orchestrator.scenario import load_scenario  # noqa: E402
+from orchestrator.system import resolve  # noqa: E402
+
+SCENARIO = HERE.parent / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
+
+
+def scenario_variant(tmp: Path, stop: float, slow: bool) -> Path:
+    raw = yaml.safe_load(SCENARIO.read_text())
+    raw["stop_time"] = stop
+    if slow:
+        raw["components"]["outer"]["step"] = 0.01
+        raw["components"]["ref"]["step"] = 0.01
+    path = tmp / f"hover_{'slow' if slow else 'fast'}.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return path
+
+
+def run_cosim(path: Path, instrument: bool = False) -> tuple[float, float]:
+    """(wall time of the run, time inside FMI calls if instrumented)."""
+    system = resolve(load_scenario(path))
+    labels = [f"{c}.{v.name}" for c, v in system.record]
+    recorder = Recorder(system.record_every, system.n_steps, labels)
+    master = Master(system, [DivergenceGuard(system.scenario.spec.divergence_limit, recorder)], recorder)
+    inside = [0.0]
+    if instrument:
+        original = Master._instantiate
+
+        def instantiate(self):
+            original(self)
+            for r in self.runners:
+                for name in ("set_real", "get_real", "do_step"):
+                    f = getattr(r, name)
+
+                    def timed(*args, _f=f):
+                        t0 = time.perf_counter()
+                        try:
+                            return _f(*args)
+                        finally:
+                            inside[0] += time.perf_counter() - t0
+                    setattr(r, name, timed)
+        master._instantiate = instantiate.__get__(master)
+    t0 = time.perf_counter()
+    outcome = master.run()
+    wall = time.perf_counter() - t0
+    assert outcome.status == "completed", outcome.reason
+    return wall, inside[0]
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--stop", type=float, default=20.0)
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--json", type=Path)
+    args = p.parse_args()
+    report = {"stop_time_s": args.stop, "repeats": args.repeats}
+    with tempfile.TemporaryDirectory() as tmp:
+        for slow in (False, True):
+            path = scenario_variant(Path(tmp), args.stop, slow)
+            run_cosim(path)  # warm-up: FMU extraction and first instantiation
+            cos, base = [], []
+            for _ in range(args.repeats):
+                cos.append(run_cosim(path)[0])
+                base.append(section_3_4_hover(stop_time=args.stop, outer_ratio=10 if slow else 1).wall_time)
+            wall_i, inside = run_cosim(path, instrument=True)
+            c, b = min(cos), min(base)
+            key = "outer_and_reference_10ms" if slow else "all_1ms"
+            report[key] = {
+                "cosim_wall_s": round(c, 3), "baseline_wall_s": round(b, 3), "ratio": round(c / b, 3),
+                "target_ratio": 2.0 if slow else 3.0, "real_time_factor": round(args.stop / c, 2),
+                "instrumented_run": {"wall_s": round(wall_i, 3), "inside_fmi_calls_s": round(inside, 3),
+                                     "of_which_model_math_s (baseline)": round(b, 3),
+                                     "fmi_and_pythonfmu_overhead_s": round(inside - b, 3),
+                                     "master_bookkeeping_s": round(wall_i - inside, 3)},
+            }
+    print(json.dumps(report, indent=2))
+    if args.json:
+        args.json.write_text(json.dumps(report, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
