@@ -117,9 +117,11 @@ def _design(args) -> int:
     levels = {f"level {i + 1}": {"M": design.M[i].tolist(), "L": design.L[i].tolist()} for i in range(len(design.M))}
     if args.json:
         print(json.dumps({"u_m": None if design.u_m is None else design.u_m.tolist(), "b": design.b,
-                          "a": design.a, "a_range": list(design.a_range), "levels": levels, "ok": design.ok,
-                          "conditions": [{"name": c.name, "statement": c.statement, "lhs": c.lhs, "rhs": c.rhs,
-                                          "holds": c.holds} for c in design.conditions]}, indent=2))
+                          "a": float(design.a), "a_range": [float(x) for x in design.a_range], "levels": levels,
+                          "ok": bool(design.ok),
+                          "conditions": [{"name": c.name, "statement": c.statement, "lhs": float(c.lhs),
+                                          "rhs": float(c.rhs), "holds": bool(c.holds)}
+                                         for c in design.conditions]}, indent=2))
     else:
         print(f"u_m = {design.u_m.tolist()}  (Remark 3.2: g s_theta_m, g c_theta_m s_phi_m, T_m/m - g)")
         for name, lv in levels.items():
