@@ -14,7 +14,6 @@ Run: python benchmarks/bench_closed_loop.py [--stop 20] [--repeats 3] [--json ou
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import tempfile
 import time
@@ -26,6 +25,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from benchmarks.closed_loop_baseline import section_3_4_hover  # noqa: E402
+from benchmarks.report import emit  # noqa: E402
 from orchestrator.master import Master  # noqa: E402
 from orchestrator.observers import DivergenceGuard, Recorder  # noqa: E402
 from orchestrator.scenario import load_scenario  # noqa: E402
@@ -102,10 +102,7 @@ def main() -> int:
                                      "fmi_and_pythonfmu_overhead_s": round(inside - b, 3),
                                      "master_bookkeeping_s": round(wall_i - inside, 3)},
             }
-    print(json.dumps(report, indent=2))
-    if args.json:
-        args.json.write_text(json.dumps(report, indent=2) + "\n")
-    return 0
+    return emit(report, args.json)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import ctypes
-import json
 import sys
 import tempfile
 import time
@@ -28,6 +27,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
+from benchmarks.report import emit  # noqa: E402
 from orchestrator.build import build_fmu  # noqa: E402
 from orchestrator.fmu import FmuInstance, load_model  # noqa: E402
 
@@ -192,10 +192,7 @@ def main() -> int:
               "target_master_over_bare": 1.15}
     if "libcosim" in best:
         report["libcosim_over_bare"] = round(best["libcosim"] / best["bare"], 3)
-    print(json.dumps(report, indent=2))
-    if args.json:
-        args.json.write_text(json.dumps(report, indent=2) + "\n")
-    return 0
+    return emit(report, args.json)
 
 
 if __name__ == "__main__":

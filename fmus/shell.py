@@ -24,7 +24,7 @@ import os
 import pickle
 import traceback
 import uuid
-from typing import Any, Callable, Iterable
+from typing import Any, Iterable
 from xml.etree.ElementTree import Element, SubElement
 
 import numpy as np

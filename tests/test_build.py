@@ -2,7 +2,6 @@
 runs under an independent importer (libcosim)."""
 import shutil
 import zipfile
-from pathlib import Path
 
 import pytest
 

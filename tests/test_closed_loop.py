@@ -75,29 +75,29 @@ def test_integral_controller_removes_a_constant_force():
 def test_ideal_attitude_npsi_controller_follows_the_linear_system(write_scenario):
     """Chapter 5 controller on the ideal-attitude plant, in the linear region of both saturations: (5.2) with
     u = -(y2 + y1) gives e'' = -e - 2e', so e(t) = (e0 + (v0 + e0) t) exp(-t) for each axis."""
-    path = write_scenario(f"""
+    path = write_scenario("""
 stop_time: 10.0
 base_step: 0.001
 components:
-  ref: {{fmu: Reference, parameters: {{trajectory: hover, point: [0.0, 0.0, -1.0]}}}}
+  ref: {fmu: Reference, parameters: {trajectory: hover, point: [0.0, 0.0, -1.0]}}
   outer:
     fmu: OuterLoop
-    parameters: {{controller: npsi_nested, saturation: hard, k1: [1.0, 1.0, 1.0], k2: [1.0, 1.0, 1.0],
-                 M2: [5.0, 5.0, 5.0], L2: [5.0, 5.0, 5.0], M1: [0.72, 0.72, 0.72], L1: [0.72, 0.72, 0.72]}}
+    parameters: {controller: npsi_nested, saturation: hard, k1: [1.0, 1.0, 1.0], k2: [1.0, 1.0, 1.0],
+                 M2: [5.0, 5.0, 5.0], L2: [5.0, 5.0, 5.0], M1: [0.72, 0.72, 0.72], L1: [0.72, 0.72, 0.72]}
   plant:
     fmu: QuadrotorPlant
-    parameters: {{ideal_attitude: true, p0: [0.1, -0.15, -0.9]}}
+    parameters: {ideal_attitude: true, p0: [0.1, -0.15, -0.9]}
 connections:
-  - {{from: plant.p, to: outer.p}}
-  - {{from: plant.v, to: outer.v}}
-  - {{from: plant.eta, to: outer.eta}}
-  - {{from: "plant.eta_dot[3]", to: outer.psi_dot}}
-  - {{from: ref.p_d, to: outer.p_d}}
-  - {{from: ref.psi_d, to: outer.psi_d}}
-  - {{from: outer.phi_d, to: "plant.eta_cmd[1]"}}
-  - {{from: outer.theta_d, to: "plant.eta_cmd[2]"}}
-  - {{from: outer.psi_d_out, to: "plant.eta_cmd[3]"}}
-  - {{from: outer.T, to: plant.T}}
+  - {from: plant.p, to: outer.p}
+  - {from: plant.v, to: outer.v}
+  - {from: plant.eta, to: outer.eta}
+  - {from: "plant.eta_dot[3]", to: outer.psi_dot}
+  - {from: ref.p_d, to: outer.p_d}
+  - {from: ref.psi_d, to: outer.psi_d}
+  - {from: outer.phi_d, to: "plant.eta_cmd[1]"}
+  - {from: outer.theta_d, to: "plant.eta_cmd[2]"}
+  - {from: outer.psi_d_out, to: "plant.eta_cmd[3]"}
+  - {from: outer.T, to: plant.T}
 record:
   variables: [plant.p, outer.u]
 """)
