@@ -131,3 +131,52 @@ def test_all_fmus_run_under_libcosim(probe_fmu):
     # the integrator of a ZOH-held ramp sampled at 0, 0.01, ...: sum of k*0.01*0.01 for k < 100
     assert value("plant", "x[1]") == pytest.approx(sum(k * 1e-4 for k in range(100)), rel=1e-12)
     assert value("probe", "y[1]") == pytest.approx(3.0 * 0.98)
+
+
+def test_quadrotor_loop_runs_under_libcosim():
+    """The four quadrotor FMUs, wired as scenarios/chapter3/section_3_4_hover.yaml, under libcosim (C++, Jacobi).
+
+    libcosim's trajectory must agree with this master's Jacobi run (the same algorithm, independently
+    implemented) much better than with its Gauss-Seidel run, and the vehicle must be on its way to p_d.
+    """
+    import numpy as np
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    from orchestrator.run import run_scenario
+    from orchestrator.scenario import load_scenario
+    from orchestrator.system import resolve
+    from tests.conftest import ROOT
+
+    scenario = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
+    # rotor-inertia torques off: with them, one step of Jacobi lag destabilises the loop (README, Thesis notes)
+    overrides = ["stop_time=3", "plant.rotor_inertia_torques=false"]
+    system = resolve(load_scenario(scenario, overrides))
+    log_output_level(CosimLogLevel.ERROR)
+    ex = CosimExecution.from_step_size(int(1e6))
+    idx = {n: ex.add_local_slave(CosimLocalSlave(fmu_path=str(c.model.path), instance_name=n))
+           for n, c in system.components.items()}
+    setters = {"Real": ex.real_initial_value, "Boolean": ex.boolean_initial_value,
+               "Integer": ex.integer_initial_value, "String": ex.string_initial_value}
+    for name, comp in system.components.items():
+        for var, value in comp.values.items():
+            v = comp.model.variables[var]
+            setters[v.type](idx[name], v.vr, value)
+    for c in system.connections:
+        assert ex.connect_real_variables(idx[c.source], c.source_var.vr, idx[c.target], c.target_var.vr) == 0
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    assert ex.step(3000)
+    plant_p = [system.components["plant"].model.variables[f"p[{i}]"].vr for i in (1, 2, 3)]
+    p_libcosim = np.array(obs.last_real_values(idx["plant"], plant_p))
+
+    def final_p(algorithm):
+        r = run_scenario(scenario, write=False, overrides=overrides + [f"algorithm={algorithm}"])
+        return np.array([r.column(f"plant.p[{i}]")[-1] for i in (1, 2, 3)])
+
+    jacobi, gauss_seidel = final_p("jacobi"), final_p("gauss-seidel")
+    assert np.abs(p_libcosim - jacobi).max() < 1e-3
+    assert np.abs(p_libcosim - jacobi).max() < 0.5 * np.abs(p_libcosim - gauss_seidel).max()
+    assert np.linalg.norm(p_libcosim - [0.0, 0.0, -1.2]) < 0.6  # from 1.25 m at t = 0
