@@ -14,4 +14,5 @@ COMPONENTS: dict[str, Path] = {
     "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
     "Reference": ROOT / "components" / "reference_fmu.py",
     "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
+    "Measurements": ROOT / "components" / "measurements_fmu.py",
 }
