@@ -15,4 +15,5 @@ COMPONENTS: dict[str, Path] = {
     "Reference": ROOT / "components" / "reference_fmu.py",
     "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
     "Measurements": ROOT / "components" / "measurements_fmu.py",
+    "Wind": ROOT / "components" / "wind_fmu.py",
 }
