@@ -16,4 +16,5 @@ COMPONENTS: dict[str, Path] = {
     "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
     "Measurements": ROOT / "components" / "measurements_fmu.py",
     "Wind": ROOT / "components" / "wind_fmu.py",
+    "Predictor": ROOT / "components" / "predictor_fmu.py",
 }

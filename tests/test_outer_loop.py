@@ -346,6 +346,22 @@ def test_npsi_integral_removes_constant_disturbance():
     assert np.abs(err[-1]).max() < 1e-6
 
 
+def test_u_offset_is_added_to_the_npsi_virtual_control_before_4_45():
+    """u_offset (the predictor's -K~_e (z_D - x_D) of (4.21), (4.25), (4.31)) adds to u^psi before (4.45) in both
+    N^psi controllers; the body-frame controllers ignore it."""
+    offset = np.array([0.3, -0.2, 0.5])
+    x = OuterLoopInputs(p=np.array([0.2, -0.1, -1.0]), v=np.array([0.1, 0.0, -0.05]), eta=np.array([0.0, 0.0, 0.4]),
+                        p_d=P_D, a_d=np.array([0.05, 0.0, 0.1]))
+    shifted = OuterLoopInputs(**{**x.__dict__, "u_offset": offset})
+    for ctrl in (NPsiLinearController(np.hstack([-2 * np.eye(3), -3 * np.eye(3)]), MASS, G),
+                 NPsiNestedSaturation([1.0, 1.0], [0.72, 5.0], [0.71, 4.95], "smooth", MASS, G)):
+        base, out = ctrl.output(x), ctrl.output(shifted)
+        assert np.allclose(out.u, base.u + offset, rtol=0, atol=1e-15)
+        assert np.allclose(virtual_control_npsi(out.T, out.phi_d, out.theta_d, G, MASS), out.u, rtol=0, atol=1e-12)
+    body = table_3_3()
+    assert np.array_equal(body.output(shifted).u, body.output(x).u)
+
+
 # ------------------------------------------------------------------------------------------------ design
 def test_remark_3_2_design_and_b_rounding():
     theta_m = math.asin(3.8163 / G)
@@ -462,8 +478,29 @@ def test_fmu_declares_feedthrough_and_state_outputs(outer_loop_fmu):
 
     model = load_model(outer_loop_fmu)
     ft = model.feedthrough_inputs()
-    assert {"p[1]", "v[3]", "eta[3]", "p_d[2]", "v_d[1]", "a_d[3]", "psi_d"} <= ft
+    assert {"p[1]", "v[3]", "eta[3]", "p_d[2]", "v_d[1]", "a_d[3]", "psi_d", "u_offset[1]", "u_offset[3]"} <= ft
     assert not {"omega[1]", "psi_dot"} & ft  # they only drive the integrator
     names = set(model.variables)
     assert {"T", "phi_d", "theta_d", "psi_d_out", "phi_m", "theta_m", "T_max", "u[1]", "u[2]", "u[3]"} <= names
     assert {"controller", "saturation", "mass", "g", "integral", "K[3,6]", "k3[1]", "M3[3]", "L1[2]"} <= names
+
+
+def test_fmu_adds_u_offset_to_the_npsi_control(outer_loop_fmu):
+    from orchestrator.fmu import RealPort
+
+    model, inst = _instance(outer_loop_fmu, "offset", {"controller": "npsi_linear"})
+    inst.exit_initialization_mode()
+    ins = RealPort([model.variables[n].vr for n in ["p[1]", "p[3]", "eta[3]", "u_offset[1]", "u_offset[2]",
+                                                   "u_offset[3]"]])
+    outs = RealPort([model.variables[n].vr for n in ["T", "phi_d", "theta_d", "u[1]", "u[2]", "u[3]"]])
+    ins.values[:] = [0.2, -1.1, 0.3, 0.0, 0.0, 0.0]
+    inst.write(ins)
+    inst.do_step(0.0, 0.01)
+    base = inst.read(outs).copy()
+    ins.values[3:] = [0.4, -0.3, 0.2]
+    inst.write(ins)
+    inst.do_step(0.01, 0.01)
+    out = inst.read(outs).copy()
+    assert np.allclose(out[3:], base[3:] + [0.4, -0.3, 0.2], rtol=0, atol=1e-15)
+    assert np.allclose(virtual_control_npsi(*out[:3], G, MASS), out[3:], rtol=0, atol=1e-12)
+    inst.close()

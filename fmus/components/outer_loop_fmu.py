@@ -12,7 +12,7 @@ from fmus.shell import FmuShell
 _M2 = 3.8163
 _M1 = 0.1613 * 0.99 * _M2
 _M3 = 4.5
-_CONTROL_DEPS = ["p", "v", "eta", "p_d", "v_d", "a_d"]
+_CONTROL_DEPS = ["p", "v", "eta", "p_d", "v_d", "a_d", "u_offset"]
 
 
 class OuterLoop(FmuShell):
@@ -20,8 +20,10 @@ class OuterLoop(FmuShell):
 
     Each step advances the integrator (if any) over the step with the inputs held, then computes the outputs
     from the current inputs (zero computation delay). omega and psi_dot only drive the integrator, so no output
-    depends on them directly. For the integral controllers set all three levels (Table 3.4 with property 5:
-    M2 = b L3, M1 = b L2); failed design conditions of Theorem 3.1 / Remark 3.3 are logged as warnings.
+    depends on them directly. ``u_offset`` is added to the N^psi virtual control before (4.45) (the Predictor's
+    u_correction; no effect on the body-frame controllers). For the integral controllers set all three levels
+    (Table 3.4 with property 5: M2 = b L3, M1 = b L2); failed design conditions of Theorem 3.1 / Remark 3.3 are
+    logged as warnings.
     T_max is 0 for npsi_linear, which has no thrust bound.
     """
 
@@ -53,6 +55,8 @@ class OuterLoop(FmuShell):
         self.add_vector_input("v_d", 3, "reference velocity in N [m/s]")
         self.add_vector_input("a_d", 3, "reference acceleration in N [m/s^2]")
         self.add_input("psi_d", 0.0, "reference yaw [rad]")
+        self.add_vector_input("u_offset", 3, "N^psi virtual-control offset added to u^psi before (4.45), e.g. the "
+                              "Predictor's u_correction [m/s^2]; ignored by the body-frame controllers")
         self.add_output("T", "thrust [N]", depends_on=_CONTROL_DEPS)
         self.add_output("phi_d", "roll reference [rad]", depends_on=_CONTROL_DEPS)
         self.add_output("theta_d", "pitch reference [rad]", depends_on=_CONTROL_DEPS)
@@ -85,7 +89,8 @@ class OuterLoop(FmuShell):
 
     def _inputs_now(self) -> OuterLoopInputs:
         return OuterLoopInputs(p=self.p, v=self.v, eta=self.eta, omega=self.omega, psi_dot=float(self.psi_dot),
-                               p_d=self.p_d, v_d=self.v_d, a_d=self.a_d, psi_d=float(self.psi_d))
+                               p_d=self.p_d, v_d=self.v_d, a_d=self.a_d, psi_d=float(self.psi_d),
+                               u_offset=self.u_offset)
 
     def _update_outputs(self):
         out = self.model.output(self._inputs_now())

@@ -17,9 +17,14 @@ Controllers (all share :class:`OuterLoopInputs` and return :class:`OuterLoopOutp
   (xi' = -psi_dot A0bar xi + p^psi). Position and velocity are errors with respect to the reference,
   p^psi = R_psi^T (p - p_d), v^psi = R_psi^T (v - v_d), and the reference acceleration is fed forward,
   u^psi = u_nested + R_psi^T a_d, which makes the error dynamics exactly (5.2) for any reference; with a
-  constant reference this is (5.3) unchanged. The bounds reported are those at a_d = 0.
+  constant reference this is (5.3) unchanged. The bounds reported are those at a_d = 0 (and u_offset = 0).
 * :class:`NPsiLinearController`: u^psi = K x + R_psi^T a_d with x = [p^psi; v^psi], the coordinates (4.43), and
   the same mapping (4.45).
+
+Both N^psi controllers add ``u_offset`` (an N^psi virtual-control offset, default 0) to u^psi before the mapping
+(4.45): the predictor's correction -K~_e (z_D - x_D) of (4.21), (4.25), (4.31) (fmus/models/predictor.py). The
+output ``u`` includes it. The body-frame controllers ignore ``u_offset`` (their virtual control lives in B, and
+the predictor of Chapter 4 is formulated in N^psi).
 
 The mapping (4.45). N^psi's model is u^psi = g n3 - (T/m) [c_phi s_theta, -s_phi, c_phi c_theta]. It is
 inverted by T = m ||u - g n3|| (4.45a), sin(phi) = m u2 / T (4.45b) and sin(theta) = -m u1 / (T cos(phi)).
@@ -139,7 +144,8 @@ def virtual_control_npsi(thrust: float, phi: float, theta: float, g: float, mass
 # ---------------------------------------------------------------------------------------------- interfaces
 @dataclass
 class OuterLoopInputs:
-    """Measurements (p, v in N; eta; omega^b; psi_dot = chi) and reference (p_d, v_d, a_d in N; psi_d)."""
+    """Measurements (p, v in N; eta; omega^b; psi_dot = chi), reference (p_d, v_d, a_d in N; psi_d) and the
+    N^psi virtual-control offset u_offset (predictor correction; ignored by the body-frame controllers)."""
 
     p: np.ndarray
     v: np.ndarray
@@ -150,6 +156,7 @@ class OuterLoopInputs:
     v_d: np.ndarray = field(default_factory=lambda: _ZERO3.copy())
     a_d: np.ndarray = field(default_factory=lambda: _ZERO3.copy())
     psi_d: float = 0.0
+    u_offset: np.ndarray = field(default_factory=lambda: _ZERO3.copy())  # N^psi controllers only
 
 
 @dataclass
@@ -275,7 +282,7 @@ class NPsiNestedSaturation(_NestedSaturation):
 
     def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
         ep, ev, rt = npsi_errors(x)
-        u = self.nested(ep, ev) + rt @ x.a_d  # the feedforward makes the error dynamics exactly (5.2)
+        u = self.nested(ep, ev) + rt @ x.a_d + x.u_offset  # the feedforward makes the error dynamics exactly (5.2)
         thrust, phi, theta = thrust_attitude_npsi(u, self.g, self.mass)
         return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
 
@@ -284,7 +291,8 @@ class NPsiNestedSaturation(_NestedSaturation):
 
 
 class NPsiLinearController:
-    """u^psi = K [p^psi; v^psi] (+ R_psi^T a_d), coordinates (4.43), mapped by (4.45); no state, no bounds."""
+    """u^psi = K [p^psi; v^psi] (+ R_psi^T a_d + u_offset), coordinates (4.43), mapped by (4.45); no state, no
+    bounds."""
 
     def __init__(self, K, mass: float = 1.6, g: float = 9.8):
         self.K = np.asarray(K, dtype=float)
@@ -298,7 +306,7 @@ class NPsiLinearController:
 
     def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
         ep, ev, rt = npsi_errors(x)
-        u = self.K @ np.concatenate([ep, ev]) + rt @ x.a_d  # u = K x, x of (4.43)
+        u = self.K @ np.concatenate([ep, ev]) + rt @ x.a_d + x.u_offset  # u = K x, x of (4.43); (4.21) offset
         thrust, phi, theta = thrust_attitude_npsi(u, self.g, self.mass)
         return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
 

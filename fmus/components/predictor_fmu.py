@@ -1,0 +1,92 @@
+"""FMU shell of the synchronization-based predictor (fmus.models.predictor), Section 4.3 for the UAV outer loop."""
+from fmus.models.predictor import (
+    CONTROL_SOURCES, FMU_COORDINATES, FORMS, KE_4_5_1, KE_TILDE_4_5_1, K_4_5_1_PV, MotionControlPredictor, MotionSample)
+from fmus.shell import FmuShell
+
+_SAMPLE_INPUTS = ["p_D", "v_D", "psi", "p_d", "v_d"]  # read at the communication point the outputs describe
+
+
+class Predictor(FmuShell):
+    """Predictor between the delayed Vicon link and the OuterLoop (Figure 4.3); a sampled component.
+
+    Wiring: plant p, v -> p_D, v_D over the delayed connection (D); plant eta[3] -> psi and eta_dot[3] -> psi_dot
+    (undelayed, on board); reference p_d, v_d, a_d; OuterLoop u -> u (the applied virtual control u^psi).
+    Outputs p_pred, v_pred -> OuterLoop p, v (with the predictor off they equal p_D, v_D); u_correction ->
+    OuterLoop u_offset (forms (4.21), (4.25), (4.31); zero for (4.14a)). The OuterLoop must be an N^psi
+    controller (npsi_linear or npsi_nested) and get the same yaw (plant eta) as psi here.
+
+    Timing: each step integrates z over [t, t + step] with psi_dot, u and a_d as they were at t (these inputs do
+    not feed through, so a Gauss-Seidel master delivers them at t) and the delayed correction of the sample at t;
+    it then samples p_D, v_D, psi, p_d, v_d (which feed through: the values at t + step) and computes the
+    outputs there. ``delay`` (known forms) or ``delay_estimate`` (unknown_delay) must be a multiple of
+    ``communication_step``, the step the FMU is stepped with (checked in every do_step). K, Ke, Ke_tilde are in
+    the chosen ``coordinates``; K is used only with ``control_source = nominal``.
+    """
+
+    description = "Synchronization-based predictor for a measurement delay (thesis Section 4.3, (4.14a)-(4.31))"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.add_parameter("form", "known_delay", " | ".join(FORMS) + ": (4.14a) | (4.21) | (4.23)-(4.25) | "
+                           "(4.30)-(4.31)")
+        self.add_parameter("enabled", True, "predictor on (DLY_PRED_ON); off: p_pred = p_D, v_pred = v_D, "
+                           "u_correction = 0")
+        self.add_parameter("coordinates", "pv", " | ".join(FMU_COORDINATES) + ": x = [p; v] (4.43) | [p + v; v] "
+                           "(4.44), errors in N^psi")
+        self.add_parameter("control_source", "applied", " | ".join(CONTROL_SOURCES) + ": integrate the applied "
+                           "control input u | u(z) = K z")
+        self.add_parameter("delay", 0.2, "known measurement delay D [s] (a multiple of communication_step)")
+        self.add_parameter("delay_estimate", 0.18, "delay estimate D0 [s] for unknown_delay (a multiple of "
+                           "communication_step)")
+        self.add_parameter("lambda_estimate", 1.0, "lambda of (4.11) (its estimate for unknown_lambda); 1 in (4.43)")
+        self.add_parameter("communication_step", 0.01, "step [s] the FMU is stepped with: the grid of its history")
+        self.add_parameter("mass", 1.6, "vehicle mass m [kg], for the (4.45) mapping of the applied control")
+        self.add_parameter("g", 9.8, "gravity [m/s^2], for the (4.45) mapping of the applied control")
+        self.add_array_parameter("Ke", KE_4_5_1, "K_e of (4.14a), 6 x 6 (default: Section 4.5.1, (4.43))")
+        self.add_array_parameter("Ke_tilde", KE_TILDE_4_5_1, "K~_e of (4.21), (4.23), (4.30), 3 x 6 (default: "
+                                 "Section 4.5.1, (4.44))")
+        self.add_array_parameter("K", K_4_5_1_PV, "nominal gain u(z) = K z for control_source nominal, 3 x 6")
+        self.add_vector_input("p_D", 3, "delayed measured position p(t - D) in N [m]")
+        self.add_vector_input("v_D", 3, "delayed measured velocity v(t - D) in N [m/s]")
+        self.add_input("psi", 0.0, "measured yaw (undelayed) [rad]")
+        self.add_input("psi_dot", 0.0, "measured yaw rate chi = psi_dot (undelayed) [rad/s]")
+        self.add_vector_input("p_d", 3, "reference position in N [m]")
+        self.add_vector_input("v_d", 3, "reference velocity in N [m/s]")
+        self.add_vector_input("a_d", 3, "reference acceleration in N [m/s^2] (removed from u: u - R_psi^T a_d)")
+        self.add_vector_input("u", 3, "applied virtual control u^psi (OuterLoop output u) [m/s^2]")
+        self.add_vector_output("p_pred", 3, "predicted position in N [m] (p_D when off)", depends_on=_SAMPLE_INPUTS)
+        self.add_vector_output("v_pred", 3, "predicted velocity in N [m/s] (v_D when off)",
+                               depends_on=_SAMPLE_INPUTS)
+        self.add_vector_output("u_correction", 3, "-K~_e (z_D - x_D) in N^psi, for the OuterLoop's u_offset "
+                               "[m/s^2]", depends_on=_SAMPLE_INPUTS)
+        self.add_vector_output("z", 6, "prediction state z in the chosen coordinates", depends_on=[])
+        self.add_vector_output("prediction_error", 6, "z(t - D) - x_D (z(t - D0) - x_D for unknown_delay)",
+                               depends_on=_SAMPLE_INPUTS)
+        self.hidden_state = ("model",)
+        self.model = None
+
+    def initialize(self):
+        self.model = MotionControlPredictor(
+            form=str(self.form), coordinates=str(self.coordinates), delay=float(self.delay),
+            delay_estimate=float(self.delay_estimate), lambda_estimate=float(self.lambda_estimate), Ke=self.Ke,
+            Ke_tilde=self.Ke_tilde, K=self.K, step=float(self.communication_step), enabled=bool(self.enabled),
+            control_source=str(self.control_source), mass=float(self.mass), g=float(self.g))
+        self._write(self.model.start(self._sample()))
+
+    def step(self, current_time, step_size):
+        if abs(step_size - self.communication_step) > 1e-9 * self.communication_step:
+            raise ValueError(f"Predictor: do_step with step size {step_size!r} s, but communication_step is "
+                             f"{self.communication_step!r} s (the history of z is kept on that grid): set "
+                             "communication_step to the component's step")
+        self.model.advance(float(self.psi_dot), self.u, self.a_d)
+        self._write(self.model.sample(self._sample()))
+
+    def _sample(self) -> MotionSample:
+        return MotionSample(self.p_D, self.v_D, float(self.psi), self.p_d, self.v_d)
+
+    def _write(self, out):
+        self.p_pred[:] = out.p_pred
+        self.v_pred[:] = out.v_pred
+        self.u_correction[:] = out.u_correction
+        self.z[:] = out.z
+        self.prediction_error[:] = out.prediction_error
