@@ -59,6 +59,10 @@ def _parser() -> argparse.ArgumentParser:
                                                           "min u_m (Section 3.4 uses equal levels)")
     d.add_argument("--json", action="store_true", help="machine-readable output")
 
+    from .analysis.cli import register as register_lmi
+
+    register_lmi(sub)
+
     pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of a "
                                      "results folder into it")
     pl.add_argument("results", type=Path, help="results folder written by 'orchestrator run'")
@@ -71,7 +75,8 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot, "design": _design}[args.command](args)
+        return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot, "design": _design,
+                "lmi": _lmi}[args.command](args)
     except UserError as exc:
         print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
         return exc.exit_code
@@ -133,6 +138,12 @@ def _design(args) -> int:
         print("all conditions hold" if design.ok else
               "FAILED: " + ", ".join(c.name for c in design.conditions if not c.holds))
     return 0 if design.ok else EXIT_FAILED_RUN
+
+
+def _lmi(args) -> int:
+    from .analysis.cli import run
+
+    return run(args)
 
 
 def _plot(args) -> int:
