@@ -17,4 +17,6 @@ COMPONENTS: dict[str, Path] = {
     "Measurements": ROOT / "components" / "measurements_fmu.py",
     "Wind": ROOT / "components" / "wind_fmu.py",
     "Predictor": ROOT / "components" / "predictor_fmu.py",
+    "Camera": ROOT / "components" / "camera_fmu.py",
+    "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
 }
