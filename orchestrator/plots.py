@@ -28,7 +28,8 @@ from .results import SERIES_FILE, SUMMARY_FILE, read_series
 log = logging.getLogger(__name__)
 
 PLANT, REFERENCE, OUTER, ATTITUDE = "QuadrotorPlant", "Reference", "OuterLoop", "AttitudeController"
-KINDS = (PLANT, REFERENCE, OUTER, ATTITUDE)
+CAMERA = "Camera"
+KINDS = (PLANT, REFERENCE, OUTER, ATTITUDE, CAMERA)
 MARK = "orchestrator.plots"
 FIGSIZE = (8.0, 6.0)  # inches
 DPI = 120
@@ -310,6 +311,58 @@ def _thrust(d: _Data):
     return fig
 
 
+def _image_points(d: _Data):
+    """Figure 4.8: the target points in the virtual image plane, from start (circle) to end (triangle), and the
+    desired image positions (crosses) when the scenario file gives them."""
+    cam = d._name(CAMERA)
+    n = 0
+    while f"{cam}.yv1[{n + 1}]" in d.columns and f"{cam}.yv2[{n + 1}]" in d.columns:
+        n += 1
+    if n == 0:
+        raise _Missing(f"{cam}.yv1[i], {cam}.yv2[i] not recorded")
+    fig = _new_figure()
+    ax = fig.add_subplot()
+    for i in range(1, n + 1):
+        y1, y2 = d.columns[f"{cam}.yv1[{i}]"], d.columns[f"{cam}.yv2[{i}]"]
+        ok = np.isfinite(y1) & np.isfinite(y2)
+        if not ok.any() or not (np.any(y1[ok] != 0.0) or np.any(y2[ok] != 0.0)):
+            continue  # an unused point slot of the camera (beyond n_points) stays at 0
+        ax.plot(y1[ok], y2[ok], label="point trajectories" if i == 1 else None, **ACTUAL)
+        ax.plot(y1[ok][0], y2[ok][0], "o", mfc="none", mec="k", label="start" if i == 1 else None)
+        ax.plot(y1[ok][-1], y2[ok][-1], "^", mfc="none", mec="k", label="end" if i == 1 else None)
+    desired = _desired_image(d, cam)
+    if desired is not None:
+        ax.plot(desired[:, 0], desired[:, 1], "x", color="tab:blue", markersize=9, label="desired")
+    ax.set_xlabel("virtual image $y_1$ (normalised)")
+    ax.set_ylabel("virtual image $y_2$ (normalised)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc="best")
+    ax.set_title(d.title("points in the virtual image plane"))
+    return fig
+
+
+def _desired_image(d: _Data, cam: str) -> np.ndarray | None:
+    """Desired image positions: the scenario's ``desired_image`` of the camera, else the FMU's default."""
+    try:
+        summary = json.loads((d.folder / SUMMARY_FILE).read_text(encoding="utf-8"))
+        import yaml
+
+        params = (yaml.safe_load(Path(summary["scenario"]["file"]).read_text(encoding="utf-8"))["components"][cam]
+                  .get("parameters") or {})
+        if "desired_image" in params:
+            desired = np.asarray(params["desired_image"], dtype=float)
+        else:
+            from .fmu import load_model
+
+            variables = load_model(Path(summary["components"][cam]["fmu"])).variables
+            n = int(params.get("n_points", variables["n_points"].start))
+            desired = np.array([[float(variables[f"desired_image[{i},{j}]"].start) for j in (1, 2)]
+                                for i in range(1, n + 1)])
+        return desired[:, :2] if desired.ndim == 2 and desired.shape[1] >= 2 else None
+    except Exception:  # a plot without desired markers rather than a failed plot
+        return None
+
+
 FIGURES: dict[str, Callable[[_Data], object]] = {
     "trajectory_3d": _trajectory_3d,   # Figure 3.3
     "plane_p1p2": _plane_p1p2,         # Figures 3.9, 5.6
@@ -317,6 +370,7 @@ FIGURES: dict[str, Callable[[_Data], object]] = {
     "tracking_error": _tracking_error,  # Figure 3.4
     "euler_angles": _euler_angles,     # Figures 3.5, 3.6, 3.8, 3.12, 5.3, 5.8
     "thrust": _thrust,                 # Figures 3.7, 3.11
+    "image_points": _image_points,     # Figure 4.8
 }
 
 
