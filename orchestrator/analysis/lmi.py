@@ -164,18 +164,8 @@ CHAPTER5_A1 = np.block([[_Z3, _I3], [_Z3, _Z3]])
 CHAPTER5_A2 = -np.block([[_I3, _I3], [_I3, _I3]])
 
 # ---------------------------------------------------------------------------------------------- printed gains
-#: K_e of Section 4.5.1 (LMI (4.19) at eps = 0.1, coordinates (4.43)).
-KE_4_5_1 = np.array([[-1.11, 0, 0, -0.25, 0, 0], [0, -1.11, 0, 0, -0.25, 0], [0, 0, -1.13, 0, 0, -0.26],
-                     [0.18, 0, 0, -1.53, 0, 0], [0, 0.18, 0, 0, -1.53, 0], [0, 0, 0.18, 0, 0, -1.62]])
-#: K~_e of Section 4.5.1 (LMIs (4.38), D0 = 0.18 s, dD = 0.02 s, coordinates (4.44), K = -[2I, I]).
-KE_TILDE_4_5_1 = np.array([[-0.6275, 0, 0, -0.7797, 0, 0], [0, -0.6275, 0, 0, -0.7797, 0],
-                           [0, 0, -0.6416, 0, 0, -0.8009]])
-#: K~_e of Section 4.5.2 (LMIs (4.29), lambda in [0.95, 1.05], visual-servoing coordinates, K = [2I, -I]).
-KE_TILDE_4_5_2 = np.array([[0.5876, 0, 0, -0.8201, 0, 0], [0, 0.5876, 0, 0, -0.8201, 0],
-                           [0, 0, 0.6026, 0, 0, -0.8468]])
-#: K~_e of Section 4.6 (LMIs (4.38), D0 = 0.12 s, dD = 0.05 s, coordinates (4.44), u = -2p - 4v (4.48)).
-KE_TILDE_4_6 = np.array([[-0.9996, 0, 0, -1.2529, 0, 0], [0, -0.9996, 0, 0, -1.2529, 0],
-                         [0, 0, -1.0225, 0, 0, -1.2883]])
+# The gains printed in the thesis live with the predictor model (the FMUs can only bundle fmus modules).
+from fmus.models.predictor import KE_4_5_1, KE_TILDE_4_5_1, KE_TILDE_4_5_2, KE_TILDE_4_6  # noqa: E402,F401
 
 
 # ============================================================================================== result
