@@ -60,8 +60,10 @@ def _parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true", help="machine-readable output")
 
     from .analysis.cli import register as register_lmi
+    from .campaign.cli import register as register_campaign
 
     register_lmi(sub)
+    register_campaign(sub)
 
     pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of a "
                                      "results folder into it")
@@ -76,7 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot, "design": _design,
-                "lmi": _lmi}[args.command](args)
+                "lmi": _lmi, "campaign": _campaign, "report": _campaign}[args.command](args)
     except UserError as exc:
         print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
         return exc.exit_code
@@ -138,6 +140,12 @@ def _design(args) -> int:
         print("all conditions hold" if design.ok else
               "FAILED: " + ", ".join(c.name for c in design.conditions if not c.holds))
     return 0 if design.ok else EXIT_FAILED_RUN
+
+
+def _campaign(args) -> int:
+    from .campaign.cli import run
+
+    return run(args)
 
 
 def _lmi(args) -> int:

@@ -31,12 +31,17 @@ class RunResult:
         return self.rows[:, 0]
 
 
-def simulate(system: System, progress: bool | None = False) -> tuple[Master, Recorder, Outcome]:
+def simulate(system: System, progress: bool | None = False,
+             observers: list | None = None) -> tuple[Master, Recorder, Outcome]:
+    """Run a resolved system. ``observers`` are added after the divergence guard and the progress bar; they
+    find the recording as ``master.recorder`` (a campaign's stability monitor ends diverging runs early)."""
+    extra = list(observers or [])
     labels = [f"{c}.{v.name}" for c, v in system.record]
     recorder = Recorder(system.record_every, system.n_steps, labels)
     observers = [DivergenceGuard(system.scenario.spec.divergence_limit, recorder)]
     if progress is not False:
         observers.append(ProgressBar(system.n_steps, progress))
+    observers.extend(extra)
     master = Master(system, observers, recorder)
     outcome = master.run()
     return master, recorder, outcome
@@ -72,7 +77,7 @@ def summarize(system: System, master: Master, outcome: Outcome) -> dict:
 
 def run_scenario(path: str | Path, *, out: Path | None = None, force: bool = False,
                  overrides: list[str] | None = None, progress: bool | None = None,
-                 fmu_cache: Path | None = None, write: bool = True) -> RunResult:
+                 fmu_cache: Path | None = None, write: bool = True, observers: list | None = None) -> RunResult:
     loaded: LoadedScenario = load_scenario(path, overrides)
     system = resolve(loaded, fmu_cache)
     out_dir = None
@@ -80,7 +85,7 @@ def run_scenario(path: str | Path, *, out: Path | None = None, force: bool = Fal
         out_dir = prepare_output_dir(out if out is not None else Path("results") / loaded.path.stem, force)
     for note in system.notes:
         print(f"note: {note}", file=sys.stderr)
-    master, recorder, outcome = simulate(system, progress)
+    master, recorder, outcome = simulate(system, progress, observers)
     summary = summarize(system, master, outcome)
     if out_dir is not None:
         summary["files"] = write_series(out_dir, recorder.labels, recorder.rows) + ["summary.json"]

@@ -120,6 +120,27 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Loade
     return LoadedScenario(spec, path.resolve(), lines, raw, overrides)
 
 
+def scenario_from_mapping(raw: dict, path: str | Path, lines: dict[tuple, int] | None = None,
+                          overrides: list[str] | None = None) -> LoadedScenario:
+    """A scenario from a mapping already in memory (a campaign's edited copy of a scenario file), validated and
+    overridden exactly like ``load_scenario``. ``path`` names the file in errors and anchors relative FMU paths
+    (it need not exist); ``lines`` maps key paths to line numbers for the messages. ``raw`` is modified by the
+    overrides: pass a copy."""
+    path = Path(path)
+    lines = dict(lines or {})
+    if not isinstance(raw, dict):
+        raise ScenarioError(str(path), "", f"expected a mapping of scenario keys at the top level, got "
+                                           f"{type(raw).__name__}")
+    overrides = list(overrides or [])
+    for item in overrides:
+        _apply_override(raw, item, str(path))
+    try:
+        spec = Scenario.model_validate(raw)
+    except ValidationError as exc:
+        raise _format_validation_error(exc, str(path), lines) from None
+    return LoadedScenario(spec, path.resolve(), lines, raw, overrides)
+
+
 def _apply_override(raw: dict, item: str, file: str) -> None:
     """--set comp.name=value: a parameter (or start value, if the scenario has it there) of a component;
     --set key=value: a top-level scenario key such as stop_time."""

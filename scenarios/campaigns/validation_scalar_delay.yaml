@@ -24,10 +24,10 @@ stability:
   window: 10.0
   bound: 1.0
   growth: 1.0                # stable: the final 10 s envelope is no larger than the one before
-  growth_stop:               # the loop is linear: sustained exponential growth is divergence
-    factor: 1.2
-    windows: 2
-    window: 5.0
-    after: 10.0
+  growth_stop:               # the loop is linear: sustained exponential growth is divergence (ends the run)
+    factor: 1.1              # at least 1.1 x per 2.5 s window ...
+    windows: 2               # ... over two consecutive windows ...
+    window: 2.5
+    after: 5.0               # ... not before t = 5 s (the first delay interval is a transient)
 theory:
   exact_linear: 1.2092       # 2 pi / (3 sqrt 3), frequency domain

@@ -1,0 +1,146 @@
+"""Command line of the campaigns: ``orchestrator campaign run CAMPAIGN.yaml`` and ``orchestrator report DIR``.
+
+``register(subparsers)`` adds both to the ``orchestrator`` parser (orchestrator/cli.py) and ``run(args)`` executes
+them; ``python -m orchestrator.campaign.cli ...`` runs the same commands standalone. Exit codes: 0 every margin
+found, 1 a variation's search was stopped by a run that failed (all results and the report are written),
+2 bad input (campaign or scenario file, flag, results folder, unreachable scheduler), 130 interrupted (rerun the
+same command to resume).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import UserError
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of workers, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1 worker, got {n}")
+    return n
+
+
+def _positive_float(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds, got {text!r}") from None
+    if not x > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return x
+
+
+def register(subparsers) -> None:
+    """Add ``campaign`` (with ``run`` and ``report``) and ``report`` to an argparse subparsers object."""
+    c = subparsers.add_parser("campaign", help="delay-margin campaigns: run a campaign file (resumable)",
+                              description="Delay-margin campaigns (README.md, 'Delay-margin campaigns').")
+    csub = c.add_subparsers(dest="campaign_command", required=True, parser_class=type(c))
+    r = csub.add_parser("run", help="run (or resume) a campaign file and write its report")
+    r.add_argument("campaign", type=Path, help="campaign YAML file")
+    r.add_argument("--out", type=Path, help="results folder (default: results/campaigns/<campaign file name>)")
+    r.add_argument("--workers", type=_positive_int, metavar="N",
+                   help="worker processes (default: all cores); with --scheduler, at most N runs in flight")
+    r.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on a Dask distributed cluster (e.g. tcp://host:8786) instead of local processes")
+    r.add_argument("--connect-timeout", type=_positive_float, default=10.0, metavar="SECONDS",
+                   help="how long to try reaching the scheduler and its first worker (default 10)")
+    r.add_argument("--resume", action="store_true",
+                   help="require an existing store in --out and continue it (a store of the same campaign is "
+                        "also resumed without this flag)")
+    r.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="always show the progress bar (default: when stderr is a terminal)")
+    r.add_argument("--no-progress", dest="progress", action="store_false")
+    r.set_defaults(func=run)
+    cr = csub.add_parser("report", help="same as 'orchestrator report'")
+    cr.add_argument("campaign_dir", type=Path, help="campaign results folder")
+    cr.set_defaults(func=run)
+    p = subparsers.add_parser("report", help="write the report (CSV, Markdown, PNG) of a campaign results folder")
+    p.add_argument("campaign_dir", type=Path, help="campaign results folder (holds campaign.sqlite)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    command = "campaign " + args.campaign_command if args.command == "campaign" else args.command
+    try:
+        if args.command == "report" or getattr(args, "campaign_command", None) == "report":
+            return _report(args)
+        return _run(args)
+    except UserError as exc:
+        print(f"orchestrator {command}: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print(f"orchestrator {command}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _report(args) -> int:
+    from .report import summarize, write_report
+    from .store import Store
+
+    folder = args.campaign_dir
+    if not folder.is_dir():
+        raise UserError(f"{folder} is not a folder")
+    store = Store.open(folder, readonly=True)
+    try:
+        if not store.initialized():
+            raise UserError(f"{folder}: the campaign store is empty (the campaign was stopped while it was created)")
+        files = write_report(folder, store=store)
+        _, rows, _ = summarize(store)
+    finally:
+        store.close()
+    _print_table(rows)
+    for f in files:
+        print(f)
+    return 0
+
+
+def _run(args) -> int:
+    from .engine import run_campaign
+
+    try:
+        outcome = run_campaign(args.campaign, out=args.out, workers=args.workers, scheduler=args.scheduler,
+                               resume=args.resume, progress=args.progress, connect_timeout=args.connect_timeout)
+    except RuntimeError as exc:  # the cluster went away in the middle
+        print(f"orchestrator campaign run: error: {exc}; what finished is stored, rerun to resume",
+              file=sys.stderr)
+        return 1
+    _print_table(outcome.rows)
+    print(f"{outcome.ran} run(s) this time, {outcome.stored_before} stored before; wall {outcome.wall_time:.1f} s")
+    print(f"report: {outcome.out / 'report'}")
+    if outcome.errors:
+        print(f"orchestrator campaign run: {len(outcome.errors)} variation(s) stopped by a failed run; see "
+              f"{outcome.out / 'report' / 'margins.md'}", file=sys.stderr)
+    return outcome.exit_code
+
+
+def _print_table(rows) -> None:
+    def f(x):
+        return "" if x is None else f"{x:.6g}"
+
+    for r in rows:
+        text = (f"  {r['label']}: {r['status']}, margin {f(r['margin_s'])} s, bracket [{f(r['bracket_lo_s'])}, "
+                f"{f(r['bracket_hi_s'])}], total latency {f(r['total_latency_s'])} s, {r['runs']} runs")
+        if r["non_monotone_s"]:
+            text += f", NON-MONOTONE at {r['non_monotone_s']}"
+        if r["error_text"]:
+            text += f", error: {r['error_text'][:120]}"
+        print(text)
+
+
+def main(argv: list[str] | None = None) -> int:
+    from ..cli import _Parser
+
+    parser = _Parser(prog="orchestrator", description="Delay-margin campaigns of the quadrotor co-simulation.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    register(sub)
+    args = parser.parse_args(argv)
+    return run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,220 @@
+"""The campaign loop: prepare, open (or resume) the store, keep the executor busy with the delays the searches
+need, commit every result as it arrives, and write the report at the end.
+
+Resume semantics: the results folder holds ``campaign.sqlite``; a folder whose store has the same campaign
+hash is resumed (explicitly with ``--resume``, or detected), one with a different campaign is an error, and a
+non-empty folder without a store is never written into.
+"""
+from __future__ import annotations
+
+import fcntl
+import shutil
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from ..errors import UserError
+from .search import SearchState, as_search, plan
+from .spec import PreparedCampaign, load_campaign, prepare
+from .store import STORE_FILE, Store
+
+LOCK_FILE = "campaign.lock"
+COPY_FILE = "campaign.yaml"
+
+
+@dataclass
+class CampaignOutcome:
+    out: Path
+    resumed: bool
+    stored_before: int
+    ran: int
+    states: dict[int, SearchState]
+    interrupted: bool = False
+    wall_time: float = 0.0
+    report_files: list[Path] = field(default_factory=list)
+    rows: list[dict] = field(default_factory=list)  # report.summarize's rows
+
+    @property
+    def errors(self) -> list[int]:
+        return [i for i, s in self.states.items() if s.status == "error"]
+
+    @property
+    def exit_code(self) -> int:
+        if self.interrupted:
+            return 130
+        return 1 if self.errors else 0
+
+
+def default_out(campaign_path: Path) -> Path:
+    return Path("results") / "campaigns" / Path(campaign_path).stem
+
+
+def _check_folder(out: Path, prepared: PreparedCampaign, resume: bool) -> str:
+    """'new' | 'resume' | 'reinit' (a store killed while it was being created) — or a UserError."""
+    if out.exists() and not out.is_dir():
+        raise UserError(f"--out {out} exists and is not a folder")
+    db = out / STORE_FILE
+    if db.exists():
+        store = Store.open(out, readonly=True)
+        try:
+            if not store.initialized():
+                return "reinit"
+            stored = store.meta("campaign_hash")
+            name = store.meta("name")
+            created = store.meta("created_at")
+        finally:
+            store.close()
+        if stored != prepared.hash:
+            raise UserError(f"results folder {out} holds a different campaign ({name!r}, created {created}, hash "
+                            f"{stored[:12]}; this one is {prepared.hash[:12]}): the scenario, a variation, the "
+                            f"delay search, the stability criterion or an FMU changed. Choose another --out, or "
+                            f"delete the folder to start over")
+        return "resume"
+    if resume:
+        raise UserError(f"--resume: {out} holds no campaign store ({STORE_FILE}) to resume")
+    if out.exists() and any(out.iterdir()):
+        raise UserError(f"results folder {out} exists, is not empty and holds no campaign; choose another --out "
+                        f"(a campaign never writes into a folder it did not create)")
+    return "new"
+
+
+def _lock(out: Path):
+    handle = open(out / LOCK_FILE, "w")
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        handle.close()
+        raise UserError(f"another campaign process is running on {out}; wait for it or stop it first") from None
+    return handle
+
+
+def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int | None = None,
+                 scheduler: str | None = None, resume: bool = False, progress: bool | None = None,
+                 connect_timeout: float = 10.0, echo: Callable[[str], None] | None = None) -> CampaignOutcome:
+    from .executor import make_executor
+    from .report import describe_margin, summarize, write_report
+
+    say = echo or (lambda text: print(text, flush=True))
+    wall0 = time.perf_counter()
+    loaded = load_campaign(campaign)
+    prepared = prepare(loaded)
+    out = Path(out) if out is not None else default_out(loaded.path)
+    mode = _check_folder(out, prepared, resume)
+    executor = make_executor(workers, scheduler, connect_timeout)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        lock = _lock(out)
+        store = Store(out / STORE_FILE, Store._connect(out / STORE_FILE))
+        if mode == "resume":
+            store.refresh(prepared)
+        else:
+            store.initialize(prepared)
+        tmp = out / (COPY_FILE + ".tmp")
+        shutil.copyfile(loaded.path, tmp)
+        tmp.replace(out / COPY_FILE)
+        stored = store.runs()
+        stability = loaded.spec.stability
+        known: dict[int, dict[int, str]] = {v.index: {} for v in prepared.variations}
+        for r in stored:
+            known[r["variation"]][r["delay_units"]] = as_search(r["verdict"], stability.undecided, stability.on_error)
+        states = {v.index: plan(v.search, known[v.index]) for v in prepared.variations}
+        n_var = len(prepared.variations)
+        if mode == "resume":
+            say(f"resuming {prepared.name} in {out}: {len(stored)} runs stored, "
+                f"{sum(s.done for s in states.values())}/{n_var} margins done")
+        store.start_session(executor.kind, executor.workers)
+        say(f"{prepared.name}: {n_var} variation(s) on {executor.workers} worker(s) ({executor.kind}); "
+            f"results in {out}")
+        outcome = CampaignOutcome(out, mode == "resume", len(stored), 0, states)
+        bar = _progress_bar(progress, len(stored), states, n_var)
+        criterion = prepared.criterion.as_dict()
+        pending: set[tuple[int, int]] = set()
+        try:
+            while True:
+                capacity = executor.capacity
+                # the variations with the most runs still to come first, so that no worker idles at the end
+                order = sorted(prepared.variations, key=lambda v: (-states[v.index].remaining, v.index))
+                for v in order:
+                    for units in states[v.index].needed:
+                        key = (v.index, units)
+                        if key in pending or executor.in_flight() >= capacity:
+                            continue
+                        job = {"campaign": prepared.hash, "variation": v.index, "units": units,
+                               "delay_s": float(f"{units * v.resolution:.12g}"), "base": v.base,
+                               "criterion": criterion, "fmus": prepared.fmus}
+                        executor.submit(key, job)
+                        pending.add(key)
+                if not pending:
+                    break
+                for key, result in executor.poll(0.5):
+                    pending.discard(key)
+                    if result["verdict"] == "interrupted":
+                        continue  # never stored: it reruns on resume
+                    if result["verdict"] == "stale":
+                        raise RuntimeError(f"{result['reason']} (the FMU sources were edited while the campaign "
+                                           f"ran); the runs stored so far are kept, but with the new FMUs it is a "
+                                           f"different campaign: run it into another --out")
+                    if store.add(result):
+                        outcome.ran += 1
+                    var = prepared.variations[key[0]]
+                    known[key[0]][key[1]] = as_search(result["verdict"], stability.undecided, stability.on_error)
+                    was_done = states[key[0]].done
+                    states[key[0]] = plan(var.search, known[key[0]])
+                    if states[key[0]].done and not was_done:
+                        found = sum(s.done for s in states.values())
+                        _write(bar, say, f"[{found}/{n_var}] {var.label}: "
+                                         f"{describe_margin(states[key[0]], var.resolution, var.info)}")
+                    _update_bar(bar, outcome.ran + len(stored), states, n_var)
+        except KeyboardInterrupt:
+            outcome.interrupted = True
+            executor.close(cancel=True)
+            executor = None
+            say(f"interrupted: {outcome.ran} new run(s) stored; run the same command again to resume")
+        except BaseException:
+            executor.close(cancel=True)
+            executor = None
+            store.end_session("failed")
+            raise
+        finally:
+            if bar is not None:
+                bar.close()
+        store.end_session("interrupted" if outcome.interrupted else "finished")
+        outcome.report_files = write_report(out, store=store)
+        outcome.rows = summarize(store)[1]
+        store.close()
+        lock.close()
+    finally:
+        if executor is not None:
+            executor.close()
+    outcome.wall_time = time.perf_counter() - wall0
+    return outcome
+
+
+def _write(bar, say, text: str) -> None:
+    if bar is not None:
+        bar.write(text, file=sys.stdout)
+    else:
+        say(text)
+
+
+def _progress_bar(progress: bool | None, done: int, states, n_var: int):
+    enabled = sys.stderr.isatty() if progress is None else progress
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    bar = tqdm(total=done + sum(s.remaining for s in states.values()), initial=done, unit="run", file=sys.stderr,
+               desc="campaign", mininterval=0.5, dynamic_ncols=True)
+    bar.set_postfix_str(f"margins {sum(s.done for s in states.values())}/{n_var}")
+    return bar
+
+
+def _update_bar(bar, done: int, states, n_var: int) -> None:
+    if bar is None:
+        return
+    bar.total = done + sum(s.remaining for s in states.values())
+    bar.n = done
+    bar.set_postfix_str(f"margins {sum(s.done for s in states.values())}/{n_var}", refresh=False)
+    bar.refresh()

@@ -1,0 +1,581 @@
+"""Campaign files: YAML, validated against a schema, expanded into variations, each checked against its scenario.
+
+A campaign names a base scenario, the connection delays to vary, the search range and tolerance, the variations
+of other parameters and the stability criterion; README.md, "Delay-margin campaigns", documents the keys.
+Errors name the campaign file, the line and the key path, like scenario errors (orchestrator/scenario.py).
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from ..errors import ScenarioError, UserError, did_you_mean
+from ..scenario import NAME, Scenario, _key_text, _line_of, _load_yaml
+from .search import SearchSpec
+from .stability import Criterion, parse_signal
+
+GRID_TOL = 1e-9
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+class LinkSpec(_Strict):
+    connection: int | str = Field(description="index of the scenario connection (0-based), or 'FROM -> TO'")
+    scale: float = Field(1.0, gt=0, description="this link's delay is scale x the searched delay")
+
+
+class DelaySpec(_Strict):
+    links: list[LinkSpec] = Field(min_length=1, description="connections whose delay is varied, scaled together")
+    range: list[float] = Field(min_length=2, max_length=2, description="[low, high] search bracket [s]")
+    tolerance: float = Field(gt=0, description="width of the final bracket [s]")
+    resolution: float | None = Field(None, gt=0, description="delay grid [s] (default: the coarsest that keeps "
+                                                             "every link on its receiver's step)")
+    method: Literal["bisection", "multisection"] = "bisection"
+    points: int = Field(1, ge=1, le=64, description="multisection: delays per round")
+    spot_check: int = Field(0, ge=0, le=20, description="delays sampled below the margin (monotonicity check)")
+    extra: list[float] = Field(default_factory=list, description="delays run for every variation besides the "
+                                                                 "search (trend plots)")
+
+    @field_validator("links", mode="before")
+    @classmethod
+    def _links(cls, value):
+        if isinstance(value, (int, str)) and not isinstance(value, bool):
+            value = [value]
+        if isinstance(value, list):
+            return [{"connection": v} if isinstance(v, (int, str)) and not isinstance(v, bool) else v for v in value]
+        return value
+
+    @model_validator(mode="after")
+    def _check(self):
+        lo, hi = self.range
+        if lo < 0 or hi <= lo:
+            raise ValueError(f"range must be [low, high] with 0 <= low < high, got {self.range}")
+        if self.method == "bisection" and self.points != 1:
+            raise ValueError("points applies to method: multisection (bisection tests one delay per round)")
+        if any(d < 0 for d in self.extra):
+            raise ValueError(f"extra delays must be >= 0, got {self.extra}")
+        return self
+
+
+class GrowthStopSpec(_Strict):
+    factor: float = Field(gt=1, description="the envelope grew at least this much ...")
+    windows: int = Field(2, ge=1, description="... over each of this many consecutive windows")
+    window: float | None = Field(None, gt=0, description="window length [s] (default: stability.window)")
+    after: float = Field(0.0, ge=0, description="not before this time [s] after the start (transients)")
+
+
+class DeviationSpec(_Strict):
+    signals: list[str] = Field(min_length=1)
+    fraction: float = Field(0.5, gt=0, le=1, description="over the final fraction of the run")
+
+
+class StabilitySpec(_Strict):
+    signals: list[str] = Field(min_length=1, description="recorded variables, or 'A - B' differences (vectors "
+                                                          "element by element); the error is their 2-norm")
+    diverge_above: float = Field(gt=0, description="error beyond this: diverged (the run stops there)")
+    window: float = Field(gt=0, description="length of the final window [s]")
+    bound: float = Field(gt=0, description="error envelope over the final window within this: bounded")
+    growth: float = Field(1.0, gt=0, description="... and at most growth x the envelope of the window before")
+    check_every: float | None = Field(None, gt=0, description="early-stop check interval [s] (default window/10)")
+    growth_stop: GrowthStopSpec | None = None
+    failure_divergence: float = Field(0.1, ge=0, description="an FMU failure counts as divergence when the error "
+                                                             "envelope before it reached this x diverge_above")
+    undecided: Literal["unstable", "stable"] = Field("unstable", description="how the search counts undecided")
+    on_error: Literal["stop", "unstable"] = Field("stop", description="an error run ends its variation's search, "
+                                                                       "or counts as unstable")
+    record_interval: float | None = Field(None, gt=0)
+    deviation: DeviationSpec | None = None
+
+    @field_validator("signals")
+    @classmethod
+    def _signals(cls, value):
+        for s in value:
+            parse_signal(s)
+        return value
+
+
+class CaseSpec(_Strict):
+    name: str = Field(min_length=1)
+    set_: dict[str, Any] = Field(default_factory=dict, alias="set")
+    theory: dict[str, float] = Field(default_factory=dict)
+
+
+class VariationsSpec(_Strict):
+    grid: dict[str, list[Any]] = Field(default_factory=dict)
+    cases: list[CaseSpec] = Field(default_factory=list)
+
+
+class TheoryEntry(_Strict):
+    when: dict[str, Any] = Field(default_factory=dict)
+    values: dict[str, float]
+
+
+class Campaign(_Strict):
+    name: str | None = None
+    description: str | None = None
+    thesis: str | None = None
+    scenario: str = Field(description="base scenario file, relative to the campaign file")
+    set_: dict[str, Any] = Field(default_factory=dict, alias="set")
+    add_connections: list[dict[str, Any]] = Field(default_factory=list)
+    delay: DelaySpec
+    variations: VariationsSpec = Field(default_factory=VariationsSpec)
+    stability: StabilitySpec
+    theory: list[TheoryEntry] = Field(default_factory=list)
+
+    @field_validator("theory", mode="before")
+    @classmethod
+    def _theory(cls, value):
+        if isinstance(value, dict):
+            return [{"when": {}, "values": value}]
+        return value
+
+
+_FIELDS = {(): Campaign, ("delay",): DelaySpec, ("delay", "links", "*"): LinkSpec, ("stability",): StabilitySpec,
+           ("stability", "growth_stop"): GrowthStopSpec, ("stability", "deviation"): DeviationSpec,
+           ("variations",): VariationsSpec, ("variations", "cases", "*"): CaseSpec, ("theory", "*"): TheoryEntry}
+
+
+# ---------------------------------------------------------------------------------------------- loading
+@dataclass
+class LoadedCampaign:
+    spec: Campaign
+    path: Path  # resolved
+    raw: dict
+    lines: dict[tuple, int]
+    shown: str = ""  # the path as the user gave it, for messages
+
+    @property
+    def name(self) -> str:
+        return self.spec.name or self.path.stem
+
+    def error(self, key: tuple, problem: str) -> ScenarioError:
+        return ScenarioError(self.shown or str(self.path), _key_text(key), problem, _line_of(self.lines, key))
+
+
+def load_campaign(path: str | Path) -> LoadedCampaign:
+    path = Path(path)
+    if not path.is_file():
+        raise UserError(f"campaign file {path} does not exist")
+    raw, lines = _load_yaml(path.read_text(encoding="utf-8"), str(path))
+    if not isinstance(raw, dict):
+        raise ScenarioError(str(path), "", f"expected a mapping of campaign keys at the top level, got "
+                                           f"{type(raw).__name__}")
+    try:
+        spec = Campaign.model_validate(raw)
+    except ValidationError as exc:
+        raise _format_validation_error(exc, str(path), lines) from None
+    return LoadedCampaign(spec, path.resolve(), raw, lines, str(path))
+
+
+def _format_validation_error(exc: ValidationError, file: str, lines: dict) -> ScenarioError:
+    messages = []
+    first: tuple = ()
+    for err in exc.errors()[:6]:
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p in (
+            "int", "str", "float", "bool", "function-after", "function-before"))))
+        if not messages:
+            first = loc
+        kind = err["type"]
+        if kind == "extra_forbidden":
+            allowed = _allowed_keys(loc[:-1])
+            msg = f"unknown key{did_you_mean(str(loc[-1]), allowed)}; allowed here: {', '.join(sorted(allowed))}"
+        elif kind == "missing":
+            msg = "required key is missing"
+        elif kind == "value_error":
+            msg = str(err["msg"]).removeprefix("Value error, ")
+        else:
+            msg = f"{err['msg']}, got {err.get('input')!r}"
+        line = _line_of(lines, loc)
+        where = f"{file}:{line}" if line else file
+        messages.append(f"{where}: {_key_text(loc)}: {msg}" if loc else f"{where}: {msg}")
+    if len(exc.errors()) > 6:
+        messages.append(f"... and {len(exc.errors()) - 6} more problems")
+    error = ScenarioError(file, _key_text(first), "", _line_of(lines, first))
+    error.args = ("\n".join(messages),)
+    return error
+
+
+def _allowed_keys(loc: tuple) -> list[str]:
+    pattern = tuple("*" if isinstance(p, int) else p for p in loc)
+    model = _FIELDS.get(pattern)
+    if model is None:
+        return []
+    return [f.alias or name for name, f in model.model_fields.items()]
+
+
+# ---------------------------------------------------------------------------------------------- variations
+TOP_LEVEL_TARGETS = tuple(k for k in Scenario.model_fields if k not in ("components", "connections", "record"))
+
+
+@dataclass
+class Override:
+    target: str  # COMPONENT.PARAMETER or a top-level scenario key
+    value: Any
+    key: tuple  # where in the campaign file it was given
+
+    def text(self) -> str:
+        return f"{self.target}={yaml_value(self.value)}"
+
+
+@dataclass
+class Variation:
+    index: int
+    label: str
+    params: dict[str, Any]  # dimension (or "case") -> display value, in file order
+    overrides: list[Override]
+    theory: dict[str, float]
+    key: tuple  # campaign key path for errors about this variation
+    # filled by prepare():
+    search: SearchSpec | None = None
+    resolution: float = 0.0
+    info: dict[str, Any] = field(default_factory=dict)  # lag, hold, receiver steps
+    base: dict[str, Any] = field(default_factory=dict)  # what a worker needs to build the scenario
+
+
+def yaml_value(value: Any) -> str:
+    """A value as YAML text for a --set override (round-trips floats exactly)."""
+    import yaml
+
+    text = yaml.safe_dump(value, default_flow_style=True, width=1 << 30).strip()
+    if text.endswith("\n..."):
+        text = text[:-4].strip()
+    elif text == "...":
+        text = ""
+    return text
+
+
+def display(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, (list, dict)):
+        return json.dumps(value, separators=(",", ":"))
+    return str(value)
+
+
+def is_target(name: str) -> bool:
+    return name in TOP_LEVEL_TARGETS or ("." in name and all(NAME.match(p) for p in name.split(".", 1)))
+
+
+def expand_variations(loaded: LoadedCampaign) -> list[Variation]:
+    spec = loaded.spec
+    err = loaded.error
+    base = [Override(t, v, ("set", t)) for t, v in spec.set_.items()]
+    for o in base:
+        if not is_target(o.target):
+            raise err(o.key, _target_problem(o.target))
+    dims: list[tuple[str, list[tuple[Any, list[Override], dict]]]] = []
+    for name, values in spec.variations.grid.items():
+        key = ("variations", "grid", name)
+        if not values:
+            raise err(key, "a grid dimension needs at least one value")
+        options = []
+        seen = []
+        for i, v in enumerate(values):
+            vkey = key + (i,)
+            if isinstance(v, dict):
+                extra = set(v) - {"value", "set", "theory"}
+                if extra or "set" not in v or "value" not in v:
+                    raise err(vkey, "a grid value given as a mapping needs the keys value (what the report shows) "
+                                    "and set (a mapping of COMPONENT.PARAMETER: value), and optionally theory"
+                              + (f"; unknown: {', '.join(sorted(map(str, extra)))}" if extra else ""))
+                if not isinstance(v["set"], dict) or not v["set"]:
+                    raise err(vkey + ("set",), "expected a non-empty mapping of COMPONENT.PARAMETER: value")
+                theory = v.get("theory") or {}
+                if not isinstance(theory, dict) or not all(_is_number(x) for x in theory.values()):
+                    raise err(vkey + ("theory",), "expected a mapping of name: number")
+                ovs = []
+                for t, x in v["set"].items():
+                    if not is_target(t):
+                        raise err(vkey + ("set", t), _target_problem(t))
+                    ovs.append(Override(t, x, vkey + ("set", t)))
+                shown = v["value"]
+                options.append((shown, ovs, {k: float(x) for k, x in theory.items()}))
+            else:
+                if not is_target(name):
+                    raise err(key, f"{_target_problem(name)}; or keep the name and give each value as a mapping "
+                                   f"{{value: ..., set: {{COMPONENT.PARAMETER: ...}}}}")
+                shown = v
+                options.append((v, [Override(name, v, vkey)], {}))
+            if shown in seen:
+                raise err(vkey, f"value {display(shown)} is given twice")
+            seen.append(shown)
+        dims.append((name, options))
+    cases = spec.variations.cases or [None]
+    names = [c.name for c in spec.variations.cases]
+    for i, c in enumerate(spec.variations.cases):
+        if names.count(c.name) > 1:
+            raise err(("variations", "cases", i, "name"), f"case name {c.name!r} is given twice")
+        for t in c.set_:
+            if not is_target(t):
+                raise err(("variations", "cases", i, "set", t), _target_problem(t))
+    variations: list[Variation] = []
+    for combo in itertools.product(*[opts for _, opts in dims]):
+        for ci, case in enumerate(cases):
+            params: dict[str, Any] = {}
+            overrides = list(base)
+            theory_local: dict[str, float] = {}
+            for (name, _), (shown, ovs, th) in zip(dims, combo):
+                params[name] = shown
+                overrides += ovs
+                theory_local.update(th)
+            key: tuple = ("variations",)
+            if case is not None:
+                params["case"] = case.name
+                overrides += [Override(t, v, ("variations", "cases", ci, "set", t)) for t, v in case.set_.items()]
+                theory_local.update(case.theory)
+                key = ("variations", "cases", ci)
+            theory: dict[str, float] = {}
+            for entry in spec.theory:
+                if all(name in params and params[name] == want for name, want in entry.when.items()):
+                    theory.update(entry.values)
+            theory.update(theory_local)
+            label = ", ".join(f"{k}={display(v)}" for k, v in params.items()) or "base"
+            variations.append(Variation(len(variations), label, params, overrides, theory, key))
+    for i, entry in enumerate(spec.theory):
+        for name in entry.when:
+            if name not in [d for d, _ in dims] + (["case"] if spec.variations.cases else []):
+                raise err(("theory", i, "when", name), f"{name!r} is not a variation dimension"
+                          f"{did_you_mean(name, [d for d, _ in dims])}; dimensions: "
+                          f"{', '.join([d for d, _ in dims] + (['case'] if spec.variations.cases else [])) or 'none'}")
+    return variations
+
+
+def _target_problem(name: str) -> str:
+    return (f"{name!r} is neither COMPONENT.PARAMETER nor a top-level scenario key"
+            f"{did_you_mean(name, TOP_LEVEL_TARGETS)} ({', '.join(TOP_LEVEL_TARGETS)})")
+
+
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+# ---------------------------------------------------------------------------------------------- preparation
+@dataclass
+class PreparedCampaign:
+    loaded: LoadedCampaign
+    scenario_path: Path
+    scenario_text: str
+    criterion: Criterion
+    variations: list[Variation]
+    fmus: dict[str, str]  # component -> GUID (of the first variation)
+    hash: str
+
+    @property
+    def name(self) -> str:
+        return self.loaded.name
+
+    def report_meta(self) -> dict[str, Any]:
+        """What the report shows besides the runs: refreshed in the store at every campaign run."""
+        spec = self.loaded.spec
+        dims = list(spec.variations.grid) + (["case"] if spec.variations.cases else [])
+        return {"name": self.name, "description": spec.description, "thesis": spec.thesis,
+                "campaign_file": str(self.loaded.path), "scenario_file": str(self.scenario_path),
+                "dimensions": dims, "delay": spec.delay.model_dump(mode="json"),
+                "stability": spec.stability.model_dump(mode="json"), "links": [
+                    v for v in (self.variations[0].info.get("links") if self.variations else [])]}
+
+
+def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCampaign:
+    """Expand the variations and check each against its scenario (resolving it, FMUs included), so that a bad
+    campaign fails before the first run: every problem here is a UserError (exit 2)."""
+    from ..system import resolve
+    from .worker import build_scenario
+
+    spec = loaded.spec
+    err = loaded.error
+    scenario_path = Path(spec.scenario).expanduser()
+    if not scenario_path.is_absolute():
+        scenario_path = loaded.path.parent / scenario_path
+    if not scenario_path.is_file():
+        raise err(("scenario",), f"scenario file {scenario_path} does not exist")
+    scenario_path = scenario_path.resolve()
+    text = scenario_path.read_text(encoding="utf-8")
+    raw, lines = _load_yaml(text, str(scenario_path))
+    if not isinstance(raw, dict) or not isinstance(raw.get("connections"), list):
+        raise err(("scenario",), f"{scenario_path} has no connections list, so there is no delay to vary")
+    conns = raw["connections"]
+    links = []
+    for i, link in enumerate(spec.delay.links):
+        key = ("delay", "links", i, "connection")
+        if isinstance(link.connection, int):
+            if not 0 <= link.connection < len(conns):
+                raise err(key, f"connection index {link.connection} is out of range: {scenario_path.name} has "
+                               f"{len(conns)} connections (0 .. {len(conns) - 1})")
+            index = link.connection
+        else:
+            labels = [f"{c.get('from')} -> {c.get('to')}" if isinstance(c, dict) else "" for c in conns]
+            want = " -> ".join(p.strip() for p in link.connection.split("->"))
+            if want not in labels:
+                raise err(key, f"no connection {link.connection!r} in {scenario_path.name}"
+                               f"{did_you_mean(want, labels)}; give 'FROM -> TO' as written there, or its index")
+            index = labels.index(want)
+        if index in [l[0] for l in links]:
+            raise err(key, f"connection {index} is listed twice")
+        links.append((index, link.scale))
+    criterion = Criterion.from_spec(spec.stability)
+    record_vars = criterion.variables()
+    variations = expand_variations(loaded)
+    if not variations:
+        raise err(("variations",), "no variations")
+    fmus: dict[str, str] = {}
+    d = spec.delay
+    for var in variations:
+        texts = [o.text() for o in var.overrides]
+        base = {"scenario_text": text, "scenario_path": str(scenario_path), "overrides": texts,
+                "links": links, "add_connections": copy.deepcopy(spec.add_connections),
+                "record": {"interval": spec.stability.record_interval, "variables": record_vars}}
+        var.base = base
+        # the scenario as this variation runs it (at the low end of the range), resolved against its FMUs
+        try:
+            loaded_s = build_scenario(base, d.range[0], lines=lines)
+        except UserError as exc:
+            raise _variation_error(loaded, var, exc) from None
+        sspec = loaded_s.spec
+        steps = {name: (c.step if c.step is not None else sspec.base_step) for name, c in sspec.components.items()}
+        receivers = []
+        for index, scale in links:
+            target = str(sspec.connections[index].to).split(".")[0]
+            if target not in steps:
+                raise err(("delay", "links"), f"connection {index} goes to unknown component {target!r}")
+            receivers.append((index, scale, steps[target]))
+        resolution = d.resolution if d.resolution is not None else _default_resolution(sspec.base_step, receivers)
+        for index, scale, step in receivers:
+            if _multiple(scale * resolution, step) is None:
+                raise err(("delay", "resolution") if d.resolution is not None else ("delay", "links"),
+                          f"variation {var.label}: the delay of connection {index} (scale {scale:g} x a multiple "
+                          f"of the resolution {resolution:g} s) is not a multiple of its receiver's step "
+                          f"{step:g} s; choose delay.resolution so that scale x resolution is a multiple of the "
+                          f"step")
+        total = sspec.stop_time - sspec.start_time
+        if total < 2 * criterion.window - GRID_TOL:
+            raise err(("stability", "window"), f"variation {var.label}: the run ({total:g} s) is shorter than two "
+                                               f"windows of {criterion.window:g} s; the criterion compares the "
+                                               f"final window with the one before")
+        try:
+            system = resolve(loaded_s, fmu_cache)
+        except UserError as exc:
+            raise _variation_error(loaded, var, exc) from None
+        labels = [f"{c}.{v.name}" for c, v in system.record]
+        try:
+            criterion.columns(labels)
+        except ValueError as exc:
+            raise err(("stability", "signals"), f"variation {var.label}: {exc}") from None
+        if not fmus:
+            fmus = {name: c.model.guid for name, c in system.components.items()}
+        lo = math.ceil(d.range[0] / resolution - GRID_TOL)
+        hi = math.floor(d.range[1] / resolution + GRID_TOL)
+        if hi <= lo:
+            raise err(("delay", "range"), f"the range {d.range} holds fewer than two delays of the grid "
+                                          f"{resolution:g} s")
+        tol = max(1, math.floor(d.tolerance / resolution + GRID_TOL))
+        extra = []
+        for j, x in enumerate(d.extra):
+            units = _multiple(x, resolution)
+            if units is None:
+                raise err(("delay", "extra", j), f"delay {x:g} s is not on the delay grid ({resolution:g} s)")
+            extra.append(units)
+        var.search = SearchSpec(lo, hi, tol, d.points, d.spot_check, tuple(sorted(set(extra))))
+        var.resolution = resolution
+        var.info = loop_info(system, links, resolution)
+    payload = {"format": 1, "scenario_text": text, "fmus": fmus, "criterion": criterion.as_dict(),
+               "variations": [{"overrides": v.base["overrides"], "links": links, "search": list(v.search.key()),
+                               "resolution": v.resolution} for v in variations],
+               "add_connections": spec.add_connections, "record": variations[0].base["record"],
+               "undecided": spec.stability.undecided, "on_error": spec.stability.on_error}
+    digest = hashlib.sha256(json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str).encode())
+    return PreparedCampaign(loaded, scenario_path, text, criterion, variations, fmus, digest.hexdigest())
+
+
+def _variation_error(loaded: LoadedCampaign, var: Variation, exc: UserError) -> UserError:
+    """A scenario problem caused by one variation: cite the campaign key that set it when it can be found."""
+    import re
+
+    message = str(exc)
+    m = re.search(r"record\.variables\[(\d+)\]", message)
+    if m and int(m.group(1)) < len(var.base["record"]["variables"]):
+        name = var.base["record"]["variables"][int(m.group(1))]
+        st = loaded.spec.stability
+        for key, signals in ((("stability", "signals"), st.signals),
+                             (("stability", "deviation", "signals"), st.deviation.signals if st.deviation else [])):
+            for j, sig in enumerate(signals):
+                if name in parse_signal(sig):
+                    return loaded.error(key + (j,), f"signal {sig!r}: {name} cannot be recorded: "
+                                                    f"{message.split(': ', 2)[-1]}")
+    for o in reversed(var.overrides):
+        comp, _, name = o.target.partition(".")
+        if (name and (f"components.{comp}.parameters.{name}" in message or f"components.{comp}.start.{name}" in
+                      message or f"--set {o.text()!r}" in message)) or (not name and f"{o.target}:" in message):
+            return loaded.error(o.key, f"variation {var.label}: {message}")
+    return loaded.error(var.key, f"variation {var.label}: {message}")
+
+
+def _multiple(value: float, unit: float) -> int | None:
+    ratio = value / unit
+    n = round(ratio)
+    return n if abs(ratio - n) <= GRID_TOL * max(1.0, abs(ratio)) else None
+
+
+def _default_resolution(base_step: float, receivers) -> float:
+    for n in range(1, 100001):
+        res = n * base_step
+        if all(_multiple(scale * res, step) is not None for _, scale, step in receivers):
+            return float(f"{res:.12g}")
+    raise UserError("no delay grid puts every scaled link on its receiver's step; set delay.resolution")
+
+
+def loop_info(system, links: list[tuple[int, float]], resolution: float) -> dict[str, Any]:
+    """Latency around the loop the first varied link closes: the master's algorithmic lag on the link and on the
+    fastest way back (fewest seconds of delay + lag), fixed delays on that way back, and the hold."""
+    import heapq
+
+    from ..system import connection_lag
+
+    h = system.base_step
+    varied = {i for i, _ in links}
+    first = links[0][0]
+    elems = [c for c in system.connections if c.index == first]
+    link_lag = max(connection_lag(system, c) for c in elems)
+    src, dst = elems[0].source, elems[0].target
+    # Dijkstra from the link's receiver back to its source over the other connections
+    best = {dst: (0.0, 0, 0.0)}  # component -> (seconds, lag steps, fixed delay s)
+    heap = [(0.0, 0, 0.0, dst)]
+    while heap:
+        total, lag, fixed, comp = heapq.heappop(heap)
+        if best.get(comp, (math.inf,))[0] < total:
+            continue
+        for c in system.connections:
+            if c.source != comp or c.index in varied:
+                continue
+            l = connection_lag(system, c)
+            cand = (total + c.delay + l * h, lag + l, fixed + c.delay)
+            if cand[0] < best.get(c.target, (math.inf,))[0]:
+                best[c.target] = cand
+                heapq.heappush(heap, (cand[0], cand[1], cand[2], c.target))
+    back = best.get(src)
+    steps = {n: c.step for n, c in system.components.items()}
+    hold = max(steps[src], steps[dst]) / 2
+    lag_steps = link_lag + (back[1] if back else 0)
+
+    def label(index: int) -> str:
+        cs = [c for c in system.connections if c.index == index]
+        if len(cs) == 1:
+            return cs[0].label
+        vector = lambda name: name.rsplit("[", 1)[0]  # noqa: E731
+        return f"{cs[0].source}.{vector(cs[0].source_var.name)} -> {cs[0].target}.{vector(cs[0].target_var.name)}"
+
+    return {"links": [{"connection": i, "scale": s, "label": label(i)} for i, s in links],
+            "algorithm": system.algorithm, "base_step_s": h, "resolution_s": resolution,
+            "link_lag_steps": link_lag, "loop_lag_steps": lag_steps, "lag_s": lag_steps * h,
+            "return_path": back is not None, "return_delay_s": back[2] if back else 0.0, "hold_s": hold}

@@ -1,0 +1,191 @@
+"""The campaign store: one SQLite file (WAL journal) in the campaign's results folder.
+
+Every finished run is committed in its own transaction as it arrives, so a campaign killed at any moment (even
+``kill -9``) loses only the runs still executing, and a rerun resumes from what is stored: the search replays
+from the stored verdicts (orchestrator/campaign/search.py), so nothing stored is run again.
+
+Schema (``SCHEMA_VERSION`` 1):
+
+* ``meta(key, value)``: ``campaign_hash`` (sha256 of everything that decides what runs: scenario text, overrides
+  of every variation, delay grid and search, stability criterion, FMU GUIDs), ``name``, ``created_at``,
+  ``schema_version``, ``report`` (JSON: names, dimensions, criterion; refreshed at every run, like labels and
+  theory numbers, which do not change what runs);
+* ``variations(id, label, params, theory, search, resolution_s, info)``: params/theory/search/info JSON;
+* ``runs(variation, delay_units, delay_s, verdict, status, reason, metrics, error, time_reached_s, stop_time_s,
+  steps, wall_time_s, worker, session, finished_at)``, primary key (variation, delay_units);
+* ``sessions(id, started_at, finished_at, executor, workers, runs_done, outcome)``: one row per invocation.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import sqlite3
+from pathlib import Path
+from typing import Any
+
+from ..errors import UserError
+
+STORE_FILE = "campaign.sqlite"
+SCHEMA_VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE variations (id INTEGER PRIMARY KEY, label TEXT NOT NULL, params TEXT NOT NULL, theory TEXT NOT NULL,
+                         search TEXT NOT NULL, resolution_s REAL NOT NULL, info TEXT NOT NULL);
+CREATE TABLE runs (variation INTEGER NOT NULL REFERENCES variations(id), delay_units INTEGER NOT NULL,
+                   delay_s REAL NOT NULL, verdict TEXT NOT NULL, status TEXT NOT NULL, reason TEXT NOT NULL,
+                   metrics TEXT NOT NULL, error TEXT, time_reached_s REAL, stop_time_s REAL, steps INTEGER,
+                   wall_time_s REAL NOT NULL, worker TEXT NOT NULL, session INTEGER, finished_at TEXT NOT NULL,
+                   PRIMARY KEY (variation, delay_units));
+CREATE TABLE sessions (id INTEGER PRIMARY KEY, started_at TEXT NOT NULL, finished_at TEXT, executor TEXT NOT NULL,
+                       workers INTEGER NOT NULL, runs_done INTEGER NOT NULL DEFAULT 0, outcome TEXT);
+"""
+
+
+def _now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
+
+
+def _json(value: Any) -> str:
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), allow_nan=True)
+
+
+class Store:
+    def __init__(self, path: Path, conn: sqlite3.Connection):
+        self.path = path
+        self.conn = conn
+        self.session: int | None = None
+
+    # ------------------------------------------------------------------ opening
+    @staticmethod
+    def _connect(path: Path, readonly: bool = False) -> sqlite3.Connection:
+        if readonly:
+            conn = sqlite3.connect(f"file:{path}?mode=ro", uri=True, isolation_level=None, timeout=30)
+        else:
+            conn = sqlite3.connect(str(path), isolation_level=None, timeout=30)
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=FULL")
+        conn.execute("PRAGMA foreign_keys=ON")
+        return conn
+
+    @classmethod
+    def open(cls, folder: Path, readonly: bool = False) -> "Store":
+        path = Path(folder) / STORE_FILE
+        if not path.is_file():
+            raise UserError(f"{folder} is not a campaign results folder (no {STORE_FILE})")
+        try:
+            return cls(path, cls._connect(path, readonly))
+        except sqlite3.Error as exc:
+            raise UserError(f"{path}: cannot open the campaign store: {exc}") from None
+
+    def initialized(self) -> bool:
+        row = self.conn.execute("SELECT name FROM sqlite_master WHERE type='table' AND name='meta'").fetchone()
+        return row is not None and self.meta("campaign_hash") is not None
+
+    def initialize(self, prepared) -> None:
+        """Tables, meta and variations in one transaction: a store killed while being created has none of them."""
+        c = self.conn
+        c.execute("BEGIN IMMEDIATE")
+        try:
+            for table in ("runs", "variations", "sessions", "meta"):
+                c.execute(f"DROP TABLE IF EXISTS {table}")
+            for stmt in _SCHEMA.strip().split(";"):
+                if stmt.strip():
+                    c.execute(stmt)
+            for key, value in (("campaign_hash", prepared.hash), ("name", prepared.name),
+                               ("created_at", _now()), ("schema_version", str(SCHEMA_VERSION))):
+                c.execute("INSERT INTO meta VALUES (?, ?)", (key, value))
+            for v in prepared.variations:
+                c.execute("INSERT INTO variations VALUES (?, ?, ?, ?, ?, ?, ?)",
+                          (v.index, v.label, _json(v.params), _json(v.theory), _json(list(v.search.key())),
+                           v.resolution, _json(v.info)))
+            self._refresh(prepared)
+            c.execute("COMMIT")
+        except BaseException:
+            c.execute("ROLLBACK")
+            raise
+
+    def refresh(self, prepared) -> None:
+        """Labels, theory numbers and report settings from the current campaign file (they do not change what
+        runs, so editing them does not make it a different campaign)."""
+        self.conn.execute("BEGIN IMMEDIATE")
+        try:
+            self._refresh(prepared)
+            self.conn.execute("COMMIT")
+        except BaseException:
+            self.conn.execute("ROLLBACK")
+            raise
+
+    def _refresh(self, prepared) -> None:
+        c = self.conn
+        c.execute("INSERT OR REPLACE INTO meta VALUES ('report', ?)", (_json(prepared.report_meta()),))
+        for v in prepared.variations:
+            c.execute("UPDATE variations SET label = ?, params = ?, theory = ?, info = ? WHERE id = ?",
+                      (v.label, _json(v.params), _json(v.theory), _json(v.info), v.index))
+
+    # ------------------------------------------------------------------ reading
+    def meta(self, key: str) -> str | None:
+        try:
+            row = self.conn.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+        except sqlite3.OperationalError:
+            return None
+        return row[0] if row else None
+
+    def variations(self) -> list[dict[str, Any]]:
+        out = []
+        for row in self.conn.execute("SELECT id, label, params, theory, search, resolution_s, info FROM variations "
+                                     "ORDER BY id"):
+            out.append({"id": row[0], "label": row[1], "params": json.loads(row[2]), "theory": json.loads(row[3]),
+                        "search": json.loads(row[4]), "resolution_s": row[5], "info": json.loads(row[6])})
+        return out
+
+    def runs(self) -> list[dict[str, Any]]:
+        cols = ("variation", "delay_units", "delay_s", "verdict", "status", "reason", "metrics", "error",
+                "time_reached_s", "stop_time_s", "steps", "wall_time_s", "worker", "session", "finished_at")
+        out = []
+        for row in self.conn.execute(f"SELECT {', '.join(cols)} FROM runs ORDER BY variation, delay_units"):
+            r = dict(zip(cols, row))
+            r["metrics"] = json.loads(r["metrics"])
+            out.append(r)
+        return out
+
+    def count(self) -> int:
+        return self.conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+
+    # ------------------------------------------------------------------ writing
+    def start_session(self, executor: str, workers: int) -> None:
+        cur = self.conn.execute("INSERT INTO sessions (started_at, executor, workers) VALUES (?, ?, ?)",
+                                (_now(), executor, workers))
+        self.session = cur.lastrowid
+
+    def end_session(self, outcome: str) -> None:
+        if self.session is not None:
+            self.conn.execute("UPDATE sessions SET finished_at = ?, outcome = ? WHERE id = ?",
+                              (_now(), outcome, self.session))
+
+    def add(self, result: dict[str, Any]) -> bool:
+        """Commit one finished run (atomically; a run already stored is left as it is). True if it was new."""
+        metrics = dict(result.get("metrics") or {})
+        c = self.conn
+        c.execute("BEGIN IMMEDIATE")
+        try:
+            cur = c.execute(
+                "INSERT OR IGNORE INTO runs VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (result["variation"], result["units"], result["delay_s"], result["verdict"], result["status"],
+                 result.get("reason") or "", _json(metrics), result.get("error"), result.get("time_reached_s"),
+                 result.get("stop_time_s"), result.get("steps"), float(result.get("wall_time_s") or 0.0),
+                 result.get("worker") or "", self.session, _now()))
+            new = cur.rowcount == 1
+            if new and self.session is not None:
+                c.execute("UPDATE sessions SET runs_done = runs_done + 1 WHERE id = ?", (self.session,))
+            c.execute("COMMIT")
+        except BaseException:
+            c.execute("ROLLBACK")
+            raise
+        return new
+
+    def close(self) -> None:
+        try:
+            self.conn.close()
+        except Exception:
+            pass
