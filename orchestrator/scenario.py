@@ -10,7 +10,7 @@ import hashlib
 import json
 import re
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Callable, Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
@@ -105,19 +105,8 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Loade
     path = Path(path)
     if not path.is_file():
         raise UserError(f"scenario file {path} does not exist")
-    text = path.read_text(encoding="utf-8")
-    raw, lines = _load_yaml(text, str(path))
-    if not isinstance(raw, dict):
-        raise ScenarioError(str(path), "", f"expected a mapping of scenario keys at the top level, got "
-                                           f"{type(raw).__name__}")
-    overrides = list(overrides or [])
-    for item in overrides:
-        _apply_override(raw, item, str(path))
-    try:
-        spec = Scenario.model_validate(raw)
-    except ValidationError as exc:
-        raise _format_validation_error(exc, str(path), lines) from None
-    return LoadedScenario(spec, path.resolve(), lines, raw, overrides)
+    raw, lines = _load_yaml(path.read_text(encoding="utf-8"), str(path))
+    return scenario_from_mapping(raw, path, lines, overrides)
 
 
 def scenario_from_mapping(raw: dict, path: str | Path, lines: dict[tuple, int] | None = None,
@@ -137,7 +126,7 @@ def scenario_from_mapping(raw: dict, path: str | Path, lines: dict[tuple, int] |
     try:
         spec = Scenario.model_validate(raw)
     except ValidationError as exc:
-        raise _format_validation_error(exc, str(path), lines) from None
+        raise format_validation_error(exc, str(path), lines, _allowed_keys) from None
     return LoadedScenario(spec, path.resolve(), lines, raw, overrides)
 
 
@@ -219,28 +208,34 @@ def _line_of(lines: dict[tuple, int], key: tuple) -> int | None:
     return lines.get(key)
 
 
-def _format_validation_error(exc: ValidationError, file: str, lines: dict) -> ScenarioError:
+def format_validation_error(exc: ValidationError, file: str, lines: dict,
+                            allowed_keys: Callable[[tuple], list[str]]) -> ScenarioError:
+    """One error naming file:line, key path and what was expected for each problem pydantic found (at most 6);
+    ``allowed_keys(loc)`` lists the keys allowed in the mapping at ``loc`` (for unknown-key suggestions)."""
     messages = []
-    first_key: tuple = ()
+    first: tuple = ()
     for err in exc.errors()[:6]:
-        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p in ("list[float]", "float", "list[str]",
-                                                                              "literal['all']")))
+        # drop pydantic's union-member and validator labels from the location: users see their own keys only
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p in (
+            "int", "str", "float", "bool", "function-after", "function-before"))))
         if not messages:
-            first_key = loc
-        got = err.get("input")
+            first = loc
         kind = err["type"]
         if kind == "extra_forbidden":
-            allowed = _allowed_keys(loc[:-1])
+            allowed = allowed_keys(loc[:-1])
             msg = f"unknown key{did_you_mean(str(loc[-1]), allowed)}; allowed here: {', '.join(sorted(allowed))}"
         elif kind == "missing":
             msg = "required key is missing"
+        elif kind == "value_error":
+            msg = str(err["msg"]).removeprefix("Value error, ")
         else:
-            msg = f"{err['msg']}, got {got!r}"
+            msg = f"{err['msg']}, got {err.get('input')!r}"
         line = _line_of(lines, loc)
-        messages.append(f"{file}:{line}: {_key_text(loc)}: {msg}" if line else f"{file}: {_key_text(loc)}: {msg}")
+        where = f"{file}:{line}" if line else file
+        messages.append(f"{where}: {_key_text(loc)}: {msg}" if loc else f"{where}: {msg}")
     if len(exc.errors()) > 6:
         messages.append(f"... and {len(exc.errors()) - 6} more problems")
-    error = ScenarioError(file, _key_text(first_key), "", _line_of(lines, first_key))
+    error = ScenarioError(file, _key_text(first), "", _line_of(lines, first))
     error.args = ("\n".join(messages),)
     return error
 

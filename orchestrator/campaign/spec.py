@@ -18,7 +18,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..errors import ScenarioError, UserError, did_you_mean
-from ..scenario import NAME, Scenario, _key_text, _line_of, _load_yaml
+from ..scenario import NAME, Scenario, _key_text, _line_of, _load_yaml, format_validation_error
 from .search import SearchSpec
 from .stability import Criterion, parse_signal
 
@@ -173,36 +173,8 @@ def load_campaign(path: str | Path) -> LoadedCampaign:
     try:
         spec = Campaign.model_validate(raw)
     except ValidationError as exc:
-        raise _format_validation_error(exc, str(path), lines) from None
+        raise format_validation_error(exc, str(path), lines, _allowed_keys) from None
     return LoadedCampaign(spec, path.resolve(), raw, lines, str(path))
-
-
-def _format_validation_error(exc: ValidationError, file: str, lines: dict) -> ScenarioError:
-    messages = []
-    first: tuple = ()
-    for err in exc.errors()[:6]:
-        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p in (
-            "int", "str", "float", "bool", "function-after", "function-before"))))
-        if not messages:
-            first = loc
-        kind = err["type"]
-        if kind == "extra_forbidden":
-            allowed = _allowed_keys(loc[:-1])
-            msg = f"unknown key{did_you_mean(str(loc[-1]), allowed)}; allowed here: {', '.join(sorted(allowed))}"
-        elif kind == "missing":
-            msg = "required key is missing"
-        elif kind == "value_error":
-            msg = str(err["msg"]).removeprefix("Value error, ")
-        else:
-            msg = f"{err['msg']}, got {err.get('input')!r}"
-        line = _line_of(lines, loc)
-        where = f"{file}:{line}" if line else file
-        messages.append(f"{where}: {_key_text(loc)}: {msg}" if loc else f"{where}: {msg}")
-    if len(exc.errors()) > 6:
-        messages.append(f"... and {len(exc.errors()) - 6} more problems")
-    error = ScenarioError(file, _key_text(first), "", _line_of(lines, first))
-    error.args = ("\n".join(messages),)
-    return error
 
 
 def _allowed_keys(loc: tuple) -> list[str]:
