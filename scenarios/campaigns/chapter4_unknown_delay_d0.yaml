@@ -8,7 +8,7 @@ name: chapter4-unknown-delay-d0
 thesis: Section 4.5.1, Figures 4.5-4.6, (4.30)-(4.31), (4.38)
 scenario: ../chapter4/section_4_5_1_unknown_delay.yaml
 set:
-  stop_time: 20.0
+  stop_time: 40.0
 delay:
   links: [0, 1]
   range: [0.0, 1.0]
@@ -20,9 +20,9 @@ variations:
 stability:
   signals: ["plant.p - ref.p_d"]
   diverge_above: 2.0
-  window: 5.0
+  window: 10.0                   # s, about half a lap of the circle (22 s) and the height sinusoid (15.7 s)
   bound: 0.1                     # m: tracking the circle within 10 cm over the final window
-  growth: 1.0                    # not growing window over window
+  growth: 1.2                    # a periodic tracking error varies between windows; growth beyond 20 % is not bounded
 theory:
   - {when: {pred.delay_estimate: 0.12}, values: {lmi_4_38_upper: 0.2371}}
   - {when: {pred.delay_estimate: 0.18}, values: {lmi_4_38_upper: 0.2563}}
