@@ -65,7 +65,7 @@ class _Runner:
     __slots__ = ("name", "comp", "inst", "ratio", "h", "in_port", "in_cols", "in_offsets", "uniform_offset",
                  "gather", "in_a", "in_b", "last", "changed", "out_port", "out_slice", "out_cols",
                  "publish_later", "record_port", "c", "set_real", "get_real", "do_step", "in_ptrs", "out_ptrs",
-                 "last_bytes")
+                 "last_bytes", "in_views")
 
     def __init__(self, comp: Component, inst: FmuInstance):
         self.name = comp.name
@@ -185,6 +185,8 @@ class Master:
             r.last_bytes = b""
             r.in_ptrs = ([ctypes.cast(data[i, r.in_a:].ctypes.data, dptr) for i in range(data.shape[0])]
                          if r.gather == 1 else None)
+            # one persistent view per ring row: creating a numpy view each step costs more than reading it
+            r.in_views = [data[i, r.in_a:r.in_b] for i in range(data.shape[0])] if r.gather == 1 else None
             r.out_ptrs = ([ctypes.cast(data[i, r.out_slice.start:].ctypes.data, dptr) for i in range(data.shape[0])]
                           if r.out_slice is not None and not r.publish_later else None)
         # Holding values from one row to the next is needed only for components slower than the base step.
@@ -318,7 +320,7 @@ class Master:
                         port = r.in_port
                         if g == 1:
                             row_in = (k + r.uniform_offset) & mask
-                            vals = data[row_in, r.in_a:r.in_b]
+                            vals = r.in_views[row_in]
                             source = r.in_ptrs[row_in]
                         else:
                             vals = port.values
