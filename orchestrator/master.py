@@ -30,7 +30,7 @@ import numpy as np
 
 from .fmu import FmuCallError, FmuInstance, RealPort
 from .signal_history import SignalHistory
-from .system import Component, System, connection_lag, describe_connection
+from .system import Component, System, describe_connection
 
 
 class Observer(Protocol):
@@ -406,6 +406,3 @@ class Master:
     def channel_label(self, ch: int) -> str:
         comp, var, _ = self.channels[ch]
         return f"{comp}.{var}"
-
-    def algorithm_lags(self) -> dict[str, int]:
-        return {c.label: connection_lag(self.system, c) for c in self.system.connections}

@@ -25,11 +25,5 @@ class SignalHistory:
         for channel, value in explicit.items():
             self.data[1:, channel] = value
 
-    def carry(self, k: int) -> np.ndarray:
-        """Hold every channel from t_k into t_{k+1} (zero-order hold); returns row k+1 to be overwritten."""
-        nxt = self.data[(k + 1) & self.mask]
-        nxt[:] = self.data[k & self.mask]
-        return nxt
-
     def row(self, k: int) -> np.ndarray:
         return self.data[k & self.mask]

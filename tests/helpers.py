@@ -10,3 +10,15 @@ def run_cli(*args: str, cwd: Path | None = None):
 
     return subprocess.run([sys.executable, "-m", "orchestrator.cli", *args], capture_output=True, text=True,
                           cwd=cwd, env=os.environ.copy(), timeout=300)
+
+
+def fmu_in_initialization(path, name, values=None, stop_time=10.0):
+    """(model, instance) of an FMU file, parameters set, in initialization mode (call exit_initialization_mode)."""
+    from orchestrator.fmu import FmuInstance, load_model
+
+    model = load_model(path)
+    inst = FmuInstance(model, name)
+    inst.setup_experiment(0.0, stop_time)
+    inst.set_values(values or {})
+    inst.enter_initialization_mode()
+    return model, inst

@@ -14,6 +14,7 @@ from fmus.models.outer_loop import (
     check_nested_conditions, design_nested_saturation, make_controller, rotation_zoh, rotation_zyx, skew,
     thrust_attitude_body, thrust_attitude_npsi, virtual_control_body, virtual_control_npsi, yaw_rotation)
 from fmus.models.saturation import Saturation, hard_saturation, smooth_saturation
+from tests.helpers import fmu_in_initialization
 
 G, MASS = 9.8, 1.6
 P_D = np.array([0.0, 0.0, -1.2])  # Section 3.4
@@ -418,14 +419,7 @@ def outer_loop_fmu():
 
 
 def _instance(path, name, values):
-    from orchestrator.fmu import FmuInstance, load_model
-
-    model = load_model(path)
-    inst = FmuInstance(model, name)
-    inst.setup_experiment(0.0, 10.0)
-    inst.set_values(values)
-    inst.enter_initialization_mode()
-    return model, inst
+    return fmu_in_initialization(path, name, values)
 
 
 def test_fmu_outputs_bounds_and_state_restore(outer_loop_fmu):

@@ -14,6 +14,7 @@ from fmus.models.predictor import (
     FORMS, KE_4_5_1, KE_TILDE_4_5_1, KE_TILDE_4_5_2, KE_TILDE_4_6, K_4_5_1_PV, K_4_5_1_SUM, K_4_5_2_IMAGE,
     HistoryBuffer, MotionControlPredictor, MotionSample, SynchronizationPredictor, delay_steps, from_coordinates,
     system_matrices, to_coordinates, visual_servoing_matrices)
+from tests.helpers import fmu_in_initialization
 
 G, MASS, H = 9.8, 1.6, 0.01
 ROOT = Path(__file__).resolve().parent.parent
@@ -348,14 +349,7 @@ def predictor_fmu():
 
 
 def _instance(path, values, name="pred"):
-    from orchestrator.fmu import FmuInstance, load_model
-
-    model = load_model(path)
-    inst = FmuInstance(model, name)
-    inst.setup_experiment(0.0, 10.0)
-    inst.set_values(values)
-    inst.enter_initialization_mode()
-    return model, inst
+    return fmu_in_initialization(path, name, values)
 
 
 IN_NAMES = ([f"p_D[{i}]" for i in (1, 2, 3)] + [f"v_D[{i}]" for i in (1, 2, 3)] + ["psi", "psi_dot"]
