@@ -1,35 +1,42 @@
 """Per FMU-step cost of the master against the bare FMI calls, a naive FMPy loop, and libcosim.
 
 Setup (issue 2): one pythonfmu FMU with 12 inputs fed by its own 12 outputs through a one-step delayed
-connection (so the inputs change every step) and all 12 outputs recorded every step. Baselines, measured in
-the same process and run, interleaved, best of several repeats:
+connection (so the inputs change every step) and all 12 outputs recorded every step. Measured in the same
+process and run, interleaved, best of several repeats:
 
-* bare:  set 12 + doStep + get 12 through pre-built ctypes arrays, calling FMPy's loaded C functions directly;
+* bare:  set 12 + doStep + get 12 through pre-built ctypes arrays, calling FMPy's loaded C functions directly
+  (the issue's baseline);
 * naive: FMPy's setReal/getReal with Python lists, and doStep;
 * master: orchestrator.master.Master (delay lines, scheduling, changed-only setting, recording, divergence
-  guard, all included), per macro step;
-* master_loop_without_fmi: the master loop with the FMI calls replaced by no-ops. The values then never
-  change, so the changed-input detection takes its fast path (one bytes comparison): a lower bound of the
-  master's own cost, not all of it;
+  guard, all included), per macro step, with the compiled step kernel (orchestrator/_fmi_step.c) that makes
+  the three FMI calls from C: it is cheaper than the bare ctypes loop, because ctypes' own argument
+  conversion costs more than all of the master's bookkeeping;
+* master_python_kernel: the same master with the kernel's Python implementation (QCS_STEP_KERNEL=python),
+  what an installation without a C compiler gets;
+* kernel_alone: the compiled kernel called in a bare Python loop, no master: the floor, so that
+  master / kernel_alone is the master's own cost;
 * libcosim: the same FMU and self-connection under libcosim (C++), for comparison.
 
-Run: python benchmarks/bench_master.py [--steps 20000] [--repeats 5] [--json out.json]
+Run: python benchmarks/bench_master.py [--steps 2000] [--repeats 40] [--json out.json]
 """
 from __future__ import annotations
 
 import argparse
 import ctypes
+import os
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from benchmarks.report import emit  # noqa: E402
 from orchestrator.build import build_fmu  # noqa: E402
-from orchestrator.fmu import FmuInstance, load_model  # noqa: E402
+from orchestrator.fmu import FmuInstance, RealPort, StepKernel, _fmi_step, load_model  # noqa: E402
 
 N = 12
 H = 0.001
@@ -94,46 +101,46 @@ def bench_naive(model, steps: int) -> float:
     return dt / steps
 
 
-def bench_master(scenario: Path, steps: int, stub_fmi: bool = False) -> tuple[float, dict]:
-    """Per-step cost of the master loop; with stub_fmi the three FMI calls are no-op Python functions, which
-    isolates the master's own bookkeeping (the stubs' call cost, about 0.2 us, is included)."""
+def bench_kernel_alone(model, steps: int) -> float:
+    inst, vr_in, vr_out = _initialized(model, "kernel")
+    rows = [np.zeros(N) for _ in range(2)]
+    kernel = StepKernel(inst, RealPort(vr_in), rows, RealPort(vr_out), rows, H, np.zeros(N), np.zeros(N, bool),
+                        implementation="c")
+    call, state = kernel.call, kernel.state
+    t0 = time.perf_counter()
+    for k in range(steps):
+        if call(state, k & 1, (k + 1) & 1, k * H):
+            raise RuntimeError(inst.log)
+    dt = time.perf_counter() - t0
+    inst.close()
+    return dt / steps
+
+
+def bench_master(scenario: Path, steps: int, implementation: str = "c") -> float:
+    """Per-step cost of the master's stepping loop (instantiation and initialization are per run: not timed)."""
     from orchestrator.master import Master
     from orchestrator.observers import DivergenceGuard, Recorder
     from orchestrator.scenario import load_scenario
     from orchestrator.system import resolve
 
-    system = resolve(load_scenario(scenario))
-    labels = [f"{c}.{v.name}" for c, v in system.record]
-    recorder = Recorder(system.record_every, system.n_steps, labels)
-    master = Master(system, [DivergenceGuard(None, recorder)], recorder)
-    # time the stepping loop only (instantiation and initialization are per run, not per step)
-    master._instantiate()
-    master._initialize()
-    master.record_now(0)
-    if stub_fmi:
-        for r in master.runners:
-            r.set_real = r.get_real = r.do_step = _no_op
-    for obs in master.observers:
-        obs.start(master)
-    t0 = time.perf_counter()
-    k = 0
-    n = system.n_steps
-    while k < n:
-        stop = min([n] + [s for s in (o.next_step(k) for o in master.observers) if s is not None])
-        master._advance(k, stop)
-        k = stop
-        master.k = k
-        for o in master.observers:
-            o.observe(master, k)
-    dt = time.perf_counter() - t0
-    counts = {"recorded_rows": recorder.count}
+    os.environ["QCS_STEP_KERNEL"] = implementation
+    try:
+        system = resolve(load_scenario(scenario))
+        labels = [f"{c}.{v.name}" for c, v in system.record]
+        recorder = Recorder(system.record_every, system.n_steps, labels)
+        master = Master(system, [DivergenceGuard(None, recorder)], recorder)
+        master.start()
+        assert master.runners[0].kernel.implementation == implementation
+        t0 = time.perf_counter()
+        master.advance_to(system.n_steps)
+        dt = time.perf_counter() - t0
+    finally:
+        del os.environ["QCS_STEP_KERNEL"]
+    # y = u + 1 fed back one step late: the outputs count the steps, so a wrong loop cannot go unnoticed
+    assert recorder.count == steps + 1 and np.all(recorder.rows[-1, 1:] == recorder.rows[-2, 1:] + 1)
     for inst in master.instances.values():
         inst.close()
-    return dt / steps, counts
-
-
-def _no_op(*args) -> int:
-    return 0
+    return dt / steps
 
 
 def bench_libcosim(fmu: Path, steps: int) -> float | None:
@@ -160,8 +167,8 @@ def bench_libcosim(fmu: Path, steps: int) -> float | None:
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--steps", type=int, default=5000)
-    p.add_argument("--repeats", type=int, default=20)
+    p.add_argument("--steps", type=int, default=2000)
+    p.add_argument("--repeats", type=int, default=40)
     p.add_argument("--json", type=Path)
     args = p.parse_args()
     fmu = build_fmu(HERE / "fmu_sources" / "bench_echo_fmu.py").path
@@ -169,14 +176,17 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         scenario = Path(tmp) / "bench.yaml"
         scenario.write_text(scenario_text(fmu, args.steps * H))
-        results: dict[str, list[float]] = {"bare": [], "naive": [], "master": [], "master_loop_without_fmi": [],
-                                           "libcosim": []}
+        names = ["bare", "naive", "master", "master_python_kernel", "kernel_alone", "libcosim"]
+        results: dict[str, list[float]] = {k: [] for k in names}
+        compiled = _fmi_step is not None
         bench_bare(model, 1000)  # warm-up: first instantiation in a process is slow
         for _ in range(args.repeats):
             results["bare"].append(bench_bare(model, args.steps))
             results["naive"].append(bench_naive(model, args.steps))
-            results["master"].append(bench_master(scenario, args.steps)[0])
-            results["master_loop_without_fmi"].append(bench_master(scenario, args.steps, stub_fmi=True)[0])
+            if compiled:
+                results["master"].append(bench_master(scenario, args.steps, "c"))
+                results["kernel_alone"].append(bench_kernel_alone(model, args.steps))
+            results["master_python_kernel"].append(bench_master(scenario, args.steps, "python"))
             if len(results["libcosim"]) < 3:  # about 10x slower; three repeats are plenty
                 lc = bench_libcosim(fmu, args.steps)
                 if lc is not None:
@@ -184,12 +194,15 @@ def main() -> int:
     # This machine's timings drift by +-30 % between runs (shared cores): the minimum over many short,
     # interleaved repeats is the stable estimate of each loop's own cost; the median is reported too.
     best = {k: min(v) for k, v in results.items() if v}
-    report = {"steps": args.steps, "repeats": args.repeats,
+    report = {"steps": args.steps, "repeats": args.repeats, "compiled_step_kernel": compiled,
               "us_per_fmu_step": {k: round(v * 1e6, 2) for k, v in best.items()},
               "us_per_fmu_step_median": {k: round(sorted(v)[len(v) // 2] * 1e6, 2) for k, v in results.items() if v},
-              "master_over_bare": round(best["master"] / best["bare"], 3),
               "naive_over_bare": round(best["naive"] / best["bare"], 3),
+              "master_python_kernel_over_bare": round(best["master_python_kernel"] / best["bare"], 3),
               "target_master_over_bare": 1.15}
+    if compiled:
+        report["master_over_bare"] = round(best["master"] / best["bare"], 3)
+        report["master_over_kernel_alone"] = round(best["master"] / best["kernel_alone"], 3)
     if "libcosim" in best:
         report["libcosim_over_bare"] = round(best["libcosim"] / best["bare"], 3)
     return emit(report, args.json)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import atexit
 import ctypes
+import os
 import re
 import shutil
 import tempfile
@@ -20,6 +21,11 @@ from typing import Any
 import numpy as np
 
 from .errors import UserError
+
+try:
+    from . import _fmi_step  # the compiled step kernel (orchestrator/_fmi_step.c)
+except ImportError:  # installed without a C compiler: StepKernel runs its Python implementation instead
+    _fmi_step = None
 
 _INDEXED = re.compile(r"^(?P<base>.+)\[(?P<index>\d+(?:,\d+)*)\]$")
 
@@ -265,13 +271,9 @@ class FmuInstance:
         return list(self._slave.getReal([self.model.variables[n].vr for n in names]))
 
     # -------------------------------------------------------------- hot path
-    def raw_calls(self):
-        """(component, fmi2SetReal, fmi2GetReal, fmi2DoStep): the C functions for a caller's own hot loop,
-        which must check each returned status and call ``fail`` when it is above warning."""
-        return self._component, self._set_real, self._get_real, self._do_step
-
-    def fail(self, function: str, status: int) -> None:
-        self._check(function, status)
+    def fail(self, code: int) -> None:
+        """Raise FmuCallError for a nonzero StepKernel code."""
+        self._check(StepKernel.CALLS[code >> 4], code & 15)
 
     def read(self, port: RealPort) -> np.ndarray:
         """fmi2GetReal into the port's buffer; returns the numpy view (valid until the next read)."""
@@ -319,3 +321,128 @@ class FmuInstance:
             self._slave.freeInstance()
         except Exception:
             pass
+
+
+# ---------------------------------------------------------------------------------------------- step kernel
+def step_kernel_implementation() -> str:
+    """"c" when the compiled kernel is installed (the default), else "python"; QCS_STEP_KERNEL=python forces
+    the Python one (the tests run both and compare their results bit for bit)."""
+    if os.environ.get("QCS_STEP_KERNEL", "").lower() == "python" or _fmi_step is None:
+        return "python"
+    return "c"
+
+
+#: Marks an input the master has never set, so its first value is always set: a signalling NaN with a payload
+#: that no arithmetic produces (every NaN an operation returns is quiet), kept as bits, never as a float.
+NEVER_SET_BITS = np.uint64(0x7FF4_0000_DEAD_BEEF)
+
+
+class _StepState(ctypes.Structure):
+    """The C kernel's StepState (orchestrator/_fmi_step.c), field for field."""
+
+    _fields_ = [("set_real", ctypes.c_void_p), ("get_real", ctypes.c_void_p), ("do_step", ctypes.c_void_p),
+                ("component", ctypes.c_void_p), ("h", ctypes.c_double),
+                ("n_in", ctypes.c_size_t), ("in_vrs", ctypes.c_void_p), ("n_in_rows", ctypes.c_size_t),
+                ("in_rows", ctypes.c_void_p), ("last", ctypes.c_void_p), ("changed_vrs", ctypes.c_void_p),
+                ("changed_values", ctypes.c_void_p), ("n_out", ctypes.c_size_t), ("out_vrs", ctypes.c_void_p),
+                ("n_out_rows", ctypes.c_size_t), ("out_rows", ctypes.c_void_p)]
+
+
+class StepKernel:
+    """One co-simulation step of one instance: set the inputs whose bits changed since they were last set,
+    fmi2DoStep(t, h), get the outputs. The master's inner loop is a call of this per component step.
+
+    The inputs are read from, and the outputs written to, one of a fixed list of buffers (the rows of the
+    master's history), chosen by index at each call, so no array is built per step. Call it as
+    ``code = kernel.call(kernel.state, in_row, out_row, t)``; a nonzero code goes to ``FmuInstance.fail``.
+    ``call`` is the compiled kernel when installed: for a pythonfmu FMU it makes the three FMI calls cheaper
+    than ctypes can (no argument conversion), and it is the Python function ``_python_step`` otherwise.
+
+    "Changed" means the bits differ: -0.0 after 0.0 is set (atan2 tells them apart), a NaN repeated is not.
+    """
+
+    CALLS = {1: "fmi2SetReal", 2: "fmi2DoStep", 3: "fmi2GetReal"}
+
+    def __init__(self, inst: FmuInstance, in_port: RealPort, in_rows: list[np.ndarray], out_port: RealPort,
+                 out_rows: list[np.ndarray], h: float, given: np.ndarray, known: np.ndarray,
+                 implementation: str | None = None):
+        """``given``/``known``: the input values the FMU already has (set during initialization) and which of
+        them it has; the others are set at the first step whatever their value."""
+        for rows, n in ((in_rows, in_port.n), (out_rows, out_port.n)):
+            for a in rows:
+                if a.dtype != np.float64 or a.shape != (n,) or not a.flags.c_contiguous:
+                    raise ValueError(f"step kernel buffers must be contiguous float64 of length {n}")
+        self.implementation = implementation or step_kernel_implementation()
+        self.inst = inst
+        self.n_in, self.n_out = in_port.n, out_port.n
+        self._in_rows, self._out_rows = in_rows, out_rows  # the kernel holds their addresses
+        last = np.empty(in_port.n, dtype=np.uint64)
+        last[:] = NEVER_SET_BITS
+        last[known] = np.asarray(given, dtype=np.float64)[known].view(np.uint64)
+        self.c = inst._component
+        if self.implementation == "c":
+            self._keep = (in_port, out_port)
+            self._last = last.view(np.float64)  # written by the kernel, only ever copied as bits
+            self._changed_vrs = (ctypes.c_uint * max(in_port.n, 1))()
+            self._changed_values = (ctypes.c_double * max(in_port.n, 1))()
+            self._in_addrs = (ctypes.c_void_p * max(len(in_rows), 1))(*[a.ctypes.data for a in in_rows])
+            self._out_addrs = (ctypes.c_void_p * max(len(out_rows), 1))(*[a.ctypes.data for a in out_rows])
+            vp = ctypes.c_void_p
+            self._struct = _StepState(
+                ctypes.cast(inst._set_real, vp), ctypes.cast(inst._get_real, vp), ctypes.cast(inst._do_step, vp),
+                self.c, h, in_port.n, ctypes.cast(in_port.vr_array, vp), len(in_rows),
+                ctypes.cast(self._in_addrs, vp), self._last.ctypes.data, ctypes.cast(self._changed_vrs, vp),
+                ctypes.cast(self._changed_values, vp), out_port.n, ctypes.cast(out_port.vr_array, vp), len(out_rows), ctypes.cast(self._out_addrs, vp))
+            if ctypes.sizeof(_StepState) != _fmi_step.state_size():
+                raise RuntimeError("orchestrator._fmi_step was built from another StepState layout; reinstall")
+            self.state = ctypes.addressof(self._struct)
+            self.call = _fmi_step.step
+        else:
+            dptr = ctypes.POINTER(ctypes.c_double)
+            self.set_real, self.get_real, self.do_step, self.h = inst._set_real, inst._get_real, inst._do_step, h
+            self.in_vrs, self.in_vr_values, self.out_vrs = in_port.vr_array, in_port.vrs, out_port.vr_array
+            self.in_values = in_rows
+            self.in_bits = [a.view(np.uint64) for a in in_rows]
+            self.in_ptrs = [ctypes.cast(a.ctypes.data, dptr) for a in in_rows]
+            self.out_ptrs = [ctypes.cast(a.ctypes.data, dptr) for a in out_rows]
+            self.last = last
+            self.last_bytes = last.tobytes()
+            self.changed = np.zeros(in_port.n, dtype=bool)
+            self.all_changed = np.ones(in_port.n, dtype=bool).tobytes()
+            self.state = self
+            self.call = _python_step
+
+    def last_given(self) -> np.ndarray:
+        """The input values last given to the FMU (a copy; never-set inputs show as NaN)."""
+        bits = (self._last.view(np.uint64) if self.implementation == "c" else self.last).copy()
+        out = bits.view(np.float64).copy()
+        out[bits == NEVER_SET_BITS] = np.nan
+        return out
+
+
+def _python_step(s: StepKernel, in_row: int, out_row: int, t: float) -> int:
+    """StepKernel.call without the compiled kernel, with the same semantics and return codes."""
+    if s.n_in:
+        bits = s.in_bits[in_row]
+        current = bits.tobytes()
+        if current != s.last_bytes:  # something changed: set exactly what changed
+            if np.not_equal(bits, s.last, s.changed).tobytes() == s.all_changed:
+                status = s.set_real(s.c, s.in_vrs, s.n_in, s.in_ptrs[in_row])
+            else:
+                index = np.flatnonzero(s.changed)
+                vrs = np.ascontiguousarray(s.in_vr_values[index])
+                vals = np.ascontiguousarray(s.in_values[in_row][index])
+                status = s.set_real(s.c, vrs.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)), len(index),
+                                    vals.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+            if status > 1:
+                return 16 | status
+            s.last[:] = bits
+            s.last_bytes = current
+    status = s.do_step(s.c, t, s.h, 1)
+    if status > 1:
+        return 32 | status
+    if s.n_out:
+        status = s.get_real(s.c, s.out_vrs, s.n_out, s.out_ptrs[out_row])
+        if status > 1:
+            return 48 | status
+    return 0

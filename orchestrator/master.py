@@ -15,20 +15,20 @@ Semantics (README.md, "How the master steps", says the same for users):
 * Gauss-Seidel therefore reproduces the sampled-data interconnection exactly: its algorithmic lag is zero on
   every connection, and the only latency is the configured delay plus the hold.
 
-The loop is written for speed: per component step it does one fancy-index gather, one comparison (inputs
-whose value did not change are not set again), the FMI calls through pre-built ctypes arrays, and one slice
-write. Observers are called only at the steps they ask for.
+The loop is written for speed. Per component step it makes one call of the instance's StepKernel (in C when
+compiled: set the inputs whose bits changed, fmi2DoStep, get the outputs, reading and writing the history rows
+directly where the columns are contiguous); the recorded channels are copied out of the history in one block
+per run of steps. Observers are called only at the steps they ask for.
 """
 from __future__ import annotations
 
-import ctypes
 import time
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 
-from .fmu import FmuCallError, FmuInstance, RealPort
+from .fmu import FmuCallError, FmuInstance, RealPort, StepKernel, step_kernel_implementation
 from .signal_history import SignalHistory
 from .system import Component, System, describe_connection
 
@@ -60,22 +60,19 @@ class Outcome:
 
 
 class _Runner:
-    """Everything the loop needs to step one component, resolved once (FMI calls prebound)."""
+    """Everything the loop needs to step one component, resolved once."""
 
-    __slots__ = ("name", "comp", "inst", "ratio", "h", "in_port", "in_cols", "in_offsets", "uniform_offset",
-                 "gather", "in_a", "in_b", "last", "changed", "out_port", "out_slice", "out_cols",
-                 "publish_later", "record_port", "c", "set_real", "get_real", "do_step", "in_ptrs", "out_ptrs",
-                 "last_bytes", "in_views")
+    __slots__ = ("name", "comp", "inst", "ratio", "in_port", "in_cols", "in_offsets", "uniform_offset",
+                 "gather", "in_a", "in_b", "known", "out_port", "out_slice", "out_cols", "out_direct",
+                 "publish_later", "record_port", "kernel", "call", "state")
 
     def __init__(self, comp: Component, inst: FmuInstance):
         self.name = comp.name
         self.comp = comp
         self.inst = inst
         self.ratio = comp.step_ratio
-        self.h = comp.step
         self.publish_later = bool(comp.step_ratio > 1 and not comp.feedthrough_inputs)
         self.record_port = None
-        self.c, self.set_real, self.get_real, self.do_step = inst.raw_calls()
 
 
 class Master:
@@ -88,6 +85,8 @@ class Master:
         self.instances: dict[str, FmuInstance] = {}
         self.outcome = Outcome()
         self.k = 0
+        #: "c" or "python": which StepKernel implementation steps the FMUs (the results are the same bits)
+        self.step_kernel = step_kernel_implementation()
         self._plan()
 
     # ------------------------------------------------------------------ planning
@@ -138,6 +137,8 @@ class Master:
         self._per_comp = per_comp
         lookback = max([1 - off for ins in self.inputs.values() for _, off, _ in ins] + [1])
         self.history = SignalHistory(len(self.channels), lookback)
+        #: _advance never runs more steps than the ring holds, so recorded rows are still there at its end
+        self.chunk = self.history.size - 1
 
     def lags(self) -> list[dict[str, Any]]:
         return [describe_connection(self.system, c) for c in self.system.connections]
@@ -164,8 +165,7 @@ class Master:
                 r.gather, r.in_a, r.in_b = 1, cols[0], cols[0] + len(cols)
             else:
                 r.gather = 2 if r.uniform_offset is not None else 3
-            r.last = np.full(len(ins), np.nan)
-            r.changed = np.zeros(len(ins), dtype=bool)
+            r.known = np.zeros(len(ins), dtype=bool)  # inputs given a value during initialization
             chans = self._per_comp[name]
             r.out_port = RealPort([comp.model.variables[self.channels[ch][1]].vr for ch in chans])
             r.out_cols = np.array(chans, dtype=np.intp)
@@ -177,18 +177,10 @@ class Master:
             self.runners.append(r)
         self._runner_of = {r.name: r for r in self.runners}
         self._pending: dict[int, list] = {}
-        # FMI reads and writes go straight between the FMU and the rows of the history where the columns are
-        # contiguous: one pointer per ring row, computed once (the history array is never reallocated).
-        data = self.history.data
-        dptr = ctypes.POINTER(ctypes.c_double)
         for r in self.runners:
-            r.last_bytes = b""
-            r.in_ptrs = ([ctypes.cast(data[i, r.in_a:].ctypes.data, dptr) for i in range(data.shape[0])]
-                         if r.gather == 1 else None)
-            # one persistent view per ring row: creating a numpy view each step costs more than reading it
-            r.in_views = [data[i, r.in_a:r.in_b] for i in range(data.shape[0])] if r.gather == 1 else None
-            r.out_ptrs = ([ctypes.cast(data[i, r.out_slice.start:].ctypes.data, dptr) for i in range(data.shape[0])]
-                          if r.out_slice is not None and not r.publish_later else None)
+            # FMI reads and writes go straight between the FMU and the history where the columns are
+            # contiguous (the history array is never reallocated); other components use their port buffers.
+            r.out_direct = r.out_slice is not None and not r.publish_later
         # Holding values from one row to the next is needed only for components slower than the base step.
         self._carry = any(r.ratio > 1 and r.out_port.n for r in self.runners)
         self._plan_recording()
@@ -214,43 +206,33 @@ class Master:
                 else:
                     continue  # source not initialized yet: the input keeps its start value until the first step
                 r.in_port.values[j] = value
-                r.last[j] = value
-            if len(ins):
-                known = ~np.isnan(r.last)
-                if known.all():
+                r.known[j] = True
+            if r.known.all():
+                if len(ins):
                     inst.write(r.in_port)
-                elif known.any():
-                    inst.write_subset(r.in_port, np.flatnonzero(known))
+            elif r.known.any():
+                inst.write_subset(r.in_port, np.flatnonzero(r.known))
             inst.exit_initialization_mode()
             if r.out_port.n:
                 row0[r.out_cols] = inst.read(r.out_port)
             done.add(r.name)
         self.history.fill_before_start(row0, self.explicit_initial)
+        data = self.history.data
+        ring = range(data.shape[0])
+        for r in self.runners:
+            in_rows = [data[i, r.in_a:r.in_b] for i in ring] if r.gather == 1 else [r.in_port.values]
+            out_rows = [data[i, r.out_slice] for i in ring] if r.out_direct else [r.out_port.values]
+            r.kernel = StepKernel(r.inst, r.in_port, in_rows, r.out_port, out_rows, r.comp.step,
+                                  r.in_port.values.copy(), r.known, self.step_kernel)
+            r.call, r.state = r.kernel.call, r.kernel.state
 
     # ------------------------------------------------------------------ run
     def run(self) -> Outcome:
         out = self.outcome
         wall0 = time.perf_counter()
-        t_current = self.system.start_time
         try:
-            self._instantiate()
-            self._initialize()
-            if self.recorder is not None:
-                self.recorder.count = 0
-                self.record_now(0)
-            for obs in self.observers:
-                obs.start(self)
-            self._notify(0)
-            n = self.system.n_steps
-            k = 0
-            while k < n:
-                stop = min([n] + [s for s in (o.next_step(k) for o in self.observers) if s is not None])
-                stop = max(stop, k + 1)
-                self._advance(k, stop)
-                k = stop
-                self.k = k
-                t_current = self.time(k)
-                self._notify(k)
+            self.start()
+            self.advance_to(self.system.n_steps)
             out.status = "completed"
         except FmuCallError as exc:
             out.status, out.reason, out.component = "failed", str(exc), exc.instance
@@ -266,7 +248,7 @@ class Master:
             out.steps = self.k
             out.wall_time = time.perf_counter() - wall0
             if out.time is None:
-                out.time = t_current if out.status != "completed" else self.time(self.system.n_steps)
+                out.time = self.time(self.k if out.status != "completed" else self.system.n_steps)
             for obs in self.observers:
                 try:
                     obs.finish(self, out)
@@ -276,6 +258,31 @@ class Master:
                 inst.close()
         return out
 
+    def start(self) -> None:
+        """Instantiate and initialize every FMU, record the initial state and show it to the observers."""
+        self._instantiate()
+        self._initialize()
+        rec = self.recorder
+        if rec is not None:
+            # the time of every row to come, computed as the loop would: t0 + k h with k an integer
+            rec.data[:, 0] = self.system.start_time + (np.arange(len(rec.data)) * rec.every) * self.system.base_step
+            rec.count = 0
+            self.record_now(0)
+        for obs in self.observers:
+            obs.start(self)
+        self._notify(0)
+
+    def advance_to(self, n: int) -> None:
+        """Step from the current macro step to n, stopping where an observer asks (and at least every
+        ``chunk`` steps, so that the recording can be copied out of the history before it is overwritten)."""
+        k = self.k
+        while k < n:
+            stop = min([n, k + self.chunk] + [s for s in (o.next_step(k) for o in self.observers) if s is not None])
+            stop = max(stop, k + 1)
+            self._advance(k, stop)
+            k = self.k
+            self._notify(k)
+
     def time(self, k: int) -> float:
         return self.system.start_time + k * self.system.base_step
 
@@ -284,8 +291,9 @@ class Master:
             obs.observe(self, k)
 
     def _advance(self, k0: int, k1: int) -> None:
-        """Macro steps k0 .. k1-1. The hot loop of the whole tool: every lookup is local, and reads and writes
-        go straight between FMU and history where the columns allow it."""
+        """Macro steps k0 .. k1-1 (k1 - k0 <= chunk). The hot loop of the whole tool: every lookup is local, reads
+        and writes go straight between FMU and history where the columns allow it, and the recorded channels
+        are copied out of the history in one block at the end."""
         data = self.history.data
         mask = self.history.mask
         runners = self.runners
@@ -293,15 +301,11 @@ class Master:
         h = self.system.base_step
         pending = self._pending
         carry = self._carry
-        not_equal, count_nonzero = np.not_equal, np.count_nonzero
         rec = self.recorder
-        if rec is not None:
-            rec_every, rec_data, rec_cols, rec_pos, rec_only = (rec.every, rec.data, self._rec_cols, self._rec_pos,
-                                                                self._rec_only)
-            rec_slices = self._rec_slices
+        reads = self._rec_only if rec is not None else ()  # recorded variables that are read from an FMU
+        if reads:
+            rec_every, rec_data, rec_row = rec.every, rec.data, rec.count
             rec_next = (k0 // rec_every + 1) * rec_every
-        else:
-            rec_next = -1
         k = k0
         try:
             for k in range(k0, k1):
@@ -316,62 +320,60 @@ class Master:
                     if r.ratio != 1 and k % r.ratio:
                         continue
                     g = r.gather
-                    if g:
-                        port = r.in_port
-                        if g == 1:
-                            row_in = (k + r.uniform_offset) & mask
-                            vals = r.in_views[row_in]
-                            source = r.in_ptrs[row_in]
-                        else:
-                            vals = port.values
-                            source = port.buffer
-                            if g == 2:
-                                data[(k + r.uniform_offset) & mask].take(r.in_cols, out=vals)
-                            else:
-                                vals[:] = data[(k + r.in_offsets) & mask, r.in_cols]
-                        current = vals.tobytes()
-                        if current != r.last_bytes:  # something changed: set exactly what changed
-                            if count_nonzero(not_equal(vals, r.last, out=r.changed)) == port.n:
-                                status = r.set_real(r.c, port.vr_array, port.n, source)
-                                if status > 1:
-                                    r.inst.fail("fmi2SetReal", status)
-                            else:
-                                port.values[:] = vals
-                                r.inst.write_subset(port, np.flatnonzero(r.changed))
-                            r.last[:] = vals
-                            r.last_bytes = current
-                    status = r.do_step(r.c, t, r.h, 1)
-                    if status > 1:
-                        r.inst.fail("fmi2DoStep", status)
-                    port = r.out_port
-                    if port.n:
-                        if r.out_ptrs is not None:
-                            status = r.get_real(r.c, port.vr_array, port.n, r.out_ptrs[row_next])
-                            if status > 1:
-                                r.inst.fail("fmi2GetReal", status)
-                            continue
-                        status = r.get_real(r.c, port.vr_array, port.n, port.buffer)
-                        if status > 1:
-                            r.inst.fail("fmi2GetReal", status)
-                        if r.publish_later:
-                            pending.setdefault(k + r.ratio, []).append((r.out_cols, port.values.copy()))
-                        else:
-                            data[row_next, r.out_cols] = port.values
-                if k + 1 == rec_next:
-                    row = rec_data[rec.count]
-                    row[0] = t0 + (k + 1) * h
-                    if rec_slices is not None:
-                        row[rec_slices[0]] = data[row_next, rec_slices[1]]
+                    if g == 1:  # the kernel reads the history row itself
+                        row_in = (k + r.uniform_offset) & mask
                     else:
-                        row[rec_pos] = data[row_next, rec_cols]
-                    for r, positions in rec_only:
+                        row_in = 0
+                        if g == 2:
+                            data[(k + r.uniform_offset) & mask].take(r.in_cols, out=r.in_port.values)
+                        elif g == 3:
+                            r.in_port.values[:] = data[(k + r.in_offsets) & mask, r.in_cols]
+                    if r.out_direct:  # ... and writes the next row
+                        if code := r.call(r.state, row_in, row_next, t):
+                            r.inst.fail(code)
+                        continue
+                    if code := r.call(r.state, row_in, 0, t):
+                        r.inst.fail(code)
+                    if r.out_port.n:
+                        if r.publish_later:
+                            pending.setdefault(k + r.ratio, []).append((r.out_cols, r.out_port.values.copy()))
+                        else:
+                            data[row_next, r.out_cols] = r.out_port.values
+                if reads and k + 1 == rec_next:
+                    row = rec_data[rec_row]
+                    for r, positions in reads:
                         row[positions] = r.inst.read(r.record_port)
-                    rec.count += 1
+                    rec_row += 1
                     rec_next += rec_every
         except BaseException:
             self.k = k  # the failing macro step: its start time is when the run ended
+            self._record_rows(k0, k)  # the rows of the steps that completed
             raise
+        self._record_rows(k0, k1)
         self.k = k1
+
+    def _record_rows(self, k_from: int, k_to: int) -> None:
+        """Copy the recorded channels of the steps after k_from up to k_to (still in the ring) to the recording;
+        the time column was filled at the start."""
+        rec = self.recorder
+        if rec is None:
+            return
+        every = rec.every
+        first = (k_from // every + 1) * every
+        if first > k_to:
+            return
+        m = (k_to - first) // every + 1
+        block = rec.data[rec.count: rec.count + m]
+        data, size = self.history.data, self.history.size
+        a = first & self.history.mask
+        if not len(self._rec_cols):
+            pass  # everything recorded is read from the FMUs, in the loop
+        elif self._rec_slices is not None and a + (m - 1) * every < size:  # the rows do not wrap: a strided slice
+            block[:, self._rec_slices[0]] = data[a: a + (m - 1) * every + 1: every, self._rec_slices[1]]
+        else:
+            rows = np.arange(first, k_to + 1, every) & self.history.mask
+            block[:, self._rec_pos] = data[rows[:, None], self._rec_cols]
+        rec.count += m
 
     def _plan_recording(self) -> None:
         rec_cols, rec_pos = [], []

@@ -56,6 +56,7 @@ def summarize(system: System, master: Master, outcome: Outcome) -> dict:
         "outcome": {"status": outcome.status, "reason": outcome.reason, "component": outcome.component,
                     "time_s": outcome.time, "fmu_log": outcome.fmu_log[-50:]},
         "algorithm": system.algorithm,
+        "step_kernel": master.step_kernel,
         "execution_order": system.order,
         "base_step_s": system.base_step,
         "start_time_s": system.start_time,

@@ -10,9 +10,14 @@ from __future__ import annotations
 import numpy as np
 
 
+#: The ring holds at least this many rows, so the master can step this many base steps before it copies the
+#: recorded rows out in one block (a per-step copy would cost as much as a twelfth of a pythonfmu step).
+MIN_ROWS = 64
+
+
 class SignalHistory:
     def __init__(self, n_channels: int, max_lookback: int):
-        size = 1
+        size = MIN_ROWS
         while size < max_lookback + 2:
             size *= 2
         self.size = size

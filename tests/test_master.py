@@ -219,3 +219,32 @@ record:
     a2, b2 = run(2)
     assert a2 != a1 and b2 != b1
     assert run(1, ", parameters: {seed: 42}")[1] == 42  # an explicit seed is left alone
+
+
+@pytest.mark.parametrize("interval", [0.01, 0.03, 0.25])
+@pytest.mark.parametrize("variables", ['[ramp.y, "gain.y[1]"]', '["gain.y[1]", step.y, ramp.y]'])
+def test_recording_survives_many_laps_of_the_history_ring(write_scenario, interval, variables):
+    # 500 steps are about eight laps of the ring the recording is copied out of; the channels come out in
+    # one slice or by index depending on the order of the recorded variables, and gain.y is read from the FMU
+    path = write_scenario(f"""
+stop_time: 5.0
+base_step: 0.01
+components:
+  ramp: {{fmu: SignalSource, parameters: {{shape: ramp}}}}
+  step: {{fmu: SignalSource, parameters: {{shape: step, start_time: 2.5}}}}
+  gain: {{fmu: GainSum, parameters: {{nu: 2, ny: 1, K: [[2.0, 10.0]]}}}}
+connections:
+  - {{from: ramp.y, to: "gain.u[1]", delay: 0.05}}
+  - {{from: step.y, to: "gain.u[2]"}}
+record:
+  interval: {interval}
+  variables: {variables}
+""")
+    r = run_scenario(path, write=False)
+    every = round(interval / 0.01)
+    assert np.array_equal(r.time, np.arange(500 // every + 1) * every * 0.01)
+    assert np.allclose(r.column("ramp.y"), r.time, rtol=0, atol=1e-9)
+    step = (r.time >= 2.5 - 1e-9).astype(float)
+    assert np.allclose(r.column("gain.y[1]"), 2 * np.maximum(r.time - 0.05, 0.0) + 10 * step, rtol=0, atol=1e-9)
+    if "step.y" in variables:
+        assert np.array_equal(r.column("step.y"), step)

@@ -1,0 +1,109 @@
+/* One co-simulation step of one FMU, in C: set the inputs whose bits changed, fmi2DoStep, get the outputs.
+ *
+ * This is the master's inner loop body without the Python interpreter in between: for a pythonfmu FMU the
+ * three FMI calls cost about 10 us, and doing the changed-input detection, the status checks and the calls
+ * from Python added 1.5 us more. orchestrator/fmu.py holds the reference implementation in Python
+ * (_python_step), which the tests compare bit for bit with this one; the state layout below is
+ * the ctypes structure StepState defined there.
+ *
+ * step(state_address, in_row, out_row, t) -> code
+ *   in_row / out_row select one of the state's input / output buffers (the rows of the master's history);
+ *   code is 0 when every call returned ok or warning, else (call << 4) | status with call 1 = fmi2SetReal,
+ *   2 = fmi2DoStep, 3 = fmi2GetReal. A Python exception raised during a call is passed on.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <stddef.h>
+#include <string.h>
+
+typedef int (*set_real_t)(void *, const unsigned int *, size_t, const double *);
+typedef int (*get_real_t)(void *, const unsigned int *, size_t, double *);
+typedef int (*do_step_t)(void *, double, double, int);
+
+typedef struct {
+    set_real_t set_real;
+    get_real_t get_real;
+    do_step_t do_step;
+    void *component;
+    double h;
+    size_t n_in;
+    const unsigned int *in_vrs;
+    size_t n_in_rows;
+    double *const *in_rows;  /* candidate input buffers, each n_in values */
+    double *last;            /* the bits last given to the FMU (or the never-set marker) */
+    unsigned int *changed_vrs;
+    double *changed_values;
+    size_t n_out;
+    const unsigned int *out_vrs;
+    size_t n_out_rows;
+    double *const *out_rows;
+} StepState;
+
+static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "step(state_address, in_row, out_row, t) takes 4 arguments");
+        return NULL;
+    }
+    StepState *s = (StepState *)PyLong_AsVoidPtr(args[0]);
+    Py_ssize_t in_row = PyLong_AsSsize_t(args[1]);
+    Py_ssize_t out_row = PyLong_AsSsize_t(args[2]);
+    double t = PyFloat_AsDouble(args[3]);
+    if (PyErr_Occurred())
+        return NULL;
+    if (in_row < 0 || (size_t)in_row >= s->n_in_rows || out_row < 0 || (size_t)out_row >= s->n_out_rows) {
+        PyErr_Format(PyExc_IndexError, "step: buffer index out of range (in %zd of %zu, out %zd of %zu)", in_row,
+                     s->n_in_rows, out_row, s->n_out_rows);
+        return NULL;
+    }
+    int status;
+    if (s->n_in) {
+        const double *in = s->in_rows[in_row];
+        size_t n = 0;
+        for (size_t i = 0; i < s->n_in; i++) {
+            if (memcmp(&in[i], &s->last[i], sizeof(double)) != 0) {
+                s->changed_vrs[n] = s->in_vrs[i];
+                s->changed_values[n] = in[i];
+                s->last[i] = in[i];
+                n++;
+            }
+        }
+        if (n) {
+            status = n == s->n_in ? s->set_real(s->component, s->in_vrs, n, in)
+                                  : s->set_real(s->component, s->changed_vrs, n, s->changed_values);
+            if (PyErr_Occurred())
+                return NULL;
+            if (status > 1)
+                return PyLong_FromLong((1 << 4) | status);
+        }
+    }
+    status = s->do_step(s->component, t, s->h, 1);
+    if (PyErr_Occurred())
+        return NULL;
+    if (status > 1)
+        return PyLong_FromLong((2 << 4) | status);
+    if (s->n_out) {
+        status = s->get_real(s->component, s->out_vrs, s->n_out, s->out_rows[out_row]);
+        if (PyErr_Occurred())
+            return NULL;
+        if (status > 1)
+            return PyLong_FromLong((3 << 4) | status);
+    }
+    return PyLong_FromLong(0);
+}
+
+static PyObject *state_size(PyObject *self, PyObject *unused) {
+    (void)self;
+    (void)unused;
+    return PyLong_FromSize_t(sizeof(StepState));
+}
+
+static PyMethodDef methods[] = {
+    {"step", (PyCFunction)(void (*)(void))step, METH_FASTCALL, "One FMU step: set changed inputs, doStep, get."},
+    {"state_size", state_size, METH_NOARGS, "sizeof(StepState), checked against the ctypes layout."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_fmi_step", NULL, -1, methods, NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__fmi_step(void) { return PyModule_Create(&module); }
