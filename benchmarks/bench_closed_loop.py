@@ -53,22 +53,19 @@ def run_cosim(path: Path, instrument: bool = False) -> tuple[float, float]:
     master = Master(system, [DivergenceGuard(system.scenario.spec.divergence_limit, recorder)], recorder)
     inside = [0.0]
     if instrument:
-        original = Master._instantiate
+        original = Master._initialize
 
-        def instantiate(self):
+        def initialize(self):
             original(self)
-            for r in self.runners:
-                for name in ("set_real", "get_real", "do_step"):
-                    f = getattr(r, name)
-
-                    def timed(*args, _f=f):
-                        t0 = time.perf_counter()
-                        try:
-                            return _f(*args)
-                        finally:
-                            inside[0] += time.perf_counter() - t0
-                    setattr(r, name, timed)
-        master._instantiate = instantiate.__get__(master)
+            for r in self.runners:  # time every step-kernel call: the FMI calls and nothing of the master
+                def timed(*args, _f=r.call):
+                    t0 = time.perf_counter()
+                    try:
+                        return _f(*args)
+                    finally:
+                        inside[0] += time.perf_counter() - t0
+                r.call = timed
+        master._initialize = initialize.__get__(master)
     t0 = time.perf_counter()
     outcome = master.run()
     wall = time.perf_counter() - t0
