@@ -332,6 +332,15 @@ def step_kernel_implementation() -> str:
     return "c"
 
 
+def step_kernel_note() -> str | None:
+    """What to tell a user whose installation lacks the compiled kernel (None when it is there or not wanted)."""
+    if _fmi_step is None and os.environ.get("QCS_STEP_KERNEL", "").lower() != "python":
+        return ("the compiled step kernel (orchestrator._fmi_step) is not installed, so the FMU steps run through "
+                "its Python implementation: same results, about 20 % more time per FMU step; reinstall with a C "
+                "compiler (pip install .) to get it")
+    return None
+
+
 #: Marks an input the master has never set, so its first value is always set: a signalling NaN with a payload
 #: that no arithmetic produces (every NaN an operation returns is quiet), kept as bits, never as a float.
 NEVER_SET_BITS = np.uint64(0x7FF4_0000_DEAD_BEEF)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .fmu import step_kernel_note
 from .master import Master, Outcome
 from .observers import DivergenceGuard, ProgressBar, Recorder
 from .results import environment, prepare_output_dir, write_series, write_summary
@@ -84,7 +85,7 @@ def run_scenario(path: str | Path, *, out: Path | None = None, force: bool = Fal
     out_dir = None
     if write:
         out_dir = prepare_output_dir(out if out is not None else Path("results") / loaded.path.stem, force)
-    for note in system.notes:
+    for note in system.notes + [n for n in [step_kernel_note()] if n]:
         print(f"note: {note}", file=sys.stderr)
     master, recorder, outcome = simulate(system, progress, observers)
     summary = summarize(system, master, outcome)

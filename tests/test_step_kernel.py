@@ -130,3 +130,17 @@ record:
         rows[implementation] = run_scenario(path, write=False).rows
     assert len(np.unique(rows["c"][:, 2])) > 30  # the integrator did move
     assert rows["c"].tobytes() == rows["python"].tobytes()
+
+
+def test_without_the_compiled_kernel_the_run_says_so_and_matches(monkeypatch, capsys):
+    import orchestrator.fmu
+
+    path = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
+    compiled = run_scenario(path, overrides=["stop_time=0.5"], write=False, progress=False)
+    assert "step kernel" not in capsys.readouterr().err
+    monkeypatch.setattr(orchestrator.fmu, "_fmi_step", None)  # as installed without a C compiler
+    fallback = run_scenario(path, overrides=["stop_time=0.5"], write=False, progress=False)
+    err = capsys.readouterr().err
+    assert "the compiled step kernel (orchestrator._fmi_step) is not installed" in err
+    assert fallback.summary["step_kernel"] == "python" and compiled.summary["step_kernel"] == "c"
+    assert fallback.rows.tobytes() == compiled.rows.tobytes()
