@@ -382,6 +382,8 @@ class StepKernel:
                 if a.dtype != np.float64 or a.shape != (n,) or not a.flags.c_contiguous:
                     raise ValueError(f"step kernel buffers must be contiguous float64 of length {n}")
         self.implementation = implementation or step_kernel_implementation()
+        if self.implementation == "c" and _fmi_step is None:
+            raise RuntimeError("the compiled step kernel orchestrator._fmi_step is not installed")
         self.inst = inst
         self.n_in, self.n_out = in_port.n, out_port.n
         self._in_rows, self._out_rows = in_rows, out_rows  # the kernel holds their addresses
@@ -401,7 +403,8 @@ class StepKernel:
                 ctypes.cast(inst._set_real, vp), ctypes.cast(inst._get_real, vp), ctypes.cast(inst._do_step, vp),
                 self.c, h, in_port.n, ctypes.cast(in_port.vr_array, vp), len(in_rows),
                 ctypes.cast(self._in_addrs, vp), self._last.ctypes.data, ctypes.cast(self._changed_vrs, vp),
-                ctypes.cast(self._changed_values, vp), out_port.n, ctypes.cast(out_port.vr_array, vp), len(out_rows), ctypes.cast(self._out_addrs, vp))
+                ctypes.cast(self._changed_values, vp), out_port.n, ctypes.cast(out_port.vr_array, vp),
+                len(out_rows), ctypes.cast(self._out_addrs, vp))
             if ctypes.sizeof(_StepState) != _fmi_step.state_size():
                 raise RuntimeError("orchestrator._fmi_step was built from another StepState layout; reinstall")
             self.state = ctypes.addressof(self._struct)
