@@ -103,13 +103,14 @@ def bench_naive(model, steps: int) -> float:
 
 def bench_kernel_alone(model, steps: int) -> float:
     inst, vr_in, vr_out = _initialized(model, "kernel")
-    rows = [np.zeros(N) for _ in range(2)]
-    kernel = StepKernel(inst, RealPort(vr_in), rows, RealPort(vr_out), rows, H, np.zeros(N), np.zeros(N, bool),
-                        implementation="c")
+    ring = np.zeros((2, N))  # the same self-connection: outputs to row k + 1, inputs from row k
+    cols = np.arange(N)
+    kernel = StepKernel(inst, RealPort(vr_in), RealPort(vr_out), H, ring, np.zeros(N), cols, cols, np.zeros(N),
+                        np.zeros(N, bool), implementation="c")
     call, state = kernel.call, kernel.state
     t0 = time.perf_counter()
     for k in range(steps):
-        if call(state, k & 1, (k + 1) & 1, k * H):
+        if call(state, k, k * H):
             raise RuntimeError(inst.log)
     dt = time.perf_counter() - t0
     inst.close()

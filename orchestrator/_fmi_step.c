@@ -1,13 +1,17 @@
-/* One co-simulation step of one FMU, in C: set the inputs whose bits changed, fmi2DoStep, get the outputs.
+/* One co-simulation step of one FMU, in C: gather the inputs from the master's history, set those whose bits
+ * changed, fmi2DoStep, get the outputs and write them to the history.
  *
  * This is the master's inner loop body without the Python interpreter in between: for a pythonfmu FMU the
- * three FMI calls cost about 10 us, and doing the changed-input detection, the status checks and the calls
- * from Python added 1.5 us more. orchestrator/fmu.py holds the reference implementation in Python
- * (_python_step), which the tests compare bit for bit with this one; the state layout below is
- * the ctypes structure StepState defined there.
+ * three FMI calls cost about 10 us, and doing the gathering, the changed-input detection, the status checks
+ * and the calls from Python added 1.5 to 5 us more. orchestrator/fmu.py holds the reference implementation
+ * in Python (_python_step), which the tests compare bit for bit with this one; the state layout below is the
+ * ctypes structure _StepState defined there.
  *
- * step(state_address, in_row, out_row, t) -> code
- *   in_row / out_row select one of the state's input / output buffers (the rows of the master's history);
+ * The history is a ring of rows (ring_mask + 1 rows of ring_cols values): input i at macro step k is
+ * ring[(k + in_offsets[i]) & ring_mask][in_cols[i]], and output j goes to ring[(k + 1) & ring_mask][out_cols[j]],
+ * or stays in out_values when out_cols is NULL (the master publishes it later).
+ *
+ * step(state_address, k, t) -> code
  *   code is 0 when every call returned ok or warning, else (call << 4) | status with call 1 = fmi2SetReal,
  *   2 = fmi2DoStep, 3 = fmi2GetReal. A Python exception raised during a call is passed on.
  */
@@ -26,41 +30,40 @@ typedef struct {
     do_step_t do_step;
     void *component;
     double h;
+    double *ring;
+    size_t ring_cols;
+    long long ring_mask;
     size_t n_in;
     const unsigned int *in_vrs;
-    size_t n_in_rows;
-    double *const *in_rows;  /* candidate input buffers, each n_in values */
+    const long long *in_offsets;
+    const long long *in_cols;
+    double *in_values;       /* the gathered inputs */
     double *last;            /* the bits last given to the FMU (or the never-set marker) */
     unsigned int *changed_vrs;
     double *changed_values;
     size_t n_out;
     const unsigned int *out_vrs;
-    size_t n_out_rows;
-    double *const *out_rows;
+    const long long *out_cols; /* NULL: leave the outputs in out_values */
+    double *out_values;
 } StepState;
 
 static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     (void)self;
-    if (nargs != 4) {
-        PyErr_SetString(PyExc_TypeError, "step(state_address, in_row, out_row, t) takes 4 arguments");
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "step(state_address, k, t) takes 3 arguments");
         return NULL;
     }
     StepState *s = (StepState *)PyLong_AsVoidPtr(args[0]);
-    Py_ssize_t in_row = PyLong_AsSsize_t(args[1]);
-    Py_ssize_t out_row = PyLong_AsSsize_t(args[2]);
-    double t = PyFloat_AsDouble(args[3]);
+    long long k = PyLong_AsLongLong(args[1]);
+    double t = PyFloat_AsDouble(args[2]);
     if (PyErr_Occurred())
         return NULL;
-    if (in_row < 0 || (size_t)in_row >= s->n_in_rows || out_row < 0 || (size_t)out_row >= s->n_out_rows) {
-        PyErr_Format(PyExc_IndexError, "step: buffer index out of range (in %zd of %zu, out %zd of %zu)", in_row,
-                     s->n_in_rows, out_row, s->n_out_rows);
-        return NULL;
-    }
     int status;
     if (s->n_in) {
-        const double *in = s->in_rows[in_row];
+        double *in = s->in_values;
         size_t n = 0;
         for (size_t i = 0; i < s->n_in; i++) {
+            in[i] = s->ring[((k + s->in_offsets[i]) & s->ring_mask) * (long long)s->ring_cols + s->in_cols[i]];
             if (memcmp(&in[i], &s->last[i], sizeof(double)) != 0) {
                 s->changed_vrs[n] = s->in_vrs[i];
                 s->changed_values[n] = in[i];
@@ -83,11 +86,16 @@ static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     if (status > 1)
         return PyLong_FromLong((2 << 4) | status);
     if (s->n_out) {
-        status = s->get_real(s->component, s->out_vrs, s->n_out, s->out_rows[out_row]);
+        status = s->get_real(s->component, s->out_vrs, s->n_out, s->out_values);
         if (PyErr_Occurred())
             return NULL;
         if (status > 1)
             return PyLong_FromLong((3 << 4) | status);
+        if (s->out_cols) {
+            double *row = s->ring + ((k + 1) & s->ring_mask) * (long long)s->ring_cols;
+            for (size_t j = 0; j < s->n_out; j++)
+                row[s->out_cols[j]] = s->out_values[j];
+        }
     }
     return PyLong_FromLong(0);
 }

@@ -351,78 +351,112 @@ class _StepState(ctypes.Structure):
 
     _fields_ = [("set_real", ctypes.c_void_p), ("get_real", ctypes.c_void_p), ("do_step", ctypes.c_void_p),
                 ("component", ctypes.c_void_p), ("h", ctypes.c_double),
-                ("n_in", ctypes.c_size_t), ("in_vrs", ctypes.c_void_p), ("n_in_rows", ctypes.c_size_t),
-                ("in_rows", ctypes.c_void_p), ("last", ctypes.c_void_p), ("changed_vrs", ctypes.c_void_p),
-                ("changed_values", ctypes.c_void_p), ("n_out", ctypes.c_size_t), ("out_vrs", ctypes.c_void_p),
-                ("n_out_rows", ctypes.c_size_t), ("out_rows", ctypes.c_void_p)]
+                ("ring", ctypes.c_void_p), ("ring_cols", ctypes.c_size_t), ("ring_mask", ctypes.c_longlong),
+                ("n_in", ctypes.c_size_t), ("in_vrs", ctypes.c_void_p), ("in_offsets", ctypes.c_void_p),
+                ("in_cols", ctypes.c_void_p), ("in_values", ctypes.c_void_p), ("last", ctypes.c_void_p),
+                ("changed_vrs", ctypes.c_void_p), ("changed_values", ctypes.c_void_p),
+                ("n_out", ctypes.c_size_t), ("out_vrs", ctypes.c_void_p), ("out_cols", ctypes.c_void_p),
+                ("out_values", ctypes.c_void_p)]
+
+
+def _contiguous(cols: np.ndarray) -> bool:
+    return len(cols) > 0 and bool(np.all(np.diff(cols) == 1))
 
 
 class StepKernel:
-    """One co-simulation step of one instance: set the inputs whose bits changed since they were last set,
-    fmi2DoStep(t, h), get the outputs. The master's inner loop is a call of this per component step.
+    """One co-simulation step of one instance at macro step k: read the inputs from the master's history,
+    set those whose bits changed since they were last set, fmi2DoStep(t, h), get the outputs and write them
+    to the history. The master's inner loop is a call of this per component step.
 
-    The inputs are read from, and the outputs written to, one of a fixed list of buffers (the rows of the
-    master's history), chosen by index at each call, so no array is built per step. Call it as
-    ``code = kernel.call(kernel.state, in_row, out_row, t)``; a nonzero code goes to ``FmuInstance.fail``.
-    ``call`` is the compiled kernel when installed: for a pythonfmu FMU it makes the three FMI calls cheaper
-    than ctypes can (no argument conversion), and it is the Python function ``_python_step`` otherwise.
+    The history is a ring of rows (a C-contiguous 2-D float64 array with a power-of-two number of rows): input
+    i at step k is ``ring[(k + in_offsets[i]) & mask, in_cols[i]]``; output j goes to ``ring[(k + 1) & mask,
+    out_cols[j]]``, or stays in ``out_port.values`` when ``out_cols`` is None (the master publishes it later).
+    Call it as ``code = kernel.call(kernel.state, k, t)``; a nonzero code goes to ``FmuInstance.fail``.
+    ``call`` is the compiled kernel when installed (for a pythonfmu FMU it makes the FMI calls cheaper than
+    ctypes can, and gathers without numpy), and the Python function ``_python_step`` otherwise.
 
     "Changed" means the bits differ: -0.0 after 0.0 is set (atan2 tells them apart), a NaN repeated is not.
     """
 
     CALLS = {1: "fmi2SetReal", 2: "fmi2DoStep", 3: "fmi2GetReal"}
 
-    def __init__(self, inst: FmuInstance, in_port: RealPort, in_rows: list[np.ndarray], out_port: RealPort,
-                 out_rows: list[np.ndarray], h: float, given: np.ndarray, known: np.ndarray,
+    def __init__(self, inst: FmuInstance, in_port: RealPort, out_port: RealPort, h: float, ring: np.ndarray,
+                 in_offsets, in_cols, out_cols, given: np.ndarray, known: np.ndarray,
                  implementation: str | None = None):
         """``given``/``known``: the input values the FMU already has (set during initialization) and which of
         them it has; the others are set at the first step whatever their value."""
-        for rows, n in ((in_rows, in_port.n), (out_rows, out_port.n)):
-            for a in rows:
-                if a.dtype != np.float64 or a.shape != (n,) or not a.flags.c_contiguous:
-                    raise ValueError(f"step kernel buffers must be contiguous float64 of length {n}")
+        rows = ring.shape[0] if ring.ndim == 2 else 0
+        if ring.dtype != np.float64 or not ring.flags.c_contiguous or rows < 1 or rows & (rows - 1):
+            raise ValueError("the step kernel's ring must be a C-contiguous float64 array of 2**n rows")
+        in_offsets = np.asarray(in_offsets, dtype=np.int64).reshape(-1)
+        in_cols = np.asarray(in_cols, dtype=np.int64).reshape(-1)
+        if len(in_offsets) != in_port.n or len(in_cols) != in_port.n:
+            raise ValueError(f"the step kernel needs {in_port.n} input offsets and columns")
+        if out_cols is not None:
+            out_cols = np.asarray(out_cols, dtype=np.int64).reshape(-1)
+            if len(out_cols) != out_port.n:
+                raise ValueError(f"the step kernel needs {out_port.n} output columns")
+        for cols in (in_cols, out_cols if out_cols is not None else in_cols):
+            if len(cols) and (cols.min() < 0 or cols.max() >= ring.shape[1]):
+                raise ValueError(f"step kernel column out of range 0..{ring.shape[1] - 1}")
         self.implementation = implementation or step_kernel_implementation()
         if self.implementation == "c" and _fmi_step is None:
             raise RuntimeError("the compiled step kernel orchestrator._fmi_step is not installed")
         self.inst = inst
         self.n_in, self.n_out = in_port.n, out_port.n
-        self._in_rows, self._out_rows = in_rows, out_rows  # the kernel holds their addresses
+        self._keep = (in_port, out_port, ring, in_offsets, in_cols, out_cols)  # the kernel holds their addresses
         last = np.empty(in_port.n, dtype=np.uint64)
         last[:] = NEVER_SET_BITS
         last[known] = np.asarray(given, dtype=np.float64)[known].view(np.uint64)
         self.c = inst._component
+        mask = rows - 1
         if self.implementation == "c":
-            self._keep = (in_port, out_port)
             self._last = last.view(np.float64)  # written by the kernel, only ever copied as bits
             self._changed_vrs = (ctypes.c_uint * max(in_port.n, 1))()
             self._changed_values = (ctypes.c_double * max(in_port.n, 1))()
-            self._in_addrs = (ctypes.c_void_p * max(len(in_rows), 1))(*[a.ctypes.data for a in in_rows])
-            self._out_addrs = (ctypes.c_void_p * max(len(out_rows), 1))(*[a.ctypes.data for a in out_rows])
             vp = ctypes.c_void_p
             self._struct = _StepState(
                 ctypes.cast(inst._set_real, vp), ctypes.cast(inst._get_real, vp), ctypes.cast(inst._do_step, vp),
-                self.c, h, in_port.n, ctypes.cast(in_port.vr_array, vp), len(in_rows),
-                ctypes.cast(self._in_addrs, vp), self._last.ctypes.data, ctypes.cast(self._changed_vrs, vp),
-                ctypes.cast(self._changed_values, vp), out_port.n, ctypes.cast(out_port.vr_array, vp),
-                len(out_rows), ctypes.cast(self._out_addrs, vp))
+                self.c, h, ring.ctypes.data, ring.shape[1], mask,
+                in_port.n, ctypes.cast(in_port.vr_array, vp), in_offsets.ctypes.data, in_cols.ctypes.data,
+                ctypes.cast(in_port.buffer, vp), self._last.ctypes.data, ctypes.cast(self._changed_vrs, vp),
+                ctypes.cast(self._changed_values, vp),
+                out_port.n, ctypes.cast(out_port.vr_array, vp), None if out_cols is None else out_cols.ctypes.data,
+                ctypes.cast(out_port.buffer, vp))
             if ctypes.sizeof(_StepState) != _fmi_step.state_size():
                 raise RuntimeError("orchestrator._fmi_step was built from another StepState layout; reinstall")
             self.state = ctypes.addressof(self._struct)
             self.call = _fmi_step.step
+            return
+        # The Python implementation picks the cheapest numpy gather for the layout and, where the columns are
+        # contiguous, lets fmi2GetReal write straight into the history row.
+        dptr = ctypes.POINTER(ctypes.c_double)
+        self.set_real, self.get_real, self.do_step, self.h = inst._set_real, inst._get_real, inst._do_step, h
+        self.in_vrs, self.in_vr_values, self.out_vrs = in_port.vr_array, in_port.vrs, out_port.vr_array
+        self.ring, self.mask, self.in_offsets, self.in_cols = ring, mask, in_offsets, in_cols
+        self.in_values, self.in_bits, self.in_buffer = in_port.values, in_port.values.view(np.uint64), in_port.buffer
+        self.out_values, self.out_buffer, self.out_cols = out_port.values, out_port.buffer, out_cols
+        uniform = in_port.n > 0 and bool(np.all(in_offsets == in_offsets[0]))
+        self.offset = int(in_offsets[0]) if uniform else 0
+        if not in_port.n:
+            self.gather = 0
+        elif uniform and _contiguous(in_cols):  # a slice of one row: read in place
+            self.gather = 1
+            a, b = int(in_cols[0]), int(in_cols[-1]) + 1
+            self.in_rows = [ring[i, a:b].view(np.uint64) for i in range(rows)]  # compared as bits
+            self.in_ptrs = [ctypes.cast(v.ctypes.data, dptr) for v in self.in_rows]
         else:
-            dptr = ctypes.POINTER(ctypes.c_double)
-            self.set_real, self.get_real, self.do_step, self.h = inst._set_real, inst._get_real, inst._do_step, h
-            self.in_vrs, self.in_vr_values, self.out_vrs = in_port.vr_array, in_port.vrs, out_port.vr_array
-            self.in_values = in_rows
-            self.in_bits = [a.view(np.uint64) for a in in_rows]
-            self.in_ptrs = [ctypes.cast(a.ctypes.data, dptr) for a in in_rows]
-            self.out_ptrs = [ctypes.cast(a.ctypes.data, dptr) for a in out_rows]
-            self.last = last
-            self.last_bytes = last.tobytes()
-            self.changed = np.zeros(in_port.n, dtype=bool)
-            self.all_changed = np.ones(in_port.n, dtype=bool).tobytes()
-            self.state = self
-            self.call = _python_step
+            self.gather = 2 if uniform else 3
+        self.out_ptrs = None
+        if out_cols is not None and _contiguous(out_cols):
+            a = int(out_cols[0])
+            self.out_ptrs = [ctypes.cast(ring[i, a:].ctypes.data, dptr) for i in range(rows)]
+        self.last = last
+        self.last_bytes = last.tobytes()
+        self.changed = np.zeros(in_port.n, dtype=bool)
+        self.all_changed = np.ones(in_port.n, dtype=bool).tobytes()
+        self.state = self
+        self.call = _python_step
 
     def last_given(self) -> np.ndarray:
         """The input values last given to the FMU (a copy; never-set inputs show as NaN)."""
@@ -432,18 +466,27 @@ class StepKernel:
         return out
 
 
-def _python_step(s: StepKernel, in_row: int, out_row: int, t: float) -> int:
+def _python_step(s: StepKernel, k: int, t: float) -> int:
     """StepKernel.call without the compiled kernel, with the same semantics and return codes."""
     if s.n_in:
-        bits = s.in_bits[in_row]
+        g = s.gather
+        if g == 1:
+            row = (k + s.offset) & s.mask
+            bits, pointer = s.in_rows[row], s.in_ptrs[row]
+        else:
+            bits, pointer = s.in_bits, s.in_buffer
+            if g == 2:
+                s.ring[(k + s.offset) & s.mask].take(s.in_cols, out=s.in_values)
+            else:
+                s.in_values[:] = s.ring[(k + s.in_offsets) & s.mask, s.in_cols]
         current = bits.tobytes()
         if current != s.last_bytes:  # something changed: set exactly what changed
             if np.not_equal(bits, s.last, s.changed).tobytes() == s.all_changed:
-                status = s.set_real(s.c, s.in_vrs, s.n_in, s.in_ptrs[in_row])
+                status = s.set_real(s.c, s.in_vrs, s.n_in, pointer)
             else:
                 index = np.flatnonzero(s.changed)
                 vrs = np.ascontiguousarray(s.in_vr_values[index])
-                vals = np.ascontiguousarray(s.in_values[in_row][index])
+                vals = np.ascontiguousarray(bits[index]).view(np.float64)
                 status = s.set_real(s.c, vrs.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)), len(index),
                                     vals.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
             if status > 1:
@@ -454,7 +497,12 @@ def _python_step(s: StepKernel, in_row: int, out_row: int, t: float) -> int:
     if status > 1:
         return 32 | status
     if s.n_out:
-        status = s.get_real(s.c, s.out_vrs, s.n_out, s.out_ptrs[out_row])
+        if s.out_ptrs is not None:
+            status = s.get_real(s.c, s.out_vrs, s.n_out, s.out_ptrs[(k + 1) & s.mask])
+        else:
+            status = s.get_real(s.c, s.out_vrs, s.n_out, s.out_buffer)
+            if status <= 1 and s.out_cols is not None:
+                s.ring[(k + 1) & s.mask, s.out_cols] = s.out_values
         if status > 1:
             return 48 | status
     return 0

@@ -16,9 +16,9 @@ Semantics (README.md, "How the master steps", says the same for users):
   every connection, and the only latency is the configured delay plus the hold.
 
 The loop is written for speed. Per component step it makes one call of the instance's StepKernel (in C when
-compiled: set the inputs whose bits changed, fmi2DoStep, get the outputs, reading and writing the history rows
-directly where the columns are contiguous); the recorded channels are copied out of the history in one block
-per run of steps. Observers are called only at the steps they ask for.
+compiled), which reads the inputs from the history, sets those whose bits changed, calls fmi2DoStep, gets the
+outputs and writes them to the next row; the recorded channels are copied out of the history in one block per
+run of steps. Observers are called only at the steps they ask for.
 """
 from __future__ import annotations
 
@@ -62,9 +62,8 @@ class Outcome:
 class _Runner:
     """Everything the loop needs to step one component, resolved once."""
 
-    __slots__ = ("name", "comp", "inst", "ratio", "in_port", "in_cols", "in_offsets", "uniform_offset",
-                 "gather", "in_a", "in_b", "known", "out_port", "out_slice", "out_cols", "out_direct",
-                 "publish_later", "record_port", "kernel", "call", "state")
+    __slots__ = ("name", "comp", "inst", "ratio", "in_port", "in_cols", "in_offsets", "known", "out_port",
+                 "out_cols", "publish_later", "record_port", "kernel", "call", "state")
 
     def __init__(self, comp: Component, inst: FmuInstance):
         self.name = comp.name
@@ -156,31 +155,17 @@ class Master:
             r.in_port = RealPort([c.target_var.vr for _, _, c in ins])
             r.in_cols = np.array([ch for ch, _, _ in ins], dtype=np.intp)
             r.in_offsets = np.array([off for _, off, _ in ins], dtype=np.intp)
-            r.uniform_offset = int(r.in_offsets[0]) if len(ins) and np.all(r.in_offsets == r.in_offsets[0]) else None
-            # gather: 0 no inputs, 1 one row and contiguous columns (a slice), 2 one row, 3 rows differ
-            cols = [ch for ch, _, _ in ins]
-            if not ins:
-                r.gather = 0
-            elif r.uniform_offset is not None and cols == list(range(cols[0], cols[0] + len(cols))):
-                r.gather, r.in_a, r.in_b = 1, cols[0], cols[0] + len(cols)
-            else:
-                r.gather = 2 if r.uniform_offset is not None else 3
             r.known = np.zeros(len(ins), dtype=bool)  # inputs given a value during initialization
             chans = self._per_comp[name]
             r.out_port = RealPort([comp.model.variables[self.channels[ch][1]].vr for ch in chans])
             r.out_cols = np.array(chans, dtype=np.intp)
-            contiguous = len(chans) > 0 and chans == list(range(chans[0], chans[0] + len(chans)))
-            r.out_slice = slice(chans[0], chans[0] + len(chans)) if contiguous else None
+            r.publish_later = r.publish_later and r.out_port.n > 0
             rec = self._recorded_only[name]
             if rec:
                 r.record_port = RealPort([v.vr for v in rec])
             self.runners.append(r)
         self._runner_of = {r.name: r for r in self.runners}
         self._pending: dict[int, list] = {}
-        for r in self.runners:
-            # FMI reads and writes go straight between the FMU and the history where the columns are
-            # contiguous (the history array is never reallocated); other components use their port buffers.
-            r.out_direct = r.out_slice is not None and not r.publish_later
         # Holding values from one row to the next is needed only for components slower than the base step.
         self._carry = any(r.ratio > 1 and r.out_port.n for r in self.runners)
         self._plan_recording()
@@ -217,13 +202,11 @@ class Master:
                 row0[r.out_cols] = inst.read(r.out_port)
             done.add(r.name)
         self.history.fill_before_start(row0, self.explicit_initial)
-        data = self.history.data
-        ring = range(data.shape[0])
         for r in self.runners:
-            in_rows = [data[i, r.in_a:r.in_b] for i in ring] if r.gather == 1 else [r.in_port.values]
-            out_rows = [data[i, r.out_slice] for i in ring] if r.out_direct else [r.out_port.values]
-            r.kernel = StepKernel(r.inst, r.in_port, in_rows, r.out_port, out_rows, r.comp.step,
-                                  r.in_port.values.copy(), r.known, self.step_kernel)
+            # the outputs of a slow component without feedthrough stay in its port until they are due
+            r.kernel = StepKernel(r.inst, r.in_port, r.out_port, r.comp.step, self.history.data, r.in_offsets,
+                                  r.in_cols, None if r.publish_later else r.out_cols, r.in_port.values.copy(),
+                                  r.known, self.step_kernel)
             r.call, r.state = r.kernel.call, r.kernel.state
 
     # ------------------------------------------------------------------ run
@@ -319,26 +302,10 @@ class Master:
                 for r in runners:
                     if r.ratio != 1 and k % r.ratio:
                         continue
-                    g = r.gather
-                    if g == 1:  # the kernel reads the history row itself
-                        row_in = (k + r.uniform_offset) & mask
-                    else:
-                        row_in = 0
-                        if g == 2:
-                            data[(k + r.uniform_offset) & mask].take(r.in_cols, out=r.in_port.values)
-                        elif g == 3:
-                            r.in_port.values[:] = data[(k + r.in_offsets) & mask, r.in_cols]
-                    if r.out_direct:  # ... and writes the next row
-                        if code := r.call(r.state, row_in, row_next, t):
-                            r.inst.fail(code)
-                        continue
-                    if code := r.call(r.state, row_in, 0, t):
+                    if code := r.call(r.state, k, t):  # reads its inputs from the history, writes row k + 1
                         r.inst.fail(code)
-                    if r.out_port.n:
-                        if r.publish_later:
-                            pending.setdefault(k + r.ratio, []).append((r.out_cols, r.out_port.values.copy()))
-                        else:
-                            data[row_next, r.out_cols] = r.out_port.values
+                    if r.publish_later:
+                        pending.setdefault(k + r.ratio, []).append((r.out_cols, r.out_port.values.copy()))
                 if reads and k + 1 == rec_next:
                     row = rec_data[rec_row]
                     for r, positions in reads:

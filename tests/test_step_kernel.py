@@ -20,23 +20,25 @@ def test_the_compiled_kernel_is_installed():
     assert _fmi_step is not None, "orchestrator._fmi_step was not built: no C compiler when pip installed it?"
 
 
-def _probe_kernel(probe_fmu, implementation, values=None):
+def _probe_kernel(probe_fmu, implementation, values=None, in_cols=(0, 1, 2), out_cols=(3, 4, 5, 6, 7, 8)):
+    """A probe whose inputs come from columns 0-2 of a 4-row ring (row k at step k) and whose outputs y and
+    sets go to columns 3-8 of the next row."""
     model, inst = fmu_in_initialization(probe_fmu, f"probe_{implementation}", values)
     in_port = RealPort([model.variables[f"u[{i}]"].vr for i in (1, 2, 3)])
     out_port = RealPort([model.variables[f"{name}[{i}]"].vr for name in ("y", "sets") for i in (1, 2, 3)])
     in_port.values[:] = [1.0, 2.0, 0.0]
     inst.write_subset(in_port, np.array([0, 1]))  # u[3] not given during initialization
     inst.exit_initialization_mode()
-    rows = [np.zeros(3), np.zeros(3)]
-    outs = [np.zeros(6), np.zeros(6)]
-    kernel = StepKernel(inst, in_port, rows, out_port, outs, 0.1, in_port.values.copy(),
+    ring = np.zeros((4, 9))
+    kernel = StepKernel(inst, in_port, out_port, 0.1, ring, [0, 0, 0], list(in_cols),
+                        None if out_cols is None else list(out_cols), in_port.values.copy(),
                         np.array([True, True, False]), implementation=implementation)
-    return inst, kernel, rows, outs
+    return inst, kernel, ring, out_port
 
 
 @pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 def test_sets_exactly_the_inputs_whose_bits_changed(probe_fmu, implementation):
-    inst, kernel, rows, outs = _probe_kernel(probe_fmu, implementation)
+    inst, kernel, ring, _ = _probe_kernel(probe_fmu, implementation)
     sequence = [
         ([1.0, 2.0, 0.0], [1, 1, 1]),  # u[3] was never given: set although 0.0 is its start value
         ([1.0, 5.0, 0.0], [1, 2, 1]),
@@ -47,9 +49,9 @@ def test_sets_exactly_the_inputs_whose_bits_changed(probe_fmu, implementation):
         ([7.0, 8.0, 9.0], [4, 4, 3]),  # all changed: one call with every input
     ]
     for k, (values, expected_sets) in enumerate(sequence):
-        rows[k % 2][:] = values
-        assert kernel.call(kernel.state, k % 2, k % 2, 0.1 * k) == 0
-        y, sets = outs[k % 2][:3], outs[k % 2][3:]
+        ring[k % 4, :3] = values
+        assert kernel.call(kernel.state, k, 0.1 * k) == 0
+        y, sets = ring[(k + 1) % 4, 3:6], ring[(k + 1) % 4, 6:9]
         assert sets.tolist() == expected_sets, k
         assert y.tobytes() == np.array(values).tobytes(), k  # the FMU has the bits it was given
         assert kernel.last_given().tobytes() == np.array(values).tobytes()
@@ -57,9 +59,24 @@ def test_sets_exactly_the_inputs_whose_bits_changed(probe_fmu, implementation):
 
 
 @pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
+def test_gathers_by_row_offset_and_column_and_scatters_by_column(probe_fmu, implementation):
+    model, inst = fmu_in_initialization(probe_fmu, f"probe_{implementation}")
+    in_port = RealPort([model.variables[f"u[{i}]"].vr for i in (1, 2, 3)])
+    out_port = RealPort([model.variables[f"y[{i}]"].vr for i in (3, 1)])
+    inst.exit_initialization_mode()
+    ring = np.arange(8 * 5, dtype=float).reshape(8, 5)  # value 5 r + c at row r, column c
+    kernel = StepKernel(inst, in_port, out_port, 0.1, ring, [0, -2, -9], [4, 0, 2], [1, 3], np.zeros(3),
+                        np.zeros(3, bool), implementation=implementation)
+    assert kernel.call(kernel.state, 10, 1.0) == 0
+    # u = ring[10 & 7, 4], ring[8 & 7, 0], ring[1 & 7, 2] = 14, 0, 7; y[3] -> column 1, y[1] -> column 3 of row 3
+    assert ring[3].tolist() == [15.0, 7.0, 17.0, 14.0, 19.0]
+    inst.close()
+
+
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 def test_failure_code_names_the_call(probe_fmu, implementation):
-    inst, kernel, rows, outs = _probe_kernel(probe_fmu, implementation, {"fail_at": 0.25})
-    codes = [kernel.call(kernel.state, 0, 0, 0.1 * k) for k in range(3)]
+    inst, kernel, ring, _ = _probe_kernel(probe_fmu, implementation, {"fail_at": 0.25})
+    codes = [kernel.call(kernel.state, k, 0.1 * k) for k in range(3)]
     assert codes[:2] == [0, 0]
     assert codes[2] == (2 << 4) | 2  # fmi2DoStep returned discard (what pythonfmu returns when do_step raises)
     with pytest.raises(FmuCallError, match="fmi2DoStep returned discard in probe_") as err:
@@ -68,22 +85,20 @@ def test_failure_code_names_the_call(probe_fmu, implementation):
     inst.close()
 
 
-@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
-def test_a_buffer_index_out_of_range_is_an_error_not_a_crash(probe_fmu, implementation):
-    inst, kernel, rows, outs = _probe_kernel(probe_fmu, implementation)
-    for in_row, out_row in ((2, 0), (0, 2), (-1, 0)):
-        if implementation == "python" and in_row == -1:
-            continue  # a Python list takes -1 as its last item
-        with pytest.raises(IndexError):
-            kernel.call(kernel.state, in_row, out_row, 0.0)
-    inst.close()
-
-
-def test_buffers_must_fit_the_ports(probe_fmu):
-    inst, kernel, rows, outs = _probe_kernel(probe_fmu, "python")
-    with pytest.raises(ValueError, match="contiguous float64 of length 3"):
-        StepKernel(inst, RealPort([0, 1, 2]), [np.zeros(4)], RealPort([]), [np.zeros(0)], 0.1, np.zeros(3),
-                   np.zeros(3, bool))
+def test_layouts_that_do_not_fit_are_refused(probe_fmu):
+    inst, kernel, ring, out_port = _probe_kernel(probe_fmu, "python")
+    in_port = RealPort([0, 1, 2])
+    cases = [
+        (np.zeros((3, 9)), [0, 0, 0], [0, 1, 2], "2\\*\\*n rows"),
+        (np.zeros((4, 9), dtype=np.float32), [0, 0, 0], [0, 1, 2], "float64"),
+        (ring, [0, 0], [0, 1, 2], "needs 3 input offsets"),
+        (ring, [0, 0, 0], [0, 1, 9], "column out of range 0..8"),
+    ]
+    for array, offsets, cols, message in cases:
+        with pytest.raises(ValueError, match=message):
+            StepKernel(inst, in_port, out_port, 0.1, array, offsets, cols, None, np.zeros(3), np.zeros(3, bool))
+    with pytest.raises(ValueError, match="needs 6 output columns"):
+        StepKernel(inst, in_port, out_port, 0.1, ring, [0, 0, 0], [0, 1, 2], [3, 4], np.zeros(3), np.zeros(3, bool))
     inst.close()
 
 
@@ -135,6 +150,7 @@ record:
 def test_without_the_compiled_kernel_the_run_says_so_and_matches(monkeypatch, capsys):
     import orchestrator.fmu
 
+    monkeypatch.delenv("QCS_STEP_KERNEL", raising=False)  # the default choice, whatever the caller's shell says
     path = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
     compiled = run_scenario(path, overrides=["stop_time=0.5"], write=False, progress=False)
     assert "step kernel" not in capsys.readouterr().err
