@@ -336,7 +336,7 @@ def step_kernel_note() -> str | None:
     """What to tell a user whose installation lacks the compiled kernel (None when it is there or not wanted)."""
     if _fmi_step is None and os.environ.get("QCS_STEP_KERNEL", "").lower() != "python":
         return ("the compiled step kernel (orchestrator._fmi_step) is not installed, so the FMU steps run through "
-                "its Python implementation: same results, about 20 % more time per FMU step; reinstall with a C "
+                "its Python implementation: same results, about 1.5 times the time per FMU step; reinstall with a C "
                 "compiler (pip install .) to get it")
     return None
 

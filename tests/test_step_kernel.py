@@ -16,7 +16,7 @@ IMPLEMENTATIONS = ["c", "python"]
 
 def test_the_compiled_kernel_is_installed():
     # pip install builds it wherever there is a C compiler (the project's machines have one); without it the
-    # package still works, 10 % slower per FMU step, and this test says why
+    # package still works, at about 1.5 times the time per FMU step, and this test says why
     assert _fmi_step is not None, "orchestrator._fmi_step was not built: no C compiler when pip installed it?"
 
 
