@@ -380,6 +380,15 @@ class StepKernel:
 
     CALLS = {1: "fmi2SetReal", 2: "fmi2DoStep", 3: "fmi2GetReal"}
 
+    __slots__ = ("implementation", "inst", "n_in", "n_out", "_keep", "c", "state", "call",
+                 # the compiled kernel's state
+                 "_last", "_changed_vrs", "_changed_values", "_struct",
+                 # what _python_step reads (slots: it reads a dozen of them per step)
+                 "set_real", "get_real", "do_step", "h", "in_vrs", "in_vr_values", "out_vrs", "ring", "mask",
+                 "in_offsets", "in_cols", "in_values", "in_bits", "in_buffer", "out_values", "out_buffer",
+                 "out_cols", "offset", "gather", "in_rows", "in_ptrs", "out_ptrs", "last", "last_bytes",
+                 "changed", "all_changed")
+
     def __init__(self, inst: FmuInstance, in_port: RealPort, out_port: RealPort, h: float, ring: np.ndarray,
                  in_offsets, in_cols, out_cols, given: np.ndarray, known: np.ndarray,
                  implementation: str | None = None):
