@@ -13,7 +13,9 @@
  *
  * step(state_address, k, t) -> code
  *   code is 0 when every call returned ok or warning, else (call << 4) | status with call 1 = fmi2SetReal,
- *   2 = fmi2DoStep, 3 = fmi2GetReal. A Python exception raised during a call is passed on.
+ *   2 = fmi2DoStep, 3 = fmi2GetReal. A Python exception raised during a call is passed on. After a failed
+ *   call the next history row and the port buffers hold unspecified values; the inputs count as given only
+ *   once fmi2SetReal succeeded.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -67,7 +69,6 @@ static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
             if (memcmp(&in[i], &s->last[i], sizeof(double)) != 0) {
                 s->changed_vrs[n] = s->in_vrs[i];
                 s->changed_values[n] = in[i];
-                s->last[i] = in[i];
                 n++;
             }
         }
@@ -78,6 +79,7 @@ static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
                 return NULL;
             if (status > 1)
                 return PyLong_FromLong((1 << 4) | status);
+            memcpy(s->last, in, s->n_in * sizeof(double)); /* given now; the others were equal bits already */
         }
     }
     status = s->do_step(s->component, t, s->h, 1);
@@ -100,15 +102,23 @@ static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     return PyLong_FromLong(0);
 }
 
-static PyObject *state_size(PyObject *self, PyObject *unused) {
+/* sizeof(StepState) and the offset of every field, in order: StepKernel compares them with its ctypes layout,
+ * so a binary built from another version of this file is refused instead of misread. */
+static PyObject *state_layout(PyObject *self, PyObject *unused) {
     (void)self;
     (void)unused;
-    return PyLong_FromSize_t(sizeof(StepState));
+    return Py_BuildValue("(nnnnnnnnnnnnnnnnnnnnn)", (Py_ssize_t)sizeof(StepState),
+#define OFF(f) (Py_ssize_t)offsetof(StepState, f)
+                         OFF(set_real), OFF(get_real), OFF(do_step), OFF(component), OFF(h), OFF(ring),
+                         OFF(ring_cols), OFF(ring_mask), OFF(n_in), OFF(in_vrs), OFF(in_offsets), OFF(in_cols),
+                         OFF(in_values), OFF(last), OFF(changed_vrs), OFF(changed_values), OFF(n_out), OFF(out_vrs),
+                         OFF(out_cols), OFF(out_values));
+#undef OFF
 }
 
 static PyMethodDef methods[] = {
     {"step", (PyCFunction)(void (*)(void))step, METH_FASTCALL, "One FMU step: set changed inputs, doStep, get."},
-    {"state_size", state_size, METH_NOARGS, "sizeof(StepState), checked against the ctypes layout."},
+    {"state_layout", state_layout, METH_NOARGS, "sizeof(StepState) and its field offsets."},
     {NULL, NULL, 0, NULL},
 };
 

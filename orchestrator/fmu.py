@@ -359,6 +359,10 @@ class _StepState(ctypes.Structure):
                 ("out_values", ctypes.c_void_p)]
 
 
+def _state_layout() -> tuple[int, ...]:
+    return (ctypes.sizeof(_StepState),) + tuple(getattr(_StepState, name).offset for name, _ in _StepState._fields_)
+
+
 def _contiguous(cols: np.ndarray) -> bool:
     return len(cols) > 0 and bool(np.all(np.diff(cols) == 1))
 
@@ -371,7 +375,9 @@ class StepKernel:
     The history is a ring of rows (a C-contiguous 2-D float64 array with a power-of-two number of rows): input
     i at step k is ``ring[(k + in_offsets[i]) & mask, in_cols[i]]``; output j goes to ``ring[(k + 1) & mask,
     out_cols[j]]``, or stays in ``out_port.values`` when ``out_cols`` is None (the master publishes it later).
-    Call it as ``code = kernel.call(kernel.state, k, t)``; a nonzero code goes to ``FmuInstance.fail``.
+    Call it as ``code = kernel.call(kernel.state, k, t)``; a nonzero code goes to ``FmuInstance.fail``. After
+    a nonzero code row k + 1 and the port buffers hold unspecified values (the master discards that step);
+    inputs count as given only once fmi2SetReal succeeded.
     ``call`` is the compiled kernel when installed (for a pythonfmu FMU it makes the FMI calls cheaper than
     ctypes can, and gathers without numpy), and the Python function ``_python_step`` otherwise.
 
@@ -397,12 +403,15 @@ class StepKernel:
         rows = ring.shape[0] if ring.ndim == 2 else 0
         if ring.dtype != np.float64 or not ring.flags.c_contiguous or rows < 1 or rows & (rows - 1):
             raise ValueError("the step kernel's ring must be a C-contiguous float64 array of 2**n rows")
-        in_offsets = np.asarray(in_offsets, dtype=np.int64).reshape(-1)
-        in_cols = np.asarray(in_cols, dtype=np.int64).reshape(-1)
+        if not ring.flags.writeable:
+            raise ValueError("the step kernel's ring must be writeable")
+        # packed copies: the C kernel reads them as plain arrays, whatever strides the caller's had
+        in_offsets = np.ascontiguousarray(np.asarray(in_offsets, dtype=np.int64).reshape(-1))
+        in_cols = np.ascontiguousarray(np.asarray(in_cols, dtype=np.int64).reshape(-1))
         if len(in_offsets) != in_port.n or len(in_cols) != in_port.n:
             raise ValueError(f"the step kernel needs {in_port.n} input offsets and columns")
         if out_cols is not None:
-            out_cols = np.asarray(out_cols, dtype=np.int64).reshape(-1)
+            out_cols = np.ascontiguousarray(np.asarray(out_cols, dtype=np.int64).reshape(-1))
             if len(out_cols) != out_port.n:
                 raise ValueError(f"the step kernel needs {out_port.n} output columns")
         for cols in (in_cols, out_cols if out_cols is not None else in_cols):
@@ -432,8 +441,9 @@ class StepKernel:
                 ctypes.cast(self._changed_values, vp),
                 out_port.n, ctypes.cast(out_port.vr_array, vp), None if out_cols is None else out_cols.ctypes.data,
                 ctypes.cast(out_port.buffer, vp))
-            if ctypes.sizeof(_StepState) != _fmi_step.state_size():
-                raise RuntimeError("orchestrator._fmi_step was built from another StepState layout; reinstall")
+            if _fmi_step.state_layout() != _state_layout():
+                raise RuntimeError("orchestrator._fmi_step was built from another version of _fmi_step.c (its "
+                                   "StepState layout differs); reinstall the package (pip install .)")
             self.state = ctypes.addressof(self._struct)
             self.call = _fmi_step.step
             return

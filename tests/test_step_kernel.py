@@ -58,12 +58,17 @@ def test_sets_exactly_the_inputs_whose_bits_changed(probe_fmu, implementation):
     inst.close()
 
 
+def _echo_ports(probe_fmu, implementation, outputs):
+    """An initialized probe (y = u), a port of its three inputs and one of the outputs y[i] for i in outputs."""
+    model, inst = fmu_in_initialization(probe_fmu, f"probe_{implementation}")
+    inst.exit_initialization_mode()
+    return (inst, RealPort([model.variables[f"u[{i}]"].vr for i in (1, 2, 3)]),
+            RealPort([model.variables[f"y[{i}]"].vr for i in outputs]))
+
+
 @pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 def test_gathers_by_row_offset_and_column_and_scatters_by_column(probe_fmu, implementation):
-    model, inst = fmu_in_initialization(probe_fmu, f"probe_{implementation}")
-    in_port = RealPort([model.variables[f"u[{i}]"].vr for i in (1, 2, 3)])
-    out_port = RealPort([model.variables[f"y[{i}]"].vr for i in (3, 1)])
-    inst.exit_initialization_mode()
+    inst, in_port, out_port = _echo_ports(probe_fmu, implementation, (3, 1))
     ring = np.arange(8 * 5, dtype=float).reshape(8, 5)  # value 5 r + c at row r, column c
     kernel = StepKernel(inst, in_port, out_port, 0.1, ring, [0, -2, -9], [4, 0, 2], [1, 3], np.zeros(3),
                         np.zeros(3, bool), implementation=implementation)
@@ -85,6 +90,35 @@ def test_failure_code_names_the_call(probe_fmu, implementation):
     inst.close()
 
 
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
+def test_inputs_count_as_given_only_once_set_real_succeeded(probe_fmu, implementation):
+    model, inst = fmu_in_initialization(probe_fmu, f"probe_{implementation}")
+    inst.exit_initialization_mode()
+    bogus = RealPort([model.variables["u[1]"].vr, 999_999])  # no such value reference: fmi2SetReal fails
+    ring = np.ones((2, 2))
+    kernel = StepKernel(inst, bogus, RealPort([]), 0.1, ring, [0, 0], [0, 1], [], np.zeros(2), np.zeros(2, bool),
+                        implementation=implementation)
+    code = kernel.call(kernel.state, 0, 0.0)
+    assert code >> 4 == 1 and code & 15 > 1  # fmi2SetReal, above warning
+    assert np.isnan(kernel.last_given()).all()  # so a caller that goes on would set them again
+    with pytest.raises(FmuCallError, match="fmi2SetReal returned"):
+        inst.fail(code)
+    inst.close()
+
+
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
+def test_strided_index_arrays_are_read_as_their_values(probe_fmu, implementation):
+    inst, in_port, out_port = _echo_ports(probe_fmu, implementation, (1, 2))
+    ring = np.arange(4 * 5, dtype=float).reshape(4, 5)
+    cols = np.array([0, 10**6, 1, 10**6, 2, 10**6])[::2]  # a strided view of 0, 1, 2
+    outs = np.array([3, 0, 4, 0])[::2]  # 3, 4
+    kernel = StepKernel(inst, in_port, out_port, 0.1, ring, np.zeros(6, dtype=np.int64)[::2], cols, outs,
+                        np.zeros(3), np.zeros(3, bool), implementation=implementation)
+    assert kernel.call(kernel.state, 0, 0.0) == 0
+    assert ring[1].tolist() == [5.0, 6.0, 7.0, 0.0, 1.0]  # y = u = ring[0, 0:3]; y[1], y[2] -> columns 3, 4
+    inst.close()
+
+
 def test_layouts_that_do_not_fit_are_refused(probe_fmu):
     inst, kernel, ring, out_port = _probe_kernel(probe_fmu, "python")
     in_port = RealPort([0, 1, 2])
@@ -93,6 +127,7 @@ def test_layouts_that_do_not_fit_are_refused(probe_fmu):
         (np.zeros((4, 9), dtype=np.float32), [0, 0, 0], [0, 1, 2], "float64"),
         (ring, [0, 0], [0, 1, 2], "needs 3 input offsets"),
         (ring, [0, 0, 0], [0, 1, 9], "column out of range 0..8"),
+        (np.broadcast_to(np.zeros(9), (4, 9)), [0, 0, 0], [0, 1, 2], "writeable|C-contiguous"),
     ]
     for array, offsets, cols, message in cases:
         with pytest.raises(ValueError, match=message):
