@@ -124,6 +124,7 @@ def bench_master(scenario: Path, steps: int, implementation: str = "c") -> float
     from orchestrator.scenario import load_scenario
     from orchestrator.system import resolve
 
+    previous = os.environ.get("QCS_STEP_KERNEL")
     os.environ["QCS_STEP_KERNEL"] = implementation
     try:
         system = resolve(load_scenario(scenario))
@@ -136,7 +137,10 @@ def bench_master(scenario: Path, steps: int, implementation: str = "c") -> float
         master.advance_to(system.n_steps)
         dt = time.perf_counter() - t0
     finally:
-        del os.environ["QCS_STEP_KERNEL"]
+        if previous is None:
+            del os.environ["QCS_STEP_KERNEL"]
+        else:
+            os.environ["QCS_STEP_KERNEL"] = previous
     # y = u + 1 fed back one step late: the outputs count the steps, so a wrong loop cannot go unnoticed
     assert recorder.count == steps + 1 and np.all(recorder.rows[-1, 1:] == recorder.rows[-2, 1:] + 1)
     for inst in master.instances.values():

@@ -289,12 +289,16 @@ class FmuInstance:
             self._check("fmi2SetReal", status)
 
     def write_subset(self, port: RealPort, index: np.ndarray) -> None:
-        vrs = np.ascontiguousarray(port.vrs[index])
-        vals = np.ascontiguousarray(port.values[index])
-        status = self._set_real(self._component, vrs.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)), len(index),
-                                vals.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+        status = self.set_real_status(port.vrs[index], port.values[index])
         if status > 1:
             self._check("fmi2SetReal", status)
+
+    def set_real_status(self, vrs: np.ndarray, values: np.ndarray) -> int:
+        """fmi2SetReal of value references and values given as arrays; returns the status (the caller checks)."""
+        vrs = np.ascontiguousarray(vrs, dtype=np.uint32)
+        values = np.ascontiguousarray(values, dtype=np.float64)
+        return self._set_real(self._component, vrs.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)), len(vrs),
+                              values.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
 
     def do_step(self, t: float, h: float) -> None:
         status = self._do_step(self._component, t, h, 1)
@@ -504,10 +508,7 @@ def _python_step(s: StepKernel, k: int, t: float) -> int:
                 status = s.set_real(s.c, s.in_vrs, s.n_in, pointer)
             else:
                 index = np.flatnonzero(s.changed)
-                vrs = np.ascontiguousarray(s.in_vr_values[index])
-                vals = np.ascontiguousarray(bits[index]).view(np.float64)
-                status = s.set_real(s.c, vrs.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)), len(index),
-                                    vals.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+                status = s.inst.set_real_status(s.in_vr_values[index], bits[index].view(np.float64))
             if status > 1:
                 return 16 | status
             s.last[:] = bits

@@ -70,7 +70,6 @@ class _Runner:
         self.comp = comp
         self.inst = inst
         self.ratio = comp.step_ratio
-        self.publish_later = bool(comp.step_ratio > 1 and not comp.feedthrough_inputs)
         self.record_port = None
 
 
@@ -159,7 +158,8 @@ class Master:
             chans = self._per_comp[name]
             r.out_port = RealPort([comp.model.variables[self.channels[ch][1]].vr for ch in chans])
             r.out_cols = np.array(chans, dtype=np.intp)
-            r.publish_later = r.publish_later and r.out_port.n > 0
+            # a slow component without feedthrough: its outputs stay in its port until they are due
+            r.publish_later = bool(r.ratio > 1 and not comp.feedthrough_inputs and r.out_port.n)
             rec = self._recorded_only[name]
             if rec:
                 r.record_port = RealPort([v.vr for v in rec])
@@ -203,9 +203,8 @@ class Master:
             done.add(r.name)
         self.history.fill_before_start(row0, self.explicit_initial)
         for r in self.runners:
-            # the outputs of a slow component without feedthrough stay in its port until they are due
             r.kernel = StepKernel(r.inst, r.in_port, r.out_port, r.comp.step, self.history.data, r.in_offsets,
-                                  r.in_cols, None if r.publish_later else r.out_cols, r.in_port.values.copy(),
+                                  r.in_cols, None if r.publish_later else r.out_cols, r.in_port.values,
                                   r.known, self.step_kernel)
             r.call, r.state = r.kernel.call, r.kernel.state
 

@@ -12,13 +12,20 @@ def run_cli(*args: str, cwd: Path | None = None):
                           cwd=cwd, env=os.environ.copy(), timeout=300)
 
 
-def fmu_in_initialization(path, name, values=None, stop_time=10.0):
+def fmu_in_initialization(path, name, values=None, stop_time=10.0, start_time=0.0):
     """(model, instance) of an FMU file, parameters set, in initialization mode (call exit_initialization_mode)."""
     from orchestrator.fmu import FmuInstance, load_model
 
     model = load_model(path)
     inst = FmuInstance(model, name)
-    inst.setup_experiment(0.0, stop_time)
+    inst.setup_experiment(start_time, stop_time)
     inst.set_values(values or {})
     inst.enter_initialization_mode()
     return model, inst
+
+
+def real_port(model, names):
+    """A RealPort of the named variables of a model."""
+    from orchestrator.fmu import RealPort
+
+    return RealPort([model.variables[n].vr for n in names])

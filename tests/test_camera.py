@@ -1,5 +1,6 @@
 """Camera model and FMU (fmus.models.camera, fmus.components.camera_fmu): Section 2.1.3, (2.10)-(2.19)."""
 import math
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +12,7 @@ from fmus.models.camera import (
 from fmus.models.quadrotor_plant import QuadrotorPlantModel
 from fmus.models.rigid_body import RigidBody
 from fmus.models.rotors import Rotors
+from tests.helpers import fmu_in_initialization, real_port
 
 WIDE = dict(focal_length=200.0, principal_point=(1000.0, 1000.0), image_size=(2000.0, 2000.0))
 
@@ -155,16 +157,11 @@ def test_pixel_noise_is_seeded():
 
 def test_camera_fmu_builds_validates_and_matches_the_model():
     from orchestrator.build import build_fmu, validate
-    from orchestrator.fmu import FmuInstance, RealPort, load_model
 
     path = build_fmu(Path("fmus/components/camera_fmu.py")).path
     assert validate(path) == []
-    model = load_model(path)
-    inst = FmuInstance(model, "camera")
-    inst.setup_experiment(0.0, 1.0)
-    inst.set_values({"pixel_noise": 0.3, "seed": 7})
-    inst.enter_initialization_mode()
-    vr = lambda names: RealPort([model.variables[n].vr for n in names])  # noqa: E731
+    model, inst = fmu_in_initialization(path, "camera", {"pixel_noise": 0.3, "seed": 7}, stop_time=1.0)
+    vr = partial(real_port, model)
     p_in, eta_in = vr([f"p[{i}]" for i in (1, 2, 3)]), vr([f"eta[{i}]" for i in (1, 2, 3)])
     outs = vr([f"q[{i}]" for i in (1, 2, 3)] + ["alpha", "features_valid", "n_visible"]
               + [f"u[{i}]" for i in range(1, 5)] + [f"v[{i}]" for i in range(1, 5)]

@@ -1,4 +1,5 @@
 """IBVS outer loop of Section 4.4.2 (fmus.models.ibvs, fmus.components.ibvs_controller_fmu), Section 4.5.2."""
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -7,6 +8,7 @@ import pytest
 from fmus.models.camera import DESIRED_IMAGE_4_5_2, POINTS_4_5_2, CameraModel, desired_from_image, rot_z
 from fmus.models.ibvs import MODE_LOST, MODE_SERVOING, IbvsControllerModel, IbvsInputs
 from fmus.models.outer_loop import virtual_control_npsi
+from tests.helpers import fmu_in_initialization, real_port
 
 M, G, H = 1.6, 9.8, 0.01
 WIDE = dict(focal_length=200.0, principal_point=(1000.0, 1000.0), image_size=(2000.0, 2000.0))
@@ -92,15 +94,11 @@ def test_closed_loop_recovers_after_a_loss():
 
 def test_ibvs_fmu_builds_validates_and_matches_the_model():
     from orchestrator.build import build_fmu, validate
-    from orchestrator.fmu import FmuInstance, RealPort, load_model
 
     path = build_fmu(Path("fmus/components/ibvs_controller_fmu.py")).path
     assert validate(path) == []
-    model = load_model(path)
-    inst = FmuInstance(model, "ibvs")
-    inst.setup_experiment(0.0, 1.0)
-    inst.enter_initialization_mode()
-    port = lambda names: RealPort([model.variables[n].vr for n in names])  # noqa: E731
+    model, inst = fmu_in_initialization(path, "ibvs", stop_time=1.0)
+    port = partial(real_port, model)
     ins = port(["q[1]", "q[2]", "q[3]", "features_valid", "alpha", "v[1]", "v[2]", "v[3]", "eta[1]", "eta[2]",
                 "eta[3]", "psi_dot"])
     outs = port(["T", "phi_d", "theta_d", "psi_d_out", "u[1]", "u[2]", "u[3]", "mode"])

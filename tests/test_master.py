@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from orchestrator.run import run_scenario
+from tests.helpers import fmu_in_initialization, real_port
 
 STEP_AT = 0.5
 
@@ -176,15 +177,11 @@ def test_same_inputs_same_bits(write_scenario):
 def test_fmu_state_restores_hidden_model_state():
     """getFMUstate/setFMUstate bring back the state-space block's integrator state, not only its variables."""
     from orchestrator.build import build_fmu, builtin_components
-    from orchestrator.fmu import FmuInstance, RealPort, load_model
 
-    model = load_model(build_fmu(builtin_components()["LinearStateSpace"]).path)
-    inst = FmuInstance(model, "lss")
-    inst.setup_experiment(0.0, 10.0)
-    inst.set_values({"A[1,1]": -1.0, "B[1,1]": 1.0, "C[1,1]": 1.0, "x0[1]": 2.0})
-    inst.enter_initialization_mode()
+    model, inst = fmu_in_initialization(build_fmu(builtin_components()["LinearStateSpace"]).path, "lss",
+                                        {"A[1,1]": -1.0, "B[1,1]": 1.0, "C[1,1]": 1.0, "x0[1]": 2.0})
     inst.exit_initialization_mode()
-    u, x = RealPort([model.variables["u[1]"].vr]), RealPort([model.variables["x[1]"].vr])
+    u, x = real_port(model, ["u[1]"]), real_port(model, ["x[1]"])
     u.values[0] = 0.5
     inst.write(u)
     inst.do_step(0.0, 0.1)

@@ -1,11 +1,13 @@
 """Vicon + AHRS measurements (Sections 2.2 and 3.4): sampling, velocity filter, noise, bias, seeding, the FMU."""
 import math
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from fmus.models.sensors import MeasurementModel, wrap_angle, yaw_rate
+from tests.helpers import fmu_in_initialization, real_port
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "fmus" / "components" / "measurements_fmu.py"
@@ -239,15 +241,9 @@ def test_fmu_builds_validates_and_declares_its_dependencies(measurements_fmu):
 
 
 def _instance(fmu_path, name, values, t0=0.0):
-    from orchestrator.fmu import FmuInstance, RealPort, load_model
-
-    model = load_model(fmu_path)
-    inst = FmuInstance(model, name)
-    inst.setup_experiment(t0, t0 + 10.0)
-    inst.set_values(values)
-    inst.enter_initialization_mode()
+    model, inst = fmu_in_initialization(fmu_path, name, values, stop_time=t0 + 10.0, start_time=t0)
     inst.exit_initialization_mode()
-    vr = lambda names: RealPort([model.variables[n].vr for n in names])  # noqa: E731
+    vr = partial(real_port, model)
     inputs = vr([f"{v}[{i}]" for v in ("p", "eta", "omega") for i in (1, 2, 3)])
     outputs = vr([f"{v}[{i}]" for v in ("p_meas", "v_meas", "eta_meas", "omega_meas") for i in (1, 2, 3)]
                  + ["psi_dot_meas"])

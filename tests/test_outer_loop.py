@@ -14,7 +14,7 @@ from fmus.models.outer_loop import (
     check_nested_conditions, design_nested_saturation, make_controller, rotation_zoh, rotation_zyx, skew,
     thrust_attitude_body, thrust_attitude_npsi, virtual_control_body, virtual_control_npsi, yaw_rotation)
 from fmus.models.saturation import Saturation, hard_saturation, smooth_saturation
-from tests.helpers import fmu_in_initialization
+from tests.helpers import fmu_in_initialization, real_port
 
 G, MASS = 9.8, 1.6
 P_D = np.array([0.0, 0.0, -1.2])  # Section 3.4
@@ -423,8 +423,6 @@ def _instance(path, name, values):
 
 
 def test_fmu_outputs_bounds_and_state_restore(outer_loop_fmu):
-    from orchestrator.fmu import RealPort
-
     M, L = table_3_4_levels()
     values = {"controller": "body_nested_integral", "k1[1]": 1.0, "k1[2]": 1.0, "k1[3]": 1.0}
     for i in range(3):
@@ -434,8 +432,8 @@ def test_fmu_outputs_bounds_and_state_restore(outer_loop_fmu):
     inst.exit_initialization_mode()
     assert not any("warning" in line for line in inst.log)  # Table 3.4 with b = 0.1613 meets every condition
     outs = ["T", "phi_d", "theta_d", "psi_d_out", "u[1]", "u[2]", "u[3]"]
-    port_in = RealPort([model.variables[n].vr for n in ["p[1]", "p[2]", "p[3]", "p_d[3]", "psi_d", "omega[3]"]])
-    port_out = RealPort([model.variables[n].vr for n in outs])
+    port_in = real_port(model, ["p[1]", "p[2]", "p[3]", "p_d[3]", "psi_d", "omega[3]"])
+    port_out = real_port(model, outs)
     port_in.values[:] = [0.3, -0.2, -1.0, -1.2, 0.3, 0.2]
     inst.write(port_in)
     assert inst.get_real_by_name(["T_max", "theta_m"]) == pytest.approx([MASS * (G + 4.5), math.asin(4.5 / G)])
@@ -480,13 +478,10 @@ def test_fmu_declares_feedthrough_and_state_outputs(outer_loop_fmu):
 
 
 def test_fmu_adds_u_offset_to_the_npsi_control(outer_loop_fmu):
-    from orchestrator.fmu import RealPort
-
     model, inst = _instance(outer_loop_fmu, "offset", {"controller": "npsi_linear"})
     inst.exit_initialization_mode()
-    ins = RealPort([model.variables[n].vr for n in ["p[1]", "p[3]", "eta[3]", "u_offset[1]", "u_offset[2]",
-                                                   "u_offset[3]"]])
-    outs = RealPort([model.variables[n].vr for n in ["T", "phi_d", "theta_d", "u[1]", "u[2]", "u[3]"]])
+    ins = real_port(model, ["p[1]", "p[3]", "eta[3]", "u_offset[1]", "u_offset[2]", "u_offset[3]"])
+    outs = real_port(model, ["T", "phi_d", "theta_d", "u[1]", "u[2]", "u[3]"])
     ins.values[:] = [0.2, -1.1, 0.3, 0.0, 0.0, 0.0]
     inst.write(ins)
     inst.do_step(0.0, 0.01)

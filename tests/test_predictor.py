@@ -14,7 +14,7 @@ from fmus.models.predictor import (
     FORMS, KE_4_5_1, KE_TILDE_4_5_1, KE_TILDE_4_5_2, KE_TILDE_4_6, K_4_5_1_PV, K_4_5_1_SUM, K_4_5_2_IMAGE,
     HistoryBuffer, MotionControlPredictor, MotionSample, SynchronizationPredictor, delay_steps, from_coordinates,
     system_matrices, to_coordinates, visual_servoing_matrices)
-from tests.helpers import fmu_in_initialization
+from tests.helpers import fmu_in_initialization, real_port
 
 G, MASS, H = 9.8, 1.6, 0.01
 ROOT = Path(__file__).resolve().parent.parent
@@ -359,10 +359,8 @@ OUT_NAMES = ([f"{n}[{i}]" for n in ("p_pred", "v_pred", "u_correction") for i in
 
 
 def _drive(model, inst, seq, k0=0):
-    from orchestrator.fmu import RealPort
-
-    port_in = RealPort([model.variables[n].vr for n in IN_NAMES])
-    port_out = RealPort([model.variables[n].vr for n in OUT_NAMES])
+    port_in = real_port(model, IN_NAMES)
+    port_out = real_port(model, OUT_NAMES)
     rows = []
     for k, values in enumerate(seq, start=k0):
         port_in.values[:] = values

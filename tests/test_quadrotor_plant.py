@@ -7,6 +7,7 @@ import pytest
 from fmus.models.quadrotor_plant import QuadrotorPlantModel
 from fmus.models.rigid_body import RigidBody, rotation_from_quaternion
 from fmus.models.rotors import DELTA, Rotors, mixer_matrix
+from tests.helpers import fmu_in_initialization, real_port
 
 M, G = 1.6, 9.8
 Z3 = np.zeros(3)
@@ -124,15 +125,11 @@ def test_bad_options():
 
 def test_plant_fmu_hovers_and_restores_state():
     from orchestrator.build import build_fmu, builtin_components
-    from orchestrator.fmu import FmuInstance, RealPort, load_model
 
-    model = load_model(build_fmu(builtin_components()["QuadrotorPlant"]).path)
-    inst = FmuInstance(model, "plant")
-    inst.setup_experiment(0.0, 10.0)
-    inst.set_values({"p0[3]": -1.2, "rotor_inertia_torques": True})
-    inst.enter_initialization_mode()
+    model, inst = fmu_in_initialization(build_fmu(builtin_components()["QuadrotorPlant"]).path, "plant",
+                                        {"p0[3]": -1.2, "rotor_inertia_torques": True})
     inst.exit_initialization_mode()
-    thrust, p = RealPort([model.variables["T"].vr]), RealPort([model.variables[f"p[{i}]"].vr for i in (1, 2, 3)])
+    thrust, p = real_port(model, ["T"]), real_port(model, [f"p[{i}]" for i in (1, 2, 3)])
     thrust.values[0] = M * G
     inst.write(thrust)
     for k in range(100):

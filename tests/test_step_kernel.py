@@ -8,7 +8,7 @@ import pytest
 
 from orchestrator.fmu import FmuCallError, RealPort, StepKernel, _fmi_step
 from orchestrator.run import run_scenario
-from tests.helpers import fmu_in_initialization
+from tests.helpers import fmu_in_initialization, real_port
 
 ROOT = Path(__file__).resolve().parent.parent
 IMPLEMENTATIONS = ["c", "python"]
@@ -24,8 +24,8 @@ def _probe_kernel(probe_fmu, implementation, values=None, in_cols=(0, 1, 2), out
     """A probe whose inputs come from columns 0-2 of a 4-row ring (row k at step k) and whose outputs y and
     sets go to columns 3-8 of the next row."""
     model, inst = fmu_in_initialization(probe_fmu, f"probe_{implementation}", values)
-    in_port = RealPort([model.variables[f"u[{i}]"].vr for i in (1, 2, 3)])
-    out_port = RealPort([model.variables[f"{name}[{i}]"].vr for name in ("y", "sets") for i in (1, 2, 3)])
+    in_port = real_port(model, [f"u[{i}]" for i in (1, 2, 3)])
+    out_port = real_port(model, [f"{name}[{i}]" for name in ("y", "sets") for i in (1, 2, 3)])
     in_port.values[:] = [1.0, 2.0, 0.0]
     inst.write_subset(in_port, np.array([0, 1]))  # u[3] not given during initialization
     inst.exit_initialization_mode()
@@ -62,8 +62,7 @@ def _echo_ports(probe_fmu, implementation, outputs):
     """An initialized probe (y = u), a port of its three inputs and one of the outputs y[i] for i in outputs."""
     model, inst = fmu_in_initialization(probe_fmu, f"probe_{implementation}")
     inst.exit_initialization_mode()
-    return (inst, RealPort([model.variables[f"u[{i}]"].vr for i in (1, 2, 3)]),
-            RealPort([model.variables[f"y[{i}]"].vr for i in outputs]))
+    return inst, real_port(model, [f"u[{i}]" for i in (1, 2, 3)]), real_port(model, [f"y[{i}]" for i in outputs])
 
 
 @pytest.mark.parametrize("implementation", IMPLEMENTATIONS)

@@ -13,6 +13,7 @@ from fmus.models.matrix_exponential import zoh_discretize
 from fmus.models.turbulence import (FOOT, TurbulenceBank, WindModel, discretize, low_altitude_scales,
                                     one_minus_cosine, propagate, resolve_scales, spectrum, stationary_covariance,
                                     turbulence_system)
+from tests.helpers import fmu_in_initialization, real_port
 
 ROOT = Path(__file__).resolve().parent.parent
 V_TEST = 5.0  # with Table 3.2's V = 0.05 m/s, L_u / V is 188 s: statistics would need days of simulated time
@@ -272,23 +273,15 @@ def wind_fmu(fmu_cache):
 
 
 def _instance(path, stop, values):
-    from orchestrator.fmu import FmuInstance, load_model
-
-    model = load_model(path)
-    inst = FmuInstance(model, "wind")
-    inst.setup_experiment(0.0, stop)
-    inst.set_values(values)
-    inst.enter_initialization_mode()
+    model, inst = fmu_in_initialization(path, "wind", values, stop_time=stop)
     inst.exit_initialization_mode()
     return model, inst
 
 
 def test_wind_fmu_restores_state_bit_for_bit_and_matches_the_model(wind_fmu):
-    from orchestrator.fmu import RealPort
-
     model, inst = _instance(wind_fmu, 100.0, {"V": V_TEST, "seed": 42, "heading": 0.3, "mean_wind[1]": 1.5})
     names = [f"{n}[{i}]" for n in ("gust_velocity", "rate_disturbance", "uvw") for i in (1, 2, 3)]
-    port = RealPort([model.variables[n].vr for n in names])
+    port = real_port(model, names)
     reference = WindModel(V=V_TEST, seed=42, heading=0.3, mean_wind=(1.5, 0, 0))
     assert np.array_equal(inst.read(port), np.concatenate([reference.air_velocity, reference.rates,
                                                            reference.uvw]))
