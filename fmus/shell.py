@@ -10,16 +10,57 @@ What the shell adds over ``pythonfmu.Fmi2Slave``:
   ``ModelStructure`` that pythonfmu leaves out (output dependencies and ``InitialUnknowns``), so the FMU
   validates clean and an importer can tell direct feedthrough from state outputs;
 * vector and matrix variables use FMI structured names ``u[1]``, ``A[2,3]`` (1-based), backed by numpy arrays;
-* ``do_step`` catches exceptions, logs the traceback through the FMI logger and returns ``False``, so the
-  instance stays alive and the importer gets ``fmi2Error``/``fmi2Discard`` instead of a dead instance;
-* outputs are computed in ``exit_initialization_mode`` so they are valid at t = 0;
+* units and bounds (see "Units, bounds and allowed strings" below), checked again inside the FMU, and a
+  ``DefaultExperiment`` (start 0, ``default_stop_time``, ``default_step``: the step of the shipped scenarios);
+* outputs are valid in Initialization Mode: a read between ``fmi2EnterInitializationMode`` and
+  ``fmi2ExitInitializationMode`` runs ``initialize()`` on the current parameters and inputs (again after any
+  set), so a host that reads outputs there (libcosim does) gets the values it would read right after exit,
+  bit for bit; ``initialize()`` therefore builds everything afresh from the parameters. Log messages of those
+  trial runs are held back and only those of the run that stands are emitted, once;
+* errors: a bad parameter (``ParameterError``, or a ``ValueError`` raised while building the model) is logged
+  as one line ``QuadrotorPlant: parameter arm_length = 0: must be > 0``; any other exception is logged with
+  its traceback. ``do_step`` returns ``False`` after logging (the importer gets ``fmi2Error``/``fmi2Discard``
+  and the instance stays alive); a failed initialization raises, which pythonfmu 0.7.0 reports as
+  ``fmi2Fatal`` (its only way out of ``fmi2ExitInitializationMode``);
+* errors and the FMI binary: pythonfmu's binary turns every exception into ``fmi2Fatal`` (the only way
+  out of ``fmi2ExitInitializationMode``); the exception for a bad parameter carries ``fmi2_status = 3``
+  (fmi2Error) and ``logged = True`` (the FMU already logged the one-line message), for a binary that returns
+  that status instead and keeps the instance alive;
 * ``getFMUstate``/``setFMUstate`` also capture the hidden state named in ``hidden_state`` (integrators,
-  delay buffers), serialised with pickle because JSON cannot hold numpy arrays.
+  delay buffers, random generators) by deep copy, serialised with pickle because JSON cannot hold numpy arrays.
+
+Units, bounds and allowed strings
+---------------------------------
+``add_parameter``/``add_array_parameter`` (and the input/output helpers) take ``unit=`` (written as the ``unit``
+attribute, with a ``UnitDefinitions`` entry and its SI base-unit exponents), ``min=``/``max=`` (the FMI 2.0
+attributes of the ``Real``/``Integer`` element, inclusive; for an array, bounds of every element) and
+``exclusive_min=True`` when the lower bound itself is not allowed (``arm_length > 0``: the XML says
+``min="0"``, the FMU refuses 0). FMI 2.0 has no attribute for the allowed values of a String parameter; they
+are declared in the vendor annotation of this tool (FMI allows one element inside a ``Tool``)::
+
+    <VendorAnnotations>
+      <Tool name="quadrotor-cosim">
+        <ParameterChecks>
+          <String variable="form" allowed="known_delay known_delay_control unknown_lambda unknown_delay"/>
+          <ExclusiveMin variable="arm_length"/>
+          <ExclusiveMin variable="J"/>
+        </ParameterChecks>
+      </Tool>
+    </VendorAnnotations>
+
+``String/@allowed`` is the space-separated list of every accepted value (the values contain no spaces);
+``ExclusiveMin`` says that the variable's ``min`` itself is refused (``value > min``). ``variable`` is the
+name of a scalar variable or the base name of an array parameter (``J`` for ``J[1]``..``J[3]``). Before
+initializing, the FMU checks every declared bound and allowed string and fails with a ``ParameterError``
+naming the variable (an importer can check the same before instantiating: ``min``/``max`` from the
+ScalarVariable's type element, the rest from this annotation).
+
 """
 from __future__ import annotations
 
 import copy
 import json
+import math
 import os
 import pickle
 import traceback
@@ -29,10 +70,64 @@ from xml.etree.ElementTree import Element, SubElement
 
 import numpy as np
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real, String
+from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Status
 
 BUILD_INFO_FILE = "qcs_build.json"
+TOOL_NAME = "quadrotor-cosim"
 _GUID_NAMESPACE = uuid.UUID("6f0c1f0e-4d35-4c53-9a3e-3c6b1f1d2a11")
+
+# SI base-unit exponents (kg, m, s, A, K, mol, cd, rad) of the units the components use; None: no SI form
+# (pixels, and square roots of seconds, which FMI's integer exponents cannot express).
+UNITS: dict[str, dict[str, int] | None] = {
+    "1": {},
+    "m": {"m": 1},
+    "m/s": {"m": 1, "s": -1},
+    "m/s2": {"m": 1, "s": -2},
+    "rad": {"rad": 1},
+    "rad/s": {"rad": 1, "s": -1},
+    "rad/s2": {"rad": 1, "s": -2},
+    "1/m": {"m": -1},
+    "1/s": {"s": -1},
+    "s": {"s": 1},
+    "Hz": {"s": -1},
+    "kg": {"kg": 1},
+    "kg.m2": {"kg": 1, "m": 2},
+    "N": {"kg": 1, "m": 1, "s": -2},
+    "N.m": {"kg": 1, "m": 2, "s": -2},
+    "N.s2": {"kg": 1, "m": 1},
+    "N.s/m": {"kg": 1, "s": -1},
+    "px": None,
+    "rad/s0.5": None,
+    "rad/s1.5": None,
+}
+
+
+class UsageError(ValueError):
+    """A misuse of the FMU that its message fully explains (a bad parameter, a step the FMU cannot take):
+    logged as one line, without a traceback."""
+
+
+class ParameterError(UsageError):
+    """A parameter value the model cannot use."""
+
+    def __init__(self, name: str, value: Any, requirement: str):
+        self.name, self.value, self.requirement = name, value, requirement
+        super().__init__(f"parameter {name} = {_format_value(value)}: {requirement}")
+
+
+class _Declared:
+    """What ``to_xml`` and the parameter check know about one variable (or one array's elements)."""
+
+    __slots__ = ("unit", "min", "max", "exclusive_min", "allowed")
+
+    def __init__(self, unit=None, min=None, max=None, exclusive_min=False, allowed=None):  # noqa: A002
+        if unit is not None and unit not in UNITS:
+            raise ValueError(f"unit {unit!r} is not in fmus.shell.UNITS")
+        if exclusive_min and min is None:
+            raise ValueError("exclusive_min needs min")
+        self.unit, self.min, self.max, self.exclusive_min = unit, min, max, exclusive_min
+        self.allowed = None if allowed is None else tuple(allowed)
 
 
 class FmuShell(Fmi2Slave):
@@ -40,13 +135,27 @@ class FmuShell(Fmi2Slave):
 
     #: Attribute names holding state that FMI variables do not expose; captured by getFMUstate.
     hidden_state: tuple[str, ...] = ()
+    #: DefaultExperiment of the model description: the step the FMU is usually run with (the shipped scenarios').
+    default_step: float = 0.01
+    default_stop_time: float = 10.0
+    #: True: every do_step must have the step size of the first (a history kept on that grid); declared as
+    #: canHandleVariableCommunicationStepSize="false". Enforce it with :meth:`check_constant_step`.
+    constant_step: bool = False
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._inputs: list[str] = []
         self._arrays: list[str] = []  # attributes backing vector/matrix variables; part of the FMU state
         self._outputs: dict[str, tuple[str, ...] | None] = {}
+        self._declared: dict[str, _Declared] = {}  # by attribute name (the base name of arrays)
+        self._element_of: dict[str, str] = {}  # structured variable name -> attribute name
+        self._parameters: list[str] = []
+        self._initialization_mode = False
+        self._outputs_stale = True
+        self._held_log: list[tuple] | None = None
         self._read_build_info()
+        self.default_experiment = DefaultExperiment(start_time=0.0, stop_time=self.default_stop_time,
+                                                    step_size=self.default_step)
 
     # ------------------------------------------------------------------ build identity
     def _read_build_info(self) -> None:
@@ -62,59 +171,82 @@ class FmuShell(Fmi2Slave):
             self.version = info.get("version")
 
     # ------------------------------------------------------------------ registration helpers
-    def add_parameter(self, name: str, value: Any, description: str, *, tunable: bool = False) -> None:
-        """Scalar parameter stored as attribute ``name`` (float, int, bool or str, by the type of ``value``)."""
+    def add_parameter(self, name: str, value: Any, description: str, *, tunable: bool = False,
+                      unit: str | None = None, min: float | None = None, max: float | None = None,  # noqa: A002
+                      exclusive_min: bool = False, allowed: Iterable[str] | None = None) -> None:
+        """Scalar parameter stored as attribute ``name`` (float, int, bool or str, by the type of ``value``);
+        ``unit``, inclusive ``min``/``max`` (``exclusive_min``: min itself refused), ``allowed`` strings."""
         setattr(self, name, value)
         variability = Fmi2Variability.tunable if tunable else Fmi2Variability.fixed
         cls = _variable_class(value)
+        if allowed is not None and cls is not String:
+            raise TypeError(f"{name}: allowed= is for String parameters")
+        if allowed is not None and value not in allowed:
+            raise ValueError(f"{name}: default {value!r} is not among the allowed values")
+        self._declare(name, name, _Declared(unit, min, max, exclusive_min, allowed))
+        self._parameters.append(name)
         self.register_variable(cls(name, causality=Fmi2Causality.parameter, variability=variability,
                                    initial=Fmi2Initial.exact, description=description))
 
-    def add_array_parameter(self, name: str, array: np.ndarray, description: str) -> np.ndarray:
-        """Real vector or matrix parameter ``name[i]`` / ``name[i,j]`` backed by ``array`` (kept on self)."""
+    def add_array_parameter(self, name: str, array: np.ndarray, description: str, *, unit: str | None = None,
+                            min: float | None = None, max: float | None = None,  # noqa: A002
+                            exclusive_min: bool = False) -> np.ndarray:
+        """Real vector or matrix parameter ``name[i]`` / ``name[i,j]`` backed by ``array`` (kept on self);
+        ``unit``, ``min``, ``max``, ``exclusive_min`` apply to every element."""
         array = np.asarray(array, dtype=float).copy()
         setattr(self, name, array)
         self._arrays.append(name)
+        self._parameters.append(name)
+        declared = _Declared(unit, min, max, exclusive_min)
         for index in np.ndindex(*array.shape):
+            full = _structured_name(name, index)
+            self._declare(full, name, declared)
             self.register_variable(Real(
-                _structured_name(name, index), causality=Fmi2Causality.parameter,
+                full, causality=Fmi2Causality.parameter,
                 variability=Fmi2Variability.fixed, initial=Fmi2Initial.exact, description=description,
                 getter=_element_getter(self, name, index), setter=_element_setter(self, name, index)))
         return array
 
-    def add_input(self, name: str, value: float, description: str) -> None:
+    def add_input(self, name: str, value: float, description: str, *, unit: str | None = None) -> None:
         setattr(self, name, float(value))
         self._inputs.append(name)
+        self._declare(name, name, _Declared(unit))
         self.register_variable(Real(name, causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
                                     description=description))
 
-    def add_vector_input(self, name: str, size: int, description: str) -> np.ndarray:
+    def add_vector_input(self, name: str, size: int, description: str, *, unit: str | None = None) -> np.ndarray:
         setattr(self, name, np.zeros(size))
         self._arrays.append(name)
+        declared = _Declared(unit)
         for i in range(size):
             full = _structured_name(name, (i,))
             self._inputs.append(full)
+            self._declare(full, name, declared)
             self.register_variable(Real(
                 full, causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
                 description=description, getter=_element_getter(self, name, (i,)),
                 setter=_element_setter(self, name, (i,))))
         return getattr(self, name)
 
-    def add_output(self, name: str, description: str, depends_on: Iterable[str] | None = ()) -> None:
+    def add_output(self, name: str, description: str, depends_on: Iterable[str] | None = (), *,
+                   unit: str | None = None) -> None:
         """Real output; ``depends_on`` lists the inputs it depends on directly (``None``: all inputs)."""
         setattr(self, name, 0.0)
         self._outputs[name] = None if depends_on is None else tuple(depends_on)
+        self._declare(name, name, _Declared(unit))
         self.register_variable(Real(name, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
                                     initial=Fmi2Initial.calculated, description=description))
 
     def add_vector_output(self, name: str, size: int, description: str,
-                          depends_on: Iterable[str] | None = ()) -> np.ndarray:
+                          depends_on: Iterable[str] | None = (), *, unit: str | None = None) -> np.ndarray:
         setattr(self, name, np.zeros(size))
         self._arrays.append(name)
         deps = None if depends_on is None else tuple(depends_on)
+        declared = _Declared(unit)
         for i in range(size):
             full = _structured_name(name, (i,))
             self._outputs[full] = deps
+            self._declare(full, name, declared)
             self.register_variable(Real(
                 full, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
                 initial=Fmi2Initial.calculated, description=description,
@@ -124,32 +256,144 @@ class FmuShell(Fmi2Slave):
     def vector_names(self, name: str, size: int) -> list[str]:
         return [_structured_name(name, (i,)) for i in range(size)]
 
+    def _declare(self, full: str, attribute: str, declared: _Declared) -> None:
+        self._element_of[full] = attribute
+        self._declared[attribute] = declared
+
     # ------------------------------------------------------------------ hooks for subclasses
     def initialize(self) -> None:
-        """Called when leaving initialization mode: build the model from parameters, compute outputs."""
+        """Build the model from the parameters and compute the outputs from the current inputs. Called in
+        Initialization Mode whenever outputs are read after a change, and at its exit: build afresh each time."""
 
     def step(self, current_time: float, step_size: float) -> None:
         """Advance the model from ``current_time`` by ``step_size`` and update the outputs."""
         raise NotImplementedError
 
+    # ------------------------------------------------------------------ parameter checks
+    def check_parameters(self) -> None:
+        """Raise ParameterError for the first parameter outside its declared bounds or allowed strings."""
+        for name in self._parameters:
+            declared = self._declared[name]
+            value = getattr(self, name)
+            if declared.allowed is not None:
+                if value not in declared.allowed:
+                    raise ParameterError(name, value, "allowed values are " + ", ".join(declared.allowed))
+                continue
+            if declared.min is None and declared.max is None:
+                continue
+            if isinstance(value, np.ndarray):
+                for index in np.ndindex(*value.shape):
+                    _check_bounds(_structured_name(name, index), float(value[index]), declared)
+            else:
+                _check_bounds(name, value, declared)
+
     # ------------------------------------------------------------------ FMI callbacks
+    def enter_initialization_mode(self):
+        self._initialization_mode = True
+        self._outputs_stale = True
+
     def exit_initialization_mode(self):
+        if self._outputs_stale:
+            self._initialize_outputs()
+        self._release_held_log()
+        self._initialization_mode = False
+
+    def _initialize_outputs(self) -> None:
+        # Messages of a trial run are held until the run stands (exit, or an error): one set in the log.
+        self._held_log = []
         try:
+            self.check_parameters()
             self.initialize()
+        except ValueError as exc:
+            self._held_log = None
+            self.log(self._short_message(exc), Fmi2Status.error)
+            # For an FMI binary that honours them: report fmi2Error, the message is already in the log.
+            exc.fmi2_status, exc.logged = int(Fmi2Status.error), True
+            raise
         except Exception:
-            # pythonfmu ignores the return value here; logging with status error is what the importer sees.
+            self._held_log = None
             self.log(f"{type(self).__name__}: initialization failed:\n{traceback.format_exc()}", Fmi2Status.error)
             raise
+        self._outputs_stale = False
+
+    def _release_held_log(self) -> None:
+        held, self._held_log = self._held_log, None
+        for args in held or ():
+            self.log(*args)
+
+    def log(self, msg: str, status: Fmi2Status = Fmi2Status.ok, category: str | None = None, debug=None):
+        if self._held_log is not None:
+            self._held_log.append((msg, status, category))
+            return
+        super().log(msg, status, category)
+
+    def _short_message(self, exc: ValueError) -> str:
+        prefix = f"{type(self).__name__}: "
+        text = " ".join(str(exc).split())  # one line
+        return text if text.startswith(prefix) else prefix + text
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         try:
             self.step(current_time, step_size)
+        except UsageError as exc:
+            self.log(f"{self._short_message(exc)} (do_step at t={current_time:.9g})", Fmi2Status.error)
+            return False
         except Exception:
             self.log(f"{type(self).__name__}: do_step at t={current_time:.9g} failed:\n{traceback.format_exc()}",
                      Fmi2Status.error)
             return False
         return True
 
+    def check_constant_step(self, grid_step: float | None, step_size: float) -> bool:
+        """For ``constant_step`` FMUs: True when ``grid_step`` is None (the first step sets the grid); UsageError
+        when a later step differs from it."""
+        if grid_step is None:
+            if not (step_size > 0.0 and math.isfinite(step_size)):
+                raise UsageError(f"do_step with step size {step_size!r} s: the step must be positive")
+            return True
+        if abs(step_size - grid_step) > 1e-9 * grid_step:
+            raise UsageError(f"do_step with step size {step_size!r} s, but the first step was {grid_step!r} s: "
+                             "this FMU keeps its history on the grid of its first step, so every step must have "
+                             "that size")
+        return False
+
+    def get_real(self, vrs):
+        if self._initialization_mode and self._outputs_stale:
+            self._initialize_outputs()
+        return super().get_real(vrs)
+
+    def get_integer(self, vrs):
+        if self._initialization_mode and self._outputs_stale:
+            self._initialize_outputs()
+        return super().get_integer(vrs)
+
+    def get_boolean(self, vrs):
+        if self._initialization_mode and self._outputs_stale:
+            self._initialize_outputs()
+        return super().get_boolean(vrs)
+
+    def get_string(self, vrs):
+        if self._initialization_mode and self._outputs_stale:
+            self._initialize_outputs()
+        return super().get_string(vrs)
+
+    def set_real(self, vrs, values):
+        self._outputs_stale = True
+        super().set_real(vrs, values)
+
+    def set_integer(self, vrs, values):
+        self._outputs_stale = True
+        super().set_integer(vrs, values)
+
+    def set_boolean(self, vrs, values):
+        self._outputs_stale = True
+        super().set_boolean(vrs, values)
+
+    def set_string(self, vrs, values):
+        self._outputs_stale = True
+        super().set_string(vrs, values)
+
+    # ------------------------------------------------------------------ FMU state
     def _get_fmu_state(self) -> dict[str, Any]:
         state = super()._get_fmu_state()
         names = list(self.hidden_state) + self._arrays
@@ -162,6 +406,7 @@ class FmuShell(Fmi2Slave):
                 getattr(self, name)[...] = value  # in place: models and closures hold these arrays
             else:
                 setattr(self, name, copy.deepcopy(value))
+        self._outputs_stale = False  # the state holds its outputs, also when taken in Initialization Mode
 
     @staticmethod
     def _fmu_state_to_bytes(state: dict[str, Any]) -> bytes:
@@ -174,7 +419,10 @@ class FmuShell(Fmi2Slave):
     # ------------------------------------------------------------------ model description
     def to_xml(self, model_options: dict[str, str] = dict()) -> Element:  # noqa: B006 (pythonfmu's signature)
         root = super().to_xml(model_options)
+        if self.constant_step:
+            root.find("CoSimulation").set("canHandleVariableCommunicationStepSize", "false")
         index_of = {v.name: i + 1 for i, v in enumerate(self.vars.values())}
+        self._write_units_and_bounds(root)
         structure = root.find("ModelStructure")
         for child in list(structure):
             structure.remove(child)
@@ -193,6 +441,45 @@ class FmuShell(Fmi2Slave):
                 SubElement(initial, "Unknown", {"index": str(index_of[name])})
         return root
 
+    def _write_units_and_bounds(self, root: Element) -> None:
+        used_units: set[str] = set()
+        for element in root.find("ModelVariables"):
+            attribute = self._element_of.get(element.get("name"))
+            declared = self._declared.get(attribute) if attribute else None
+            if declared is None:
+                continue
+            typed = element[0]  # the Real / Integer / Boolean / String child
+            if declared.unit is not None and typed.tag == "Real":
+                typed.set("unit", declared.unit)
+                used_units.add(declared.unit)
+            if typed.tag in ("Real", "Integer"):
+                if declared.min is not None:
+                    typed.set("min", _xml_number(declared.min, typed.tag))
+                if declared.max is not None:
+                    typed.set("max", _xml_number(declared.max, typed.tag))
+        children = list(root)
+        # FMI 2.0 order: CoSimulation, UnitDefinitions, TypeDefinitions, LogCategories, DefaultExperiment,
+        # VendorAnnotations, ModelVariables, ModelStructure.
+        if used_units:
+            units = Element("UnitDefinitions")
+            for name in sorted(used_units):
+                unit = SubElement(units, "Unit", {"name": name})
+                exponents = UNITS[name]
+                if exponents is not None:
+                    SubElement(unit, "BaseUnit", {k: str(v) for k, v in exponents.items()})
+            root.insert(children.index(root.find("CoSimulation")) + 1, units)
+        strings = [(n, d) for n, d in self._declared.items() if d.allowed is not None]
+        exclusive = [(n, d) for n, d in self._declared.items() if d.exclusive_min]
+        if strings or exclusive:
+            annotations = Element("VendorAnnotations")
+            tool = SubElement(annotations, "Tool", {"name": TOOL_NAME})
+            checks = SubElement(tool, "ParameterChecks")
+            for name, declared in strings:
+                SubElement(checks, "String", {"variable": name, "allowed": " ".join(declared.allowed)})
+            for name, _ in exclusive:
+                SubElement(checks, "ExclusiveMin", {"variable": name})
+            root.insert(list(root).index(root.find("ModelVariables")), annotations)
+
     def _expand_inputs(self, deps: tuple[str, ...]) -> list[str]:
         # A dependency may name a whole vector input ("u" for u[1]..u[n]).
         out: list[str] = []
@@ -205,6 +492,33 @@ class FmuShell(Fmi2Slave):
                     raise ValueError(f"output dependency {d!r} names no input of {type(self).__name__}")
                 out.extend(members)
         return out
+
+
+def _check_bounds(name: str, value: float, declared: _Declared) -> None:
+    if isinstance(value, float) and math.isnan(value):
+        raise ParameterError(name, value, "must be a number")
+    if declared.min is not None:
+        if declared.exclusive_min and not value > declared.min:
+            raise ParameterError(name, value, f"must be > {_format_value(declared.min)}")
+        if not value >= declared.min:
+            raise ParameterError(name, value, f"must be >= {_format_value(declared.min)}")
+    if declared.max is not None and not value <= declared.max:
+        raise ParameterError(name, value, f"must be <= {_format_value(declared.max)}")
+
+
+def _format_value(value: Any) -> str:
+    if isinstance(value, (float, np.floating)) and math.isfinite(value) and float(value).is_integer() \
+            and abs(value) < 1e15:
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
+    if isinstance(value, str):
+        return repr(value)
+    return str(value)
+
+
+def _xml_number(value: float, tag: str) -> str:
+    return str(int(value)) if tag == "Integer" else repr(float(value))
 
 
 def _variable_class(value: Any):

@@ -390,7 +390,8 @@ def test_fmu_declares_its_interface(predictor_fmu):
     assert not {"psi_dot", "u[1]", "u[3]", "a_d[2]"} & ft  # they only drive the integration over the step
     assert set(OUT_NAMES) | set(IN_NAMES) <= set(model.variables)
     assert {"form", "enabled", "coordinates", "delay", "delay_estimate", "lambda_estimate", "Ke[6,6]",
-            "Ke_tilde[3,6]", "K[3,6]", "mass", "g", "communication_step", "control_source"} <= set(model.variables)
+            "Ke_tilde[3,6]", "K[3,6]", "mass", "g", "control_source"} <= set(model.variables)
+    assert "communication_step" not in model.variables  # the grid is the host's first step
     assert tuple(model.output_dependencies["z[1]"]) == ()
 
 
@@ -430,20 +431,29 @@ def test_fmu_rejects_off_grid_delay_and_wrong_step(predictor_fmu):
     from orchestrator.fmu import FmuCallError
 
     _, inst = _instance(predictor_fmu, {"delay": 0.125}, "off_grid")
+    inst.exit_initialization_mode()  # the grid is not known before the first step
     with pytest.raises(FmuCallError):
-        inst.exit_initialization_mode()
-    assert any("not a multiple of the predictor step" in line for line in inst.log)
+        inst.do_step(0.0, 0.01)
+    errors = [line for line in inst.log if line.startswith("[error]")]
+    assert len(errors) == 1 and "delay = 0.125 s is not a multiple of the predictor step 0.01 s" in errors[0]
+    assert "Traceback" not in errors[0] and "\n" not in errors[0]
+    inst.close()
+    _, inst = _instance(predictor_fmu, {"delay": 0.125}, "on_grid")
+    inst.exit_initialization_mode()
+    inst.do_step(0.0, 0.005)  # 0.125 = 25 steps of 5 ms
     inst.close()
     _, inst = _instance(predictor_fmu, {"form": "lqg"}, "bad_form")
     with pytest.raises(FmuCallError):
         inst.exit_initialization_mode()
     assert any("known_delay, known_delay_control, unknown_lambda, unknown_delay" in line for line in inst.log)
     inst.close()
-    _, inst = _instance(predictor_fmu, {"communication_step": 0.01}, "step")
+    _, inst = _instance(predictor_fmu, {}, "step")
     inst.exit_initialization_mode()
+    inst.do_step(0.0, 0.001)
+    inst.do_step(0.001, 0.001)
     with pytest.raises(FmuCallError):
-        inst.do_step(0.0, 0.001)
-    assert any("communication_step" in line for line in inst.log)
+        inst.do_step(0.002, 0.002)
+    assert any("step size 0.002 s, but the first step was 0.001 s" in line for line in inst.log)
     inst.close()
 
 

@@ -31,6 +31,7 @@ class Camera(FmuShell):
     """
 
     description = "Downward perspective camera, virtual-camera image moments q, alpha (thesis Section 2.1.3)"
+    default_step = 0.02
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -38,43 +39,50 @@ class Camera(FmuShell):
         points[:4] = POINTS_4_5_2
         desired = np.zeros((MAX_POINTS, 2))
         desired[:4] = DESIRED_IMAGE_4_5_2
-        self.add_parameter("n_points", 4, f"number of target points used (rows of points), 2..{MAX_POINTS}")
+        self.add_parameter("n_points", 4, f"number of target points used (rows of points), 2..{MAX_POINTS}",
+                           min=2, max=MAX_POINTS)
         self.add_array_parameter("points", points, "target points in N [m] (NED, one row per point; default "
-                                 "Section 4.5.2)")
-        self.add_parameter("desired_mode", "image", "image: desired_image rows | pose: desired_p, desired_psi")
+                                 "Section 4.5.2)", unit="m")
+        self.add_parameter("desired_mode", "image", "image: desired_image rows | pose: desired_p, desired_psi",
+                           allowed=("image", "pose"))
         self.add_array_parameter("desired_image", desired, "desired normalized virtual-plane positions y^v / f "
-                                 "(one row per point; default Section 4.5.2)")
+                                 "(one row per point; default Section 4.5.2)", unit="1")
         self.add_array_parameter("desired_p", np.array([0.0, 0.0, -1.0]), "desired camera position in N [m] "
-                                 "(desired_mode pose; level attitude)")
-        self.add_parameter("desired_psi", 0.0, "desired yaw [rad] (desired_mode pose)")
-        self.add_parameter("focal_length", PIXY_FOCAL, "focal length f [px] (2.10)")
+                                 "(desired_mode pose; level attitude)", unit="m")
+        self.add_parameter("desired_psi", 0.0, "desired yaw [rad] (desired_mode pose)", unit="rad")
+        self.add_parameter("focal_length", PIXY_FOCAL, "focal length f [px] (2.10)",
+                           unit="px", min=0.0, exclusive_min=True)
         self.add_array_parameter("principal_point", np.array([PIXY_WIDTH / 2, PIXY_HEIGHT / 2]),
-                                 "principal point c_u, c_v [px] (2.10)")
-        self.add_parameter("pixel_ratio", 1.0, "ratio of pixel dimensions alpha: u = c_u + alpha y1 (2.10)")
+                                 "principal point c_u, c_v [px] (2.10)", unit="px")
+        self.add_parameter("pixel_ratio", 1.0, "ratio of pixel dimensions alpha: u = c_u + alpha y1 (2.10)",
+                           min=0.0, exclusive_min=True)
         self.add_array_parameter("image_size", np.array([PIXY_WIDTH, PIXY_HEIGHT]), "image width (u), height (v) "
-                                 "[px]; Pixy 320 x 200")
-        self.add_array_parameter("camera_offset", np.zeros(3), "p_b^c: camera position in the body frame [m]")
+                                 "[px]; Pixy 320 x 200", unit="px", min=0.0, exclusive_min=True)
+        self.add_array_parameter("camera_offset", np.zeros(3), "p_b^c: camera position in the body frame [m]", unit="m")
         self.add_array_parameter("camera_rotation", np.eye(3), "R_b^c: rotation from body to camera frame")
-        self.add_parameter("interaction_depth", 0.0, "depth used in L (2.11) [m]; 0 = true depth p_o3^c")
-        self.add_parameter("pixel_noise", 0.0, "standard deviation of the pixel noise on u and v [px]")
-        self.add_parameter("seed", 0, "seed of the pixel noise (numpy default_rng)")
-        self.add_vector_input("p", 3, "vehicle position in N [m] (plant p)")
-        self.add_vector_input("eta", 3, "vehicle roll, pitch, yaw [rad] (plant eta)")
-        self.add_vector_output("q", 3, "image-moment features q (2.17) (held when not valid)", depends_on=_POSE)
-        self.add_output("alpha", "object orientation alpha [rad] (held when not valid)", depends_on=_POSE)
+        self.add_parameter("interaction_depth", 0.0, "depth used in L (2.11) [m]; 0 = true depth p_o3^c",
+                           unit="m", min=0.0)
+        self.add_parameter("pixel_noise", 0.0, "standard deviation of the pixel noise on u and v [px]",
+                           unit="px", min=0.0)
+        self.add_parameter("seed", 0, "seed of the pixel noise (numpy default_rng)", min=0)
+        self.add_vector_input("p", 3, "vehicle position in N [m] (plant p)", unit="m")
+        self.add_vector_input("eta", 3, "vehicle roll, pitch, yaw [rad] (plant eta)", unit="rad")
+        self.add_vector_output("q", 3, "image-moment features q (2.17) (held when not valid)", depends_on=_POSE,
+                               unit="1")
+        self.add_output("alpha", "object orientation alpha [rad] (held when not valid)", depends_on=_POSE, unit="rad")
         self.add_output("features_valid", "1: all points visible, q and alpha valid; 0: held", depends_on=_POSE)
         self.add_output("n_visible", "number of points inside the image", depends_on=_POSE)
-        self.add_vector_output("u", MAX_POINTS, "pixel coordinate u of each point [px]", depends_on=_POSE)
-        self.add_vector_output("v", MAX_POINTS, "pixel coordinate v of each point [px]", depends_on=_POSE)
+        self.add_vector_output("u", MAX_POINTS, "pixel coordinate u of each point [px]", depends_on=_POSE, unit="px")
+        self.add_vector_output("v", MAX_POINTS, "pixel coordinate v of each point [px]", depends_on=_POSE, unit="px")
         self.add_vector_output("yv1", MAX_POINTS, "normalized virtual-plane coordinate y1^v / f (2.14)",
-                               depends_on=_POSE)
+                               depends_on=_POSE, unit="1")
         self.add_vector_output("yv2", MAX_POINTS, "normalized virtual-plane coordinate y2^v / f (2.14)",
-                               depends_on=_POSE)
+                               depends_on=_POSE, unit="1")
         self.add_vector_output("visible", MAX_POINTS, "1: point inside the image, 0: outside or unused",
                                depends_on=_POSE)
-        self.add_vector_output("q_star", 3, "desired features q*", depends_on=[])
-        self.add_output("alpha_star", "desired orientation alpha* [rad]", depends_on=[])
-        self.add_output("z_star", "desired depth z* [m] (0 when unknown: desired_mode image)", depends_on=[])
+        self.add_vector_output("q_star", 3, "desired features q*", depends_on=[], unit="1")
+        self.add_output("alpha_star", "desired orientation alpha* [rad]", depends_on=[], unit="rad")
+        self.add_output("z_star", "desired depth z* [m] (0 when unknown: desired_mode image)", depends_on=[], unit="m")
         self.add_vector_output("L", 2 * MAX_POINTS * 6, "interaction matrix (2.11), 16 x 6 row-major",
                                depends_on=_POSE)
         self.hidden_state = ("model", "rng")

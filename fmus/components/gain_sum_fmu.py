@@ -14,8 +14,8 @@ class GainSum(FmuShell):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_parameter("nu", 1, "number of inputs (1..8)")
-        self.add_parameter("ny", 1, "number of outputs (1..8)")
+        self.add_parameter("nu", 1, "number of inputs (1..8)", min=1, max=NU_MAX)
+        self.add_parameter("ny", 1, "number of outputs (1..8)", min=1, max=NY_MAX)
         self.add_array_parameter("K", np.zeros((NY_MAX, NU_MAX)), "gain matrix")
         self.add_array_parameter("c", np.zeros(NY_MAX), "bias vector")
         self.add_vector_input("u", NU_MAX, "input vector")

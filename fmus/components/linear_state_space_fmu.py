@@ -20,9 +20,9 @@ class LinearStateSpace(FmuShell):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_parameter("nx", 1, "number of states (1..8)")
-        self.add_parameter("nu", 1, "number of inputs (1..8)")
-        self.add_parameter("ny", 1, "number of outputs (1..8)")
+        self.add_parameter("nx", 1, "number of states (1..8)", min=1, max=NX_MAX)
+        self.add_parameter("nu", 1, "number of inputs (1..8)", min=1, max=NU_MAX)
+        self.add_parameter("ny", 1, "number of outputs (1..8)", min=1, max=NY_MAX)
         self.add_array_parameter("A", np.zeros((NX_MAX, NX_MAX)), "state matrix")
         self.add_array_parameter("B", np.zeros((NX_MAX, NU_MAX)), "input matrix")
         self.add_array_parameter("C", np.zeros((NY_MAX, NX_MAX)), "output matrix")

@@ -19,33 +19,42 @@ class Measurements(FmuShell):
     """
 
     description = "Vicon + AHRS measurements of Sections 2.2 and 3.4: noise, bias, sample-and-hold, velocity filter"
+    default_step = 0.001
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_parameter("vicon_rate", 100.0, "Vicon sample rate [Hz] (up to 200 Hz, Section 2.2)")
-        self.add_array_parameter("position_noise", np.full(3, 1e-3), "Vicon position noise std per axis [m]")
+        self.add_parameter("vicon_rate", 100.0, "Vicon sample rate [Hz] (up to 200 Hz, Section 2.2)",
+                           unit="Hz", min=0.0, exclusive_min=True)
+        self.add_array_parameter("position_noise", np.full(3, 1e-3), "Vicon position noise std per axis [m]",
+                                 unit="m", min=0.0)
         self.add_parameter("velocity_filter_time_constant", 0.02,
-                           "tau of the velocity estimate v = s/(tau s + 1) p at the Vicon rate [s]; 0 = difference")
-        self.add_array_parameter("v0", np.zeros(3), "velocity estimate at the start time [m/s]")
-        self.add_parameter("ahrs_rate", 0.0, "AHRS sample rate [Hz]; 0 = a sample at every FMU step")
-        self.add_array_parameter("eta_noise", np.full(3, math.radians(0.5)), "AHRS angle noise std [rad]")
-        self.add_array_parameter("omega_noise", np.full(3, 0.01), "AHRS body-rate noise std [rad/s]")
-        self.add_array_parameter("eta_bias", np.zeros(3), "constant AHRS angle bias [rad]")
-        self.add_array_parameter("omega_bias", np.zeros(3), "constant AHRS body-rate (gyro) bias [rad/s]")
-        self.add_array_parameter("eta_bias_random_walk", np.zeros(3), "random-walk angle bias [rad/sqrt(s)]")
-        self.add_array_parameter("omega_bias_random_walk", np.zeros(3), "random-walk rate bias [rad/s/sqrt(s)]")
+                           "tau of the velocity estimate v = s/(tau s + 1) p at the Vicon rate [s]; 0 = difference",
+                           unit="s", min=0.0)
+        self.add_array_parameter("v0", np.zeros(3), "velocity estimate at the start time [m/s]", unit="m/s")
+        self.add_parameter("ahrs_rate", 0.0, "AHRS sample rate [Hz]; 0 = a sample at every FMU step",
+                           unit="Hz", min=0.0)
+        self.add_array_parameter("eta_noise", np.full(3, math.radians(0.5)), "AHRS angle noise std [rad]",
+                                 unit="rad", min=0.0)
+        self.add_array_parameter("omega_noise", np.full(3, 0.01), "AHRS body-rate noise std [rad/s]",
+                                 unit="rad/s", min=0.0)
+        self.add_array_parameter("eta_bias", np.zeros(3), "constant AHRS angle bias [rad]", unit="rad")
+        self.add_array_parameter("omega_bias", np.zeros(3), "constant AHRS body-rate (gyro) bias [rad/s]", unit="rad/s")
+        self.add_array_parameter("eta_bias_random_walk", np.zeros(3), "random-walk angle bias [rad/sqrt(s)]",
+                                 unit="rad/s0.5", min=0.0)
+        self.add_array_parameter("omega_bias_random_walk", np.zeros(3), "random-walk rate bias [rad/s/sqrt(s)]",
+                                 unit="rad/s1.5", min=0.0)
         self.add_parameter("noise", True, "master switch: false turns all noise and bias off")
-        self.add_parameter("seed", 0, "random seed (the master sets it per component from the scenario seed)")
-        self.add_vector_input("p", 3, "true position in N [m]")
-        self.add_vector_input("eta", 3, "true roll, pitch, yaw [rad]")
-        self.add_vector_input("omega", 3, "true body rates [rad/s]")
-        self.add_vector_output("p_meas", 3, "Vicon position in N [m]", depends_on=["p"])
-        self.add_vector_output("v_meas", 3, "velocity estimate in N [m/s]", depends_on=["p"])
+        self.add_parameter("seed", 0, "random seed (the master sets it per component from the scenario seed)", min=0)
+        self.add_vector_input("p", 3, "true position in N [m]", unit="m")
+        self.add_vector_input("eta", 3, "true roll, pitch, yaw [rad]", unit="rad")
+        self.add_vector_input("omega", 3, "true body rates [rad/s]", unit="rad/s")
+        self.add_vector_output("p_meas", 3, "Vicon position in N [m]", depends_on=["p"], unit="m")
+        self.add_vector_output("v_meas", 3, "velocity estimate in N [m/s]", depends_on=["p"], unit="m/s")
         self.add_vector_output("eta_meas", 3, "AHRS roll, pitch, yaw [rad] (roll, yaw in (-pi, pi])",
-                               depends_on=["eta"])
-        self.add_vector_output("omega_meas", 3, "AHRS body rates [rad/s]", depends_on=["omega"])
+                               depends_on=["eta"], unit="rad")
+        self.add_vector_output("omega_meas", 3, "AHRS body rates [rad/s]", depends_on=["omega"], unit="rad/s")
         self.add_output("psi_dot_meas", "yaw rate of (2.8) from eta_meas, omega_meas [rad/s]",
-                        depends_on=["eta", "omega"])
+                        depends_on=["eta", "omega"], unit="rad/s")
         self.hidden_state = ("model", "start_time")
         self.model = None
         self.start_time = 0.0

@@ -4,7 +4,9 @@ import math
 import numpy as np
 from pythonfmu.enums import Fmi2Status
 
-from fmus.models.outer_loop import NPsiLinearController, OuterLoopInputs, check_nested_conditions, make_controller
+from fmus.models.outer_loop import (
+    CONTROLLERS, NPsiLinearController, OuterLoopInputs, check_nested_conditions, make_controller)
+from fmus.models.saturation import KINDS
 from fmus.shell import FmuShell
 
 # Table 3.3 (k1, k2, M2, b = 0.1613 rather than the printed 0.1614, L = 0.99 M) and, for the third level of the
@@ -28,43 +30,49 @@ class OuterLoop(FmuShell):
     """
 
     description = "Outer-loop controller: nested saturation in B or N^psi, or u = Kx in N^psi (thesis Ch. 3-5)"
+    default_step = 0.001
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.add_parameter("controller", "body_nested",
-                           "body_nested | body_nested_integral | body_tracking | npsi_nested | npsi_linear")
-        self.add_parameter("saturation", "smooth", "smooth (3.18) | hard")
-        self.add_parameter("mass", 1.6, "vehicle mass m [kg]")
-        self.add_parameter("g", 9.8, "gravity [m/s^2]")
+                           "body_nested | body_nested_integral | body_tracking | npsi_nested | npsi_linear",
+                           allowed=CONTROLLERS)
+        self.add_parameter("saturation", "smooth", "smooth (3.18) | hard", allowed=KINDS)
+        self.add_parameter("mass", 1.6, "vehicle mass m [kg]", unit="kg", min=0.0, exclusive_min=True)
+        self.add_parameter("g", 9.8, "gravity [m/s^2]", unit="m/s2", min=0.0, exclusive_min=True)
         self.add_parameter("integral", False, "integral term for npsi_nested and body_tracking (Remark 3.3)")
         for name, value, what in (("k1", 0.9, "innermost gain"), ("k2", 0.8, "middle gain"),
                                   ("k3", 3.6, "outer gain (integral controllers)")):
-            self.add_array_parameter(name, np.full(3, value), f"{what}, per axis (Remark 3.4)")
+            self.add_array_parameter(name, np.full(3, value), f"{what}, per axis (Remark 3.4)", min=0.0,
+                                     exclusive_min=True)
         for level, m in ((1, _M1), (2, _M2), (3, _M3)):
             ratio = 0.95 if level == 3 else 0.99
-            self.add_array_parameter(f"M{level}", np.full(3, m), f"bound of Sigma_{level}, per axis")
-            self.add_array_parameter(f"L{level}", np.full(3, ratio * m), f"linear bound of Sigma_{level}, per axis")
+            self.add_array_parameter(f"M{level}", np.full(3, m), f"bound of Sigma_{level}, per axis", min=0.0,
+                                     exclusive_min=True)
+            self.add_array_parameter(f"L{level}", np.full(3, ratio * m), f"linear bound of Sigma_{level}, per axis",
+                                     min=0.0, exclusive_min=True)
         self.add_array_parameter("K", np.hstack([-2.0 * np.eye(3), -3.0 * np.eye(3)]),
                                  "gain of npsi_linear, u = K [p^psi; v^psi] (4.43)")
-        self.add_vector_input("p", 3, "measured position in N [m]")
-        self.add_vector_input("v", 3, "measured velocity in N [m/s]")
-        self.add_vector_input("eta", 3, "measured attitude [phi, theta, psi] [rad]")
-        self.add_vector_input("omega", 3, "measured body rates omega^b [rad/s] (body-frame integrator)")
-        self.add_input("psi_dot", 0.0, "measured yaw rate [rad/s] (N^psi integrator)")
-        self.add_vector_input("p_d", 3, "reference position in N [m]")
-        self.add_vector_input("v_d", 3, "reference velocity in N [m/s]")
-        self.add_vector_input("a_d", 3, "reference acceleration in N [m/s^2]")
-        self.add_input("psi_d", 0.0, "reference yaw [rad]")
+        self.add_vector_input("p", 3, "measured position in N [m]", unit="m")
+        self.add_vector_input("v", 3, "measured velocity in N [m/s]", unit="m/s")
+        self.add_vector_input("eta", 3, "measured attitude [phi, theta, psi] [rad]", unit="rad")
+        self.add_vector_input("omega", 3, "measured body rates omega^b [rad/s] (body-frame integrator)", unit="rad/s")
+        self.add_input("psi_dot", 0.0, "measured yaw rate [rad/s] (N^psi integrator)", unit="rad/s")
+        self.add_vector_input("p_d", 3, "reference position in N [m]", unit="m")
+        self.add_vector_input("v_d", 3, "reference velocity in N [m/s]", unit="m/s")
+        self.add_vector_input("a_d", 3, "reference acceleration in N [m/s^2]", unit="m/s2")
+        self.add_input("psi_d", 0.0, "reference yaw [rad]", unit="rad")
         self.add_vector_input("u_offset", 3, "N^psi virtual-control offset added to u^psi before (4.45), e.g. the "
-                              "Predictor's u_correction [m/s^2]; ignored by the body-frame controllers")
-        self.add_output("T", "thrust [N]", depends_on=_CONTROL_DEPS)
-        self.add_output("phi_d", "roll reference [rad]", depends_on=_CONTROL_DEPS)
-        self.add_output("theta_d", "pitch reference [rad]", depends_on=_CONTROL_DEPS)
-        self.add_output("psi_d_out", "yaw reference passed to the inner loop [rad]", depends_on=["psi_d"])
-        self.add_output("phi_m", "roll bound implied by the saturation levels [rad]", depends_on=[])
-        self.add_output("theta_m", "pitch bound implied by the saturation levels [rad]", depends_on=[])
-        self.add_output("T_max", "thrust bound implied by the saturation levels [N] (0: none)", depends_on=[])
-        self.add_vector_output("u", 3, "virtual control of the controller's frame [m/s^2]", depends_on=_CONTROL_DEPS)
+                              "Predictor's u_correction [m/s^2]; ignored by the body-frame controllers", unit="m/s2")
+        self.add_output("T", "thrust [N]", depends_on=_CONTROL_DEPS, unit="N")
+        self.add_output("phi_d", "roll reference [rad]", depends_on=_CONTROL_DEPS, unit="rad")
+        self.add_output("theta_d", "pitch reference [rad]", depends_on=_CONTROL_DEPS, unit="rad")
+        self.add_output("psi_d_out", "yaw reference passed to the inner loop [rad]", depends_on=["psi_d"], unit="rad")
+        self.add_output("phi_m", "roll bound implied by the saturation levels [rad]", depends_on=[], unit="rad")
+        self.add_output("theta_m", "pitch bound implied by the saturation levels [rad]", depends_on=[], unit="rad")
+        self.add_output("T_max", "thrust bound implied by the saturation levels [N] (0: none)", depends_on=[], unit="N")
+        self.add_vector_output("u", 3, "virtual control of the controller's frame [m/s^2]", depends_on=_CONTROL_DEPS,
+                               unit="m/s2")
         self.hidden_state = ("model",)
         self.model = None
 

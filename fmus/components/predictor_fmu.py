@@ -1,7 +1,7 @@
 """FMU shell of the synchronization-based predictor (fmus.models.predictor), Section 4.3 for the UAV outer loop."""
 from fmus.models.predictor import (
     CONTROL_SOURCES, FMU_COORDINATES, FORMS, KE_4_5_1, KE_TILDE_4_5_1, K_4_5_1_PV, MotionControlPredictor, MotionSample)
-from fmus.shell import FmuShell
+from fmus.shell import FmuShell, UsageError
 
 _SAMPLE_INPUTS = ["p_D", "v_D", "psi", "p_d", "v_d"]  # read at the communication point the outputs describe
 
@@ -18,66 +18,92 @@ class Predictor(FmuShell):
     Timing: each step integrates z over [t, t + step] with psi_dot, u and a_d as they were at t (these inputs do
     not feed through, so a Gauss-Seidel master delivers them at t) and the delayed correction of the sample at t;
     it then samples p_D, v_D, psi, p_d, v_d (which feed through: the values at t + step) and computes the
-    outputs there. ``delay`` (known forms) or ``delay_estimate`` (unknown_delay) must be a multiple of
-    ``communication_step``, the step the FMU is stepped with (checked in every do_step). K, Ke, Ke_tilde are in
-    the chosen ``coordinates``; K is used only with ``control_source = nominal``.
+    outputs there. K, Ke, Ke_tilde are in the chosen ``coordinates``; K is used only with ``control_source =
+    nominal``.
+
+    Step: the history of z is kept on the grid of the first ``fmi2DoStep`` (no step parameter to keep in sync
+    with the host); every later step must have that size (canHandleVariableCommunicationStepSize="false"), and
+    ``delay`` (known forms) or ``delay_estimate`` (unknown_delay) must be a multiple of it, checked at the first
+    step. The outputs at the start do not depend on the grid (the histories before t0 hold the first sample), so
+    they are computed in Initialization Mode on a provisional grid and the model is rebuilt on the host's grid,
+    from the same first sample, at the first step.
     """
 
+    constant_step = True
+
     description = "Synchronization-based predictor for a measurement delay (thesis Section 4.3, (4.14a)-(4.31))"
+    default_step = 0.001
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.add_parameter("form", "known_delay", " | ".join(FORMS) + ": (4.14a) | (4.21) | (4.23)-(4.25) | "
-                           "(4.30)-(4.31)")
+                           "(4.30)-(4.31)", allowed=FORMS)
         self.add_parameter("enabled", True, "predictor on (DLY_PRED_ON); off: p_pred = p_D, v_pred = v_D, "
                            "u_correction = 0")
         self.add_parameter("coordinates", "pv", " | ".join(FMU_COORDINATES) + ": x = [p; v] (4.43) | [p + v; v] "
-                           "(4.44), errors in N^psi")
+                           "(4.44), errors in N^psi", allowed=FMU_COORDINATES)
         self.add_parameter("control_source", "applied", " | ".join(CONTROL_SOURCES) + ": integrate the applied "
-                           "control input u | u(z) = K z")
-        self.add_parameter("delay", 0.2, "known measurement delay D [s] (a multiple of communication_step)")
+                           "control input u | u(z) = K z", allowed=CONTROL_SOURCES)
+        self.add_parameter("delay", 0.2, "known measurement delay D [s] (a multiple of the step)",
+                           unit="s", min=0.0)
         self.add_parameter("delay_estimate", 0.18, "delay estimate D0 [s] for unknown_delay (a multiple of "
-                           "communication_step)")
-        self.add_parameter("lambda_estimate", 1.0, "lambda of (4.11) (its estimate for unknown_lambda); 1 in (4.43)")
-        self.add_parameter("communication_step", 0.01, "step [s] the FMU is stepped with: the grid of its history")
-        self.add_parameter("mass", 1.6, "vehicle mass m [kg], for the (4.45) mapping of the applied control")
-        self.add_parameter("g", 9.8, "gravity [m/s^2], for the (4.45) mapping of the applied control")
+                           "the step)", unit="s", min=0.0)
+        self.add_parameter("lambda_estimate", 1.0, "lambda of (4.11) (its estimate for unknown_lambda); 1 in (4.43)",
+                           min=0.0, exclusive_min=True)
+        self.add_parameter("mass", 1.6, "vehicle mass m [kg], for the (4.45) mapping of the applied control",
+                           unit="kg", min=0.0, exclusive_min=True)
+        self.add_parameter("g", 9.8, "gravity [m/s^2], for the (4.45) mapping of the applied control",
+                           unit="m/s2", min=0.0, exclusive_min=True)
         self.add_array_parameter("Ke", KE_4_5_1, "K_e of (4.14a), 6 x 6 (default: Section 4.5.1, (4.43))")
         self.add_array_parameter("Ke_tilde", KE_TILDE_4_5_1, "K~_e of (4.21), (4.23), (4.30), 3 x 6 (default: "
                                  "Section 4.5.1, (4.44))")
         self.add_array_parameter("K", K_4_5_1_PV, "nominal gain u(z) = K z for control_source nominal, 3 x 6")
-        self.add_vector_input("p_D", 3, "delayed measured position p(t - D) in N [m]")
-        self.add_vector_input("v_D", 3, "delayed measured velocity v(t - D) in N [m/s]")
-        self.add_input("psi", 0.0, "measured yaw (undelayed) [rad]")
-        self.add_input("psi_dot", 0.0, "measured yaw rate chi = psi_dot (undelayed) [rad/s]")
-        self.add_vector_input("p_d", 3, "reference position in N [m]")
-        self.add_vector_input("v_d", 3, "reference velocity in N [m/s]")
-        self.add_vector_input("a_d", 3, "reference acceleration in N [m/s^2] (removed from u: u - R_psi^T a_d)")
-        self.add_vector_input("u", 3, "applied virtual control u^psi (OuterLoop output u) [m/s^2]")
-        self.add_vector_output("p_pred", 3, "predicted position in N [m] (p_D when off)", depends_on=_SAMPLE_INPUTS)
+        self.add_vector_input("p_D", 3, "delayed measured position p(t - D) in N [m]", unit="m")
+        self.add_vector_input("v_D", 3, "delayed measured velocity v(t - D) in N [m/s]", unit="m/s")
+        self.add_input("psi", 0.0, "measured yaw (undelayed) [rad]", unit="rad")
+        self.add_input("psi_dot", 0.0, "measured yaw rate chi = psi_dot (undelayed) [rad/s]", unit="rad/s")
+        self.add_vector_input("p_d", 3, "reference position in N [m]", unit="m")
+        self.add_vector_input("v_d", 3, "reference velocity in N [m/s]", unit="m/s")
+        self.add_vector_input("a_d", 3, "reference acceleration in N [m/s^2] (removed from u: u - R_psi^T a_d)",
+                              unit="m/s2")
+        self.add_vector_input("u", 3, "applied virtual control u^psi (OuterLoop output u) [m/s^2]", unit="m/s2")
+        self.add_vector_output("p_pred", 3, "predicted position in N [m] (p_D when off)", depends_on=_SAMPLE_INPUTS,
+                               unit="m")
         self.add_vector_output("v_pred", 3, "predicted velocity in N [m/s] (v_D when off)",
-                               depends_on=_SAMPLE_INPUTS)
+                               depends_on=_SAMPLE_INPUTS, unit="m/s")
         self.add_vector_output("u_correction", 3, "-K~_e (z_D - x_D) in N^psi, for the OuterLoop's u_offset "
-                               "[m/s^2]", depends_on=_SAMPLE_INPUTS)
+                               "[m/s^2]", depends_on=_SAMPLE_INPUTS, unit="m/s2")
         self.add_vector_output("z", 6, "prediction state z in the chosen coordinates", depends_on=[])
         self.add_vector_output("prediction_error", 6, "z(t - D) - x_D (z(t - D0) - x_D for unknown_delay)",
                                depends_on=_SAMPLE_INPUTS)
-        self.hidden_state = ("model",)
+        self.hidden_state = ("model", "first_sample", "grid_step")
         self.model = None
+        self.first_sample = None
+        self.grid_step = None
 
-    def initialize(self):
-        self.model = MotionControlPredictor(
+    def _build(self, step: float) -> MotionControlPredictor:
+        return MotionControlPredictor(
             form=str(self.form), coordinates=str(self.coordinates), delay=float(self.delay),
             delay_estimate=float(self.delay_estimate), lambda_estimate=float(self.lambda_estimate), Ke=self.Ke,
-            Ke_tilde=self.Ke_tilde, K=self.K, step=float(self.communication_step), enabled=bool(self.enabled),
+            Ke_tilde=self.Ke_tilde, K=self.K, step=step, enabled=bool(self.enabled),
             control_source=str(self.control_source), mass=float(self.mass), g=float(self.g))
-        self._write(self.model.start(self._sample()))
+
+    def initialize(self):
+        delay = float(self.delay_estimate if self.form == "unknown_delay" else self.delay)
+        self.grid_step = None
+        self.first_sample = MotionSample(self.p_D.copy(), self.v_D.copy(), float(self.psi), self.p_d.copy(),
+                                         self.v_d.copy())
+        self.model = self._build(delay if delay > 0.0 else 1.0)  # provisional grid (class docstring)
+        self._write(self.model.start(self.first_sample))
 
     def step(self, current_time, step_size):
-        if abs(step_size - self.communication_step) > 1e-9 * self.communication_step:
-            raise ValueError(f"Predictor: do_step with step size {step_size!r} s, but communication_step is "
-                             f"{self.communication_step!r} s (the history of z is kept on that grid): set "
-                             "communication_step to the component's step")
+        if self.check_constant_step(self.grid_step, step_size):
+            try:
+                model = self._build(step_size)
+            except ValueError as exc:  # a delay off the host's grid
+                raise UsageError(f"{exc}; the step is the host's (first do_step)") from None
+            model.start(self.first_sample)
+            self.model, self.grid_step = model, step_size
         self.model.advance(float(self.psi_dot), self.u, self.a_d)
         self._write(self.model.sample(self._sample()))
 

@@ -1,7 +1,7 @@
 """FMU shell of the outer-loop reference trajectories (fmus.models.references)."""
 import numpy as np
 
-from fmus.models.references import build_reference
+from fmus.models.references import REPEAT_MODES, TRAJECTORIES, build_reference
 from fmus.shell import FmuShell
 
 MAX_VERTICES = 8  # FMI variables are fixed at build time: vertices[1..8, 1..3], of which n_vertices are used
@@ -19,34 +19,38 @@ class Reference(FmuShell):
     """
 
     description = "Outer-loop reference: hover, line, triangle, polyline or circle, with height and yaw sinusoids"
+    default_step = 0.001
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_parameter("trajectory", "hover", "hover | line | triangle | polyline | circle")
-        self.add_array_parameter("point", np.array([0.0, 0.0, -1.2]), "hover point / line start [m] (NED)")
-        self.add_array_parameter("end_point", np.array([0.0, 0.0, -1.2]), "line end point [m] (NED)")
+        self.add_parameter("trajectory", "hover", "hover | line | triangle | polyline | circle", allowed=TRAJECTORIES)
+        self.add_array_parameter("point", np.array([0.0, 0.0, -1.2]), "hover point / line start [m] (NED)", unit="m")
+        self.add_array_parameter("end_point", np.array([0.0, 0.0, -1.2]), "line end point [m] (NED)", unit="m")
         vertices = np.zeros((MAX_VERTICES, 3))
         vertices[:3] = _TRIANGLE_3_5_2
-        self.add_array_parameter("vertices", vertices, "polyline vertices [i, j]: vertex i, coordinate j [m]")
-        self.add_parameter("n_vertices", 3, f"number of vertices used (2..{MAX_VERTICES}; 3 for triangle)")
-        self.add_parameter("speed", 0.1, "speed along line, polyline and circle [m/s]")
-        self.add_parameter("repeat", "loop", "after the last vertex: hold | back_and_forth | loop")
-        self.add_parameter("radius", 1.0, "circle radius [m]")
-        self.add_array_parameter("center", np.array([0.0, 0.0, -1.2]), "circle centre [m] (NED)")
-        self.add_parameter("phase0", 0.0, "circle start angle from n1 [rad]")
-        self.add_parameter("direction", 1, "circle direction: +1 from n1 towards n2, -1 the other way")
-        self.add_parameter("start_time", 0.0, "the reference holds its first point before this time [s]")
-        self.add_parameter("height_amplitude", 0.0, "amplitude of the sinusoid added to p3 [m]")
-        self.add_parameter("height_omega", 0.0, "angular frequency of the height sinusoid [rad/s]")
-        self.add_parameter("yaw", 0.0, "constant yaw reference (offset of the yaw sinusoid) [rad]")
-        self.add_parameter("yaw_amplitude", 0.0, "amplitude of the yaw sinusoid [rad]")
-        self.add_parameter("yaw_omega", 0.0, "angular frequency of the yaw sinusoid [rad/s]")
-        self.add_vector_output("p_d", 3, "reference position [m] (NED)", depends_on=[])
-        self.add_vector_output("v_d", 3, "reference velocity [m/s]", depends_on=[])
-        self.add_vector_output("a_d", 3, "reference acceleration [m/s^2] (zero on polyline edges)", depends_on=[])
-        self.add_output("psi_d", "reference yaw [rad]", depends_on=[])
-        self.add_output("psi_d_dot", "reference yaw rate [rad/s]", depends_on=[])
-        self.add_output("psi_d_ddot", "reference yaw acceleration [rad/s^2]", depends_on=[])
+        self.add_array_parameter("vertices", vertices, "polyline vertices [i, j]: vertex i, coordinate j [m]", unit="m")
+        self.add_parameter("n_vertices", 3, f"number of vertices used (2..{MAX_VERTICES}; 3 for triangle)",
+                           min=2, max=MAX_VERTICES)
+        self.add_parameter("speed", 0.1, "speed along line, polyline and circle [m/s]", unit="m/s", min=0.0)
+        self.add_parameter("repeat", "loop", "after the last vertex: hold | back_and_forth | loop",
+                           allowed=REPEAT_MODES)
+        self.add_parameter("radius", 1.0, "circle radius [m]", unit="m", min=0.0, exclusive_min=True)
+        self.add_array_parameter("center", np.array([0.0, 0.0, -1.2]), "circle centre [m] (NED)", unit="m")
+        self.add_parameter("phase0", 0.0, "circle start angle from n1 [rad]", unit="rad")
+        self.add_parameter("direction", 1, "circle direction: +1 from n1 towards n2, -1 the other way", min=-1, max=1)
+        self.add_parameter("start_time", 0.0, "the reference holds its first point before this time [s]", unit="s")
+        self.add_parameter("height_amplitude", 0.0, "amplitude of the sinusoid added to p3 [m]", unit="m")
+        self.add_parameter("height_omega", 0.0, "angular frequency of the height sinusoid [rad/s]", unit="rad/s")
+        self.add_parameter("yaw", 0.0, "constant yaw reference (offset of the yaw sinusoid) [rad]", unit="rad")
+        self.add_parameter("yaw_amplitude", 0.0, "amplitude of the yaw sinusoid [rad]", unit="rad")
+        self.add_parameter("yaw_omega", 0.0, "angular frequency of the yaw sinusoid [rad/s]", unit="rad/s")
+        self.add_vector_output("p_d", 3, "reference position [m] (NED)", depends_on=[], unit="m")
+        self.add_vector_output("v_d", 3, "reference velocity [m/s]", depends_on=[], unit="m/s")
+        self.add_vector_output("a_d", 3, "reference acceleration [m/s^2] (zero on polyline edges)", depends_on=[],
+                               unit="m/s2")
+        self.add_output("psi_d", "reference yaw [rad]", depends_on=[], unit="rad")
+        self.add_output("psi_d_dot", "reference yaw rate [rad/s]", depends_on=[], unit="rad/s")
+        self.add_output("psi_d_ddot", "reference yaw acceleration [rad/s^2]", depends_on=[], unit="rad/s2")
         self.model = None
         self._t0 = 0.0
 

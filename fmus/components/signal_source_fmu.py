@@ -1,5 +1,5 @@
 """FMU shell of the signal generator (fmus.models.signal_source)."""
-from fmus.models.signal_source import SignalSource as SignalSourceModel
+from fmus.models.signal_source import SHAPES, SignalSource as SignalSourceModel
 from fmus.shell import FmuShell
 
 
@@ -13,12 +13,12 @@ class SignalSource(FmuShell):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_parameter("shape", "step", "constant | step | ramp | sine | square")
+        self.add_parameter("shape", "step", "constant | step | ramp | sine | square", allowed=SHAPES)
         self.add_parameter("amplitude", 1.0, "amplitude")
         self.add_parameter("offset", 0.0, "value before start_time")
-        self.add_parameter("start_time", 0.0, "time the signal starts [s]")
-        self.add_parameter("frequency", 1.0, "frequency of sine and square [Hz]")
-        self.add_parameter("phase", 0.0, "phase of the sine [rad]")
+        self.add_parameter("start_time", 0.0, "time the signal starts [s]", unit="s")
+        self.add_parameter("frequency", 1.0, "frequency of sine and square [Hz]", unit="Hz", min=0.0)
+        self.add_parameter("phase", 0.0, "phase of the sine [rad]", unit="rad")
         self.add_output("y", "signal value", depends_on=[])
         self.model = None
 

@@ -2,7 +2,7 @@
 import numpy as np
 from pythonfmu.enums import Fmi2Status
 
-from fmus.models.turbulence import MODELS, WindModel
+from fmus.models.turbulence import GUST_SHAPES, MODELS, WindModel
 from fmus.shell import FmuShell
 
 
@@ -14,32 +14,40 @@ class Wind(FmuShell):
     """
 
     description = "Wind of Section 3.4: von Karman or Dryden turbulence (MIL-F-8785C), mean wind, 1-cosine gust"
+    default_step = 0.001
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_parameter("model", "von_karman", " | ".join(MODELS))
-        self.add_parameter("W20", 3.0, "wind speed at 20 ft [m/s] (Table 3.2); sigma_w = 0.1 W20")
-        self.add_parameter("V", 0.05, "airspeed V of the filters [m/s] (Table 3.2)")
-        self.add_parameter("height", 1.2, "height for L and sigma [m], magnitude used (Table 3.2: L_w = 1.2 m)")
-        self.add_parameter("L_u", 0.0, "scale length of u [m]; 0 = from height (MIL-F-8785C)")
-        self.add_parameter("L_v", 0.0, "scale length of v [m]; 0 = from height")
-        self.add_parameter("L_w", 0.0, "scale length of w [m]; 0 = height")
-        self.add_parameter("sigma_u", 0.0, "intensity of u [m/s]; 0 = from height and W20")
-        self.add_parameter("sigma_v", 0.0, "intensity of v [m/s]; 0 = from height and W20")
-        self.add_parameter("sigma_w", 0.0, "intensity of w [m/s]; 0 = 0.1 W20")
+        self.add_parameter("model", "von_karman", " | ".join(MODELS), allowed=MODELS)
+        self.add_parameter("W20", 3.0, "wind speed at 20 ft [m/s] (Table 3.2); sigma_w = 0.1 W20", unit="m/s", min=0.0)
+        self.add_parameter("V", 0.05, "airspeed V of the filters [m/s] (Table 3.2)",
+                           unit="m/s", min=0.0, exclusive_min=True)
+        self.add_parameter("height", 1.2, "height for L and sigma [m], magnitude used (Table 3.2: L_w = 1.2 m)",
+                           unit="m")
+        self.add_parameter("L_u", 0.0, "scale length of u [m]; 0 = from height (MIL-F-8785C)", unit="m", min=0.0)
+        self.add_parameter("L_v", 0.0, "scale length of v [m]; 0 = from height", unit="m", min=0.0)
+        self.add_parameter("L_w", 0.0, "scale length of w [m]; 0 = height", unit="m", min=0.0)
+        self.add_parameter("sigma_u", 0.0, "intensity of u [m/s]; 0 = from height and W20", unit="m/s", min=0.0)
+        self.add_parameter("sigma_v", 0.0, "intensity of v [m/s]; 0 = from height and W20", unit="m/s", min=0.0)
+        self.add_parameter("sigma_w", 0.0, "intensity of w [m/s]; 0 = 0.1 W20", unit="m/s", min=0.0)
         self.add_parameter("normalize_variance", False, "scale the von Karman filters to variance sigma^2 exactly")
-        self.add_parameter("heading", 0.0, "direction of u (mean wind) from n1 toward n2 [rad]")
-        self.add_array_parameter("mean_wind", np.zeros(3), "mean wind in N [m/s]")
-        self.add_parameter("span", 0.5, "span b of the angular-rate forms [m] (rotor span 2 l)")
-        self.add_array_parameter("gust_amplitude", np.zeros(3), "discrete gust amplitude along u, v, w [m/s]")
-        self.add_parameter("gust_start", 1.0, "discrete gust start time [s]")
-        self.add_parameter("gust_duration", 1.0, "discrete gust rise (rise_hold) or whole (pulse) time [s]")
-        self.add_parameter("gust_shape", "rise_hold", "rise_hold (MIL-F-8785C) | pulse (rise and fall)")
-        self.add_parameter("seed", 0, "seed of the white noise (set per component by the master)")
-        self.add_vector_output("gust_velocity", 3, "air velocity in N incl. mean wind [m/s]", depends_on=[])
+        self.add_parameter("heading", 0.0, "direction of u (mean wind) from n1 toward n2 [rad]", unit="rad")
+        self.add_array_parameter("mean_wind", np.zeros(3), "mean wind in N [m/s]", unit="m/s")
+        self.add_parameter("span", 0.5, "span b of the angular-rate forms [m] (rotor span 2 l)",
+                           unit="m", min=0.0, exclusive_min=True)
+        self.add_array_parameter("gust_amplitude", np.zeros(3), "discrete gust amplitude along u, v, w [m/s]",
+                                 unit="m/s")
+        self.add_parameter("gust_start", 1.0, "discrete gust start time [s]", unit="s")
+        self.add_parameter("gust_duration", 1.0, "discrete gust rise (rise_hold) or whole (pulse) time [s]",
+                           unit="s", min=0.0, exclusive_min=True)
+        self.add_parameter("gust_shape", "rise_hold", "rise_hold (MIL-F-8785C) | pulse (rise and fall)",
+                           allowed=GUST_SHAPES)
+        self.add_parameter("seed", 0, "seed of the white noise (set per component by the master)", min=0)
+        self.add_vector_output("gust_velocity", 3, "air velocity in N incl. mean wind [m/s]", depends_on=[], unit="m/s")
         self.add_vector_output("rate_disturbance", 3, "angular-rate disturbance p_g, q_g, r_g [rad/s]",
-                               depends_on=[])
-        self.add_vector_output("uvw", 3, "gust components u, v, w along the mean-wind axes [m/s]", depends_on=[])
+                               depends_on=[], unit="rad/s")
+        self.add_vector_output("uvw", 3, "gust components u, v, w along the mean-wind axes [m/s]", depends_on=[],
+                               unit="m/s")
         self.hidden_state = ("model_state", "start_time", "stop_time")
         self.model_state = None
         self.start_time = 0.0

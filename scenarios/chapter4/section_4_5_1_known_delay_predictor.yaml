@@ -26,7 +26,6 @@ components:
       coordinates: pv
       delay: 0.2
       Ke: [[-1.11, 0, 0, -0.25, 0, 0], [0, -1.11, 0, 0, -0.25, 0], [0, 0, -1.13, 0, 0, -0.26], [0.18, 0, 0, -1.53, 0, 0], [0, 0.18, 0, 0, -1.53, 0], [0, 0, 0.18, 0, 0, -1.62]]
-      communication_step: 0.001
   outer:
     fmu: OuterLoop
     parameters:

@@ -25,7 +25,6 @@ components:
       coordinates: sum
       delay_estimate: 0.18
       Ke_tilde: [[-0.6275, 0, 0, -0.7797, 0, 0], [0, -0.6275, 0, 0, -0.7797, 0], [0, 0, -0.6416, 0, 0, -0.8009]]
-      communication_step: 0.001
   outer:
     fmu: OuterLoop
     parameters:

@@ -32,7 +32,6 @@ components:
       delay: 0.2
       lambda_estimate: 1.05
       predictor_enabled: true
-      communication_step: 0.01
   plant:
     fmu: QuadrotorPlant
     parameters: {ideal_attitude: true, p0: [0.3, -0.2, -1.5], eta0: [0.0, 0.0, 0.2]}

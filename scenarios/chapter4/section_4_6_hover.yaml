@@ -25,7 +25,6 @@ components:
       coordinates: sum
       delay_estimate: 0.12
       Ke_tilde: [[-0.9996, 0, 0, -1.2529, 0, 0], [0, -0.9996, 0, 0, -1.2529, 0], [0, 0, -1.0225, 0, 0, -1.2883]]
-      communication_step: 0.001
   outer:
     fmu: OuterLoop
     parameters:
