@@ -336,13 +336,13 @@ class FmuShell(Fmi2Slave):
             self.check_parameters()
             self.initialize()
         except ValueError as exc:
-            self._held_log = None
+            self._release_held_log()  # the messages before the failure belong to it
             self.log(self._short_message(exc), Fmi2Status.error)
             # For an FMI binary that honours them: report fmi2Error, the message is already in the log.
             exc.fmi2_status, exc.logged = int(Fmi2Status.error), True
             raise
         except Exception:
-            self._held_log = None
+            self._release_held_log()
             self.log(f"{type(self).__name__}: initialization failed:\n{traceback.format_exc()}", Fmi2Status.error)
             raise
         self._outputs_stale = False
