@@ -22,7 +22,7 @@ from pathlib import Path
 
 from .errors import UserError
 
-BUNDLE_FORMAT = 1
+BUNDLE_FORMAT = 2  # 2: our own linux64 FMI binary (fmus/native/pythonfmu_export) and resources/qcs_python.txt
 FMUS_ROOT = Path(__file__).resolve().parent.parent / "fmus"
 _IMPORT_LINE = re.compile(r"^(\s*)(from|import)\s+fmus(\.|\s)", re.MULTILINE)
 
@@ -125,6 +125,7 @@ def source_hash(script: Path) -> str:
     h.update(b"script\0" + script.read_bytes())
     for mod in bundled_modules(script):
         h.update(f"\0{mod}\0".encode() + _module_file(mod).read_bytes())
+    h.update(b"\0native\0" + NATIVE_EXPORT_SOURCE.read_bytes())
     return h.hexdigest()
 
 
@@ -175,12 +176,96 @@ def build_fmu(script: Path, cache: Path | None = None, *, force: bool = False) -
             raise UserError(f"building {model_id} from {script} failed: {type(exc).__name__}: {exc}") from exc
         finally:
             sys.path[:] = sys_path_before
+        replace_linux_binary(partial, model_id, cache)
         problems = validate(partial)
         if problems:
             partial.unlink(missing_ok=True)
             raise UserError(f"{model_id} built from {script} does not validate:\n  " + "\n  ".join(problems))
         os.replace(partial, target)
     return BuildResult(model_id, target, digest, rebuilt=True)
+
+
+# ---------------------------------------------------------------------------------------- linux64 binary
+# pythonfmu 0.7.0's libpythonfmu-export.so aborts every non-Python host at exit (it finalises the interpreter
+# from a static that is destroyed twice) and needs LD_PRELOAD and PYTHONHOME there; its sdist ships no
+# sources. fmus/native/pythonfmu_export/qcs_fmi2_python.c is a replacement written for this project: the
+# same calls into the Python slave (bit-identical results), libpython found and started by the library itself.
+NATIVE_EXPORT_SOURCE = FMUS_ROOT / "native" / "pythonfmu_export" / "qcs_fmi2_python.c"
+PYTHON_CONFIG_FILE = "qcs_python.txt"
+
+
+def _compile_export_library(cache: Path) -> Path | str:
+    """The compiled replacement binary (cached by source hash), or why it could not be built."""
+    import platform
+    import shlex
+    import subprocess
+
+    if not sys.platform.startswith("linux") or platform.machine() not in ("x86_64", "AMD64"):
+        return f"no replacement binary for {sys.platform}/{platform.machine()} (only linux64 is built)"
+    source = NATIVE_EXPORT_SOURCE.read_bytes()
+    target = cache / "native" / f"qcs_fmi2_python-{hashlib.sha256(source).hexdigest()[:16]}.so"
+    if target.exists():
+        return target
+    compiler = shlex.split(os.environ.get("CC", "")) or [shutil.which("gcc") or shutil.which("cc")]
+    if not compiler[0]:
+        return "no C compiler (gcc or cc, or $CC) found"
+    import fmpy
+
+    target.parent.mkdir(parents=True, exist_ok=True)
+    partial = target.with_name(f".{target.name}.{os.getpid()}.partial")
+    cmd = [*compiler, "-O2", "-shared", "-fPIC", "-fvisibility=hidden", "-std=gnu11",
+           "-I", str(Path(fmpy.__file__).parent / "c-code"), str(NATIVE_EXPORT_SOURCE), "-o", str(partial),
+           "-ldl", "-lpthread"]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return f"{compiler[0]} failed to run: {exc}"
+    if proc.returncode != 0:
+        partial.unlink(missing_ok=True)
+        return f"{' '.join(cmd)} failed:\n{proc.stderr.strip()}"
+    os.replace(partial, target)
+    return target
+
+
+def _python_config() -> str:
+    """resources/qcs_python.txt: the building interpreter, which a non-Python host loads when it exists."""
+    import sysconfig
+
+    lines = [f"version={sys.version_info.major}.{sys.version_info.minor}", f"executable={sys.executable}"]
+    libdir, soname = sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("INSTSONAME")
+    if libdir and soname and (Path(libdir) / soname).is_file():
+        lines.append(f"libpython={Path(libdir) / soname}")
+    for key in ("purelib", "platlib"):
+        site = f"site={sysconfig.get_path(key)}"
+        if site not in lines:
+            lines.append(site)
+    return "\n".join(lines) + "\n"
+
+
+def replace_linux_binary(fmu: Path, model_id: str, cache: Path) -> None:
+    """Put the replacement binary and qcs_python.txt into a built FMU; keep pythonfmu's binary (and warn)
+    when it cannot be compiled: Python hosts do not notice, C hosts then need LD_PRELOAD and PYTHONHOME and
+    abort at exit."""
+    import warnings
+    import zipfile
+
+    library = _compile_export_library(cache)
+    if isinstance(library, str):
+        warnings.warn(f"{model_id}: keeping pythonfmu's own linux64 binary, because {library}. The FMU works "
+                      "in Python hosts as before; a C/C++ host (libcosim, OMSimulator, Simulink) then needs "
+                      "LD_PRELOAD=<libpython3.X.so> and PYTHONHOME, and aborts at exit (rc 134). Once a "
+                      "compiler is installed, `orchestrator build --force` rebuilds the cached FMUs.",
+                      RuntimeWarning, stacklevel=3)
+        return
+    binary = f"binaries/linux64/{model_id}.so"
+    rewritten = fmu.with_name(fmu.name + ".rewrite")
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(rewritten, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            if item.filename not in (binary, f"resources/{PYTHON_CONFIG_FILE}"):
+                dst.writestr(item, src.read(item))
+        dst.write(library, binary)
+        dst.writestr(f"resources/{PYTHON_CONFIG_FILE}", _python_config())
+    os.replace(rewritten, fmu)
 
 
 def validate(fmu_path: Path) -> list[str]:

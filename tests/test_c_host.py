@@ -1,0 +1,204 @@
+"""Our FMUs in hosts that are not Python (issue 12, section 1 "C hosts").
+
+A bare C host (tests/c_host/fmi2_host.c, compiled here with gcc against fmpy's FMI 2.0 headers) and libcosim's
+C API in a C process (tests/c_host/cosim_host.c against the libcosimc.so inside libcosimpy) run an FMU twice in
+one process and must exit 0, with nothing set in the environment on the machine that built the FMUs, and with
+the README's variables when the FMU meets another Python. pythonfmu 0.7.0's own binary fails all of these: it
+cannot be loaded without LD_PRELOAD of libpython, needs PYTHONHOME with a Python outside /usr, and with both
+aborts at exit (rc 134, "free(): corrupted unsorted chunks"). The values must equal fmpy's, bit for bit, and in
+a Python host the replacement binary must give the same bits as pythonfmu's.
+"""
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import zipfile
+from pathlib import Path
+
+import fmpy
+import pytest
+
+from orchestrator.build import builtin_fmu_path
+from orchestrator.fmu import load_model
+
+HERE = Path(__file__).resolve().parent
+FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"
+STEPS, H = 20, 0.01
+# x' = -x + u, y = x, u = 2, from x(0) = 0: the state-space block integrates exactly over each step
+SETS = {"A[1,1]": -1.0, "B[1,1]": 1.0, "C[1,1]": 1.0, "u[1]": 2.0}
+GETS = ["x[1]", "y[1]"]
+
+
+def _compile(source: str, out: Path, *flags: str) -> Path:
+    gcc = shutil.which("gcc")
+    if gcc is None:
+        pytest.skip("gcc is not installed: the C hosts cannot be compiled")
+    subprocess.run([gcc, "-O1", "-Wall", "-Werror", str(HERE / "c_host" / source), "-o", str(out), *flags],
+                   check=True, capture_output=True, text=True)
+    return out
+
+
+@pytest.fixture(scope="module")
+def fmi2_host(tmp_path_factory):
+    return _compile("fmi2_host.c", tmp_path_factory.mktemp("c_host") / "fmi2_host", "-I", str(FMI_HEADERS), "-ldl")
+
+
+@pytest.fixture(scope="module")
+def fmu():
+    return builtin_fmu_path("LinearStateSpace")
+
+
+@pytest.fixture(scope="module")
+def model(fmu):
+    return load_model(fmu)
+
+
+@pytest.fixture(scope="module")
+def fmpy_rows(fmu, model, tmp_path_factory):
+    """Values after initialization and after every step, from fmpy (this Python process as the host)."""
+    return _fmpy_run(fmu, model, _extract(fmu, tmp_path_factory.mktemp("fmpy") / "fmu"))
+
+
+def _extract(fmu: Path, where: Path) -> Path:
+    shutil.rmtree(where, ignore_errors=True)
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(where)
+    return where
+
+
+def _fmpy_run(fmu, model, unzipped: Path, *, state_round_trip: bool = False):
+    from fmpy.fmi2 import FMU2Slave
+
+    vr = {n: model.variables[n].vr for n in [*SETS, *GETS]}
+    slave = FMU2Slave(guid=model.guid, unzipDirectory=str(unzipped), modelIdentifier=model.model_identifier,
+                      instanceName=f"fmpy_{unzipped.name}")
+    slave.instantiate()
+    slave.setupExperiment(startTime=0.0, stopTime=STEPS * H)
+    slave.enterInitializationMode()
+    slave.setReal([vr[n] for n in SETS], list(SETS.values()))
+    slave.exitInitializationMode()
+    rows = [list(slave.getReal([vr[n] for n in GETS]))]
+    for k in range(STEPS):
+        if state_round_trip and k == STEPS // 2:
+            # serialise, step on, then restore the serialised state and redo the steps from there
+            blob = slave.serializeFMUstate(slave.getFMUstate())
+            for j in range(3):
+                slave.doStep(currentCommunicationPoint=(k + j) * H, communicationStepSize=H)
+            state = slave.deSerializeFMUstate(blob)
+            slave.setFMUstate(state)
+            slave.freeFMUstate(state)
+        slave.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+        rows.append(list(slave.getReal([vr[n] for n in GETS])))
+    slave.terminate()
+    slave.freeInstance()
+    return rows
+
+
+def user_env(**extra) -> dict:
+    """A C tool's environment: no Python variables, Debian's /usr/bin/python3 first on PATH (the trap that
+    made the embedded interpreter take /usr's standard library), plus what the README tells the user to set."""
+    env = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp"), "LANG": "C.UTF-8"}
+    env.update(extra)
+    return env
+
+
+def run_fmi2_host(host: Path, model, unzipped: Path, env: dict):
+    vr = {n: model.variables[n].vr for n in [*SETS, *GETS]}
+    sets = ",".join(f"{vr[n]}={v!r}" for n, v in SETS.items())
+    gets = ",".join(str(vr[n]) for n in GETS)
+    binary = unzipped / "binaries" / "linux64" / f"{model.model_identifier}.so"
+    return subprocess.run([str(host), str(binary), model.guid, (unzipped / "resources").as_uri(), str(STEPS),
+                           repr(H), sets, gets], capture_output=True, text=True, env=env, timeout=120)
+
+
+def assert_two_clean_rounds(proc, rows):
+    assert "corrupted" not in proc.stderr and "Abort" not in proc.stderr, proc.stderr
+    assert proc.returncode == 0, f"rc {proc.returncode}\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}"
+    for round_ in (1, 2):
+        lines = [line.split() for line in proc.stdout.splitlines() if line.startswith(f"round {round_} ")]
+        # %.17g round-trips a double: equality here is bit equality
+        assert [[float(v) for v in line[3:]] for line in lines] == rows, f"round {round_}"
+        assert float(lines[-1][2]) == pytest.approx(STEPS * H)
+
+
+def test_c_host_needs_nothing_set_on_the_build_machine(fmi2_host, fmu, model, fmpy_rows, tmp_path):
+    """README recipe, same machine: no LD_PRELOAD, no PYTHONHOME, no PYTHONPATH."""
+    proc = run_fmi2_host(fmi2_host, model, _extract(fmu, tmp_path / "fmu"), user_env())
+    assert_two_clean_rounds(proc, fmpy_rows)
+    assert fmpy_rows[-1][0] == pytest.approx(2.0 * (1.0 - 2.718281828459045 ** -(STEPS * H)), rel=1e-12)
+
+
+def test_c_host_with_the_fmu_on_another_python(fmi2_host, fmu, model, fmpy_rows, tmp_path):
+    """README recipe, elsewhere: the recorded interpreter is gone; libpython's directory on the loader path
+    and the site-packages holding numpy on PYTHONPATH are enough (no PYTHONHOME)."""
+    unzipped = _extract(fmu, tmp_path / "fmu")
+    (unzipped / "resources" / "qcs_python.txt").write_text(
+        f"version={sys.version_info.major}.{sys.version_info.minor}\nexecutable=/nonexistent/bin/python\n"
+        "libpython=/nonexistent/lib/libpython3.so\nsite=/nonexistent/site-packages\n")
+    env = user_env(LD_LIBRARY_PATH=sysconfig.get_config_var("LIBDIR"),
+                   PYTHONPATH=os.pathsep.join(sorted({sysconfig.get_path("purelib"), sysconfig.get_path("platlib")})))
+    assert_two_clean_rounds(run_fmi2_host(fmi2_host, model, unzipped, env), fmpy_rows)
+
+
+@pytest.mark.parametrize("with_pythonhome", [False, True], ids=["no_pythonhome", "pythonhome"])
+def test_c_host_with_libpython_preloaded(fmi2_host, fmu, model, fmpy_rows, tmp_path, with_pythonhome):
+    """The recipe users of pythonfmu FMUs already follow keeps working: LD_PRELOAD of libpython, with
+    PYTHONHOME (pythonfmu's binary exits 134 here) or without (the interpreter takes its home from the
+    preloaded library, not from the python3 first on PATH)."""
+    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
+    env = user_env(LD_PRELOAD=str(libpython), PYTHONPATH=sysconfig.get_path("purelib"))
+    if with_pythonhome:
+        env["PYTHONHOME"] = sys.base_prefix
+    assert_two_clean_rounds(run_fmi2_host(fmi2_host, model, _extract(fmu, tmp_path / "fmu"), env), fmpy_rows)
+
+
+def test_libcosim_in_a_c_process_runs_the_fmu_twice_and_exits_0(fmu, model, fmpy_rows, tmp_path):
+    import libcosimpy
+
+    libcosimc = Path(libcosimpy.__file__).parent / "libcosimc"
+    host = _compile("cosim_host.c", tmp_path / "cosim_host", f"-L{libcosimc}", "-l:libcosimc.so",
+                    f"-Wl,-rpath,{libcosimc}")
+    vr = model.variables
+    proc = subprocess.run([str(host), str(fmu), str(STEPS), str(round(H * 1e9)), str(vr["x[1]"].vr),
+                           *(f"{vr[n].vr}={v!r}" for n, v in SETS.items())],
+                          capture_output=True, text=True, env=user_env(), timeout=120)
+    assert "corrupted" not in proc.stderr, proc.stderr
+    assert proc.returncode == 0, f"rc {proc.returncode}\n{proc.stdout}\n{proc.stderr}"
+    values = [float(line.split()[2]) for line in proc.stdout.splitlines()]
+    # libcosim passes step sizes as differences of its integer-nanosecond times, not a constant 0.01:
+    # the last bits differ from fmpy's
+    assert values == pytest.approx([fmpy_rows[-1][0]] * 2, rel=1e-12)
+
+
+def test_libcosimpy_process_exits_0(fmu, model, fmpy_rows):
+    """libcosim driven from Python (libcosimpy) in its own process: the exit status is the process's."""
+    script = (
+        "import sys\n"
+        "from tests.test_build import _libcosim_run\n"
+        f"sets = {SETS!r}\n"
+        "def setup(ex, idx, refs):\n"
+        "    for name, value in sets.items():\n"
+        "        ex.real_initial_value(idx['lss'], refs['lss'][name], value)\n"
+        f"value = _libcosim_run({{'lss': {str(fmu)!r}}}, setup, [], {STEPS}, {H!r})\n"
+        "print(repr(value('lss', 'x[1]')))\n")
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120,
+                          cwd=HERE.parent, env={**os.environ, "PYTHONPATH": str(HERE.parent)})
+    assert proc.returncode == 0, proc.stderr
+    assert float(proc.stdout.strip()) == pytest.approx(fmpy_rows[-1][0], rel=1e-12)
+
+
+def test_python_hosts_get_the_same_bits_as_with_pythonfmus_binary(fmu, model, tmp_path):
+    """fmpy in this process, the FMU as built and the same FMU with pythonfmu 0.7.0's binary put back:
+    every value equal, through a serialise / step / deserialise / restore round trip too."""
+    import pythonfmu
+
+    ours = _extract(fmu, tmp_path / "ours")
+    stock = _extract(fmu, tmp_path / "stock")
+    shutil.copy(Path(pythonfmu.__file__).parent / "resources" / "binaries" / "linux64" / "libpythonfmu-export.so",
+                stock / "binaries" / "linux64" / f"{model.model_identifier}.so")
+    assert (ours / "binaries" / "linux64" / f"{model.model_identifier}.so").read_bytes() != \
+        (stock / "binaries" / "linux64" / f"{model.model_identifier}.so").read_bytes()
+    for state_round_trip in (False, True):
+        assert _fmpy_run(fmu, model, ours, state_round_trip=state_round_trip) == \
+            _fmpy_run(fmu, model, stock, state_round_trip=state_round_trip)
