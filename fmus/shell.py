@@ -18,14 +18,13 @@ What the shell adds over ``pythonfmu.Fmi2Slave``:
   bit for bit; ``initialize()`` therefore builds everything afresh from the parameters. Log messages of those
   trial runs are held back and only those of the run that stands are emitted, once;
 * errors: a bad parameter (``ParameterError``, or a ``ValueError`` raised while building the model) is logged
-  as one line ``QuadrotorPlant: parameter arm_length = 0: must be > 0``; any other exception is logged with
-  its traceback. ``do_step`` returns ``False`` after logging (the importer gets ``fmi2Error``/``fmi2Discard``
-  and the instance stays alive); a failed initialization raises, which pythonfmu 0.7.0 reports as
-  ``fmi2Fatal`` (its only way out of ``fmi2ExitInitializationMode``);
-* errors and the FMI binary: pythonfmu's binary turns every exception into ``fmi2Fatal`` (the only way
-  out of ``fmi2ExitInitializationMode`` and ``fmi2DeSerializeFMUstate``); the exceptions for a bad parameter
-  and for refused state bytes carry ``fmi2_status = 3`` (fmi2Error) and ``logged`` (True when the FMU already
-  logged the one-line message), for a binary that returns that status instead and keeps the instance alive;
+  as one line ``QuadrotorPlant: parameter arm_length = 0: must be > 0``, a ``UsageError`` in ``do_step`` (a
+  step the FMU cannot take) likewise; any other exception is logged with its traceback. ``do_step`` returns
+  ``False`` after logging (the importer gets ``fmi2Error``/``fmi2Discard``, the instance stays alive). A failed
+  initialization and refused state bytes (below) raise: pythonfmu's binary turns every exception into
+  ``fmi2Fatal``, its only way to fail ``fmi2ExitInitializationMode`` and ``fmi2DeSerializeFMUstate``. Those
+  exceptions carry ``fmi2_status = 3`` (fmi2Error) and ``logged`` (True when the FMU has already logged the
+  one-line message), for an FMI binary that returns that status instead and keeps the instance alive;
 * ``getFMUstate``/``setFMUstate`` also capture the hidden state named in ``hidden_state`` (integrators,
   delay buffers, random generators) by deep copy; ``fmi2SerializeFMUstate`` writes it in the format below,
   never with pickle, so deserializing bytes from elsewhere cannot run code.

@@ -242,3 +242,26 @@ def test_step_grid_comes_from_the_first_do_step(built):
     assert len(errors) == 1 and "delay = 0.25 s is not a multiple of the predictor step 0.1 s" in errors[0]
     assert "Traceback" not in errors[0]
     inst.close()
+
+
+def test_messages_logged_before_a_failed_initialization_are_kept():
+    from pythonfmu.enums import Fmi2Status
+
+    from fmus.shell import FmuShell, ParameterError
+
+    class Failing(FmuShell):
+        def __init__(self, **kwargs):
+            super().__init__(**kwargs)
+            self.add_parameter("gain", 1.0, "gain")
+
+        def initialize(self):
+            self.log("Failing: a warning first", Fmi2Status.warning)
+            raise ParameterError("gain", self.gain, "must be something else")
+
+    slave = Failing(instance_name="failing")
+    slave.enter_initialization_mode()
+    with pytest.raises(ParameterError):
+        slave.exit_initialization_mode()
+    assert [(m.status, m.msg) for m in slave.log_queue] == [
+        (Fmi2Status.warning, "Failing: a warning first"),
+        (Fmi2Status.error, "Failing: parameter gain = 1: must be something else")]
