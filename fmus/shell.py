@@ -625,8 +625,8 @@ def decode_state(data: bytes, identity: str) -> Any:
     try:
         document = json.loads(data[start:start + doc_len].decode("utf-8"),
                               parse_constant=_refuse_constant)
-    except (UnicodeDecodeError, ValueError) as exc:
-        raise StateFormatError(f"serialized FMU state: malformed document ({exc})") from None
+    except (UnicodeDecodeError, ValueError, RecursionError) as exc:
+        raise StateFormatError(f"serialized FMU state: malformed document ({type(exc).__name__}: {exc})") from None
     decoder = _StateDecoder(memoryview(data)[start + doc_len:])
     try:
         return decoder.decode(document, 0)

@@ -181,6 +181,9 @@ def test_foreign_and_malformed_states_are_refused(built, predictor_state):
 
     _refused(built, "Predictor", _with_document(data, bad_array), "truncated or malformed")
     _refused(built, "Predictor", _with_document(data, lambda d: d.update({"$": "nope"})), "unknown tag 'nope'")
+    header = data[:12 + struct.unpack_from("<H", data, 10)[0]]
+    nested = b"[" * 100000 + b"]" * 100000  # bounded: refused, not a crash of the interpreter
+    _refused(built, "Predictor", header + struct.pack("<Q", len(nested)) + nested, "malformed document")
 
 
 def test_state_codec_round_trips_the_value_types_of_hidden_states():
