@@ -144,8 +144,10 @@ def test_c_host_with_the_fmu_on_another_python(fmi2_host, fmu, model, fmpy_rows,
 @pytest.mark.parametrize("with_pythonhome", [False, True], ids=["no_pythonhome", "pythonhome"])
 def test_c_host_with_libpython_preloaded(fmi2_host, fmu, model, fmpy_rows, tmp_path, with_pythonhome):
     """The recipe users of pythonfmu FMUs already follow keeps working: LD_PRELOAD of libpython, with
-    PYTHONHOME (pythonfmu's binary exits 134 here) or without (the interpreter takes its home from the
-    preloaded library, not from the python3 first on PATH)."""
+    PYTHONHOME or without (the interpreter takes its home from the preloaded library, not from the python3
+    first on PATH; pythonfmu's binary fails to instantiate: "No module named 'math'"). With PYTHONHOME,
+    pythonfmu's binary writes into freed heap at exit; glibc aborts (rc 134, here -6) when it finds the
+    damage, which depends on the heap layout: every run from a shell here, not every run under pytest."""
     libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
     env = user_env(LD_PRELOAD=str(libpython), PYTHONPATH=sysconfig.get_path("purelib"))
     if with_pythonhome:

@@ -114,7 +114,7 @@ static int run_round(int round, const char *binary, const char *guid, const char
     fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
     char name[32];
     snprintf(name, sizeof name, "host_round_%d", round);
-    fmi2Component c = instantiate(name, fmi2CoSimulation, guid, resources, &callbacks, fmi2False, fmi2False);
+    fmi2Component c = instantiate(name, fmi2CoSimulation, guid, resources, &callbacks, fmi2False, fmi2True);
     if (!c) {
         fprintf(stderr, "fmi2_host: fmi2Instantiate returned NULL in round %d\n", round);
         return 1;
