@@ -125,7 +125,7 @@ def source_hash(script: Path) -> str:
     h.update(b"script\0" + script.read_bytes())
     for mod in bundled_modules(script):
         h.update(f"\0{mod}\0".encode() + _module_file(mod).read_bytes())
-    h.update(b"\0native\0" + NATIVE_EXPORT_SOURCE.read_bytes())
+    h.update(b"\0native\0" + (NATIVE_EXPORT_SOURCE.read_bytes() if NATIVE_EXPORT_SOURCE.is_file() else b"-"))
     return h.hexdigest()
 
 
@@ -202,6 +202,8 @@ def _compile_export_library(cache: Path) -> Path | str:
 
     if not sys.platform.startswith("linux") or platform.machine() not in ("x86_64", "AMD64"):
         return f"no replacement binary for {sys.platform}/{platform.machine()} (only linux64 is built)"
+    if not NATIVE_EXPORT_SOURCE.is_file():
+        return f"its source {NATIVE_EXPORT_SOURCE} is not installed"
     source = NATIVE_EXPORT_SOURCE.read_bytes()
     target = cache / "native" / f"qcs_fmi2_python-{hashlib.sha256(source).hexdigest()[:16]}.so"
     if target.exists():

@@ -204,3 +204,19 @@ def test_python_hosts_get_the_same_bits_as_with_pythonfmus_binary(fmu, model, tm
     for state_round_trip in (False, True):
         assert _fmpy_run(fmu, model, ours, state_round_trip=state_round_trip) == \
             _fmpy_run(fmu, model, stock, state_round_trip=state_round_trip)
+
+
+def test_without_a_compiler_the_build_keeps_pythonfmus_binary_and_says_so(tmp_path, monkeypatch):
+    import pythonfmu
+
+    from orchestrator.build import build_fmu, builtin_components, validate
+
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
+    with pytest.warns(RuntimeWarning, match="keeping pythonfmu's own linux64 binary.*aborts at exit"):
+        result = build_fmu(builtin_components()["GainSum"], tmp_path / "cache")
+    with zipfile.ZipFile(result.path) as z:
+        binary = z.read("binaries/linux64/GainSum.so")
+        assert "resources/qcs_python.txt" not in z.namelist()
+    stock = Path(pythonfmu.__file__).parent / "resources" / "binaries" / "linux64" / "libpythonfmu-export.so"
+    assert binary == stock.read_bytes()
+    assert validate(result.path) == []
