@@ -220,3 +220,39 @@ def test_without_a_compiler_the_build_keeps_pythonfmus_binary_and_says_so(tmp_pa
     stock = Path(pythonfmu.__file__).parent / "resources" / "binaries" / "linux64" / "libpythonfmu-export.so"
     assert binary == stock.read_bytes()
     assert validate(result.path) == []
+
+
+def test_a_refused_parameter_is_fmi2error_and_the_instance_stays_usable(fmu, model):
+    """fmus/shell.py marks a refused parameter fmi2_status = fmi2Error (logged = True): the binary reports
+    that status with the FMU's one-line message and no traceback, and the instance can be terminated and
+    freed. pythonfmu's binary made it fmi2Fatal and freed the Python object, so that any later call on the
+    instance read freed memory."""
+    from fmpy.fmi1 import FMICallException
+
+    from tests.helpers import fmu_in_initialization
+
+    _, inst = fmu_in_initialization(fmu, "refused", {"ny": -1})
+    with pytest.raises(FMICallException) as failure:
+        inst._slave.exitInitializationMode()
+    assert failure.value.status == 3  # fmi2Error
+    assert inst.log == ["[error] LinearStateSpace: parameter ny = -1: must be >= 1"]
+    inst._slave.terminate()
+    inst._slave.freeInstance()
+
+
+def test_an_exception_without_a_status_is_fatal_and_later_calls_are_refused(fmu, model):
+    from fmpy.fmi1 import FMICallException
+
+    from tests.helpers import fmu_in_initialization
+
+    _, inst = fmu_in_initialization(fmu, "fatal")
+    inst.exit_initialization_mode()
+    with pytest.raises(FMICallException) as failure:
+        inst._slave.getReal([model.variables["nx"].vr])  # an Integer: pythonfmu's get_real raises TypeError
+    assert failure.value.status == 4  # fmi2Fatal
+    assert "TypeError: Variable with valueReference" in inst.log[-1]
+    with pytest.raises(FMICallException) as again:
+        inst._slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+    assert again.value.status == 3
+    assert inst.log[-1] == "[error] fmi2DoStep called after a fatal error"
+    inst._slave.freeInstance()

@@ -236,12 +236,9 @@ static void drain_log_queue(Slave *s)
     p_PyList_SetSlice(s->log_queue, 0, n, NULL);
 }
 
-/* The pending Python exception as a traceback text (malloc'd), cleared. */
-static char *take_exception_text(void)
+/* An exception as a traceback text (malloc'd). */
+static char *exception_text(PyObject *type, PyObject *value, PyObject *tb)
 {
-    PyObject *type = NULL, *value = NULL, *tb = NULL;
-    p_PyErr_Fetch(&type, &value, &tb);
-    p_PyErr_NormalizeException(&type, &value, &tb);
     char *result = NULL;
     PyObject *text = g_describe ? p_PyObject_CallFunctionObjArgs(g_describe, type ? type : g_none,
                                                                  value ? value : g_none, tb ? tb : g_none, NULL)
@@ -249,25 +246,62 @@ static char *take_exception_text(void)
     PyObject *bytes = utf8_of(text);
     if (bytes) result = strdup(p_PyBytes_AsString(bytes));
     if (p_PyErr_Occurred()) p_PyErr_Clear();
-    decref(bytes), decref(text), decref(type), decref(value), decref(tb);
+    decref(bytes), decref(text);
     return result ? result : strdup("Python exception (its description failed too)");
 }
 
-/* After a failed Python call: queued messages first (as pythonfmu), then the exception; the instance is dead. */
+/* The pending Python exception as a traceback text (malloc'd), cleared. */
+static char *take_exception_text(void)
+{
+    PyObject *type = NULL, *value = NULL, *tb = NULL;
+    p_PyErr_Fetch(&type, &value, &tb);
+    p_PyErr_NormalizeException(&type, &value, &tb);
+    char *text = exception_text(type, value, tb);
+    decref(type), decref(value), decref(tb);
+    return text;
+}
+
+/* An attribute of an exception, as a long (fallback when absent or not an int). */
+static long exception_attribute(PyObject *exc, const char *name, long fallback)
+{
+    PyObject *attr = exc ? p_PyObject_GetAttrString(exc, name) : NULL;
+    long value = attr ? (attr == g_none ? fallback : p_PyLong_AsLong(attr)) : fallback;
+    decref(attr);
+    if (p_PyErr_Occurred()) {
+        p_PyErr_Clear();
+        value = fallback;
+    }
+    return value;
+}
+
+/* After a failed Python call: queued messages first (as pythonfmu), then the exception.  pythonfmu makes
+ * every exception fmi2Fatal and the instance dead; an exception that carries fmi2_status = fmi2Error or
+ * fmi2Discard (fmus/shell.py sets it on a refused parameter or state) is reported with that status and the
+ * instance stays usable, and with logged = True its message is already in the log. */
 static fmi2Status python_failed(Slave *s, const char *function)
 {
-    char *what = take_exception_text();
+    PyObject *type = NULL, *value = NULL, *tb = NULL;
+    p_PyErr_Fetch(&type, &value, &tb);
+    p_PyErr_NormalizeException(&type, &value, &tb);
+    long status = exception_attribute(value, "fmi2_status", fmi2Fatal);
+    if ((status != fmi2Error && status != fmi2Discard) || !s->inst || !s->log_queue) status = fmi2Fatal;
+    int logged = status != fmi2Fatal && exception_attribute(value, "logged", 0) > 0;
+    char *what = logged ? NULL : exception_text(type, value, tb);
+    decref(type), decref(value), decref(tb);
     drain_log_queue(s);
-    size_t n = strlen(what) + strlen(function) + 64;
-    char *text = malloc(n);
-    if (text) {
-        snprintf(text, n, "Fatal py exception encountered: [%s]\n%s", function, what);
-        slave_log(s, fmi2Fatal, "", text);
-        free(text);
+    if (what) {
+        size_t n = strlen(what) + strlen(function) + 64;
+        char *text = malloc(n);
+        if (text) {
+            snprintf(text, n, status == fmi2Fatal ? "Fatal py exception encountered: [%s]\n%s"
+                                                  : "Python exception in %s:\n%s", function, what);
+            slave_log(s, (fmi2Status)status, "", text);
+            free(text);
+        }
+        free(what);
     }
-    free(what);
-    s->dead = 1;
-    return fmi2Fatal;
+    if (status == fmi2Fatal) s->dead = 1;
+    return (fmi2Status)status;
 }
 
 /* ------------------------------------------------------------------------- finding the interpreter */
