@@ -40,7 +40,15 @@ def _compile(source: str, out: Path, *flags: str) -> Path:
 
 
 @pytest.fixture(scope="module")
-def fmi2_host(tmp_path_factory):
+def libpython() -> Path:
+    path = Path(sysconfig.get_config_var("LIBDIR") or "/") / (sysconfig.get_config_var("INSTSONAME") or "-")
+    if not path.is_file():
+        pytest.skip(f"{sys.executable} is linked statically (no {path}): a C host cannot embed it")
+    return path
+
+
+@pytest.fixture(scope="module")
+def fmi2_host(tmp_path_factory, libpython):
     return _compile("fmi2_host.c", tmp_path_factory.mktemp("c_host") / "fmi2_host", "-I", str(FMI_HEADERS), "-ldl")
 
 
@@ -142,20 +150,19 @@ def test_c_host_with_the_fmu_on_another_python(fmi2_host, fmu, model, fmpy_rows,
 
 
 @pytest.mark.parametrize("with_pythonhome", [False, True], ids=["no_pythonhome", "pythonhome"])
-def test_c_host_with_libpython_preloaded(fmi2_host, fmu, model, fmpy_rows, tmp_path, with_pythonhome):
+def test_c_host_with_libpython_preloaded(fmi2_host, libpython, fmu, model, fmpy_rows, tmp_path, with_pythonhome):
     """The recipe users of pythonfmu FMUs already follow keeps working: LD_PRELOAD of libpython, with
     PYTHONHOME or without (the interpreter takes its home from the preloaded library, not from the python3
     first on PATH; pythonfmu's binary fails to instantiate: "No module named 'math'"). With PYTHONHOME,
     pythonfmu's binary writes into freed heap at exit; glibc aborts (rc 134, here -6) when it finds the
     damage, which depends on the heap layout: every run from a shell here, not every run under pytest."""
-    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
     env = user_env(LD_PRELOAD=str(libpython), PYTHONPATH=sysconfig.get_path("purelib"))
     if with_pythonhome:
         env["PYTHONHOME"] = sys.base_prefix
     assert_two_clean_rounds(run_fmi2_host(fmi2_host, model, _extract(fmu, tmp_path / "fmu"), env), fmpy_rows)
 
 
-def test_libcosim_in_a_c_process_runs_the_fmu_twice_and_exits_0(fmu, model, fmpy_rows, tmp_path):
+def test_libcosim_in_a_c_process_runs_the_fmu_twice_and_exits_0(libpython, fmu, model, fmpy_rows, tmp_path):
     import libcosimpy
 
     libcosimc = Path(libcosimpy.__file__).parent / "libcosimc"
