@@ -15,7 +15,7 @@
  *   code is 0 when every call returned ok or warning, else (call << 4) | status with call 1 = fmi2SetReal,
  *   2 = fmi2DoStep, 3 = fmi2GetReal. A Python exception raised during a call is passed on. After a failed
  *   call the next history row and the port buffers hold unspecified values; the inputs count as given only
- *   once fmi2SetReal succeeded.
+ *   once fmi2SetReal succeeded. With progress set, (k, id) are written there before any FMI call.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -47,6 +47,10 @@ typedef struct {
     const unsigned int *out_vrs;
     const long long *out_cols; /* NULL: leave the outputs in out_values */
     double *out_values;
+    /* NULL, or where the step about to call into the FMU writes (k, id) first: a shared page that outlives this
+     * process, so the process that watches a run can say which component at which step took it down */
+    volatile long long *progress;
+    long long id;
 } StepState;
 
 static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
@@ -61,6 +65,10 @@ static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     if (PyErr_Occurred())
         return NULL;
     int status;
+    if (s->progress) {
+        s->progress[0] = k;
+        s->progress[1] = s->id;
+    }
     if (s->n_in) {
         double *in = s->in_values;
         size_t n = 0;
@@ -107,12 +115,12 @@ static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
 static PyObject *state_layout(PyObject *self, PyObject *unused) {
     (void)self;
     (void)unused;
-    return Py_BuildValue("(nnnnnnnnnnnnnnnnnnnnn)", (Py_ssize_t)sizeof(StepState),
+    return Py_BuildValue("(nnnnnnnnnnnnnnnnnnnnnnn)", (Py_ssize_t)sizeof(StepState),
 #define OFF(f) (Py_ssize_t)offsetof(StepState, f)
                          OFF(set_real), OFF(get_real), OFF(do_step), OFF(component), OFF(h), OFF(ring),
                          OFF(ring_cols), OFF(ring_mask), OFF(n_in), OFF(in_vrs), OFF(in_offsets), OFF(in_cols),
                          OFF(in_values), OFF(last), OFF(changed_vrs), OFF(changed_values), OFF(n_out), OFF(out_vrs),
-                         OFF(out_cols), OFF(out_values));
+                         OFF(out_cols), OFF(out_values), OFF(progress), OFF(id));
 #undef OFF
 }
 

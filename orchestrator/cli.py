@@ -19,6 +19,18 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+def _seconds(text: str) -> float:
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds, got {text!r}") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected a positive finite number of seconds, got {text!r}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="orchestrator", description="Co-simulation of the quadrotor FMUs with explicit "
                                                   "communication delays.")
@@ -35,6 +47,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--no-progress", dest="progress", action="store_false")
     r.add_argument("--plot", action="store_true",
                    help="draw the thesis figures into the results folder after the run (also after a failed run)")
+    r.add_argument("--timeout", type=_seconds, metavar="S",
+                   help="wall-clock limit in seconds: the run ends with status timeout (exit 1), results kept")
 
     b = sub.add_parser("build", help="build every component FMU into the cache (only what changed)")
     b.add_argument("--force", action="store_true", help="rebuild even when the cache is current")
@@ -82,17 +96,20 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as exc:
         print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
         return exc.exit_code
+    except KeyboardInterrupt:  # before or after the simulation (building FMUs, plotting)
+        print(f"orchestrator {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 def _run(args) -> int:
-    from .run import run_scenario
+    from .api import run
 
-    result = run_scenario(args.scenario, out=args.out, force=args.force, overrides=args.overrides,
-                          progress=args.progress)
+    result = run(args.scenario, set=args.overrides, out=args.out or Path("results") / args.scenario.stem,
+                 force=args.force, progress=args.progress, isolate=True, timeout=args.timeout)
     o = result.outcome
     s = result.summary
     rtf = s["real_time_factor"]
-    print(f"{result.system.scenario.name}: {o.status} at t = {o.time:.6g} s after {o.steps} steps, "
+    print(f"{s['scenario']['name']}: {o.status} at t = {o.time:.6g} s after {o.steps} steps, "
           f"wall {o.wall_time:.3f} s" + (f", real-time factor {rtf:.1f}" if rtf else ""))
     print(f"results: {result.out_dir}")
     if args.plot and result.out_dir is not None:
@@ -102,7 +119,12 @@ def _run(args) -> int:
             print(f"note: nothing plotted: {exc}", file=sys.stderr)
     if o.status != "completed":
         print(f"orchestrator run: {o.status}: {o.reason}", file=sys.stderr)
-        return 130 if o.status == "interrupted" else EXIT_FAILED_RUN
+        if o.traceback:
+            print("the simulation process's last Python frames:\n  " + "\n  ".join(o.traceback[-12:]),
+                  file=sys.stderr)
+        if o.status == "interrupted":
+            return 128 + (o.signal or 2)
+        return EXIT_FAILED_RUN
     return 0
 
 

@@ -51,6 +51,11 @@ class Variable:
     initial: str | None
     start: str | None
     description: str
+    unit: str | None = None
+    min: float | None = None  # declared bounds (inclusive), checked against scenario values before instantiation
+    max: float | None = None
+    allowed: tuple[str, ...] | None = None  # allowed values of a String parameter (our FMUs' vendor annotation)
+    exclusive_min: bool = False  # the value must be above min, not equal to it (our FMUs' vendor annotation)
 
 
 @dataclass
@@ -117,11 +122,15 @@ def load_model(path: Path) -> FmuModel:
     if md.coSimulation is None:
         raise UserError(f"{path} has no co-simulation interface (model exchange only); "
                         "export it for co-simulation")
+    _check_binary(path, md.coSimulation.modelIdentifier)
+    extras = _variable_extras(path)
     variables = {}
     for v in md.modelVariables:
+        unit, lo, hi, allowed, exclusive = extras.get(v.name, (None, None, None, None, False))
         variables[v.name] = Variable(v.name, int(v.valueReference), v.type, v.causality or "local",
                                      v.variability or "continuous", v.initial,
-                                     None if v.start is None else str(v.start), v.description or "")
+                                     None if v.start is None else str(v.start), v.description or "",
+                                     unit, lo, hi, allowed, exclusive)
     deps: dict[str, tuple[str, ...] | None] = {}
     for unknown in md.outputs:
         deps[unknown.variable.name] = (None if unknown.dependencies is None
@@ -130,22 +139,147 @@ def load_model(path: Path) -> FmuModel:
                     md.generationTool or "", variables, deps)
 
 
+def _check_binary(path: Path, model_identifier: str) -> None:
+    """An FMU without a binary for this platform cannot be instantiated here: say so before the run starts."""
+    import fmpy
+
+    wanted = f"binaries/{fmpy.platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
+    try:
+        with zipfile.ZipFile(path) as zf:
+            names = set(zf.namelist())
+    except (zipfile.BadZipFile, OSError) as exc:
+        raise UserError(f"{path} is not a readable FMU: {exc}") from None
+    if wanted not in names:
+        from fmpy import supported_platforms
+
+        has = [p for p in supported_platforms(str(path)) if p != "c-code"]
+        sources = " (it ships C sources: compile them for this platform, e.g. with fmpy's compile_platform_binary)" \
+            if any(n.startswith("sources/") and n.endswith(".c") for n in names) else ""
+        raise UserError(f"{path} has no binary for this platform ({wanted} is missing; it has binaries for "
+                        f"{', '.join(has) or 'no platform'}){sources}")
+
+
+#: The vendor annotation in which our FMUs list what FMI 2.0 cannot say about parameters (fmus/shell.py):
+#: <Tool name="quadrotor-cosim"><ParameterChecks><String variable="form" allowed="a b"/>
+#: <ExclusiveMin variable="arm_length"/> (a base name covers its elements J[1]..J[3])</ParameterChecks></Tool>
+VENDOR_TOOL = "quadrotor-cosim"
+
+
+def _variable_extras(path: Path) -> dict[str, tuple]:
+    """unit, min, max, allowed strings and exclusive minimum per variable, read from modelDescription.xml itself:
+    fmpy does not read min/max of FMI 2.0 Integer variables, nor vendor annotations."""
+    import xml.etree.ElementTree as ET
+
+    with zipfile.ZipFile(path) as zf:
+        root = ET.fromstring(zf.read("modelDescription.xml"))
+    out: dict[str, tuple] = {}
+    mv = root.find("ModelVariables")
+    for sv in (mv if mv is not None else []):
+        typed = next(iter(sv), None)
+        if typed is None:
+            continue
+        bounds = []
+        for attr in ("min", "max"):
+            text = typed.get(attr)
+            try:
+                bounds.append(None if text is None else float(text))
+            except ValueError:
+                bounds.append(None)
+        out[sv.get("name")] = [typed.get("unit"), bounds[0], bounds[1], None, False]
+    for tool in root.iterfind("VendorAnnotations/Tool"):
+        if tool.get("name") != VENDOR_TOOL:
+            continue
+        for item in tool.iter("String"):
+            name, allowed = item.get("variable"), item.get("allowed")
+            if name in out and allowed is not None:
+                out[name][3] = tuple(allowed.split())
+        for item in tool.iter("ExclusiveMin"):
+            base = item.get("variable") or ""
+            for name, extra in out.items():
+                if name == base or (name.startswith(base + "[") and name.endswith("]")):
+                    extra[4] = True
+    return {name: tuple(extra) for name, extra in out.items()}
+
+
 _extracted: dict[tuple[str, float], Path] = {}
 _extract_root: Path | None = None
+EXTRACT_PREFIX = "qcs_fmus_"
+
+
+def extraction_root() -> Path:
+    """This process's folder of extracted FMUs, ``<tmp>/qcs_fmus_<pid>_<random>``, removed at exit. Folders of
+    processes that died without removing theirs (killed, crashed) are swept when a new one is made: the pid in
+    the name says whose a folder is."""
+    global _extract_root
+    if _extract_root is None or not _extract_root.is_dir():
+        sweep_stale_extractions()
+        _extract_root = Path(tempfile.mkdtemp(prefix=f"{EXTRACT_PREFIX}{os.getpid()}_"))
+        _extracted.clear()
+        atexit.register(_remove_extractions, _extract_root, os.getpid())
+    return _extract_root
+
+
+def _remove_extractions(root: Path, owner: int) -> None:
+    if os.getpid() == owner:  # not in a forked child that exits through Python: the folder is its parent's
+        shutil.rmtree(root, ignore_errors=True)
+
+
+#: folders in the old naming (no pid) are removed once they are this old
+_LEGACY_AGE_S = 24 * 3600
+
+
+def sweep_stale_extractions(tmp: Path | None = None) -> list[Path]:
+    """Remove the extraction folders of processes that no longer run (only ours: same user). Returns them."""
+    import time
+
+    removed = []
+    base = Path(tmp or tempfile.gettempdir())
+    try:
+        candidates = list(base.glob(f"{EXTRACT_PREFIX}*"))
+    except OSError:
+        return removed
+    uid = os.getuid() if hasattr(os, "getuid") else None
+    for folder in candidates:
+        try:
+            st = folder.lstat()
+            if not folder.is_dir() or folder.is_symlink() or (uid is not None and st.st_uid != uid):
+                continue
+            pid_text, _, rest = folder.name[len(EXTRACT_PREFIX):].partition("_")
+            if pid_text.isdigit() and len(rest) == 8:  # qcs_fmus_<pid>_<mkdtemp's 8 characters>
+                if _process_alive(int(pid_text)):
+                    continue
+            elif time.time() - st.st_mtime < _LEGACY_AGE_S:
+                continue
+            shutil.rmtree(folder, ignore_errors=True)
+            removed.append(folder)
+        except OSError:
+            continue
+    return removed
+
+
+def _process_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process with that pid: not ours to judge, keep the folder
+        return True
+    except OSError:
+        return True
+    return True
 
 
 def _extract(path: Path) -> Path:
     # One extraction per FMU file and process: campaigns instantiate the same FMU many times.
-    global _extract_root
     key = (str(path.resolve()), path.stat().st_mtime)
-    if key in _extracted:
+    root = extraction_root()
+    if key in _extracted and _extracted[key].is_dir():
         return _extracted[key]
-    if _extract_root is None:
-        _extract_root = Path(tempfile.mkdtemp(prefix="qcs_fmus_"))
-        atexit.register(shutil.rmtree, _extract_root, True)
     from fmpy import extract
 
-    target = _extract_root / f"{len(_extracted)}_{path.stem}"
+    target = root / f"{len(_extracted)}_{path.stem}"
     extract(str(path), str(target))
     _extracted[key] = target
     return target
@@ -157,11 +291,13 @@ def coerce_value(var: Variable, value: Any) -> Any:
     if t == "Real":
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ValueError(f"expected a number for Real variable {var.name!r}, got {value!r}")
-        return float(value)
+        return _within_bounds(var, float(value))
     if t in ("Integer", "Enumeration"):
         if isinstance(value, bool) or not (isinstance(value, int) or (isinstance(value, float) and value.is_integer())):
             raise ValueError(f"expected an integer for {t} variable {var.name!r}, got {value!r}")
-        return int(value)
+        if not -2 ** 31 <= value < 2 ** 31:
+            raise ValueError(f"{var.name} = {value}: FMI 2.0 Integer values are 32-bit")
+        return _within_bounds(var, int(value))
     if t == "Boolean":
         if not isinstance(value, bool):
             raise ValueError(f"expected true or false for Boolean variable {var.name!r}, got {value!r}")
@@ -169,8 +305,29 @@ def coerce_value(var: Variable, value: Any) -> Any:
     if t == "String":
         if not isinstance(value, str):
             raise ValueError(f"expected a string for String variable {var.name!r}, got {value!r}")
+        if var.allowed is not None and value not in var.allowed:
+            from .errors import did_you_mean
+            raise ValueError(f"{var.name} = {value!r} is not one of {', '.join(var.allowed)}"
+                             f"{did_you_mean(value, var.allowed)}")
         return value
     raise ValueError(f"variables of type {t} are not supported")
+
+
+def _within_bounds(var: Variable, value):
+    unit = f" {var.unit}" if var.unit else ""
+    if var.min is not None and var.exclusive_min and value <= var.min:
+        raise ValueError(f"{var.name} = {value:g}{unit} must be above {var.min:g}{unit}{_bound_note(var)}")
+    if var.min is not None and value < var.min:
+        raise ValueError(f"{var.name} = {value:g}{unit} is below its minimum {var.min:g}{unit}"
+                         f"{_bound_note(var)}")
+    if var.max is not None and value > var.max:
+        raise ValueError(f"{var.name} = {value:g}{unit} is above its maximum {var.max:g}{unit}"
+                         f"{_bound_note(var)}")
+    return value
+
+
+def _bound_note(var: Variable) -> str:
+    return f" ({var.description})" if var.description else ""
 
 
 class RealPort:
@@ -201,7 +358,8 @@ class FmuInstance:
                                 modelIdentifier=model.model_identifier, instanceName=instance_name)
 
         def logger(env, name, status, category, message):
-            text = message.decode("utf-8", "replace") if message else ""
+            # the message is a printf format without arguments (FMI 2.0 2.1.5): our FMUs' binary escapes % as %%
+            text = message.decode("utf-8", "replace").replace("%%", "%") if message else ""
             self.log.append(f"[{FMI2_STATUS.get(status, status)}] {text}")
 
         # Keep references: ctypes callbacks must outlive the instance.
@@ -227,7 +385,7 @@ class FmuInstance:
     def _check(self, function: str, status: int) -> None:
         if status > 1:
             if status == 4:
-                self._alive = False  # a fatal instance must not be called again (pythonfmu frees it)
+                self._alive = False  # a fatal instance must not be called again (FMI 2.0: only freeInstance)
             raise FmuCallError(self.name, function, status, self.log)
 
     def setup_experiment(self, start_time: float, stop_time: float) -> None:
@@ -360,7 +518,7 @@ class _StepState(ctypes.Structure):
                 ("in_cols", ctypes.c_void_p), ("in_values", ctypes.c_void_p), ("last", ctypes.c_void_p),
                 ("changed_vrs", ctypes.c_void_p), ("changed_values", ctypes.c_void_p),
                 ("n_out", ctypes.c_size_t), ("out_vrs", ctypes.c_void_p), ("out_cols", ctypes.c_void_p),
-                ("out_values", ctypes.c_void_p)]
+                ("out_values", ctypes.c_void_p), ("progress", ctypes.c_void_p), ("id", ctypes.c_longlong)]
 
 
 def _state_layout() -> tuple[int, ...]:
@@ -397,13 +555,18 @@ class StepKernel:
                  "set_real", "get_real", "do_step", "h", "in_vrs", "in_vr_values", "out_vrs", "ring", "mask",
                  "in_offsets", "in_cols", "in_values", "in_bits", "in_buffer", "out_values", "out_buffer",
                  "out_cols", "offset", "gather", "in_rows", "in_ptrs", "out_ptrs", "last", "last_bytes",
-                 "changed", "all_changed")
+                 "changed", "all_changed", "progress", "ident")
 
     def __init__(self, inst: FmuInstance, in_port: RealPort, out_port: RealPort, h: float, ring: np.ndarray,
                  in_offsets, in_cols, out_cols, given: np.ndarray, known: np.ndarray,
-                 implementation: str | None = None):
+                 implementation: str | None = None, progress: np.ndarray | None = None, ident: int = 0):
         """``given``/``known``: the input values the FMU already has (set during initialization) and which of
-        them it has; the others are set at the first step whatever their value."""
+        them it has; the others are set at the first step whatever their value. ``progress``: an int64 array
+        of at least 2 elements into which every step writes (k, ident) before it calls the FMU (a crash
+        report's "which component, when")."""
+        if progress is not None and (progress.dtype != np.int64 or progress.size < 2
+                                     or not progress.flags.c_contiguous or not progress.flags.writeable):
+            raise ValueError("the step kernel's progress must be a writeable contiguous int64 array of >= 2 values")
         rows = ring.shape[0] if ring.ndim == 2 else 0
         if ring.dtype != np.float64 or not ring.flags.c_contiguous or rows < 1 or rows & (rows - 1):
             raise ValueError("the step kernel's ring must be a C-contiguous float64 array of 2**n rows")
@@ -426,7 +589,7 @@ class StepKernel:
             raise RuntimeError("the compiled step kernel orchestrator._fmi_step is not installed")
         self.inst = inst
         self.n_in, self.n_out = in_port.n, out_port.n
-        self._keep = (in_port, out_port, ring, in_offsets, in_cols, out_cols)  # the kernel holds their addresses
+        self._keep = (in_port, out_port, ring, in_offsets, in_cols, out_cols, progress)  # the kernel holds their addresses
         last = np.empty(in_port.n, dtype=np.uint64)
         last[:] = NEVER_SET_BITS
         last[known] = np.asarray(given, dtype=np.float64)[known].view(np.uint64)
@@ -444,7 +607,7 @@ class StepKernel:
                 ctypes.cast(in_port.buffer, vp), self._last.ctypes.data, ctypes.cast(self._changed_vrs, vp),
                 ctypes.cast(self._changed_values, vp),
                 out_port.n, ctypes.cast(out_port.vr_array, vp), None if out_cols is None else out_cols.ctypes.data,
-                ctypes.cast(out_port.buffer, vp))
+                ctypes.cast(out_port.buffer, vp), None if progress is None else progress.ctypes.data, ident)
             if _fmi_step.state_layout() != _state_layout():
                 raise RuntimeError("orchestrator._fmi_step was built from another version of _fmi_step.c (its "
                                    "StepState layout differs); reinstall the package (pip install .)")
@@ -474,6 +637,7 @@ class StepKernel:
         if out_cols is not None and _contiguous(out_cols):
             a = int(out_cols[0])
             self.out_ptrs = [ctypes.cast(ring[i, a:].ctypes.data, dptr) for i in range(rows)]
+        self.progress, self.ident = progress, ident
         self.last = last
         self.last_bytes = last.tobytes()
         self.changed = np.zeros(in_port.n, dtype=bool)
@@ -491,6 +655,9 @@ class StepKernel:
 
 def _python_step(s: StepKernel, k: int, t: float) -> int:
     """StepKernel.call without the compiled kernel, with the same semantics and return codes."""
+    if s.progress is not None:
+        s.progress[0] = k
+        s.progress[1] = s.ident
     if s.n_in:
         g = s.gather
         if g == 1:

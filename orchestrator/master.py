@@ -50,13 +50,15 @@ class StopRun(Exception):
 
 @dataclass
 class Outcome:
-    status: str = "running"  # completed | failed | diverged | interrupted
+    status: str = "running"  # completed | failed | diverged | interrupted | timeout | crashed
     reason: str = ""
     component: str | None = None
     time: float | None = None
     steps: int = 0
     wall_time: float = 0.0
     fmu_log: list[str] = field(default_factory=list)
+    signal: int | None = None  # the signal that interrupted the run (exit code 128 + it)
+    traceback: list[str] = field(default_factory=list)  # Python stack of a crashed simulation process
 
 
 class _Runner:
@@ -85,6 +87,11 @@ class Master:
         self.k = 0
         #: "c" or "python": which StepKernel implementation steps the FMUs (the results are the same bits)
         self.step_kernel = step_kernel_implementation()
+        #: None, or an int64 array [k, component index, phase, ...] the master and the step kernel keep current
+        #: (phase 0 initialization, 1 stepping): it lives in memory shared with a watching process, which can
+        #: then tell where a crashed simulation was (orchestrator/isolation.py)
+        self.progress: np.ndarray | None = None
+        self._stop_request: tuple[str, str] | None = None
         self._plan()
 
     # ------------------------------------------------------------------ planning
@@ -175,8 +182,11 @@ class Master:
         t_end = t0 + self.system.n_steps * self.system.base_step
         row0 = np.zeros(self.history.data.shape[1])
         done: set[str] = set()
-        for r in self.runners:
+        progress = self.progress
+        for index, r in enumerate(self.runners):
             self.k = 0
+            if progress is not None:
+                progress[0], progress[1], progress[2] = 0, index, 0
             inst = r.inst
             inst.setup_experiment(t0, t_end)
             if r.comp.values:
@@ -202,11 +212,13 @@ class Master:
                 row0[r.out_cols] = inst.read(r.out_port)
             done.add(r.name)
         self.history.fill_before_start(row0, self.explicit_initial)
-        for r in self.runners:
+        for index, r in enumerate(self.runners):
             r.kernel = StepKernel(r.inst, r.in_port, r.out_port, r.comp.step, self.history.data, r.in_offsets,
                                   r.in_cols, None if r.publish_later else r.out_cols, r.in_port.values,
-                                  r.known, self.step_kernel)
+                                  r.known, self.step_kernel, progress, index)
             r.call, r.state = r.kernel.call, r.kernel.state
+        if progress is not None:
+            progress[2] = 1
 
     # ------------------------------------------------------------------ run
     def run(self) -> Outcome:
@@ -226,6 +238,10 @@ class Master:
         except KeyboardInterrupt:
             out.status, out.reason = "interrupted", "interrupted by the user (Ctrl-C)"
             out.time = self.time(self.k)
+        except OSError as exc:  # the recording's file: a full disk, a removed folder
+            out.status, out.reason = "failed", f"writing the results failed: {exc.strerror or exc}" + (
+                f" ({exc.filename})" if getattr(exc, "filename", None) else "")
+            out.time = self.time(self.k)
         finally:
             out.steps = self.k
             out.wall_time = time.perf_counter() - wall0
@@ -238,7 +254,21 @@ class Master:
                     pass
             for inst in self.instances.values():
                 inst.close()
+            if self.recorder is not None:
+                try:
+                    self.recorder.close()
+                except OSError as exc:
+                    if out.status == "completed":
+                        out.status = "failed"
+                    out.reason = (out.reason + "; " if out.reason else "") + \
+                        f"writing the results failed: {exc.strerror or exc}"
         return out
+
+    def request_stop(self, status: str, reason: str) -> None:
+        """End the run at the next block boundary (at most ``chunk`` steps on) with this status: what a signal
+        handler calls. It does not raise, so it is safe to call while an FMU is executing Python code."""
+        if self._stop_request is None:
+            self._stop_request = (status, reason)
 
     def start(self) -> None:
         """Instantiate and initialize every FMU, record the initial state and show it to the observers."""
@@ -246,9 +276,9 @@ class Master:
         self._initialize()
         rec = self.recorder
         if rec is not None:
-            # the time of every row to come, computed as the loop would: t0 + k h with k an integer
-            rec.data[:, 0] = self.system.start_time + (np.arange(len(rec.data)) * rec.every) * self.system.base_step
-            rec.count = 0
+            rec.count = rec.flushed = rec.checked = 0
+            if rec.sink is not None:  # a block of steps must fit the recorder's buffer, with room to spare
+                self.chunk = max(1, min(self.chunk, (len(rec.data) // 2) * rec.every))
             self.record_now(0)
         for obs in self.observers:
             obs.start(self)
@@ -258,12 +288,19 @@ class Master:
         """Step from the current macro step to n, stopping where an observer asks (and at least every
         ``chunk`` steps, so that the recording can be copied out of the history before it is overwritten)."""
         k = self.k
+        rec = self.recorder
         while k < n:
+            if self._stop_request is not None:
+                raise StopRun(*self._stop_request, time=self.time(k))
             stop = min([n, k + self.chunk] + [s for s in (o.next_step(k) for o in self.observers) if s is not None])
             stop = max(stop, k + 1)
             self._advance(k, stop)
             k = self.k
             self._notify(k)
+            if rec is not None:
+                rec.tick()
+        if self._stop_request is not None and k < self.system.n_steps:
+            raise StopRun(*self._stop_request, time=self.time(k))
 
     def time(self, k: int) -> float:
         return self.system.start_time + k * self.system.base_step
@@ -284,6 +321,8 @@ class Master:
         pending = self._pending
         carry = self._carry
         rec = self.recorder
+        if rec is not None:  # room for every row of this block, before the loop writes into it
+            rec.reserve((k1 - k0) // rec.every + 1)
         reads = self._rec_only if rec is not None else ()  # recorded variables that are read from an FMU
         if reads:
             rec_every, rec_data, rec_row = rec.every, rec.data, rec.count
@@ -329,7 +368,11 @@ class Master:
         if first > k_to:
             return
         m = (k_to - first) // every + 1
+        rec.reserve(m)
         block = rec.data[rec.count: rec.count + m]
+        # row i of the whole recording is at t0 + (i every) h, with i an integer: no accumulated rounding
+        row0 = rec.total
+        block[:, 0] = self.system.start_time + (np.arange(row0, row0 + m) * every) * self.system.base_step
         data, size = self.history.data, self.history.size
         a = first & self.history.mask
         if not len(self._rec_cols):
@@ -340,6 +383,7 @@ class Master:
             rows = np.arange(first, k_to + 1, every) & self.history.mask
             block[:, self._rec_pos] = data[rows[:, None], self._rec_cols]
         rec.count += m
+        rec.publish()
 
     def _plan_recording(self) -> None:
         rec_cols, rec_pos = [], []
@@ -361,12 +405,14 @@ class Master:
     def record_now(self, k: int) -> None:
         """Record step k outside the loop (the initial state)."""
         rec = self.recorder
+        rec.reserve(1)
         row = rec.data[rec.count]
-        row[0] = self.time(k)
+        row[0] = self.system.start_time + (rec.total * rec.every) * self.system.base_step
         row[self._rec_pos] = self.history.row(k)[self._rec_cols]
         for r, positions in self._rec_only:
             row[positions] = r.inst.read(r.record_port)
         rec.count += 1
+        rec.publish()
 
     def channel_row(self, k: int) -> np.ndarray:
         return self.history.row(k)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import sys
+import time
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -22,21 +23,101 @@ def _next_multiple(k: int, every: int) -> int:
 
 
 class Recorder:
-    """Holds the recording: System.record every ``every`` base steps, in a preallocated array.
+    """The recording: System.record every ``every`` base steps.
 
-    The master fills it from inside its loop (see Master._advance), so recording every step costs one
-    vectorized copy per step, not a Python call per variable.
+    The master fills ``data[count:]`` from inside its loop (see Master._advance), so recording every step costs
+    one vectorized copy per block of steps, not a Python call per variable. Without a sink every row stays in
+    ``data`` (campaigns and the Python API read them there). With a sink (a results file) ``data`` is a buffer
+    of at most ``block_rows`` rows that is handed to the sink in blocks as the run goes, so memory does not grow
+    with the stop time and a run that is killed leaves its rows up to the last block on disk. Only rows the
+    divergence guard has checked (``checked``) are handed on, because the guard may still cut the recording at
+    the first bad row.
     """
 
-    def __init__(self, every: int, n_steps: int, labels: list[str]):
+    #: rows per block handed to a sink; also the most a sink waits for (besides FLUSH_SECONDS)
+    BLOCK_ROWS = 4096
+    FLUSH_SECONDS = 1.0
+
+    def __init__(self, every: int, n_steps: int, labels: list[str], sink=None, block_rows: int | None = None,
+                 buffer: np.ndarray | None = None, published: np.ndarray | None = None):
+        """``buffer``: the array to use as ``data`` with a sink (shared memory, see isolation.shared_rows);
+        ``published``: two int64 values kept equal to (count, flushed) after every block, for a watcher."""
         self.every = every
         self.labels = labels
-        self.data = np.full((n_steps // every + 1, 1 + len(labels)), np.nan)
-        self.count = 0
+        self.sink = sink
+        if buffer is not None and sink is not None:
+            self.data = buffer
+        else:
+            total = n_steps // every + 1
+            rows = total if sink is None else min(total, block_rows or self.BLOCK_ROWS)
+            self.data = np.full((max(rows, 1), 1 + len(labels)), np.nan)
+        self.count = 0  # rows in data
+        self.flushed = 0  # rows handed to the sink before data[0]
+        self.checked = 0  # rows of data the divergence guard has passed (all of them when nobody guards)
+        self.guarded = False
+        self.published = published
+        self._last_flush = time.monotonic()
+
+    @staticmethod
+    def buffer_shape(n_steps: int, every: int, labels: list[str], block_rows: int | None = None) -> tuple[int, int]:
+        """The shape of ``data`` with a sink (to make a shared buffer for it)."""
+        return max(1, min(n_steps // every + 1, block_rows or Recorder.BLOCK_ROWS)), 1 + len(labels)
+
+    def publish(self) -> None:
+        if self.published is not None:
+            self.published[0], self.published[1] = self.count, self.flushed
 
     @property
     def rows(self) -> np.ndarray:
+        """The rows still held (all of them without a sink)."""
         return self.data[: self.count]
+
+    @property
+    def total(self) -> int:
+        """Rows recorded so far, handed on or held."""
+        return self.flushed + self.count
+
+    def reserve(self, m: int) -> None:
+        """Room for m more rows: hand checked rows to the sink, or grow the buffer when that is not enough."""
+        if self.count + m <= len(self.data):
+            return
+        if self.sink is not None:
+            self.flush()
+            if self.count + m > len(self.data):
+                # unchecked rows fill the buffer (nothing guards every 50 steps): hand them on too
+                self.flush(everything=True)
+        if self.count + m > len(self.data):
+            if self.sink is not None:
+                raise ValueError(f"a block of {m} rows does not fit the recorder's buffer of {len(self.data)}")
+            grown = np.full((max(2 * len(self.data), self.count + m), self.data.shape[1]), np.nan)
+            grown[: self.count] = self.data[: self.count]
+            self.data = grown
+
+    def tick(self) -> None:
+        """Called between blocks of steps: hand rows on at least every FLUSH_SECONDS of wall time."""
+        if self.sink is not None and self.count and time.monotonic() - self._last_flush >= self.FLUSH_SECONDS:
+            self.flush()
+
+    def flush(self, everything: bool = False) -> None:
+        n = self.count if (everything or not self.guarded) else min(self.checked, self.count)
+        self._last_flush = time.monotonic()
+        if self.sink is None or n <= 0:
+            return
+        self.sink.write(self.data[:n])
+        rest = self.count - n
+        self.data[:rest] = self.data[n: self.count]
+        self.count = rest
+        self.checked = max(0, self.checked - n)
+        self.flushed += n
+        self.publish()
+
+    def close(self) -> None:
+        """Hand on what is left (the run is over: whatever the guard cut off is already gone) and close the sink."""
+        if self.sink is not None:
+            try:
+                self.flush(everything=True)
+            finally:
+                self.sink.close()
 
 
 class DivergenceGuard:
@@ -50,25 +131,28 @@ class DivergenceGuard:
         self.every = every
         self.limit = limit
         self.recorder = recorder
-        self._checked = 0
 
     def start(self, master: "Master") -> None:
-        self._checked = 0
+        if self.recorder is not None:
+            self.recorder.guarded = True
+            self.recorder.checked = 0
 
     def next_step(self, k: int) -> int | None:
         return _next_multiple(k, self.every)
 
     def observe(self, master: "Master", k: int) -> None:
         rec = self.recorder
-        if rec is not None and rec.count > self._checked:
-            block = rec.data[self._checked: rec.count, 1:]
+        if rec is not None and rec.count > rec.checked:
+            first = rec.checked
+            block = rec.data[first: rec.count, 1:]
             try:
-                self._check_block(master, block, rec.data[self._checked: rec.count, 0], rec.labels)
+                self._check_block(master, block, rec.data[first: rec.count, 0], rec.labels)
             except StopRun as stop:
                 # keep the recording up to and including the first bad row; what follows is its aftermath
-                rec.count = self._checked + stop.row + 1
+                rec.count = first + stop.row + 1
+                rec.checked = rec.count
                 raise
-            self._checked = rec.count
+            rec.checked = rec.count
         row = master.channel_row(k)
         self._check_block(master, row[None, :], np.array([master.time(k)]), None)
 

@@ -23,14 +23,14 @@ from pathlib import Path
 import numpy as np
 
 from .errors import UserError, did_you_mean
-from .results import SERIES_FILE, SUMMARY_FILE, read_series
+from .results import PLOT_MARK, SERIES_FILE, SUMMARY_FILE, read_series
 
 log = logging.getLogger(__name__)
 
 PLANT, REFERENCE, OUTER, ATTITUDE = "QuadrotorPlant", "Reference", "OuterLoop", "AttitudeController"
 CAMERA = "Camera"
 KINDS = (PLANT, REFERENCE, OUTER, ATTITUDE, CAMERA)
-MARK = "orchestrator.plots"
+MARK = PLOT_MARK
 FIGSIZE = (8.0, 6.0)  # inches
 DPI = 120
 FORMATS = ("png", "svg", "pdf")

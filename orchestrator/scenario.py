@@ -21,7 +21,7 @@ NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, allow_inf_nan=False)
 
 
 class ComponentSpec(_Strict):
@@ -104,8 +104,9 @@ class LoadedScenario:
 def load_scenario(path: str | Path, overrides: list[str] | None = None) -> LoadedScenario:
     path = Path(path)
     if not path.is_file():
-        raise UserError(f"scenario file {path} does not exist")
-    raw, lines = _load_yaml(path.read_text(encoding="utf-8"), str(path))
+        raise UserError(f"scenario file {path} does not exist" if not path.exists() else
+                        f"scenario file {path} is not a file")
+    raw, lines = load_yaml_file(path, "scenario")
     return scenario_from_mapping(raw, path, lines, overrides)
 
 
@@ -137,24 +138,23 @@ def _apply_override(raw: dict, item: str, file: str) -> None:
         raise UserError(f"--set {item!r}: expected COMPONENT.NAME=VALUE (e.g. --set plant.A=[[-1.0]]) or "
                         f"KEY=VALUE for a top-level key (e.g. --set stop_time=5)")
     target, text = item.split("=", 1)
+    set_value(raw, target, parse_yaml_value(text, f"--set {item!r}"), file, f"--set {item!r}")
+
+
+def set_value(raw: dict, target: str, value: Any, file: str, what: str | None = None) -> None:
+    """What --set does, with the value already parsed: ``target`` is COMPONENT.NAME or a top-level key."""
+    what = what or f"set {target!r}"
     if "." not in target:
         if target in ("components", "connections", "record") or target not in Scenario.model_fields:
             allowed = [k for k in Scenario.model_fields if k not in ("components", "connections", "record")]
-            raise UserError(f"--set {item!r}: {target!r} is not a top-level key that --set can change"
+            raise UserError(f"{what}: {target!r} is not a top-level key that --set can change"
                             f"{did_you_mean(target, allowed)}; those are: {', '.join(allowed)}")
-        try:
-            raw[target] = yaml.safe_load(text)
-        except yaml.YAMLError as exc:
-            raise UserError(f"--set {item!r}: the value is not valid YAML: {exc}") from None
+        raw[target] = value
         return
     comp, name = target.split(".", 1)
     components = raw.get("components") or {}
     if comp not in components:
-        raise UserError(f"--set {item!r}: {file} has no component {comp!r}{did_you_mean(comp, components)}")
-    try:
-        value = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise UserError(f"--set {item!r}: the value is not valid YAML: {exc}") from None
+        raise UserError(f"{what}: {file} has no component {comp!r}{did_you_mean(comp, components)}")
     entry = components[comp] if isinstance(components[comp], dict) else {}
     section = "start" if name in (entry.get("start") or {}) else "parameters"
     entry.setdefault(section, {})
@@ -164,33 +164,113 @@ def _apply_override(raw: dict, item: str, file: str) -> None:
 
 
 # ---------------------------------------------------------------------- YAML with line numbers
-def _load_yaml(text: str, file: str) -> tuple[Any, dict[tuple, int]]:
+#: Scenario and campaign files are small hand-written texts; these limits keep a hostile or broken file (a YAML
+#: alias bomb expands 342 bytes into billions of values) from taking the machine's time and memory.
+MAX_FILE_BYTES = 4 * 1024 * 1024
+MAX_VALUES = 100_000  # scalars, mappings and sequences after alias expansion
+MAX_DEPTH = 100
+
+
+def load_yaml_file(path: Path, what: str = "scenario") -> tuple[Any, dict[tuple, int]]:
+    """The mapping of a scenario or campaign file and the line of every key path, read within the limits above;
+    a file that is too large, not UTF-8 or not YAML is a UserError naming the file and line."""
+    path = Path(path)
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise UserError(f"{path}: {size} bytes is too large for a {what} file (limit {MAX_FILE_BYTES} bytes)")
+        data = path.read_bytes()
+    except OSError as exc:
+        raise UserError(f"cannot read {what} file {path}: {exc.strerror or exc}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise UserError(f"{path}:{line}: the {what} file is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                        f"{exc.start}); save it as UTF-8") from None
+    return _load_yaml(text, str(path))
+
+
+def parse_yaml_value(text: str, where: str) -> Any:
+    """One YAML value given on the command line (--set), within the same limits as a file."""
+    node = _compose(text, where, "the value")
+    if node is None:
+        return None
+    return _construct(node, (), {}, yaml.SafeLoader(""), where, _Budget(where))
+
+
+def _compose(text: str, file: str, what: str = "the file"):
+    """The YAML node graph of a text (aliases not expanded yet), or a UserError naming file and line."""
+    if len(text) > MAX_FILE_BYTES:
+        raise UserError(f"{file}: {what} is too large ({len(text)} characters, limit {MAX_FILE_BYTES})")
+    try:
+        return yaml.compose(text, Loader=yaml.SafeLoader)
+    except RecursionError:
+        raise UserError(f"{file}: {what} is not valid YAML: nested too deeply (the parser gave up)") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{file}:{mark.line + 1}" if mark else file
-        raise UserError(f"{where}: not valid YAML: {getattr(exc, 'problem', None) or exc}") from None
+        raise UserError(f"{where}: {what} is not valid YAML: {getattr(exc, 'problem', None) or exc}") from None
+
+
+class _Budget:
+    """Counts the values built from the YAML node graph: aliases make that graph a DAG whose expansion can be
+    exponential in the file size, so construction stops at MAX_VALUES (and at a node that contains itself)."""
+
+    def __init__(self, file: str):
+        self.file, self.left, self.active = file, MAX_VALUES, set()
+
+    def spend(self, node, path: tuple) -> None:
+        self.left -= 1
+        if self.left < 0:
+            raise ScenarioError(self.file, _key_text(path), f"the file expands to more than {MAX_VALUES} values "
+                                                            "(YAML aliases repeated inside one another?)",
+                                node.start_mark.line + 1)
+        if len(path) > MAX_DEPTH:
+            raise ScenarioError(self.file, _key_text(path[:3]) + "...", f"nested more than {MAX_DEPTH} levels deep",
+                                node.start_mark.line + 1)
+
+
+def _load_yaml(text: str, file: str) -> tuple[Any, dict[tuple, int]]:
+    node = _compose(text, file)
     if node is None:
         raise ScenarioError(file, "", "the file is empty; expected a scenario mapping")
     lines: dict[tuple, int] = {}
     loader = yaml.SafeLoader("")
-    return _construct(node, (), lines, loader, file), lines
+    return _construct(node, (), lines, loader, file, _Budget(file)), lines
 
 
-def _construct(node, path: tuple, lines: dict, loader, file: str) -> Any:
-    lines[path] = node.start_mark.line + 1
-    if isinstance(node, yaml.MappingNode):
-        out: dict = {}
-        for key_node, value_node in node.value:
-            key = loader.construct_object(key_node, deep=True)
-            if key in out:
-                raise ScenarioError(file, _key_text(path + (key,)), "key given twice", key_node.start_mark.line + 1)
-            out[key] = _construct(value_node, path + (key,), lines, loader, file)
-            lines[path + (key,)] = key_node.start_mark.line + 1
-        return out
-    if isinstance(node, yaml.SequenceNode):
-        return [_construct(v, path + (i,), lines, loader, file) for i, v in enumerate(node.value)]
+def _construct(node, path: tuple, lines: dict, loader, file: str, budget: _Budget) -> Any:
+    budget.spend(node, path)
+    if path not in lines:  # an aliased node keeps the line of its first use
+        lines[path] = node.start_mark.line + 1
+    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+        if id(node) in budget.active:
+            raise ScenarioError(file, _key_text(path), "a YAML alias refers to a node that contains it",
+                                node.start_mark.line + 1)
+        budget.active.add(id(node))
+        try:
+            if isinstance(node, yaml.MappingNode):
+                out: dict = {}
+                for key_node, value_node in node.value:
+                    if not isinstance(key_node, yaml.ScalarNode):
+                        raise ScenarioError(file, _key_text(path), "a mapping key must be a plain value",
+                                            key_node.start_mark.line + 1)
+                    key = loader.construct_object(key_node, deep=True)
+                    try:
+                        hash(key)
+                    except TypeError:
+                        raise ScenarioError(file, _key_text(path), "a mapping key must be a plain value",
+                                            key_node.start_mark.line + 1) from None
+                    if key in out:
+                        raise ScenarioError(file, _key_text(path + (key,)), "key given twice",
+                                            key_node.start_mark.line + 1)
+                    out[key] = _construct(value_node, path + (key,), lines, loader, file, budget)
+                    lines[path + (key,)] = key_node.start_mark.line + 1
+                return out
+            return [_construct(v, path + (i,), lines, loader, file, budget) for i, v in enumerate(node.value)]
+        finally:
+            budget.active.discard(id(node))
     return loader.construct_object(node, deep=True)
 
 

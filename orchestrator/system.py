@@ -8,6 +8,7 @@ whether a cycle is an algebraic loop.
 from __future__ import annotations
 
 import hashlib
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -74,6 +75,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
     if n_steps is None:
         raise err(("stop_time",), f"stop_time - start_time = {spec.stop_time - spec.start_time:g} s is not a "
                                    f"multiple of base_step = {base:g} s")
+    _check_grid(loaded, n_steps)
     notes: list[str] = []
 
     components: dict[str, Component] = {}
@@ -143,6 +145,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
             connections.append(Connection(src_comp, sv, dst_comp, tv, delay, steps, c.delay,
                                           None if init is None else float(init), tv.name in target.feedthrough_inputs, i))
 
+    _check_delay_lines(loaded, connections)
     order = _execution_order(loaded, components, connections, spec.algorithm)
 
     every = base if spec.record.interval is None else spec.record.interval
@@ -164,6 +167,44 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                     record.append((comp, v))
     return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
                   record_every, record, order, notes)
+
+
+#: Limits that keep a typo (stop_time: 1e12, delay: 1e9) from turning into an allocation failure or a run that
+#: cannot end: the delay lines live in memory, the time grid must stay representable in doubles.
+MAX_STEPS = 10 ** 11  # base steps in one run (at ~10 us per component step: weeks)
+MAX_DELAY_LINE_BYTES = 1 << 30  # the ring buffer of all connected outputs
+GRID_ULPS = 1024  # a base step must be at least this many ulps of the largest time on the grid
+
+
+def _check_grid(loaded: LoadedScenario, n_steps: int) -> None:
+    spec = loaded.spec
+    largest = max(abs(spec.start_time), abs(spec.stop_time))
+    if largest and spec.base_step < GRID_ULPS * math.ulp(largest):
+        key = "start_time" if abs(spec.start_time) >= abs(spec.stop_time) else "stop_time"
+        raise loaded.error((key,), f"times near {largest:g} s are {math.ulp(largest):.3g} s apart in floating "
+                                   f"point, too coarse for base_step {spec.base_step:g} s (it must be at least "
+                                   f"{GRID_ULPS} times that); use times closer to 0")
+    if n_steps > MAX_STEPS:
+        raise loaded.error(("stop_time",), f"stop_time - start_time = {spec.stop_time - spec.start_time:g} s at "
+                                           f"base_step {spec.base_step:g} s is {n_steps:.3g} base steps; at most "
+                                           f"{MAX_STEPS:.0e} are allowed in one run (a typo in stop_time or "
+                                           f"base_step?)")
+
+
+def _check_delay_lines(loaded: LoadedScenario, connections: list[Connection]) -> None:
+    if not connections:
+        return
+    longest = max(connections, key=lambda c: c.delay_steps)
+    rows = 64
+    while rows < longest.delay_steps + 3:
+        rows *= 2
+    channels = len({(c.source, c.source_var.name, c.initial) for c in connections})
+    size = rows * channels * 8
+    if size > MAX_DELAY_LINE_BYTES:
+        raise loaded.error(("connections", longest.index, "delay"),
+                           f"delay {longest.requested_delay:g} s is {longest.delay_steps:.3g} base steps: the delay "
+                           f"lines of {channels} connected outputs would need {size / 2 ** 30:.3g} GiB of memory "
+                           f"(limit {MAX_DELAY_LINE_BYTES / 2 ** 30:g} GiB); is the delay in seconds?")
 
 
 def _multiple(value: float, unit: float) -> int | None:
@@ -207,6 +248,16 @@ def _expand_value(loaded, key, name: str, value: Any) -> list[tuple[str, Any]]:
 
 def _lookup(loaded, key, model: FmuModel, var_name: str, causalities: tuple[str, ...], comp: str) -> Variable:
     var = model.variables.get(var_name)
+    if var is None and not _INDEX.match(var_name):
+        members = _members(model, var_name, causalities)
+        if members:  # a vector or matrix given a single value
+            raise loaded.error(key, f"{comp}.{var_name} is {_shape_text(members)} ({members[0].name} .. "
+                                    f"{members[-1].name}); set it as {_shape_hint(var_name, members)}")
+    if var is None and _INDEX.match(var_name):
+        members = _members(model, _base_name(var_name), causalities)
+        if members:
+            raise loaded.error(key, f"{comp}.{_base_name(var_name)} is {_shape_text(members)}: {var_name} is out of "
+                                    f"range ({members[0].name} .. {members[-1].name})")
     if var is None:
         candidates = sorted({_base_name(v.name) for v in model.variables.values() if v.causality in causalities}
                             | {v.name for v in model.variables.values() if v.causality in causalities})
@@ -220,6 +271,36 @@ def _lookup(loaded, key, model: FmuModel, var_name: str, causalities: tuple[str,
     if causalities == ("input", "local", "output") and var.causality != "input" and var.initial not in ("exact", "approx"):
         raise loaded.error(key, f"{comp}.{var_name} has no settable start value (initial={var.initial})")
     return var
+
+
+def _members(model: FmuModel, base: str, causalities: tuple[str, ...]) -> list[Variable]:
+    """The elements base[i] or base[i,j] of a structured name, in index order."""
+    found = []
+    for v in model.variables.values():
+        m = _INDEX.match(v.name)
+        if m and m.group("base") == base and v.causality in causalities:
+            found.append((tuple(int(i) for i in m.group("index").split(",")), v))
+    return [v for _, v in sorted(found, key=lambda p: p[0])]
+
+
+def _dims(members: list[Variable]) -> tuple[int, ...]:
+    index = [tuple(int(i) for i in _INDEX.match(v.name).group("index").split(",")) for v in members]
+    return tuple(max(ix[d] for ix in index) for d in range(len(index[0])))
+
+
+def _shape_text(members: list[Variable]) -> str:
+    dims = _dims(members)
+    if len(dims) == 1:
+        return f"a vector {members[0].causality} of {dims[0]} elements"
+    return f"a matrix {members[0].causality}, {' x '.join(map(str, dims))}"
+
+
+def _shape_hint(base: str, members: list[Variable]) -> str:
+    dims = _dims(members)
+    if len(dims) == 1:
+        return f"a list of {dims[0]} numbers ({base}: [...]) or element by element ({members[0].name}: ...)"
+    return (f"a list of {dims[0]} rows of {dims[1]} numbers ({base}: [[...], ...]) or element by element "
+            f"({members[0].name}: ...)")
 
 
 def _base_name(name: str) -> str:

@@ -145,7 +145,7 @@ def test_quadrotor_loop_runs_under_libcosim():
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 
-    from orchestrator.run import run_scenario
+    from orchestrator.simulation import run_scenario
     from orchestrator.scenario import load_scenario
     from orchestrator.system import resolve
     from tests.conftest import ROOT

@@ -97,5 +97,11 @@ components:
     assert main(["run", str(path), "--out", str(out)]) == 2
     assert "already exists" in capsys.readouterr().err
     assert marker.read_text() == "mine"
+    # --force replaces what this tool wrote, never a file the user put there
+    assert main(["run", str(path), "--out", str(out), "--force"]) == 2
+    assert "my_notes.txt" in capsys.readouterr().err
+    assert marker.read_text() == "mine"
+    marker.unlink()
+    (out / "summary.json").write_text("stale")
     assert main(["run", str(path), "--out", str(out), "--force"]) == 0
-    assert (out / "summary.json").exists()
+    assert json.loads((out / "summary.json").read_text())["outcome"]["status"] == "completed"

@@ -3,7 +3,7 @@ and inputs set only when they change."""
 import numpy as np
 import pytest
 
-from orchestrator.run import run_scenario
+from orchestrator.simulation import run_scenario
 from tests.helpers import fmu_in_initialization, real_port
 
 STEP_AT = 0.5

@@ -291,7 +291,7 @@ def test_fmu_logs_an_off_grid_step(measurements_fmu):
 
 
 def test_scenario_free_fall_measured_without_lag_and_with_a_connection_delay(measurements_fmu, write_scenario):
-    from orchestrator.run import run_scenario
+    from orchestrator.simulation import run_scenario
 
     path = write_scenario(f"""
 stop_time: 1.0

@@ -506,7 +506,7 @@ def test_cosimulated_loop_with_the_predictor_matches_the_model_loop(predictor_fm
     """The Gauss-Seidel master with a 0.2 s link, ideal-attitude plant, OuterLoop npsi_linear and the Predictor:
     the same trajectory as the model-level loop (the wiring and timing of the FMU are those of the model), the
     prediction exact; switched off, the OuterLoop gets p_D."""
-    from orchestrator.run import run_scenario
+    from orchestrator.simulation import run_scenario
 
     path = write_scenario(LOOP.replace("PREDICTOR", str(predictor_fmu)))
     _, err_model, _, traj_model = closed_loop(hover, 0.2, 20.0, MotionControlPredictor(form="known_delay",

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from orchestrator.fmu import FmuCallError, RealPort, StepKernel, _fmi_step
-from orchestrator.run import run_scenario
+from orchestrator.simulation import run_scenario
 from tests.helpers import fmu_in_initialization, real_port
 
 ROOT = Path(__file__).resolve().parent.parent

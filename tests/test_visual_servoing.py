@@ -5,7 +5,7 @@ import pytest
 import yaml
 
 from orchestrator.plots import plot_results
-from orchestrator.run import run_scenario
+from orchestrator.simulation import run_scenario
 from tests.conftest import ROOT
 
 SCENARIO = ROOT / "scenarios" / "chapter4" / "section_4_5_2_visual_servoing.yaml"

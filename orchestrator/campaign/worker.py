@@ -51,7 +51,7 @@ def execute(job: dict[str, Any]) -> dict[str, Any]:
 
 
 def _execute(job: dict[str, Any]) -> dict[str, Any]:
-    from ..run import simulate
+    from ..simulation import simulate
     from ..system import resolve
     from .stability import Criterion, StabilityMonitor, classify
 

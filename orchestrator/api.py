@@ -1,0 +1,165 @@
+"""The Python API: what ``orchestrator run`` does, for notebooks and scripts.
+
+    import orchestrator
+
+    result = orchestrator.run("scenarios/chapter3/section_3_4_hover.yaml", set={"stop_time": 5})
+    result.outcome.status, result.time, result["plant.p[3]"]     # numpy arrays
+    result.frame()                                                  # a pandas DataFrame (when pandas is installed)
+    result.figures()                                                # the thesis figures (matplotlib)
+    result.save("results/hover")                                    # the folder `orchestrator run` writes
+
+Nothing is written unless asked (``out=`` or ``save``). A scenario is a file or a mapping with the keys of a
+scenario file; ``set`` takes what ``--set`` takes, as a mapping ``{"outer.k1": [0.9, 0.9, 0.9], "stop_time": 5}``
+or as ``"KEY=VALUE"`` strings. Bad input raises ``orchestrator.UserError`` with the same one-paragraph message
+the CLI prints. The CLI's ``run`` command calls :func:`run`.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import UserError
+from .master import Outcome
+from .results import SERIES_FILE, SUMMARY_FILE, prepare_output_dir, write_series, write_summary
+from .scenario import LoadedScenario, load_scenario, scenario_from_mapping, set_value
+
+Overrides = Mapping[str, Any] | Sequence[str] | None
+
+
+def load(scenario: str | Path | Mapping[str, Any] | LoadedScenario, set: Overrides = None,
+         base_dir: str | Path | None = None) -> LoadedScenario:
+    """A validated scenario from a file or a mapping, with overrides applied. A mapping's relative FMU paths are
+    taken from ``base_dir`` (default: the current folder)."""
+    if isinstance(scenario, LoadedScenario):
+        if set:
+            raise UserError("load: overrides apply to a scenario file or mapping, not to an already loaded scenario")
+        return scenario
+    strings, values = _split(set)
+    if isinstance(scenario, Mapping):
+        raw = copy.deepcopy(dict(scenario))
+        where = Path(base_dir or ".").resolve() / "<scenario mapping>"
+        for target, value in values.items():
+            set_value(raw, target, value, str(where))
+        loaded = scenario_from_mapping(raw, where, None, strings)
+    else:
+        loaded = load_scenario(scenario, strings)
+        for target, value in values.items():
+            set_value(loaded.raw, target, value, str(loaded.path))
+        if values:
+            loaded = scenario_from_mapping(loaded.raw, loaded.path, loaded.lines, None)
+            loaded.overrides = strings
+    loaded.overrides = list(loaded.overrides) + [f"{k}={json.dumps(v, default=str)}" for k, v in values.items()]
+    return loaded
+
+
+def _split(set: Overrides) -> tuple[list[str], dict[str, Any]]:
+    if set is None:
+        return [], {}
+    if isinstance(set, Mapping):
+        return [], dict(set)
+    if isinstance(set, str):
+        return [set], {}
+    return list(set), {}
+
+
+def run(scenario: str | Path | Mapping[str, Any] | LoadedScenario, *, set: Overrides = None,
+        out: str | Path | None = None, force: bool = False, timeout: float | None = None,
+        isolate: bool | None = None, progress: bool | None = False, fmu_cache: str | Path | None = None,
+        observers: list | None = None) -> "Result":
+    """Run a scenario. Without ``out`` the results stay in memory; with it they are streamed into that folder
+    as ``orchestrator run`` does. ``isolate`` (default: when writing) runs the simulation in a watched child
+    process, so a crashing FMU is reported instead of taking this process down; ``timeout`` is a wall-clock limit
+    in seconds (status ``timeout``)."""
+    from .simulation import run_scenario
+
+    loaded = load(scenario, set)
+    isolate = (out is not None) if isolate is None else isolate
+    result = run_scenario(loaded, out=None if out is None else Path(out), force=force, progress=progress,
+                          fmu_cache=None if fmu_cache is None else Path(fmu_cache), write=out is not None,
+                          observers=observers, isolate=isolate, timeout=timeout)
+    return Result(result)
+
+
+class Result:
+    """A finished run: its outcome, summary and recorded columns."""
+
+    def __init__(self, run_result):
+        self._run = run_result
+        self.outcome: Outcome = run_result.outcome
+        self.summary: dict = run_result.summary
+        self.out_dir: Path | None = run_result.out_dir
+        #: the recorded variables, "component.variable", in column order
+        self.labels: list[str] = list(run_result.labels)
+
+    @property
+    def ok(self) -> bool:
+        return self.outcome.status == "completed"
+
+    @property
+    def rows(self) -> np.ndarray:
+        """time and every recorded variable, one row per recorded communication point"""
+        return self._run.rows
+
+    @property
+    def time(self) -> np.ndarray:
+        return self.rows[:, 0]
+
+    def __getitem__(self, label: str) -> np.ndarray:
+        if label == "time":
+            return self.time
+        if label not in self.labels:
+            from .errors import did_you_mean
+
+            raise KeyError(f"{label!r} was not recorded{did_you_mean(label, self.labels)}")
+        return self.rows[:, 1 + self.labels.index(label)]
+
+    def columns(self) -> dict[str, np.ndarray]:
+        return {"time": self.time, **{label: self.rows[:, 1 + i] for i, label in enumerate(self.labels)}}
+
+    def frame(self):
+        """The recording as a pandas DataFrame indexed by time (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise UserError("Result.frame() needs pandas: pip install pandas (or use result.columns())") from None
+        return pd.DataFrame({label: self.rows[:, 1 + i] for i, label in enumerate(self.labels)},
+                            index=pd.Index(self.time, name="time"))
+
+    def save(self, folder: str | Path, force: bool = False) -> Path:
+        """Write the results folder ``orchestrator run`` writes (CSV and summary.json); returns it."""
+        folder = prepare_output_dir(Path(folder), force)
+        summary = dict(self.summary)
+        summary["files"] = write_series(folder, self.labels, self.rows) + [SUMMARY_FILE]
+        write_summary(folder, summary)
+        return folder
+
+    def figures(self, only: Sequence[str] | None = None) -> dict[str, Any]:
+        """The thesis figures the recording allows (matplotlib Figures, by name), without leaving files."""
+        from .plots import make_figures
+
+        if self.out_dir is not None and (self.out_dir / SERIES_FILE).exists():
+            return make_figures(self.out_dir, only=only)
+        with tempfile.TemporaryDirectory(prefix="qcs_figures_") as tmp:
+            return make_figures(self.save(Path(tmp) / "results"), only=only)
+
+    def plot(self, folder: str | Path | None = None, only: Sequence[str] | None = None) -> list[Path]:
+        """Draw the figures as PNG files into the results folder (``folder``, or the run's own ``out``)."""
+        from .plots import plot_results
+
+        target = Path(folder) if folder is not None else self.out_dir
+        if target is None:
+            raise UserError("Result.plot: this run kept its results in memory; give a folder (it is saved there "
+                            "first) or use figures()")
+        if not (target / SERIES_FILE).exists():
+            self.save(target)
+        return plot_results(target, only=only)
+
+    def __repr__(self) -> str:
+        return (f"<Result {self.summary['scenario']['name']}: {self.outcome.status} at t = {self.outcome.time} s, "
+                f"{len(self.rows)} rows x {len(self.labels)} variables>")
