@@ -49,6 +49,9 @@ def register(subparsers) -> None:
                    help="run on a Dask distributed cluster (e.g. tcp://host:8786) instead of local processes")
     r.add_argument("--connect-timeout", type=_positive_float, default=10.0, metavar="SECONDS",
                    help="how long to try reaching the scheduler and its first worker (default 10)")
+    r.add_argument("--tls-ca-file", metavar="PEM", help="tls:// scheduler: the cluster's CA certificate")
+    r.add_argument("--tls-cert", metavar="PEM", help="tls:// scheduler: this client's certificate")
+    r.add_argument("--tls-key", metavar="PEM", help="tls:// scheduler: this client's private key")
     r.add_argument("--resume", action="store_true",
                    help="require an existing store in --out and continue it (a store of the same campaign is "
                         "also resumed without this flag)")
@@ -89,7 +92,10 @@ def _report(args) -> int:
     try:
         if not store.initialized():
             raise UserError(f"{folder}: the campaign store is empty (the campaign was stopped while it was created)")
-        files = write_report(folder, store=store)
+        try:
+            files = write_report(folder, store=store)
+        except OSError as exc:
+            raise UserError(f"cannot write the report in {folder / 'report'}: {exc}") from None
         _, rows, _ = summarize(store)
     finally:
         store.close()
@@ -102,10 +108,12 @@ def _report(args) -> int:
 def _run(args) -> int:
     from .engine import run_campaign
 
+    tls = {"ca_file": args.tls_ca_file, "cert": args.tls_cert, "key": args.tls_key}
     try:
         outcome = run_campaign(args.campaign, out=args.out, workers=args.workers, scheduler=args.scheduler,
-                               resume=args.resume, progress=args.progress, connect_timeout=args.connect_timeout)
-    except RuntimeError as exc:  # the cluster went away in the middle
+                               resume=args.resume, progress=args.progress, connect_timeout=args.connect_timeout,
+                               tls=tls)
+    except RuntimeError as exc:  # an FMU changed in the middle, an unexpected Dask failure
         print(f"orchestrator campaign run: error: {exc}; what finished is stored, rerun to resume",
               file=sys.stderr)
         return 1

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import fcntl
 import shutil
+import sqlite3
 import sys
 import time
 from dataclasses import dataclass, field
@@ -18,7 +19,7 @@ from typing import Callable
 from ..errors import UserError
 from .search import SearchState, as_search, plan
 from .spec import PreparedCampaign, load_campaign, prepare
-from .store import STORE_FILE, Store
+from .store import STORE_FILE, Store, disk_full
 
 LOCK_FILE = "campaign.lock"
 COPY_FILE = "campaign.yaml"
@@ -92,7 +93,8 @@ def _lock(out: Path):
 
 def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int | None = None,
                  scheduler: str | None = None, resume: bool = False, progress: bool | None = None,
-                 connect_timeout: float = 10.0, echo: Callable[[str], None] | None = None) -> CampaignOutcome:
+                 connect_timeout: float = 10.0, echo: Callable[[str], None] | None = None,
+                 tls: dict[str, str | None] | None = None) -> CampaignOutcome:
     from .executor import make_executor
     from .report import describe_margin, summarize, write_report
 
@@ -102,19 +104,33 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
     prepared = prepare(loaded)
     out = Path(out) if out is not None else default_out(loaded.path)
     mode = _check_folder(out, prepared, resume)
-    executor = make_executor(workers, scheduler, connect_timeout)
+    executor = make_executor(workers, scheduler, connect_timeout, tls)
+    store = lock = None
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        lock = _lock(out)
-        store = Store(out / STORE_FILE, Store._connect(out / STORE_FILE))
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            lock = _lock(out)
+            store = Store(out / STORE_FILE, Store._connect(out / STORE_FILE))
+        except (OSError, sqlite3.Error) as exc:
+            raise _folder_error(out, exc) from None
         if mode == "resume":
             store.refresh(prepared)
         else:
             store.initialize(prepared)
         tmp = out / (COPY_FILE + ".tmp")
-        shutil.copyfile(loaded.path, tmp)
-        tmp.replace(out / COPY_FILE)
+        try:
+            shutil.copyfile(loaded.path, tmp)
+            tmp.replace(out / COPY_FILE)
+        except OSError as exc:
+            raise _folder_error(out, exc) from None
         stored = store.runs()
+        # a run that timed out under a smaller run_timeout than the campaign now gives gets its chance again
+        retry = [(r["variation"], r["delay_units"]) for r in stored if r["verdict"] == "timeout" and
+                 (r["metrics"].get("run_timeout_s") or 0.0) < prepared.variations[r["variation"]].run_timeout]
+        if retry:
+            store.forget(retry)
+            say(f"{len(retry)} run(s) that timed out under a smaller run_timeout will run again")
+            stored = store.runs()
         stability = loaded.spec.stability
         known: dict[int, dict[int, str]] = {v.index: {} for v in prepared.variations}
         for r in stored:
@@ -143,7 +159,7 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
                             continue
                         job = {"campaign": prepared.hash, "variation": v.index, "units": units,
                                "delay_s": float(f"{units * v.resolution:.12g}"), "base": v.base,
-                               "criterion": criterion, "fmus": prepared.fmus}
+                               "criterion": criterion, "fmus": prepared.fmus, "timeout_s": v.run_timeout}
                         executor.submit(key, job)
                         pending.add(key)
                 if not pending:
@@ -175,21 +191,38 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
         except BaseException:
             executor.close(cancel=True)
             executor = None
-            store.end_session("failed")
+            try:
+                store.end_session("failed")
+            except UserError:
+                pass  # the store cannot be written (a full disk): the error that got us here says so
             raise
         finally:
             if bar is not None:
                 bar.close()
         store.end_session("interrupted" if outcome.interrupted else "finished")
-        outcome.report_files = write_report(out, store=store)
+        try:
+            outcome.report_files = write_report(out, store=store)
+        except OSError as exc:
+            raise UserError(f"cannot write the report in {out / 'report'}: "
+                            f"{'no space left on device' if disk_full(exc) else 'error'} ({exc}). Every run is "
+                            f"stored; write the report later with: orchestrator report {out}") from None
         outcome.rows = summarize(store)[1]
-        store.close()
-        lock.close()
     finally:
         if executor is not None:
             executor.close()
+        if store is not None:
+            store.close()
+        if lock is not None:
+            lock.close()
     outcome.wall_time = time.perf_counter() - wall0
     return outcome
+
+
+def _folder_error(out: Path, exc: BaseException) -> UserError:
+    if disk_full(exc):
+        return UserError(f"no space left on device in the results folder {out} ({exc}); free some space and rerun "
+                         f"the same command (what is stored there is kept)")
+    return UserError(f"cannot write the results folder {out}: {exc}")
 
 
 def _write(bar, say, text: str) -> None:

@@ -65,7 +65,7 @@ def describe_margin(st: SearchState, resolution: float, info: dict) -> str:
     elif st.status == "below_range":
         text = f"not stable even at the bottom of the range, {d(st.bracket[1]):.6g} s"
     elif st.status == "error":
-        text = f"search stopped by an error run at {d(st.error_at):.6g} s"
+        text = f"search stopped by a failed run (error or timeout) at {d(st.error_at):.6g} s"
     else:
         text = "incomplete"
     if st.non_monotone:
@@ -96,8 +96,8 @@ def summarize(store: Store) -> tuple[dict, list[dict], list[dict]]:
         lag, hold, back = info.get("lag_s", 0.0), info.get("hold_s", 0.0), info.get("return_delay_s", 0.0)
         margin = d(st.margin) if st.status in ("found", "above_range") else None
         counts = {f"n_{k}": sum(1 for r in vr if r["verdict"] == k) for k in ("stable", "undecided", "diverged",
-                                                                               "error")}
-        first_error = next((r for r in vr if r["verdict"] == "error"), None)
+                                                                               "error", "timeout")}
+        first_error = next((r for r in vr if r["verdict"] in ("error", "timeout")), None)
         rows.append({
             "variation": v["id"], "label": v["label"], "params": v["params"], "theory": v["theory"],
             "status": st.status if st.done else "incomplete", "state": st,
@@ -148,7 +148,7 @@ def write_report(folder: Path, store: Store | None = None) -> list[Path]:
 # ------------------------------------------------------------------------------------------------ tables
 _COLUMNS = ["status", "margin_s", "bracket_lo_s", "bracket_hi_s", "tolerance_s", "resolution_s", "algorithm",
             "lag_s", "return_delay_s", "hold_s", "total_latency_s", "search_runs", "runs", "n_stable",
-            "n_undecided", "n_diverged", "n_error"]
+            "n_undecided", "n_diverged", "n_error", "n_timeout"]
 
 
 def _margins_csv(rows, dims, theory_names) -> bytes:
@@ -218,6 +218,10 @@ def _margins_md(meta, rows, dims, theory_names) -> str:
         lines += ["", "Runs that failed (recorded as their result):", ""]
         for r in errors:
             lines.append(f"- {r['label']}, delay {_num(r['error_delay_s'], 6)} s: {r['error_text']}")
+    n_timeout = sum(r["n_timeout"] for r in rows)
+    if n_timeout:
+        lines += ["", f"{n_timeout} run(s) had no result within run_timeout and were killed (verdict timeout in "
+                      f"runs.csv; counted like errors, as stability.on_error says)."]
     return "\n".join(lines) + "\n"
 
 
@@ -350,7 +354,7 @@ def _theory_plot(plt, meta, rows, theory_names):
 
 def _deviation_plot(plt, meta, rows):
     fig, ax = plt.subplots(figsize=(7, 4.6 + 0.1 * len(rows)))
-    markers = {"stable": "o", "undecided": "^", "diverged": "x", "error": "s"}
+    markers = {"stable": "o", "undecided": "^", "diverged": "x", "error": "s", "timeout": "D"}
     for r in rows:
         pts = sorted((x["delay_s"], x["metrics"].get("deviation"), x["verdict"]) for x in r["run_list"]
                      if x["metrics"].get("deviation") is not None)

@@ -130,6 +130,6 @@ def as_search(verdict: str, undecided: str = "unstable", on_error: str = "stop")
         return "stable"
     if verdict == "undecided":
         return "stable" if undecided == "stable" else "unstable"
-    if verdict == "error":
+    if verdict in ("error", "timeout"):  # a run killed past run_timeout is a failed run like an error
         return "error" if on_error == "stop" else "unstable"
     return "unstable"  # diverged

@@ -131,6 +131,9 @@ class Campaign(_Strict):
     variations: VariationsSpec = Field(default_factory=VariationsSpec)
     stability: StabilitySpec
     theory: list[TheoryEntry] = Field(default_factory=list)
+    run_timeout: float | None = Field(None, gt=0, allow_inf_nan=False,
+                                      description="wall-clock limit of one run [s]; a run past it is killed and "
+                                                  "stored as timeout (default: default_run_timeout)")
 
     @field_validator("theory", mode="before")
     @classmethod
@@ -212,6 +215,7 @@ class Variation:
     resolution: float = 0.0
     info: dict[str, Any] = field(default_factory=dict)  # lag, hold, receiver steps
     base: dict[str, Any] = field(default_factory=dict)  # what a worker needs to build the scenario
+    run_timeout: float = 0.0  # s of wall time
 
 
 def yaml_value(value: Any) -> str:
@@ -459,6 +463,9 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
                 raise err(("delay", "extra", j), f"delay {x:g} s is not on the delay grid ({resolution:g} s)")
             extra.append(units)
         var.search = SearchSpec(lo, hi, tol, d.points, d.spot_check, tuple(sorted(set(extra))))
+        var.run_timeout = (spec.run_timeout if spec.run_timeout is not None else
+                           default_run_timeout(sum(system.n_steps // c.step_ratio
+                                                   for c in system.components.values())))
         var.resolution = resolution
         var.info = loop_info(system, links, resolution)
     payload = {"format": 1, "scenario_text": text, "fmus": fmus, "criterion": criterion.as_dict(),
@@ -468,6 +475,18 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
                "undecided": spec.stability.undecided, "on_error": spec.stability.on_error}
     digest = hashlib.sha256(json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str).encode())
     return PreparedCampaign(loaded, scenario_path, text, criterion, variations, fmus, digest.hexdigest())
+
+
+#: default run_timeout = RUN_TIMEOUT_FLOOR_S + RUN_TIMEOUT_PER_FMU_STEP_S x the FMU steps of the run (every
+#: component's stop_time / step, summed). A pythonfmu step of this project's FMUs costs 10-100 us and a run's set-up
+#: (FMU extraction, instantiation) under a second, so this is 20x or more what a run needs even on a busy machine,
+#: and a hanging run still frees its worker within minutes.
+RUN_TIMEOUT_FLOOR_S = 60.0
+RUN_TIMEOUT_PER_FMU_STEP_S = 0.002
+
+
+def default_run_timeout(fmu_steps: int) -> float:
+    return float(f"{RUN_TIMEOUT_FLOOR_S + RUN_TIMEOUT_PER_FMU_STEP_S * fmu_steps:.6g}")
 
 
 def _variation_error(loaded: LoadedCampaign, var: Variation, exc: UserError) -> UserError:

@@ -10,7 +10,9 @@ as ``plant.p - ref.p_d``, vectors element by element). With the final window (T 
 * **stable** (converged or bounded): the run completed, the envelope max e over the final window is at most
   ``bound`` and at most ``growth`` times the envelope over the window before;
 * **undecided**: the run completed otherwise (still above the bound, or still growing: it ran out of time);
-* **error**: the run could not be set up, or an FMU failed with no sign of divergence.
+* **error**: the run could not be set up, or an FMU failed with no sign of divergence;
+* **timeout** (set by the worker, orchestrator/campaign/worker.py): no result within ``run_timeout`` seconds of wall
+  time, the simulation process was killed; the search counts it like an error (``on_error``).
 """
 from __future__ import annotations
 
@@ -241,7 +243,7 @@ def classify(c: Criterion, status: str, reason: str, rows: np.ndarray, cols, dev
                              f"(> growth {c.growth:g})"), metrics
     if status == "diverged":
         return "diverged", reason, metrics
-    if status == "failed":
+    if status in ("failed", "terminated"):  # terminated: an FMU ended the run early (fmi2Discard), not judgeable
         if reason.startswith("non-finite"):
             return "diverged", reason, metrics
         recent = _window(t, e, t_end - c.window, t_end) if len(t) else float("nan")

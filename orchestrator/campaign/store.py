@@ -42,6 +42,72 @@ CREATE TABLE sessions (id INTEGER PRIMARY KEY, started_at TEXT NOT NULL, finishe
 """
 
 
+def _rollback(conn: sqlite3.Connection) -> None:
+    """Roll back if a transaction is still open. SQLite rolls back by itself after some errors (a full disk), and
+    a ROLLBACK then would replace the real error with 'cannot rollback - no transaction is active'."""
+    if conn.in_transaction:
+        try:
+            conn.execute("ROLLBACK")
+        except sqlite3.Error:
+            pass
+
+
+def disk_full(exc: BaseException) -> bool:
+    """Whether an error is a full disk (or quota, or file size limit) rather than something else."""
+    import errno
+
+    if isinstance(exc, sqlite3.Error):
+        return getattr(exc, "sqlite_errorcode", None) == sqlite3.SQLITE_FULL or "disk is full" in str(exc)
+    return isinstance(exc, OSError) and exc.errno in (errno.ENOSPC, errno.EDQUOT, errno.EFBIG)
+
+
+class StoreWriteError(UserError):
+    """The store could not be written (a full disk, a read-only file system); what it holds is intact."""
+
+
+def _write_error(path: Path, exc: BaseException) -> StoreWriteError:
+    if disk_full(exc):
+        return StoreWriteError(f"no space left on device: cannot write the campaign store {path} ({exc}). The "
+                               f"runs stored so far are intact; free some space and rerun the same command to "
+                               f"resume")
+    return StoreWriteError(f"cannot write the campaign store {path}: {exc}. The runs stored so far are intact; "
+                           f"fix the cause and rerun the same command to resume")
+
+
+def _damaged(path: Path, exc: BaseException) -> UserError:
+    return UserError(f"{path} is not a readable campaign store ({exc}): the file is damaged or is not a campaign "
+                     f"store. Move it away (and the folder's report) to run the campaign again from the start")
+
+
+def _reads(method):
+    """A read of the store: a damaged file is a clear error, not a traceback."""
+    import functools
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        try:
+            return method(self, *args, **kwargs)
+        except (sqlite3.DatabaseError, ValueError) as exc:  # ValueError: a damaged JSON column
+            raise _damaged(self.path, exc) from None
+
+    return wrapper
+
+
+def _writes(method):
+    """A write to the store: a full disk (or any other refusal) is a clear error; the transaction is undone."""
+    import functools
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        try:
+            return method(self, *args, **kwargs)
+        except (sqlite3.Error, OSError) as exc:
+            _rollback(self.conn)
+            raise _write_error(self.path, exc) from None
+
+    return wrapper
+
+
 def _now() -> str:
     return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
 
@@ -63,8 +129,12 @@ class Store:
             conn = sqlite3.connect(f"file:{path}?mode=ro", uri=True, isolation_level=None, timeout=30)
         else:
             conn = sqlite3.connect(str(path), isolation_level=None, timeout=30)
-            conn.execute("PRAGMA journal_mode=WAL")
-            conn.execute("PRAGMA synchronous=FULL")
+            try:
+                conn.execute("PRAGMA journal_mode=WAL")
+                conn.execute("PRAGMA synchronous=FULL")
+            except sqlite3.Error:
+                conn.close()
+                raise
         conn.execute("PRAGMA foreign_keys=ON")
         return conn
 
@@ -75,13 +145,15 @@ class Store:
             raise UserError(f"{folder} is not a campaign results folder (no {STORE_FILE})")
         try:
             return cls(path, cls._connect(path, readonly))
-        except sqlite3.Error as exc:
-            raise UserError(f"{path}: cannot open the campaign store: {exc}") from None
+        except sqlite3.DatabaseError as exc:
+            raise _damaged(path, exc) from None
 
+    @_reads
     def initialized(self) -> bool:
         row = self.conn.execute("SELECT name FROM sqlite_master WHERE type='table' AND name='meta'").fetchone()
         return row is not None and self.meta("campaign_hash") is not None
 
+    @_writes
     def initialize(self, prepared) -> None:
         """Tables, meta and variations in one transaction: a store killed while being created has none of them."""
         c = self.conn
@@ -102,9 +174,10 @@ class Store:
             self._refresh(prepared)
             c.execute("COMMIT")
         except BaseException:
-            c.execute("ROLLBACK")
+            _rollback(c)
             raise
 
+    @_writes
     def refresh(self, prepared) -> None:
         """Labels, theory numbers and report settings from the current campaign file (they do not change what
         runs, so editing them does not make it a different campaign)."""
@@ -113,7 +186,7 @@ class Store:
             self._refresh(prepared)
             self.conn.execute("COMMIT")
         except BaseException:
-            self.conn.execute("ROLLBACK")
+            _rollback(self.conn)
             raise
 
     def _refresh(self, prepared) -> None:
@@ -124,13 +197,17 @@ class Store:
                       (v.label, _json(v.params), _json(v.theory), _json(v.info), v.index))
 
     # ------------------------------------------------------------------ reading
+    @_reads
     def meta(self, key: str) -> str | None:
         try:
             row = self.conn.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
-        except sqlite3.OperationalError:
-            return None
+        except sqlite3.OperationalError as exc:
+            if "no such table" in str(exc):
+                return None
+            raise
         return row[0] if row else None
 
+    @_reads
     def variations(self) -> list[dict[str, Any]]:
         out = []
         for row in self.conn.execute("SELECT id, label, params, theory, search, resolution_s, info FROM variations "
@@ -139,6 +216,7 @@ class Store:
                         "search": json.loads(row[4]), "resolution_s": row[5], "info": json.loads(row[6])})
         return out
 
+    @_reads
     def runs(self) -> list[dict[str, Any]]:
         cols = ("variation", "delay_units", "delay_s", "verdict", "status", "reason", "metrics", "error",
                 "time_reached_s", "stop_time_s", "steps", "wall_time_s", "worker", "session", "finished_at")
@@ -149,20 +227,24 @@ class Store:
             out.append(r)
         return out
 
+    @_reads
     def count(self) -> int:
         return self.conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
 
     # ------------------------------------------------------------------ writing
+    @_writes
     def start_session(self, executor: str, workers: int) -> None:
         cur = self.conn.execute("INSERT INTO sessions (started_at, executor, workers) VALUES (?, ?, ?)",
                                 (_now(), executor, workers))
         self.session = cur.lastrowid
 
+    @_writes
     def end_session(self, outcome: str) -> None:
         if self.session is not None:
             self.conn.execute("UPDATE sessions SET finished_at = ?, outcome = ? WHERE id = ?",
                               (_now(), outcome, self.session))
 
+    @_writes
     def add(self, result: dict[str, Any]) -> bool:
         """Commit one finished run (atomically; a run already stored is left as it is). True if it was new."""
         metrics = dict(result.get("metrics") or {})
@@ -180,9 +262,21 @@ class Store:
                 c.execute("UPDATE sessions SET runs_done = runs_done + 1 WHERE id = ?", (self.session,))
             c.execute("COMMIT")
         except BaseException:
-            c.execute("ROLLBACK")
+            _rollback(c)
             raise
         return new
+
+    @_writes
+    def forget(self, keys: list[tuple[int, int]]) -> None:
+        """Delete the stored runs (variation, delay_units), in one transaction, so that they run again."""
+        c = self.conn
+        c.execute("BEGIN IMMEDIATE")
+        try:
+            c.executemany("DELETE FROM runs WHERE variation = ? AND delay_units = ?", keys)
+            c.execute("COMMIT")
+        except BaseException:
+            _rollback(c)
+            raise
 
     def close(self) -> None:
         try:
