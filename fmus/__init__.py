@@ -1,6 +1,8 @@
-"""Component FMUs: model math in ``fmus.models``, thin pythonfmu shells in ``fmus.components``.
+"""Component FMUs: model math in ``fmus.models``, thin pythonfmu shells in ``fmus.components``, and native C
+FMUs in ``fmus/native/<name>/`` (modelDescription.xml and C sources).
 
-``COMPONENTS`` maps each built-in FMU name (its FMI model identifier) to the shell script it is built from.
+``COMPONENTS`` maps each built-in FMU name (its FMI model identifier) to what it is built from: the shell
+script of a pythonfmu FMU, or the source folder of a native FMU.
 """
 from pathlib import Path
 
@@ -19,4 +21,5 @@ COMPONENTS: dict[str, Path] = {
     "Predictor": ROOT / "components" / "predictor_fmu.py",
     "Camera": ROOT / "components" / "camera_fmu.py",
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
+    "DelayLine": ROOT / "native" / "delay_line",
 }

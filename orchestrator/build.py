@@ -1,4 +1,5 @@
-"""Build the component FMUs from ``fmus/`` with pythonfmu into a content-addressed cache.
+"""Build the component FMUs from ``fmus/`` into a content-addressed cache: pythonfmu FMUs from a shell script,
+native C FMUs from a source folder (modelDescription.xml and C files, compiled with gcc against fmpy's FMI headers).
 
 Each FMU bundles the shell base class and the model modules its script imports (followed transitively through
 relative imports) under a package name unique to that FMU and source hash, ``qcs_<id>_<hash>``: pythonfmu FMUs
@@ -118,6 +119,8 @@ def _model_identifier(script: Path) -> str:
 
 
 def source_hash(script: Path) -> str:
+    if Path(script).is_dir():
+        return native_source_hash(Path(script))
     import pythonfmu
 
     h = hashlib.sha256()
@@ -130,10 +133,14 @@ def source_hash(script: Path) -> str:
 
 
 def build_fmu(script: Path, cache: Path | None = None, *, force: bool = False) -> BuildResult:
-    """Build one FMU from a shell script (cached by content hash); validate it; return its path."""
+    """Build one FMU from a shell script or a native source folder (cached by content hash); validate it;
+    return its path."""
     script = Path(script).resolve()
+    if script.is_dir():
+        return build_native_fmu(script, cache, force=force)
     if not script.is_file():
-        raise UserError(f"FMU source script {script} does not exist")
+        raise UserError(f"FMU source {script} does not exist (expected a pythonfmu shell script or a folder "
+                        f"with modelDescription.xml and the C sources of a native FMU)")
     cache = cache or cache_dir()
     model_id = _model_identifier(script)
     digest = source_hash(script)
@@ -194,30 +201,49 @@ NATIVE_EXPORT_SOURCE = FMUS_ROOT / "native" / "pythonfmu_export" / "qcs_fmi2_pyt
 PYTHON_CONFIG_FILE = "qcs_python.txt"
 
 
-def _compile_export_library(cache: Path) -> Path | str:
-    """The compiled replacement binary (cached by source hash), or why it could not be built."""
+# The flags of every C library the build compiles; they are part of the native FMUs' cache key.
+C_FLAGS = ("-O2", "-shared", "-fPIC", "-fvisibility=hidden", "-std=gnu11")
+
+
+class NoCompilerError(UserError):
+    """A native FMU is needed, and this machine cannot compile it (no C compiler, or not linux64)."""
+
+
+def _no_compiler() -> str | None:
+    """Why this machine cannot compile our C libraries, or None when it can (as far as we can tell)."""
     import platform
-    import shlex
-    import subprocess
 
     if not sys.platform.startswith("linux") or platform.machine() not in ("x86_64", "AMD64"):
-        return f"no replacement binary for {sys.platform}/{platform.machine()} (only linux64 is built)"
-    if not NATIVE_EXPORT_SOURCE.is_file():
-        return f"its source {NATIVE_EXPORT_SOURCE} is not installed"
-    source = NATIVE_EXPORT_SOURCE.read_bytes()
-    target = cache / "native" / f"qcs_fmi2_python-{hashlib.sha256(source).hexdigest()[:16]}.so"
-    if target.exists():
-        return target
-    compiler = shlex.split(os.environ.get("CC", "")) or [shutil.which("gcc") or shutil.which("cc")]
-    if not compiler[0]:
+        return f"only linux64 binaries are built (this is {sys.platform}/{platform.machine()})"
+    compiler = _compiler()[0]
+    if not compiler:
         return "no C compiler (gcc or cc, or $CC) found"
+    if not shutil.which(compiler):
+        return f"the C compiler {compiler} ($CC) is not an executable on this machine"
+    return None
+
+
+def _compiler() -> list[str]:
+    import shlex
+
+    return shlex.split(os.environ.get("CC", "")) or [shutil.which("gcc") or shutil.which("cc") or ""]
+
+
+def _compile_shared_library(sources: list[Path], target: Path, libraries: tuple[str, ...]) -> str | None:
+    """Compile C sources into the shared library ``target`` (written atomically) against fmpy's FMI headers;
+    None when done, else why it could not be (see _no_compiler, or the compiler's errors)."""
+    import subprocess
+
+    unable = _no_compiler()
+    if unable:
+        return unable
+    compiler = _compiler()
     import fmpy
 
     target.parent.mkdir(parents=True, exist_ok=True)
     partial = target.with_name(f".{target.name}.{os.getpid()}.partial")
-    cmd = [*compiler, "-O2", "-shared", "-fPIC", "-fvisibility=hidden", "-std=gnu11",
-           "-I", str(Path(fmpy.__file__).parent / "c-code"), str(NATIVE_EXPORT_SOURCE), "-o", str(partial),
-           "-ldl", "-lpthread"]
+    cmd = [*compiler, *C_FLAGS, "-I", str(Path(fmpy.__file__).parent / "c-code"), *map(str, sources),
+           "-o", str(partial), *libraries]
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     except (OSError, subprocess.TimeoutExpired) as exc:
@@ -226,7 +252,19 @@ def _compile_export_library(cache: Path) -> Path | str:
         partial.unlink(missing_ok=True)
         return f"{' '.join(cmd)} failed:\n{proc.stderr.strip()}"
     os.replace(partial, target)
-    return target
+    return None
+
+
+def _compile_export_library(cache: Path) -> Path | str:
+    """The compiled replacement binary (cached by source hash), or why it could not be built."""
+    if not NATIVE_EXPORT_SOURCE.is_file():
+        return f"its source {NATIVE_EXPORT_SOURCE} is not installed"
+    source = NATIVE_EXPORT_SOURCE.read_bytes()
+    target = cache / "native" / f"qcs_fmi2_python-{hashlib.sha256(source).hexdigest()[:16]}.so"
+    if target.exists():
+        return target
+    problem = _compile_shared_library([NATIVE_EXPORT_SOURCE], target, ("-ldl", "-lpthread"))
+    return problem if problem else target
 
 
 def _python_config() -> str:
@@ -270,6 +308,93 @@ def replace_linux_binary(fmu: Path, model_id: str, cache: Path) -> None:
     os.replace(rewritten, fmu)
 
 
+# ---------------------------------------------------------------------------------------- native C FMUs
+# A native FMU's source folder holds its modelDescription.xml and its C files (*.c, *.h); the FMU carries them
+# under sources/ (listed in the model description's SourceFiles) so that other platforms can compile it.
+NATIVE_DESCRIPTION = "modelDescription.xml"
+NATIVE_LIBRARIES = ("-lm",)
+
+
+def _native_sources(folder: Path) -> list[Path]:
+    return sorted(p for p in folder.iterdir() if p.is_file() and p.suffix in (".c", ".h"))
+
+
+def native_source_hash(folder: Path) -> str:
+    """The cache key of a native FMU: its model description, its C sources, the compiler flags, BUNDLE_FORMAT."""
+    h = hashlib.sha256()
+    h.update(f"bundle-format={BUNDLE_FORMAT};native;flags={' '.join(C_FLAGS + NATIVE_LIBRARIES)}\n".encode())
+    description = folder / NATIVE_DESCRIPTION
+    h.update(b"description\0" + (description.read_bytes() if description.is_file() else b"-"))
+    for path in _native_sources(folder):
+        h.update(f"\0{path.name}\0".encode() + path.read_bytes())
+    return h.hexdigest()
+
+
+def _native_identity(folder: Path, sources: list[Path]) -> str:
+    """The model identifier declared in a native FMU's model description, after checking that its source
+    folder is complete and that the guid is the one its C code checks."""
+    import xml.etree.ElementTree as ET
+
+    description = folder / NATIVE_DESCRIPTION
+    if not description.is_file():
+        raise UserError(f"native FMU source folder {folder} has no {NATIVE_DESCRIPTION}")
+    if not any(p.suffix == ".c" for p in sources):
+        raise UserError(f"native FMU source folder {folder} has no C source (*.c)")
+    try:
+        root = ET.parse(description).getroot()
+    except ET.ParseError as exc:
+        raise UserError(f"{description}: not well-formed XML: {exc}") from None
+    cosim = root.find("CoSimulation")
+    if cosim is None or not cosim.get("modelIdentifier"):
+        raise UserError(f"{description}: expected a CoSimulation element with a modelIdentifier")
+    guid = root.get("guid", "")
+    if not any(guid and guid in p.read_text(encoding="utf-8", errors="replace") for p in sources):
+        raise UserError(f"{description}: guid {guid!r} appears in none of the C sources of {folder}; the "
+                        f"binary would refuse to instantiate (or accept the wrong description)")
+    listed = {f.get("name") for f in cosim.findall("SourceFiles/File")}
+    missing = sorted(listed - {p.name for p in sources})
+    if missing:
+        raise UserError(f"{description}: SourceFiles lists {', '.join(missing)}, not in {folder}")
+    return cosim.get("modelIdentifier")
+
+
+def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = False) -> BuildResult:
+    """Compile a native C FMU from its source folder (cached by content hash); validate it; return its path."""
+    import zipfile
+
+    folder = Path(folder).resolve()
+    sources = _native_sources(folder)
+    model_id = _native_identity(folder, sources)
+    cache = cache or cache_dir()
+    digest = native_source_hash(folder)
+    target = cache / f"{model_id}-{digest[:16]}.fmu"
+    if target.exists() and not force:
+        return BuildResult(model_id, target, digest, rebuilt=False)
+    unable = _no_compiler()
+    if unable:
+        raise NoCompilerError(f"{model_id} is a native C FMU (sources in {folder}) and cannot be built here: "
+                              f"{unable}. Install gcc (or set $CC to a C compiler) to use it; the pythonfmu FMUs "
+                              f"do not need one.")
+    cache.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="qcs_native_") as tmp:
+        library = Path(tmp) / f"{model_id}.so"
+        problem = _compile_shared_library([p for p in sources if p.suffix == ".c"], library, NATIVE_LIBRARIES)
+        if problem:
+            raise UserError(f"compiling the native FMU {model_id} from {folder} failed: {problem}")
+        partial = cache / f".{model_id}-{digest[:16]}.{os.getpid()}.partial.fmu"
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+            z.write(folder / NATIVE_DESCRIPTION, NATIVE_DESCRIPTION)
+            z.write(library, f"binaries/linux64/{model_id}.so")
+            for path in sources:
+                z.write(path, f"sources/{path.name}")
+    problems = validate(partial)
+    if problems:
+        partial.unlink(missing_ok=True)
+        raise UserError(f"{model_id} built from {folder} does not validate:\n  " + "\n  ".join(problems))
+    os.replace(partial, target)
+    return BuildResult(model_id, target, digest, rebuilt=True)
+
+
 def validate(fmu_path: Path) -> list[str]:
     """Messages of ``fmpy validate`` for an FMU (empty when clean)."""
     from fmpy.validation import validate_fmu
@@ -278,7 +403,17 @@ def validate(fmu_path: Path) -> list[str]:
 
 
 def build_all(cache: Path | None = None, *, force: bool = False) -> list[BuildResult]:
-    return [build_fmu(script, cache, force=force) for script in builtin_components().values()]
+    """Build every built-in FMU; a native one that this machine cannot compile is left out with a warning
+    (a scenario that uses it still fails with the NoCompilerError)."""
+    import warnings
+
+    results = []
+    for name, source in builtin_components().items():
+        try:
+            results.append(build_fmu(source, cache, force=force))
+        except NoCompilerError as exc:
+            warnings.warn(f"{name} not built: {exc}", RuntimeWarning, stacklevel=2)
+    return results
 
 
 def builtin_fmu_path(name: str, cache: Path | None = None) -> Path:

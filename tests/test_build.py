@@ -11,6 +11,7 @@ from orchestrator.fmu import load_model
 from tests.conftest import PROBE_SOURCE
 
 ALL_SOURCES = {**builtin_components(), "QcsTestProbe": PROBE_SOURCE}
+PYTHONFMU_SOURCES = {name: path for name, path in ALL_SOURCES.items() if path.suffix == ".py"}  # not native C
 
 
 @pytest.mark.parametrize("name", sorted(ALL_SOURCES))
@@ -20,7 +21,7 @@ def test_fmu_validates_clean(name):
     assert validate(result.path) == []
 
 
-@pytest.mark.parametrize("name", sorted(ALL_SOURCES))
+@pytest.mark.parametrize("name", sorted(PYTHONFMU_SOURCES))
 def test_fmu_is_self_contained_with_unique_module_names(name):
     path = build_fmu(ALL_SOURCES[name]).path
     with zipfile.ZipFile(path) as z:
