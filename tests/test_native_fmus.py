@@ -154,6 +154,24 @@ def test_without_a_compiler_a_native_fmu_is_a_clear_error(tmp_path, monkeypatch)
     assert any("DelayLine not built" in str(w.message) for w in warned)
 
 
+def test_a_scenario_that_needs_a_native_fmu_without_a_compiler_exits_2(write_scenario, tmp_path, monkeypatch):
+    from tests.helpers import run_cli
+
+    path = write_scenario("""
+stop_time: 0.1
+base_step: 0.01
+components:
+  dl:
+    fmu: DelayLine
+""")
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
+    monkeypatch.setenv("QCS_FMU_CACHE", str(tmp_path / "empty_cache"))
+    proc = run_cli("run", str(path), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2, proc.stderr
+    assert "DelayLine is a native C FMU" in proc.stderr and "Install gcc" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
 # ---------------------------------------------------------------------------------------------- DelayLine
 def _run_delay_line(delay_line, parameters, inputs, h, name="run"):
     """Outputs y[1..16] after each step of a DelayLine fed inputs[k] before doStep(t_k, h) (Jacobi)."""
