@@ -328,9 +328,10 @@ def test_fmu_state_round_trip(delay_line):
         delay_line.open("garbage").slave.deSerializeFMUstate(serialized[:-8])
 
 
-@pytest.mark.parametrize("h", [0.001, 0.01])
-def test_delay_line_under_libcosim(h):
-    """libcosim (C++, Jacobi) feeds a ramp through a 0.1 s DelayLine: y(t) = ramp(t - 0.1), initial before."""
+@pytest.mark.parametrize("h, hold", [(0.001, False), (0.01, True)])
+def test_delay_line_under_libcosim(h, hold):
+    """libcosim (C++, Jacobi) feeds 2 + t through a 0.1 s DelayLine: y(t) = 2 + (t - 0.1), and before
+    t = 0.1 initial[1] or (hold_first_sample) the source's value at the start."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -343,8 +344,9 @@ def test_delay_line_under_libcosim(h):
     refs = {n: {(v.name.decode() if isinstance(v.name, bytes) else v.name): v.reference
                 for v in ex.slave_variables(i)} for n, i in idx.items()}
     ex.string_initial_value(idx["src"], refs["src"]["shape"], "ramp")
+    ex.real_initial_value(idx["src"], refs["src"]["offset"], 2.0)
     ex.real_initial_value(idx["dl"], refs["dl"]["delay"], 0.1)
-    ex.boolean_initial_value(idx["dl"], refs["dl"]["hold_first_sample"], False)
+    ex.boolean_initial_value(idx["dl"], refs["dl"]["hold_first_sample"], hold)
     ex.real_initial_value(idx["dl"], refs["dl"]["initial[1]"], -7.0)
     assert ex.connect_real_variables(idx["src"], refs["src"]["y"], idx["dl"], refs["dl"]["u[1]"]) == 0
     obs = CosimObserver.create_last_value()
@@ -355,11 +357,11 @@ def test_delay_line_under_libcosim(h):
 
     steps = round(0.1 / h)
     assert ex.step(steps - 1)
-    assert y() == -7.0  # t = 0.1 - h: no delayed sample yet
+    assert y() == (2.0 if hold else -7.0)  # t = 0.1 - h: no delayed sample yet
     assert ex.step(1)
-    assert y() == 0.0  # t = 0.1: the ramp at 0
+    assert y() == 2.0  # t = 0.1: the source at 0
     assert ex.step(round(0.4 / h))
-    assert y() == pytest.approx(0.4, abs=1e-12)  # t = 0.5: the ramp at 0.4
+    assert y() == pytest.approx(2.4, abs=1e-12)  # t = 0.5: the source at 0.4
 
 
 def test_delay_line_in_a_scenario(write_scenario):
