@@ -364,6 +364,20 @@ def test_delay_line_under_libcosim(h, hold):
     assert y() == pytest.approx(2.4, abs=1e-12)  # t = 0.5: the source at 0.4
 
 
+def test_delay_line_in_fmpys_simulate_fmu():
+    """fmpy's own co-simulation loop sets the input table's value at t_k and steps: y(t) = u(t - delay)."""
+    from fmpy import simulate_fmu
+
+    t = np.linspace(0.0, 1.0, 101)
+    table = np.zeros(len(t), dtype=[("time", float)] + [(f"u[{i}]", float) for i in range(1, WIDTH + 1)])
+    table["time"], table["u[1]"] = t, 1.0 + 3.0 * t
+    result = simulate_fmu(str(build_fmu(DELAY_LINE_SOURCE).path), start_values={"delay": 0.2}, input=table,
+                          output=["y[1]"], step_size=0.01, output_interval=0.01, stop_time=1.0)
+    late = result["time"] >= 0.2 - 1e-9
+    assert np.all(result["y[1]"][~late] == 1.0)  # the input at the start, held
+    assert np.allclose(result["y[1]"][late], 1.0 + 3.0 * (result["time"][late] - 0.2), rtol=0, atol=1e-12)
+
+
 def test_delay_line_in_a_scenario(write_scenario):
     from orchestrator.simulation import run_scenario
 
