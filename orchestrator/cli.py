@@ -75,9 +75,11 @@ def _parser() -> argparse.ArgumentParser:
 
     from .analysis.cli import register as register_lmi
     from .campaign.cli import register as register_campaign
+    from .export import register as register_export
 
     register_lmi(sub)
     register_campaign(sub)
+    register_export(sub)
 
     pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of a "
                                      "results folder into it")
@@ -92,7 +94,8 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot, "design": _design,
-                "lmi": _lmi, "campaign": _campaign, "report": _campaign}[args.command](args)
+                "lmi": _lmi, "campaign": _campaign, "report": _campaign,
+                "export": lambda a: a.func(a)}[args.command](args)
     except UserError as exc:
         print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
         return exc.exit_code

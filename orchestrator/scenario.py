@@ -106,6 +106,11 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Loade
     if not path.is_file():
         raise UserError(f"scenario file {path} does not exist" if not path.exists() else
                         f"scenario file {path} is not a file")
+    if path.suffix.lower() == ".ssp":  # an SSP 1.0 archive (orchestrator/ssp_import.py)
+        from .ssp_import import ssp_scenario
+
+        raw, lines, _ = ssp_scenario(path)
+        return scenario_from_mapping(raw, path, lines, overrides)
     raw, lines = load_yaml_file(path, "scenario")
     return scenario_from_mapping(raw, path, lines, overrides)
 

@@ -1,0 +1,440 @@
+"""``orchestrator export SCENARIO --format ssp OUT.ssp | --format osp OUTDIR``: a resolved system for other hosts.
+
+The export reads the resolved System (orchestrator/system.py) only: its components with their FMU files, steps
+and values (parameters, start values and the derived seeds), its element-wise connections with their delays on the
+grid, the base step and the time span. Two formats:
+
+* SSP 1.0 (``.ssp``, a zip): ``SystemStructure.ssd``, the FMUs under ``resources/``, one ``.ssv`` parameter set per
+  component bound to it, each component's step as libcosim reads it (``osp:StepSizeHint``) and the base step in the
+  DefaultExperiment (``osp:FixedStepAlgorithm``). The .ssd validates against the SSP 1.0 schema fmpy ships.
+* OSP (a folder): ``OspSystemStructure.xml`` for libcosim / cosim-cli (per-simulator ``stepSize``,
+  ``InitialValues``, ``VariableConnections``) with the FMUs beside it.
+
+Neither format has a connection delay. Each delayed scenario connection goes through a DelayLine FMU of its own
+(native C, built in): ``n`` elements, ``delay`` the connection's delay on the grid, ``hold_first_sample`` unless the
+connection gives ``initial`` values. Stepped at the base step by a Jacobi host (set inputs at t_k, step all, then
+exchange), it hands its target the source's output of ``delay`` seconds earlier, which is what this master gives a
+delayed connection under ``algorithm: jacobi``. The hosts these formats are for step Jacobi; the export says so
+(printed, and in an annotation), and ``orchestrator run --set algorithm=jacobi`` is the run an export reproduces.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import shutil
+import sys
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .errors import UserError
+
+SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
+SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+#: libcosim reads its annotations by the literal prefix "osp:" (boost property_tree), so the prefix is fixed too
+OSP_ANNOTATIONS = "http://opensimulationplatform.com/SSP/OSPAnnotations"
+OSP_ANNOTATION_TYPE = "com.opensimulationplatform"
+OSP_STRUCTURE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
+#: this tool's own annotations: what the formats cannot say (delays, the original algorithm, recording choices)
+QCS = "https://github.com/quadrotor-cosim/ssp-annotations"
+QCS_ANNOTATION_TYPE = "org.quadrotor-cosim"
+
+DELAY_LINE = "DelayLine"
+DELAY_LINE_WIDTH = 16  # u[1..16], y[1..16]
+FORMATS = ("ssp", "osp")
+
+ALGORITHM_NOTE = ("this master steps Gauss-Seidel by default, libcosim and most SSP hosts step Jacobi (every "
+                  "component from the values of the previous communication point): an export reproduces "
+                  "'orchestrator run --set algorithm=jacobi', which adds one base step of lag on every "
+                  "connection into an input that feeds directly through to an output")
+
+
+@dataclass
+class ExportComponent:
+    name: str
+    fmu: Path
+    step: float
+    values: list[tuple[str, str, Any]]  # (variable, FMI type, value), in the FMU's declaration order
+    connectors: list[tuple[str, str, str]]  # (variable, "input" | "output", FMI type)
+    delay: dict[str, Any] | None = None  # a DelayLine: the scenario connection it stands for
+    direct_feedthrough: bool | None = None  # the scenario's override of the FMU's output dependencies
+
+
+@dataclass
+class ExportSystem:
+    name: str
+    start_time: float
+    stop_time: float
+    base_step: float
+    algorithm: str
+    components: list[ExportComponent]
+    connections: list[tuple[str, str, str, str]]  # (source, output, target, input)
+    scenario: dict[str, Any] = field(default_factory=dict)  # what only this tool reads back (annotation)
+
+
+# ---------------------------------------------------------------------- the plan, from the resolved System
+def plan(system) -> ExportSystem:
+    """The components and connections an export writes: the System's, with a DelayLine per delayed scenario
+    connection (split in groups of 16 elements, the DelayLine's width)."""
+    from .build import builtin_fmu_path
+
+    spec = system.scenario.spec
+    used: dict[str, set[str]] = {n: set() for n in system.components}
+    for c in system.connections:
+        used[c.source].add(c.source_var.name)
+        used[c.target].add(c.target_var.name)
+    for comp, var in system.record:
+        if var.causality in ("input", "output"):
+            used[comp].add(var.name)
+
+    delayed: dict[int, list] = {}
+    direct = []
+    for c in system.connections:
+        if c.delay_steps > 0:
+            delayed.setdefault(c.index, []).append(c)
+        else:
+            direct.append(c)
+
+    lines: dict[str, list[ExportComponent]] = {n: [] for n in system.components}
+    connections: list[tuple[str, str, str, str]] = []
+    taken = set(system.components)
+    dl_path = None
+    for index, elements in delayed.items():
+        if dl_path is None:
+            try:
+                dl_path = builtin_fmu_path(DELAY_LINE)
+            except KeyError:
+                raise UserError(f"the scenario has delayed connections, which the export puts through the "
+                                f"built-in {DELAY_LINE} FMU, but this installation has none (orchestrator fmus "
+                                f"lists the built-in FMUs)") from None
+        first = elements[0]
+        if any(c.source_var.type != "Real" for c in elements):
+            raise UserError(f"connection {index} ({first.source}.{first.source_var.name} -> {first.target}."
+                            f"{first.target_var.name}) is a delayed {first.source_var.type} connection; the "
+                            f"{DELAY_LINE} FMU that stands for a delay in an export carries Real signals only")
+        groups = [elements[i:i + DELAY_LINE_WIDTH] for i in range(0, len(elements), DELAY_LINE_WIDTH)]
+        for g, group in enumerate(groups):
+            name = _unique(f"delay_{first.source}_{first.target}_{index}" + (f"_{g + 1}" if len(groups) > 1 else ""),
+                           taken)
+            hold = all(c.initial is None for c in group)
+            values: list[tuple[str, str, Any]] = [("n", "Integer", len(group)), ("delay", "Real", first.delay),
+                                                  ("hold_first_sample", "Boolean", hold)]
+            if not hold:
+                values += [(f"initial[{j + 1}]", "Real", 0.0 if c.initial is None else c.initial)
+                           for j, c in enumerate(group)]
+            connectors = [(f"u[{j + 1}]", "input", "Real") for j in range(len(group))] + \
+                         [(f"y[{j + 1}]", "output", "Real") for j in range(len(group))]
+            info = {"connection": index, "from": f"{first.source}.{_vector_name(group, 'source')}",
+                    "to": f"{first.target}.{_vector_name(group, 'target')}", "delay": first.delay,
+                    "requested_delay": first.requested_delay, "delay_steps": first.delay_steps,
+                    "initial": "first sample" if hold else [c.initial for c in group]}
+            lines[first.source].append(ExportComponent(name, dl_path, system.base_step, values, connectors, info))
+            for j, c in enumerate(group):
+                connections.append((c.source, c.source_var.name, name, f"u[{j + 1}]"))
+                connections.append((name, f"y[{j + 1}]", c.target, c.target_var.name))
+    connections = [(c.source, c.source_var.name, c.target, c.target_var.name) for c in direct] + connections
+
+    components: list[ExportComponent] = []
+    for name, comp in system.components.items():
+        variables = comp.model.variables
+        values = [(v, variables[v].type, comp.values[v]) for v in variables if v in comp.values]
+        connectors = [(v.name, v.causality, v.type) for v in variables.values() if v.name in used[name]]
+        components.append(ExportComponent(name, comp.model.path, comp.step, values, connectors,
+                                          direct_feedthrough=spec.components[name].direct_feedthrough))
+        # a DelayLine right after its source: hosts that initialize in declaration order see its first sample
+        components.extend(lines[name])
+
+    record = [f"{c}.{v.name}" for c, v in system.record]
+    scenario = {"name": system.scenario.name, "algorithm": system.algorithm, "seed": spec.seed,
+                "divergence_limit": spec.divergence_limit, "delay_rounding": spec.delay_rounding,
+                "record_interval": system.record_every * system.base_step, "record": record,
+                "file": str(system.scenario.path), "sha256": system.scenario.hash()}
+    return ExportSystem(system.scenario.name, system.start_time,
+                        system.start_time + system.n_steps * system.base_step, system.base_step, system.algorithm,
+                        components, connections, scenario)
+
+
+def _vector_name(group, end: str) -> str:
+    names = [getattr(c, f"{end}_var").name for c in group]
+    if len(names) == 1:
+        return names[0]
+    return f"{names[0]}..{names[-1]}"
+
+
+def _unique(name: str, taken: set[str]) -> str:
+    base, n = name, 2
+    while name in taken:
+        name, n = f"{base}_{n}", n + 1
+    taken.add(name)
+    return name
+
+
+# ---------------------------------------------------------------------- SSP
+def _text(value: Any, fmi_type: str) -> str:
+    if fmi_type == "Boolean":
+        return "true" if value else "false"
+    if fmi_type == "Real":
+        return repr(float(value))  # shortest text that reads back as the same double
+    return str(value)
+
+
+_SSV_TYPE = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean", "String": "String",
+             "Enumeration": "Integer"}
+
+
+def _resource_names(export: ExportSystem) -> dict[str, str]:
+    """A file name under resources/ per distinct FMU file (model identifier, numbered when two differ)."""
+    names: dict[str, str] = {}
+    taken: set[str] = set()
+    for comp in export.components:
+        key = str(comp.fmu)
+        if key not in names:
+            stem = re.sub(r"[^A-Za-z0-9_.-]", "_", comp.fmu.stem) or "model"
+            names[key] = _unique(stem, taken) + ".fmu"
+    return names
+
+
+def ssd_document(export: ExportSystem, fmu_names: dict[str, str]) -> bytes:
+    from lxml import etree
+
+    nsmap = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "osp": OSP_ANNOTATIONS, "qcs": QCS}
+    root = etree.Element(f"{{{SSD}}}SystemStructureDescription", nsmap=nsmap, version="1.0", name=export.name,
+                         generationTool=f"quadrotor-cosim {_version()}")
+    system = etree.SubElement(root, f"{{{SSD}}}System", name=export.name)
+    elements = etree.SubElement(system, f"{{{SSD}}}Elements")
+    for comp in export.components:
+        e = etree.SubElement(elements, f"{{{SSD}}}Component", name=comp.name, source=f"resources/{fmu_names[str(comp.fmu)]}",
+                             type="application/x-fmu-sharedlibrary")
+        if comp.connectors:
+            connectors = etree.SubElement(e, f"{{{SSD}}}Connectors")
+            for var, kind, fmi_type in comp.connectors:
+                c = etree.SubElement(connectors, f"{{{SSD}}}Connector", name=var, kind=kind)
+                etree.SubElement(c, f"{{{SSC}}}{fmi_type}")
+        if comp.values:
+            bindings = etree.SubElement(e, f"{{{SSD}}}ParameterBindings")
+            etree.SubElement(bindings, f"{{{SSD}}}ParameterBinding", source=f"resources/{comp.name}.ssv")
+        annotations = etree.SubElement(e, f"{{{SSD}}}Annotations")
+        a = etree.SubElement(annotations, f"{{{SSC}}}Annotation", type=OSP_ANNOTATION_TYPE)
+        etree.SubElement(a, f"{{{OSP_ANNOTATIONS}}}StepSizeHint", value=repr(comp.step))
+        if comp.direct_feedthrough is not None:  # decides the Gauss-Seidel order and reads, not Jacobi's
+            a = etree.SubElement(annotations, f"{{{SSC}}}Annotation", type=QCS_ANNOTATION_TYPE)
+            etree.SubElement(a, f"{{{QCS}}}DirectFeedthrough", value=_text(comp.direct_feedthrough, "Boolean"))
+        if comp.delay is not None:
+            a = etree.SubElement(annotations, f"{{{SSC}}}Annotation", type=QCS_ANNOTATION_TYPE)
+            d = comp.delay
+            initial = d["initial"] if isinstance(d["initial"], str) else " ".join(repr(x) for x in d["initial"])
+            etree.SubElement(a, f"{{{QCS}}}ConnectionDelay", connection=str(d["connection"]), source=d["from"],
+                             target=d["to"], delay=repr(d["delay"]), requestedDelay=repr(d["requested_delay"]),
+                             delaySteps=str(d["delay_steps"]), initial=initial)
+    connections = etree.SubElement(system, f"{{{SSD}}}Connections")
+    for src, out, dst, inp in export.connections:
+        etree.SubElement(connections, f"{{{SSD}}}Connection", startElement=src, startConnector=out,
+                         endElement=dst, endConnector=inp)
+    if not len(connections):
+        system.remove(connections)
+    experiment = etree.SubElement(root, f"{{{SSD}}}DefaultExperiment", startTime=repr(export.start_time),
+                                  stopTime=repr(export.stop_time))
+    annotations = etree.SubElement(experiment, f"{{{SSD}}}Annotations")
+    a = etree.SubElement(annotations, f"{{{SSC}}}Annotation", type=OSP_ANNOTATION_TYPE)
+    algorithm = etree.SubElement(a, f"{{{OSP_ANNOTATIONS}}}Algorithm")
+    etree.SubElement(algorithm, f"{{{OSP_ANNOTATIONS}}}FixedStepAlgorithm", baseStepSize=repr(export.base_step))
+    annotations = etree.SubElement(root, f"{{{SSD}}}Annotations")
+    a = etree.SubElement(annotations, f"{{{SSC}}}Annotation", type=QCS_ANNOTATION_TYPE)
+    s = export.scenario
+    scenario = etree.SubElement(a, f"{{{QCS}}}Scenario", name=str(s["name"]), algorithm=s["algorithm"],
+                                hostAlgorithm="jacobi", seed=str(s["seed"]), delayRounding=s["delay_rounding"],
+                                recordInterval=repr(s["record_interval"]), file=s["file"], sha256=s["sha256"])
+    if s["divergence_limit"] is not None:
+        scenario.set("divergenceLimit", repr(float(s["divergence_limit"])))
+    etree.SubElement(scenario, f"{{{QCS}}}Note").text = ALGORITHM_NOTE
+    for label in s["record"]:
+        etree.SubElement(scenario, f"{{{QCS}}}Record", variable=label)
+    return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
+
+
+def ssv_document(comp: ExportComponent) -> bytes:
+    from lxml import etree
+
+    root = etree.Element(f"{{{SSV}}}ParameterSet", nsmap={"ssv": SSV, "ssc": SSC}, version="1.0", name=comp.name)
+    parameters = etree.SubElement(root, f"{{{SSV}}}Parameters")
+    for var, fmi_type, value in comp.values:
+        p = etree.SubElement(parameters, f"{{{SSV}}}Parameter", name=var)
+        etree.SubElement(p, f"{{{SSV}}}{_SSV_TYPE.get(fmi_type, 'String')}", value=_text(value, fmi_type))
+    return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
+
+
+def schema_problems(document: bytes, schema: str = "SystemStructureDescription.xsd") -> list[str]:
+    """What the SSP 1.0 schema fmpy ships says about an .ssd (or, with its schema name, .ssv) document."""
+    import fmpy
+    from lxml import etree
+
+    xsd = etree.XMLSchema(file=str(Path(fmpy.__file__).parent / "ssp" / "schema" / schema))
+    tree = etree.fromstring(document)
+    if xsd.validate(tree):
+        return []
+    return [f"line {e.line}: {e.message}" for e in xsd.error_log]
+
+
+def write_ssp(export: ExportSystem, out: Path) -> None:
+    names = _resource_names(export)
+    ssd = ssd_document(export, names)
+    problems = schema_problems(ssd)
+    if problems:  # a bug of this exporter, not of the user's input
+        raise RuntimeError("the exported SystemStructure.ssd does not validate: " + "; ".join(problems[:5]))
+    tmp = out.with_name(out.name + ".partial")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("SystemStructure.ssd", ssd)
+        for comp in export.components:
+            if comp.values:
+                z.writestr(f"resources/{comp.name}.ssv", ssv_document(comp))
+        for source, name in names.items():
+            z.write(source, f"resources/{name}")
+    tmp.replace(out)
+
+
+# ---------------------------------------------------------------------- OSP
+def osp_document(export: ExportSystem, fmu_names: dict[str, str]) -> bytes:
+    from lxml import etree
+
+    root = etree.Element(f"{{{OSP_STRUCTURE}}}OspSystemStructure", nsmap={None: OSP_STRUCTURE}, version="0.1")
+    root.append(_comment(f" {export.name}: exported by quadrotor-cosim {_version()} from "
+                              f"{export.scenario['file']}. {ALGORITHM_NOTE}. "
+                              f"The scenario's algorithm: {export.algorithm}. "))
+    etree.SubElement(root, f"{{{OSP_STRUCTURE}}}StartTime").text = repr(export.start_time)
+    etree.SubElement(root, f"{{{OSP_STRUCTURE}}}EndTime").text = repr(export.stop_time)
+    etree.SubElement(root, f"{{{OSP_STRUCTURE}}}BaseStepSize").text = repr(export.base_step)
+    etree.SubElement(root, f"{{{OSP_STRUCTURE}}}Algorithm").text = "fixedStep"
+    simulators = etree.SubElement(root, f"{{{OSP_STRUCTURE}}}Simulators")
+    for comp in export.components:
+        if comp.delay is not None:
+            d = comp.delay
+            simulators.append(_comment(
+                f" {comp.name} stands for scenario connection {d['connection']}: {d['from']} -> {d['to']} with "
+                f"delay {d['delay']!r} s ({d['delay_steps']} base steps; requested {d['requested_delay']!r} s), "
+                f"initial value: {d['initial']} "))
+        s = etree.SubElement(simulators, f"{{{OSP_STRUCTURE}}}Simulator", name=comp.name,
+                             source=fmu_names[str(comp.fmu)], stepSize=repr(comp.step))
+        if comp.values:
+            values = etree.SubElement(s, f"{{{OSP_STRUCTURE}}}InitialValues")
+            for var, fmi_type, value in comp.values:
+                v = etree.SubElement(values, f"{{{OSP_STRUCTURE}}}InitialValue", variable=var)
+                etree.SubElement(v, f"{{{OSP_STRUCTURE}}}{_SSV_TYPE.get(fmi_type, 'String')}",
+                                 value=_text(value, fmi_type))
+    if export.connections:
+        connections = etree.SubElement(root, f"{{{OSP_STRUCTURE}}}Connections")
+        for src, out, dst, inp in export.connections:
+            c = etree.SubElement(connections, f"{{{OSP_STRUCTURE}}}VariableConnection")
+            etree.SubElement(c, f"{{{OSP_STRUCTURE}}}Variable", simulator=src, name=out)
+            etree.SubElement(c, f"{{{OSP_STRUCTURE}}}Variable", simulator=dst, name=inp)
+    return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
+
+
+def _comment(text: str):
+    from lxml import etree
+
+    return etree.Comment(text.replace("--", "- -"))  # XML comments cannot hold "--"
+
+
+def write_osp(export: ExportSystem, out: Path) -> None:
+    names = _resource_names(export)
+    document = osp_document(export, names)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        (tmp / "OspSystemStructure.xml").write_bytes(document)
+        for source, name in names.items():
+            shutil.copy2(source, tmp / name)
+        if out.exists():
+            shutil.rmtree(out)
+        tmp.rename(out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+# ---------------------------------------------------------------------- the command
+def export(scenario: str | Path, fmt: str, out: str | Path, *, overrides: list[str] | None = None,
+           force: bool = False) -> ExportSystem:
+    """Export a scenario (file, with --set overrides) as SSP (``out`` a .ssp file) or OSP (``out`` a folder)."""
+    from .scenario import load_scenario
+    from .system import resolve
+
+    if fmt not in FORMATS:
+        raise UserError(f"--format {fmt!r}: expected one of {', '.join(FORMATS)}")
+    out = Path(out)
+    _check_out(out, fmt, force)
+    system = resolve(load_scenario(scenario, overrides))
+    exported = plan(system)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    (write_ssp if fmt == "ssp" else write_osp)(exported, out)
+    return exported
+
+
+def _check_out(out: Path, fmt: str, force: bool) -> None:
+    if fmt == "ssp" and out.suffix.lower() != ".ssp":
+        raise UserError(f"{out}: an SSP export is a file named *.ssp")
+    if out.is_symlink():
+        raise UserError(f"{out} is a symbolic link; give another output path")
+    if not out.exists():
+        return
+    if not force:
+        raise UserError(f"{out} already exists; use --force to replace it")
+    if fmt == "ssp" and not out.is_file():
+        raise UserError(f"{out} exists and is not a file; --force replaces only an earlier .ssp export")
+    if fmt == "osp":
+        entries = sorted(p.name for p in out.iterdir()) if out.is_dir() else None
+        if entries is None or "OspSystemStructure.xml" not in entries or any(
+                not (e == "OspSystemStructure.xml" or e.endswith(".fmu")) for e in entries):
+            raise UserError(f"{out} exists and does not look like an earlier OSP export (only "
+                            f"OspSystemStructure.xml and .fmu files); --force replaces only such a folder")
+
+
+def _version() -> str:
+    try:
+        from importlib.metadata import version
+        return version("quadrotor-cosim")
+    except Exception:
+        return "0+unknown"
+
+
+def register(subparsers) -> None:
+    """Add ``export`` to an argparse subparsers object (orchestrator/cli.py)."""
+    e = subparsers.add_parser("export", help="write a scenario as an SSP 1.0 file or an OSP (libcosim) folder",
+                              description="Export a scenario for other co-simulation hosts (README.md, "
+                                          "'Systems out and in').")
+    e.add_argument("scenario", type=Path, help="scenario YAML file")
+    e.add_argument("out", type=Path, help="OUT.ssp (--format ssp) or a folder (--format osp)")
+    e.add_argument("--format", dest="format", required=True, metavar="ssp|osp",
+                   help="ssp: SSP 1.0 archive; osp: OspSystemStructure.xml and the FMUs, for libcosim / cosim-cli")
+    e.add_argument("--force", action="store_true", help="replace an earlier export at OUT")
+    e.add_argument("--set", dest="overrides", action="append", default=[], metavar="COMP.NAME=VALUE",
+                   help="override a parameter, start value or top-level key (YAML value), repeatable")
+    e.set_defaults(func=run)
+
+
+def run(args) -> int:
+    try:
+        exported = export(args.scenario, args.format, args.out, overrides=args.overrides, force=args.force)
+    except UserError as exc:
+        print(f"orchestrator export: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    lines = sum(1 for c in exported.components if c.delay is not None)
+    print(f"{exported.name}: {len(exported.components) - lines} components"
+          + (f" and {lines} DelayLine FMU(s) for the delayed connections" if lines else "")
+          + f", {len(exported.connections)} connections -> {args.out}")
+    print(f"note: {ALGORITHM_NOTE}" + (f" (this scenario's algorithm is {exported.algorithm})"
+                                       if exported.algorithm != "jacobi" else ""))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="orchestrator")
+    register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
