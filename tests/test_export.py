@@ -333,3 +333,44 @@ def test_archive_members_outside_their_folder_are_refused(tmp_path, capsys):
     assert cli(["run", str(ssp), "--set", "base_step=0.01", "--out", str(tmp_path / "r")]) == 2
     assert "would be written outside its folder" in capsys.readouterr().err
     assert not (tmp_path.parent / "escaped.txt").exists()
+
+
+# ---------------------------------------------------------------------- fmpy's SSP simulator
+def test_fmpy_ssp_simulator_runs_the_export_of_a_system_at_rest(tmp_path, write_scenario):
+    """fmpy.ssp.simulate_ssp steps Jacobi at one step size for all, starts every connector at 0.0 (no exchange in
+    Initialization Mode) and ignores the .ssd's parameter bindings (it takes one parameter set of hierarchical
+    names, Real/Integer/Boolean only: String parameters raise). For a system whose outputs are all 0 after
+    initialization and whose parameters are numbers, it runs our export, DelayLine included, to the same bits as
+    this master's Jacobi run."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssv
+
+    scenario = write_scenario("""
+stop_time: 2.0
+base_step: 0.01
+algorithm: jacobi
+components:
+  src: {fmu: SignalSource, parameters: {start_time: 0.5}}    # the default shape: a unit step at 0.5 s
+  sum: {fmu: GainSum, parameters: {nu: 2, ny: 1, K: [[1.0, -2.0]]}}
+  plant: {fmu: LinearStateSpace, parameters: {nx: 1, nu: 1, ny: 1, A: [[-1.0]], B: [[1.0]], C: [[1.0]]}}
+connections:
+  - {from: src.y, to: "sum.u[1]"}
+  - {from: "plant.y[1]", to: "sum.u[2]", delay: 0.2}
+  - {from: "sum.y[1]", to: "plant.u[1]"}
+record: {variables: ["plant.y[1]"]}
+""")
+    out = _export(tmp_path, scenario, [], "ssp")
+    parameters = ParameterSet(name="from the bindings")
+    with zipfile.ZipFile(out) as z:
+        sets = [n for n in z.namelist() if n.endswith(".ssv")]
+    for name in sets:
+        component = name[len("resources/"):-len(".ssv")]
+        for p in read_ssv(str(out), resource=name).parameters:
+            parameters.parameters.append(Parameter(name=f"{component}.{p.name}", type=p.type, value=p.value))
+    assert any(p.name.endswith(".hold_first_sample") for p in parameters.parameters)
+    fmpy_rows = simulate_ssp(str(out), stop_time=2.0, step_size=0.01, parameter_set=parameters)
+    ours = orchestrator.run(scenario)["plant.y[1]"]
+    # fmpy labels each row with the time its step started, after the exchange: its row k is our t_(k+1)
+    assert len(fmpy_rows) == len(ours) - 1 == 200
+    assert np.array_equal(fmpy_rows["plant.y[1]"], ours[1:])
+    assert ours[60] > 0.05 and ours[49] == 0.0  # the step arrived, and nothing moved before it
