@@ -363,15 +363,20 @@ class FmuShell(Fmi2Slave):
         return text if text.startswith(prefix) else prefix + text
 
     def do_step(self, current_time: float, step_size: float) -> bool:
+        # A failed step is fmi2Error: the exception, already logged, goes on marked so that our FMI binary returns
+        # that status and keeps the instance. (Returning False would mean fmi2Discard, which FMI 2.0 and our
+        # binary take, with fmi2Terminated, as the FMU asking to end the simulation: a normal end.)
         try:
             self.step(current_time, step_size)
         except UsageError as exc:
             self.log(f"{self._short_message(exc)} (do_step at t={current_time:.9g})", Fmi2Status.error)
-            return False
-        except Exception:
+            exc.fmi2_status, exc.logged = int(Fmi2Status.error), True
+            raise
+        except Exception as exc:
             self.log(f"{type(self).__name__}: do_step at t={current_time:.9g} failed:\n{traceback.format_exc()}",
                      Fmi2Status.error)
-            return False
+            exc.fmi2_status, exc.logged = int(Fmi2Status.error), True
+            raise
         return True
 
     def check_constant_step(self, grid_step: float | None, step_size: float) -> bool:

@@ -120,6 +120,9 @@ def _run(args) -> int:
             _plot_folder(result.out_dir)
         except UserError as exc:  # nothing quadrotor-like to plot does not fail the run
             print(f"note: nothing plotted: {exc}", file=sys.stderr)
+    if o.status == "terminated":  # an FMU asked to end the simulation: a normal end
+        print(f"note: {o.reason}", file=sys.stderr)
+        return 0
     if o.status != "completed":
         print(f"orchestrator run: {o.status}: {o.reason}", file=sys.stderr)
         if o.traceback:

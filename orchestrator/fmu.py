@@ -343,6 +343,24 @@ class RealPort:
         self.values = np.ctypeslib.as_array(self.buffer) if self.n else np.zeros(0)
 
 
+#: FMI types whose values are C ints (fmi2Integer, fmi2Boolean; an Enumeration is set as an Integer)
+DISCRETE_TYPES = ("Integer", "Enumeration", "Boolean")
+
+
+class TypedPort:
+    """A fixed list of Integer or Boolean value references with a C int buffer and a numpy view of it."""
+
+    __slots__ = ("kind", "vrs", "n", "vr_array", "buffer", "values")
+
+    def __init__(self, vrs: list[int], kind: str):
+        self.kind = "Boolean" if kind == "Boolean" else "Integer"
+        self.vrs = np.asarray(vrs, dtype=np.uint32)
+        self.n = len(vrs)
+        self.vr_array = (ctypes.c_uint * self.n)(*vrs)
+        self.buffer = (ctypes.c_int * self.n)()
+        self.values = np.ctypeslib.as_array(self.buffer) if self.n else np.zeros(0, dtype=np.intc)
+
+
 class FmuInstance:
     """One instance of an FmuModel, with its log; the master holds one per component."""
 
@@ -380,6 +398,8 @@ class FmuInstance:
         self._get_real = f["fmi2GetReal"]
         self._set_real = f["fmi2SetReal"]
         self._do_step = f["fmi2DoStep"]
+        self._typed = {("get", "Integer"): f["fmi2GetInteger"], ("set", "Integer"): f["fmi2SetInteger"],
+                       ("get", "Boolean"): f["fmi2GetBoolean"], ("set", "Boolean"): f["fmi2SetBoolean"]}
 
     # -------------------------------------------------------------- lifecycle
     def _check(self, function: str, status: int) -> None:
@@ -462,6 +482,31 @@ class FmuInstance:
         status = self._do_step(self._component, t, h, 1)
         if status > 1:
             self._check("fmi2DoStep", status)
+
+    def read_typed(self, port: TypedPort) -> np.ndarray:
+        """fmi2GetInteger / fmi2GetBoolean into the port's buffer; returns the numpy view."""
+        status = self._typed["get", port.kind](self._component, port.vr_array, port.n, port.buffer)
+        if status > 1:
+            self._check(f"fmi2Get{port.kind}", status)
+        return port.values
+
+    def write_typed_status(self, port: TypedPort, index: np.ndarray | None = None) -> int:
+        """fmi2SetInteger / fmi2SetBoolean of the port's buffer (or of the elements ``index``); returns the status."""
+        if index is None:
+            return self._typed["set", port.kind](self._component, port.vr_array, port.n, port.buffer)
+        vrs = np.ascontiguousarray(port.vrs[index], dtype=np.uint32)
+        values = np.ascontiguousarray(port.values[index], dtype=np.intc)
+        return self._typed["set", port.kind](self._component, vrs.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)),
+                                             len(vrs), values.ctypes.data_as(ctypes.POINTER(ctypes.c_int)))
+
+    def terminated(self) -> bool:
+        """fmi2GetBooleanStatus(fmi2Terminated): whether the FMU asked to end the simulation (after fmi2Discard)."""
+        value = ctypes.c_int(0)
+        try:
+            status = self._slave._functions["fmi2GetBooleanStatus"](self._component, 3, ctypes.byref(value))
+        except Exception:
+            return False
+        return status <= 1 and bool(value.value)
 
     # -------------------------------------------------------------- state, teardown
     def get_state(self):
@@ -546,7 +591,8 @@ class StepKernel:
     "Changed" means the bits differ: -0.0 after 0.0 is set (atan2 tells them apart), a NaN repeated is not.
     """
 
-    CALLS = {1: "fmi2SetReal", 2: "fmi2DoStep", 3: "fmi2GetReal"}
+    CALLS = {1: "fmi2SetReal", 2: "fmi2DoStep", 3: "fmi2GetReal", 4: "fmi2SetInteger", 5: "fmi2SetBoolean",
+             6: "fmi2GetInteger", 7: "fmi2GetBoolean"}
 
     __slots__ = ("implementation", "inst", "n_in", "n_out", "_keep", "c", "state", "call",
                  # the compiled kernel's state

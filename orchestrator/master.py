@@ -28,7 +28,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from .fmu import FmuCallError, FmuInstance, RealPort, StepKernel, step_kernel_implementation
+from .fmu import DISCRETE_TYPES, FmuCallError, FmuInstance, RealPort, StepKernel, TypedPort, step_kernel_implementation
 from .signal_history import SignalHistory
 from .system import Component, System, describe_connection
 
@@ -65,7 +65,8 @@ class _Runner:
     """Everything the loop needs to step one component, resolved once."""
 
     __slots__ = ("name", "comp", "inst", "ratio", "in_port", "in_cols", "in_offsets", "known", "out_port",
-                 "out_cols", "publish_later", "record_port", "kernel", "call", "state")
+                 "out_cols", "publish_later", "record_port", "kernel", "call", "state", "ins", "discrete_in",
+                 "discrete_out")
 
     def __init__(self, comp: Component, inst: FmuInstance):
         self.name = comp.name
@@ -120,6 +121,20 @@ class Master:
                 if c.source == name:
                     channel(name, c.source_var.name, None)
         self.inputs: dict[str, list[tuple[int, int, Any]]] = {n: [] for n in sys_.components}
+        # Input tables are sources of their own: a channel per column, written one step ahead by a table runner,
+        # read at the start of the consumer's step (offset 0) whatever the algorithm
+        self.tables: list[tuple[str, Any, np.ndarray]] = []
+        for name, comp in sys_.components.items():
+            if comp.inputs_from is None:
+                continue
+            cols = []
+            for var in comp.inputs_from.variables:
+                key = (f"{name}.inputs_from", var.name, None)
+                channel_of[key] = len(self.channels)
+                self.channels.append(key)
+                cols.append(channel_of[key])
+                self.inputs[name].append((channel_of[key], 0, _TableFeed(key[0], var)))
+            self.tables.append((name, comp.inputs_from, np.array(cols, dtype=np.intp)))
         for c in sys_.connections:
             explicit = c.initial if c.delay_steps > 0 else None
             ch = channel(c.source, c.source_var.name, explicit)
@@ -132,7 +147,9 @@ class Master:
         for comp, var in sys_.record:
             key = (comp, var.name, None)
             slow_state = sys_.components[comp].step_ratio > 1 and not sys_.components[comp].feedthrough_inputs
-            if key in channel_of or (slow_state and var.causality == "output"):
+            # Integer and Boolean outputs are always published: they are read with their own FMI call
+            discrete = var.type in DISCRETE_TYPES and var.causality == "output"
+            if key in channel_of or (slow_state and var.causality == "output") or discrete:
                 self.record_sources.append((comp, var, channel(comp, var.name, None), -1))
             else:
                 recorded_only[comp].append(var)
@@ -157,14 +174,21 @@ class Master:
         for name in self.system.order:
             comp = self.system.components[name]
             r = _Runner(comp, self.instances[name])
-            ins = self.inputs[name]
+            ins = [i for i in self.inputs[name] if i[2].target_var.type == "Real"]
+            r.ins = ins
             r.in_port = RealPort([c.target_var.vr for _, _, c in ins])
             r.in_cols = np.array([ch for ch, _, _ in ins], dtype=np.intp)
             r.in_offsets = np.array([off for _, off, _ in ins], dtype=np.intp)
             r.known = np.zeros(len(ins), dtype=bool)  # inputs given a value during initialization
-            chans = self._per_comp[name]
-            r.out_port = RealPort([comp.model.variables[self.channels[ch][1]].vr for ch in chans])
+            variables = comp.model.variables
+            chans = [ch for ch in self._per_comp[name] if variables[self.channels[ch][1]].type == "Real"]
+            r.out_port = RealPort([variables[self.channels[ch][1]].vr for ch in chans])
             r.out_cols = np.array(chans, dtype=np.intp)
+            r.discrete_in = _discrete_ports([i for i in self.inputs[name] if i[2].target_var.type != "Real"],
+                                            lambda i: i[2].target_var)
+            r.discrete_out = _discrete_ports([ch for ch in self._per_comp[name]
+                                              if variables[self.channels[ch][1]].type != "Real"],
+                                             lambda ch: variables[self.channels[ch][1]])
             # a slow component without feedthrough: its outputs stay in its port until they are due
             r.publish_later = bool(r.ratio > 1 and not comp.feedthrough_inputs and r.out_port.n)
             rec = self._recorded_only[name]
@@ -174,7 +198,7 @@ class Master:
         self._runner_of = {r.name: r for r in self.runners}
         self._pending: dict[int, list] = {}
         # Holding values from one row to the next is needed only for components slower than the base step.
-        self._carry = any(r.ratio > 1 and r.out_port.n for r in self.runners)
+        self._carry = any(r.ratio > 1 and (r.out_port.n or r.discrete_out) for r in self.runners)
         self._plan_recording()
 
     def _initialize(self) -> None:
@@ -182,6 +206,9 @@ class Master:
         t_end = t0 + self.system.n_steps * self.system.base_step
         row0 = np.zeros(self.history.data.shape[1])
         done: set[str] = set()
+        for name, table, cols in self.tables:
+            row0[cols] = table.at(t0)
+            done.add(f"{name}.inputs_from")
         progress = self.progress
         for index, r in enumerate(self.runners):
             self.k = 0
@@ -192,24 +219,32 @@ class Master:
             if r.comp.values:
                 inst.set_values(r.comp.values)
             inst.enter_initialization_mode()
-            ins = self.inputs[r.name]
-            for j, (ch, off, c) in enumerate(ins):
+            ins = r.ins
+
+            def initial_value(ch, c):
                 if c.delay_steps > 0 and c.initial is not None:
-                    value = c.initial
-                elif c.source in done:
-                    value = row0[ch]
-                else:
-                    continue  # source not initialized yet: the input keeps its start value until the first step
-                r.in_port.values[j] = value
-                r.known[j] = True
+                    return c.initial
+                if c.source in done:
+                    return row0[ch]
+                return None  # source not initialized yet: the input keeps its start value until the first step
+
+            for j, (ch, off, c) in enumerate(ins):
+                value = initial_value(ch, c)
+                if value is not None:
+                    r.in_port.values[j] = value
+                    r.known[j] = True
             if r.known.all():
                 if len(ins):
                     inst.write(r.in_port)
             elif r.known.any():
                 inst.write_subset(r.in_port, np.flatnonzero(r.known))
+            for port in r.discrete_in:
+                port.initialize(inst, [initial_value(ch, c) for ch, _, c in port.items])
             inst.exit_initialization_mode()
             if r.out_port.n:
                 row0[r.out_cols] = inst.read(r.out_port)
+            for port in r.discrete_out:
+                row0[port.cols] = inst.read_typed(port.port)
             done.add(r.name)
         self.history.fill_before_start(row0, self.explicit_initial)
         for index, r in enumerate(self.runners):
@@ -217,8 +252,17 @@ class Master:
                                   r.in_cols, None if r.publish_later else r.out_cols, r.in_port.values,
                                   r.known, self.step_kernel, progress, index)
             r.call, r.state = r.kernel.call, r.kernel.state
+            if r.discrete_in or r.discrete_out:  # Integer/Boolean around the Real kernel, same call signature
+                slow_state = r.ratio > 1 and not r.comp.feedthrough_inputs
+                r.state = _DiscreteStep(r, self.history.data, self.history.mask, self._pending if slow_state else None,
+                                        progress, index)
+                r.call = _discrete_step
         if progress is not None:
             progress[2] = 1
+        # the tables go first in every macro step: they write the next row, as a source without feedthrough does
+        self._step_order = [_TableRunner(name, table, cols, self.history.data, self.history.mask,
+                                         self.system.start_time, self.system.base_step)
+                            for name, table, cols in self.tables] + self.runners
 
     # ------------------------------------------------------------------ run
     def run(self) -> Outcome:
@@ -229,7 +273,14 @@ class Master:
             self.advance_to(self.system.n_steps)
             out.status = "completed"
         except FmuCallError as exc:
-            out.status, out.reason, out.component = "failed", str(exc), exc.instance
+            inst = self.instances.get(exc.instance)
+            if exc.function == "fmi2DoStep" and exc.status == 2 and inst is not None and inst.terminated():
+                # fmi2Discard with fmi2Terminated: the FMU asks to end the simulation, a normal end (FMI 2.0 4.2.3)
+                out.status, out.component = "terminated", exc.instance
+                out.reason = f"{exc.instance} asked to end the simulation (fmi2Terminated) in the step from " \
+                             f"t = {self.time(self.k):.6g} s"
+            else:
+                out.status, out.reason, out.component = "failed", str(exc), exc.instance
             out.fmu_log = list(exc.log)
             out.time = self.time(self.k)
         except StopRun as exc:
@@ -315,7 +366,7 @@ class Master:
         are copied out of the history in one block at the end."""
         data = self.history.data
         mask = self.history.mask
-        runners = self.runners
+        runners = self._step_order
         t0 = self.system.start_time
         h = self.system.base_step
         pending = self._pending
@@ -420,3 +471,109 @@ class Master:
     def channel_label(self, ch: int) -> str:
         comp, var, _ = self.channels[ch]
         return f"{comp}.{var}"
+
+
+class _DiscretePort:
+    """The Integer (or Boolean) inputs or outputs of one component that share a type, with their history columns."""
+
+    def __init__(self, items: list, variables: list):
+        self.items = items
+        self.kind = "Boolean" if variables[0].type == "Boolean" else "Integer"
+        self.port = TypedPort([v.vr for v in variables], self.kind)
+        if items and isinstance(items[0], tuple):  # inputs: (channel, row offset, connection)
+            self.cols = np.array([ch for ch, _, _ in items], dtype=np.intp)
+            self.offsets = np.array([off for _, off, _ in items], dtype=np.intp)
+        else:
+            self.cols = np.array(items, dtype=np.intp)
+            self.offsets = None
+        self.last: np.ndarray | None = None  # the values last set (None: never)
+
+    def initialize(self, inst: FmuInstance, values: list) -> None:
+        known = np.array([v is not None for v in values], dtype=bool)
+        if known.any():
+            self.port.values[known] = [_as_int(v, self.kind) for v in values if v is not None]
+            status = inst.write_typed_status(self.port, None if known.all() else np.flatnonzero(known))
+            if status > 1:
+                inst.fail(((4 if self.kind == "Integer" else 5) << 4) | status)
+        # never-set inputs hold a value no FMU can have been given, so the first step sets them
+        self.last = np.where(known, self.port.values, np.iinfo(np.int64).min).astype(np.int64)
+
+
+def _as_int(value, kind: str) -> int:
+    return int(value != 0) if kind == "Boolean" else int(value)
+
+
+def _discrete_ports(items: list, var_of) -> list[_DiscretePort]:
+    by_kind: dict[str, list] = {}
+    for item in items:
+        by_kind.setdefault("Boolean" if var_of(item).type == "Boolean" else "Integer", []).append(item)
+    return [_DiscretePort(group, [var_of(i) for i in group]) for group in by_kind.values()]
+
+
+class _DiscreteStep:
+    """A component step with Integer/Boolean ports: they are set and got with their own FMI calls, around the
+    Real step kernel (which knows only fmi2Real). The history holds their values as doubles, exactly."""
+
+    __slots__ = ("inst", "call", "state", "ins", "outs", "ring", "mask", "pending", "ratio", "progress", "ident")
+
+    def __init__(self, r, ring: np.ndarray, mask: int, pending: dict | None, progress, ident: int):
+        self.inst, self.call, self.state = r.inst, r.call, r.state
+        self.ins, self.outs, self.ring, self.mask = r.discrete_in, r.discrete_out, ring, mask
+        self.pending, self.ratio, self.progress, self.ident = pending, r.ratio, progress, ident
+
+
+def _discrete_step(s: _DiscreteStep, k: int, t: float) -> int:
+    if s.progress is not None:
+        s.progress[0], s.progress[1] = k, s.ident
+    for port in s.ins:
+        values = s.ring[(k + port.offsets) & s.mask, port.cols]
+        if port.kind == "Boolean":
+            values = values != 0.0
+        values = values.astype(np.int64)
+        changed = values != port.last
+        if changed.any():
+            port.port.values[:] = values
+            status = s.inst.write_typed_status(port.port, None if changed.all() else np.flatnonzero(changed))
+            if status > 1:
+                return ((4 if port.kind == "Integer" else 5) << 4) | status
+            port.last[:] = values
+    code = s.call(s.state, k, t)
+    if code:
+        return code
+    for port in s.outs:
+        status = s.inst._typed["get", port.kind](s.inst._component, port.port.vr_array, port.port.n, port.port.buffer)
+        if status > 1:
+            return ((6 if port.kind == "Integer" else 7) << 4) | status
+        if s.pending is not None:  # a slow state component: published when its step ends
+            s.pending.setdefault(k + s.ratio, []).append((port.cols, port.port.values.astype(np.float64)))
+        else:
+            s.ring[(k + 1) & s.mask, port.cols] = port.port.values
+    return 0
+
+
+@dataclass
+class _TableFeed:
+    """What the master needs of a connection, for an input fed from an input table."""
+
+    source: str
+    target_var: Any
+    delay_steps: int = 0
+    initial: float | None = None
+    feedthrough: bool = False
+
+
+class _TableRunner:
+    """Steps an input table: writes its values at t_(k+1) into the next row of the history."""
+
+    __slots__ = ("name", "ratio", "publish_later", "inst", "call", "state", "table", "cols", "ring", "mask", "t0",
+                 "h")
+
+    def __init__(self, name, table, cols, ring, mask, t0, h):
+        self.name, self.table, self.cols, self.ring, self.mask, self.t0, self.h = name, table, cols, ring, mask, t0, h
+        self.ratio, self.publish_later, self.inst = 1, False, None
+        self.call, self.state = _table_step, self
+
+
+def _table_step(s: _TableRunner, k: int, t: float) -> int:
+    s.ring[(k + 1) & s.mask, s.cols] = s.table.at(s.t0 + (k + 1) * s.h)
+    return 0

@@ -33,6 +33,9 @@ class ComponentSpec(_Strict):
     direct_feedthrough: bool | None = Field(
         None, description="override the FMU's declared output dependencies: false = no output depends "
                           "directly on an input, true = every output depends on every input")
+    inputs_from: str | None = Field(
+        None, description="CSV table of input values in the FMI cross-check layout (_in.csv: a time column and "
+                          "one column per input, named as the variable), relative to the scenario file")
     description: str | None = None
 
 
@@ -40,7 +43,7 @@ class ConnectionSpec(_Strict):
     source: str = Field(alias="from")
     to: str
     delay: float = Field(0.0, ge=0, description="communication delay [s]")
-    initial: float | list[float] | None = Field(
+    initial: bool | float | list[bool | float] | None = Field(
         None, description="value the input receives before the first delayed sample arrives "
                           "(default: the source's output after initialization)")
     description: str | None = None

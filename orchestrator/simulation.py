@@ -91,6 +91,7 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
                      "thesis": system.scenario.spec.thesis},
         "outcome": {"status": outcome.status, "reason": outcome.reason, "component": outcome.component,
                     "time_s": outcome.time, "signal": outcome.signal, "fmu_log": outcome.fmu_log[-50:],
+                    **({"terminated_by": outcome.component} if outcome.status == "terminated" else {}),
                     **({"traceback": outcome.traceback} if outcome.traceback else {})},
         "algorithm": system.algorithm,
         "step_kernel": master.step_kernel if master is not None else step_kernel_implementation(),

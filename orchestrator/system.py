@@ -17,6 +17,7 @@ from typing import Any
 from .build import builtin_components, build_fmu
 from .errors import UserError, did_you_mean
 from .fmu import FmuModel, Variable, coerce_value, load_model
+from .input_table import InputTable, read_input_table
 from .scenario import LoadedScenario
 
 _INDEX = re.compile(r"^(?P<base>[^\[\]]+)\[(?P<index>[\d,]+)\]$")
@@ -32,6 +33,7 @@ class Component:
     values: dict[str, Any]  # parameters and start values set before initialization, by variable name
     feedthrough_inputs: set[str]
     seed: int | None = None
+    inputs_from: InputTable | None = None  # input values from a CSV table (orchestrator/input_table.py)
 
 
 @dataclass
@@ -107,10 +109,21 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
             ft = {v.name for v in model.by_causality("input")}
         else:
             ft = set()
-        components[name] = Component(name, model, ratio * base, ratio, values, ft, seed)
+        table = None
+        if cspec.inputs_from is not None:
+            table_path = Path(cspec.inputs_from).expanduser()
+            if not table_path.is_absolute():
+                table_path = loaded.path.parent / table_path
+            try:
+                table = read_input_table(table_path, {v.name: v for v in model.by_causality("input")})
+            except ValueError as exc:
+                raise err(("components", name, "inputs_from"), str(exc)) from None
+        components[name] = Component(name, model, ratio * base, ratio, values, ft, seed, table)
 
     connections: list[Connection] = []
-    driven: dict[tuple[str, str], str] = {}
+    driven: dict[tuple[str, str], str] = {(n, v.name): f"its inputs_from table {c.inputs_from.path.name}"
+                                          for n, c in components.items() if c.inputs_from is not None
+                                          for v in c.inputs_from.variables}
     for i, c in enumerate(spec.connections):
         key = ("connections", i)
         src_comp, src_vars = _endpoint(loaded, key + ("from",), c.source, components, "output")
@@ -135,12 +148,18 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         if isinstance(initial, list) and len(initial) != len(dst_vars):
             raise err(key + ("initial",), f"{len(initial)} initial values for {len(dst_vars)} element(s)")
         for j, (sv, tv) in enumerate(zip(src_vars, dst_vars)):
-            if tv.type != "Real" or sv.type != "Real":
-                raise err(key, f"only Real variables can be connected ({sv.name}: {sv.type}, {tv.name}: {tv.type})")
+            if _family(sv.type) != _family(tv.type) or sv.type not in CONNECTABLE:
+                raise err(key, f"{src_comp}.{sv.name} is {sv.type} and {dst_comp}.{tv.name} is {tv.type}: only "
+                               f"variables of the same type (Real, Integer or Boolean) can be connected")
             if (dst_comp, tv.name) in driven:
                 raise err(key + ("to",), f"input {dst_comp}.{tv.name} is already driven by {driven[(dst_comp, tv.name)]}")
             driven[(dst_comp, tv.name)] = f"{src_comp}.{sv.name}"
             init = initial[j] if isinstance(initial, list) else initial
+            if init is not None and tv.type != "Real":
+                try:
+                    init = coerce_value(tv, init)
+                except ValueError as exc:
+                    raise err(key + ("initial",), str(exc)) from None
             delay = c.delay if _multiple(c.delay, target.step) is not None else on_grid * target.step
             connections.append(Connection(src_comp, sv, dst_comp, tv, delay, steps, c.delay,
                                           None if init is None else float(init), tv.name in target.feedthrough_inputs, i))
@@ -155,18 +174,27 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
     record: list[tuple[str, Variable]] = []
     if spec.record.variables == "all":
         for name, comp in components.items():
-            record.extend((name, v) for v in comp.model.by_causality("output") if v.type == "Real")
+            record.extend((name, v) for v in comp.model.by_causality("output") if v.type in CONNECTABLE)
     else:
         for k, item in enumerate(spec.record.variables):
             comp, vars_ = _endpoint(loaded, ("record", "variables", k), item, components, None)
             for v in vars_:
-                if v.type != "Real":
-                    raise err(("record", "variables", k), f"{comp}.{v.name} is {v.type}; only Real variables are "
-                                                          "recorded")
+                if v.type not in CONNECTABLE or (v.type != "Real" and v.causality != "output"):
+                    article = "an" if v.type[0] in "AEIOU" else "a"
+                    raise err(("record", "variables", k), f"{comp}.{v.name} is {article} {v.type} {v.causality}; "
+                                                          "Real variables and Integer/Boolean outputs are recorded")
                 if (comp, v) not in record:
                     record.append((comp, v))
     return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
                   record_every, record, order, notes)
+
+
+#: the types a connection carries (an Enumeration as the Integer it is)
+CONNECTABLE = ("Real", "Integer", "Enumeration", "Boolean")
+
+
+def _family(kind: str) -> str:
+    return "Integer" if kind == "Enumeration" else kind
 
 
 #: Limits that keep a typo (stop_time: 1e12, delay: 1e9) from turning into an allocation failure or a run that

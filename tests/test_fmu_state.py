@@ -12,6 +12,9 @@ from tests.helpers import fmu_in_initialization, real_port
 
 from fmus import COMPONENTS
 
+#: the pythonfmu FMUs, whose state our shell serialises (the native DelayLine has its own format and tests)
+SHELL_FMUS = sorted(name for name, source in COMPONENTS.items() if source.suffix == ".py")
+
 H = 0.01
 PARAMETERS = {  # make the hidden state non-trivial: random generators in use, integrators and histories filled
     "Camera": {"pixel_noise": 0.3},
@@ -30,7 +33,7 @@ PARAMETERS = {  # make the hidden state non-trivial: random generators in use, i
 def built(fmu_cache):
     from orchestrator.build import builtin_fmu_path
 
-    return {name: builtin_fmu_path(name) for name in COMPONENTS}
+    return {name: builtin_fmu_path(name) for name in SHELL_FMUS}
 
 
 def _started(path, name, values, instance="a"):
@@ -66,7 +69,7 @@ def _inputs(model, n, seed):
     return rows
 
 
-@pytest.mark.parametrize("name", sorted(COMPONENTS))
+@pytest.mark.parametrize("name", SHELL_FMUS)
 def test_serialized_state_continues_bit_for_bit_in_a_fresh_instance(built, name):
     values = PARAMETERS.get(name, {})
     model, inst = _started(built[name], name, values)

@@ -82,8 +82,8 @@ def test_failure_code_names_the_call(probe_fmu, implementation):
     inst, kernel, ring, _ = _probe_kernel(probe_fmu, implementation, {"fail_at": 0.25})
     codes = [kernel.call(kernel.state, k, 0.1 * k) for k in range(3)]
     assert codes[:2] == [0, 0]
-    assert codes[2] == (2 << 4) | 2  # fmi2DoStep returned discard (what pythonfmu returns when do_step raises)
-    with pytest.raises(FmuCallError, match="fmi2DoStep returned discard in probe_") as err:
+    assert codes[2] == (2 << 4) | 3  # fmi2DoStep returned error (a step that raised; discard would mean "stop")
+    with pytest.raises(FmuCallError, match="fmi2DoStep returned error in probe_") as err:
         inst.fail(codes[2])
     assert "probe failure requested at t=0.25" in str(err.value)
     inst.close()
