@@ -5,7 +5,8 @@ D* = arccos(-1/k) / sqrt(k^2 - 1)), at base step 1 ms, 30 s per run, for k = 1.5
 Jacobi: 8 variations, each searched from a [0, 1 s] bracket to a 1 ms tolerance (k = 1.5 has its margin above
 the range, so its search also runs the top of the range).
 
-* throughput: the same campaign on the local process pool with 1 and with 2 workers, runs per second of
+* throughput: the same campaign on the local process pool with 1 and with 2 workers (each worker running its
+  simulations in a persistent child process, killed past run_timeout), runs per second of
   campaign wall time (preparation and worker start-up included) and between the first and the last result
   (steady state); the two stores must give byte-identical reports. For reference, the bare pool on 12
   independent full-length runs (what the hardware allows two processes, with nothing to wait for);
@@ -94,7 +95,8 @@ def pool_throughput(campaign: Path, workers: int, n: int = 12) -> float:
     prepared = prepare(load_campaign(campaign))
     v = prepared.variations[1]
     jobs = [{"campaign": prepared.hash, "variation": v.index, "units": u, "delay_s": u * v.resolution,
-             "base": v.base, "criterion": prepared.criterion.as_dict(), "fmus": prepared.fmus}
+             "base": v.base, "criterion": prepared.criterion.as_dict(), "fmus": prepared.fmus,
+             "timeout_s": v.run_timeout}
             for u in range(100, 100 + 20 * n, 20)]
     ex = LocalExecutor(workers)
     try:

@@ -125,6 +125,9 @@ def test_hanging_fmus_time_out_and_the_rerun_is_instant(loop_scenario, tmp_path)
         assert "no result within run_timeout = 3 s" in row["error_text"]
         verdict, status, reason = runs[(int(row["variation"]), 100)]  # the first bisection point, 1.0 s
         assert (verdict, status) == ("timeout", "timeout") and "killed" in reason
+        # where it hung: the last stability check (every 0.5 s) before the step that reaches 3 s
+        reached = float(re.search(r"\(simulated time reached: t = ([\d.]+) s\)", reason).group(1))
+        assert 2.5 <= reached < 3.0, reason
     md = (out / "report" / "margins.md").read_text()
     assert "3 run(s) had no result within run_timeout and were killed" in md
     assert md.count("no result within run_timeout = 3 s") == 3
@@ -185,7 +188,7 @@ def test_run_timeout_is_validated_and_defaults_from_the_scenario(loop_scenario, 
     path = write_campaign(tmp_path, loop_scenario, {"healthy": HEALTHY}, run_timeout=None, name="default.yaml")
     v = prepare(load_campaign(path)).variations[0]
     # 20 s at the 10 ms base step, three components stepped every base step: 6000 FMU steps
-    assert v.run_timeout == default_run_timeout(6000) == 60.0 + 0.002 * 6000
+    assert v.run_timeout == default_run_timeout(6000) == 60.0 + 0.005 * 6000
 
 
 def test_crashing_fmus_are_that_runs_error_and_the_worker_survives(loop_scenario, tmp_path):

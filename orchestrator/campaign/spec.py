@@ -478,11 +478,12 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
 
 
 #: default run_timeout = RUN_TIMEOUT_FLOOR_S + RUN_TIMEOUT_PER_FMU_STEP_S x the FMU steps of the run (every
-#: component's stop_time / step, summed). A pythonfmu step of this project's FMUs costs 10-100 us and a run's set-up
-#: (FMU extraction, instantiation) under a second, so this is 20x or more what a run needs even on a busy machine,
-#: and a hanging run still frees its worker within minutes.
+#: component's run length / step, summed). A step of this project's FMUs costs 5-125 us (the scalar system to the
+#: full quadrotor loop of Chapter 5, measured on a busy 2-core machine) and a run's set-up (FMU extraction,
+#: instantiation) under a second, so this is 40x or more what a run needs, and a hanging run still frees its
+#: worker within minutes.
 RUN_TIMEOUT_FLOOR_S = 60.0
-RUN_TIMEOUT_PER_FMU_STEP_S = 0.002
+RUN_TIMEOUT_PER_FMU_STEP_S = 0.005
 
 
 def default_run_timeout(fmu_steps: int) -> float:

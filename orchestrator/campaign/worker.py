@@ -138,9 +138,14 @@ class SimulationProcess:
                     self.stop()
                     self._start()
                 wall0 = time.perf_counter()
+                deadline = None if timeout is None else time.monotonic() + timeout
+                reached = None  # the last simulated time the child reported
                 self.conn.send(job)
-                if self.conn.poll(timeout):
-                    return self.conn.recv()
+                while self.conn.poll(None if deadline is None else max(0.0, deadline - time.monotonic())):
+                    message = self.conn.recv()
+                    if not isinstance(message, tuple):
+                        return message  # the result
+                    reached = message[1]  # ("reached", t)
             except (EOFError, BrokenPipeError, ConnectionResetError):  # the child died during the run
                 code = self.proc.wait() if self.proc is not None else None
                 self.stop()
@@ -160,9 +165,11 @@ class SimulationProcess:
             # no result within the limit: the FMU hangs (or the run is far slower than run_timeout allows)
             self.stop()
             result = _base_result(job)
+            where = "" if reached is None else f" (simulated time reached: t = {reached:.6g} s)"
             result.update(verdict="timeout", status="timeout", wall_time_s=time.perf_counter() - wall0,
-                          reason=f"no result within run_timeout = {timeout:g} s of wall time; the simulation "
-                                 f"process was killed", metrics={"run_timeout_s": timeout})
+                          reason=f"no result within run_timeout = {timeout:g} s of wall time{where}; the "
+                                 f"simulation process was killed", metrics={"run_timeout_s": timeout},
+                          time_reached_s=reached)
             return result
 
 
@@ -183,7 +190,28 @@ def child_main(fd: int, parent: int) -> None:
             job = conn.recv()
         except EOFError:
             return
-        conn.send(_execute(job))
+        conn.send(_execute(job, conn))
+
+
+class _TimeReporter:
+    """Observer in the simulation process: sends the simulated time whenever the master notifies its observers
+    (at every stability check), so that a run killed past run_timeout says where it hung. Sent at every
+    notification, not throttled by wall time, so that what a killed run reports does not depend on the machine."""
+
+    def __init__(self, conn: Connection):
+        self.conn = conn
+
+    def start(self, master) -> None:
+        pass
+
+    def next_step(self, k: int) -> int | None:
+        return None  # the stability monitor's checks are often enough
+
+    def observe(self, master, k: int) -> None:
+        self.conn.send(("reached", master.time(k)))
+
+    def finish(self, master, outcome) -> None:
+        pass
 
 
 def _die_with(parent: int) -> None:
@@ -209,7 +237,7 @@ def _die_with(parent: int) -> None:
     threading.Thread(target=watch, daemon=True, name="qcs-worker-watch").start()
 
 
-def _execute(job: dict[str, Any]) -> dict[str, Any]:
+def _execute(job: dict[str, Any], conn: Connection | None = None) -> dict[str, Any]:
     from ..simulation import simulate
     from ..system import resolve
     from .stability import Criterion, StabilityMonitor, classify
@@ -230,7 +258,7 @@ def _execute(job: dict[str, Any]) -> dict[str, Any]:
         labels = [f"{c}.{v.name}" for c, v in system.record]
         cols, dev_cols = criterion.columns(labels)
         monitor = StabilityMonitor(criterion, cols, system.base_step, system.start_time)
-        master, recorder, outcome = simulate(system, False, [monitor])
+        master, recorder, outcome = simulate(system, False, [monitor] + ([_TimeReporter(conn)] if conn else []))
         stop = system.start_time + system.n_steps * system.base_step
         why = outcome.reason or ""
         if outcome.status == "terminated" and outcome.fmu_log:  # what the FMU logged is why it ended the run
