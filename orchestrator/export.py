@@ -82,6 +82,12 @@ def plan(system) -> ExportSystem:
     from .build import builtin_fmu_path
 
     spec = system.scenario.spec
+    for name, comp in system.components.items():
+        table = getattr(comp, "inputs_from", None)
+        if table is not None:
+            raise system.scenario.error(("components", name, "inputs_from"), "inputs read from a CSV table cannot be "
+                                        "exported: SSP and OSP have no input tables (connect a source FMU instead, "
+                                        "or leave the key out to export the system without them)")
     used: dict[str, set[str]] = {n: set() for n in system.components}
     for c in system.connections:
         used[c.source].add(c.source_var.name)
@@ -381,14 +387,26 @@ def _check_out(out: Path, fmt: str, force: bool) -> None:
         return
     if not force:
         raise UserError(f"{out} already exists; use --force to replace it")
-    if fmt == "ssp" and not out.is_file():
-        raise UserError(f"{out} exists and is not a file; --force replaces only an earlier .ssp export")
+    if fmt == "ssp" and not _is_our_ssp(out):
+        raise UserError(f"{out} exists and is not an SSP archive written by this tool; --force replaces only an "
+                        f"earlier export")
     if fmt == "osp":
         entries = sorted(p.name for p in out.iterdir()) if out.is_dir() else None
         if entries is None or "OspSystemStructure.xml" not in entries or any(
                 not (e == "OspSystemStructure.xml" or e.endswith(".fmu")) for e in entries):
             raise UserError(f"{out} exists and does not look like an earlier OSP export (only "
                             f"OspSystemStructure.xml and .fmu files); --force replaces only such a folder")
+
+
+def _is_our_ssp(path: Path) -> bool:
+    from lxml import etree
+
+    try:
+        with zipfile.ZipFile(path) as z:
+            root = etree.fromstring(z.read("SystemStructure.ssd"))
+    except (OSError, KeyError, zipfile.BadZipFile, etree.XMLSyntaxError):
+        return False
+    return (root.get("generationTool") or "").startswith("quadrotor-cosim")
 
 
 def _version() -> str:

@@ -204,6 +204,11 @@ def test_export_does_not_replace_without_force(tmp_path, capsys):
     assert cli(["export", str(SCALAR), str(out), "--format", "ssp", "--set", "stop_time=2"]) == 2
     assert "already exists; use --force" in capsys.readouterr().err and out.read_bytes() == before
     assert cli(["export", str(SCALAR), str(out), "--format", "ssp", "--set", "stop_time=2", "--force"]) == 0
+    other = tmp_path / "other.ssp"
+    other.write_text("someone's file")
+    assert cli(["export", str(SCALAR), str(other), "--format", "ssp", "--force"]) == 2
+    assert "not an SSP archive written by this tool" in capsys.readouterr().err
+    assert other.read_text() == "someone's file"
     mine = tmp_path / "mine"
     mine.mkdir()
     (mine / "notes.txt").write_text("keep me")
