@@ -141,7 +141,9 @@ def test_hanging_fmus_time_out_and_the_rerun_is_instant(loop_scenario, tmp_path)
     rerun = time.monotonic() - t0
     assert res.returncode == 1, res.stdout + res.stderr
     assert "0 run(s) this time" in res.stdout
-    assert rerun < 2 * RUN_TIMEOUT  # running the three hangs again would take that at least
+    # the first run waited at least two rounds of run_timeout for the three hangs on two workers; the rerun waits
+    # for none (the same start-up and report otherwise)
+    assert rerun < wall - RUN_TIMEOUT, (rerun, wall)
     assert report_files(out) == before
 
 
