@@ -233,16 +233,30 @@ def _fmus(args) -> int:
             raise UserError(f"no built-in FMU {args.name!r}{did_you_mean(args.name, names)}; built-in FMUs: "
                             f"{', '.join(names)}")
         names = [args.name]
+    from .build import NoCompilerError
+
     listing = {}
     for name in names:
-        model = load_model(builtin_fmu_path(name))
+        try:
+            model = load_model(builtin_fmu_path(name))
+        except NoCompilerError as exc:
+            if args.name:
+                raise
+            listing[name] = {"path": None, "not_built": str(exc), "variables": []}
+            continue
         listing[name] = {"path": str(model.path), "guid": model.guid, "variables": [
             {"name": v.name, "causality": v.causality, "type": v.type, "variability": v.variability,
-             "start": v.start, "description": v.description} for v in model.variables.values()]}
+             "start": v.start, "unit": v.unit, "min": v.min, "max": v.max,
+             **({"exclusive_min": True} if v.exclusive_min else {}),
+             **({"allowed": list(v.allowed)} if v.allowed else {}), "description": v.description}
+            for v in model.variables.values()]}
     if args.json:
         print(json.dumps(listing, indent=2))
         return 0
     for name, info in listing.items():
+        if info["path"] is None:
+            print(f"{name}  (not built: {info['not_built']})")
+            continue
         print(f"{name}  ({info['path']})")
         for causality in ("parameter", "input", "output"):
             vs = [v for v in info["variables"] if v["causality"] == causality]
@@ -271,11 +285,26 @@ def _compress(variables: list[dict]) -> list[str]:
         first = vs[0]
         if len(vs) == 1 and first["name"] == base:
             start = f" = {first['start']}" if first["start"] is not None else ""
-            out.append(f"{base:<14} {first['type']:<8}{start:<10} {first['description']}")
+            out.append(f"{base:<14} {first['type']:<8}{start:<10} {first['description']}{_declared(first)}")
         else:
             out.append(f"{base}[{vs[0]['name'][len(base) + 1:-1]}..{vs[-1]['name'][len(base) + 1:-1]}]".ljust(15)
-                       + f"{first['type']:<8}{'':<10} {first['description']}")
+                       + f"{first['type']:<8}{'':<10} {first['description']}{_declared(first)}")
     return out
+
+
+def _declared(v: dict) -> str:
+    """' [m, >= 0]': the unit and bounds a variable declares, for the listing."""
+    parts = [v["unit"]] if v.get("unit") else []
+    lo, hi = v.get("min"), v.get("max")
+    if lo is not None and hi is not None:
+        parts.append(f"{lo:g}{' <' if v.get('exclusive_min') else ' <='} x <= {hi:g}")
+    elif lo is not None:
+        parts.append(f"{'>' if v.get('exclusive_min') else '>='} {lo:g}")
+    elif hi is not None:
+        parts.append(f"<= {hi:g}")
+    if v.get("allowed"):
+        parts.append(" | ".join(v["allowed"]))
+    return f"  [{', '.join(parts)}]" if parts else ""
 
 
 if __name__ == "__main__":

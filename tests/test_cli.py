@@ -22,6 +22,17 @@ def test_fmus_json(capsys):
     assert names["y"]["causality"] == "output" and names["shape"]["start"] == "step"
 
 
+def test_fmus_shows_units_bounds_and_allowed_values(capsys):
+    assert main(["fmus", "QuadrotorPlant"]) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.strip().startswith("arm_length"))
+    assert line.endswith("[m, > 0]")  # exclusive minimum 0, from the vendor annotation
+    assert "[thrust_torque | rotor_speeds]" in out
+    assert main(["fmus", "GainSum", "--json"]) == 0
+    ny = next(v for v in json.loads(capsys.readouterr().out)["GainSum"]["variables"] if v["name"] == "ny")
+    assert (ny["min"], ny["max"], ny["type"]) == (1.0, 8.0, "Integer")
+
+
 def test_fmus_unknown_name(capsys):
     assert main(["fmus", "GainSun"]) == 2
     assert "did you mean 'GainSum'" in capsys.readouterr().err
