@@ -379,3 +379,17 @@ record: {variables: ["plant.y[1]"]}
     assert len(fmpy_rows) == len(ours) - 1 == 200
     assert np.array_equal(fmpy_rows["plant.y[1]"], ours[1:])
     assert ours[60] > 0.05 and ours[49] == 0.0  # the step arrived, and nothing moved before it
+
+
+def test_inputs_from_a_table_are_refused(tmp_path, capsys, write_scenario):
+    (tmp_path / "src_in.csv").write_text("time,u[1]\n0.0,1.0\n1.0,2.0\n")
+    scenario = write_scenario("""
+stop_time: 1.0
+base_step: 0.01
+components:
+  gain: {fmu: GainSum, inputs_from: src_in.csv}
+""")
+    assert cli(["export", str(scenario), str(tmp_path / "x.ssp"), "--format", "ssp"]) == 2
+    err = capsys.readouterr().err
+    assert "components.gain.inputs_from: inputs read from a CSV table cannot be exported" in err
+    assert not (tmp_path / "x.ssp").exists()
