@@ -495,3 +495,35 @@ def test_a_real_full_disk(healthy_reference, tmp_path):
     res = campaign_cli("campaign", "run", campaign, "--out", kept, "--workers", 1, "--no-progress")
     assert res.returncode == 0, res.stdout + res.stderr
     assert report_files(kept) == report_files(reference)
+
+
+def test_a_full_disk_while_writing_the_report(healthy_reference, tmp_path, monkeypatch, capsys):
+    """ENOSPC on the third report file: one paragraph, exit 2, the files written before are whole and nothing
+    half-written is left; with space again the same command writes the same report."""
+    import errno
+
+    from orchestrator.campaign.cli import main
+
+    _, reference = healthy_reference
+    folder = tmp_path / "copy"
+    shutil.copytree(reference, folder)
+    before = report_files(folder)
+    write_bytes = Path.write_bytes
+    written = []
+
+    def full_after_two(self, data):
+        if self.name.endswith(".tmp") and len(written) >= 2:
+            write_bytes(self, data[: len(data) // 2])  # what fitted
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(self))
+        written.append(self.name)
+        return write_bytes(self, data)
+
+    monkeypatch.setattr(Path, "write_bytes", full_after_two)
+    assert main(["report", str(folder)]) == 2
+    err = one_paragraph_error(capsys.readouterr().err, "orchestrator report: error: ")
+    assert "cannot write the report in" in err and "no space left on device" in err
+    assert "write the report later with: orchestrator report" in err
+    assert report_files(folder) == before  # the old files whole, no .tmp left
+    monkeypatch.undo()
+    assert main(["report", str(folder)]) == 0
+    assert report_files(folder) == before

@@ -82,7 +82,7 @@ def run(args) -> int:
 
 
 def _report(args) -> int:
-    from .report import summarize, write_report
+    from .report import report_write_error, summarize, write_report
     from .store import Store
 
     folder = args.campaign_dir
@@ -95,7 +95,7 @@ def _report(args) -> int:
         try:
             files = write_report(folder, store=store)
         except OSError as exc:
-            raise UserError(f"cannot write the report in {folder / 'report'}: {exc}") from None
+            raise report_write_error(folder, exc) from None
         _, rows, _ = summarize(store)
     finally:
         store.close()

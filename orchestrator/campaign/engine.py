@@ -96,7 +96,7 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
                  connect_timeout: float = 10.0, echo: Callable[[str], None] | None = None,
                  tls: dict[str, str | None] | None = None) -> CampaignOutcome:
     from .executor import make_executor
-    from .report import describe_margin, summarize, write_report
+    from .report import describe_margin, report_write_error, summarize, write_report
 
     say = echo or (lambda text: print(text, flush=True))
     wall0 = time.perf_counter()
@@ -203,9 +203,7 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
         try:
             outcome.report_files = write_report(out, store=store)
         except OSError as exc:
-            raise UserError(f"cannot write the report in {out / 'report'}: "
-                            f"{'no space left on device' if disk_full(exc) else 'error'} ({exc}). Every run is "
-                            f"stored; write the report later with: orchestrator report {out}") from None
+            raise report_write_error(out, exc) from None
         outcome.rows = summarize(store)[1]
     finally:
         if executor is not None:

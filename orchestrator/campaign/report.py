@@ -114,6 +114,16 @@ def summarize(store: Store) -> tuple[dict, list[dict], list[dict]]:
     return meta, rows, runs
 
 
+def report_write_error(folder: Path, exc: OSError):
+    """The one-paragraph error for a report that could not be written (the store is not affected)."""
+    from ..errors import UserError
+    from .store import disk_full
+
+    what = "no space left on device" if disk_full(exc) else "error"
+    return UserError(f"cannot write the report in {Path(folder) / REPORT_DIR}: {what} ({exc}). Every run is stored; "
+                     f"write the report later with: orchestrator report {folder}")
+
+
 def write_report(folder: Path, store: Store | None = None) -> list[Path]:
     folder = Path(folder)
     own = store is None
@@ -136,8 +146,12 @@ def write_report(folder: Path, store: Store | None = None) -> list[Path]:
     written = []
     for name, data in sorted(files.items()):
         tmp = out / (name + ".tmp")
-        tmp.write_bytes(data)
-        tmp.replace(out / name)
+        try:
+            tmp.write_bytes(data)
+            tmp.replace(out / name)
+        except OSError:
+            tmp.unlink(missing_ok=True)  # a full disk: the previous file stays whole, no half-written copy
+            raise
         written.append(out / name)
     for stale in out.iterdir():
         if stale.suffix in (".png", ".csv", ".md") and stale.name not in files:

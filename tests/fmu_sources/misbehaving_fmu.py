@@ -12,8 +12,6 @@ import os
 import re
 import time
 
-from pythonfmu import Fmi2Causality, Fmi2Variability, Real
-
 from fmus.shell import FmuShell
 
 
@@ -24,23 +22,17 @@ class QcsTestMisbehaving(FmuShell):
         super().__init__(**kwargs)
         self.add_parameter("at", -1.0, "misbehave in the step that reaches this time (negative: never)")
         self.add_parameter("how", "sleep", "sleep | spin | regex | exit | segfault | abort | raise")
-        self.u = 0.0
-        self._inputs.append("u[1]")
-        self.register_variable(Real("u[1]", causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
-                                    description="input", getter=lambda: self.u, setter=self._set_u))
+        self.u = self.add_vector_input("u", 1, "input")
         self.y = self.add_vector_output("y", 1, "echo of u (direct feedthrough)", depends_on=["u"])
 
-    def _set_u(self, value):
-        self.u = value
-
     def initialize(self):
-        self.y[0] = self.u
+        self.y[0] = self.u[0]
 
     def step(self, current_time, step_size):
         t = current_time + step_size
         if self.at >= 0 and t >= self.at - 1e-12:
             self._misbehave()
-        self.y[0] = self.u
+        self.y[0] = self.u[0]
 
     def _misbehave(self):
         if self.how == "sleep":
