@@ -363,6 +363,8 @@ def test_campaign_on_a_tls_cluster(loop_scenario, tmp_path):
     from distributed import LocalCluster
     from distributed.security import Security
 
+    if shutil.which("openssl") is None:  # distributed's Security.temporary() would need the cryptography package
+        pytest.skip("no openssl command to make a test certificate with")
     cert, key = make_certificate(tmp_path, "cluster")
     other_cert, other_key = make_certificate(tmp_path, "stranger")
     security = Security(tls_ca_file=str(cert), tls_scheduler_cert=str(cert), tls_scheduler_key=str(key),
