@@ -5,6 +5,11 @@ master's Gauss-Seidel semantics in a single loop; tests/test_closed_loop.py chec
 trajectory. Two configurations (issue 3 targets):
   * every component at 1 ms             target: co-simulation <= 3x the baseline
   * outer loop and reference at 10 ms   target: co-simulation <= 2x the baseline at the same rates
+Against the floor, benchmarks/plain_float_baseline.py (the same loop with rotor-inertia torques and motor lag
+off, written as one plain-float Python loop; tests/test_plain_float_baseline.py checks it):
+  * rotor torques off, all at 1 ms      target: co-simulation <= 4x the plain-float loop (issue 15)
+and the real-time factors of the shipped files: section_3_4_hover.yaml >= 25, section_3_4_hover_disturbed.yaml
+>= 15 (issue 15).
 Where the co-simulation's time goes is measured in an extra, instrumented run: the time inside the FMI calls
 (which includes the model math the FMUs run) and the master's own bookkeeping (everything else); the model
 math alone is the baseline's time.
@@ -25,6 +30,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from benchmarks.closed_loop_baseline import section_3_4_hover  # noqa: E402
+from benchmarks.plain_float_baseline import section_3_4_hover_plain  # noqa: E402
 from benchmarks.report import emit  # noqa: E402
 from orchestrator.master import Master  # noqa: E402
 from orchestrator.observers import DivergenceGuard, Recorder  # noqa: E402
@@ -32,15 +38,19 @@ from orchestrator.scenario import load_scenario  # noqa: E402
 from orchestrator.system import resolve  # noqa: E402
 
 SCENARIO = HERE.parent / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
+DISTURBED = HERE.parent / "scenarios" / "chapter3" / "section_3_4_hover_disturbed.yaml"
 
 
-def scenario_variant(tmp: Path, stop: float, slow: bool) -> Path:
-    raw = yaml.safe_load(SCENARIO.read_text())
+def scenario_variant(tmp: Path, stop: float, slow: bool, source: Path = SCENARIO, rotor_torques: bool = True,
+                     name: str | None = None) -> Path:
+    raw = yaml.safe_load(source.read_text())
     raw["stop_time"] = stop
     if slow:
         raw["components"]["outer"]["step"] = 0.01
         raw["components"]["ref"]["step"] = 0.01
-    path = tmp / f"hover_{'slow' if slow else 'fast'}.yaml"
+    if not rotor_torques:
+        raw["components"]["plant"]["parameters"].update(rotor_inertia_torques=False, motor_time_constant=0.0)
+    path = tmp / f"{name or 'hover_' + ('slow' if slow else 'fast')}.yaml"
     path.write_text(yaml.safe_dump(raw))
     return path
 
@@ -99,6 +109,23 @@ def main() -> int:
                                      "fmi_and_pythonfmu_overhead_s": round(inside - b, 3),
                                      "master_bookkeeping_s": round(wall_i - inside, 3)},
             }
+        report["all_1ms"]["target_real_time_factor"] = 25.0
+        # the floor: rotor torques and motor lag off, against the same equations as one plain-float loop
+        path = scenario_variant(Path(tmp), args.stop, False, rotor_torques=False, name="hover_plain")
+        run_cosim(path)
+        cos, plain = [], []
+        for _ in range(args.repeats):
+            cos.append(run_cosim(path)[0])
+            plain.append(section_3_4_hover_plain(stop_time=args.stop)[2])
+        c, b = min(cos), min(plain)
+        report["rotor_torques_off_1ms_vs_plain_float"] = {
+            "cosim_wall_s": round(c, 3), "plain_float_wall_s": round(b, 3), "ratio": round(c / b, 3),
+            "target_ratio": 4.0, "real_time_factor": round(args.stop / c, 2)}
+        path = scenario_variant(Path(tmp), args.stop, False, source=DISTURBED, name="hover_disturbed")
+        run_cosim(path)
+        c = min(run_cosim(path)[0] for _ in range(args.repeats))
+        report["disturbed_1ms"] = {"cosim_wall_s": round(c, 3), "real_time_factor": round(args.stop / c, 2),
+                                   "target_real_time_factor": 15.0}
     return emit(report, args.json)
 
 

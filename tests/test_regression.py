@@ -1,0 +1,110 @@
+"""Every shipped scenario of Chapters 3-5 and the validation set, rerun and compared with stored results (issue 15).
+
+The stored results (tests/data/regression/*.npz) were recorded with the model math as it was before it was
+rewritten for speed; every recorded row must agree to 1e-12 relative, with an absolute floor for values near
+zero of 1e-12 times the largest magnitude of the variable (all elements of a vector variable: inner.tau[1..3]).
+The floor is per variable, not per element, because an element that stays near zero while the others do not is
+rounding noise of the others: the yaw torque of a hover without yaw motion (1e-4 N m made of terms a thousand
+times larger), the yaw rate of a planar run (1e-37 rad/s). For the same reason a variable that is noise
+altogether (the roll command while the triangle's first edge runs along n1, 1e-17 rad) has its floor from a
+magnitude of at least SCALE_MIN (SI units: 1e-15 absolute; every signal here that is not noise is larger). Bitwise equality is out of reach: numpy's 3x3 matrix
+products go through OpenBLAS (fused multiply-adds) and its exp differs from libm's in the last bit, where the
+float code uses plain products and math.exp; those last-bit differences are all that is left. Long scenarios are shortened (STOP_TIME) so that the file stays
+fast; the disturbances, delays and saturations are all active within that time.
+
+Record again (only when a change of results is intended and explained):
+    python tests/test_regression.py --record
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "tests" / "data" / "regression"
+SCENARIO_DIRS = ("chapter3", "chapter4", "chapter5", "validation")
+RTOL = 1e-12
+SCALE_MIN = 1e-3
+# simulated seconds per scenario: 1 kHz scenarios are shortened to this much; 10 ms ones run longer
+STOP_TIME_FAST = 2.5
+STOP_TIME_SLOW = 15.0
+
+
+def scenarios() -> list[Path]:
+    return sorted(p for d in SCENARIO_DIRS for p in (ROOT / "scenarios" / d).glob("*.yaml"))
+
+
+def stop_time_for(path: Path) -> float:
+    import yaml
+
+    raw = yaml.safe_load(path.read_text())
+    limit = STOP_TIME_FAST if float(raw["base_step"]) < 0.005 else STOP_TIME_SLOW
+    return min(float(raw["stop_time"]), limit)
+
+
+def data_file(path: Path) -> Path:
+    return DATA / f"{path.parent.name}__{path.stem}.npz"
+
+
+def simulate(path: Path):
+    import orchestrator
+
+    result = orchestrator.run(path, set={"stop_time": stop_time_for(path)})
+    return result
+
+
+def record() -> None:
+    DATA.mkdir(parents=True, exist_ok=True)
+    for path in scenarios():
+        result = simulate(path)
+        np.savez_compressed(data_file(path), rows=result.rows, labels=np.array(result.labels),
+                            status=np.array(result.outcome.status))
+        print(f"{path.relative_to(ROOT)}: {result.outcome.status}, {result.rows.shape}")
+
+
+def variable_max(labels: list[str], rows: np.ndarray) -> np.ndarray:
+    """Per column: the largest magnitude over every element of its variable (``a.b[2]`` belongs to ``a.b``)."""
+    column_max = np.nanmax(np.abs(rows), axis=0, initial=0.0)
+    base = [label.split("[")[0] for label in labels]
+    largest: dict[str, float] = {}
+    for name, value in zip(base, column_max):
+        largest[name] = max(largest.get(name, 0.0), float(value))
+    return np.array([largest[name] for name in base])
+
+
+def _id(path: Path) -> str:
+    return f"{path.parent.name}/{path.stem}"
+
+
+@pytest.mark.parametrize("path", scenarios(), ids=_id)
+def test_results_equal_the_recorded_ones(path):
+    stored = np.load(data_file(path))
+    result = simulate(path)
+    assert result.outcome.status == str(stored["status"])
+    assert list(result.labels) == list(stored["labels"])
+    want, got = stored["rows"], result.rows
+    assert got.shape == want.shape
+    floor = RTOL * np.maximum(variable_max(["time"] + list(stored["labels"]), want), SCALE_MIN)
+    diff = np.abs(got - want)
+    bad = ~(diff <= np.maximum(RTOL * np.abs(want), floor)) & ~(np.isnan(got) & np.isnan(want))
+    if bad.any():
+        row, col = np.argwhere(bad)[0]
+        label = "time" if col == 0 else result.labels[col - 1]
+        pytest.fail(f"{int(bad.sum())} values differ; first: {label} at t = {want[row, 0]}: "
+                    f"{got[row, col]!r} instead of {want[row, col]!r}")
+
+
+def test_every_shipped_scenario_has_recorded_results():
+    missing = [_id(p) for p in scenarios() if not data_file(p).exists()]
+    assert not missing, f"no recorded results for {missing}: python tests/test_regression.py --record"
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] == ["--record"]:
+        sys.path.insert(0, str(ROOT))
+        record()
+    else:
+        sys.exit("usage: python tests/test_regression.py --record")
