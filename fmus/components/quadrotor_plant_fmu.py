@@ -88,9 +88,5 @@ class QuadrotorPlant(FmuShell):
 
     def _update_outputs(self):
         m = self.model
-        self.p[:] = m.body.p
-        self.v[:] = m.body.v
-        self.eta[:] = m.body.eta
-        self.omega[:] = m.omega
-        self.eta_dot[:] = m.eta_dot
-        self.rotor_speed[:] = m.rotors.speeds if m.uses_rotors else 0.0
+        self.p[:], self.v[:], self.eta[:], self.omega[:], self.eta_dot[:] = m.outputs()
+        self.rotor_speed[:] = m.rotors._speeds if m.uses_rotors else 0.0

@@ -25,6 +25,14 @@ from .rigid_body import euler_rate_matrix
 TORQUE_MODES = ("virtual_control", "simplified", "pd_feedforward")
 
 
+def _floats(v) -> list:
+    return v.tolist() if isinstance(v, np.ndarray) else [float(a) for a in v]
+
+
+def _sign(x: float) -> float:
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
+
+
 def wrap_angle(a):
     return (np.asarray(a) + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -41,8 +49,20 @@ class AttitudePid:
         self.mode = torque_mode
         self.integral_limit = np.asarray(integral_limit, dtype=float).reshape(3)
         self.torque_limit = np.asarray(torque_limit, dtype=float).reshape(3)
-        self.integral = np.zeros(3)
-        self._saturated = np.zeros(3)  # sign of the torque limit hit at the last evaluation
+        self._integral = [0.0, 0.0, 0.0]
+        self._saturated = [0.0, 0.0, 0.0]  # sign of the torque limit hit at the last evaluation
+        # floats for the per-step path (numpy on 3-vectors costs more than the arithmetic)
+        self._gains = (self.kp.tolist(), self.ki.tolist(), self.kd.tolist())
+        self._integral_limit, self._torque_limit = self.integral_limit.tolist(), self.torque_limit.tolist()
+        self._j = self.J.tolist()
+
+    @property
+    def integral(self) -> np.ndarray:
+        return np.array(self._integral)
+
+    @integral.setter
+    def integral(self, value) -> None:
+        self._integral = np.asarray(value, dtype=float).reshape(3).tolist()
 
     def errors(self, eta, omega, eta_d, eta_d_dot):
         e_eta = wrap_angle(np.asarray(eta, dtype=float) - eta_d)  # e_eta = eta - eta_d, yaw wrapped
@@ -50,27 +70,55 @@ class AttitudePid:
         e_omega = euler_rate_matrix(phi, theta) @ omega - eta_d_dot  # e_omega = W w - eta_dot_d (Section 3.3.2)
         return e_eta, e_omega
 
+    @staticmethod
+    def _errors_floats(eta, omega, eta_d, eta_d_dot) -> tuple[list, list]:
+        """:meth:`errors` on floats: e_eta = wrap(eta - eta_d), e_omega = W w - eta_dot_d (Section 3.3.2)."""
+        pi, two_pi = math.pi, 2.0 * math.pi
+        e_eta = [(a - b + pi) % two_pi - pi for a, b in zip(eta, eta_d)]
+        phi, theta = eta[0], eta[1]
+        sphi, cphi, ttheta, ctheta = math.sin(phi), math.cos(phi), math.tan(theta), math.cos(theta)
+        wx, wy, wz = omega
+        # eta_dot = W w (2.8)
+        e_omega = [wx + sphi * ttheta * wy + cphi * ttheta * wz - eta_d_dot[0],
+                   cphi * wy - sphi * wz - eta_d_dot[1],
+                   sphi / ctheta * wy + cphi / ctheta * wz - eta_d_dot[2]]
+        return e_eta, e_omega
+
     def advance(self, h: float, eta, omega, eta_d, eta_d_dot) -> None:
         """Integrate e_eta over a held step (conditional integration as anti-windup)."""
-        e_eta, _ = self.errors(eta, omega, eta_d, eta_d_dot)
-        # integrating e grows -ki*integral in the direction -sign(e); skip where that pushes further into a limit
-        grows_into_limit = (self._saturated != 0) & (np.sign(-e_eta) == self._saturated)
-        self.integral = np.where(grows_into_limit, self.integral, self.integral + h * e_eta)
-        self.integral = np.clip(self.integral, -self.integral_limit, self.integral_limit)
+        e_eta = [(a - b + math.pi) % (2.0 * math.pi) - math.pi for a, b in zip(_floats(eta), _floats(eta_d))]
+        integral, saturated = list(self._integral), self._saturated
+        for i, lim in enumerate(self._integral_limit):
+            # integrating e grows -ki*integral in the direction -sign(e); skip where that pushes further into a limit
+            grows_into_limit = saturated[i] != 0 and _sign(-e_eta[i]) == saturated[i]
+            value = integral[i] if grows_into_limit else integral[i] + h * e_eta[i]
+            integral[i] = min(max(value, -lim), lim)
+        self._integral = integral
 
     def torque(self, eta, omega, eta_d, eta_d_dot, eta_d_ddot) -> np.ndarray:
+        if self.mode == "virtual_control":
+            return self._torque_virtual(eta, omega, eta_d, eta_d_dot, eta_d_ddot)
+        e_eta, e_omega = self._errors_floats(_floats(eta), _floats(omega), _floats(eta_d), _floats(eta_d_dot))
+        kp, ki, kd = self._gains
+        integral, ff = self._integral, _floats(eta_d_ddot)
+        # (3.15), (4.41a) plus the feed-forward eta_ddot_d
+        tau = [-kp[i] * e_eta[i] - ki[i] * integral[i] - kd[i] * e_omega[i] + ff[i] for i in range(3)]
+        if self.mode == "simplified":
+            j = self._j
+            tau = [j[i][0] * tau[0] + j[i][1] * tau[1] + j[i][2] * tau[2] for i in range(3)]  # tau^b ~ J tau_bar
+        # else pd_feedforward: the Section 3.4 inner loop, gains in N m per rad and per rad/s
+        limited = [min(max(t, -lim), lim) for t, lim in zip(tau, self._torque_limit)]
+        self._saturated = [_sign(t - li) for t, li in zip(tau, limited)]
+        return np.array(limited)
+
+    def _torque_virtual(self, eta, omega, eta_d, eta_d_dot, eta_d_ddot) -> np.ndarray:
         eta, omega = np.asarray(eta, dtype=float), np.asarray(omega, dtype=float)
         eta_d_ddot = np.asarray(eta_d_ddot, dtype=float)
         e_eta, e_omega = self.errors(eta, omega, eta_d, eta_d_dot)
         pid = -self.kp * e_eta - self.ki * self.integral - self.kd * e_omega  # (3.15), (4.41a)
-        if self.mode == "pd_feedforward":
-            tau = pid + eta_d_ddot  # Section 3.4 inner loop, gains in N m per rad and per rad/s
-        elif self.mode == "simplified":
-            tau = self.J @ (pid + eta_d_ddot)  # Section 3.5: tau^b ~ J tau_bar
-        else:
-            tau = self._torque_from_virtual(pid + eta_d_ddot, eta, omega)
+        tau = self._torque_from_virtual(pid + eta_d_ddot, eta, omega)
         limited = np.clip(tau, -self.torque_limit, self.torque_limit)
-        self._saturated = np.sign(tau - limited)
+        self._saturated = np.sign(tau - limited).tolist()
         return limited
 
     def _torque_from_virtual(self, accel, eta, omega) -> np.ndarray:

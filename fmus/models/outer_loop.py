@@ -109,6 +109,58 @@ def _arcsin(x: float) -> float:
     return math.asin(min(1.0, max(-1.0, x)))
 
 
+# The per-step paths below work on Python floats: numpy on 3-vectors costs a microsecond per call, more than the
+# arithmetic. _floats turns an input (numpy array or sequence) into a list of floats once.
+def _floats(v) -> list:
+    return v.tolist() if isinstance(v, np.ndarray) else [float(a) for a in v]
+
+
+def _body_errors(eta, p, p_d, v) -> tuple:
+    """(delta1, delta2) = (R^T (p - p_d), R^T v) in floats, R = Rz(psi) Ry(theta) Rx(phi) (3.4)."""
+    phi, theta, psi = eta
+    cf, sf, ct, st, cp, sp = (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta),
+                              math.cos(psi), math.sin(psi))
+    # columns of R = rows of R^T (rotation_zyx)
+    r00, r10, r20 = ct * cp, ct * sp, -st
+    r01, r11, r21 = sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct
+    r02, r12, r22 = cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct
+    e0, e1, e2 = p[0] - p_d[0], p[1] - p_d[1], p[2] - p_d[2]
+    v0, v1, v2 = v
+    return ((r00 * e0 + r10 * e1 + r20 * e2, r01 * e0 + r11 * e1 + r21 * e2, r02 * e0 + r12 * e1 + r22 * e2),
+            (r00 * v0 + r10 * v1 + r20 * v2, r01 * v0 + r11 * v1 + r21 * v2, r02 * v0 + r12 * v1 + r22 * v2))
+
+
+def _npsi_errors(psi: float, p, p_d, v, v_d, a_d) -> tuple:
+    """(p^psi, v^psi, R_psi^T a_d) in floats (4.42), (5.1)."""
+    c, s = math.cos(psi), math.sin(psi)
+    e0, e1, e2 = p[0] - p_d[0], p[1] - p_d[1], p[2] - p_d[2]
+    f0, f1, f2 = v[0] - v_d[0], v[1] - v_d[1], v[2] - v_d[2]
+    a0, a1, a2 = a_d
+    return ((c * e0 + s * e1, c * e1 - s * e0, e2), (c * f0 + s * f1, c * f1 - s * f0, f2),
+            (c * a0 + s * a1, c * a1 - s * a0, a2))
+
+
+def rotation_zoh_apply(w, h: float, xi, d) -> list:
+    """E xi + G d of :func:`rotation_zoh` in floats, without forming E and G: sk(w) y = w x y."""
+    w0, w1, w2 = w
+    a = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2) * h
+    if a < 1e-3:  # series, so that small rates lose no digits to cancellation
+        a2 = a * a
+        s_a, c_a, d_a = 1 - a2 / 6 + a2 * a2 / 120, 0.5 - a2 / 24 + a2 * a2 / 720, 1 / 6 - a2 / 120 + a2 * a2 / 5040
+    else:
+        s_a, c_a, d_a = math.sin(a) / a, (1 - math.cos(a)) / (a * a), (a - math.sin(a)) / a ** 3
+
+    def cross(y0, y1, y2):
+        return w1 * y2 - w2 * y1, w2 * y0 - w0 * y2, w0 * y1 - w1 * y0
+
+    x1 = cross(*xi)
+    x2 = cross(*x1)
+    g1 = cross(*d)
+    g2 = cross(*g1)
+    hs, hhc, hhhd = h * s_a, h * h * c_a, h ** 3 * d_a
+    return [xi[i] - hs * x1[i] + hhc * x2[i] + h * d[i] - hhc * g1[i] + hhhd * g2[i] for i in range(3)]
+
+
 # ---------------------------------------------------------------------------------------------- mappings
 def thrust_attitude_body(u, g_eff: float, mass: float) -> tuple[float, float, float]:
     """(T, phi_d, theta_d) from the body-frame virtual control u; g_eff = g (3.10) or g - a_d3 (3.14)."""
@@ -208,6 +260,7 @@ class _NestedSaturation:
             raise ValueError(f"mass and g must be positive, got mass = {mass}, g = {g}")
         self.mass, self.g = float(mass), float(g)
         self.xi = np.zeros(3)
+        self._k = [k.tolist() for k in self.k]
 
     @property
     def integral(self) -> bool:
@@ -233,10 +286,30 @@ class _NestedSaturation:
             s = sat(ki * yi + s)
         return -s  # (3.6), (3.11), (5.3)
 
-    def _advance(self, h: float, w: np.ndarray, delta1: np.ndarray) -> None:
+    def nested_floats(self, delta1, delta2) -> list:
+        """:meth:`nested` on floats (3 each), per axis; the per-step path."""
+        k = self._k
+        d0, d1, d2 = delta1
+        v0, v1, v2 = delta2
+        if self.integral:
+            # Remark 3.3: y1 = k2 k3 xi + (k2 + k3) delta1 + v, y2 = k3 delta1 + v, y3 = v
+            (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = k
+            x0, x1, x2 = self.xi.tolist()
+            s = self.sat[0].apply3(a0 * (b0 * c0 * x0 + (b0 + c0) * d0 + v0), a1 * (b1 * c1 * x1 + (b1 + c1) * d1 + v1),
+                                   a2 * (b2 * c2 * x2 + (b2 + c2) * d2 + v2))
+            s = self.sat[1].apply3(b0 * (c0 * d0 + v0) + s[0], b1 * (c1 * d1 + v1) + s[1], b2 * (c2 * d2 + v2) + s[2])
+            s = self.sat[2].apply3(c0 * v0 + s[0], c1 * v1 + s[1], c2 * v2 + s[2])
+        else:
+            (a0, a1, a2), (b0, b1, b2) = k
+            # y1 = k2 delta1 + v, y2 = v (Section 3.3.1)
+            s = self.sat[0].apply3(a0 * (b0 * d0 + v0), a1 * (b1 * d1 + v1), a2 * (b2 * d2 + v2))
+            s = self.sat[1].apply3(b0 * v0 + s[0], b1 * v1 + s[1], b2 * v2 + s[2])
+        return [-s[0], -s[1], -s[2]]  # (3.6), (3.11), (5.3)
+
+    def _advance(self, h: float, w, delta1) -> None:
         if self.integral and h > 0.0:
-            e, gm = rotation_zoh(w, h)
-            self.xi = e @ self.xi + gm @ delta1  # xi' = -sk(w) xi + delta1 (Remark 3.3)
+            # xi' = -sk(w) xi + delta1 (Remark 3.3), exact over the held step
+            self.xi = np.array(rotation_zoh_apply(w, h, self.xi.tolist(), delta1))
 
 
 class BodyFrameNestedSaturation(_NestedSaturation):
@@ -262,15 +335,26 @@ class BodyFrameNestedSaturation(_NestedSaturation):
         delta2 = rt @ (np.asarray(x.v) - x.v_d) if self.tracking else rt @ x.v  # (3.13) / v^b
         return delta1, delta2, rt
 
+    def _errors_floats(self, x: OuterLoopInputs) -> tuple:
+        p, p_d = _floats(x.p), _floats(x.p_d)
+        if self.tracking:
+            v, v_d = _floats(x.v), _floats(x.v_d)
+            v = [v[0] - v_d[0], v[1] - v_d[1], v[2] - v_d[2]]  # (3.13)
+        else:
+            v = _floats(x.v)
+        return _body_errors(_floats(x.eta), p, p_d, v)  # delta1 = p^b - p_d^b, p^b = R^T p^n (3.4)
+
     def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
-        delta1, delta2, _ = self._errors(x)
-        u = self.nested(delta1, delta2)
-        g_eff = self.g - x.a_d[2] if self.tracking else self.g  # (3.14): g - p_d3''
-        thrust, phi, theta = thrust_attitude_body(u, g_eff, self.mass)
-        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
+        delta1, delta2 = self._errors_floats(x)
+        u = self.nested_floats(delta1, delta2)
+        g_eff = self.g - float(x.a_d[2]) if self.tracking else self.g  # (3.14): g - p_d3''
+        thrust, phi, theta = thrust_attitude_body(u, g_eff, self.mass)  # (3.10)
+        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), np.array(u), self.phi_m, self.theta_m,
+                               self.T_max)
 
     def step(self, h: float, x: OuterLoopInputs) -> None:
-        self._advance(h, np.asarray(x.omega, dtype=float), self._errors(x)[0])
+        if self.integral:
+            self._advance(h, _floats(x.omega), self._errors_floats(x)[0])
 
 
 class NPsiNestedSaturation(_NestedSaturation):
@@ -281,13 +365,18 @@ class NPsiNestedSaturation(_NestedSaturation):
         self.theta_m, self.phi_m, self.T_max = npsi_bounds(self.M_outer, self.mass, self.g)
 
     def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
-        ep, ev, rt = npsi_errors(x)
-        u = self.nested(ep, ev) + rt @ x.a_d + x.u_offset  # the feedforward makes the error dynamics exactly (5.2)
-        thrust, phi, theta = thrust_attitude_npsi(u, self.g, self.mass)
-        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
+        ep, ev, ra = npsi_errors_floats(x)
+        un = self.nested_floats(ep, ev)
+        o0, o1, o2 = _floats(x.u_offset)
+        u = [un[0] + ra[0] + o0, un[1] + ra[1] + o1, un[2] + ra[2] + o2]  # the feedforward makes the error dynamics exactly (5.2)
+        thrust, phi, theta = thrust_attitude_npsi_floats(u, self.g, self.mass)  # (4.45)
+        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), np.array(u), self.phi_m, self.theta_m,
+                               self.T_max)
 
     def step(self, h: float, x: OuterLoopInputs) -> None:
-        self._advance(h, float(x.psi_dot) * N3, npsi_errors(x)[0])  # psi_dot A0bar = sk(psi_dot n3)
+        if self.integral:
+            # psi_dot A0bar = sk(psi_dot n3)
+            self._advance(h, (0.0, 0.0, float(x.psi_dot)), npsi_errors_floats(x)[0])
 
 
 class NPsiLinearController:
@@ -303,11 +392,15 @@ class NPsiLinearController:
         self.mass, self.g = float(mass), float(g)
         self.theta_m = self.phi_m = math.pi / 2  # only the range of arcsin
         self.T_max = math.inf
+        self._K = self.K.tolist()
 
     def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
-        ep, ev, rt = npsi_errors(x)
-        u = self.K @ np.concatenate([ep, ev]) + rt @ x.a_d + x.u_offset  # u = K x, x of (4.43); (4.21) offset
-        thrust, phi, theta = thrust_attitude_npsi(u, self.g, self.mass)
+        ep, ev, ra = npsi_errors_floats(x)
+        e = ep + ev  # x of (4.43)
+        o = _floats(x.u_offset)
+        # u = K x (4.43) + R_psi^T a_d + the (4.21) offset
+        u = [sum(kij * ej for kij, ej in zip(row, e)) + ra[i] + o[i] for i, row in enumerate(self._K)]
+        thrust, phi, theta = thrust_attitude_npsi_floats(u, self.g, self.mass)  # (4.45)
         return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
 
     def step(self, h: float, x: OuterLoopInputs) -> None:
@@ -321,6 +414,22 @@ def npsi_errors(x: OuterLoopInputs) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     """(p^psi, v^psi, R_psi^T): errors to the reference in N^psi, rotated by the measured yaw."""
     rt = yaw_rotation(x.eta[2]).T  # p^psi = R_psi^T p^n, v^psi = R_psi^T v^n (4.42), (5.1)
     return rt @ (np.asarray(x.p) - x.p_d), rt @ (np.asarray(x.v) - x.v_d), rt
+
+
+def npsi_errors_floats(x: OuterLoopInputs) -> tuple:
+    """(p^psi, v^psi, R_psi^T a_d) as float tuples: :func:`npsi_errors` on the per-step path."""
+    return _npsi_errors(float(x.eta[2]), _floats(x.p), _floats(x.p_d), _floats(x.v), _floats(x.v_d), _floats(x.a_d))
+
+
+def thrust_attitude_npsi_floats(u, g: float, mass: float) -> tuple[float, float, float]:
+    """:func:`thrust_attitude_npsi` on three floats."""
+    f0, f1, f2 = u[0], u[1], u[2] - g
+    thrust = mass * math.sqrt(f0 * f0 + f1 * f1 + f2 * f2)  # (4.45a)
+    if thrust == 0.0:  # free fall: no attitude is implied, keep level
+        return 0.0, 0.0, 0.0
+    phi = _arcsin(mass * u[1] / thrust)  # (4.45b)
+    theta = _arcsin(-mass * u[0] / (thrust * math.cos(phi)))  # (4.45c) corrected: printed sign/cos are wrong
+    return thrust, phi, theta
 
 
 def npsi_bounds(M, mass: float, g: float) -> tuple[float, float, float]:

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .rigid_body import RigidBody, euler_rate_matrix, quaternion_from_euler
+from .rigid_body import RigidBody, euler_rate_matrix, euler_rates, quaternion_from_euler
 from .rotors import Rotors
 
 INPUT_MODES = ("thrust_torque", "rotor_speeds")
@@ -21,6 +21,10 @@ INPUT_MODES = ("thrust_torque", "rotor_speeds")
 
 def _wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _floats(v) -> list:
+    return v.tolist() if isinstance(v, np.ndarray) else [float(a) for a in v]
 
 
 class QuadrotorPlantModel:
@@ -43,59 +47,82 @@ class QuadrotorPlantModel:
         self.uses_rotors = (input_mode == "rotor_speeds" or rotor_torques or motor_model) and not ideal_attitude
         self.rotors_actuate = (input_mode == "rotor_speeds" or motor_model) and not ideal_attitude
         self._first_step = True
-        self.rate_disturbance = np.zeros(3)
-        self.eta_dot_ideal = np.zeros(3)
+        self._rate_disturbance = [0.0, 0.0, 0.0]
+        self._eta_dot_ideal = [0.0, 0.0, 0.0]
         if self.uses_rotors:
             # the vehicle starts hovering (Section 3.4: "initially hovering"), its rotors at hover speed
             self.rotors.speeds = self.rotors.hold_speeds(body.m * body.g)
             self.rotors.mean_speeds = self.rotors.speeds.copy()
 
+    @property
+    def rate_disturbance(self) -> np.ndarray:
+        return np.array(self._rate_disturbance)
+
+    @property
+    def eta_dot_ideal(self) -> np.ndarray:
+        return np.array(self._eta_dot_ideal)
+
     def step(self, h: float, thrust: float, torque, rotor_command, eta_command, force_n, wind_velocity,
              wind_rate) -> None:
         body = self.body
-        self.rate_disturbance = np.asarray(wind_rate, dtype=float)
+        self._rate_disturbance = _floats(wind_rate)
         if self.ideal_attitude:
             # The attitude follows the command exactly and at once; the Euler rates are those of the held command.
-            eta_command = np.asarray(eta_command, dtype=float)
-            previous = body.eta
-            body.state[6:10] = quaternion_from_euler(*eta_command)
-            body.state[10:13] = 0.0
-            self.eta_dot_ideal = _wrap(eta_command - previous) / h
+            eta_command = _floats(eta_command)
+            previous = body.euler()
+            body.x[6:10] = quaternion_from_euler(*eta_command).tolist()
+            body.x[10:13] = [0.0, 0.0, 0.0]
+            two_pi = 2.0 * math.pi
+            self._eta_dot_ideal = [((c - b) + math.pi) % two_pi - math.pi for c, b in zip(eta_command, previous)]
+            self._eta_dot_ideal = [d / h for d in self._eta_dot_ideal]
             body.advance(h, thrust, (0.0, 0.0, 0.0), force_n, drag=self.drag, air_velocity_n=wind_velocity)
             return
         gyro = 0.0
         if self.uses_rotors:
             r = self.rotors
-            command = (np.asarray(rotor_command, dtype=float) if self.input_mode == "rotor_speeds"
-                       else r.speeds_for(thrust, torque))
+            if self.input_mode == "rotor_speeds":
+                command = _floats(rotor_command)
+            else:
+                t1, t2, t3 = _floats(torque)
+                command = r.speeds_for_floats(float(thrust), t1, t2, t3)  # inverse of (2.7)
             if self._first_step and r.tau_m == 0.0:
                 # the rotors were spinning for the first command already: no start-up impulse in tau_r
-                r.speeds = np.clip(command, r.speed_min, r.speed_max)
+                r._speeds = r.clipped(command)
             self._first_step = False
             r.advance(command, h)
-            end = r.speeds
-            r.speeds = r.mean_speeds  # the mean speed over the step (exact without lag, O(h^2) with it)
+            # the forces see the mean speed over the step (exact without lag, O(h^2) with it)
+            mean = r._mean_speeds
             if self.rotors_actuate:
-                thrust, torque = r.thrust_and_torque()
+                thrust, torque = r.thrust_and_torque_floats(mean)
             if self.rotor_torques:
-                gyro = r.gyroscopic_momentum()
-                torque = np.asarray(torque, dtype=float) + r.reaction_torque()
-            r.speeds = end
-        body.advance(h, thrust, torque, force_n, gyro_momentum=gyro, rate_disturbance=self.rate_disturbance,
+                gyro = r.gyroscopic_momentum(mean)
+                t1, t2, t3 = _floats(torque)
+                torque = [t1 + 0.0, t2 + 0.0, t3 + r.reaction_torque_z()]  # tau + tau_r^b
+        body.advance(h, thrust, torque, force_n, gyro_momentum=gyro, rate_disturbance=self._rate_disturbance,
                      drag=self.drag, air_velocity_n=wind_velocity)
 
     # ---------------------------------------------------------------- measured outputs
+    def outputs(self) -> tuple[list, list, tuple, list, list]:
+        """(p, v, eta, omega, eta_dot) as floats, the angles computed once: what the FMU publishes each step."""
+        body = self.body
+        x = body.x
+        eta = body.euler()
+        if self.ideal_attitude:
+            return x[0:3], x[3:6], eta, self._omega_ideal(eta), list(self._eta_dot_ideal)
+        d = self._rate_disturbance
+        omega = [x[10] + d[0], x[11] + d[1], x[12] + d[2]]
+        return x[0:3], x[3:6], eta, omega, euler_rates(eta[0], eta[1], omega)  # (2.8)
+
+    def _omega_ideal(self, eta) -> list:
+        """omega^b = W^-1 eta_dot (2.8) with the Euler rates of the held command."""
+        phi, theta = eta[0], eta[1]
+        return np.linalg.solve(euler_rate_matrix(phi, theta), np.array(self._eta_dot_ideal)).tolist()
+
     @property
     def omega(self) -> np.ndarray:
         """Body rates as a rate gyro sees them, wind rate disturbance included."""
-        if self.ideal_attitude:
-            phi, theta, _ = self.body.eta
-            return np.linalg.solve(euler_rate_matrix(phi, theta), self.eta_dot_ideal)
-        return self.body.omega + self.rate_disturbance
+        return np.array(self.outputs()[3])
 
     @property
     def eta_dot(self) -> np.ndarray:
-        if self.ideal_attitude:
-            return self.eta_dot_ideal.copy()
-        phi, theta, _ = self.body.eta
-        return euler_rate_matrix(phi, theta) @ self.omega  # (2.8)
+        return np.array(self.outputs()[4])

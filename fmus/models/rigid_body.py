@@ -47,6 +47,14 @@ def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
                      [0.0, sphi / ctheta, cphi / ctheta]])
 
 
+def euler_rates(phi: float, theta: float, omega) -> list:
+    """eta_dot = W omega^b (2.8) on floats, W of :func:`euler_rate_matrix`."""
+    sphi, cphi, ttheta, ctheta = math.sin(phi), math.cos(phi), math.tan(theta), math.cos(theta)
+    wx, wy, wz = omega
+    return [wx + sphi * ttheta * wy + cphi * ttheta * wz, cphi * wy - sphi * wz,
+            sphi / ctheta * wy + cphi / ctheta * wz]
+
+
 class RigidBody:
     """Translational (2.2) and rotational (2.6) dynamics with thrust T along -b3 (2.3) and body torque tau^b."""
 
@@ -60,78 +68,114 @@ class RigidBody:
             raise ValueError("inertia must be a positive definite 3x3 matrix or three positive moments")
         self.J_inv = np.linalg.inv(self.J)
         self._j, self._j_inv = self.J.tolist(), self.J_inv.tolist()
+        self._diagonal = not np.any(self.J - np.diag(np.diag(self.J))) and not np.any(
+            self.J_inv - np.diag(np.diag(self.J_inv)))
+        self._j_diag, self._j_inv_diag = np.diag(self.J).tolist(), np.diag(self.J_inv).tolist()
         self.g = float(g)
         if max_substep <= 0:
             raise ValueError(f"max_substep must be positive, got {max_substep}")
         self.max_substep = float(max_substep)
-        self.state = np.concatenate([np.asarray(p0, float), np.asarray(v0, float),
-                                     quaternion_from_euler(*eta0), np.asarray(omega0, float)])
+        # the state as 13 Python floats: the per-step path works on floats (numpy on 3-vectors costs more than the
+        # arithmetic); the numpy views below are for callers
+        self.x = [float(a) for a in p0] + [float(a) for a in v0] + quaternion_from_euler(*eta0).tolist() + \
+            [float(a) for a in omega0]
 
-    # state slices: p 0:3, v 3:6, q 6:10, omega 10:13
+    # state: p 0:3, v 3:6, q 6:10, omega 10:13
+    @property
+    def state(self) -> np.ndarray:
+        return np.array(self.x)
+
+    @state.setter
+    def state(self, value) -> None:
+        self.x = np.asarray(value, dtype=float).reshape(13).tolist()
+
     @property
     def p(self) -> np.ndarray:
-        return self.state[0:3]
+        return np.array(self.x[0:3])
 
     @property
     def v(self) -> np.ndarray:
-        return self.state[3:6]
+        return np.array(self.x[3:6])
 
     @property
     def q(self) -> np.ndarray:
-        return self.state[6:10]
+        return np.array(self.x[6:10])
 
     @property
     def omega(self) -> np.ndarray:
-        return self.state[10:13]
+        return np.array(self.x[10:13])
 
     @property
     def rotation(self) -> np.ndarray:
         return rotation_from_quaternion(self.q)
 
+    def euler(self) -> tuple[float, float, float]:
+        """ZYX Euler angles (phi, theta, psi) as floats: :func:`euler_from_rotation` of the rotation."""
+        q0, q1, q2, q3 = self.x[6:10]
+        # the entries of R (Section 2.1.2) that the angles need
+        r00, r10 = 1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 + q0 * q3)
+        r20, r21, r22 = 2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2)
+        return math.atan2(r21, r22), -math.asin(max(-1.0, min(1.0, r20))), math.atan2(r10, r00)
+
     @property
     def eta(self) -> np.ndarray:
-        return euler_from_rotation(self.rotation)
+        return np.array(self.euler())
 
     @property
     def eta_dot(self) -> np.ndarray:
-        phi, theta, _ = self.eta
-        return euler_rate_matrix(phi, theta) @ self.omega  # (2.8)
+        phi, theta, _ = self.euler()
+        return np.array(euler_rates(phi, theta, self.x[10:13]))  # (2.8)
 
     def derivative(self, x, thrust: float, torque, force_n, gyro_momentum: float = 0.0, rate_disturbance=None,
                    drag: float = 0.0, air_velocity_n=None) -> list[float]:
         """State derivative, written with plain floats: for 13 states this is several times faster than numpy."""
         px, py, pz, vx, vy, vz, q0, q1, q2, q3, wx, wy, wz = x
-        # R (body to N) from the quaternion, Section 2.1.2
-        r00, r01, r02 = 1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)
-        r10, r11, r12 = 2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1 * q1 + q3 * q3), 2 * (q2 * q3 - q0 * q1)
-        r20, r21, r22 = 2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2)
-        fb1, fb2, fb3 = 0.0, 0.0, -thrust  # (2.3)
+        # R (body to N) from the quaternion, Section 2.1.2: its third column carries the thrust (2.3)
+        r02, r12, r22 = 2 * (q1 * q3 + q0 * q2), 2 * (q2 * q3 - q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2)
+        fb3 = -thrust  # (2.3)
+        m = self.m
         if drag:
+            r00, r01 = 1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 - q0 * q3)
+            r10, r11 = 2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1 * q1 + q3 * q3)
+            r20, r21 = 2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1)
             # body drag F_drag^b = -[kappa v1^b, kappa v2^b, 0] on the velocity relative to the air (Section 2.1.1)
             ax, ay, az = (vx, vy, vz) if air_velocity_n is None else (
                 vx - air_velocity_n[0], vy - air_velocity_n[1], vz - air_velocity_n[2])
-            fb1 -= drag * (r00 * ax + r10 * ay + r20 * az)
-            fb2 -= drag * (r01 * ax + r11 * ay + r21 * az)
-        m = self.m
-        # (2.2b) m v_dot = m g n3 + R F^b, plus an optional external force in N
-        ax = (r00 * fb1 + r01 * fb2 + r02 * fb3 + force_n[0]) / m
-        ay = (r10 * fb1 + r11 * fb2 + r12 * fb3 + force_n[1]) / m
-        az = self.g + (r20 * fb1 + r21 * fb2 + r22 * fb3 + force_n[2]) / m
+            fb1 = 0.0 - drag * (r00 * ax + r10 * ay + r20 * az)
+            fb2 = 0.0 - drag * (r01 * ax + r11 * ay + r21 * az)
+            # (2.2b) m v_dot = m g n3 + R F^b, plus an optional external force in N
+            ax = (r00 * fb1 + r01 * fb2 + r02 * fb3 + force_n[0]) / m
+            ay = (r10 * fb1 + r11 * fb2 + r12 * fb3 + force_n[1]) / m
+            az = self.g + (r20 * fb1 + r21 * fb2 + r22 * fb3 + force_n[2]) / m
+        else:
+            # (2.2b) with F^b = [0, 0, -T]: the same sums without their zero terms
+            ax = (r02 * fb3 + force_n[0]) / m
+            ay = (r12 * fb3 + force_n[1]) / m
+            az = self.g + (r22 * fb3 + force_n[2]) / m
         t1, t2, t3 = torque[0], torque[1], torque[2]
         if gyro_momentum:
             # tau_g^b = sum_i delta_i J_r Omega_i [theta_dot, -phi_dot, 0] (Section 2.1.2), Euler rates from (2.8)
+            r20, r21 = 2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1)
             phi, theta = math.atan2(r21, r22), -math.asin(max(-1.0, min(1.0, r20)))
             sp, cp, tt = math.sin(phi), math.cos(phi), math.tan(theta)
             t1 += gyro_momentum * (cp * wy - sp * wz)
             t2 -= gyro_momentum * (wx + sp * tt * wy + cp * tt * wz)
-        j = self._j
-        hx, hy, hz = j[0][0] * wx + j[0][1] * wy + j[0][2] * wz, j[1][0] * wx + j[1][1] * wy + j[1][2] * wz, \
-            j[2][0] * wx + j[2][1] * wy + j[2][2] * wz
-        # (2.6) J w_dot = -w x Jw + tau
-        c1, c2, c3 = t1 - (wy * hz - wz * hy), t2 - (wz * hx - wx * hz), t3 - (wx * hy - wy * hx)
-        ji = self._j_inv
-        dwx, dwy, dwz = ji[0][0] * c1 + ji[0][1] * c2 + ji[0][2] * c3, ji[1][0] * c1 + ji[1][1] * c2 + ji[1][2] * c3, \
-            ji[2][0] * c1 + ji[2][1] * c2 + ji[2][2] * c3
+        if self._diagonal:
+            # (2.6) J w_dot = -w x Jw + tau with J diagonal (the thesis' J, Table 3.1)
+            j1, j2, j3 = self._j_diag
+            hx, hy, hz = j1 * wx, j2 * wy, j3 * wz
+            i1, i2, i3 = self._j_inv_diag
+            dwx, dwy, dwz = (i1 * (t1 - (wy * hz - wz * hy)), i2 * (t2 - (wz * hx - wx * hz)),
+                             i3 * (t3 - (wx * hy - wy * hx)))
+        else:
+            j = self._j
+            hx, hy, hz = j[0][0] * wx + j[0][1] * wy + j[0][2] * wz, j[1][0] * wx + j[1][1] * wy + j[1][2] * wz, \
+                j[2][0] * wx + j[2][1] * wy + j[2][2] * wz
+            # (2.6) J w_dot = -w x Jw + tau
+            c1, c2, c3 = t1 - (wy * hz - wz * hy), t2 - (wz * hx - wx * hz), t3 - (wx * hy - wy * hx)
+            ji = self._j_inv
+            dwx, dwy, dwz = ji[0][0] * c1 + ji[0][1] * c2 + ji[0][2] * c3, \
+                ji[1][0] * c1 + ji[1][1] * c2 + ji[1][2] * c3, ji[2][0] * c1 + ji[2][1] * c2 + ji[2][2] * c3
         if rate_disturbance is not None:
             # Section 3.4 adds wind turbulence "as a disturbance to the rotational rates": it turns the attitude
             wx, wy, wz = wx + rate_disturbance[0], wy + rate_disturbance[1], wz + rate_disturbance[2]
@@ -156,7 +200,7 @@ class RigidBody:
         n = max(1, math.ceil(h / self.max_substep - 1e-9))
         dt = h / n
         half, sixth = 0.5 * dt, dt / 6.0
-        x = self.state.tolist()
+        x = self.x
         f = self.derivative
         for _ in range(n):
             k1 = f(x, *args)
@@ -166,4 +210,4 @@ class RigidBody:
             x = [a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
             norm = math.sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
             x[6], x[7], x[8], x[9] = x[6] / norm, x[7] / norm, x[8] / norm, x[9] / norm  # keep |q| = 1
-        self.state = np.array(x)
+        self.x = x

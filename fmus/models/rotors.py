@@ -38,45 +38,89 @@ class Rotors:
         self.c_f = float(thrust_coefficient)
         self.mix = mixer_matrix(arm_length, torque_ratio)
         self.unmix = np.linalg.inv(self.mix)
+        self._mix, self._unmix = self.mix.tolist(), self.unmix.tolist()
         self.J_r = float(rotor_inertia)
         self.tau_m = float(time_constant)
         self.speed_min, self.speed_max = float(speed_min), float(speed_max)
-        self.speeds = np.zeros(4) if initial_speeds is None else np.array(initial_speeds, dtype=float)
-        self.accelerations = np.zeros(4)
-        self.mean_speeds = self.speeds.copy()
+        # speeds, their step means and accelerations as lists of floats (the per-step path); numpy views below
+        self._speeds = [0.0] * 4 if initial_speeds is None else [float(a) for a in initial_speeds]
+        self._accelerations = [0.0] * 4
+        self._mean_speeds = list(self._speeds)
+
+    @property
+    def speeds(self) -> np.ndarray:
+        return np.array(self._speeds)
+
+    @speeds.setter
+    def speeds(self, value) -> None:
+        self._speeds = np.asarray(value, dtype=float).reshape(4).tolist()
+
+    @property
+    def mean_speeds(self) -> np.ndarray:
+        return np.array(self._mean_speeds)
+
+    @mean_speeds.setter
+    def mean_speeds(self, value) -> None:
+        self._mean_speeds = np.asarray(value, dtype=float).reshape(4).tolist()
+
+    @property
+    def accelerations(self) -> np.ndarray:
+        return np.array(self._accelerations)
 
     def speeds_for(self, thrust: float, torque) -> np.ndarray:
         """Inverse mixer: rotor speeds that produce (T, tau^b); negative thrusts are clipped to zero."""
-        f = self.unmix @ np.array([thrust, torque[0], torque[1], torque[2]])
-        return np.sqrt(np.maximum(f, 0.0) / self.c_f)
+        return np.array(self.speeds_for_floats(float(thrust), *(float(t) for t in torque[:3])))
+
+    def speeds_for_floats(self, thrust: float, t1: float, t2: float, t3: float) -> list:
+        """:meth:`speeds_for` on floats: f = M^-1 [T, tau] (2.7), Omega_i = sqrt(f_i / c_f)."""
+        c_f, sqrt = self.c_f, math.sqrt
+        return [sqrt(max(a * thrust + b * t1 + c * t2 + d * t3, 0.0) / c_f) for a, b, c, d in self._unmix]
 
     def hold_speeds(self, thrust: float) -> np.ndarray:
         return self.speeds_for(thrust, (0.0, 0.0, 0.0))
 
-    def advance(self, command: np.ndarray, h: float) -> None:
+    def clipped(self, command) -> list:
+        lo, hi = self.speed_min, self.speed_max
+        return [min(max(float(c), lo), hi) for c in command]
+
+    def advance(self, command, h: float) -> None:
         """Move the speeds toward the (limited) command over h: exact first-order lag, or at once without lag."""
-        target = np.clip(command, self.speed_min, self.speed_max)
-        before = self.speeds.copy()
+        target = self.clipped(command)
+        before = self._speeds
         if self.tau_m > 0.0:
             decay = math.exp(-h / self.tau_m)
-            self.speeds = target + (before - target) * decay
+            ratio = self.tau_m / h
+            self._speeds = [t + (b - t) * decay for t, b in zip(target, before)]
             # the exact mean of the exponential approach over the step: what the forces see on average
-            self.mean_speeds = target + (before - target) * (self.tau_m / h) * (1.0 - decay)
+            self._mean_speeds = [t + (b - t) * ratio * (1.0 - decay) for t, b in zip(target, before)]
         else:
-            self.speeds = target
-            self.mean_speeds = target
+            self._speeds = target
+            self._mean_speeds = list(target)
         # the mean acceleration over the step drives the reaction torque tau_r
-        self.accelerations = (self.speeds - before) / h
+        self._accelerations = [(s - b) / h for s, b in zip(self._speeds, before)]
+
+    def thrust_and_torque_floats(self, speeds=None) -> tuple[float, list]:
+        """(T, [tau1, tau2, tau3]) of the speeds (default: the current ones) through f_i = c_f Omega_i^2 and (2.7)."""
+        c_f = self.c_f
+        f0, f1, f2, f3 = (c_f * (w * w) for w in (self._speeds if speeds is None else speeds))
+        out = [a * f0 + b * f1 + c * f2 + d * f3 for a, b, c, d in self._mix]
+        return out[0], out[1:]
 
     def thrust_and_torque(self) -> tuple[float, np.ndarray]:
         """(T, tau_f^b) produced by the current speeds, through f_i = c_f Omega_i^2 and (2.7)."""
-        out = self.mix @ (self.c_f * self.speeds ** 2)
-        return float(out[0]), out[1:]
+        thrust, torque = self.thrust_and_torque_floats()
+        return thrust, np.array(torque)
 
-    def gyroscopic_momentum(self) -> float:
+    def gyroscopic_momentum(self, speeds=None) -> float:
         """sum_i delta_i J_r Omega_i: tau_g^b = h [theta_dot, -phi_dot, 0] (Section 2.1.2)."""
-        return float(self.J_r * (DELTA @ self.speeds))
+        w0, w1, w2, w3 = self._speeds if speeds is None else speeds
+        return self.J_r * (-w0 - w1 + w2 + w3)  # delta = DELTA
+
+    def reaction_torque_z(self) -> float:
+        """tau_r^b = sum_i delta_i J_r Omega_i_dot b3 (Section 2.1.2): its b3 component."""
+        a0, a1, a2, a3 = self._accelerations
+        return self.J_r * (-a0 - a1 + a2 + a3)  # delta = DELTA
 
     def reaction_torque(self) -> np.ndarray:
         """tau_r^b = sum_i delta_i J_r Omega_i_dot b3 (Section 2.1.2)."""
-        return np.array([0.0, 0.0, self.J_r * float(DELTA @ self.accelerations)])
+        return np.array([0.0, 0.0, self.reaction_torque_z()])

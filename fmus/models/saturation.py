@@ -25,6 +25,8 @@ transition is written.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 KINDS = ("smooth", "hard")
@@ -65,6 +67,16 @@ def smooth_saturation(x, L, M) -> np.ndarray:
     return np.where(ax <= L, x, np.sign(x) * (L + beta - gap))
 
 
+def smooth_saturation_float(x: float, L: float, beta: float) -> float:
+    """(3.18) on one float, ``beta = M - L``: the same operations as :func:`smooth_saturation`, in that order."""
+    ax = abs(x)
+    if ax <= L:
+        return x
+    e = math.exp(-2.0 * (ax - L))
+    gap = 2.0 * beta * beta * e / (1.0 + (2.0 * beta - 1.0) * e) if beta > 0.0 else 0.0
+    return math.copysign(L + beta - gap, x)
+
+
 class Saturation:
     """Sigma_i of (3.6): componentwise saturation with per-component levels ``L``, ``M``.
 
@@ -77,11 +89,24 @@ class Saturation:
             raise ValueError(f"unknown saturation {kind!r}: allowed values are {', '.join(KINDS)}")
         self.kind = kind
         self.L, self.M = check_levels(L, M, smooth=kind == "smooth")
+        # per-component levels as floats for apply3, the per-step path (numpy on three elements costs ~20 us)
+        if self.L.shape == (3,) and self.M.shape == (3,):
+            self._levels = [(float(li), float(mi), float(mi - li)) for li, mi in zip(self.L, self.M)]
+        else:
+            self._levels = None
 
     def __call__(self, x) -> np.ndarray:
         if self.kind == "hard":
             return hard_saturation(x, self.M)
         return smooth_saturation(x, self.L, self.M)
+
+    def apply3(self, x0: float, x1: float, x2: float) -> tuple[float, float, float]:
+        """Sigma on three floats (levels per component; needs 3-element L and M): equal to ``self([x0, x1, x2])``."""
+        (l0, m0, b0), (l1, m1, b1), (l2, m2, b2) = self._levels
+        if self.kind == "hard":
+            return min(max(x0, -m0), m0), min(max(x1, -m1), m1), min(max(x2, -m2), m2)
+        sat = smooth_saturation_float
+        return sat(x0, l0, b0), sat(x1, l1, b1), sat(x2, l2, b2)
 
     def __repr__(self) -> str:
         return f"Saturation(L={self.L.tolist()}, M={self.M.tolist()}, kind={self.kind!r})"

@@ -43,8 +43,6 @@ import math
 
 import numpy as np
 
-from .rigid_body import euler_rate_matrix
-
 VICON_MAX_RATE = 200.0  # Hz, Section 2.2 ("a frequency of up to 200 Hz")
 GRID_TOLERANCE = 1e-6  # fraction of a sample period within which a step boundary counts as the sample instant
 
@@ -59,7 +57,13 @@ def wrap_angle(angle: float) -> float:
 
 def yaw_rate(eta, omega) -> float:
     """psi_dot, the third row of eta_dot = W(eta) omega^b (2.8): (sin phi q + cos phi r) / cos theta."""
-    return float(euler_rate_matrix(float(eta[0]), float(eta[1]))[2] @ np.asarray(omega, dtype=float))
+    phi, theta = float(eta[0]), float(eta[1])
+    ctheta = math.cos(theta)
+    return math.sin(phi) / ctheta * float(omega[1]) + math.cos(phi) / ctheta * float(omega[2])
+
+
+def _floats(v) -> list:
+    return v.tolist() if isinstance(v, np.ndarray) else [float(a) for a in v]
 
 
 def _vector(name: str, value, nonnegative: bool = False) -> np.ndarray:
@@ -97,6 +101,7 @@ class SampleClock:
         self.index = 0  # the last sample instant taken (k = 0 at t0)
         self.last_time = self.t0  # time stamp of the last sample
         self.warned = False
+        self.checked_step = None  # the step check_step found dividing the period (checked once, not every step)
 
     def due(self, t: float) -> float | None:
         """Time since the previous sample when one is taken at step boundary ``t``, else None (hold)."""
@@ -118,11 +123,12 @@ class SampleClock:
 
     def check_step(self, step: float) -> str | None:
         """A message, once, when ``step`` does not divide the sample period (the sampling then jitters)."""
-        if self.warned or self.rate == 0.0:
+        if self.warned or self.rate == 0.0 or step == self.checked_step:
             return None
         ratio = 1.0 / (self.rate * step)
         n = round(ratio)
         if n >= 1 and abs(ratio - n) <= GRID_TOLERANCE * ratio:
+            self.checked_step = step
             return None
         self.warned = True
         return (f"{self.name} rate {self.rate:g} Hz: the step {step:g} s does not divide the sample period "
@@ -196,6 +202,7 @@ class Ahrs:
         self.bias0 = np.concatenate([_vector("eta_bias", eta_bias), _vector("omega_bias", omega_bias)])
         self.walk_std = np.concatenate([_vector("eta_bias_random_walk", eta_walk, True),
                                         _vector("omega_bias_random_walk", omega_walk, True)])
+        self._noise_std, self._walk_std = self.noise_std.tolist(), self.walk_std.tolist()
         self.rng = rng
         self.noise = bool(noise)
         self.clock: SampleClock | None = None
@@ -216,13 +223,17 @@ class Ahrs:
         return True
 
     def _measure(self, eta, omega, dt: float) -> None:
-        x = np.concatenate([np.asarray(eta, dtype=float), np.asarray(omega, dtype=float)])
+        # on floats: the AHRS samples every step by default, and numpy on 3- and 6-vectors costs more than the sums
+        x = _floats(eta) + _floats(omega)
         if self.noise:
-            draw = self.rng.standard_normal(12)
-            self.bias = self.bias + self.walk_std * math.sqrt(dt) * draw[:6]  # Brownian bias over dt
-            x = x + self.bias + self.noise_std * draw[6:]
-        self.eta_meas = np.array([wrap_angle(float(x[0])), float(x[1]), wrap_angle(float(x[2]))])
-        self.omega_meas = x[3:6].copy()
+            draw = self.rng.standard_normal(12).tolist()
+            root = math.sqrt(dt)
+            # Brownian bias over dt
+            bias = [b + w * root * d for b, w, d in zip(self.bias.tolist(), self._walk_std, draw)]
+            self.bias = np.array(bias)
+            x = [a + b + n * d for a, b, n, d in zip(x, bias, self._noise_std, draw[6:])]
+        self.eta_meas = np.array([wrap_angle(x[0]), x[1], wrap_angle(x[2])])
+        self.omega_meas = np.array(x[3:6])
 
 
 class MeasurementModel:
