@@ -25,6 +25,15 @@ What the shell adds over ``pythonfmu.Fmi2Slave``:
   ``fmi2Fatal``, its only way to fail ``fmi2ExitInitializationMode`` and ``fmi2DeSerializeFMUstate``. Those
   exceptions carry ``fmi2_status = 3`` (fmi2Error) and ``logged`` (True when the FMU has already logged the
   one-line message), for an FMI binary that returns that status instead and keeps the instance alive;
+* ``fmi2Get*``/``fmi2Set*`` move a whole vector per call: each list of value references a host passes is
+  compiled once into an access plan (a slice or index array of the numpy array behind ``u[1]``..``u[n]``,
+  one ``attrgetter`` for scalar attributes, the variable's own getter/setter for anything else) and the plan
+  is cached by the tuple of references, so a call costs one numpy slice instead of a Python getter, setter
+  and ``isinstance`` per value (pythonfmu's ``get_real``/``set_real``). Values and the order of effects are
+  those of pythonfmu's loop (bit for bit; a repeated reference is set in order, the last value stays). A
+  reference that names no variable, or one that cannot be set (a vector output element, a constant), is
+  logged as one line and raised with ``fmi2_status`` = fmi2Error before anything is set (the instance stays
+  usable); a variable of another type is pythonfmu's TypeError (fmi2Fatal);
 * ``getFMUstate``/``setFMUstate`` also capture the hidden state named in ``hidden_state`` (integrators,
   delay buffers, random generators) by deep copy; ``fmi2SerializeFMUstate`` writes it in the format below,
   never with pickle, so deserializing bytes from elsewhere cannot run code.
@@ -76,6 +85,7 @@ import copy
 import enum
 import json
 import math
+import operator
 import os
 import struct
 import sys
@@ -136,6 +146,14 @@ class ParameterError(UsageError):
         super().__init__(f"parameter {name} = {_format_value(value)}: {requirement}")
 
 
+class VariableAccessError(UsageError):
+    """A get or set of a value reference that names no variable of the requested type, or one that cannot be
+    set: fmi2Error (the message is logged), the instance stays usable."""
+
+    fmi2_status = int(Fmi2Status.error)  # see "Errors and the FMI binary" in the module docstring
+    logged = True
+
+
 class StateFormatError(ValueError):
     """Bytes given to fmi2DeSerializeFMUstate that are not a state of this FMU."""
 
@@ -182,6 +200,9 @@ class FmuShell(Fmi2Slave):
         self._initialization_mode = False
         self._outputs_stale = True
         self._held_log: list[tuple] | None = None
+        # value reference -> (type code, storage to read, storage to write or None); see register_variable
+        self._qcs_access: dict[int, tuple[int, tuple, tuple | None]] = {}
+        self._qcs_plans: tuple[dict, ...] = tuple({} for _ in range(8))  # (get, set) x type code: vrs -> plan
         self._read_build_info()
         self.default_experiment = DefaultExperiment(start_time=0.0, stop_time=self.default_stop_time,
                                                     step_size=self.default_step)
@@ -392,41 +413,224 @@ class FmuShell(Fmi2Slave):
                              "that size")
         return False
 
+    # ------------------------------------------------------------------ variable access (FMI get/set)
+    def register_variable(self, var, nested: bool = True):
+        # Where the value lives, for the access plans: an element of a numpy array attribute (the closures
+        # of _element_getter/_element_setter say which), a plain attribute of self (pythonfmu's default
+        # getter/setter), or a getter/setter of the subclass's own, called as pythonfmu would.
+        on_self = not (nested and "." in var.name)
+        default_getter, default_setter = var.getter is None and on_self, var.setter is None and on_self
+        super().register_variable(var, nested)
+        element = getattr(var.getter, "qcs_element", None)
+        if element is not None:
+            read = (_ELEMENT,) + element
+        elif default_getter:
+            read = (_ATTRIBUTE, var.local_name)
+        else:
+            read = (_CALL, var.getter)
+        element = getattr(var.setter, "qcs_element", None)
+        if var.setter is None:
+            write = None
+        elif element is not None:
+            write = (_ELEMENT,) + element
+        elif default_setter:
+            write = (_ATTRIBUTE, var.local_name)
+        else:
+            write = (_CALL, var.setter)
+        self._qcs_access[var.value_reference] = (_type_code(var), read, write)
+        for plans in self._qcs_plans:
+            plans.clear()
+
     def get_real(self, vrs):
         if self._initialization_mode and self._outputs_stale:
             self._initialize_outputs()
-        return super().get_real(vrs)
+        plan = self._qcs_plans[_REAL].get(key := tuple(vrs))
+        if plan is None:
+            plan = self._qcs_compile_get(key, _REAL)
+        if plan.__class__ is list:  # one slice of one float64 array: the vector-port case, without a loop
+            array = getattr(self, plan[0])
+            if array.__class__ is np.ndarray and array.dtype is _FLOAT64:
+                return array[plan[1]].tolist()
+            return _run_get(self, (plan[2],), float)
+        return _run_get(self, plan, float)
 
     def get_integer(self, vrs):
-        if self._initialization_mode and self._outputs_stale:
-            self._initialize_outputs()
-        return super().get_integer(vrs)
+        return self._qcs_get(vrs, _INTEGER, int)
 
     def get_boolean(self, vrs):
-        if self._initialization_mode and self._outputs_stale:
-            self._initialize_outputs()
-        return super().get_boolean(vrs)
+        return self._qcs_get(vrs, _BOOLEAN, bool)
 
     def get_string(self, vrs):
+        return self._qcs_get(vrs, _STRING, str)
+
+    def _qcs_get(self, vrs, code: int, convert):
         if self._initialization_mode and self._outputs_stale:
             self._initialize_outputs()
-        return super().get_string(vrs)
+        plan = self._qcs_plans[code].get(key := tuple(vrs))
+        if plan is None:
+            plan = self._qcs_compile_get(key, code)
+        if plan.__class__ is list:
+            plan = (plan[2],)
+        return _run_get(self, plan, convert)
 
     def set_real(self, vrs, values):
         self._outputs_stale = True
-        super().set_real(vrs, values)
+        plan = self._qcs_plans[_SET + _REAL].get(key := tuple(vrs))
+        if plan is None or len(values) != len(key):
+            plan = self._qcs_compile_set(key, _REAL, len(values))
+        if plan.__class__ is list:  # all values into one slice of one array
+            array = getattr(self, plan[0])
+            if array.__class__ is np.ndarray:
+                array[plan[1]] = values
+                return
+            plan = (plan[2],)
+        _run_set(self, plan, values)
 
     def set_integer(self, vrs, values):
-        self._outputs_stale = True
-        super().set_integer(vrs, values)
+        self._qcs_set(vrs, values, _INTEGER)
 
     def set_boolean(self, vrs, values):
-        self._outputs_stale = True
-        super().set_boolean(vrs, values)
+        self._qcs_set(vrs, values, _BOOLEAN)
 
     def set_string(self, vrs, values):
+        self._qcs_set(vrs, values, _STRING)
+
+    def _qcs_set(self, vrs, values, code: int) -> None:
         self._outputs_stale = True
-        super().set_string(vrs, values)
+        plan = self._qcs_plans[_SET + code].get(key := tuple(vrs))
+        if plan is None or len(values) != len(key):
+            plan = self._qcs_compile_set(key, code, len(values))
+        if plan.__class__ is list:
+            plan = (plan[2],)
+        _run_set(self, plan, values)
+
+    def _qcs_access_function(self, slot: int, vrs):
+        """For our FMI binary (fmus/native/pythonfmu_export): a function that does what ``get_<type>(vrs)``
+        (slot 0-3: Real, Integer, Boolean, String) or ``set_<type>(vrs, values)`` (slot 4-7) does, with the
+        references bound. The binary asks once per list of references it is given and keeps the function, so a
+        call skips the method lookup, the tuple and the plan cache; the plan and its effects are the same."""
+        key, code = tuple(vrs), slot & 3
+        if slot & _SET:
+            plan = self._qcs_plans[slot].get(key) or self._qcs_compile_set(key, code, len(key))
+            if plan.__class__ is list:
+                name, selection, step = plan
+
+                def set_slice(values):
+                    self._outputs_stale = True
+                    array = getattr(self, name)
+                    if array.__class__ is np.ndarray:
+                        array[selection] = values
+                    else:
+                        _run_set(self, (step,), values)
+                return set_slice
+
+            def set_values(values):
+                self._outputs_stale = True
+                _run_set(self, plan, values)
+            return set_values
+        plan = self._qcs_plans[slot].get(key) or self._qcs_compile_get(key, code)
+        convert = (float, int, bool, str)[code]
+        if plan.__class__ is list:
+            name, selection, step = plan
+            steps = (step,)
+
+            def get_slice():
+                if self._initialization_mode and self._outputs_stale:
+                    self._initialize_outputs()
+                array = getattr(self, name)
+                if array.__class__ is np.ndarray and array.dtype is _FLOAT64:
+                    return array[selection].tolist()
+                return _run_get(self, steps, convert)
+            return get_slice
+
+        def get_values():
+            if self._initialization_mode and self._outputs_stale:
+                self._initialize_outputs()
+            return _run_get(self, plan, convert)
+        return get_values
+
+    def _qcs_refuse(self, function: str, vr, problem: str) -> VariableAccessError:
+        known = isinstance(vr, (int, np.integer)) and vr in self._qcs_access
+        name = f"{self.vars[vr].name} (value reference {vr})" if known else f"value reference {vr!r}"
+        message = f"{type(self).__name__}: {function}: {name} {problem}"
+        self.log(message, Fmi2Status.error)
+        return VariableAccessError(message)
+
+    def _qcs_checked(self, vrs: tuple, code: int, setting: bool) -> list[tuple]:
+        """The storage of each value reference, or VariableAccessError (logged) for the first bad one."""
+        function = f"fmi2{'Set' if setting else 'Get'}{_TYPE_NAMES[code]}"
+        out = []
+        for vr in vrs:
+            access = self._qcs_access.get(vr) if isinstance(vr, (int, np.integer)) else None
+            if access is None:
+                raise self._qcs_refuse(function, vr, f"is not a variable of this FMU (value references are "
+                                                 f"0..{len(self._qcs_access) - 1})")
+            if access[0] != code:
+                # pythonfmu's TypeError, without an fmi2_status: fmi2Fatal, as it always was (the C host tests
+                # take it as their example of an exception the binary cannot recover from)
+                raise TypeError(f"Variable with valueReference={vr} is not of type {_TYPE_NAMES[code]}!")
+            storage = access[2] if setting else access[1]
+            if storage is None:
+                raise self._qcs_refuse(function, vr, "cannot be set (an output or a constant)")
+            out.append(storage)
+        return out
+
+    def _qcs_compile_get(self, vrs: tuple, code: int):
+        """The read plan of ``vrs``: steps over runs of adjacent references with the same storage kind."""
+        steps: list[list] = []
+        for storage in self._qcs_checked(vrs, code, setting=False):
+            kind = storage[0]
+            last = steps[-1] if steps else None
+            if kind == _ELEMENT:
+                if last and last[0] == _ELEMENT and last[1] == storage[1] and len(last[2][0]) == len(storage[2]):
+                    last[2].append(storage[2])
+                else:
+                    steps.append([_ELEMENT, storage[1], [storage[2]]])
+            elif kind == _ATTRIBUTE:
+                if last and last[0] == _ATTRIBUTE:
+                    last[1].append(storage[1])
+                else:
+                    steps.append([_ATTRIBUTE, [storage[1]]])
+            elif last and last[0] == _CALL:
+                last[1].append(storage[1])
+            else:
+                steps.append([_CALL, [storage[1]]])
+        plan = tuple(_finish_get_step(step) for step in steps)
+        if len(plan) == 1 and plan[0][0] == _ELEMENT and plan[0][2].__class__ is slice:
+            plan = [plan[0][1], plan[0][2], plan[0]]  # the one-slice form (a list): name, slice, the step
+        return self._qcs_cache(_GET + code, vrs, plan)
+
+    def _qcs_compile_set(self, vrs: tuple, code: int, n_values: int):
+        """The write plan of ``vrs`` (as pythonfmu: only the first len(values) references, in order; a
+        repeated element of one array run keeps its last value)."""
+        n = min(len(vrs), n_values)
+        steps: list[list] = []
+        for position, storage in enumerate(self._qcs_checked(vrs[:n], code, setting=True)):
+            kind = storage[0]
+            last = steps[-1] if steps else None
+            if kind == _ELEMENT:
+                if last and last[0] == _ELEMENT and last[1] == storage[1] and len(last[2][0][0]) == len(storage[2]):
+                    last[2].append((storage[2], position))
+                else:
+                    steps.append([_ELEMENT, storage[1], [(storage[2], position)]])
+            elif kind == _ATTRIBUTE:
+                steps.append([_ATTRIBUTE, storage[1], position])
+            else:
+                steps.append([_CALL, storage[1], position])
+        plan = tuple(_finish_set_step(step) for step in steps)
+        if len(plan) == 1 and plan[0][0] == _ELEMENT and plan[0][2].__class__ is slice \
+                and plan[0][3] == slice(0, n_values):
+            plan = [plan[0][1], plan[0][2], plan[0]]
+        if n_values != len(vrs):
+            return plan  # an odd call (values and references of different lengths): not worth a cache entry
+        return self._qcs_cache(_SET + code, vrs, plan)
+
+    def _qcs_cache(self, slot: int, vrs: tuple, plan):
+        plans = self._qcs_plans[slot]
+        if len(plans) >= _MAX_PLANS:  # a host that keeps passing new subsets: start over rather than grow
+            plans.clear()
+        plans[vrs] = plan
+        return plan
 
     # ------------------------------------------------------------------ FMU state
     def _get_fmu_state(self) -> dict[str, Any]:
@@ -578,13 +782,108 @@ def _structured_name(name: str, index: tuple[int, ...]) -> str:
 
 
 def _element_getter(owner: object, name: str, index: tuple[int, ...]):
-    return lambda: float(getattr(owner, name)[index])
+    def getter() -> float:
+        return float(getattr(owner, name)[index])
+    getter.qcs_element = (name, index)  # what the access plans read directly (register_variable)
+    return getter
 
 
 def _element_setter(owner: object, name: str, index: tuple[int, ...]):
     def setter(value: float) -> None:
         getattr(owner, name)[index] = value
+    setter.qcs_element = (name, index)
     return setter
+
+
+# ---------------------------------------------------------------------------------------------- access plans
+# Storage kinds: an element (name, index) of a numpy array attribute, a plain attribute, a getter/setter call.
+_ELEMENT, _ATTRIBUTE, _CALL = 0, 1, 2
+_REAL, _INTEGER, _BOOLEAN, _STRING = 0, 1, 2, 3
+_GET, _SET = 0, 4
+_TYPE_NAMES = ("Real", "Integer", "Boolean", "String")
+_FLOAT64 = np.dtype(np.float64)
+_MAX_PLANS = 256
+
+
+def _type_code(var) -> int:
+    for code, cls in enumerate((Real, Integer, Boolean, String)):
+        if isinstance(var, cls):
+            return code
+    raise TypeError(f"unsupported variable type {type(var).__name__} ({var.name})")
+
+
+def _array_selection(indices: list[tuple[int, ...]]):
+    """A slice when the indices are consecutive elements of a vector, else a tuple of index arrays (numpy
+    returns and assigns the elements in the order listed)."""
+    if len(indices[0]) == 1:
+        first = indices[0][0]
+        if all(index[0] == first + i for i, index in enumerate(indices)):
+            return slice(first, first + len(indices))
+    return tuple(np.array(axis, dtype=np.intp) for axis in zip(*indices))
+
+
+def _finish_get_step(step: list) -> tuple:
+    """(kind, what, how, count): an array's name, its selection and the element indices; an attrgetter of the
+    attribute names; the getters to call."""
+    if step[0] == _ELEMENT:
+        return (_ELEMENT, step[1], _array_selection(step[2]), tuple(step[2]))
+    what = tuple(step[1]) if step[0] == _CALL else operator.attrgetter(*step[1])
+    return (step[0], what, None, len(step[1]))
+
+
+def _finish_set_step(step: list) -> tuple:
+    """(kind, name, selection, which values, ((index, position), ...)) for an array run; (kind, name or
+    setter, position) otherwise."""
+    if step[0] != _ELEMENT:
+        return tuple(step)
+    last: dict[tuple, int] = {}
+    for index, position in step[2]:
+        last.pop(index, None)  # a repeated element: its last value is the one that stays, as in a loop
+        last[index] = position
+    positions = list(last.values())
+    first = positions[0]
+    if positions == list(range(first, first + len(positions))):
+        picked = slice(first, first + len(positions))
+    else:
+        picked = operator.itemgetter(*positions) if len(positions) > 1 else slice(first, first + 1)
+    return (_ELEMENT, step[1], _array_selection(list(last)), picked, tuple(last.items()))
+
+
+def _run_get(owner: FmuShell, plan: tuple, convert) -> list:
+    out: list = []
+    for kind, what, how, extra in plan:
+        if kind == _ELEMENT:
+            array = getattr(owner, what)
+            if array.__class__ is np.ndarray:
+                values = array[how].tolist()  # Python scalars; for float64, bit-identical to float(array[i])
+                out += values if convert is float and array.dtype is _FLOAT64 else map(convert, values)
+            else:  # not a plain ndarray (a subclass, or replaced by the component): index it as pythonfmu would
+                out += [convert(array[index]) for index in extra]
+        elif kind == _ATTRIBUTE:
+            values = what(owner)
+            if extra == 1:
+                out.append(convert(values))
+            else:
+                out += map(convert, values)
+        else:
+            out += [convert(getter()) for getter in what]
+    return out
+
+
+def _run_set(owner: FmuShell, plan: tuple, values) -> None:
+    for step in plan:
+        kind = step[0]
+        if kind == _ELEMENT:
+            picked, array = step[3], getattr(owner, step[1])
+            if array.__class__ is np.ndarray:
+                array[step[2]] = values[picked] if picked.__class__ is slice else picked(values)
+            else:  # not a plain ndarray (a subclass, or replaced by the component): as pythonfmu's setter
+                for index, position in step[4]:
+                    array[index] = values[position]
+        elif kind == _ATTRIBUTE:
+            setattr(owner, step[1], values[step[2]])
+        else:
+            step[1](values[step[2]])
 
 
 # ---------------------------------------------------------------------------------------------- state codec

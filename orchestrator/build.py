@@ -23,7 +23,7 @@ from pathlib import Path
 
 from .errors import UserError
 
-BUNDLE_FORMAT = 2  # 2: our own linux64 FMI binary (fmus/native/pythonfmu_export) and resources/qcs_python.txt
+BUNDLE_FORMAT = 3  # 2: our own linux64 FMI binary and resources/qcs_python.txt; 3: it uses the shell's access functions
 FMUS_ROOT = Path(__file__).resolve().parent.parent / "fmus"
 _IMPORT_LINE = re.compile(r"^(\s*)(from|import)\s+fmus(\.|\s)", re.MULTILINE)
 

@@ -57,6 +57,7 @@ enum { PY_FILE_INPUT = 257 }; /* Py_file_input */
     X(int, PyDict_SetItemString, (PyObject *, const char *, PyObject *))                   \
     X(PyObject *, PyDict_GetItemString, (PyObject *, const char *))                        \
     X(PyObject *, PyObject_GetAttrString, (PyObject *, const char *))                      \
+    X(PyObject *, PyObject_GetAttr, (PyObject *, PyObject *))                              \
     X(PyObject *, PyObject_Call, (PyObject *, PyObject *, PyObject *))                     \
     X(PyObject *, PyObject_CallMethodObjArgs, (PyObject *, PyObject *, ...))               \
     X(PyObject *, PyObject_CallFunctionObjArgs, (PyObject *, ...))                         \
@@ -137,7 +138,19 @@ static int g_own_interpreter; /* this library started the interpreter (a non-Pyt
 static PyObject *g_none, *g_value_error, *g_load_slave_class, *g_describe, *g_flush_std_streams;
 static PyObject *n_set_real, *n_get_real, *n_set_integer, *n_get_integer, *n_set_boolean, *n_get_boolean,
     *n_set_string, *n_get_string, *n_setup_experiment, *n_enter_init, *n_exit_init, *n_do_step, *n_terminate,
-    *n_get_state, *n_set_state, *n_state_to_bytes, *n_state_from_bytes, *n_get_log_queue;
+    *n_get_state, *n_set_state, *n_state_to_bytes, *n_state_from_bytes, *n_get_log_queue, *n_access_function;
+
+/* Our shell FMUs (fmus/shell.py) offer _qcs_access_function(slot, vrs): a Python function that gets (slot
+ * 0-3: Real, Integer, Boolean, String) or sets (slot 4-7) exactly those value references, with the access plan
+ * compiled once.  A host passes the same few lists of references at every step (a port's inputs, its changed
+ * subset, its outputs), so the binary keeps the functions of the last PLAN_WAYS lists per slot, found by the
+ * bits of the references; a slave class without that method gets pythonfmu's get_real(vrs)/set_real(...). */
+enum { PLAN_SLOTS = 8, PLAN_WAYS = 4, SLOT_SET = 4 };
+typedef struct {
+    size_t nvr;
+    fmi2ValueReference *vrs;
+    PyObject *fn;
+} Plan;
 
 typedef struct {
     fmi2CallbackFunctions cb;
@@ -148,6 +161,9 @@ typedef struct {
     size_t n_categories;
     char **categories;
     PyObject *cls, *inst, *log_queue, *strings;
+    PyObject *access_function; /* the shell's _qcs_access_function, or NULL */
+    Plan plans[PLAN_SLOTS][PLAN_WAYS];
+    unsigned next_way[PLAN_SLOTS];
     int dead; /* a Python exception made a call return fmi2Fatal: only fmi2FreeInstance is valid now */
     double last_successful_time;
     int wants_to_terminate;
@@ -473,7 +489,7 @@ static int load_helpers(const char *config, char *err, size_t errlen)
     INTERN(n_exit_init, "exit_initialization_mode") INTERN(n_do_step, "do_step") INTERN(n_terminate, "terminate")
     INTERN(n_get_state, "_get_fmu_state") INTERN(n_set_state, "_set_fmu_state")
     INTERN(n_state_to_bytes, "_fmu_state_to_bytes") INTERN(n_state_from_bytes, "_fmu_state_from_bytes")
-    INTERN(n_get_log_queue, "_get_log_queue")
+    INTERN(n_get_log_queue, "_get_log_queue") INTERN(n_access_function, "_qcs_access_function")
 #undef INTERN
     return 1;
 }
@@ -506,9 +522,23 @@ static int start_python(const char *resources, char *err, size_t errlen)
 
 /* ---------------------------------------------------------------------------------- the slave object */
 
+/* Forget the access functions (they belong to the slave object); GIL held. */
+static void clear_plans(Slave *s)
+{
+    for (int slot = 0; slot < PLAN_SLOTS; slot++)
+        for (int way = 0; way < PLAN_WAYS; way++) {
+            Plan *p = &s->plans[slot][way];
+            decref(p->fn), free(p->vrs);
+            p->fn = NULL, p->vrs = NULL, p->nvr = 0;
+        }
+    decref(s->access_function);
+    s->access_function = NULL;
+}
+
 /* A new slave object (pythonfmu's keyword arguments), replacing any previous one; GIL held. */
 static int create_python_slave(Slave *s)
 {
+    clear_plans(s);
     decref(s->inst), decref(s->log_queue);
     s->inst = s->log_queue = NULL;
     PyObject *args = p_PyTuple_New(0), *kwargs = p_PyDict_New();
@@ -522,6 +552,8 @@ static int create_python_slave(Slave *s)
         && p_PyDict_SetItemString(kwargs, "visible", visible) == 0)
         s->inst = p_PyObject_Call(s->cls, args, kwargs);
     if (s->inst) s->log_queue = p_PyObject_CallMethodObjArgs(s->inst, n_get_log_queue, NULL);
+    if (s->inst && s->log_queue && !(s->access_function = p_PyObject_GetAttr(s->inst, n_access_function)))
+        p_PyErr_Clear(); /* not one of our shells: pythonfmu's methods it is */
     decref(args), decref(kwargs), decref(name), decref(res), decref(logger), decref(visible);
     return s->inst && s->log_queue;
 }
@@ -609,6 +641,7 @@ void fmi2FreeInstance(fmi2Component c)
     if (!s) return;
     int gil = p_PyGILState_Ensure();
     if (!s->dead) drain_log_queue(s);
+    clear_plans(s);
     decref(s->strings), decref(s->log_queue), decref(s->inst), decref(s->cls);
     if (g_own_interpreter) decref(p_PyObject_CallFunctionObjArgs(g_flush_std_streams, NULL));
     if (p_PyErr_Occurred()) p_PyErr_Clear();
@@ -670,6 +703,32 @@ static PyObject *vr_list(const fmi2ValueReference vr[], size_t nvr)
     PyObject *list = p_PyList_New((Py_ssize_t)nvr);
     for (size_t i = 0; list && i < nvr; i++) p_PyList_SetItem(list, (Py_ssize_t)i, p_PyLong_FromUnsignedLong(vr[i]));
     return list;
+}
+
+/* The access function for these references (borrowed: the cache holds it), asked for on a miss; NULL with a
+ * Python exception when the shell refuses them (an unknown reference, another type). */
+static PyObject *access_function(Slave *s, int slot, const fmi2ValueReference vr[], size_t nvr)
+{
+    Plan *ways = s->plans[slot];
+    size_t bytes = nvr * sizeof *vr;
+    for (int way = 0; way < PLAN_WAYS; way++)
+        if (ways[way].fn && ways[way].nvr == nvr && (!nvr || memcmp(ways[way].vrs, vr, bytes) == 0))
+            return ways[way].fn;
+    PyObject *vrs = vr_list(vr, nvr), *code = p_PyLong_FromLong(slot);
+    PyObject *fn = vrs && code ? p_PyObject_CallFunctionObjArgs(s->access_function, code, vrs, NULL) : NULL;
+    decref(vrs), decref(code);
+    if (!fn) return NULL;
+    fmi2ValueReference *copy = malloc(bytes ? bytes : 1);
+    if (!copy) {
+        decref(fn);
+        p_PyErr_SetString(g_value_error, "out of memory for the value references");
+        return NULL;
+    }
+    memcpy(copy, vr, bytes);
+    Plan *p = &ways[s->next_way[slot]++ % PLAN_WAYS];
+    decref(p->fn), free(p->vrs);
+    p->nvr = nvr, p->vrs = copy, p->fn = fn;
+    return fn;
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
@@ -744,16 +803,31 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     LEAVE(s, fmi2Discard);
 }
 
-/* Setters: lists of value references and values, one method call. */
-#define SETTER(fn, ctype, method, make)                                                    \
+/* Setters: a list of values to the access function of these references (a shell), else the list of
+ * references and the list of values to the slave's set_<type>. */
+static PyObject *set_values(Slave *s, int slot, PyObject *method, const fmi2ValueReference vr[], size_t nvr,
+                            PyObject *vals)
+{
+    if (!vals) return NULL;
+    if (s->access_function) {
+        PyObject *fn = access_function(s, slot, vr, nvr);
+        return fn ? p_PyObject_CallFunctionObjArgs(fn, vals, NULL) : NULL;
+    }
+    PyObject *vrs = vr_list(vr, nvr);
+    PyObject *r = vrs ? p_PyObject_CallMethodObjArgs(s->inst, method, vrs, vals, NULL) : NULL;
+    decref(vrs);
+    return r;
+}
+
+#define SETTER(fn, ctype, slot, method, make)                                              \
     fmi2Status fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const ctype value[]) \
     {                                                                                      \
         Slave *s = c;                                                                      \
         ENTER(s);                                                                          \
-        PyObject *vrs = vr_list(vr, nvr), *vals = p_PyList_New((Py_ssize_t)nvr);           \
+        PyObject *vals = p_PyList_New((Py_ssize_t)nvr);                                    \
         for (size_t i = 0; vals && i < nvr; i++) p_PyList_SetItem(vals, (Py_ssize_t)i, make(value[i])); \
-        PyObject *r = (vrs && vals) ? p_PyObject_CallMethodObjArgs(s->inst, method, vrs, vals, NULL) : NULL; \
-        decref(vrs), decref(vals);                                                         \
+        PyObject *r = set_values(s, SLOT_SET + (slot), method, vr, nvr, vals);             \
+        decref(vals);                                                                      \
         if (!r) FAIL(s);                                                                   \
         decref(r);                                                                         \
         LEAVE(s, fmi2OK);                                                                  \
@@ -763,17 +837,24 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
 #define MAKE_INTEGER(v) p_PyLong_FromLong(v)
 #define MAKE_BOOLEAN(v) p_PyBool_FromLong(v)
 #define MAKE_STRING(v) p_PyUnicode_FromString((v) ? (v) : "")
-SETTER(fmi2SetReal, fmi2Real, n_set_real, MAKE_REAL)
-SETTER(fmi2SetInteger, fmi2Integer, n_set_integer, MAKE_INTEGER)
-SETTER(fmi2SetBoolean, fmi2Boolean, n_set_boolean, MAKE_BOOLEAN)
-SETTER(fmi2SetString, fmi2String, n_set_string, MAKE_STRING)
+SETTER(fmi2SetReal, fmi2Real, 0, n_set_real, MAKE_REAL)
+SETTER(fmi2SetInteger, fmi2Integer, 1, n_set_integer, MAKE_INTEGER)
+SETTER(fmi2SetBoolean, fmi2Boolean, 2, n_set_boolean, MAKE_BOOLEAN)
+SETTER(fmi2SetString, fmi2String, 3, n_set_string, MAKE_STRING)
 
-/* Getters: the method returns a list of nvr values. */
-static PyObject *get_values(Slave *s, PyObject *method, const fmi2ValueReference vr[], size_t nvr)
+/* Getters: the access function of these references (a shell) or the slave's get_<type>(vrs) returns a list
+ * of nvr values. */
+static PyObject *get_values(Slave *s, int slot, PyObject *method, const fmi2ValueReference vr[], size_t nvr)
 {
-    PyObject *vrs = vr_list(vr, nvr);
-    PyObject *r = vrs ? p_PyObject_CallMethodObjArgs(s->inst, method, vrs, NULL) : NULL;
-    decref(vrs);
+    PyObject *r;
+    if (s->access_function) {
+        PyObject *fn = access_function(s, slot, vr, nvr);
+        r = fn ? p_PyObject_CallFunctionObjArgs(fn, NULL) : NULL;
+    } else {
+        PyObject *vrs = vr_list(vr, nvr);
+        r = vrs ? p_PyObject_CallMethodObjArgs(s->inst, method, vrs, NULL) : NULL;
+        decref(vrs);
+    }
     if (r && p_PyList_Size(r) != (Py_ssize_t)nvr) {
         decref(r);
         if (!p_PyErr_Occurred())
@@ -783,12 +864,12 @@ static PyObject *get_values(Slave *s, PyObject *method, const fmi2ValueReference
     return r;
 }
 
-#define GETTER(fn, ctype, method, convert)                                                 \
+#define GETTER(fn, ctype, slot, method, convert)                                           \
     fmi2Status fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, ctype value[]) \
     {                                                                                      \
         Slave *s = c;                                                                      \
         ENTER(s);                                                                          \
-        PyObject *r = get_values(s, method, vr, nvr);                                      \
+        PyObject *r = get_values(s, slot, method, vr, nvr);                                \
         if (!r) FAIL(s);                                                                   \
         for (size_t i = 0; i < nvr; i++) {                                                 \
             PyObject *item = p_PyList_GetItem(r, (Py_ssize_t)i);                           \
@@ -799,16 +880,16 @@ static PyObject *get_values(Slave *s, PyObject *method, const fmi2ValueReference
         LEAVE(s, fmi2OK);                                                                  \
     }
 
-GETTER(fmi2GetReal, fmi2Real, n_get_real, value[i] = p_PyFloat_AsDouble(item))
-GETTER(fmi2GetInteger, fmi2Integer, n_get_integer, value[i] = (fmi2Integer)p_PyLong_AsLong(item))
-GETTER(fmi2GetBoolean, fmi2Boolean, n_get_boolean, value[i] = p_PyObject_IsTrue(item) > 0 ? fmi2True : fmi2False)
+GETTER(fmi2GetReal, fmi2Real, 0, n_get_real, value[i] = p_PyFloat_AsDouble(item))
+GETTER(fmi2GetInteger, fmi2Integer, 1, n_get_integer, value[i] = (fmi2Integer)p_PyLong_AsLong(item))
+GETTER(fmi2GetBoolean, fmi2Boolean, 2, n_get_boolean, value[i] = p_PyObject_IsTrue(item) > 0 ? fmi2True : fmi2False)
 
 /* The strings stay valid until the next fmi2GetString on this instance (kept in s->strings). */
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[])
 {
     Slave *s = c;
     ENTER(s);
-    PyObject *r = get_values(s, n_get_string, vr, nvr);
+    PyObject *r = get_values(s, 3, n_get_string, vr, nvr);
     if (!r) FAIL(s);
     PyObject *keep = p_PyList_New((Py_ssize_t)nvr);
     for (size_t i = 0; keep && i < nvr; i++) {
