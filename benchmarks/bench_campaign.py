@@ -28,7 +28,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from benchmarks.report import emit  # noqa: E402
+from benchmarks.report import check_step_kernel, emit  # noqa: E402
 
 GAINS = [1.5, 3.0, 4.0, 6.0]
 
@@ -122,6 +122,7 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=2,
                         help="campaigns per worker count, alternating; the fastest counts (the machine is shared)")
     args = parser.parse_args()
+    kernel = check_step_kernel("bench_campaign.py")  # the workers start with this sys.path: the same package
     work = Path(tempfile.mkdtemp(prefix="qcs_bench_campaign_"))
     try:
         campaign = write_campaign(work)
@@ -155,6 +156,7 @@ def main() -> int:
         report = {
             "workload": "x' = -x - k x(t-D), base step 1 ms, 30 s runs, k in {1.5, 3, 4, 6} x {GS, Jacobi}, "
                         "[0, 1] s to 1 ms",
+            "step_kernel": kernel,
             "throughput": {"1_worker_runs_per_s": round(one["runs_per_s"], 3),
                            "2_workers_runs_per_s": round(two["runs_per_s"], 3), "speedup": round(ratio, 3),
                            "steady_state_speedup": None if steady is None else round(steady, 3),

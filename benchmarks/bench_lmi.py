@@ -31,7 +31,8 @@ def main() -> int:
     p.add_argument("--json", type=Path)
     args = p.parse_args()
     CASES["(4.19) known delay, eps 0.1"]("CLARABEL")  # warm-up: cvxpy's first canonicalisation is slow
-    report: dict = {"target_s_per_solve": 2.0, "cases": {}}
+    # no FMU is stepped here, so there is no kernel to check (the field keeps emit from reporting one)
+    report: dict = {"target_s_per_solve": 2.0, "step_kernel": "not used (no FMU is stepped)", "cases": {}}
     for name, case in CASES.items():
         entry = {}
         for solver in ("CLARABEL", "SCS"):
