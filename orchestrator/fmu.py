@@ -71,6 +71,9 @@ class FmuModel:
     #: output name -> names of the inputs it depends on directly (None: undeclared, i.e. all inputs)
     output_dependencies: dict[str, tuple[str, ...] | None]
     unzip_dir: Path | None = field(default=None, repr=False)
+    #: initial unknown -> the inputs it depends on in Initialization Mode, where the FMU declares them
+    #: (ModelStructure/InitialUnknowns with a dependencies attribute; undeclared ones are left out)
+    initial_dependencies: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def by_causality(self, causality: str) -> list[Variable]:
         return [v for v in self.variables.values() if v.causality == causality]
@@ -135,8 +138,11 @@ def load_model(path: Path) -> FmuModel:
     for unknown in md.outputs:
         deps[unknown.variable.name] = (None if unknown.dependencies is None
                                        else tuple(d.name for d in unknown.dependencies))
+    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    initial = {u.variable.name: tuple(d.name for d in u.dependencies if d.name in inputs)
+               for u in md.initialUnknowns if u.dependencies is not None}
     return FmuModel(path.resolve(), md.guid, md.coSimulation.modelIdentifier, md.modelName,
-                    md.generationTool or "", variables, deps)
+                    md.generationTool or "", variables, deps, initial_dependencies=initial)
 
 
 def _check_binary(path: Path, model_identifier: str) -> None:

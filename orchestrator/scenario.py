@@ -182,6 +182,11 @@ MAX_DEPTH = 100
 def load_yaml_file(path: Path, what: str = "scenario") -> tuple[Any, dict[tuple, int]]:
     """The mapping of a scenario or campaign file and the line of every key path, read within the limits above;
     a file that is too large, not UTF-8 or not YAML is a UserError naming the file and line."""
+    return _load_yaml(read_text_file(path, what), str(path))
+
+
+def read_text_file(path: Path, what: str = "scenario") -> str:
+    """The text of a scenario or campaign file (at most MAX_FILE_BYTES, UTF-8), or a UserError saying why not."""
     path = Path(path)
     try:
         size = path.stat().st_size
@@ -196,7 +201,7 @@ def load_yaml_file(path: Path, what: str = "scenario") -> tuple[Any, dict[tuple,
         line = data[: exc.start].count(b"\n") + 1
         raise UserError(f"{path}:{line}: the {what} file is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
                         f"{exc.start}); save it as UTF-8") from None
-    return _load_yaml(text, str(path))
+    return text
 
 
 def parse_yaml_value(text: str, where: str) -> Any:

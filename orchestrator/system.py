@@ -363,22 +363,51 @@ def _endpoint(loaded, key, ref: str, components: dict[str, Component], causality
 
 def _execution_order(loaded, components: dict[str, Component], connections: list[Connection],
                      algorithm: str) -> list[str]:
-    """Data-flow order: a component comes after the sources of its undelayed feedthrough inputs.
+    """Data-flow order, in which components are initialized and (Gauss-Seidel) stepped: a component comes after
+    the sources of its undelayed feedthrough inputs.
 
     Inputs that do not feed through are sampled at the start of the step (the value the source had before this
-    macro step), so they impose no order; a delayed connection reads a value that is already final. A cycle
-    left over is an algebraic loop, which Gauss-Seidel cannot order; Jacobi steps all in declaration order.
+    macro step), so they impose no order on the stepping; a delayed connection reads a value that is already final.
+    A cycle left over is an algebraic loop, which Gauss-Seidel cannot order. Initialization wants one more thing:
+    a component whose outputs depend, in Initialization Mode, on an input it gets from another component (declared
+    in its InitialUnknowns, as the DelayLine does) comes after that component, so that it starts from that
+    component's initial output; these edges are kept only where they close no cycle. Jacobi steps in any order
+    (every input reads the start of the step), so it uses the same order where there is one, for initialization,
+    and declaration order otherwise.
     """
     names = list(components)
-    if algorithm == "jacobi":
-        return names
     edges: dict[str, set[str]] = {n: set() for n in names}
     via: dict[tuple[str, str], Connection] = {}
     for c in connections:
         if c.feedthrough and c.delay_steps == 0:
             edges[c.source].add(c.target)
             via.setdefault((c.source, c.target), c)
-    # Kahn's algorithm, ties broken by declaration order so the order is deterministic and readable.
+    order = _topological(names, edges)
+    if len(order) == len(names):
+        with_initial = {n: set(e) for n, e in edges.items()}
+        for c in connections:
+            deps = components[c.target].model.initial_dependencies
+            carries = c.delay_steps == 0 or c.initial is None  # the input gets the source's initial output
+            if carries and any(c.target_var.name in d for d in deps.values()) and c.source != c.target:
+                with_initial[c.source].add(c.target)
+        initial_order = _topological(names, with_initial)
+        return initial_order if len(initial_order) == len(names) else order
+    if algorithm == "jacobi":
+        return names
+    if len(order) < len(names):
+        cycle = _find_cycle([n for n in names if n not in order], edges)
+        path = " -> ".join(via[(a, b)].label for a, b in zip(cycle, cycle[1:] + cycle[:1]))
+        first = via[(cycle[0], cycle[1 % len(cycle)])]
+        raise loaded.error(("connections", first.index),
+                           f"algebraic loop: {path} (each of these inputs feeds directly through to an output). "
+                           "Put a delay on one of these connections, declare direct_feedthrough: false for a "
+                           "component that has none, or use algorithm: jacobi")
+    return order
+
+
+def _topological(names: list[str], edges: dict[str, set[str]]) -> list[str]:
+    """Kahn's algorithm, ties broken by declaration order so the order is deterministic and readable; the nodes
+    on or after a cycle are left out."""
     indegree = {n: 0 for n in names}
     for s in names:
         for t in edges[s]:
@@ -393,14 +422,6 @@ def _execution_order(loaded, components: dict[str, Component], connections: list
             indegree[t] -= 1
             if indegree[t] == 0:
                 ready.append(t)
-    if len(order) < len(names):
-        cycle = _find_cycle([n for n in names if n not in order], edges)
-        path = " -> ".join(via[(a, b)].label for a, b in zip(cycle, cycle[1:] + cycle[:1]))
-        first = via[(cycle[0], cycle[1 % len(cycle)])]
-        raise loaded.error(("connections", first.index),
-                           f"algebraic loop: {path} (each of these inputs feeds directly through to an output). "
-                           "Put a delay on one of these connections, declare direct_feedthrough: false for a "
-                           "component that has none, or use algorithm: jacobi")
     return order
 
 

@@ -247,3 +247,20 @@ def test_integer_parameter_bounds(write_scenario, capsys):
     err = capsys.readouterr().err
     _one_paragraph(err)
     assert "components.ctrl.parameters.ny: ny = -1 is below its minimum 1" in err
+
+
+def test_non_utf8_campaign_and_campaign_scenario(tmp_path, capsys):
+    campaign = tmp_path / "camp.yaml"
+    campaign.write_bytes("name: x  # é\n".encode("latin-1"))
+    assert main(["campaign", "run", str(campaign), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    _one_paragraph(err)
+    assert f"{campaign}:1: the campaign file is not UTF-8 text (byte 0xe9" in err
+    scenario = tmp_path / "scen.yaml"
+    scenario.write_bytes(GOOD.replace("ctrl:", "ctrl:  # é").encode("latin-1"))
+    campaign.write_text('scenario: scen.yaml\ndelay: {links: [1], range: [0.0, 1.0], tolerance: 0.1}\nstability: {signals: '
+                        '["plant.y[1]"], diverge_above: 2.0, window: 1.0, bound: 0.5}\n')
+    assert main(["campaign", "run", str(campaign), "--out", str(tmp_path / "o2")]) == 2
+    err = capsys.readouterr().err
+    _one_paragraph(err)
+    assert "scen.yaml:9: the scenario file is not UTF-8 text" in err

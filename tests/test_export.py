@@ -2,8 +2,9 @@
 `orchestrator run X.ssp`, our own exports round-tripped, hand-written ones from tests/ssp_sources/.
 
 libcosim steps Jacobi and initializes by iterating the connections in Initialization Mode until the initial
-values have propagated (N passes for N simulators). Its results are compared with this master's Jacobi run
-initialized in data-flow order, which reaches the same initial values in one pass (see `_master_jacobi`).
+values have propagated (N passes for N simulators). This master initializes in data-flow order (also under
+Jacobi), which reaches the same initial values in one pass: `orchestrator run --set algorithm=jacobi` is the
+reference.
 """
 from __future__ import annotations
 
@@ -43,21 +44,13 @@ def _export(tmp_path: Path, scenario: Path, overrides: list[str], fmt: str) -> P
     return out
 
 
-def _master_jacobi(scenario: Path, overrides: list[str], dataflow_init: bool) -> tuple[list[str], np.ndarray]:
-    """This master's Jacobi run; with ``dataflow_init`` its components are initialized (and stepped: under Jacobi
-    the stepping order changes nothing) in the Gauss-Seidel data-flow order, so that each reads its sources'
-    initial outputs, as libcosim's iterated initialization gives them."""
-    from orchestrator.scenario import load_scenario
-    from orchestrator.simulation import simulate
-    from orchestrator.system import _execution_order, resolve
+def _master_jacobi(scenario: Path, overrides: list[str]) -> tuple[list[str], np.ndarray]:
+    """What `orchestrator run --set algorithm=jacobi` records (in memory)."""
+    from orchestrator.simulation import run_scenario
 
-    loaded = load_scenario(scenario, overrides + ["algorithm=jacobi"])
-    system = resolve(loaded)
-    if dataflow_init:
-        system.order = _execution_order(loaded, system.components, system.connections, "gauss-seidel")
-    _, recorder, outcome = simulate(system)
-    assert outcome.status == "completed", outcome.reason
-    return recorder.labels, recorder.data[:recorder.count].copy()
+    result = run_scenario(scenario, overrides=overrides + ["algorithm=jacobi"], write=False)
+    assert result.outcome.status == "completed", result.outcome.reason
+    return result.labels, result.rows
 
 
 def _libcosim_positions(export: Path, fmt: str, steps: int, every: int) -> np.ndarray:
@@ -91,9 +84,11 @@ def _libcosim_positions(export: Path, fmt: str, steps: int, every: int) -> np.nd
 # ---------------------------------------------------------------------- libcosim runs our exports
 @pytest.mark.parametrize("fmt", ["ssp", "osp"])
 @pytest.mark.parametrize("case", list(CASES))
-def test_libcosim_runs_the_export_like_the_jacobi_master(tmp_path, case, fmt):
+def test_libcosim_runs_the_export_like_orchestrator_run_with_algorithm_jacobi(tmp_path, case, fmt):
+    """libcosim (Jacobi, with its iterated initialization) against this master's Jacobi run, which initializes in
+    data-flow order so that each component starts from its sources' initial outputs, as libcosim's do."""
     scenario, overrides = CASES[case]
-    labels, rows = _master_jacobi(scenario, overrides, dataflow_init=True)
+    labels, rows = _master_jacobi(scenario, overrides)
     every = 10  # the scenarios record every 10 ms at a 1 ms base step
     positions = _libcosim_positions(_export(tmp_path, scenario, overrides, fmt), fmt, steps=2000, every=every)
     ours = rows[:, [1 + labels.index(p) for p in POSITIONS]]
@@ -101,18 +96,6 @@ def test_libcosim_runs_the_export_like_the_jacobi_master(tmp_path, case, fmt):
     assert np.abs(positions - ours).max() <= 1e-9, np.abs(positions - ours).max(axis=1)
     # and the run moved: the comparison is not of two constant trajectories
     assert np.abs(ours[-1] - ours[0]).max() > 0.05
-
-
-@pytest.mark.xfail(strict=True, reason="orchestrator/master.py initializes a Jacobi run in declaration order in "
-                                       "one pass: a component declared before its source (outer before plant) "
-                                       "starts from its inputs' start values, libcosim from the sources' initial "
-                                       "outputs (2e-7 m at t = 0.01 s in the hover, 0.2 m in the predictor case)")
-@pytest.mark.parametrize("case", ["hover_no_rotor_torques", "predictor_0.2s"])
-def test_libcosim_equals_orchestrator_run_with_algorithm_jacobi(tmp_path, case):
-    scenario, overrides = CASES[case]
-    labels, rows = _master_jacobi(scenario, overrides, dataflow_init=False)
-    positions = _libcosim_positions(_export(tmp_path, scenario, overrides, "ssp"), "ssp", steps=2000, every=10)
-    assert np.abs(positions - rows[:, [1 + labels.index(p) for p in POSITIONS]]).max() <= 1e-9
 
 
 # ---------------------------------------------------------------------- what the export holds
@@ -231,15 +214,21 @@ def test_own_export_round_trips_bitwise(tmp_path, scenario, overrides, algorithm
     assert any(name.startswith("delay_") for name in again.summary["execution_order"])
 
 
-def test_round_trip_under_jacobi_with_lines_before_their_sources(tmp_path):
-    """The Section 5.4 disturbed hover: four delayed links out of the sensors. Under Jacobi bitwise; under
-    Gauss-Seidel a DelayLine (no feedthrough) may be initialized before its source, so it holds a start value
-    in Initialization Mode (README, "Systems out and in")."""
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_round_trip_with_delay_lines_after_their_sources(tmp_path, algorithm):
+    """The Section 5.4 disturbed hover: four delayed links out of the sensors. A DelayLine has no feedthrough, but
+    its outputs in Initialization Mode depend on its inputs (InitialUnknowns), so it is initialized after its
+    source and starts from the source's initial output, as the delayed connection it replaces does."""
     scenario = ROOT / "scenarios" / "chapter5" / "section_5_4_hover_delay_025_disturbed.yaml"
     out = _export(tmp_path, scenario, ["stop_time=0.5"], "ssp")
-    original = orchestrator.run(scenario, set=["stop_time=0.5", "algorithm=jacobi"])
-    again = orchestrator.run(out, set=["algorithm=jacobi"])
+    original = orchestrator.run(scenario, set=["stop_time=0.5", f"algorithm={algorithm}"])
+    again = orchestrator.run(out, set=[f"algorithm={algorithm}"])
     assert np.array_equal(again.rows, original.rows)
+    order = again.summary["execution_order"]
+    for name in order:
+        if name.startswith("delay_"):
+            source = next(c["from"].split(".")[0] for c in again.summary["connections"] if c["to"].startswith(name))
+            assert order.index(source) < order.index(name)
 
 
 # ---------------------------------------------------------------------- SSP files made by hand

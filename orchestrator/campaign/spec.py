@@ -18,7 +18,8 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..errors import ScenarioError, UserError, did_you_mean
-from ..scenario import NAME, Scenario, _key_text, _line_of, _load_yaml, format_validation_error
+from ..scenario import (NAME, Scenario, _key_text, _line_of, _load_yaml, format_validation_error, load_yaml_file,
+                        read_text_file)
 from .search import SearchSpec
 from .stability import Criterion, parse_signal
 
@@ -169,7 +170,7 @@ def load_campaign(path: str | Path) -> LoadedCampaign:
     path = Path(path)
     if not path.is_file():
         raise UserError(f"campaign file {path} does not exist")
-    raw, lines = _load_yaml(path.read_text(encoding="utf-8"), str(path))
+    raw, lines = load_yaml_file(path, "campaign")
     if not isinstance(raw, dict):
         raise ScenarioError(str(path), "", f"expected a mapping of campaign keys at the top level, got "
                                            f"{type(raw).__name__}")
@@ -377,7 +378,7 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
     if not scenario_path.is_file():
         raise err(("scenario",), f"scenario file {scenario_path} does not exist")
     scenario_path = scenario_path.resolve()
-    text = scenario_path.read_text(encoding="utf-8")
+    text = read_text_file(scenario_path, "scenario")
     raw, lines = _load_yaml(text, str(scenario_path))
     if not isinstance(raw, dict) or not isinstance(raw.get("connections"), list):
         raise err(("scenario",), f"{scenario_path} has no connections list, so there is no delay to vary")
