@@ -72,8 +72,5 @@ class Reference(FmuShell):
         self._update_outputs(current_time + step_size)
 
     def _update_outputs(self, t):
-        s = self.model.sample(t)
-        self.p_d[:] = s.p
-        self.v_d[:] = s.v
-        self.a_d[:] = s.a
-        self.psi_d, self.psi_d_dot, self.psi_d_ddot = s.psi, s.psi_dot, s.psi_ddot
+        self.p_d[:], self.v_d[:], self.a_d[:], self.psi_d, self.psi_d_dot, self.psi_d_ddot = \
+            self.model.sample_floats(t)

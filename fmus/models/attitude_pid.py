@@ -71,44 +71,50 @@ class AttitudePid:
         return e_eta, e_omega
 
     @staticmethod
-    def _errors_floats(eta, omega, eta_d, eta_d_dot) -> tuple[list, list]:
+    def _errors_floats(eta, omega, eta_d, eta_d_dot) -> tuple[tuple, tuple]:
         """:meth:`errors` on floats: e_eta = wrap(eta - eta_d), e_omega = W w - eta_dot_d (Section 3.3.2)."""
         pi, two_pi = math.pi, 2.0 * math.pi
-        e_eta = [(a - b + pi) % two_pi - pi for a, b in zip(eta, eta_d)]
-        phi, theta = eta[0], eta[1]
+        phi, theta, psi = eta
+        e_eta = ((phi - eta_d[0] + pi) % two_pi - pi, (theta - eta_d[1] + pi) % two_pi - pi,
+                 (psi - eta_d[2] + pi) % two_pi - pi)
         sphi, cphi, ttheta, ctheta = math.sin(phi), math.cos(phi), math.tan(theta), math.cos(theta)
         wx, wy, wz = omega
         # eta_dot = W w (2.8)
-        e_omega = [wx + sphi * ttheta * wy + cphi * ttheta * wz - eta_d_dot[0],
-                   cphi * wy - sphi * wz - eta_d_dot[1],
-                   sphi / ctheta * wy + cphi / ctheta * wz - eta_d_dot[2]]
+        e_omega = (wx + sphi * ttheta * wy + cphi * ttheta * wz - eta_d_dot[0], cphi * wy - sphi * wz - eta_d_dot[1],
+                   sphi / ctheta * wy + cphi / ctheta * wz - eta_d_dot[2])
         return e_eta, e_omega
 
     def advance(self, h: float, eta, omega, eta_d, eta_d_dot) -> None:
         """Integrate e_eta over a held step (conditional integration as anti-windup)."""
-        e_eta = [(a - b + math.pi) % (2.0 * math.pi) - math.pi for a, b in zip(_floats(eta), _floats(eta_d))]
+        pi, two_pi = math.pi, 2.0 * math.pi
         integral, saturated = list(self._integral), self._saturated
-        for i, lim in enumerate(self._integral_limit):
+        for i, (a, b, lim) in enumerate(zip(_floats(eta), _floats(eta_d), self._integral_limit)):
+            e = (a - b + pi) % two_pi - pi
             # integrating e grows -ki*integral in the direction -sign(e); skip where that pushes further into a limit
-            grows_into_limit = saturated[i] != 0 and _sign(-e_eta[i]) == saturated[i]
-            value = integral[i] if grows_into_limit else integral[i] + h * e_eta[i]
-            integral[i] = min(max(value, -lim), lim)
+            if saturated[i] == 0.0 or _sign(-e) != saturated[i]:
+                integral[i] = min(max(integral[i] + h * e, -lim), lim)
+            else:
+                integral[i] = min(max(integral[i], -lim), lim)
         self._integral = integral
 
     def torque(self, eta, omega, eta_d, eta_d_dot, eta_d_ddot) -> np.ndarray:
         if self.mode == "virtual_control":
             return self._torque_virtual(eta, omega, eta_d, eta_d_dot, eta_d_ddot)
-        e_eta, e_omega = self._errors_floats(_floats(eta), _floats(omega), _floats(eta_d), _floats(eta_d_dot))
-        kp, ki, kd = self._gains
-        integral, ff = self._integral, _floats(eta_d_ddot)
+        (e0, e1, e2), (w0, w1, w2) = self._errors_floats(_floats(eta), _floats(omega), _floats(eta_d),
+                                                         _floats(eta_d_dot))
+        (p0, p1, p2), (i0, i1, i2), (d0, d1, d2) = self._gains
+        s0, s1, s2 = self._integral
+        f0, f1, f2 = _floats(eta_d_ddot)
         # (3.15), (4.41a) plus the feed-forward eta_ddot_d
-        tau = [-kp[i] * e_eta[i] - ki[i] * integral[i] - kd[i] * e_omega[i] + ff[i] for i in range(3)]
+        tau = [-p0 * e0 - i0 * s0 - d0 * w0 + f0, -p1 * e1 - i1 * s1 - d1 * w1 + f1, -p2 * e2 - i2 * s2 - d2 * w2 + f2]
         if self.mode == "simplified":
             j = self._j
             tau = [j[i][0] * tau[0] + j[i][1] * tau[1] + j[i][2] * tau[2] for i in range(3)]  # tau^b ~ J tau_bar
         # else pd_feedforward: the Section 3.4 inner loop, gains in N m per rad and per rad/s
-        limited = [min(max(t, -lim), lim) for t, lim in zip(tau, self._torque_limit)]
-        self._saturated = [_sign(t - li) for t, li in zip(tau, limited)]
+        l0, l1, l2 = self._torque_limit
+        t0, t1, t2 = tau
+        limited = [min(max(t0, -l0), l0), min(max(t1, -l1), l1), min(max(t2, -l2), l2)]
+        self._saturated = [_sign(t0 - limited[0]), _sign(t1 - limited[1]), _sign(t2 - limited[2])]
         return np.array(limited)
 
     def _torque_virtual(self, eta, omega, eta_d, eta_d_dot, eta_d_ddot) -> np.ndarray:

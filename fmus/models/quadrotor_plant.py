@@ -77,29 +77,21 @@ class QuadrotorPlantModel:
             self._eta_dot_ideal = [d / h for d in self._eta_dot_ideal]
             body.advance(h, thrust, (0.0, 0.0, 0.0), force_n, drag=self.drag, air_velocity_n=wind_velocity)
             return
-        gyro = 0.0
+        thrust, torque, gyro = float(thrust), _floats(torque), 0.0
         if self.uses_rotors:
             r = self.rotors
             if self.input_mode == "rotor_speeds":
                 command = _floats(rotor_command)
             else:
-                t1, t2, t3 = _floats(torque)
-                command = r.speeds_for_floats(float(thrust), t1, t2, t3)  # inverse of (2.7)
+                command = r.speeds_for_floats(thrust, *torque)  # inverse of (2.7)
             if self._first_step and r.tau_m == 0.0:
                 # the rotors were spinning for the first command already: no start-up impulse in tau_r
                 r._speeds = r.clipped(command)
             self._first_step = False
-            r.advance(command, h)
             # the forces see the mean speed over the step (exact without lag, O(h^2) with it)
-            mean = r._mean_speeds
-            if self.rotors_actuate:
-                thrust, torque = r.thrust_and_torque_floats(mean)
-            if self.rotor_torques:
-                gyro = r.gyroscopic_momentum(mean)
-                t1, t2, t3 = _floats(torque)
-                torque = [t1 + 0.0, t2 + 0.0, t3 + r.reaction_torque_z()]  # tau + tau_r^b
-        body.advance(h, thrust, torque, force_n, gyro_momentum=gyro, rate_disturbance=self._rate_disturbance,
-                     drag=self.drag, air_velocity_n=wind_velocity)
+            thrust, torque, gyro = r.step_floats(command, h, self.rotors_actuate, self.rotor_torques, thrust, torque)
+        body.advance_floats(h, thrust, torque, _floats(force_n), gyro, self._rate_disturbance, self.drag,
+                            None if wind_velocity is None else _floats(wind_velocity))
 
     # ---------------------------------------------------------------- measured outputs
     def outputs(self) -> tuple[list, list, tuple, list, list]:

@@ -119,24 +119,32 @@ class Trajectory:
         """Position, velocity, acceleration of the path alone at tau = t - start_time >= 0."""
         raise NotImplementedError
 
+    def path_floats(self, tau: float) -> tuple[list, list, list]:
+        """:meth:`path` as lists of floats (subclasses with a float formula override it)."""
+        p, v, a = self.path(tau)
+        return p.tolist(), v.tolist(), a.tolist()
+
     def sample(self, t: float) -> ReferenceSample:
+        p, v, a, psi, psi_dot, psi_ddot = self.sample_floats(t)
+        return ReferenceSample(np.array(p), np.array(v), np.array(a), psi, psi_dot, psi_ddot)
+
+    def sample_floats(self, t: float) -> tuple[list, list, list, float, float, float]:
+        """(p, v, a, psi, psi_dot, psi_ddot) at t as floats: :meth:`sample` without the arrays (the FMU's path)."""
         tau = float(t) - self.start_time
         # A tiny tolerance keeps a start placed on a grid point from flipping with the rounding of k*h.
         holding = tau < -1e-12 * max(1.0, abs(float(t)))
         tau = max(tau, 0.0)
-        p, v, a = self.path(0.0 if holding else tau)
-        p, v, a = p.copy(), v.copy(), a.copy()
+        p, v, a = self.path_floats(0.0 if holding else tau)
         h, h_dot, h_ddot = self.height.evaluate(0.0 if holding else tau)
-        p[2] += h
+        p = [p[0], p[1], p[2] + h]
         psi, psi_dot, psi_ddot = self.yaw.evaluate(0.0 if holding else tau)
         if holding:
-            v[:] = 0.0
-            a[:] = 0.0
+            v, a = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
             psi_dot = psi_ddot = 0.0
         else:
-            v[2] += h_dot
-            a[2] += h_ddot
-        return ReferenceSample(p, v, a, psi, psi_dot, psi_ddot)
+            v = [v[0], v[1], v[2] + h_dot]
+            a = [a[0], a[1], a[2] + h_ddot]
+        return p, v, a, psi, psi_dot, psi_ddot
 
 
 class Hover(Trajectory):
@@ -148,6 +156,9 @@ class Hover(Trajectory):
 
     def path(self, tau):
         return self.point, _ZERO3, _ZERO3
+
+    def path_floats(self, tau):
+        return self.point.tolist(), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
 
 
 class PolylinePath(Trajectory):
@@ -244,6 +255,14 @@ class Circle(Trajectory):
         v = np.array([-r * w * s, r * w * c, 0.0])
         a = np.array([-r * w * w * c, -r * w * w * s, 0.0])  # |a| = v^2 / r, towards the centre
         return p, v, a
+
+    def path_floats(self, tau):
+        th = self.phase0 + self.omega * tau
+        c, s = math.cos(th), math.sin(th)
+        r, w = self.radius, self.omega
+        x, y, z = self.center.tolist()
+        return ([x + r * c, y + r * s, z + 0.0], [-r * w * s, r * w * c, 0.0],
+                [-r * w * w * c, -r * w * w * s, 0.0])  # |a| = v^2 / r, towards the centre
 
 
 # ---------------------------------------------------------------------- from flat parameters (the FMU's)

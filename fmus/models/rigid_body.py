@@ -188,15 +188,18 @@ class RigidBody:
     def advance(self, h: float, thrust: float, torque=(0.0, 0.0, 0.0), force_n=(0.0, 0.0, 0.0), *,
                 gyro_momentum: float = 0.0, rate_disturbance=None, drag: float = 0.0, air_velocity_n=None) -> None:
         """Integrate over h with the inputs held, in equal RK4 sub-steps no longer than max_substep."""
-        torque = [float(t) for t in torque]
-        force_n = [float(f) for f in force_n]
         if rate_disturbance is not None:
             rate_disturbance = [float(d) for d in rate_disturbance]
-            if not any(rate_disturbance):
-                rate_disturbance = None
-        if air_velocity_n is not None:
-            air_velocity_n = [float(a) for a in air_velocity_n]
-        args = (float(thrust), torque, force_n, float(gyro_momentum), rate_disturbance, float(drag), air_velocity_n)
+        self.advance_floats(h, float(thrust), [float(t) for t in torque], [float(f) for f in force_n],
+                            float(gyro_momentum), rate_disturbance, float(drag),
+                            None if air_velocity_n is None else [float(a) for a in air_velocity_n])
+
+    def advance_floats(self, h: float, thrust: float, torque: list, force_n: list, gyro_momentum: float,
+                       rate_disturbance: list | None, drag: float, air_velocity_n: list | None) -> None:
+        """:meth:`advance` with every input already a float (3-lists): the per-step path of the plant."""
+        if rate_disturbance is not None and not any(rate_disturbance):
+            rate_disturbance = None
+        args = (thrust, torque, force_n, gyro_momentum, rate_disturbance, drag, air_velocity_n)
         n = max(1, math.ceil(h / self.max_substep - 1e-9))
         dt = h / n
         half, sixth = 0.5 * dt, dt / 6.0

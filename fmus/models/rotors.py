@@ -124,3 +124,44 @@ class Rotors:
     def reaction_torque(self) -> np.ndarray:
         """tau_r^b = sum_i delta_i J_r Omega_i_dot b3 (Section 2.1.2)."""
         return np.array([0.0, 0.0, self.reaction_torque_z()])
+
+    def step_floats(self, command: list, h: float, actuate: bool, torques: bool, thrust: float, torque: list):
+        """One plant step of the rotors on floats: :meth:`advance` to the command, then what the body sees.
+
+        Returns (T, tau, sum_i delta_i J_r Omega_i): T and tau from the mean speeds over the step through (2.7)
+        when ``actuate`` (else the given ones), tau_r^b added and the gyroscopic momentum of tau_g^b when
+        ``torques`` (else 0). The same operations as advance, thrust_and_torque, gyroscopic_momentum and
+        reaction_torque, without the lists in between.
+        """
+        lo, hi, before = self.speed_min, self.speed_max, self._speeds
+        c0, c1, c2, c3 = (min(max(c, lo), hi) for c in command)
+        b0, b1, b2, b3 = before
+        if self.tau_m > 0.0:
+            decay = math.exp(-h / self.tau_m)
+            ratio = self.tau_m / h
+            e0, e1, e2, e3 = c0 + (b0 - c0) * decay, c1 + (b1 - c1) * decay, c2 + (b2 - c2) * decay, \
+                c3 + (b3 - c3) * decay
+            # the exact mean of the exponential approach over the step: what the forces see on average
+            rest = 1.0 - decay
+            m0, m1, m2, m3 = c0 + (b0 - c0) * ratio * rest, c1 + (b1 - c1) * ratio * rest, \
+                c2 + (b2 - c2) * ratio * rest, c3 + (b3 - c3) * ratio * rest
+        else:
+            e0, e1, e2, e3 = m0, m1, m2, m3 = c0, c1, c2, c3
+        self._speeds = [e0, e1, e2, e3]
+        self._mean_speeds = [m0, m1, m2, m3]
+        # the mean acceleration over the step drives the reaction torque tau_r
+        a0, a1, a2, a3 = (e0 - b0) / h, (e1 - b1) / h, (e2 - b2) / h, (e3 - b3) / h
+        self._accelerations = [a0, a1, a2, a3]
+        if actuate:
+            c_f = self.c_f
+            f0, f1, f2, f3 = c_f * (m0 * m0), c_f * (m1 * m1), c_f * (m2 * m2), c_f * (m3 * m3)
+            (p0, p1, p2, p3), (q0, q1, q2, q3), (r0, r1, r2, r3), (s0, s1, s2, s3) = self._mix
+            thrust = p0 * f0 + p1 * f1 + p2 * f2 + p3 * f3  # (2.7)
+            torque = [q0 * f0 + q1 * f1 + q2 * f2 + q3 * f3, r0 * f0 + r1 * f1 + r2 * f2 + r3 * f3,
+                      s0 * f0 + s1 * f1 + s2 * f2 + s3 * f3]
+        if not torques:
+            return thrust, torque, 0.0
+        j_r = self.J_r
+        # tau_r^b = sum_i delta_i J_r Omega_i_dot b3 and tau_g's momentum, delta = DELTA
+        return thrust, [torque[0] + 0.0, torque[1] + 0.0, torque[2] + j_r * (-a0 - a1 + a2 + a3)], \
+            j_r * (-m0 - m1 + m2 + m3)
