@@ -28,8 +28,9 @@ What the shell adds over ``pythonfmu.Fmi2Slave``:
 * ``fmi2Get*``/``fmi2Set*`` move a whole vector per call: each list of value references a host passes is
   compiled once into an access plan (a slice or index array of the numpy array behind ``u[1]``..``u[n]``,
   one ``attrgetter`` for scalar attributes, the variable's own getter/setter for anything else) and the plan
-  is cached by the tuple of references, so a call costs one numpy slice instead of a Python getter, setter
-  and ``isinstance`` per value (pythonfmu's ``get_real``/``set_real``). Values and the order of effects are
+  is cached by the tuple of references (from a list's second call on, up to 256 lists per call type; other
+  calls go element by element), so a call costs one numpy slice instead of a Python getter, setter and
+  ``isinstance`` per value (pythonfmu's ``get_real``/``set_real``). Values and the order of effects are
   those of pythonfmu's loop (bit for bit; a repeated reference is set in order, the last value stays). A
   reference that names no variable, or one that cannot be set (a vector output element, a constant), is
   logged as one line and raised with ``fmi2_status`` = fmi2Error before anything is set (the instance stays
@@ -203,6 +204,7 @@ class FmuShell(Fmi2Slave):
         # value reference -> (type code, storage to read, storage to write or None); see register_variable
         self._qcs_access: dict[int, tuple[int, tuple, tuple | None]] = {}
         self._qcs_plans: tuple[dict, ...] = tuple({} for _ in range(8))  # (get, set) x type code: vrs -> plan
+        self._qcs_seen: tuple[set, ...] = tuple(set() for _ in range(8))  # lists met once, without a plan
         self._read_build_info()
         self.default_experiment = DefaultExperiment(start_time=0.0, stop_time=self.default_stop_time,
                                                     step_size=self.default_step)
@@ -438,7 +440,7 @@ class FmuShell(Fmi2Slave):
         else:
             write = (_CALL, var.setter)
         self._qcs_access[var.value_reference] = (_type_code(var), read, write)
-        for plans in self._qcs_plans:
+        for plans in self._qcs_plans + self._qcs_seen:
             plans.clear()
 
     def get_real(self, vrs):
@@ -446,7 +448,9 @@ class FmuShell(Fmi2Slave):
             self._initialize_outputs()
         plan = self._qcs_plans[_REAL].get(key := tuple(vrs))
         if plan is None:
-            plan = self._qcs_compile_get(key, _REAL)
+            plan = self._qcs_plan(_GET + _REAL, key)
+            if plan is None:
+                return self._qcs_direct_get(key, _REAL, float)
         if plan.__class__ is list:  # one slice of one float64 array: the vector-port case, without a loop
             array = getattr(self, plan[0])
             if array.__class__ is np.ndarray and array.dtype is _FLOAT64:
@@ -468,7 +472,9 @@ class FmuShell(Fmi2Slave):
             self._initialize_outputs()
         plan = self._qcs_plans[code].get(key := tuple(vrs))
         if plan is None:
-            plan = self._qcs_compile_get(key, code)
+            plan = self._qcs_plan(_GET + code, key)
+            if plan is None:
+                return self._qcs_direct_get(key, code, convert)
         if plan.__class__ is list:
             plan = (plan[2],)
         return _run_get(self, plan, convert)
@@ -477,7 +483,9 @@ class FmuShell(Fmi2Slave):
         self._outputs_stale = True
         plan = self._qcs_plans[_SET + _REAL].get(key := tuple(vrs))
         if plan is None or len(values) != len(key):
-            plan = self._qcs_compile_set(key, _REAL, len(values))
+            plan = self._qcs_plan(_SET + _REAL, key, len(values))
+            if plan is None:
+                return self._qcs_direct_set(key, values, _REAL)
         if plan.__class__ is list:  # all values into one slice of one array
             array = getattr(self, plan[0])
             if array.__class__ is np.ndarray:
@@ -499,7 +507,9 @@ class FmuShell(Fmi2Slave):
         self._outputs_stale = True
         plan = self._qcs_plans[_SET + code].get(key := tuple(vrs))
         if plan is None or len(values) != len(key):
-            plan = self._qcs_compile_set(key, code, len(values))
+            plan = self._qcs_plan(_SET + code, key, len(values))
+            if plan is None:
+                return self._qcs_direct_set(key, values, code)
         if plan.__class__ is list:
             plan = (plan[2],)
         _run_set(self, plan, values)
@@ -508,10 +518,16 @@ class FmuShell(Fmi2Slave):
         """For our FMI binary (fmus/native/pythonfmu_export): a function that does what ``get_<type>(vrs)``
         (slot 0-3: Real, Integer, Boolean, String) or ``set_<type>(vrs, values)`` (slot 4-7) does, with the
         references bound. The binary asks once per list of references it is given and keeps the function, so a
-        call skips the method lookup, the tuple and the plan cache; the plan and its effects are the same."""
+        call skips the method lookup, the tuple and the plan cache; the plan and its effects are the same.
+        None when the shell keeps no plan for them (yet): the binary then makes this one call through
+        get_<type>/set_<type>, and asks again next time."""
         key, code = tuple(vrs), slot & 3
+        plan = self._qcs_plans[slot].get(key)
+        if plan is None:
+            plan = self._qcs_plan(slot, key, len(key), note=False)  # get_<type>/set_<type> will note them
+            if plan is None:
+                return None
         if slot & _SET:
-            plan = self._qcs_plans[slot].get(key) or self._qcs_compile_set(key, code, len(key))
             if plan.__class__ is list:
                 name, selection, step = plan
 
@@ -528,7 +544,6 @@ class FmuShell(Fmi2Slave):
                 self._outputs_stale = True
                 _run_set(self, plan, values)
             return set_values
-        plan = self._qcs_plans[slot].get(key) or self._qcs_compile_get(key, code)
         convert = (float, int, bool, str)[code]
         if plan.__class__ is list:
             name, selection, step = plan
@@ -575,10 +590,32 @@ class FmuShell(Fmi2Slave):
             out.append(storage)
         return out
 
+    # Compiling a plan costs several us (more than pythonfmu's loop over a few values), so a list of references
+    # gets one from its second call on: lists a host passes once (start values set one by one) go element by
+    # element and take no room; and past _MAX_PLANS lists (a host whose changed subset of many inputs varies
+    # from step to step) new ones go element by element too, at about the cost of pythonfmu's loop, while the
+    # plans kept stay.
+    def _qcs_plan(self, slot: int, vrs: tuple, n_values: int | None = None, note: bool = True):
+        """The plan of ``vrs`` for ``slot`` (compiled and cached now), or None: go element by element."""
+        plans, seen = self._qcs_plans[slot], self._qcs_seen[slot]
+        if len(plans) >= _MAX_PLANS or (n_values is not None and n_values != len(vrs)):
+            return None  # full, or an odd call (values and references of different lengths)
+        if vrs not in seen:
+            if note:
+                if len(seen) >= _MAX_SEEN:
+                    seen.clear()
+                seen.add(vrs)
+            return None
+        seen.discard(vrs)
+        plan = self._qcs_compile_set(vrs, slot & 3) if slot & _SET else self._qcs_compile_get(vrs, slot & 3)
+        plans[vrs] = plan
+        return plan
+
     def _qcs_compile_get(self, vrs: tuple, code: int):
         """The read plan of ``vrs``: steps over runs of adjacent references with the same storage kind."""
+        storages = self._qcs_checked(vrs, code, setting=False)
         steps: list[list] = []
-        for storage in self._qcs_checked(vrs, code, setting=False):
+        for storage in storages:
             kind = storage[0]
             last = steps[-1] if steps else None
             if kind == _ELEMENT:
@@ -598,14 +635,14 @@ class FmuShell(Fmi2Slave):
         plan = tuple(_finish_get_step(step) for step in steps)
         if len(plan) == 1 and plan[0][0] == _ELEMENT and plan[0][2].__class__ is slice:
             plan = [plan[0][1], plan[0][2], plan[0]]  # the one-slice form (a list): name, slice, the step
-        return self._qcs_cache(_GET + code, vrs, plan)
+        return plan
 
-    def _qcs_compile_set(self, vrs: tuple, code: int, n_values: int):
-        """The write plan of ``vrs`` (as pythonfmu: only the first len(values) references, in order; a
-        repeated element of one array run keeps its last value)."""
-        n = min(len(vrs), n_values)
+    def _qcs_compile_set(self, vrs: tuple, code: int):
+        """The write plan of ``vrs`` (in order, as pythonfmu's loop: a repeated element of one array run keeps
+        its last value)."""
+        storages = self._qcs_checked(vrs, code, setting=True)
         steps: list[list] = []
-        for position, storage in enumerate(self._qcs_checked(vrs[:n], code, setting=True)):
+        for position, storage in enumerate(storages):
             kind = storage[0]
             last = steps[-1] if steps else None
             if kind == _ELEMENT:
@@ -619,18 +656,29 @@ class FmuShell(Fmi2Slave):
                 steps.append([_CALL, storage[1], position])
         plan = tuple(_finish_set_step(step) for step in steps)
         if len(plan) == 1 and plan[0][0] == _ELEMENT and plan[0][2].__class__ is slice \
-                and plan[0][3] == slice(0, n_values):
+                and plan[0][3] == slice(0, len(vrs)):
             plan = [plan[0][1], plan[0][2], plan[0]]
-        if n_values != len(vrs):
-            return plan  # an odd call (values and references of different lengths): not worth a cache entry
-        return self._qcs_cache(_SET + code, vrs, plan)
-
-    def _qcs_cache(self, slot: int, vrs: tuple, plan):
-        plans = self._qcs_plans[slot]
-        if len(plans) >= _MAX_PLANS:  # a host that keeps passing new subsets: start over rather than grow
-            plans.clear()
-        plans[vrs] = plan
         return plan
+
+    def _qcs_direct_get(self, vrs: tuple, code: int, convert) -> list:
+        out = []
+        for storage in self._qcs_checked(vrs, code, setting=False):
+            if storage[0] == _ELEMENT:
+                out.append(convert(getattr(self, storage[1])[storage[2]]))
+            elif storage[0] == _ATTRIBUTE:
+                out.append(convert(getattr(self, storage[1])))
+            else:
+                out.append(convert(storage[1]()))
+        return out
+
+    def _qcs_direct_set(self, vrs: tuple, values, code: int) -> None:
+        for storage, value in zip(self._qcs_checked(vrs[:len(values)], code, setting=True), values):
+            if storage[0] == _ELEMENT:
+                getattr(self, storage[1])[storage[2]] = value
+            elif storage[0] == _ATTRIBUTE:
+                setattr(self, storage[1], value)
+            else:
+                storage[1](value)
 
     # ------------------------------------------------------------------ FMU state
     def _get_fmu_state(self) -> dict[str, Any]:
@@ -802,7 +850,8 @@ _REAL, _INTEGER, _BOOLEAN, _STRING = 0, 1, 2, 3
 _GET, _SET = 0, 4
 _TYPE_NAMES = ("Real", "Integer", "Boolean", "String")
 _FLOAT64 = np.dtype(np.float64)
-_MAX_PLANS = 256
+_MAX_PLANS = 256  # lists of references with a plan, per call type
+_MAX_SEEN = 4096  # lists remembered as met once, per call type
 
 
 def _type_code(var) -> int:

@@ -9,9 +9,12 @@ pythonfmu's (the build without a C compiler) give the same results.
 from __future__ import annotations
 
 import importlib.util
+import json
 import math
 import random
 import struct
+import subprocess
+import sys
 import warnings
 import zipfile
 from pathlib import Path
@@ -67,6 +70,20 @@ def _random_values(cls, n: int, rng: random.Random) -> list:
     return [f"text{rng.randint(0, 9)}" for _ in range(n)]
 
 
+def _binary_get(shell, cls, request) -> list:
+    """What our FMI binary does for fmi2Get<type>: the access function, or the method when there is none."""
+    function = shell._qcs_access_function(list(TYPES).index(cls), request)
+    return function() if function is not None else getattr(shell, f"get_{TYPES[cls]}")(request)
+
+
+def _binary_set(shell, cls, request, values) -> None:
+    function = shell._qcs_access_function(4 + list(TYPES).index(cls), request)
+    if function is not None:
+        function(values)
+    else:
+        getattr(shell, f"set_{TYPES[cls]}")(request, values)
+
+
 def _everything(shell) -> list:
     """Every variable through pythonfmu's own getters."""
     out = []
@@ -89,11 +106,9 @@ def test_gets_equal_pythonfmus_loop_for_every_fmu(name):
         if not vrs:
             continue
         fast, reference = getattr(FmuShell, f"get_{kind}"), getattr(Fmi2Slave, f"get_{kind}")
-        for request in _requests(vrs, rng):
+        for request in _requests(vrs, rng) * 2:  # the second time with the plans of the first
             assert _bits(fast(shell, request)) == _bits(reference(shell, request)), (kind, request)
-            # the function our binary calls for these references
-            assert _bits(shell._qcs_access_function(list(TYPES).index(cls), request)()) == \
-                _bits(reference(shell, request)), (kind, request)
+            assert _bits(_binary_get(shell, cls, request)) == _bits(reference(shell, request)), (kind, request)
 
 
 @pytest.mark.parametrize("name", sorted(SHELLS))
@@ -105,11 +120,11 @@ def test_sets_equal_pythonfmus_loop_for_every_fmu(name):
         vrs = _vrs(fast, cls, settable=True)
         if not vrs:
             continue
-        for request in _requests(vrs, rng):
+        for request in _requests(vrs, rng) * 2:
             values = _random_values(cls, len(request), rng)
             getattr(FmuShell, f"set_{kind}")(fast, request, values)
             getattr(Fmi2Slave, f"set_{kind}")(reference, request, values)
-            binary._qcs_access_function(4 + list(TYPES).index(cls), request)(values)
+            _binary_set(binary, cls, request, values)
             assert _everything(fast) == _everything(reference) == _everything(binary), (kind, request)
     if name == "QcsTestProbe":  # its own setters were called once per value, in order, as by pythonfmu
         assert fast.counts == reference.counts == binary.counts and sum(fast.counts) > 0
@@ -118,6 +133,7 @@ def test_sets_equal_pythonfmus_loop_for_every_fmu(name):
 def test_a_vector_moves_in_one_slice_and_a_component_that_rebinds_its_array_is_still_read():
     shell = _shell_class("GainSum")(instance_name="rebind")
     u = [shell.vars[vr].value_reference for vr in _vrs(shell, Real) if shell.vars[vr].name.startswith("u[")]
+    shell.set_real(u, [float(i) for i in range(8)])
     shell.set_real(u, [float(i) for i in range(8)])
     plan = shell._qcs_plans[4][tuple(u)]
     assert plan[:2] == ["u", slice(0, 8)]  # one numpy slice assignment, no per-value setter
@@ -134,6 +150,41 @@ def test_a_vector_moves_in_one_slice_and_a_component_that_rebinds_its_array_is_s
     assert type(shell.u) is Subclass
 
 
+def test_past_the_plan_cache_new_lists_go_element_by_element_with_the_same_results():
+    from fmus import shell as shell_module
+
+    fast, reference = (_shell_class("GainSum")(instance_name=n) for n in ("fast", "reference"))
+    real = _vrs(fast, Real, settable=True)
+    rng = random.Random(15)
+    requests = [rng.sample(real, rng.randint(2, 12)) for _ in range(shell_module._MAX_PLANS + 60)]
+    assert len(set(map(tuple, requests))) == len(requests)
+    for request in requests + requests + requests[:20]:  # a plan from the second call on, while there is room
+        values = _random_values(Real, len(request), rng)
+        fast.set_real(request, values)
+        Fmi2Slave.set_real(reference, request, values)
+        assert _bits(fast.get_real(request[::-1])) == _bits(Fmi2Slave.get_real(reference, request[::-1]))
+    assert _everything(fast) == _everything(reference)
+    assert len(fast._qcs_plans[4]) == len(fast._qcs_plans[0]) == shell_module._MAX_PLANS
+    assert tuple(requests[0]) in fast._qcs_plans[4] and tuple(requests[-1]) not in fast._qcs_plans[4]
+    assert fast._qcs_access_function(4, requests[-1]) is None  # the binary then calls set_real itself
+    assert fast._qcs_access_function(4, requests[0]) is not None
+
+
+def test_a_list_passed_once_gets_no_plan_and_one_passed_again_does():
+    shell = _shell_class("GainSum")(instance_name="once")
+    real = _vrs(shell, Real, settable=True)
+    for vr in real:  # start values one by one, as some hosts set them
+        shell.set_real([vr], [1.0])
+    assert shell._qcs_plans[4] == {}
+    assert shell._qcs_access_function(4, real[:3]) is None  # not met yet: the binary calls set_real
+    shell.set_real(real[:3], [1.0, 2.0, 3.0])
+    assert shell._qcs_plans[4] == {}
+    set_three = shell._qcs_access_function(4, real[:3])
+    assert tuple(real[:3]) in shell._qcs_plans[4]
+    set_three([4.0, 5.0, 6.0])
+    assert shell.get_real(real[:3]) == [4.0, 5.0, 6.0]
+
+
 def test_an_unknown_or_unsettable_reference_is_an_error_and_sets_nothing():
     shell = _shell_class("GainSum")(instance_name="errors")
     u = [vr for vr in _vrs(shell, Real) if shell.vars[vr].name.startswith("u[")]
@@ -147,7 +198,9 @@ def test_an_unknown_or_unsettable_reference_is_an_error_and_sets_nothing():
         shell.set_real([u[0], y[0]], [5.0, 6.0])
     assert shell.u[0] == 0.0  # the whole call was refused before anything was set
     with pytest.raises(VariableAccessError, match="value reference -1 is not a variable"):
-        shell._qcs_access_function(4, [-1])
+        shell.set_real([-1], [1.0])  # element by element, the first time
+    with pytest.raises(VariableAccessError, match="value reference -1 is not a variable"):
+        shell._qcs_access_function(4, [-1])  # and when the binary asks for a plan
     with pytest.raises(TypeError, match="not of type Real"):  # pythonfmu's error (fmi2Fatal), as before
         shell.get_real([shell.vars[_vrs(shell, Integer)[0]].value_reference])
 
@@ -159,11 +212,13 @@ def test_a_set_in_initialization_mode_marks_the_outputs_out_of_date():
     shell.set_real([names["K[1,1]"], names["K[2,2]"]], [2.0, 3.0])
     shell.enter_initialization_mode()
     y = [names["y[1]"], names["y[2]"]]
-    set_u = shell._qcs_access_function(4, [names["u[1]"], names["u[2]"]])
-    get_y = shell._qcs_access_function(0, y)
+    u = [names["u[1]"], names["u[2]"]]
     assert shell.get_real(y) == [0.0, 0.0]
-    shell.set_real([names["u[1]"]], [1.0])
+    shell.set_real(u[:1], [1.0])
     assert shell.get_real(y) == [2.0, 0.0]
+    shell.set_real(u, [2.0, 2.0])
+    set_u, get_y = shell._qcs_access_function(4, u), shell._qcs_access_function(0, y)  # met before: plans
+    assert get_y() == [4.0, 6.0]
     set_u([4.0, 5.0])  # the binary's path marks them too
     assert get_y() == [8.0, 15.0]
     shell.exit_initialization_mode()
@@ -208,6 +263,22 @@ def _build_without_compiler(source: Path, cache: Path) -> Path:
     return path
 
 
+def _in_child(function: str, *args: str):
+    """``function(*args)`` of this module in a fresh Python process, its result through JSON: pythonfmu's
+    binary corrupts the heap when it is unloaded (see shared/notes/fmi-pitfalls.md), which must not happen in
+    the test session's process."""
+    code = (f"import json, sys; sys.path.insert(0, {str(ROOT)!r}); from tests import test_fmu_fast_paths as t; "
+            f"print(json.dumps(t.{function}(*sys.argv[1:])))")
+    proc = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120,
+                          cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return json.loads(proc.stdout.splitlines()[-1])
+
+
+def _plain(bits: list) -> list:
+    return [[t.__name__, v.hex() if isinstance(v, bytes) else v] for t, v in bits]
+
+
 def _gain_sum_parameters(rng: random.Random) -> dict:
     values: dict = {"nu": 8, "ny": 8}
     values |= {f"K[{i},{j}]": rng.uniform(-2, 2) for i in range(1, 9) for j in range(1, 9)}
@@ -215,7 +286,7 @@ def _gain_sum_parameters(rng: random.Random) -> dict:
     return values
 
 
-def _gain_sum_trace(path: Path, name: str) -> list:
+def gain_sum_trace(path: str, name: str) -> list:
     """A session of get/set calls in many orders (more distinct reference lists than the binary caches)."""
     from tests.helpers import fmu_in_initialization
 
@@ -225,47 +296,55 @@ def _gain_sum_trace(path: Path, name: str) -> list:
     u = [model.variables[f"u[{i}]"].vr for i in range(1, 9)]
     y = [model.variables[f"y[{i}]"].vr for i in range(1, 9)]
     patterns = [u, u[::-1], u[2:5], [u[0]], [u[3], u[3], u[1], u[3]], u[1::2] + u[::2], [u[7], u[0]]]
-    out = [_bits(s.getReal(y))]
+    out = [_plain(_bits(s.getReal(y)))]
     s.setReal(u, [float(i + 1) for i in range(8)])
-    out.append(_bits(s.getReal(y)))
+    out.append(_plain(_bits(s.getReal(y))))
     inst.exit_initialization_mode()
-    out.append(_bits(s.getReal(y)))
+    out.append(_plain(_bits(s.getReal(y))))
     for k in range(3 * len(patterns)):
         request = patterns[k % len(patterns)]
         s.setReal(request, _random_values(Real, len(request), rng))
         s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
-        out.append(_bits(s.getReal(patterns[(k + 3) % len(patterns)][::-1] + y)))
-        out.append(_bits(s.getReal(u + [y[k % 8]] * 3)))
-    out.append(_bits(s.getInteger([model.variables["nu"].vr, model.variables["ny"].vr] * 2)))
+        out.append(_plain(_bits(s.getReal(patterns[(k + 3) % len(patterns)][::-1] + y))))
+        out.append(_plain(_bits(s.getReal(u + [y[k % 8]] * 3))))
+    out.append(_plain(_bits(s.getInteger([model.variables["nu"].vr, model.variables["ny"].vr] * 2))))
+    every = list(model.variables[n].vr for n in _gain_sum_parameters(rng) if n not in ("nu", "ny")) + u + y
+    for _ in range(300):  # more lists than the shell keeps plans for: the binary falls back per call
+        request = rng.sample(every, rng.randint(1, 20))
+        settable = [vr for vr in request if vr not in y]
+        s.setReal(settable, _random_values(Real, len(settable), rng))
+        out.append(_plain(_bits(s.getReal(request))))
     inst.close()
     return out
 
 
 def test_our_binary_gives_the_results_of_pythonfmus_binary(gain_sum_fmus):
     ours, stock = gain_sum_fmus
-    trace = _gain_sum_trace(ours, "ours")
-    assert trace == _gain_sum_trace(stock, "stock")
+    trace = _in_child("gain_sum_trace", str(ours), "ours")
+    assert trace == _in_child("gain_sum_trace", str(stock), "stock")
     assert trace[0] != trace[1] == trace[2]  # the set in Initialization Mode reached the outputs read there
 
 
-def test_integer_and_boolean_through_both_binaries(discrete_probe_fmus):
+def discrete_probe_trace(path: str) -> list:
     from tests.helpers import fmu_in_initialization
 
-    traces = []
-    for path in discrete_probe_fmus:
-        model, inst = fmu_in_initialization(path, "discrete", {"offset": 3})
-        s = inst._slave
-        vr = {name: model.variables[name].vr for name in ("n_in", "b_in", "n_out", "b_out", "steps", "parity")}
-        trace = [s.getInteger([vr["n_out"]]), s.getBoolean([vr["b_out"]])]
-        s.setInteger([vr["n_in"], vr["n_in"]], [4, 7])  # repeated: the last value stays
-        s.setBoolean([vr["b_in"]], [True])
-        trace += [s.getInteger([vr["n_out"], vr["n_in"]]), s.getBoolean([vr["b_out"], vr["b_in"]])]
-        inst.exit_initialization_mode()
-        for k in range(3):
-            s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
-            trace += [s.getInteger([vr["steps"], vr["n_out"], vr["steps"]]), s.getBoolean([vr["parity"]])]
-        traces.append(trace)
-        inst.close()
+    model, inst = fmu_in_initialization(path, "discrete", {"offset": 3})
+    s = inst._slave
+    vr = {name: model.variables[name].vr for name in ("n_in", "b_in", "n_out", "b_out", "steps", "parity")}
+    trace = [s.getInteger([vr["n_out"]]), s.getBoolean([vr["b_out"]])]
+    s.setInteger([vr["n_in"], vr["n_in"]], [4, 7])  # repeated: the last value stays
+    s.setBoolean([vr["b_in"]], [True])
+    trace += [s.getInteger([vr["n_out"], vr["n_in"]]), s.getBoolean([vr["b_out"], vr["b_in"]])]
+    inst.exit_initialization_mode()
+    for k in range(3):
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+        trace += [s.getInteger([vr["steps"], vr["n_out"], vr["steps"]]), s.getBoolean([vr["parity"]])]
+    inst.close()
+    return trace
+
+
+def test_integer_and_boolean_through_both_binaries(discrete_probe_fmus):
+    traces = [_in_child("discrete_probe_trace", str(path)) for path in discrete_probe_fmus]
     assert traces[0] == traces[1]
     assert traces[0][2] == [10, 7] and traces[0][3] == [False, True]
 

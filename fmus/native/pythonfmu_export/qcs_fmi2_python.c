@@ -144,7 +144,8 @@ static PyObject *n_set_real, *n_get_real, *n_set_integer, *n_get_integer, *n_set
  * 0-3: Real, Integer, Boolean, String) or sets (slot 4-7) exactly those value references, with the access plan
  * compiled once.  A host passes the same few lists of references at every step (a port's inputs, its changed
  * subset, its outputs), so the binary keeps the functions of the last PLAN_WAYS lists per slot, found by the
- * bits of the references; a slave class without that method gets pythonfmu's get_real(vrs)/set_real(...). */
+ * bits of the references; a slave class without that method gets pythonfmu's get_real(vrs)/set_real(...),
+ * and so does a call for which the shell has no function (None: a list met for the first time). */
 enum { PLAN_SLOTS = 8, PLAN_WAYS = 4, SLOT_SET = 4 };
 typedef struct {
     size_t nvr;
@@ -705,7 +706,9 @@ static PyObject *vr_list(const fmi2ValueReference vr[], size_t nvr)
     return list;
 }
 
-/* The access function for these references (borrowed: the cache holds it), asked for on a miss; NULL with a
+/* The access function for these references (borrowed: the cache holds it), asked for on a miss; None when the
+ * shell keeps no plan for them (not yet, or its cache is full: this call goes through the slave's method, and
+ * the next miss asks again); NULL with a
  * Python exception when the shell refuses them (an unknown reference, another type). */
 static PyObject *access_function(Slave *s, int slot, const fmi2ValueReference vr[], size_t nvr)
 {
@@ -717,7 +720,10 @@ static PyObject *access_function(Slave *s, int slot, const fmi2ValueReference vr
     PyObject *vrs = vr_list(vr, nvr), *code = p_PyLong_FromLong(slot);
     PyObject *fn = vrs && code ? p_PyObject_CallFunctionObjArgs(s->access_function, code, vrs, NULL) : NULL;
     decref(vrs), decref(code);
-    if (!fn) return NULL;
+    if (!fn || fn == g_none) {
+        decref(fn);
+        return fn; /* None stays alive without our reference */
+    }
     fmi2ValueReference *copy = malloc(bytes ? bytes : 1);
     if (!copy) {
         decref(fn);
@@ -809,10 +815,9 @@ static PyObject *set_values(Slave *s, int slot, PyObject *method, const fmi2Valu
                             PyObject *vals)
 {
     if (!vals) return NULL;
-    if (s->access_function) {
-        PyObject *fn = access_function(s, slot, vr, nvr);
-        return fn ? p_PyObject_CallFunctionObjArgs(fn, vals, NULL) : NULL;
-    }
+    PyObject *fn = s->access_function ? access_function(s, slot, vr, nvr) : g_none;
+    if (!fn) return NULL;
+    if (fn != g_none) return p_PyObject_CallFunctionObjArgs(fn, vals, NULL);
     PyObject *vrs = vr_list(vr, nvr);
     PyObject *r = vrs ? p_PyObject_CallMethodObjArgs(s->inst, method, vrs, vals, NULL) : NULL;
     decref(vrs);
@@ -846,10 +851,11 @@ SETTER(fmi2SetString, fmi2String, 3, n_set_string, MAKE_STRING)
  * of nvr values. */
 static PyObject *get_values(Slave *s, int slot, PyObject *method, const fmi2ValueReference vr[], size_t nvr)
 {
-    PyObject *r;
-    if (s->access_function) {
-        PyObject *fn = access_function(s, slot, vr, nvr);
-        r = fn ? p_PyObject_CallFunctionObjArgs(fn, NULL) : NULL;
+    PyObject *r, *fn = s->access_function ? access_function(s, slot, vr, nvr) : g_none;
+    if (!fn) {
+        r = NULL;
+    } else if (fn != g_none) {
+        r = p_PyObject_CallFunctionObjArgs(fn, NULL);
     } else {
         PyObject *vrs = vr_list(vr, nvr);
         r = vrs ? p_PyObject_CallMethodObjArgs(s->inst, method, vrs, NULL) : NULL;
