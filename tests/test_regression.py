@@ -6,11 +6,14 @@ zero of 1e-12 times the largest magnitude of the variable (all elements of a vec
 The floor is per variable, not per element, because an element that stays near zero while the others do not is
 rounding noise of the others: the yaw torque of a hover without yaw motion (1e-4 N m made of terms a thousand
 times larger), the yaw rate of a planar run (1e-37 rad/s). For the same reason a variable that is noise
-altogether (the roll command while the triangle's first edge runs along n1, 1e-17 rad) has its floor from a
-magnitude of at least SCALE_MIN (SI units: 1e-15 absolute; every signal here that is not noise is larger). Bitwise equality is out of reach: numpy's 3x3 matrix
-products go through OpenBLAS (fused multiply-adds) and its exp differs from libm's in the last bit, where the
-float code uses plain products and math.exp; those last-bit differences are all that is left. Long scenarios are shortened (STOP_TIME) so that the file stays
-fast; the disturbances, delays and saturations are all active within that time.
+altogether (the roll command while the triangle's first edge runs along n1, 1e-17 rad) takes its floor from a
+magnitude of at least SCALE_MIN (SI units: 1e-15 absolute; every signal here that is not noise is larger).
+Bitwise equality is out of reach: numpy's 3x3 matrix products go through OpenBLAS (fused multiply-adds) and its
+exp differs from libm's in the last bit, where the float code uses plain products and math.exp; those last-bit
+differences are all that is left (the worst value is 0.18 of its tolerance when this was written).
+
+Long scenarios are shortened to STOP_TIME_FAST (1 ms steps) or STOP_TIME_SLOW (10 ms steps) so that the file
+stays fast; the delays, disturbances and saturations of the scenarios act within that time.
 
 Record again (only when a change of results is intended and explained):
     python tests/test_regression.py --record

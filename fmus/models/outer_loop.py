@@ -368,7 +368,8 @@ class NPsiNestedSaturation(_NestedSaturation):
         ep, ev, ra = npsi_errors_floats(x)
         un = self.nested_floats(ep, ev)
         o0, o1, o2 = _floats(x.u_offset)
-        u = [un[0] + ra[0] + o0, un[1] + ra[1] + o1, un[2] + ra[2] + o2]  # the feedforward makes the error dynamics exactly (5.2)
+        # the feedforward R_psi^T a_d makes the error dynamics exactly (5.2)
+        u = [un[0] + ra[0] + o0, un[1] + ra[1] + o1, un[2] + ra[2] + o2]
         thrust, phi, theta = thrust_attitude_npsi_floats(u, self.g, self.mass)  # (4.45)
         return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), np.array(u), self.phi_m, self.theta_m,
                                self.T_max)

@@ -76,7 +76,7 @@ class RigidBody:
             raise ValueError(f"max_substep must be positive, got {max_substep}")
         self.max_substep = float(max_substep)
         # the state as 13 Python floats: the per-step path works on floats (numpy on 3-vectors costs more than the
-        # arithmetic); the numpy views below are for callers
+        # arithmetic); the properties below give callers numpy copies
         self.x = [float(a) for a in p0] + [float(a) for a in v0] + quaternion_from_euler(*eta0).tolist() + \
             [float(a) for a in omega0]
 

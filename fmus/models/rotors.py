@@ -42,7 +42,8 @@ class Rotors:
         self.J_r = float(rotor_inertia)
         self.tau_m = float(time_constant)
         self.speed_min, self.speed_max = float(speed_min), float(speed_max)
-        # speeds, their step means and accelerations as lists of floats (the per-step path); numpy views below
+        # speeds, their step means and accelerations as lists of floats (the per-step path); the properties below
+        # give callers numpy copies
         self._speeds = [0.0] * 4 if initial_speeds is None else [float(a) for a in initial_speeds]
         self._accelerations = [0.0] * 4
         self._mean_speeds = list(self._speeds)
