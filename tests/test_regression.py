@@ -111,3 +111,26 @@ if __name__ == "__main__":
         record()
     else:
         sys.exit("usage: python tests/test_regression.py --record")
+
+
+@pytest.mark.parametrize("rotor_torques", [True, False])
+def test_plant_publishes_its_rotor_speeds(rotor_torques):
+    """plant.rotor_speed (not in the recorded scenarios) is the speeds the plant simulates, 0 when it simulates none:
+    hover speed sqrt(m g / (4 c_f)) = 679 rad/s at the start, moving with the commands afterwards."""
+    import math
+
+    import orchestrator
+    import yaml
+
+    raw = yaml.safe_load((ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml").read_text())
+    raw.update(stop_time=0.05, record={"interval": 0.001, "variables": ["plant.rotor_speed"]})
+    raw["components"]["plant"]["parameters"]["rotor_inertia_torques"] = rotor_torques
+    if not rotor_torques:
+        raw["components"]["plant"]["parameters"]["motor_time_constant"] = 0.0
+    result = orchestrator.run(raw)
+    speeds = np.column_stack([result[f"plant.rotor_speed[{i}]"] for i in range(1, 5)])
+    if not rotor_torques:
+        assert not speeds.any()
+        return
+    assert speeds[0] == pytest.approx([math.sqrt(1.6 * 9.8 / (4 * 8.5e-6))] * 4, rel=1e-12)
+    assert np.abs(speeds[-1] - speeds[0]).max() > 1.0
