@@ -71,18 +71,19 @@ def _split(set: Overrides) -> tuple[list[str], dict[str, Any]]:
 def run(scenario: str | Path | Mapping[str, Any] | LoadedScenario, *, set: Overrides = None,
         out: str | Path | None = None, force: bool = False, timeout: float | None = None,
         isolate: bool | None = None, progress: bool | None = False, fmu_cache: str | Path | None = None,
-        observers: list | None = None) -> "Result":
+        observers: list | None = None, realtime: float | None = None) -> "Result":
     """Run a scenario. Without ``out`` the results stay in memory; with it they are streamed into that folder
     as ``orchestrator run`` does. ``isolate`` (default: when writing) runs the simulation in a watched child
     process, so a crashing FMU is reported instead of taking this process down; ``timeout`` is a wall-clock limit
-    in seconds (status ``timeout``)."""
+    in seconds (status ``timeout``); ``realtime`` paces the run to the wall clock at that factor (1 = real time),
+    as ``orchestrator run --realtime`` does (summary["realtime"] reports the lateness per step)."""
     from .simulation import run_scenario
 
     loaded = load(scenario, set)
     isolate = (out is not None) if isolate is None else isolate
     result = run_scenario(loaded, out=None if out is None else Path(out), force=force, progress=progress,
                           fmu_cache=None if fmu_cache is None else Path(fmu_cache), write=out is not None,
-                          observers=observers, isolate=isolate, timeout=timeout)
+                          observers=observers, isolate=isolate, timeout=timeout, realtime=realtime)
     return Result(result)
 
 

@@ -31,6 +31,18 @@ def _seconds(text: str) -> float:
     return value
 
 
+def _factor(text: str) -> float:
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a real-time factor (1 = real time), got {text!r}") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected a positive real-time factor, got {text!r}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="orchestrator", description="Co-simulation of the quadrotor FMUs with explicit "
                                                   "communication delays.")
@@ -49,6 +61,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="draw the thesis figures into the results folder after the run (also after a failed run)")
     r.add_argument("--timeout", type=_seconds, metavar="S",
                    help="wall-clock limit in seconds: the run ends with status timeout (exit 1), results kept")
+    r.add_argument("--realtime", type=_factor, nargs="?", const=1.0, metavar="FACTOR",
+                   help="pace the communication points to the wall clock (FACTOR 1 = real time, the default; 2 = "
+                        "twice as fast); summary.json reports the lateness per step")
 
     b = sub.add_parser("build", help="build every component FMU into the cache (only what changed)")
     b.add_argument("--force", action="store_true", help="rebuild even when the cache is current")
@@ -108,7 +123,8 @@ def _run(args) -> int:
     from .api import run
 
     result = run(args.scenario, set=args.overrides, out=args.out or Path("results") / args.scenario.stem,
-                 force=args.force, progress=args.progress, isolate=True, timeout=args.timeout)
+                 force=args.force, progress=args.progress, isolate=True, timeout=args.timeout,
+                 realtime=args.realtime)
     o = result.outcome
     s = result.summary
     rtf = s["real_time_factor"]

@@ -206,3 +206,74 @@ class ProgressBar:
     def finish(self, master: "Master", outcome: Outcome) -> None:
         if self.bar is not None:
             self.bar.close()
+
+
+class RealTimePacer:
+    """Paces the communication points to the wall clock: step k is started no earlier than (k h) / factor after
+    the first one (factor 1 = real time, 2 = twice as fast). Each deadline is absolute, from one monotonic clock
+    reading at the start, so sleeping late never adds up into drift; the master is asked to stop at every base
+    step, which costs a few microseconds per step, nothing next to a real-time step.
+
+    Lateness (how long after its deadline a step started) is kept in a histogram of log-spaced bins, so memory
+    does not grow with the run; ``report()`` gives the overruns (steps more than one paced step late), the
+    maximum, mean and 99th percentile. The first time the run falls more than 10 paced steps behind, it says so
+    on stderr: the machine cannot keep up.
+    """
+
+    #: bin edges of the lateness histogram [s]: 0, then 1 us .. 100 s, 20 bins per decade
+    EDGES = np.concatenate([[0.0], np.logspace(-6, 2, 161)])
+
+    def __init__(self, factor: float, base_step: float, stream=None):
+        if not (factor > 0 and math.isfinite(factor)):
+            raise ValueError(f"real-time factor must be a positive number, got {factor!r}")
+        self.factor = factor
+        self.period = base_step / factor  # wall seconds per base step
+        self.stream = stream if stream is not None else sys.stderr
+        self.counts = np.zeros(len(self.EDGES), dtype=np.int64)
+        self.steps = self.overruns = 0
+        self.max = self.total = 0.0
+        self.warned = False
+        self.t0 = None
+        self.paced_wall = 0.0
+
+    def start(self, master: "Master") -> None:
+        self.t0 = time.monotonic()
+        self.k0 = master.k
+
+    def next_step(self, k: int) -> int | None:
+        return k + 1
+
+    def observe(self, master: "Master", k: int) -> None:
+        deadline = self.t0 + (k - self.k0) * self.period
+        now = time.monotonic()
+        if now < deadline:
+            time.sleep(deadline - now)
+            now = time.monotonic()
+        late = max(0.0, now - deadline)
+        self.counts[np.searchsorted(self.EDGES, late, side="right") - 1] += 1
+        self.steps += 1
+        self.total += late
+        if late > self.max:
+            self.max = late
+        if late > self.period:
+            self.overruns += 1
+            if not self.warned and late > 10 * self.period:
+                self.warned = True
+                print(f"warning: --realtime {self.factor:g}: the simulation is {late:.3g} s behind the wall clock at "
+                      f"t = {master.time(k):.6g} s; this machine cannot keep up", file=self.stream)
+        self.paced_wall = now - self.t0
+
+    def report(self) -> dict:
+        p99 = None
+        if self.steps:
+            rank = int(math.ceil(0.99 * self.steps))
+            index = int(np.searchsorted(np.cumsum(self.counts), rank))
+            p99 = float(self.EDGES[min(index + 1, len(self.EDGES) - 1)])  # the bin's upper edge
+        return {"factor": self.factor, "paced_wall_time_s": self.paced_wall, "steps": self.steps,
+                "overruns": self.overruns, "overrun_threshold_s": self.period, "max_lateness_s": self.max,
+                "mean_lateness_s": self.total / self.steps if self.steps else None, "p99_lateness_s": p99}
+
+    def finish(self, master: "Master", outcome: Outcome) -> None:
+        if self.steps and self.overruns > 0.01 * self.steps:
+            print(f"warning: --realtime {self.factor:g}: {self.overruns} of {self.steps} steps started more than one "
+                  f"step late (max {self.max:.3g} s): this machine could not keep up", file=self.stream)

@@ -20,7 +20,7 @@ from . import isolation
 from .errors import UserError
 from .fmu import extraction_root, step_kernel_implementation, step_kernel_note
 from .master import Master, Outcome
-from .observers import DivergenceGuard, ProgressBar, Recorder
+from .observers import DivergenceGuard, ProgressBar, RealTimePacer, Recorder
 from .results import (MARKER_FILE, SERIES_FILE, SUMMARY_FILE, CsvSink, environment, prepare_output_dir,
                       read_series, write_parquet_copy, write_summary)
 from .scenario import LoadedScenario, load_scenario
@@ -58,7 +58,8 @@ class RunResult:
 
 def simulate(system: System, progress: bool | None = False, observers: list | None = None, *, sink=None,
              shared_progress: np.ndarray | None = None, record_buffer: np.ndarray | None = None,
-             stop: isolation.StopHandlers | None = None) -> tuple[Master, Recorder, Outcome]:
+             stop: isolation.StopHandlers | None = None,
+             realtime: float | None = None) -> tuple[Master, Recorder, Outcome]:
     """Run a resolved system. ``observers`` are added after the divergence guard and the progress bar; they
     find the recording as ``master.recorder`` (a campaign's stability monitor ends diverging runs early).
     With ``sink`` the recording is handed to it in blocks instead of being kept in memory (in
@@ -73,6 +74,8 @@ def simulate(system: System, progress: bool | None = False, observers: list | No
     if progress is not False:
         observers.append(ProgressBar(system.n_steps, progress))
     observers.extend(extra)
+    if realtime is not None:  # last: it waits, after the others have looked at the step
+        observers.append(RealTimePacer(realtime, system.base_step))
     master = Master(system, observers, recorder)
     master.progress = shared_progress
     if stop is not None:
@@ -85,7 +88,9 @@ def simulate(system: System, progress: bool | None = False, observers: list | No
 
 def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
     sim_time = outcome.steps * system.base_step
+    pacer = next((o for o in (master.observers if master is not None else []) if isinstance(o, RealTimePacer)), None)
     return {
+        **({"realtime": pacer.report()} if pacer is not None else {}),
         "scenario": {"name": system.scenario.name, "file": str(system.scenario.path),
                      "sha256": system.scenario.hash(), "overrides": system.scenario.overrides,
                      "thesis": system.scenario.spec.thesis},
@@ -163,10 +168,12 @@ def _memory_bytes() -> int:
 def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, force: bool = False,
                  overrides: list[str] | None = None, progress: bool | None = None,
                  fmu_cache: Path | None = None, write: bool = True, observers: list | None = None,
-                 isolate: bool = False, timeout: float | None = None, grace: float = 5.0) -> RunResult:
+                 isolate: bool = False, timeout: float | None = None, grace: float = 5.0,
+                 realtime: float | None = None) -> RunResult:
     """Load, resolve and run a scenario. ``write``: stream the results into a folder (``out``, default
     results/<file name>); otherwise keep them in memory. ``isolate``: run the simulation in a watched child
-    process (needs ``write``); ``timeout``: a wall-clock limit in seconds (status ``timeout``)."""
+    process (needs ``write``); ``timeout``: a wall-clock limit in seconds (status ``timeout``); ``realtime``: pace
+    the communication points to the wall clock at this factor (1 = real time)."""
     loaded: LoadedScenario = path if isinstance(path, LoadedScenario) else load_scenario(path, overrides)
     system = resolve(loaded, fmu_cache)
     out_dir = Path(out) if out is not None else Path("results") / loaded.path.stem
@@ -181,7 +188,7 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
         print(f"note: {note}", file=sys.stderr)
     labels = [f"{c}.{v.name}" for c, v in system.record]
     if out_dir is None:
-        master, recorder, outcome = _in_memory(system, progress, observers, timeout)
+        master, recorder, outcome = _in_memory(system, progress, observers, timeout, realtime)
         summary = summarize(system, master, outcome)
         return RunResult(system, outcome, labels, recorder.rows, summary, None)
 
@@ -200,7 +207,7 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
 
         sink = CsvSink(out_dir / SERIES_FILE, labels, on_commit=commit)
         master, _, outcome = simulate(system, progress, observers, sink=sink, shared_progress=shared,
-                                      record_buffer=buffer, stop=handlers)
+                                      record_buffer=buffer, stop=handlers, realtime=realtime)
         summary = summarize(system, master, outcome)
         try:
             summary["files"] = [SERIES_FILE] + write_parquet_copy(out_dir) + [SUMMARY_FILE]
@@ -226,14 +233,14 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
     return RunResult(system, outcome, labels, None, summary, out_dir)
 
 
-def _in_memory(system, progress, observers, timeout):
+def _in_memory(system, progress, observers, timeout, realtime=None):
     """A run kept in memory (no folder), in this process, with an optional wall-clock limit."""
     if timeout is None:
-        return simulate(system, progress, observers)
+        return simulate(system, progress, observers, realtime=realtime)
     ran = {}
 
     def work(shared, handlers):
-        ran["run"] = simulate(system, progress, observers, stop=handlers)
+        ran["run"] = simulate(system, progress, observers, stop=handlers, realtime=realtime)
         return {}
 
     isolation.run_watched_here(work, timeout)

@@ -58,6 +58,8 @@ def register(subparsers) -> None:
     r.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar (default: when stderr is a terminal)")
     r.add_argument("--no-progress", dest="progress", action="store_false")
+    # refused with a reason rather than argparse's "unrecognized arguments": a user may well try it
+    r.add_argument("--realtime", nargs="?", const="1", metavar="FACTOR", help=argparse.SUPPRESS)
     r.set_defaults(func=run)
     cr = csub.add_parser("report", help="same as 'orchestrator report'")
     cr.add_argument("campaign_dir", type=Path, help="campaign results folder")
@@ -106,6 +108,9 @@ def _report(args) -> int:
 
 
 def _run(args) -> int:
+    if getattr(args, "realtime", None) is not None:
+        raise UserError("--realtime: campaigns run as fast as the machine allows (many runs, several at a time); "
+                        "pace a single run to the wall clock with orchestrator run SCENARIO --realtime")
     from .engine import run_campaign
 
     tls = {"ca_file": args.tls_ca_file, "cert": args.tls_cert, "key": args.tls_key}
