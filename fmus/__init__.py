@@ -22,4 +22,5 @@ COMPONENTS: dict[str, Path] = {
     "Camera": ROOT / "components" / "camera_fmu.py",
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
     "DelayLine": ROOT / "native" / "delay_line",
+    "AttitudeControllerC": ROOT / "native" / "attitude_controller",
 }

@@ -1,0 +1,786 @@
+/* AttitudeControllerC: the inner loop of fmus/components/attitude_controller_fmu.py (model math in
+ * fmus/models/attitude_pid.py) as a native FMI 2.0 co-simulation FMU, for a real-time target.
+ *
+ * Same variables (names, value references, causality, variability, start values, units, bounds), the same
+ * parameter checks with the same one-line messages (prefixed "AttitudeControllerC: "), the same equations in
+ * the same floating-point order as the Python floats path:
+ *   e_eta   = wrap(eta - eta_d)                      (yaw wrapped; every axis, as the Python model does)
+ *   e_omega = W(phi, theta) omega - eta_dot_d          (2.8), Section 3.3.2
+ *   tau_bar = -k_p e_eta - k_i int(e_eta) - k_d e_omega + eta_ddot_d       (3.15), (4.41a)
+ * then, by torque_mode: pd_feedforward (tau = tau_bar, Section 3.4), simplified (tau = J tau_bar, Section 3.5),
+ * virtual_control (tau solved from tau_bar = W_dot w + W J^-1 (-w x Jw + tau), Section 3.3.2); torque limits
+ * by clamping; anti-windup by conditional integration of the held step and the clamp +-integral_limit.
+ * The step sequence is the Python shell's: fmi2DoStep integrates over the step with the inputs held, then
+ * evaluates tau on the same inputs; outputs are computed in Initialization Mode from the inputs set so far.
+ *
+ * Bitwise with the Python model where it computes on Python floats (pd_feedforward, simplified): every
+ * operation below is the one CPython performs, in its order (its float % and min/max included), and sin,
+ * cos, tan come from the same libm. virtual_control runs in numpy there (a BLAS matrix-vector product and
+ * LAPACK's solve), whose summation order is OpenBLAS's: agreement to rounding, not bitwise.
+ * x86-64 SSE2 arithmetic without -ffast-math and without FMA contraction (the build does not target FMA):
+ * each double operation is rounded once, as in CPython.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+
+/* Must equal the guid in modelDescription.xml (the build checks that it appears here). */
+#define ATTITUDE_GUID "{3b8f6d52-9c1e-4a7b-b0d4-6e2a91c5f873}"
+#define MODEL "AttitudeControllerC"
+
+/* Value references, as in modelDescription.xml (those of the Python AttitudeController). */
+#define VR_TORQUE_MODE 0
+#define VR_J 1              /* J[1..3]: 1..3 */
+#define VR_KP 4
+#define VR_KI 7
+#define VR_KD 10
+#define VR_INTEGRAL_LIMIT 13
+#define VR_TORQUE_LIMIT 16
+#define VR_ETA 19
+#define VR_OMEGA 22
+#define VR_ETA_D 25
+#define VR_ETA_D_DOT 28
+#define VR_ETA_D_DDOT 31
+#define VR_TAU 34
+#define VR_LAST 36
+#define N_REALS (VR_LAST + 1) /* reals[vr] for vr 1..36; reals[0] unused (the String) */
+
+#define MAX_MODE_LENGTH 127
+
+typedef enum { INSTANTIATED, INITIALIZATION, STEPPING, TERMINATED } Phase;
+static const char *PHASE_NAMES[] = {"Instantiated", "Initialization Mode", "Step Mode", "Terminated"};
+
+typedef enum { VIRTUAL_CONTROL, SIMPLIFIED, PD_FEEDFORWARD, N_MODES } Mode;
+/* fmus.models.attitude_pid.TORQUE_MODES, in its order (the refusal lists them so) */
+static const char *MODE_NAMES[] = {"virtual_control", "simplified", "pd_feedforward"};
+
+/* Everything an FMU state holds; plain values, so a state is a memcpy. */
+typedef struct {
+    fmi2Real reals[N_REALS]; /* parameters, inputs and tau by value reference */
+    char torque_mode[MAX_MODE_LENGTH + 1];
+    /* the model built at initialization (AttitudePid) */
+    Mode mode;
+    fmi2Real integral_limit[3], torque_limit[3]; /* 0 -> inf */
+    fmi2Real integral[3];
+    fmi2Real saturated[3]; /* sign of the torque limit hit at the last evaluation */
+    int outputs_stale;     /* in Initialization Mode: something was set since the outputs were computed */
+    Phase phase;
+    fmi2Real time;
+} Values;
+
+typedef struct {
+    Values v;
+    fmi2CallbackFunctions callbacks;
+    char *instance_name;
+    fmi2Boolean logging_on;
+} Instance;
+
+#define STATE_MAGIC 0x43544151u /* "QATC" */
+typedef struct {
+    uint32_t magic;
+    uint32_t values_size;
+} StateHeader;
+
+__attribute__((format(printf, 4, 5)))
+static void log_message(const Instance *inst, fmi2Status status, const char *category, const char *format, ...) {
+    if (!inst->callbacks.logger) return;
+    if (status == fmi2OK && !inst->logging_on) return;
+    char message[1024];
+    va_list args;
+    va_start(args, format);
+    vsnprintf(message, sizeof message, format, args);
+    va_end(args);
+    /* The message goes as the format itself, '%' escaped: hosts in Python (fmpy) cannot read variadic
+     * arguments, and a printf-style host prints the escaped format as the message. */
+    char escaped[2 * sizeof message];
+    size_t j = 0;
+    for (const char *p = message; *p; p++) {
+        if (*p == '%') escaped[j++] = '%';
+        escaped[j++] = *p;
+    }
+    escaped[j] = '\0';
+    inst->callbacks.logger(inst->callbacks.componentEnvironment, inst->instance_name, status, category, escaped);
+}
+
+#define log_error(inst, ...) log_message(inst, fmi2Error, "logStatusError", __VA_ARGS__)
+
+static int phase_allowed(Instance *inst, const char *function, unsigned mask) {
+    if (mask & (1u << inst->v.phase)) return 1;
+    log_error(inst, MODEL ": %s is not allowed in %s", function, PHASE_NAMES[inst->v.phase]);
+    return 0;
+}
+
+#define IN(phase) (1u << (phase))
+#define ANY_PHASE (IN(INSTANTIATED) | IN(INITIALIZATION) | IN(STEPPING) | IN(TERMINATED))
+#define BEFORE_STEPPING (IN(INSTANTIATED) | IN(INITIALIZATION))
+
+static void set_defaults(Values *v) {
+    memset(v, 0, sizeof *v);
+    strcpy(v->torque_mode, "pd_feedforward");
+    const fmi2Real J[3] = {0.03, 0.03, 0.05};
+    for (int i = 0; i < 3; i++) {
+        v->reals[VR_J + i] = J[i];
+        v->reals[VR_KP + i] = 4.0;
+        v->reals[VR_KD + i] = 1.2;
+    }
+    v->outputs_stale = 1;
+    v->phase = INSTANTIATED;
+}
+
+/* ------------------------------------------------------------------------- Python's arithmetic */
+/* CPython's float % (float_rem): the result has the sign of the divisor. */
+static double py_mod(double vx, double wx) {
+    double mod = fmod(vx, wx);
+    if (mod != 0.0) {
+        if ((wx < 0) != (mod < 0)) mod += wx;
+    } else {
+        mod = copysign(0.0, wx);
+    }
+    return mod;
+}
+
+/* Python's max(a, b) and min(a, b): the first argument unless the second is strictly greater / smaller. */
+static double py_max(double a, double b) { return b > a ? b : a; }
+static double py_min(double a, double b) { return b < a ? b : a; }
+
+static double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+static double wrap(double a, double b) {
+    const double pi = M_PI, two_pi = 2.0 * M_PI;
+    return py_mod(a - b + pi, two_pi) - pi;
+}
+
+/* ------------------------------------------------------------------------- Python's repr */
+/* repr(float) of CPython: the shortest digits that read back, fixed notation for exponents -4..15. */
+static void py_float_repr(double x, char *out, size_t size) {
+    if (isnan(x)) { snprintf(out, size, "nan"); return; }
+    if (isinf(x)) { snprintf(out, size, x > 0 ? "inf" : "-inf"); return; }
+    char buffer[64];
+    for (int precision = 1; precision <= 17; precision++) {
+        snprintf(buffer, sizeof buffer, "%.*e", precision - 1, x);
+        if (strtod(buffer, NULL) == x) break;
+    }
+    /* buffer: [-]d[.ddd]e(+|-)XX */
+    const char *p = buffer;
+    int negative = *p == '-';
+    if (negative) p++;
+    char digits[32];
+    size_t n = 0;
+    for (; *p && *p != 'e'; p++)
+        if (*p != '.') digits[n++] = *p;
+    while (n > 1 && digits[n - 1] == '0') n--;
+    digits[n] = '\0';
+    int exponent = atoi(p + 1);
+    char text[96];
+    size_t j = 0;
+    if (negative) text[j++] = '-';
+    if (exponent < -4 || exponent >= 16) {
+        text[j++] = digits[0];
+        if (n > 1) {
+            text[j++] = '.';
+            for (size_t i = 1; i < n; i++) text[j++] = digits[i];
+        }
+        j += (size_t)snprintf(text + j, sizeof text - j, "e%c%02d", exponent < 0 ? '-' : '+', abs(exponent));
+    } else if (exponent < 0) {
+        text[j++] = '0';
+        text[j++] = '.';
+        for (int i = 0; i < -exponent - 1; i++) text[j++] = '0';
+        for (size_t i = 0; i < n; i++) text[j++] = digits[i];
+    } else {
+        for (int i = 0; i <= exponent; i++) text[j++] = (size_t)i < n ? digits[i] : '0';
+        text[j++] = '.';
+        if ((size_t)exponent + 1 < n)
+            for (size_t i = (size_t)exponent + 1; i < n; i++) text[j++] = digits[i];
+        else
+            text[j++] = '0';
+    }
+    text[j] = '\0';
+    snprintf(out, size, "%s", text);
+}
+
+/* fmus.shell._format_value of a float: an integer value below 1e15 as an int, else repr. */
+static void format_value(double x, char *out, size_t size) {
+    if (isfinite(x) && x == nearbyint(x) && fabs(x) < 1e15)
+        snprintf(out, size, "%.0f", x == 0.0 ? 0.0 : x);
+    else
+        py_float_repr(x, out, size);
+}
+
+/* repr(str) of CPython for the printable ASCII and UTF-8 a parameter holds; other control bytes as \xNN. */
+static void py_str_repr(const char *s, char *out, size_t size) {
+    const int quote = strchr(s, '\'') && !strchr(s, '"') ? '"' : '\'';
+    size_t j = 0;
+    if (size < 8) { if (size) out[0] = '\0'; return; }
+    out[j++] = (char)quote;
+    for (const unsigned char *p = (const unsigned char *)s; *p && j + 6 < size; p++) {
+        if (*p == '\\' || *p == quote) { out[j++] = '\\'; out[j++] = (char)*p; }
+        else if (*p == '\n') { out[j++] = '\\'; out[j++] = 'n'; }
+        else if (*p == '\r') { out[j++] = '\\'; out[j++] = 'r'; }
+        else if (*p == '\t') { out[j++] = '\\'; out[j++] = 't'; }
+        else if (*p < 0x20 || *p == 0x7f) j += (size_t)snprintf(out + j, size - j, "\\x%02x", *p);
+        else out[j++] = (char)*p;
+    }
+    out[j++] = (char)quote;
+    out[j] = '\0';
+}
+
+/* ------------------------------------------------------------------------- parameters */
+/* fmus.shell.FmuShell.check_parameters in declaration order: torque_mode, J (> 0), kp, ki, kd,
+ * integral_limit, torque_limit (>= 0); the first violation is logged and refuses initialization. */
+static int check_parameters(Instance *inst) {
+    const Values *v = &inst->v;
+    int mode_known = 0;
+    for (int m = 0; m < N_MODES; m++) mode_known |= strcmp(v->torque_mode, MODE_NAMES[m]) == 0;
+    if (!mode_known) {
+        char text[2 * MAX_MODE_LENGTH + 16];
+        py_str_repr(v->torque_mode, text, sizeof text);
+        log_error(inst, MODEL ": parameter torque_mode = %s: allowed values are %s, %s, %s", text, MODE_NAMES[0],
+                  MODE_NAMES[1], MODE_NAMES[2]);
+        return 0;
+    }
+    static const struct { const char *name; int vr; int exclusive; } ARRAYS[] = {
+        {"J", VR_J, 1}, {"kp", VR_KP, 0}, {"ki", VR_KI, 0}, {"kd", VR_KD, 0},
+        {"integral_limit", VR_INTEGRAL_LIMIT, 0}, {"torque_limit", VR_TORQUE_LIMIT, 0}};
+    for (size_t a = 0; a < sizeof ARRAYS / sizeof ARRAYS[0]; a++) {
+        for (int i = 0; i < 3; i++) {
+            const double x = v->reals[ARRAYS[a].vr + i];
+            const char *requirement = NULL;
+            if (isnan(x)) requirement = "must be a number";
+            else if (ARRAYS[a].exclusive && !(x > 0.0)) requirement = "must be > 0";
+            else if (!(x >= 0.0)) requirement = "must be >= 0";
+            if (requirement) {
+                char text[64];
+                format_value(x, text, sizeof text);
+                log_error(inst, MODEL ": parameter %s[%d] = %s: %s", ARRAYS[a].name, i + 1, text, requirement);
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
+/* ------------------------------------------------------------------------- the model */
+/* AttitudePid._errors_floats: e_eta = wrap(eta - eta_d), e_omega = W w - eta_dot_d (2.8), Section 3.3.2. */
+static void errors(const double *r, double e[3], double w[3]) {
+    const double *eta = r + VR_ETA, *omega = r + VR_OMEGA, *eta_d = r + VR_ETA_D, *eta_d_dot = r + VR_ETA_D_DOT;
+    const double phi = eta[0], theta = eta[1], psi = eta[2];
+    e[0] = wrap(phi, eta_d[0]);
+    e[1] = wrap(theta, eta_d[1]);
+    e[2] = wrap(psi, eta_d[2]);
+    const double sphi = sin(phi), cphi = cos(phi), ttheta = tan(theta), ctheta = cos(theta);
+    const double wx = omega[0], wy = omega[1], wz = omega[2];
+    w[0] = wx + sphi * ttheta * wy + cphi * ttheta * wz - eta_d_dot[0];
+    w[1] = cphi * wy - sphi * wz - eta_d_dot[1];
+    w[2] = sphi / ctheta * wy + cphi / ctheta * wz - eta_d_dot[2];
+}
+
+/* AttitudePid._torque_from_virtual: solve tau_bar + E3 eta_ddot_d = W_dot w + W J^-1 (-w x Jw + tau) for tau
+ * (Section 3.3.2), with W and dW/dt from (2.8); W omega_dot = accel - W_dot w by LU with partial pivoting. */
+static void torque_from_virtual(const Values *v, const double accel[3], double tau[3]) {
+    const double *r = v->reals, *omega = r + VR_OMEGA;
+    const double phi = r[VR_ETA], theta = r[VR_ETA + 1];
+    const double sp = sin(phi), cp = cos(phi), tt = tan(theta), ct = cos(theta);
+    double W[3][3] = {{1.0, sp * tt, cp * tt}, {0.0, cp, -sp}, {0.0, sp / ct, cp / ct}};
+    double rates[3];
+    for (int i = 0; i < 3; i++) rates[i] = W[i][0] * omega[0] + W[i][1] * omega[1] + W[i][2] * omega[2];
+    const double phi_dot = rates[0], theta_dot = rates[1];
+    const double sec2 = 1.0 / (ct * ct);
+    const double W_dot[3][3] = {
+        {0.0, cp * tt * phi_dot + sp * sec2 * theta_dot, -sp * tt * phi_dot + cp * sec2 * theta_dot},
+        {0.0, -sp * phi_dot, -cp * phi_dot},
+        {0.0, (cp * phi_dot + sp * tt * theta_dot) / ct, (-sp * phi_dot + cp * tt * theta_dot) / ct}};
+    double b[3];
+    for (int i = 0; i < 3; i++)
+        b[i] = accel[i] - (W_dot[i][0] * omega[0] + W_dot[i][1] * omega[1] + W_dot[i][2] * omega[2]);
+    /* LU with partial pivoting (LAPACK dgetf2's order: the first largest pivot, the column scaled by its
+     * reciprocal, a rank-1 update), then the unit-lower and upper triangular solves */
+    int perm[3] = {0, 1, 2};
+    for (int k = 0; k < 3; k++) {
+        int p = k;
+        for (int i = k + 1; i < 3; i++)
+            if (fabs(W[i][k]) > fabs(W[p][k])) p = i;
+        if (p != k) {
+            for (int j = 0; j < 3; j++) {
+                const double t = W[k][j];
+                W[k][j] = W[p][j];
+                W[p][j] = t;
+            }
+            const int t = perm[k];
+            perm[k] = perm[p];
+            perm[p] = t;
+        }
+        if (W[k][k] != 0.0) {
+            const double reciprocal = 1.0 / W[k][k];
+            for (int i = k + 1; i < 3; i++) W[i][k] *= reciprocal;
+        }
+        for (int i = k + 1; i < 3; i++)
+            for (int j = k + 1; j < 3; j++) W[i][j] -= W[i][k] * W[k][j];
+    }
+    double x[3] = {b[perm[0]], b[perm[1]], b[perm[2]]};
+    for (int k = 0; k < 3; k++)
+        for (int i = k + 1; i < 3; i++) x[i] -= x[k] * W[i][k];
+    for (int k = 2; k >= 0; k--) {
+        x[k] /= W[k][k];
+        for (int i = 0; i < k; i++) x[i] -= x[k] * W[i][k];
+    }
+    /* tau = J omega_dot + w x J w, J = diag(J) as the 3x3 matrix numpy multiplies */
+    const double *Jd = r + VR_J;
+    const double J[3][3] = {{Jd[0], 0.0, 0.0}, {0.0, Jd[1], 0.0}, {0.0, 0.0, Jd[2]}};
+    double Jw[3], Jx[3];
+    for (int i = 0; i < 3; i++) {
+        Jw[i] = J[i][0] * omega[0] + J[i][1] * omega[1] + J[i][2] * omega[2];
+        Jx[i] = J[i][0] * x[0] + J[i][1] * x[1] + J[i][2] * x[2];
+    }
+    tau[0] = Jx[0] + (omega[1] * Jw[2] - omega[2] * Jw[1]);
+    tau[1] = Jx[1] + (omega[2] * Jw[0] - omega[0] * Jw[2]);
+    tau[2] = Jx[2] + (omega[0] * Jw[1] - omega[1] * Jw[0]);
+}
+
+/* AttitudePid.torque: tau from the current inputs and integral; records which limits were hit. */
+static void evaluate_torque(Values *v) {
+    double *r = v->reals;
+    const double *kp = r + VR_KP, *ki = r + VR_KI, *kd = r + VR_KD, *f = r + VR_ETA_D_DDOT;
+    double e[3], w[3], tau[3];
+    errors(r, e, w);
+    const double *s = v->integral;
+    for (int i = 0; i < 3; i++) tau[i] = -kp[i] * e[i] - ki[i] * s[i] - kd[i] * w[i] + f[i]; /* (3.15), (4.41a) */
+    if (v->mode == VIRTUAL_CONTROL) {
+        double accel[3];
+        memcpy(accel, tau, sizeof accel);
+        torque_from_virtual(v, accel, tau);
+    } else if (v->mode == SIMPLIFIED) { /* tau^b ~ J tau_bar, J = diag(J) with its zeros multiplied */
+        const double *Jd = r + VR_J;
+        const double J[3][3] = {{Jd[0], 0.0, 0.0}, {0.0, Jd[1], 0.0}, {0.0, 0.0, Jd[2]}};
+        double t[3];
+        for (int i = 0; i < 3; i++) t[i] = J[i][0] * tau[0] + J[i][1] * tau[1] + J[i][2] * tau[2];
+        memcpy(tau, t, sizeof t);
+    } /* else pd_feedforward: the Section 3.4 inner loop, gains in N m per rad and per rad/s */
+    for (int i = 0; i < 3; i++) {
+        const double l = v->torque_limit[i];
+        const double limited = py_min(py_max(tau[i], -l), l);
+        v->saturated[i] = sign_of(tau[i] - limited);
+        r[VR_TAU + i] = limited;
+    }
+}
+
+/* AttitudePid.advance: integrate e_eta over a held step (conditional integration as anti-windup). */
+static void advance(Values *v, double h) {
+    const double *eta = v->reals + VR_ETA, *eta_d = v->reals + VR_ETA_D;
+    for (int i = 0; i < 3; i++) {
+        const double lim = v->integral_limit[i];
+        const double e = wrap(eta[i], eta_d[i]);
+        /* integrating e grows -ki*integral in the direction -sign(e); skip where that pushes into a limit */
+        if (v->saturated[i] == 0.0 || sign_of(-e) != v->saturated[i])
+            v->integral[i] = py_min(py_max(v->integral[i] + h * e, -lim), lim);
+        else
+            v->integral[i] = py_min(py_max(v->integral[i], -lim), lim);
+    }
+}
+
+/* AttitudeController.initialize: the model afresh from the parameters, outputs from the current inputs. */
+static int initialize_outputs(Instance *inst) {
+    if (!check_parameters(inst)) return 0;
+    Values *v = &inst->v;
+    for (int m = 0; m < N_MODES; m++)
+        if (strcmp(v->torque_mode, MODE_NAMES[m]) == 0) v->mode = (Mode)m;
+    for (int i = 0; i < 3; i++) {
+        const double a = v->reals[VR_INTEGRAL_LIMIT + i], b = v->reals[VR_TORQUE_LIMIT + i];
+        v->integral_limit[i] = a > 0 ? a : INFINITY; /* 0 = none */
+        v->torque_limit[i] = b > 0 ? b : INFINITY;
+        v->integral[i] = 0.0;
+        v->saturated[i] = 0.0;
+    }
+    evaluate_torque(v);
+    v->outputs_stale = 0;
+    return 1;
+}
+
+/* A read in Initialization Mode sees the outputs of the current parameters and inputs. */
+static int outputs_ready(Instance *inst) {
+    if (inst->v.phase == INITIALIZATION && inst->v.outputs_stale) return initialize_outputs(inst);
+    return 1;
+}
+
+/* ------------------------------------------------------------------------- instance */
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                              fmi2Boolean visible, fmi2Boolean loggingOn) {
+    (void)fmuResourceLocation;
+    (void)visible;
+    if (!functions || !functions->allocateMemory || !functions->freeMemory) return NULL;
+    Instance scratch = {.callbacks = *functions, .instance_name = (char *)(instanceName ? instanceName : "?")};
+    if (fmuType != fmi2CoSimulation) {
+        log_error(&scratch, MODEL ": only Co-Simulation is implemented (fmuType = %d)", (int)fmuType);
+        return NULL;
+    }
+    if (!fmuGUID || strcmp(fmuGUID, ATTITUDE_GUID) != 0) {
+        log_error(&scratch, MODEL ": fmuGUID %s does not match this binary's %s", fmuGUID ? fmuGUID : "(null)",
+                  ATTITUDE_GUID);
+        return NULL;
+    }
+    Instance *inst = functions->allocateMemory(1, sizeof(Instance));
+    if (!inst) return NULL;
+    const char *name = instanceName ? instanceName : "";
+    inst->instance_name = functions->allocateMemory(strlen(name) + 1, 1);
+    if (!inst->instance_name) {
+        functions->freeMemory(inst);
+        return NULL;
+    }
+    strcpy(inst->instance_name, name);
+    inst->callbacks = *functions;
+    inst->logging_on = loggingOn;
+    set_defaults(&inst->v);
+    return inst;
+}
+
+void fmi2FreeInstance(fmi2Component c) {
+    Instance *inst = c;
+    if (!inst) return;
+    inst->callbacks.freeMemory(inst->instance_name);
+    inst->callbacks.freeMemory(inst);
+}
+
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
+                               const fmi2String categories[]) {
+    (void)nCategories;
+    (void)categories;
+    if (!c) return fmi2Error;
+    ((Instance *)c)->logging_on = loggingOn;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
+    (void)toleranceDefined;
+    (void)tolerance;
+    (void)stopTimeDefined;
+    (void)stopTime;
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2SetupExperiment", IN(INSTANTIATED))) return fmi2Error;
+    inst->v.time = startTime;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2EnterInitializationMode", IN(INSTANTIATED))) return fmi2Error;
+    inst->v.phase = INITIALIZATION;
+    inst->v.outputs_stale = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2ExitInitializationMode", IN(INITIALIZATION))) return fmi2Error;
+    if (inst->v.outputs_stale && !initialize_outputs(inst)) return fmi2Error; /* stays in Initialization Mode */
+    inst->v.phase = STEPPING;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Terminate(fmi2Component c) {
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2Terminate", IN(STEPPING) | IN(INITIALIZATION))) return fmi2Error;
+    inst->v.phase = TERMINATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Reset(fmi2Component c) {
+    Instance *inst = c;
+    if (!inst) return fmi2Error;
+    set_defaults(&inst->v);
+    return fmi2OK;
+}
+
+/* ------------------------------------------------------------------------- values */
+static const char *real_name(fmi2ValueReference vr, char *out, size_t size) {
+    static const struct { const char *name; int vr; } BASES[] = {
+        {"J", VR_J}, {"kp", VR_KP}, {"ki", VR_KI}, {"kd", VR_KD}, {"integral_limit", VR_INTEGRAL_LIMIT},
+        {"torque_limit", VR_TORQUE_LIMIT}, {"eta", VR_ETA}, {"omega", VR_OMEGA}, {"eta_d", VR_ETA_D},
+        {"eta_d_dot", VR_ETA_D_DOT}, {"eta_d_ddot", VR_ETA_D_DDOT}, {"tau", VR_TAU}};
+    for (size_t b = 0; b < sizeof BASES / sizeof BASES[0]; b++)
+        if (vr >= (fmi2ValueReference)BASES[b].vr && vr < (fmi2ValueReference)BASES[b].vr + 3) {
+            snprintf(out, size, "%s[%u]", BASES[b].name, vr - BASES[b].vr + 1);
+            return out;
+        }
+    return "?";
+}
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2GetReal", ANY_PHASE)) return fmi2Error;
+    for (size_t j = 0; j < nvr; j++)
+        if (vr[j] < VR_J || vr[j] > VR_LAST) {
+            log_error(inst, MODEL ": fmi2GetReal: no Real variable has value reference %u", vr[j]);
+            return fmi2Error;
+        }
+    if (!outputs_ready(inst)) return fmi2Error;
+    for (size_t j = 0; j < nvr; j++) value[j] = inst->v.reals[vr[j]];
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2SetReal", BEFORE_STEPPING | IN(STEPPING))) return fmi2Error;
+    /* Check everything first: a refused call changes nothing. */
+    for (size_t j = 0; j < nvr; j++) {
+        char name[32];
+        if (vr[j] < VR_J || vr[j] >= VR_TAU) {
+            log_error(inst, MODEL ": fmi2SetReal: %s", vr[j] >= VR_TAU && vr[j] <= VR_LAST
+                      ? "the outputs tau[1..3] cannot be set" : "no Real input or parameter has this value reference");
+            return fmi2Error;
+        }
+        if (vr[j] < VR_ETA && inst->v.phase == STEPPING) {
+            log_error(inst, MODEL ": parameter %s is fixed after initialization", real_name(vr[j], name, sizeof name));
+            return fmi2Error;
+        }
+    }
+    for (size_t j = 0; j < nvr; j++) inst->v.reals[vr[j]] = value[j];
+    inst->v.outputs_stale = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
+    (void)value;
+    if (!c) return fmi2Error;
+    if (nvr == 0) return fmi2OK;
+    log_error(c, MODEL ": has no Integer variables (value reference %u)", vr[0]);
+    return fmi2Error;
+}
+
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
+    (void)value;
+    if (!c) return fmi2Error;
+    if (nvr == 0) return fmi2OK;
+    log_error(c, MODEL ": has no Integer variables (value reference %u)", vr[0]);
+    return fmi2Error;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[]) {
+    (void)value;
+    if (!c) return fmi2Error;
+    if (nvr == 0) return fmi2OK;
+    log_error(c, MODEL ": has no Boolean variables (value reference %u)", vr[0]);
+    return fmi2Error;
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[]) {
+    (void)value;
+    if (!c) return fmi2Error;
+    if (nvr == 0) return fmi2OK;
+    log_error(c, MODEL ": has no Boolean variables (value reference %u)", vr[0]);
+    return fmi2Error;
+}
+
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2GetString", ANY_PHASE)) return fmi2Error;
+    for (size_t j = 0; j < nvr; j++)
+        if (vr[j] != VR_TORQUE_MODE) {
+            log_error(inst, MODEL ": fmi2GetString: no String variable has value reference %u", vr[j]);
+            return fmi2Error;
+        }
+    if (!outputs_ready(inst)) return fmi2Error;
+    for (size_t j = 0; j < nvr; j++) value[j] = inst->v.torque_mode;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2SetString (parameter torque_mode)", BEFORE_STEPPING)) return fmi2Error;
+    for (size_t j = 0; j < nvr; j++) {
+        if (vr[j] != VR_TORQUE_MODE) {
+            log_error(inst, MODEL ": fmi2SetString: no String parameter has value reference %u", vr[j]);
+            return fmi2Error;
+        }
+        if (!value[j] || strlen(value[j]) > MAX_MODE_LENGTH) {
+            log_error(inst, MODEL ": parameter torque_mode: allowed values are %s, %s, %s (got %s)", MODE_NAMES[0],
+                      MODE_NAMES[1], MODE_NAMES[2], value[j] ? "a longer string" : "a null pointer");
+            return fmi2Error;
+        }
+    }
+    for (size_t j = 0; j < nvr; j++) strcpy(inst->v.torque_mode, value[j]);
+    inst->v.outputs_stale = 1;
+    return fmi2OK;
+}
+
+/* ------------------------------------------------------------------------- stepping */
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
+                      fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
+    (void)noSetFMUStatePriorToCurrentPoint;
+    Instance *inst = c;
+    if (!inst || !phase_allowed(inst, "fmi2DoStep", IN(STEPPING))) return fmi2Error;
+    advance(&inst->v, communicationStepSize);
+    evaluate_torque(&inst->v);
+    inst->v.time = currentCommunicationPoint + communicationStepSize;
+    return fmi2OK;
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c) {
+    if (!c) return fmi2Error;
+    log_error(c, MODEL ": fmi2CancelStep: fmi2DoStep never returns fmi2Pending");
+    return fmi2Error;
+}
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[]) {
+    (void)vr;
+    (void)nvr;
+    (void)order;
+    (void)value;
+    if (!c) return fmi2Error;
+    log_error(c, MODEL ": cannot interpolate inputs (canInterpolateInputs is false)");
+    return fmi2Error;
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[]) {
+    (void)vr;
+    (void)nvr;
+    (void)order;
+    (void)value;
+    if (!c) return fmi2Error;
+    log_error(c, MODEL ": provides no output derivatives (maxOutputDerivativeOrder is 0)");
+    return fmi2Error;
+}
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
+                                        size_t nUnknown, const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
+    (void)vUnknown_ref;
+    (void)nUnknown;
+    (void)vKnown_ref;
+    (void)nKnown;
+    (void)dvKnown;
+    (void)dvUnknown;
+    if (!c) return fmi2Error;
+    log_error(c, MODEL ": provides no directional derivatives");
+    return fmi2Error;
+}
+
+/* fmi2DoStep never returns fmi2Pending or fmi2Discard: the only status there is to report is the time. */
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
+    (void)s;
+    (void)value;
+    return c ? fmi2Discard : fmi2Error;
+}
+
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
+    if (!c) return fmi2Error;
+    if (s != fmi2LastSuccessfulTime) return fmi2Discard;
+    *value = ((Instance *)c)->v.time;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
+    (void)s;
+    (void)value;
+    return c ? fmi2Discard : fmi2Error;
+}
+
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
+    if (!c) return fmi2Error;
+    if (s != fmi2Terminated) return fmi2Discard;
+    *value = fmi2False; /* the inner loop never asks to stop */
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
+    (void)s;
+    (void)value;
+    return c ? fmi2Discard : fmi2Error;
+}
+
+/* ------------------------------------------------------------------------- FMU state */
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    Instance *inst = c;
+    if (!inst || !FMUstate) return fmi2Error;
+    Values *state = *FMUstate;
+    if (!state) {
+        state = inst->callbacks.allocateMemory(1, sizeof(Values));
+        if (!state) {
+            log_error(inst, MODEL ": cannot allocate an FMU state");
+            return fmi2Error;
+        }
+    }
+    *state = inst->v;
+    *FMUstate = state;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
+    Instance *inst = c;
+    if (!inst) return fmi2Error;
+    if (!FMUstate) {
+        log_error(inst, MODEL ": fmi2SetFMUstate with a null state");
+        return fmi2Error;
+    }
+    inst->v = *(const Values *)FMUstate;
+    return fmi2OK;
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    Instance *inst = c;
+    if (!inst || !FMUstate) return fmi2Error;
+    if (*FMUstate) inst->callbacks.freeMemory(*FMUstate);
+    *FMUstate = NULL;
+    return fmi2OK;
+}
+
+/* The serialized form: a header, then the Values. Read back only by this same binary. */
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
+    if (!c || !FMUstate || !size) return fmi2Error;
+    *size = sizeof(StateHeader) + sizeof(Values);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
+                                 size_t size) {
+    Instance *inst = c;
+    if (!inst || !FMUstate) return fmi2Error;
+    const size_t needed = sizeof(StateHeader) + sizeof(Values);
+    if (size < needed) {
+        log_error(inst, MODEL ": fmi2SerializeFMUstate: %zu bytes given, the state needs %zu", size, needed);
+        return fmi2Error;
+    }
+    const StateHeader header = {STATE_MAGIC, (uint32_t)sizeof(Values)};
+    memcpy(serializedState, &header, sizeof header);
+    memcpy(serializedState + sizeof header, FMUstate, sizeof(Values));
+    return fmi2OK;
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
+                                   fmi2FMUstate *FMUstate) {
+    Instance *inst = c;
+    if (!inst || !FMUstate) return fmi2Error;
+    StateHeader header;
+    if (size != sizeof header + sizeof(Values)) {
+        log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary (it writes %zu)",
+                  size, sizeof header + sizeof(Values));
+        return fmi2Error;
+    }
+    memcpy(&header, serializedState, sizeof header);
+    Values v;
+    memcpy(&v, serializedState + sizeof header, sizeof v);
+    if (header.magic != STATE_MAGIC || header.values_size != sizeof(Values) || (unsigned)v.phase > TERMINATED ||
+        (unsigned)v.mode >= N_MODES || memchr(v.torque_mode, '\0', sizeof v.torque_mode) == NULL) {
+        log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary", size);
+        return fmi2Error;
+    }
+    Values *state = *FMUstate ? *FMUstate : inst->callbacks.allocateMemory(1, sizeof(Values));
+    if (!state) {
+        log_error(inst, MODEL ": cannot allocate an FMU state");
+        return fmi2Error;
+    }
+    *state = v;
+    *FMUstate = state;
+    return fmi2OK;
+}
