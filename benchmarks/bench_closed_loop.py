@@ -31,7 +31,7 @@ sys.path.insert(0, str(HERE.parent))
 
 from benchmarks.closed_loop_baseline import section_3_4_hover  # noqa: E402
 from benchmarks.plain_float_baseline import section_3_4_hover_plain  # noqa: E402
-from benchmarks.report import emit  # noqa: E402
+from benchmarks.report import check_step_kernel, emit  # noqa: E402
 from orchestrator.master import Master  # noqa: E402
 from orchestrator.observers import DivergenceGuard, Recorder  # noqa: E402
 from orchestrator.scenario import load_scenario  # noqa: E402
@@ -84,6 +84,7 @@ def run_cosim(path: Path, instrument: bool = False) -> tuple[float, float]:
 
 
 def main() -> int:
+    check_step_kernel("bench_closed_loop.py")
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--stop", type=float, default=20.0)
     p.add_argument("--repeats", type=int, default=3)

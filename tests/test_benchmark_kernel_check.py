@@ -64,7 +64,8 @@ def test_every_report_carries_the_kernel_and_a_fallback_is_said_loudly(monkeypat
     assert capsys.readouterr().err == ""
 
 
-@pytest.mark.parametrize("script", ["bench_master.py", "bench_campaign.py", "bench_native_twin.py"])
+@pytest.mark.parametrize("script", ["bench_master.py", "bench_campaign.py", "bench_native_twin.py",
+                                    "bench_closed_loop.py"])
 def test_the_benchmarks_refuse_before_timing_anything(script):
     code = ("import runpy, sys; import orchestrator.fmu as fmu; fmu._fmi_step = None; "
             f"sys.argv = [{script!r}]; runpy.run_path({str(ROOT / 'benchmarks' / script)!r}, run_name='__main__')")
