@@ -19,28 +19,24 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def _seconds(text: str) -> float:
+def positive_number(what: str):
+    """An argparse type: a positive finite number, with ``what`` it is in the message ("seconds", ...)."""
     import math
 
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected seconds, got {text!r}") from None
-    if not (value > 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected a positive finite number of seconds, got {text!r}")
-    return value
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+        if not (value > 0 and math.isfinite(value)):
+            raise argparse.ArgumentTypeError(f"expected a positive finite number ({what}), got {text!r}")
+        return value
+
+    return parse
 
 
-def _factor(text: str) -> float:
-    import math
-
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a real-time factor (1 = real time), got {text!r}") from None
-    if not (value > 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected a positive real-time factor, got {text!r}")
-    return value
+_seconds = positive_number("seconds")
+_factor = positive_number("a real-time factor, 1 = real time")
 
 
 def _parser() -> argparse.ArgumentParser:

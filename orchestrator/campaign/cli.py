@@ -12,6 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..cli import positive_number
 from ..errors import UserError
 
 
@@ -25,14 +26,6 @@ def _positive_int(text: str) -> int:
     return n
 
 
-def _positive_float(text: str) -> float:
-    try:
-        x = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected seconds, got {text!r}") from None
-    if not x > 0:
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
-    return x
 
 
 def register(subparsers) -> None:
@@ -47,7 +40,7 @@ def register(subparsers) -> None:
                    help="worker processes (default: all cores); with --scheduler, at most N runs in flight")
     r.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on a Dask distributed cluster (e.g. tcp://host:8786) instead of local processes")
-    r.add_argument("--connect-timeout", type=_positive_float, default=10.0, metavar="SECONDS",
+    r.add_argument("--connect-timeout", type=positive_number("seconds"), default=10.0, metavar="SECONDS",
                    help="how long to try reaching the scheduler and its first worker (default 10)")
     r.add_argument("--tls-ca-file", metavar="PEM", help="tls:// scheduler: the cluster's CA certificate")
     r.add_argument("--tls-cert", metavar="PEM", help="tls:// scheduler: this client's certificate")
