@@ -185,7 +185,7 @@ class FmuShell(Fmi2Slave):
     default_step: float = 0.01
     default_stop_time: float = 10.0
     #: True: every do_step must have the step size of the first (a history kept on that grid); declared as
-    #: canHandleVariableCommunicationStepSize="false". Enforce it with :meth:`check_constant_step`.
+    #: canHandleVariableCommunicationStepSize="false". Enforce it with :meth:`check_constant_step` (or :meth:`follow_host_grid`).
     constant_step: bool = False
     #: Identity written into and required from serialized states; set when the first instance is created.
     _state_identity: str | None = None
@@ -414,6 +414,18 @@ class FmuShell(Fmi2Slave):
                              "this FMU keeps its history on the grid of its first step, so every step must have "
                              "that size")
         return False
+
+    def follow_host_grid(self, step_size: float) -> None:
+        """For FMUs that keep a history on their step grid (Predictor, IbvsController): at the first step, build
+        the model again on the host's step (``self._build(step)``) from the same first sample
+        (``self.first_sample``) it started from on a provisional grid; later steps must have that size."""
+        if self.check_constant_step(self.grid_step, step_size):
+            try:
+                model = self._build(step_size)
+            except ValueError as exc:  # a delay off the host's grid
+                raise UsageError(f"{exc}; the step is the host's (first do_step)") from None
+            model.start(self.first_sample)
+            self.model, self.grid_step = model, step_size
 
     # ------------------------------------------------------------------ variable access (FMI get/set)
     def register_variable(self, var, nested: bool = True):

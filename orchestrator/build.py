@@ -184,11 +184,7 @@ def build_fmu(script: Path, cache: Path | None = None, *, force: bool = False) -
         finally:
             sys.path[:] = sys_path_before
         replace_linux_binary(partial, model_id, cache)
-        problems = validate(partial)
-        if problems:
-            partial.unlink(missing_ok=True)
-            raise UserError(f"{model_id} built from {script} does not validate:\n  " + "\n  ".join(problems))
-        os.replace(partial, target)
+        _publish(partial, target, model_id, script)
     return BuildResult(model_id, target, digest, rebuilt=True)
 
 
@@ -387,12 +383,17 @@ def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = F
             z.write(library, f"binaries/linux64/{model_id}.so")
             for path in sources:
                 z.write(path, f"sources/{path.name}")
+    _publish(partial, target, model_id, folder)
+    return BuildResult(model_id, target, digest, rebuilt=True)
+
+
+def _publish(partial: Path, target: Path, model_id: str, source: Path) -> None:
+    """Move a built FMU into the cache once it validates clean (atomically: readers never see half an FMU)."""
     problems = validate(partial)
     if problems:
         partial.unlink(missing_ok=True)
-        raise UserError(f"{model_id} built from {folder} does not validate:\n  " + "\n  ".join(problems))
+        raise UserError(f"{model_id} built from {source} does not validate:\n  " + "\n  ".join(problems))
     os.replace(partial, target)
-    return BuildResult(model_id, target, digest, rebuilt=True)
 
 
 def validate(fmu_path: Path) -> list[str]:

@@ -228,7 +228,7 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
         outcome = Outcome(**end.result["outcome"])
         summary = end.result["summary"]
     else:
-        outcome, summary = _after_death(system, out_dir, summary0, end, time.perf_counter() - wall0, timeout, grace,
+        outcome, summary = _after_death(system, out_dir, end, time.perf_counter() - wall0, timeout, grace,
                                         buffer, labels)
     return RunResult(system, outcome, labels, None, summary, out_dir)
 
@@ -247,7 +247,7 @@ def _in_memory(system, progress, observers, timeout, realtime=None):
     return ran["run"]
 
 
-def _after_death(system: System, out_dir: Path, summary0: dict, end: isolation.ChildEnd, wall: float,
+def _after_death(system: System, out_dir: Path, end: isolation.ChildEnd, wall: float,
                  timeout: float | None, grace: float, buffer: np.ndarray | None,
                  labels: list[str]) -> tuple[Outcome, dict]:
     """The outcome and summary of a simulation process that died: where it was, and the rows it completed
@@ -293,7 +293,6 @@ def _after_death(system: System, out_dir: Path, summary0: dict, end: isolation.C
                       signal=end.signal, traceback=end.fault_log)
     summary = summarize(system, None, outcome)
     summary["files"] = [SERIES_FILE, SUMMARY_FILE]
-    summary["step_kernel"] = summary0.get("step_kernel")
     try:
         write_summary(out_dir, summary)
     except OSError as exc:

@@ -29,3 +29,17 @@ def real_port(model, names):
     from orchestrator.fmu import RealPort
 
     return RealPort([model.variables[n].vr for n in names])
+
+
+def scalar_loop_with(scenario_text: str, name: str, fmu) -> str:
+    """The scalar-delay validation scenario's text with a component ``name`` (an echo FMU y = u) put between
+    plant.y[1] and feedback.u[1]."""
+    return scenario_text.replace("""  feedback:
+    fmu: GainSum""", f"""  {name}:
+    fmu: {fmu}
+  feedback:
+    fmu: GainSum""").replace("""  - from: plant.y[1]
+    to: feedback.u[1]""", f"""  - from: plant.y[1]
+    to: {name}.u[1]
+  - from: {name}.y[1]
+    to: feedback.u[1]""")

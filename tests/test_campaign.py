@@ -21,6 +21,7 @@ import pytest
 
 from orchestrator.campaign.search import SearchSpec, plan
 from tests.conftest import ROOT
+from tests.helpers import scalar_loop_with
 
 CAMPAIGN = ROOT / "scenarios" / "campaigns" / "validation_scalar_delay.yaml"
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
@@ -283,15 +284,7 @@ def test_fmu_failure_is_that_runs_result(probe_fmu, tmp_path):
     """A probe FMU in the loop that fails at t = 3 s in one variation: the run is stored as an error with the FMU's
     message, that variation's search stops, and the other variation still finds its margin."""
     scenario = tmp_path / "probe_loop.yaml"
-    scenario.write_text(SCALAR.read_text().replace("""  feedback:
-    fmu: GainSum""", f"""  probe:
-    fmu: {probe_fmu}
-  feedback:
-    fmu: GainSum""").replace("""  - from: plant.y[1]
-    to: feedback.u[1]""", """  - from: plant.y[1]
-    to: probe.u[1]
-  - from: probe.y[1]
-    to: feedback.u[1]"""))
+    scenario.write_text(scalar_loop_with(SCALAR.read_text(), "probe", probe_fmu))
     campaign = tmp_path / "probe.yaml"
     campaign.write_text(f"""
 scenario: {scenario}

@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import ROOT
+from tests.helpers import scalar_loop_with
 
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
 MISBEHAVING_SOURCE = ROOT / "tests" / "fmu_sources" / "misbehaving_fmu.py"
@@ -67,15 +68,7 @@ def misbehaving_fmu(fmu_cache):
 def loop_scenario(misbehaving_fmu, tmp_path_factory):
     """x' = -x - 2 x(t - D) with the misbehaving FMU between plant and feedback, 20 s."""
     path = tmp_path_factory.mktemp("scenario") / "misbehaving_loop.yaml"
-    path.write_text(SCALAR.read_text().replace("""  feedback:
-    fmu: GainSum""", f"""  odd:
-    fmu: {misbehaving_fmu}
-  feedback:
-    fmu: GainSum""").replace("""  - from: plant.y[1]
-    to: feedback.u[1]""", """  - from: plant.y[1]
-    to: odd.u[1]
-  - from: odd.y[1]
-    to: feedback.u[1]"""))
+    path.write_text(scalar_loop_with(SCALAR.read_text(), "odd", misbehaving_fmu))
     return path
 
 

@@ -3,7 +3,7 @@ import numpy as np
 
 from fmus.models.ibvs import IbvsControllerModel, IbvsInputs
 from fmus.models.predictor import KE_TILDE_4_5_2, K_4_5_2_IMAGE
-from fmus.shell import FmuShell, UsageError
+from fmus.shell import FmuShell
 
 _SAMPLE = ["q", "features_valid", "alpha", "v", "eta", "psi_dot"]
 
@@ -79,13 +79,7 @@ class IbvsController(FmuShell):
         self._write(self.model.start(self.first_sample))
 
     def step(self, current_time, step_size):
-        if self.check_constant_step(self.grid_step, step_size):
-            try:
-                model = self._build(step_size)
-            except ValueError as exc:  # the delay off the host's grid
-                raise UsageError(f"{exc}; the step is the host's (first do_step)") from None
-            model.start(self.first_sample)
-            self.model, self.grid_step = model, step_size
+        self.follow_host_grid(step_size)
         self._write(self.model.step(self._sample()))
 
     def _sample(self):

@@ -1,7 +1,7 @@
 """FMU shell of the synchronization-based predictor (fmus.models.predictor), Section 4.3 for the UAV outer loop."""
 from fmus.models.predictor import (
     CONTROL_SOURCES, FMU_COORDINATES, FORMS, KE_4_5_1, KE_TILDE_4_5_1, K_4_5_1_PV, MotionControlPredictor, MotionSample)
-from fmus.shell import FmuShell, UsageError
+from fmus.shell import FmuShell
 
 _SAMPLE_INPUTS = ["p_D", "v_D", "psi", "p_d", "v_d"]  # read at the communication point the outputs describe
 
@@ -97,13 +97,7 @@ class Predictor(FmuShell):
         self._write(self.model.start(self.first_sample))
 
     def step(self, current_time, step_size):
-        if self.check_constant_step(self.grid_step, step_size):
-            try:
-                model = self._build(step_size)
-            except ValueError as exc:  # a delay off the host's grid
-                raise UsageError(f"{exc}; the step is the host's (first do_step)") from None
-            model.start(self.first_sample)
-            self.model, self.grid_step = model, step_size
+        self.follow_host_grid(step_size)
         self.model.advance(float(self.psi_dot), self.u, self.a_d)
         self._write(self.model.sample(self._sample()))
 
