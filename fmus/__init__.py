@@ -23,4 +23,5 @@ COMPONENTS: dict[str, Path] = {
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
     "DelayLine": ROOT / "native" / "delay_line",
     "AttitudeControllerC": ROOT / "native" / "attitude_controller",
+    "MavlinkBridge": ROOT / "components" / "mavlink_bridge_fmu.py",
 }

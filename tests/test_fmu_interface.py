@@ -12,6 +12,7 @@ from tests.helpers import fmu_in_initialization
 from fmus import COMPONENTS
 
 TOOL = "quadrotor-cosim"
+FREE_TEXT = {("MavlinkBridge", "connection")}  # String parameters that take any text (a connection string)
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +70,7 @@ def test_every_fmu_declares_its_strings_and_defaults_within_bounds(built, name):
     assert root.find("DefaultExperiment") is not None
     for var_name, element in _variables(root).items():
         typed = element[0]
-        if element.get("causality") == "parameter" and typed.tag == "String":
+        if element.get("causality") == "parameter" and typed.tag == "String" and (name, var_name) not in FREE_TEXT:
             assert typed.get("start") in allowed[var_name], var_name  # every String parameter lists its values
         if typed.tag in ("Real", "Integer") and typed.get("start") is not None:
             start = float(typed.get("start"))

@@ -1,0 +1,128 @@
+"""FMU shell of the MAVLink HIL bridge (fmus.models.mavlink_hil, hil_sensors, mavlink_link)."""
+import numpy as np
+from pythonfmu.enums import Fmi2Status
+
+from fmus.models.hil_sensors import CONTROL_RANGES, Imu
+from fmus.models.mavlink_hil import HilBridge, message_schedule, sensor_reading
+from fmus.models.mavlink_link import LinkError, load_dialect, parse_connection
+from fmus.shell import FmuShell, ParameterError, UsageError
+
+_US = 1_000_000
+
+
+class MavlinkBridge(FmuShell):
+    """The simulated vehicle's side of a MAVLink HIL link (PX4's simulator interface), in lockstep.
+
+    Inputs are the QuadrotorPlant's outputs p, v, eta, omega; outputs are its rotor_speed_cmd (plant input_mode
+    rotor_speeds) and what the sensor messages carried. Each step from t to t + h sends the messages of the plant
+    state it was given (under Gauss-Seidel the state at t + h, the plant being stepped first) stamped
+    time_usec = (t + h) 1e6, waits for the autopilot's HIL_ACTUATOR_CONTROLS and outputs its rotor speeds, which
+    the plant then holds over its next step. The connection opens at the first step; ``connection`` empty: no
+    autopilot, the sensor outputs only, rotors at idle_throttle. Restoring an FMU state does not rewind the
+    autopilot.
+    """
+
+    description = "MAVLink HIL bridge: HIL_SENSOR/HIL_GPS/ODOMETRY out, HIL_ACTUATOR_CONTROLS in, lockstep (PX4)"
+    default_step = 0.001
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.add_parameter("connection", "", "tcpin:HOST:PORT | tcp:HOST:PORT | udpout:HOST:PORT | udpin:HOST:PORT "
+                           "(PX4 SITL: tcpin:0.0.0.0:4560); empty: no autopilot")
+        self.add_parameter("timeout", 1.0, "wall-clock wait for each answer [s]", unit="s", min=0.0,
+                           exclusive_min=True)
+        self.add_parameter("connect_timeout", 30.0, "wall-clock wait for the connection and the first answer [s]",
+                           unit="s", min=0.0, exclusive_min=True)
+        self.add_parameter("g", 9.8, "gravity in the specific force [m/s^2]", unit="m/s2", min=0.0)
+        self.add_array_parameter("earth_field", np.array([0.124, 0.031, 0.555]),
+                                 "earth magnetic field (north, east, down) [gauss]; default about Edmonton (ANCL)")
+        self.add_parameter("home_latitude", 53.5232, "latitude of p = 0 [deg]", min=-89.0, max=89.0)
+        self.add_parameter("home_longitude", -113.5263, "longitude of p = 0 [deg]", min=-180.0, max=180.0)
+        self.add_parameter("home_altitude", 668.0, "altitude of p = 0 above mean sea level [m]", unit="m")
+        self.add_parameter("gps_rate", 10.0, "HIL_GPS rate [Hz]; 0 = none", unit="Hz", min=0.0)
+        self.add_parameter("odometry_rate", 0.0, "ODOMETRY (Vicon-like pose and velocity) rate [Hz]; 0 = none",
+                           unit="Hz", min=0.0)
+        self.add_parameter("rotor_speed_max", 1000.0, "rotor speed at full command: Omega = Omega_max sqrt(u) [rad/s]",
+                           unit="rad/s", min=0.0, exclusive_min=True)
+        self.add_parameter("control_range", "unit", "unit: motor controls 0..1; symmetric: -1..1 (u = (c + 1) / 2)",
+                           allowed=CONTROL_RANGES)
+        self.add_parameter("idle_throttle", 0.0, "normalized thrust per rotor before the first answer and while "
+                           "the autopilot is disarmed", min=0.0, max=1.0)
+        self.add_vector_input("p", 3, "position in N (NED) [m]", unit="m")
+        self.add_vector_input("v", 3, "velocity in N [m/s]", unit="m/s")
+        self.add_vector_input("eta", 3, "roll, pitch, yaw [rad]", unit="rad")
+        self.add_vector_input("omega", 3, "body rates (FRD) [rad/s]", unit="rad/s")
+        self.add_vector_output("rotor_speed_cmd", 4, "rotor speeds of the last answer [rad/s]", depends_on=None,
+                               unit="rad/s")
+        self.add_vector_output("throttle", 4, "normalized thrust per rotor of the last answer", depends_on=None)
+        self.add_vector_output("accelerometer", 3, "HIL_SENSOR specific force, body FRD [m/s^2]", depends_on=None,
+                               unit="m/s2")
+        self.add_vector_output("gyro", 3, "HIL_SENSOR body rates, FRD [rad/s]", depends_on=None, unit="rad/s")
+        self.add_vector_output("magnetometer", 3, "HIL_SENSOR magnetic field, body FRD [gauss]", depends_on=None)
+        self.add_output("abs_pressure", "HIL_SENSOR static pressure [hPa]", depends_on=None)
+        self.add_output("pressure_alt", "HIL_SENSOR pressure altitude [m]", depends_on=None, unit="m")
+        self.hidden_state = ("imu", "schedule")
+        self.bridge = self.imu = self.schedule = None
+        self.failure = ""
+
+    def initialize(self):
+        self.close_link()
+        self.failure = ""
+        if self.connection:
+            try:
+                parse_connection(self.connection)
+                load_dialect()
+            except (ValueError, LinkError) as exc:
+                raise ParameterError("connection", self.connection, str(exc)) from None
+        home = (self.home_latitude, self.home_longitude, self.home_altitude)
+        self.bridge = HilBridge(self.connection, g=self.g, earth_field=self.earth_field, home=home,
+                                timeout=self.timeout, first_timeout=self.connect_timeout,
+                                rotor_speed_max=self.rotor_speed_max, control_range=self.control_range,
+                                idle_throttle=self.idle_throttle)
+        self.schedule = message_schedule(self.gps_rate, self.odometry_rate)
+        self.imu = Imu(self.g, self.v)
+        if not self.connection:
+            self.log("MavlinkBridge: no connection set: sensor outputs only, the rotors hold idle_throttle",
+                     Fmi2Status.warning)
+        self._set_rotors(self.bridge.idle())
+        self._set_sensors(self.imu.acceleration(self.v, None))
+
+    def step(self, current_time, step_size):
+        acceleration = self.imu.acceleration(self.v, step_size)
+        reading = self._set_sensors(acceleration)
+        if not self.connection:
+            return
+        if self.failure:
+            raise UsageError(self.failure)
+        time_usec = round((current_time + step_size) * _US)
+        try:
+            if self.bridge.link is None:
+                self.bridge.connect()
+            self.bridge.send(self.schedule, time_usec, reading, self.p, self.v, self.eta)
+            self._set_rotors(self.bridge.answer(time_usec))
+        except LinkError as exc:
+            self.close_link()  # the peer sees the end of the run
+            self.failure = str(exc)  # and a later step fails at once instead of connecting again
+            raise UsageError(self.failure) from None
+
+    def terminate(self):
+        self.close_link()
+        return super().terminate()
+
+    def close_link(self):
+        if self.bridge is not None:
+            self.bridge.close()
+
+    def _set_rotors(self, throttles):
+        speeds = self.bridge.rotor_speeds(throttles)
+        for i in range(4):
+            self.throttle[i], self.rotor_speed_cmd[i] = throttles[i], speeds[i]
+
+    def _set_sensors(self, acceleration):
+        reading = sensor_reading(self.eta, self.omega, acceleration, g=self.g, earth_field=self.earth_field,
+                                 altitude=self.home_altitude - float(self.p[2]))
+        self.accelerometer[:] = reading.accelerometer
+        self.gyro[:] = reading.gyro
+        self.magnetometer[:] = reading.magnetometer
+        self.abs_pressure, self.pressure_alt = reading.abs_pressure, reading.pressure_alt
+        return reading

@@ -1,0 +1,176 @@
+"""A MAVLink 2 link over TCP or UDP (pymavlink's common dialect for encoding and parsing; the sockets are our own,
+so nothing global of pymavlink.mavutil is touched in the host's interpreter), used by the MavlinkBridge FMU and
+by the peer autopilot ``orchestrator.hil_peer``.
+
+Connection strings (as pymavlink's mavutil spells them):
+
+* ``tcp:HOST:PORT``: connect to a listening peer (retried until ``connect_timeout``);
+* ``tcpin:HOST:PORT``: listen and accept one peer (PX4's simulator_mavlink connects to the simulator on TCP 4560);
+* ``udpout:HOST:PORT``: send datagrams to HOST:PORT and take replies from there only;
+* ``udpin:HOST:PORT``: bind HOST:PORT; the peer is whoever sends the first datagram (its HEARTBEAT).
+
+Every wait has a wall-clock deadline; a peer that closes the connection, refuses it or stays silent past the
+deadline raises :class:`LinkError` with a message saying which and where.
+"""
+from __future__ import annotations
+
+import select
+import socket
+import time
+
+KINDS = ("tcp", "tcpin", "udpout", "udpin")
+_RETRY_S = 0.05
+
+
+class LinkError(RuntimeError):
+    """The peer is gone, refused, or did not answer in time (the message says which, and the connection)."""
+
+
+def load_dialect():
+    """pymavlink's MAVLink 2 common dialect, or a LinkError saying how to install it."""
+    try:
+        from pymavlink.dialects.v20 import common
+    except ImportError as exc:
+        import sys
+        raise LinkError(f"needs pymavlink, which the Python running this FMU ({sys.executable}) cannot import "
+                        f"({exc}); install it there: pip install 'quadrotor-cosim[hil]' (or pip install pymavlink)"
+                        ) from None
+    return common
+
+
+def parse_connection(text: str) -> tuple[str, str, int]:
+    """(kind, host, port) of ``tcp:HOST:PORT`` etc.; ValueError naming what is wrong."""
+    parts = text.strip().split(":")
+    expected = "KIND:HOST:PORT with KIND one of " + ", ".join(KINDS) + " (e.g. tcpin:127.0.0.1:4560)"
+    if len(parts) != 3 or parts[0] not in KINDS or not parts[1]:
+        raise ValueError(f"connection {text!r} is not {expected}")
+    try:
+        port = int(parts[2])
+    except ValueError:
+        raise ValueError(f"connection {text!r}: port {parts[2]!r} is not a number") from None
+    if not 0 < port < 65536:
+        raise ValueError(f"connection {text!r}: port {port} is not in 1..65535")
+    return parts[0], parts[1], port
+
+
+class _Writer:
+    """The file pymavlink's MAVLink.send writes to: our socket."""
+
+    def __init__(self, link: "MavlinkLink"):
+        self.link = link
+
+    def write(self, buf: bytes) -> None:
+        self.link.write(buf)
+
+
+class MavlinkLink:
+    """One MAVLink connection: ``mav`` encodes and sends (``link.mav.hil_sensor_send(...)``), :meth:`receive`
+    returns the messages that arrive before a deadline."""
+
+    def __init__(self, connection: str, system_id: int, component_id: int):
+        self.connection = connection
+        self.kind, self.host, self.port = parse_connection(connection)
+        dialect = load_dialect()
+        self.dialect = dialect
+        self.mav = dialect.MAVLink(_Writer(self), srcSystem=system_id, srcComponent=component_id)
+        self.mav.robust_parsing = True  # a corrupted message is skipped, not an exception
+        self.sock: socket.socket | None = None
+        self._listener: socket.socket | None = None
+        self._peer = None  # udpin: the address the first datagram came from
+        self._pending: list = []  # messages of that datagram, returned by the next receive
+
+    # ------------------------------------------------------------------ opening
+    def open(self, timeout: float) -> None:
+        """Connect, listen and accept, or bind, within ``timeout`` seconds of wall time."""
+        deadline = time.monotonic() + timeout
+        where = f"{self.kind}:{self.host}:{self.port}"
+        try:
+            if self.kind == "tcp":
+                self.sock = self._connect_tcp(deadline)
+            elif self.kind == "tcpin":
+                self.sock = self._accept_tcp(deadline)
+            elif self.kind == "udpout":
+                self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+                self.sock.connect((self.host, self.port))
+            else:
+                self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+                self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+                self.sock.bind((self.host, self.port))
+                self._wait_for_udp_peer(deadline)
+        except OSError as exc:
+            self.close()
+            raise LinkError(f"{where}: {exc.strerror or exc}") from None
+        if self.kind.startswith("tcp"):
+            self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)  # one small message per step
+
+    def _connect_tcp(self, deadline: float) -> socket.socket:
+        while True:
+            try:
+                return socket.create_connection((self.host, self.port), timeout=max(deadline - time.monotonic(), 0.01))
+            except (ConnectionRefusedError, socket.timeout) as exc:
+                if time.monotonic() + _RETRY_S >= deadline:  # the peer may start after us: retry until the deadline
+                    raise LinkError(f"tcp:{self.host}:{self.port}: no autopilot accepted the connection within the "
+                                    f"connect timeout ({exc.strerror or exc})") from None
+                time.sleep(_RETRY_S)
+
+    def _accept_tcp(self, deadline: float) -> socket.socket:
+        listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        listener.bind((self.host, self.port))
+        listener.listen(1)
+        self._listener = listener
+        ready, _, _ = select.select([listener], [], [], max(deadline - time.monotonic(), 0.0))
+        if not ready:
+            raise LinkError(f"tcpin:{self.host}:{self.port}: no autopilot connected within the connect timeout")
+        sock, _ = listener.accept()
+        listener.close()
+        self._listener = None
+        return sock
+
+    def _wait_for_udp_peer(self, deadline: float) -> None:
+        ready, _, _ = select.select([self.sock], [], [], max(deadline - time.monotonic(), 0.0))
+        if not ready:
+            raise LinkError(f"udpin:{self.host}:{self.port}: no datagram from an autopilot within the connect timeout "
+                            "(with udpin the autopilot must send first, e.g. its HEARTBEAT)")
+        data, self._peer = self.sock.recvfrom(65536)
+        self._pending = [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
+
+    # ------------------------------------------------------------------ traffic
+    def write(self, buf: bytes) -> None:
+        try:
+            if self.kind == "udpin":
+                self.sock.sendto(buf, self._peer)
+            elif self.kind == "udpout":
+                self.sock.send(buf)
+            else:
+                self.sock.sendall(buf)
+        except OSError as exc:
+            raise LinkError(f"{self.connection}: the autopilot is gone ({exc.strerror or exc})") from None
+
+    def receive(self, deadline: float) -> list:
+        """The messages that arrive until some do or ``deadline`` (time.monotonic) passes (then [])."""
+        if self._pending:
+            messages, self._pending = self._pending, []
+            return messages
+        while True:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0:
+                return []
+            ready, _, _ = select.select([self.sock], [], [], remaining)
+            if not ready:
+                return []
+            try:
+                data = self.sock.recv(65536)
+            except OSError as exc:  # connected UDP: ICMP port unreachable comes back as ECONNREFUSED
+                raise LinkError(f"{self.connection}: the autopilot is gone ({exc.strerror or exc})") from None
+            if not data and self.kind.startswith("tcp"):
+                raise LinkError(f"{self.connection}: the autopilot closed the connection")
+            messages = [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
+            if messages:
+                return messages
+
+    def close(self) -> None:
+        for s in (self.sock, self._listener):
+            if s is not None:
+                s.close()
+        self.sock = self._listener = None
