@@ -96,6 +96,11 @@ def plan(system) -> ExportSystem:
         if var.causality in ("input", "output"):
             used[comp].add(var.name)
 
+    for c in system.connections:
+        if c.channel is not None and not c.channel.model.is_plain:
+            raise system.scenario.error(("connections", c.index, "channel"), "a channel with a time-varying delay, "
+                                        "jitter, loss or rate reduction cannot be exported: SSP and OSP connections "
+                                        "have no channel models (a constant channel delay exports as a DelayLine)")
     delayed: dict[int, list] = {}
     direct = []
     for c in system.connections:

@@ -22,6 +22,7 @@ run of steps. Observers are called only at the steps they ask for.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -29,6 +30,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from .fmu import DISCRETE_TYPES, FmuCallError, FmuInstance, RealPort, StepKernel, TypedPort, step_kernel_implementation
+from .channel_models import Link, Realisation
 from .signal_history import SignalHistory
 from .system import Component, System, describe_connection
 
@@ -93,6 +95,7 @@ class Master:
         #: then tell where a crashed simulation was (orchestrator/isolation.py)
         self.progress: np.ndarray | None = None
         self._stop_request: tuple[str, str] | None = None
+        self.links: list[Link] = []  # the runners of connections with a channel model
         self._plan()
 
     # ------------------------------------------------------------------ planning
@@ -135,7 +138,17 @@ class Master:
                 cols.append(channel_of[key])
                 self.inputs[name].append((channel_of[key], 0, _TableFeed(key[0], var)))
             self.tables.append((name, comp.inputs_from, np.array(cols, dtype=np.intp)))
+        #: links (orchestrator/channel_models.py), by scenario connection: [(source channel, link column, connection)]
+        self._link_parts: dict[int, list[tuple[int, int, Any]]] = {}
         for c in sys_.connections:
+            if c.channel is not None:  # the receiver reads the link's own column, which the link writes each row
+                src = channel(c.source, c.source_var.name, None)
+                key = (f"link{c.index}", c.target_var.name, None)
+                channel_of[key] = len(self.channels)
+                self.channels.append(key)
+                self._link_parts.setdefault(c.index, []).append((src, channel_of[key], c))
+                self.inputs[c.target].append((channel_of[key], 1 if (gs and c.feedthrough) else 0, c))
+                continue
             explicit = c.initial if c.delay_steps > 0 else None
             ch = channel(c.source, c.source_var.name, explicit)
             offset = (1 if (gs and c.feedthrough) else 0) - c.delay_steps
@@ -157,7 +170,9 @@ class Master:
         self._recorded_only = recorded_only
         self._channel_of = channel_of
         self._per_comp = per_comp
-        lookback = max([1 - off for ins in self.inputs.values() for _, off, _ in ins] + [1])
+        lookback = max([1 - off for ins in self.inputs.values() for _, off, _ in ins] + [1] +
+                       [math.ceil(parts[0][2].channel.max_delay / sys_.base_step) + 2
+                        for parts in self._link_parts.values()])
         self.history = SignalHistory(len(self.channels), lookback)
         #: _advance never runs more steps than the ring holds, so recorded rows are still there at its end
         self.chunk = self.history.size - 1
@@ -210,6 +225,7 @@ class Master:
             row0[cols] = table.at(t0)
             done.add(f"{name}.inputs_from")
         progress = self.progress
+        link_source = {col: src for parts in self._link_parts.values() for src, col, _ in parts}
         for index, r in enumerate(self.runners):
             self.k = 0
             if progress is not None:
@@ -222,10 +238,10 @@ class Master:
             ins = r.ins
 
             def initial_value(ch, c):
-                if c.delay_steps > 0 and c.initial is not None:
+                if (c.delay_steps > 0 or c.channel is not None) and c.initial is not None:
                     return c.initial
                 if c.source in done:
-                    return row0[ch]
+                    return row0[link_source.get(ch, ch)]
                 return None  # source not initialized yet: the input keeps its start value until the first step
 
             for j, (ch, off, c) in enumerate(ins):
@@ -246,7 +262,11 @@ class Master:
             for port in r.discrete_out:
                 row0[port.cols] = inst.read_typed(port.port)
             done.add(r.name)
+        for parts in self._link_parts.values():  # what a receiver holds until its first packet arrives
+            for src, col, c in parts:
+                row0[col] = c.initial if c.initial is not None else row0[src]
         self.history.fill_before_start(row0, self.explicit_initial)
+        self._plan_links(row0)
         for index, r in enumerate(self.runners):
             r.kernel = StepKernel(r.inst, r.in_port, r.out_port, r.comp.step, self.history.data, r.in_offsets,
                                   r.in_cols, None if r.publish_later else r.out_cols, r.in_port.values,
@@ -259,10 +279,34 @@ class Master:
                 r.call = _discrete_step
         if progress is not None:
             progress[2] = 1
-        # the tables go first in every macro step: they write the next row, as a source without feedthrough does
+        # the tables go first in every macro step: they write the next row, as a source without feedthrough does;
+        # a link goes just before its receiver (after its source, when the packet can arrive in the same step)
         self._step_order = [_TableRunner(name, table, cols, self.history.data, self.history.mask,
                                          self.system.start_time, self.system.base_step)
-                            for name, table, cols in self.tables] + self.runners
+                            for name, table, cols in self.tables]
+        for r in self.runners:
+            self._step_order += [link for link in self.links if link.target == r.name] + [r]
+
+    def _plan_links(self, row0: np.ndarray) -> None:
+        sys_ = self.system
+        realisations: dict[str, Realisation] = {}
+        self.links: list[Link] = []
+        for index, parts in sorted(self._link_parts.items()):
+            c = parts[0][2]
+            ch = c.channel
+            if ch.name not in realisations:
+                realisations[ch.name] = Realisation(ch)
+            source = sys_.components[c.source]
+            phase = 1 if source.step_ratio > 1 and source.feedthrough_inputs else 0  # rows it publishes at
+            read_offset = max(off for col, off, conn in self.inputs[c.target] if conn in [p[2] for p in parts])
+            src_cols = np.array([p[0] for p in parts], dtype=np.intp)
+            out_cols = np.array([p[1] for p in parts], dtype=np.intp)
+            label = sys_.scenario.spec.connections[index]
+            link = Link(f"{label.source} -> {label.to}", ch, realisations[ch.name], self.history.data,
+                        self.history.mask, src_cols, out_cols, read_offset, source.step_ratio * ch.model.every, phase,
+                        sys_.start_time, sys_.base_step, row0[out_cols])
+            link.target, link.index = c.target, index
+            self.links.append(link)
 
     # ------------------------------------------------------------------ run
     def run(self) -> Outcome:

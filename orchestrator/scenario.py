@@ -10,10 +10,11 @@ import hashlib
 import json
 import re
 from pathlib import Path
-from typing import Any, Callable, Literal
+from typing import Annotated, Any, Callable, Literal, Union
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import (BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, field_validator,
+                      model_validator)
 
 from .errors import ScenarioError, UserError, did_you_mean
 
@@ -39,10 +40,126 @@ class ComponentSpec(_Strict):
     description: str | None = None
 
 
+class TableDelaySpec(_Strict):
+    table: list[list[float]] = Field(min_length=1, description="[[time s, delay s], ...], times increasing")
+    interpolation: Literal["hold", "linear"] = "hold"
+
+    @field_validator("table")
+    @classmethod
+    def _rows(cls, value):
+        for i, row in enumerate(value):
+            if len(row) != 2:
+                raise ValueError(f"row {i} is {row}; expected [time, delay]")
+            if row[1] < 0:
+                raise ValueError(f"row {i}: delay {row[1]:g} s is negative")
+            if i and row[0] <= value[i - 1][0]:
+                raise ValueError(f"row {i}: time {row[0]:g} s does not increase (previous {value[i - 1][0]:g} s)")
+        return value
+
+
+class SawtoothSpec(_Strict):
+    low: float = Field(ge=0, description="delay at the start of each period [s]")
+    high: float = Field(gt=0, description="delay at the end of each period [s]")
+    period: float | None = Field(None, gt=0, description="[s]; default high - low: the delay grows as fast as "
+                                                          "time, the sampled network's hold")
+    phase: float = Field(0.0, description="time of a period's start [s]")
+
+    @field_validator("high")
+    @classmethod
+    def _order(cls, value, info):
+        low = info.data.get("low")
+        if low is not None and value <= low:
+            raise ValueError(f"high = {value:g} s must be above low = {low:g} s")
+        return value
+
+
+class SawtoothDelaySpec(_Strict):
+    sawtooth: SawtoothSpec
+
+
+class JitterSpec(_Strict):
+    distribution: Literal["uniform", "normal", "histogram"]
+    spread: float | None = Field(None, gt=0, description="uniform: the extra delay is uniform on [-spread, spread]")
+    sigma: float | None = Field(None, gt=0, description="normal: standard deviation [s], truncated so the delay "
+                                                         "stays within [0, max_delay]")
+    file: str | None = Field(None, description="histogram: CSV of observed values [s] (one column) or value, "
+                                               "weight (two), relative to the scenario file")
+
+    @model_validator(mode="after")
+    def _keys(self):
+        need = {"uniform": "spread", "normal": "sigma", "histogram": "file"}[self.distribution]
+        for key in ("spread", "sigma", "file"):
+            if key == need and getattr(self, key) is None:
+                raise ValueError(f"distribution {self.distribution} needs {need}")
+            if key != need and getattr(self, key) is not None:
+                raise ValueError(f"{key} does not apply to distribution {self.distribution} (it takes {need})")
+        return self
+
+
+class LossSpec(_Strict):
+    model: Literal["bernoulli", "gilbert_elliott"] = "bernoulli"
+    rate: float | None = Field(None, ge=0, lt=1, description="mean fraction of packets lost")
+    burst: float | None = Field(None, ge=1, description="gilbert_elliott: mean length of a loss burst [packets]")
+    p: float | None = Field(None, gt=0, le=1, description="gilbert_elliott: P(good -> bad) per packet")
+    r: float | None = Field(None, gt=0, le=1, description="gilbert_elliott: P(bad -> good) per packet")
+    loss_good: float = Field(0.0, ge=0, le=1, description="gilbert_elliott: loss probability in the good state")
+    loss_bad: float = Field(1.0, ge=0, le=1, description="gilbert_elliott: loss probability in the bad state")
+
+    @model_validator(mode="after")
+    def _keys(self):
+        if self.model == "bernoulli":
+            if self.rate is None:
+                raise ValueError("bernoulli loss needs rate")
+            extra = [k for k in ("burst", "p", "r") if getattr(self, k) is not None]
+            if extra:
+                raise ValueError(f"{', '.join(extra)} apply to model gilbert_elliott, not bernoulli")
+        elif (self.rate is None) == (self.p is None and self.r is None) or (self.rate is None) != (self.burst is None):
+            raise ValueError("gilbert_elliott loss needs either rate and burst, or p and r")
+        elif self.rate is None and (self.p is None or self.r is None):
+            raise ValueError("gilbert_elliott loss needs both p and r")
+        return self
+
+
+def _delay_kind(value) -> str:
+    if isinstance(value, SawtoothDelaySpec) or (isinstance(value, dict) and "sawtooth" in value):
+        return "SawtoothDelaySpec"
+    return "TableDelaySpec" if isinstance(value, (dict, TableDelaySpec)) else "float"
+
+
+#: one of several forms, chosen by the value's shape, so that an error speaks of the form the user wrote only
+DelayValue = Annotated[Union[Annotated[float, Tag("float")], Annotated[TableDelaySpec, Tag("TableDelaySpec")],
+                             Annotated[SawtoothDelaySpec, Tag("SawtoothDelaySpec")]], Discriminator(_delay_kind)]
+
+
+class ChannelSpec(_Strict):
+    delay: DelayValue = Field(
+        0.0, description="constant delay [s], {table: [[t, d], ...]} or {sawtooth: {low, high, period}}")
+    jitter: JitterSpec | None = None
+    loss: LossSpec | None = None
+    every: int = Field(1, ge=1, description="deliver every k-th sample of the source (rate reduction)")
+    order: Literal["in_order", "reorder"] = Field(
+        "in_order", description="in_order: a late sample never replaces a newer one; reorder: every arrival does")
+    max_delay: float | None = Field(None, gt=0, description="largest delay a packet can have [s]: sizes the delay "
+                                                             "line (default: the largest the model gives)")
+    seed: int | None = Field(None, description="default: from the scenario's seed and the channel's name")
+    description: str | None = None
+
+    @field_validator("delay")
+    @classmethod
+    def _delay(cls, value):
+        if isinstance(value, float) and value < 0:
+            raise ValueError(f"delay {value:g} s is negative")
+        return value
+
+
 class ConnectionSpec(_Strict):
     source: str = Field(alias="from")
     to: str
     delay: float = Field(0.0, ge=0, description="communication delay [s]")
+    channel: Annotated[Union[Annotated[str, Tag("str")], Annotated[ChannelSpec, Tag("ChannelSpec")]],
+                       Discriminator(lambda v: "str" if isinstance(v, str) else "ChannelSpec")] | None = Field(
+        None, description="a channel model: the name of one under channels: (connections naming the same channel "
+                          "share one realisation) or a channel mapping of this connection's own")
     initial: bool | float | list[bool | float] | None = Field(
         None, description="value the input receives before the first delayed sample arrives "
                           "(default: the source's output after initialization)")
@@ -69,6 +186,8 @@ class Scenario(_Strict):
                                 "magnitude")
     components: dict[str, ComponentSpec] = Field(min_length=1)
     connections: list[ConnectionSpec] = Field(default_factory=list)
+    channels: dict[str, ChannelSpec] = Field(default_factory=dict, description="named channel models (one "
+                                             "realisation each, shared by the connections that name it)")
     record: RecordSpec = Field(default_factory=RecordSpec)
 
     @field_validator("components")
@@ -82,7 +201,17 @@ class Scenario(_Strict):
 
 _FIELDS = {
     (): Scenario, ("components", "*"): ComponentSpec, ("connections", "*"): ConnectionSpec, ("record",): RecordSpec,
+    ("channels", "*"): ChannelSpec, ("connections", "*", "channel"): ChannelSpec,
+    ("channels", "*", "jitter"): JitterSpec, ("connections", "*", "channel", "jitter"): JitterSpec,
+    ("channels", "*", "loss"): LossSpec, ("connections", "*", "channel", "loss"): LossSpec,
+    ("channels", "*", "delay"): TableDelaySpec, ("connections", "*", "channel", "delay"): TableDelaySpec,
+    ("channels", "*", "delay", "sawtooth"): SawtoothSpec,
+    ("connections", "*", "channel", "delay", "sawtooth"): SawtoothSpec,
 }
+
+
+#: the tags of the forms a value can take (DelayValue, ConnectionSpec.channel), left out of error locations
+_MODEL_NAMES = {"ChannelSpec", "TableDelaySpec", "SawtoothDelaySpec"}
 
 
 class LoadedScenario:
@@ -310,7 +439,7 @@ def format_validation_error(exc: ValidationError, file: str, lines: dict,
     for err in exc.errors()[:6]:
         # drop pydantic's union-member and validator labels from the location: users see their own keys only
         loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p in (
-            "int", "str", "float", "bool", "function-after", "function-before"))))
+            "int", "str", "float", "bool", "function-after", "function-before") or p in _MODEL_NAMES)))
         if not messages:
             first = loc
         kind = err["type"]
@@ -334,7 +463,7 @@ def format_validation_error(exc: ValidationError, file: str, lines: dict,
 
 
 def _allowed_keys(loc: tuple) -> list[str]:
-    pattern = tuple("*" if isinstance(p, int) or (len(loc) >= 2 and i == 1 and loc[0] == "components") else p
+    pattern = tuple("*" if isinstance(p, int) or (i == 1 and loc[0] in ("components", "channels")) else p
                     for i, p in enumerate(loc))
     model = _FIELDS.get(pattern)
     if model is None:

@@ -114,6 +114,8 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
                    "feedthrough_inputs": sorted(c.feedthrough_inputs)}
             for name, c in system.components.items()},
         "connections": [describe_connection(system, c) for c in system.connections],
+        # what the channel models realised, per connection with a channel (orchestrator/channel_models.py)
+        **({"links": [link.report() for link in master.links]} if master is not None and master.links else {}),
         "notes": system.notes,
         "versions": environment(),
     }

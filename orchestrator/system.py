@@ -17,6 +17,7 @@ from typing import Any
 from .build import builtin_components, build_fmu
 from .errors import UserError, did_you_mean
 from .fmu import FmuModel, Variable, coerce_value, load_model
+from .channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Loss, channel_seed, read_histogram
 from .input_table import InputTable, read_input_table
 from .scenario import LoadedScenario
 
@@ -48,6 +49,9 @@ class Connection:
     initial: float | None
     feedthrough: bool  # the target input feeds directly through to an output
     index: int  # position of the scenario connection this came from
+    #: a channel model (orchestrator/channel_models.py): then delay and delay_steps are its smallest delay, and
+    #: the master steps a link for this scenario connection instead of reading a fixed row back
+    channel: Channel | None = None
 
     @property
     def label(self) -> str:
@@ -67,6 +71,7 @@ class System:
     record: list[tuple[str, Variable]]
     order: list[str]  # execution (and initialization) order
     notes: list[str] = field(default_factory=list)  # reported roundings and choices
+    channels: dict[str, Channel] = field(default_factory=dict)  # by name, every channel a connection uses
 
 
 def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
@@ -120,6 +125,9 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                 raise err(("components", name, "inputs_from"), str(exc)) from None
         components[name] = Component(name, model, ratio * base, ratio, values, ft, seed, table)
 
+    channels = {name: resolve_channel(loaded, ("channels", name), name, cspec, None)
+                for name, cspec in spec.channels.items()}
+    used_channels: dict[str, Channel] = {}
     connections: list[Connection] = []
     driven: dict[tuple[str, str], str] = {(n, v.name): f"its inputs_from table {c.inputs_from.path.name}"
                                           for n, c in components.items() if c.inputs_from is not None
@@ -132,10 +140,23 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
             raise err(key, f"{c.source} has {len(src_vars)} element(s) but {c.to} has {len(dst_vars)}; connect "
                            f"matching vectors or name single elements such as {c.source}[1]")
         target = components[dst_comp]
-        steps = c.delay / base
+        channel = None
+        if c.channel is not None:
+            if c.delay:
+                raise err(key + ("delay",), "a connection with a channel takes its delay from the channel; "
+                                            "move the delay into the channel (channel.delay)")
+            channel = channels.get(c.channel) if isinstance(c.channel, str) else \
+                resolve_channel(loaded, key + ("channel",), f"connection {i}", c.channel, i)
+            if channel is None:
+                raise err(key + ("channel",), f"no channel {c.channel!r} under channels:"
+                                              f"{did_you_mean(c.channel, channels)}")
+            used_channels[channel.name] = channel
         ratio = target.step_ratio
         on_grid = _multiple(c.delay, target.step)
-        if on_grid is None:
+        if channel is not None:  # arrival rows of the fastest packet: 0 makes it a direct link for the ordering
+            on_grid = None
+            steps = math.ceil(channel.model.delay_bounds()[0] / base - GRID_TOL)
+        elif on_grid is None:
             if spec.delay_rounding == "error":
                 raise err(key + ("delay",), f"delay {c.delay:g} s is not a multiple of the receiving component "
                                             f"{dst_comp!r}'s step {target.step:g} s; change the delay or set "
@@ -143,7 +164,8 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
             on_grid = int(round(c.delay / target.step))
             notes.append(f"connection {i} ({c.source} -> {c.to}): delay {c.delay:g} s rounded to "
                          f"{on_grid * target.step:g} s (multiple of {dst_comp}'s step {target.step:g} s)")
-        steps = on_grid * ratio
+        if channel is None:
+            steps = on_grid * ratio
         initial = c.initial
         if isinstance(initial, list) and len(initial) != len(dst_vars):
             raise err(key + ("initial",), f"{len(initial)} initial values for {len(dst_vars)} element(s)")
@@ -160,9 +182,13 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                     init = coerce_value(tv, init)
                 except ValueError as exc:
                     raise err(key + ("initial",), str(exc)) from None
-            delay = c.delay if _multiple(c.delay, target.step) is not None else on_grid * target.step
+            delay = channel.model.delay_bounds()[0] if channel is not None else \
+                c.delay if _multiple(c.delay, target.step) is not None else on_grid * target.step
             connections.append(Connection(src_comp, sv, dst_comp, tv, delay, steps, c.delay,
-                                          None if init is None else float(init), tv.name in target.feedthrough_inputs, i))
+                                          None if init is None else float(init), tv.name in target.feedthrough_inputs, i,
+                                          channel))
+        if channel is not None:
+            _check_channel_grid(loaded, key, channel, components[src_comp], connections, components, base)
 
     _check_delay_lines(loaded, connections)
     order = _execution_order(loaded, components, connections, spec.algorithm)
@@ -185,8 +211,96 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                                                           "Real variables and Integer/Boolean outputs are recorded")
                 if (comp, v) not in record:
                     record.append((comp, v))
+    unused = [n for n in channels if n not in used_channels]
+    if unused:
+        raise err(("channels", unused[0]), f"channel {unused[0]!r} is declared but no connection names it "
+                                           f"(connections say channel: {unused[0]})")
     return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
-                  record_every, record, order, notes)
+                  record_every, record, order, notes, used_channels)
+
+
+def _check_channel_grid(loaded, key, channel: Channel, source: Component, connections: list[Connection],
+                        components: dict[str, Component], base: float) -> None:
+    """Connections sharing a channel share its packets, so packet n must mean the same send instant to all."""
+    n_send = source.step_ratio * channel.model.every
+    other_ratio = {c.name: c.step_ratio for c in components.values()}
+    for other in connections:
+        if other.channel is channel and other.index != key[1]:
+            other_n = other_ratio[other.source] * channel.model.every
+            if other_n != n_send:
+                raise loaded.error(key + ("channel",), f"channel {channel.name!r} is shared with connection "
+                                   f"{other.index} ({other.label}), whose source sends every {other_n * base:g} s, "
+                                   f"but this connection's source {source.name} sends every {n_send * base:g} s; "
+                                   "connections sharing a channel share its packets, so their sources must send "
+                                   "on the same grid (give this connection a channel of its own)")
+            return
+
+
+def resolve_channel(loaded: LoadedScenario, key: tuple, name: str, cspec, index: int | None) -> Channel:
+    """A channel mapping of the scenario as the model channel_models.py steps, checked against what it can do."""
+    err = loaded.error
+    d = cspec.delay
+    if isinstance(d, float):
+        schedule = DelaySchedule("constant", value=d)
+    elif hasattr(d, "table"):
+        schedule = DelaySchedule("table", times=tuple(r[0] for r in d.table), delays=tuple(r[1] for r in d.table),
+                                 interpolation=d.interpolation)
+    else:
+        st = d.sawtooth
+        schedule = DelaySchedule("sawtooth", low=st.low, high=st.high,
+                                 period=st.period if st.period is not None else st.high - st.low, phase=st.phase)
+    jitter = None
+    if cspec.jitter is not None:
+        j = cspec.jitter
+        if j.distribution == "histogram":
+            path = Path(j.file).expanduser()
+            if not path.is_absolute():
+                path = loaded.path.parent / path
+            try:
+                values, weights = read_histogram(path)
+            except ValueError as exc:
+                raise err(key + ("jitter", "file"), str(exc)) from None
+            jitter = Jitter("histogram", values=values, weights=weights)
+        else:
+            jitter = Jitter(j.distribution, spread=j.spread or 0.0, sigma=j.sigma or 0.0)
+        low = schedule.bounds[0] + jitter.bounds[0]
+        if j.distribution != "normal" and low < -GRID_TOL:
+            raise err(key + ("jitter",), f"the jitter reaches {jitter.bounds[0]:g} s and the delay can be as small "
+                                         f"as {schedule.bounds[0]:g} s: a packet would arrive before it was sent "
+                                         "(make the base delay at least the jitter's reach)")
+    loss = None
+    if cspec.loss is not None:
+        ls = cspec.loss
+        if ls.model == "bernoulli":
+            loss = Loss("bernoulli", rate=ls.rate)
+        elif ls.rate is not None:  # rate and mean burst length: the simple Gilbert model (loss_bad 1, loss_good 0)
+            if ls.loss_good != 0.0 or ls.loss_bad != 1.0:
+                raise err(key + ("loss",), "rate and burst define the chain with loss_good 0 and loss_bad 1; "
+                                           "give p and r to set loss_good or loss_bad")
+            r = 1.0 / ls.burst
+            p = ls.rate * r / (1.0 - ls.rate)
+            if p > 1.0:
+                raise err(key + ("loss",), f"rate {ls.rate:g} with bursts of {ls.burst:g} packets needs "
+                                           f"P(good -> bad) = {p:.3g} > 1; use longer bursts or a lower rate")
+            loss = Loss("gilbert_elliott", p=p, r=r)
+        else:
+            loss = Loss("gilbert_elliott", p=ls.p, r=ls.r, loss_good=ls.loss_good, loss_bad=ls.loss_bad)
+    model = ChannelModel(schedule, jitter, loss, cspec.every, cspec.order)
+    hi = model.delay_bounds()[1]
+    if cspec.max_delay is None:
+        if not math.isfinite(hi):
+            raise err(key + ("max_delay",), "normal jitter has no largest delay: declare max_delay [s], which "
+                                            "sizes the delay line and truncates the distribution")
+        max_delay = hi
+    else:
+        max_delay = cspec.max_delay
+        if math.isfinite(hi) and hi > max_delay * (1 + GRID_TOL):
+            raise err(key + ("max_delay",), f"max_delay {max_delay:g} s is below the largest delay the channel "
+                                            f"gives, {hi:g} s")
+        if max_delay < schedule.bounds[1]:
+            raise err(key + ("max_delay",), f"max_delay {max_delay:g} s is below the delay {schedule.bounds[1]:g} s")
+    seed = cspec.seed if cspec.seed is not None else channel_seed(loaded.spec.seed, name)
+    return Channel(name, model, max_delay, seed, shared=index is None, index=index)
 
 
 #: the types a connection carries (an Enumeration as the Integer it is)
@@ -222,15 +336,20 @@ def _check_grid(loaded: LoadedScenario, n_steps: int) -> None:
 def _check_delay_lines(loaded: LoadedScenario, connections: list[Connection]) -> None:
     if not connections:
         return
-    longest = max(connections, key=lambda c: c.delay_steps)
+    def reach(c: Connection) -> int:  # rows a connection reads back
+        return math.ceil(c.channel.max_delay / loaded.spec.base_step) if c.channel is not None else c.delay_steps
+
+    longest = max(connections, key=reach)
     rows = 64
-    while rows < longest.delay_steps + 3:
+    while rows < reach(longest) + 3:
         rows *= 2
     channels = len({(c.source, c.source_var.name, c.initial) for c in connections})
     size = rows * channels * 8
     if size > MAX_DELAY_LINE_BYTES:
-        raise loaded.error(("connections", longest.index, "delay"),
-                           f"delay {longest.requested_delay:g} s is {longest.delay_steps:.3g} base steps: the delay "
+        what = f"max_delay {longest.channel.max_delay:g}" if longest.channel is not None else \
+            f"delay {longest.requested_delay:g}"
+        raise loaded.error(("connections", longest.index, "channel" if longest.channel is not None else "delay"),
+                           f"{what} s is {reach(longest):.3g} base steps: the delay "
                            f"lines of {channels} connected outputs would need {size / 2 ** 30:.3g} GiB of memory "
                            f"(limit {MAX_DELAY_LINE_BYTES / 2 ** 30:g} GiB); is the delay in seconds?")
 
@@ -460,5 +579,6 @@ def describe_connection(system: System, c: Connection) -> dict[str, Any]:
         "source_step_s": system.components[c.source].step,
         "total_latency_s": c.delay + lag * system.base_step,
         "initial": c.initial,
+        **({"channel": c.channel.describe()} if c.channel is not None else {}),
     }
 

@@ -1,0 +1,478 @@
+"""Channel models: delay lines whose delay varies, jitters, loses samples, drops rate or reorders.
+
+A plain connection reads its source a fixed number of rows back in the signal history (signal_history.py). A
+connection with a ``channel`` instead gets a *link*: a small runner the master steps every base step, just before
+the receiving component, which writes the value the receiver holds into a column of its own. Its semantics
+(README.md, "Communication channels", says the same for users):
+
+* The source is sampled on its own grid (every ``every``-th communication step of the source); each sample is a
+  packet. Sample j is the value the source shows at row j of the base grid.
+* Nominal arrival: a channel with delay d(t) delivers at receive time t the newest sample sent at or before
+  t - d(t), i.e. sample j arrives at the first grid point m with t_m - d(t_m) >= t_j. With a constant delay D
+  that is t_j + D, the plain delay line; with a delay that never grows faster than time (d' <= 1, the sampled
+  network's sawtooth) the receiver sees exactly src(t - d(t)) on the grid.
+* Jitter adds a random amount to each packet's delay (arrival rounded up to the grid, kept within
+  [t_j, t_j + max_delay]); loss drops packets (Bernoulli, or the bursty two-state Gilbert-Elliott chain).
+* The receiver holds the last value it accepted. ``order: in_order`` accepts a packet only if it is newer than
+  the one held (a late sample never overtakes a newer one); ``order: reorder`` accepts every arrival (of packets
+  arriving together, the newest).
+* The random draws belong to the channel, per packet number, from a stream seeded by the scenario's seed and the
+  channel's name: connections naming the same channel share one realisation (one radio), and jitter and loss
+  have separate streams, so changing one leaves the other's draws alone.
+
+Faults (sensor faults and overrides from scenario events) act on the value a link delivers.
+"""
+from __future__ import annotations
+
+import bisect
+import csv
+import hashlib
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+GRID_TOL = 1e-9
+BLOCK = 1024  # packets drawn at once
+
+
+# ---------------------------------------------------------------------- delay schedules d(t)
+@dataclass(frozen=True)
+class DelaySchedule:
+    """d(t) in seconds: constant, a table (hold or linear interpolation between its points, held beyond its
+    ends), or a periodic sawtooth rising from ``low`` to ``high`` over each period."""
+
+    kind: str = "constant"  # constant | table | sawtooth
+    value: float = 0.0
+    times: tuple[float, ...] = ()
+    delays: tuple[float, ...] = ()
+    interpolation: str = "hold"
+    low: float = 0.0
+    high: float = 0.0
+    period: float = 0.0
+    phase: float = 0.0
+
+    def at(self, t: float) -> float:
+        if self.kind == "constant":
+            return self.value
+        if self.kind == "sawtooth":
+            x = (t - self.phase) / self.period
+            frac = max(0.0, x - math.floor(x + GRID_TOL))  # a grid time at a period's start is its start
+            return self.low + (self.high - self.low) * frac
+        i = bisect.bisect_right(self.times, t) - 1
+        if i < 0:
+            return self.delays[0]
+        if i >= len(self.times) - 1 or self.interpolation == "hold":
+            return self.delays[i]
+        t0, t1 = self.times[i], self.times[i + 1]
+        return self.delays[i] + (self.delays[i + 1] - self.delays[i]) * (t - t0) / (t1 - t0)
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        if self.kind == "constant":
+            return self.value, self.value
+        if self.kind == "sawtooth":
+            return self.low, self.high
+        return min(self.delays), max(self.delays)
+
+
+# ---------------------------------------------------------------------- jitter and loss
+@dataclass(frozen=True)
+class Jitter:
+    """An extra delay per packet [s]: uniform on [-spread, spread], normal(0, sigma) truncated so that the
+    packet's whole delay stays within [0, max_delay] (redrawn, not clipped), or drawn from an empirical
+    histogram (values and weights)."""
+
+    distribution: str  # uniform | normal | histogram
+    spread: float = 0.0
+    sigma: float = 0.0
+    values: tuple[float, ...] = ()
+    weights: tuple[float, ...] = ()
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        if self.distribution == "uniform":
+            return -self.spread, self.spread
+        if self.distribution == "normal":
+            return -math.inf, math.inf
+        return min(self.values), max(self.values)
+
+    def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        if self.distribution == "uniform":
+            return rng.uniform(-self.spread, self.spread, n)
+        if self.distribution == "normal":
+            return rng.normal(0.0, self.sigma, n)
+        p = np.asarray(self.weights, dtype=float)
+        return np.asarray(self.values)[rng.choice(len(p), size=n, p=p / p.sum())]
+
+
+@dataclass(frozen=True)
+class Loss:
+    """Packet loss. Bernoulli: each packet lost with probability ``rate``. Gilbert-Elliott: a good and a bad
+    state, P(good -> bad) = p and P(bad -> good) = r per packet, loss probability loss_good / loss_bad in each;
+    the chain starts in its stationary distribution. Its mean loss rate is (p loss_bad + r loss_good) / (p + r)
+    and the mean stay in the bad state 1 / r packets."""
+
+    model: str  # bernoulli | gilbert_elliott
+    rate: float = 0.0
+    p: float = 0.0
+    r: float = 1.0
+    loss_good: float = 0.0
+    loss_bad: float = 1.0
+
+    @property
+    def mean_rate(self) -> float:
+        if self.model == "bernoulli":
+            return self.rate
+        return (self.p * self.loss_bad + self.r * self.loss_good) / (self.p + self.r)
+
+
+class _LossStream:
+    """Lost / not lost per packet, in order; the Gilbert-Elliott state carries across blocks."""
+
+    def __init__(self, loss: Loss | None, rng: np.random.Generator):
+        self.loss, self.rng = loss, rng
+        self.bad = None
+
+    def draw(self, n: int) -> np.ndarray:
+        loss = self.loss
+        if loss is None:
+            return np.zeros(n, dtype=bool)
+        u = self.rng.random(n)
+        if loss.model == "bernoulli":
+            return u < loss.rate
+        switch = self.rng.random(n)
+        bad = self.bad
+        if bad is None:
+            bad = bool(self.rng.random() < loss.p / (loss.p + loss.r))
+        out = np.empty(n, dtype=bool)
+        p, r, lg, lb = loss.p, loss.r, loss.loss_good, loss.loss_bad
+        for i in range(n):
+            out[i] = u[i] < (lb if bad else lg)
+            bad = (switch[i] >= r) if bad else (switch[i] < p)
+        self.bad = bad
+        return out
+
+
+@dataclass(frozen=True)
+class ChannelModel:
+    """What a channel does to the packets sent from now on (events may swap it during a run)."""
+
+    delay: DelaySchedule = DelaySchedule()
+    jitter: Jitter | None = None
+    loss: Loss | None = None
+    every: int = 1
+    order: str = "in_order"  # in_order | reorder
+
+    def delay_bounds(self) -> tuple[float, float]:
+        """The smallest and largest delay a packet can have [s] (before max_delay, which bounds it anyway)."""
+        lo, hi = self.delay.bounds
+        if self.jitter is not None:
+            jlo, jhi = self.jitter.bounds
+            lo, hi = max(0.0, lo + jlo), hi + jhi
+        return lo, hi
+
+    @property
+    def is_plain(self) -> bool:
+        return self.delay.kind == "constant" and self.jitter is None and self.loss is None and self.every == 1
+
+
+@dataclass
+class Channel:
+    """A resolved channel: its model, the bound that sizes its delay line, and its seed."""
+
+    name: str
+    model: ChannelModel
+    max_delay: float
+    seed: int
+    shared: bool  # declared under channels: and named by connections (one realisation for all of them)
+    index: int | None = None  # the scenario connection of an inline channel
+
+
+    def describe(self) -> dict[str, Any]:
+        """The channel as summary.json states it (only the fields its model uses)."""
+        m = self.model
+        d = m.delay
+        delay = {"kind": d.kind, **({"value_s": d.value} if d.kind == "constant" else {}),
+                 **({"table": [list(r) for r in zip(d.times, d.delays)], "interpolation": d.interpolation}
+                    if d.kind == "table" else {}),
+                 **({"low_s": d.low, "high_s": d.high, "period_s": d.period, "phase_s": d.phase}
+                    if d.kind == "sawtooth" else {})}
+        jitter = None if m.jitter is None else {
+            "distribution": m.jitter.distribution,
+            **({"spread_s": m.jitter.spread} if m.jitter.distribution == "uniform" else {}),
+            **({"sigma_s": m.jitter.sigma} if m.jitter.distribution == "normal" else {}),
+            **({"values": len(m.jitter.values)} if m.jitter.distribution == "histogram" else {})}
+        loss = None if m.loss is None else (
+            {"model": "bernoulli", "rate": m.loss.rate} if m.loss.model == "bernoulli" else
+            {"model": "gilbert_elliott", "p": m.loss.p, "r": m.loss.r, "loss_good": m.loss.loss_good,
+             "loss_bad": m.loss.loss_bad, "mean_rate": m.loss.mean_rate, "mean_burst": 1.0 / m.loss.r})
+        return {"name": self.name, "shared": self.shared, "delay": delay, "jitter": jitter, "loss": loss,
+                "every": m.every, "order": m.order, "max_delay_s": self.max_delay, "seed": self.seed}
+
+
+def channel_seed(scenario_seed: int, name: str) -> int:
+    digest = hashlib.sha256(f"{scenario_seed}:channel:{name}".encode()).digest()
+    return int.from_bytes(digest[:8], "little")
+
+
+def read_histogram(path: Path) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """An empirical delay histogram: a CSV with a header and one column of observed values [s], or two columns
+    (value [s], weight >= 0). Raises ValueError saying what is wrong."""
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = [r for r in csv.reader(f) if r and any(x.strip() for x in r)]
+    except OSError as exc:
+        raise ValueError(f"cannot read {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{path} is not UTF-8 text") from None
+    if len(rows) < 2:
+        raise ValueError(f"{path}: expected a header line and at least one row of values")
+    width = len(rows[0])
+    if width not in (1, 2):
+        raise ValueError(f"{path}: expected one column (observed values) or two (value, weight), "
+                         f"the header has {width}")
+    values, weights = [], []
+    for line, row in enumerate(rows[1:], start=2):
+        try:
+            nums = [float(x) for x in row]
+        except ValueError:
+            raise ValueError(f"{path}:{line}: {row!r} is not a row of numbers") from None
+        if len(nums) != width or not all(math.isfinite(x) for x in nums):
+            raise ValueError(f"{path}:{line}: expected {width} finite number(s), got {row!r}")
+        values.append(nums[0])
+        weights.append(nums[1] if width == 2 else 1.0)
+    if min(weights) < 0 or sum(weights) <= 0:
+        raise ValueError(f"{path}: weights must be >= 0 with a positive sum")
+    return tuple(values), tuple(weights)
+
+
+# ---------------------------------------------------------------------- one realisation per channel
+class Realisation:
+    """The per-packet draws of one channel (jitter [s] and lost), shared by every link that names it. Links ask
+    for packets in increasing order; blocks no link can ask for again are dropped."""
+
+    def __init__(self, channel: Channel):
+        self.channel = channel
+        jitter_seq, loss_seq, spare_seq = np.random.SeedSequence(channel.seed).spawn(3)
+        self._jitter_rng = np.random.Generator(np.random.PCG64(jitter_seq))
+        self._redraw_rng = np.random.Generator(np.random.PCG64(spare_seq))
+        self._loss = _LossStream(channel.model.loss, np.random.Generator(np.random.PCG64(loss_seq)))
+        self._blocks: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._next_block = 0
+
+    def set_model(self, model: ChannelModel) -> None:
+        """Packets drawn from now on follow the new model (blocks already drawn are kept: they were sent)."""
+        self.channel.model = model
+        self._loss.loss = model.loss
+        if model.loss is None or model.loss.model != "gilbert_elliott":
+            self._loss.bad = None
+
+    def packet(self, p: int) -> tuple[float, bool]:
+        b, i = divmod(p, BLOCK)
+        while b >= self._next_block:
+            model = self.channel.model
+            jit = model.jitter.draw(self._jitter_rng, BLOCK) if model.jitter is not None else np.zeros(BLOCK)
+            self._blocks[self._next_block] = (jit, self._loss.draw(BLOCK))
+            self._blocks.pop(self._next_block - 3, None)
+            self._next_block += 1
+        jit, lost = self._blocks[b]
+        return float(jit[i]), bool(lost[i])
+
+    def redraw(self, jitter: Jitter) -> float:
+        """A fresh jitter value, for truncation by rejection (deterministic: its own stream, used in order)."""
+        return float(jitter.draw(self._redraw_rng, 1)[0])
+
+
+# ---------------------------------------------------------------------- the runner of one connection
+@dataclass
+class LinkStats:
+    sent: int = 0
+    lost: int = 0
+    dropped_by_fault: int = 0
+    accepted: int = 0
+    stale: int = 0  # in-order: arrived after a newer packet, discarded
+    reordered: int = 0  # reorder: accepted although older than the packet held before
+    delay_sum: float = 0.0
+    delay_min: float = math.inf
+    delay_max: float = -math.inf
+    burst: int = 0
+    longest_burst: int = 0
+    age_sum: float = 0.0  # age of the held value, summed over receive steps
+    rows: int = 0
+
+    def report(self, h: float) -> dict[str, Any]:
+        acc = self.accepted
+        return {
+            "packets_sent": self.sent, "packets_lost": self.lost, "loss_rate": self.lost / self.sent if self.sent else None,
+            "longest_loss_burst": self.longest_burst, "dropped_by_fault": self.dropped_by_fault,
+            "packets_accepted": acc, "stale_discarded": self.stale, "reordered": self.reordered,
+            "delay_s": {"mean": self.delay_sum * h / acc if acc else None,
+                        "min": self.delay_min * h if acc else None, "max": self.delay_max * h if acc else None},
+            "mean_age_s": self.age_sum * h / self.rows if self.rows else None,
+        }
+
+
+@dataclass
+class Fault:
+    """A change of the delivered value over rows [start, end): stuck (the value at onset), bias (added), noise
+    (normal, seeded per fault), dropout (no packet accepted: the receiver holds), override (a fixed value)."""
+
+    kind: str
+    start: int
+    end: float  # row; math.inf for no end
+    value: np.ndarray | None = None  # bias, override value, or noise sigma per element
+    rng: np.random.Generator | None = None
+    frozen: np.ndarray | None = None
+
+
+class Link:
+    """The runner of one scenario connection with a channel (all its elements together: one packet carries the
+    whole vector). Stepped by the master with the same call signature as a component (``call(state, k, t)``),
+    it computes row ``k + read_offset``, the row its receiver reads in macro step k."""
+
+    __slots__ = ("name", "ratio", "publish_later", "inst", "call", "state", "label", "channel", "realisation",
+                 "ring", "mask", "src_cols", "out_cols", "read_offset", "n_send", "phase", "t0", "h", "max_steps",
+                 "held", "held_j", "m_done", "slot_j", "nominal_j", "nominal_m", "stats", "faults", "_const",
+                 "_next_send", "target", "index")
+
+    def __init__(self, label: str, channel: Channel, realisation: Realisation, ring: np.ndarray, mask: int,
+                 src_cols: np.ndarray, out_cols: np.ndarray, read_offset: int, n_send: int, phase: int, t0: float,
+                 h: float, initial: np.ndarray):
+        self.name, self.label = f"link {label}", label
+        self.ratio, self.publish_later, self.inst = 1, False, None
+        self.call, self.state = _link_step, self
+        self.channel, self.realisation = channel, realisation
+        self.ring, self.mask, self.src_cols, self.out_cols = ring, mask, src_cols, out_cols
+        self.read_offset, self.n_send, self.phase, self.t0, self.h = read_offset, n_send, phase, t0, h
+        self.max_steps = max(0, math.ceil(channel.max_delay / h - GRID_TOL))
+        self.held = np.array(initial, dtype=float)
+        self.held_j = -(1 << 62)
+        self.m_done = -1
+        # arrivals: slot (row & smask) -> newest sample arriving at that row (-1: none)
+        size = 1
+        while size < self.max_steps + 2:
+            size *= 2
+        self.slot_j = np.full(size, -1, dtype=np.int64)
+        self.nominal_j, self.nominal_m = -1, 0  # the last sample whose nominal arrival is known, and that arrival
+        self.stats = LinkStats()
+        self.faults: list[Fault] = []
+        self._const = None
+        self._next_send = phase
+        self.target, self.index = None, None  # receiving component and scenario connection (set by the master)
+        self._plan_constant()
+
+    def _plan_constant(self) -> None:
+        d = self.channel.model.delay
+        self._const = math.ceil(d.value / self.h - GRID_TOL) if d.kind == "constant" else None
+
+    def model_changed(self) -> None:
+        """The channel's model was swapped (an event): forget what was derived from the old one."""
+        self.nominal_j, self.nominal_m = -1, 0
+        self._plan_constant()
+
+    def _nominal_arrival(self, j: int) -> int:
+        """The first row m >= j with t_m - d(t_m) >= t_j (receive-time delay, rounded onto the grid)."""
+        if self._const is not None:
+            return j + self._const
+        d, t0, h = self.channel.model.delay, self.t0, self.h
+        m = max(j, self.nominal_m if j >= self.nominal_j else j)
+        limit = j + self.max_steps
+        while m < limit and m - math.ceil(d.at(t0 + m * h) / h - GRID_TOL) < j:
+            m += 1
+        self.nominal_j, self.nominal_m = j, m
+        return m
+
+    def send(self, j: int) -> None:
+        st = self.stats
+        st.sent += 1
+        jitter_s, lost = self.realisation.packet((j - self.phase) // self.n_send)
+        if lost:
+            st.lost += 1
+            st.burst += 1
+            st.longest_burst = max(st.longest_burst, st.burst)
+            return
+        st.burst = 0
+        a = self._nominal_arrival(j)
+        jit = self.channel.model.jitter
+        if jit is not None:
+            if jit.distribution == "normal":  # truncated: the whole delay within [0, max_delay], redrawn
+                base = (a - j) * self.h
+                tries = 0
+                while not (0.0 <= base + jitter_s <= self.channel.max_delay) and tries < 1000:
+                    jitter_s = self.realisation.redraw(jit)
+                    tries += 1
+            a += math.ceil(jitter_s / self.h - GRID_TOL)
+        a = min(max(a, j), j + self.max_steps)
+        slot = a & (len(self.slot_j) - 1)
+        if self.slot_j[slot] >= 0:  # two packets arrive at the same row: the older is superseded at once
+            st.stale += 1
+        if j > self.slot_j[slot]:
+            self.slot_j[slot] = j
+
+    def receive(self, m: int) -> None:
+        slot = m & (len(self.slot_j) - 1)
+        j = int(self.slot_j[slot])
+        if j < 0:
+            return
+        self.slot_j[slot] = -1
+        st = self.stats
+        if self.faults and any(f.kind == "dropout" and f.start <= m < f.end for f in self.faults):
+            st.dropped_by_fault += 1
+            return
+        if j <= self.held_j:
+            if self.channel.model.order == "in_order":
+                st.stale += 1
+                return
+            st.reordered += 1
+        self.held = self.ring[j & self.mask, self.src_cols]
+        self.held_j = j
+        st.accepted += 1
+        age = m - j
+        st.delay_sum += age
+        st.delay_min = min(st.delay_min, age)
+        st.delay_max = max(st.delay_max, age)
+
+    def value(self, m: int) -> np.ndarray:
+        if any(f.end <= m for f in self.faults):
+            self.faults = [f for f in self.faults if f.end > m]
+        out = self.held
+        for f in self.faults:
+            if m < f.start:
+                continue
+            if f.kind == "stuck":
+                if f.frozen is None:
+                    f.frozen = out.copy()
+                out = f.frozen
+            elif f.kind == "bias":
+                out = out + f.value
+            elif f.kind == "noise":
+                out = out + f.rng.normal(0.0, 1.0, len(out)) * f.value
+            elif f.kind == "override":
+                out = f.value
+        return out
+
+    def report(self) -> dict[str, Any]:
+        ch = self.channel
+        return {"connection": self.label, "channel": ch.name if ch.shared else None,
+                **self.stats.report(self.h)}
+
+
+def _link_step(s: Link, k: int, t: float) -> int:
+    m_to = k + s.read_offset
+    m = s.m_done + 1
+    while m <= m_to:
+        if m == s._next_send:
+            s.send(m)
+            s._next_send += s.n_send
+        s.receive(m)
+        st = s.stats
+        if s.held_j >= 0:
+            st.age_sum += m - s.held_j
+            st.rows += 1
+        s.ring[m & s.mask, s.out_cols] = s.value(m) if s.faults else s.held
+        m += 1
+    s.m_done = m_to
+    return 0
