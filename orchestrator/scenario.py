@@ -289,6 +289,9 @@ def set_value(raw: dict, target: str, value: Any, file: str, what: str | None = 
         raw[target] = value
         return
     comp, name = target.split(".", 1)
+    if comp == "channels":  # channels.NAME.KEY[.KEY...]: a key of a named channel (a campaign's loss rate)
+        _set_channel_key(raw, name, value, file, what)
+        return
     components = raw.get("components") or {}
     if comp not in components:
         raise UserError(f"{what}: {file} has no component {comp!r}{did_you_mean(comp, components)}")
@@ -298,6 +301,22 @@ def set_value(raw: dict, target: str, value: Any, file: str, what: str | None = 
     if entry[section] is None:
         entry[section] = {}
     entry[section][name] = value
+
+
+def _set_channel_key(raw: dict, path: str, value: Any, file: str, what: str) -> None:
+    channels = raw.get("channels") or {}
+    name, _, keys = path.partition(".")
+    if name not in channels:
+        raise UserError(f"{what}: {file} has no channel {name!r} under channels:{did_you_mean(name, channels)}")
+    if not keys:
+        raise UserError(f"{what}: name a key of channel {name!r}, e.g. channels.{name}.loss.rate=0.05")
+    entry = channels[name]
+    parts = keys.split(".")
+    for part in parts[:-1]:
+        if not isinstance(entry.get(part), dict):
+            entry[part] = {}
+        entry = entry[part]
+    entry[parts[-1]] = value
 
 
 # ---------------------------------------------------------------------- YAML with line numbers

@@ -302,3 +302,11 @@ def test_export_refuses_a_channel_model(tmp_path):
     proc = subprocess.run([str(Path(sys.executable).with_name("orchestrator")), "export", str(path), str(tmp_path / "x.ssp"),
                            "--format", "ssp"], capture_output=True, text=True)
     assert proc.returncode == 2 and "cannot be exported" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_set_changes_a_key_of_a_named_channel():
+    sc = ramp_scenario(["radio"], channels={"radio": {"delay": 0.1}})
+    result = orchestrator.run(sc, set=["channels.radio.loss.rate=0.5", "channels.radio.loss.model=bernoulli"])
+    assert result.summary["connections"][0]["channel"]["loss"] == {"model": "bernoulli", "rate": 0.5}
+    with pytest.raises(UserError, match="no channel 'radi'.*did you mean 'radio'"):
+        orchestrator.run(sc, set=["channels.radi.delay=0.2"])
