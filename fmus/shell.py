@@ -35,6 +35,14 @@ What the shell adds over ``pythonfmu.Fmi2Slave``:
   reference that names no variable, or one that cannot be set (a vector output element, a constant), is
   logged as one line and raised with ``fmi2_status`` = fmi2Error before anything is set (the instance stays
   usable); a variable of another type is pythonfmu's TypeError (fmi2Fatal);
+* parameters in Step Mode (after ``fmi2ExitInitializationMode``): a host may set a parameter declared
+  ``tunable=True`` (variability ``tunable``) between two steps; the value is checked against its declared
+  bounds and given to the component's :meth:`FmuShell.retune`, which makes the model use it from the next
+  ``fmi2DoStep`` on (the outputs already computed for the current communication point stay as they are). A
+  fixed parameter, a value out of bounds or one ``retune`` refuses is logged as one line naming the parameter
+  and answered fmi2Error, nothing changed (the instance stays usable; pythonfmu's own binary, used only
+  without gcc, makes every exception fmi2Fatal). Before and in Initialization Mode every parameter is set
+  freely: ``initialize()`` builds the model from them;
 * ``getFMUstate``/``setFMUstate`` also capture the hidden state named in ``hidden_state`` (integrators,
   delay buffers, random generators) by deep copy; ``fmi2SerializeFMUstate`` writes it in the format below,
   never with pickle, so deserializing bytes from elsewhere cannot run code.
@@ -198,7 +206,10 @@ class FmuShell(Fmi2Slave):
         self._declared: dict[str, _Declared] = {}  # by attribute name (the base name of arrays)
         self._element_of: dict[str, str] = {}  # structured variable name -> attribute name
         self._parameters: list[str] = []
+        self._tunable: set[str] = set()  # parameters a host may set in Step Mode (variability tunable)
+        self._parameter_of: dict[int, str] = {}  # value reference of a parameter -> its attribute name
         self._initialization_mode = False
+        self._step_mode = False  # after fmi2ExitInitializationMode: fixed parameters are refused
         self._outputs_stale = True
         self._held_log: list[tuple] | None = None
         # value reference -> (type code, storage to read, storage to write or None); see register_variable
@@ -238,11 +249,15 @@ class FmuShell(Fmi2Slave):
             raise ValueError(f"{name}: default {value!r} is not among the allowed values")
         self._declare(name, name, _Declared(unit, min, max, exclusive_min, allowed))
         self._parameters.append(name)
-        self.register_variable(cls(name, causality=Fmi2Causality.parameter, variability=variability,
-                                   initial=Fmi2Initial.exact, description=description))
+        if tunable:
+            self._tunable.add(name)
+        var = cls(name, causality=Fmi2Causality.parameter, variability=variability, initial=Fmi2Initial.exact,
+                  description=description)
+        self.register_variable(var)
+        self._parameter_of[var.value_reference] = name
 
-    def add_array_parameter(self, name: str, array: np.ndarray, description: str, *, unit: str | None = None,
-                            min: float | None = None, max: float | None = None,  # noqa: A002
+    def add_array_parameter(self, name: str, array: np.ndarray, description: str, *, tunable: bool = False,
+                            unit: str | None = None, min: float | None = None, max: float | None = None,  # noqa: A002
                             exclusive_min: bool = False) -> np.ndarray:
         """Real vector or matrix parameter ``name[i]`` / ``name[i,j]`` backed by ``array`` (kept on self);
         ``unit``, ``min``, ``max``, ``exclusive_min`` apply to every element."""
@@ -250,14 +265,18 @@ class FmuShell(Fmi2Slave):
         setattr(self, name, array)
         self._arrays.append(name)
         self._parameters.append(name)
+        if tunable:
+            self._tunable.add(name)
         declared = _Declared(unit, min, max, exclusive_min)
         for index in np.ndindex(*array.shape):
             full = _structured_name(name, index)
             self._declare(full, name, declared)
-            self.register_variable(Real(
-                full, causality=Fmi2Causality.parameter,
-                variability=Fmi2Variability.fixed, initial=Fmi2Initial.exact, description=description,
-                getter=_element_getter(self, name, index), setter=_element_setter(self, name, index)))
+            var = Real(full, causality=Fmi2Causality.parameter,
+                       variability=Fmi2Variability.tunable if tunable else Fmi2Variability.fixed,
+                       initial=Fmi2Initial.exact, description=description,
+                       getter=_element_getter(self, name, index), setter=_element_setter(self, name, index))
+            self.register_variable(var)
+            self._parameter_of[var.value_reference] = name
         return array
 
     def add_input(self, name: str, value: float, description: str, *, unit: str | None = None) -> None:
@@ -322,23 +341,35 @@ class FmuShell(Fmi2Slave):
         """Advance the model from ``current_time`` by ``step_size`` and update the outputs."""
         raise NotImplementedError
 
+    def retune(self, changed: set[str]) -> None:
+        """A host set the tunable parameters ``changed`` (attribute names, values already on self and within
+        their declared bounds) in Step Mode, between two steps: make the model use them from the next
+        ``do_step`` on (derived quantities recomputed, state kept unless the physics says otherwise). The
+        outputs of the current communication point stay those already computed. Raise ValueError (e.g.
+        ParameterError) to refuse: the shell puts the old values back and the host gets fmi2Error, so check
+        everything before changing the model. A component that declares tunable parameters implements this."""
+        raise UsageError(f"{type(self).__name__} declares tunable parameters but does not implement retune")
+
     # ------------------------------------------------------------------ parameter checks
     def check_parameters(self) -> None:
         """Raise ParameterError for the first parameter outside its declared bounds or allowed strings."""
         for name in self._parameters:
-            declared = self._declared[name]
-            value = getattr(self, name)
-            if declared.allowed is not None:
-                if value not in declared.allowed:
-                    raise ParameterError(name, value, "allowed values are " + ", ".join(declared.allowed))
-                continue
-            if declared.min is None and declared.max is None:
-                continue
-            if isinstance(value, np.ndarray):
-                for index in np.ndindex(*value.shape):
-                    _check_bounds(_structured_name(name, index), float(value[index]), declared)
-            else:
-                _check_bounds(name, value, declared)
+            self._check_parameter(name)
+
+    def _check_parameter(self, name: str) -> None:
+        declared = self._declared[name]
+        value = getattr(self, name)
+        if declared.allowed is not None:
+            if value not in declared.allowed:
+                raise ParameterError(name, value, "allowed values are " + ", ".join(declared.allowed))
+            return
+        if declared.min is None and declared.max is None:
+            return
+        if isinstance(value, np.ndarray):
+            for index in np.ndindex(*value.shape):
+                _check_bounds(_structured_name(name, index), float(value[index]), declared)
+        else:
+            _check_bounds(name, value, declared)
 
     # ------------------------------------------------------------------ FMI callbacks
     def enter_initialization_mode(self):
@@ -350,6 +381,7 @@ class FmuShell(Fmi2Slave):
             self._initialize_outputs()
         self._release_held_log()
         self._initialization_mode = False
+        self._step_mode = True
 
     def _initialize_outputs(self) -> None:
         # Messages of a trial run are held until the run stands (exit, or an error): one set in the log.
@@ -667,6 +699,9 @@ class FmuShell(Fmi2Slave):
             else:
                 steps.append([_CALL, storage[1], position])
         plan = tuple(_finish_set_step(step) for step in steps)
+        parameters = tuple(vr for vr in vrs if vr in self._parameter_of)
+        if parameters:  # checked at each call: refused in Step Mode unless tunable, then retuned
+            return ((_PARAMETERS, parameters, f"fmi2Set{_TYPE_NAMES[code]}"),) + plan
         if len(plan) == 1 and plan[0][0] == _ELEMENT and plan[0][2].__class__ is slice \
                 and plan[0][3] == slice(0, len(vrs)):
             plan = [plan[0][1], plan[0][2], plan[0]]
@@ -684,13 +719,48 @@ class FmuShell(Fmi2Slave):
         return out
 
     def _qcs_direct_set(self, vrs: tuple, values, code: int) -> None:
-        for storage, value in zip(self._qcs_checked(vrs[:len(values)], code, setting=True), values):
+        vrs = vrs[:len(values)]
+        if any(vr in self._parameter_of for vr in vrs if isinstance(vr, (int, np.integer))):
+            _run_set(self, self._qcs_compile_set(vrs, code), values)  # rare: start values, tunables
+            return
+        for storage, value in zip(self._qcs_checked(vrs, code, setting=True), values):
             if storage[0] == _ELEMENT:
                 getattr(self, storage[1])[storage[2]] = value
             elif storage[0] == _ATTRIBUTE:
                 setattr(self, storage[1], value)
             else:
                 storage[1](value)
+
+    def _set_parameters(self, vrs: tuple, function: str, plan: tuple, values) -> None:
+        """Run a set plan that includes the parameters ``vrs``. Before and in Initialization Mode they are set
+        as any variable (initialize() builds the model from them). In Step Mode a fixed parameter is refused
+        (logged, fmi2Error) before anything is set; tunable ones are set, checked against their declared bounds
+        and given to :meth:`retune`; if either refuses, the old values are put back (logged, fmi2Error)."""
+        if not self._step_mode:
+            _run_set(self, plan, values)
+            return
+        for vr in vrs:
+            if self._parameter_of[vr] not in self._tunable:
+                tunable = ", ".join(sorted(self._tunable)) or "none"
+                raise self._qcs_refuse(function, vr, f"is a fixed parameter: it can only be set before "
+                                                     f"fmi2ExitInitializationMode (tunable parameters of this FMU: "
+                                                     f"{tunable})")
+        changed = {self._parameter_of[vr] for vr in vrs}
+        old = {name: copy.copy(getattr(self, name)) for name in changed}
+        _run_set(self, plan, values)
+        try:
+            for name in sorted(changed):
+                self._check_parameter(name)
+            self.retune(changed)
+        except ValueError as exc:
+            for name, value in old.items():
+                if name in self._arrays:
+                    getattr(self, name)[...] = value  # in place: models and closures hold these arrays
+                else:
+                    setattr(self, name, value)
+            message = f"{self._short_message(exc)} ({function} in Step Mode; the previous value is kept)"
+            self.log(message, Fmi2Status.error)
+            raise VariableAccessError(message) from None
 
     # ------------------------------------------------------------------ FMU state
     def _get_fmu_state(self) -> dict[str, Any]:
@@ -858,6 +928,7 @@ def _element_setter(owner: object, name: str, index: tuple[int, ...]):
 # ---------------------------------------------------------------------------------------------- access plans
 # Storage kinds: an element (name, index) of a numpy array attribute, a plain attribute, a getter/setter call.
 _ELEMENT, _ATTRIBUTE, _CALL = 0, 1, 2
+_PARAMETERS = 3  # first step of a set plan that includes parameters: (kind, value references, function name)
 _REAL, _INTEGER, _BOOLEAN, _STRING = 0, 1, 2, 3
 _GET, _SET = 0, 4
 _TYPE_NAMES = ("Real", "Integer", "Boolean", "String")
@@ -934,6 +1005,9 @@ def _run_get(owner: FmuShell, plan: tuple, convert) -> list:
 def _run_set(owner: FmuShell, plan: tuple, values) -> None:
     for step in plan:
         kind = step[0]
+        if kind == _PARAMETERS:  # the plan sets parameters: checked and applied as one (FmuShell._set_parameters)
+            owner._set_parameters(step[1], step[2], plan[1:], values)
+            return
         if kind == _ELEMENT:
             picked, array = step[3], getattr(owner, step[1])
             if array.__class__ is np.ndarray:

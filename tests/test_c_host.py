@@ -247,6 +247,26 @@ def test_a_refused_parameter_is_fmi2error_and_the_instance_stays_usable(fmu, mod
     inst._slave.freeInstance()
 
 
+def test_c_host_setting_a_fixed_parameter_in_step_mode_gets_fmi2error_and_goes_on(fmi2_host, fmu, model,
+                                                                                   fmpy_rows, tmp_path):
+    """A C tool setting a fixed parameter between steps (a scenario event on a parameter that is not tunable):
+    fmi2Error with the FMU's one-line message naming it, nothing changed, the run goes on to the same values."""
+    unzipped = _extract(fmu, tmp_path / "fmu")
+    vr = {n: model.variables[n].vr for n in [*SETS, *GETS]}
+    binary = unzipped / "binaries" / "linux64" / f"{model.model_identifier}.so"
+    proc = subprocess.run([str(fmi2_host), str(binary), model.guid, (unzipped / "resources").as_uri(), str(STEPS),
+                           repr(H), ",".join(f"{vr[n]}={v!r}" for n, v in SETS.items()),
+                           ",".join(str(vr[n]) for n in GETS), "2", f"10:{vr['A[1,1]']}=5.0"],
+                          capture_output=True, text=True, env=user_env(), timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "round 1 set 10 status 3" in proc.stdout and "round 2 set 10 status 3" in proc.stdout
+    assert proc.stderr.count(f"LinearStateSpace: fmi2SetReal: A[1,1] (value reference {vr['A[1,1]']}) is a fixed "
+                             "parameter: it can only be set before fmi2ExitInitializationMode") == 2
+    rows = [[float(v) for v in line.split()[3:]] for line in proc.stdout.splitlines()
+            if line.startswith("round 1 ") and " set " not in line]
+    assert rows == fmpy_rows
+
+
 def test_an_exception_without_a_status_is_fatal_and_later_calls_are_refused(fmu, model):
     from fmpy.fmi1 import FMICallException
 

@@ -311,11 +311,48 @@ def gain_sum_trace(path: str, name: str) -> list:
     every = list(model.variables[n].vr for n in _gain_sum_parameters(rng) if n not in ("nu", "ny")) + u + y
     for _ in range(300):  # more lists than the shell keeps plans for: the binary falls back per call
         request = rng.sample(every, rng.randint(1, 20))
-        settable = [vr for vr in request if vr not in y]
+        settable = [vr for vr in request if vr in u]  # parameters are fixed in Step Mode (refused)
         s.setReal(settable, _random_values(Real, len(settable), rng))
         out.append(_plain(_bits(s.getReal(request))))
     inst.close()
     return out
+
+
+def fixed_parameter_in_step_mode(path: str) -> list:
+    """Status and log of fmi2SetReal on a fixed parameter after fmi2ExitInitializationMode, then whether the
+    instance still steps and the parameter kept its value."""
+    from fmpy.fmi1 import FMICallException
+
+    from tests.helpers import fmu_in_initialization
+
+    model, inst = fmu_in_initialization(path, "fixed", {"K[1,1]": 2.0})
+    inst.exit_initialization_mode()
+    vr = model.variables["K[1,1]"].vr
+    try:
+        inst._slave.setReal([vr], [5.0])
+        status = 0
+    except FMICallException as exc:
+        status = exc.status
+    errors = [line for line in inst.log if line.startswith(("[error]", "[fatal]"))]
+    if status == 4:
+        return [status, errors, None, None]
+    inst.do_step(0.0, H)
+    value = inst._slave.getReal([vr])[0]
+    inst.close()
+    return [status, errors, True, value]
+
+
+def test_a_fixed_parameter_set_in_step_mode_is_refused_by_both_binaries(gain_sum_fmus):
+    ours, stock = gain_sum_fmus
+    message = ("GainSum: fmi2SetReal: K[1,1] (value reference {}) is a fixed parameter: it can only be set before "
+               "fmi2ExitInitializationMode (tunable parameters of this FMU: none)")
+    status, errors, steps, value = _in_child("fixed_parameter_in_step_mode", str(ours))
+    assert status == 3 and steps and value == 2.0  # fmi2Error, the instance goes on, nothing was set
+    assert len(errors) == 1 and errors[0].startswith("[error] GainSum: fmi2SetReal: K[1,1] (value reference ")
+    assert errors[0].endswith(message.split("}")[1])
+    # pythonfmu's binary (kept only without a C compiler) makes every exception fmi2Fatal, logging the message
+    status, errors, _, _ = _in_child("fixed_parameter_in_step_mode", str(stock))
+    assert status == 4 and any("K[1,1]" in line and "is a fixed parameter" in line for line in errors)
 
 
 def test_our_binary_gives_the_results_of_pythonfmus_binary(gain_sum_fmus):

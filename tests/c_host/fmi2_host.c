@@ -1,11 +1,13 @@
 /* A bare FMI 2.0 co-simulation host, as a C/C++ tool (libcosim, OMSimulator, Simulink) would be:
  * no Python in the process until the FMU brings it.
  *
- *   fmi2_host BINARY GUID RESOURCE_URI STEPS STEP_SIZE SETS GETS [ROUNDS]
+ *   fmi2_host BINARY GUID RESOURCE_URI STEPS STEP_SIZE SETS GETS [ROUNDS [STEP_SETS]]
  *
  * BINARY        the FMU's binaries/linux64/<modelIdentifier>.so
  * SETS          "vr=value,vr=value" parameters/inputs set before initialization ("" for none)
  * GETS          "vr,vr" Real values printed after initialization and after every step
+ * STEP_SETS     "K:vr=value,vr=value" set in Step Mode just before step K (a scenario event); the status is
+ *               printed as "round R set K status S" and the run goes on whatever it is, unless fmi2Fatal
  *
  * Each round dlopens the binary, runs instantiate / setupExperiment / enter+exit initialization /
  * STEPS doSteps / getReal / terminate / freeInstance, and dlcloses it, so that a second round exercises
@@ -90,11 +92,24 @@ static void print_values(int round, double t, const fmi2Real *v, size_t n)
 }
 
 static int run_round(int round, const char *binary, const char *guid, const char *resources, long steps,
-                     double h, const char *sets, const char *gets)
+                     double h, const char *sets, const char *gets, const char *step_sets)
 {
     fmi2ValueReference set_vr[MAX_VARS], get_vr[MAX_VARS];
     fmi2Real set_value[MAX_VARS], got[MAX_VARS];
     size_t n_set = parse_sets(sets, set_vr, set_value), n_get = parse_gets(gets, get_vr);
+    fmi2ValueReference event_vr[MAX_VARS];
+    fmi2Real event_value[MAX_VARS];
+    long event_step = -1;
+    size_t n_event = 0;
+    if (step_sets && *step_sets) {
+        char *colon;
+        event_step = strtol(step_sets, &colon, 10);
+        if (*colon != ':') {
+            fprintf(stderr, "fmi2_host: STEP_SETS must look like K:vr=value,vr=value; got %s\n", step_sets);
+            exit(2);
+        }
+        n_event = parse_sets(colon + 1, event_vr, event_value);
+    }
 
     void *lib = dlopen(binary, RTLD_NOW | RTLD_LOCAL);
     if (!lib) {
@@ -127,6 +142,11 @@ static int run_round(int round, const char *binary, const char *guid, const char
     CHECK(get_real(c, get_vr, n_get, got));
     print_values(round, t, got, n_get);
     for (long k = 0; k < steps; k++) {
+        if (k == event_step) {
+            fmi2Status status = set_real(c, event_vr, n_event, event_value);
+            printf("round %d set %ld status %d\n", round, k, (int)status);
+            if (status == fmi2Fatal) return 1;
+        }
         CHECK(do_step(c, t, h, fmi2True));
         t = (double)(k + 1) * h;
         CHECK(get_real(c, get_vr, n_get, got));
@@ -144,14 +164,16 @@ static int run_round(int round, const char *binary, const char *guid, const char
 
 int main(int argc, char **argv)
 {
-    if (argc < 8 || argc > 9) {
-        fprintf(stderr, "usage: %s BINARY GUID RESOURCE_URI STEPS STEP_SIZE SETS GETS [ROUNDS]\n", argv[0]);
+    if (argc < 8 || argc > 10) {
+        fprintf(stderr, "usage: %s BINARY GUID RESOURCE_URI STEPS STEP_SIZE SETS GETS [ROUNDS [STEP_SETS]]\n",
+                argv[0]);
         return 2;
     }
     long steps = strtol(argv[4], NULL, 10);
     double h = strtod(argv[5], NULL);
-    int rounds = argc == 9 ? atoi(argv[8]) : 2;
+    int rounds = argc >= 9 ? atoi(argv[8]) : 2;
+    const char *step_sets = argc == 10 ? argv[9] : NULL;
     for (int r = 1; r <= rounds; r++)
-        if (run_round(r, argv[1], argv[2], argv[3], steps, h, argv[6], argv[7]) != 0) return 1;
+        if (run_round(r, argv[1], argv[2], argv[3], steps, h, argv[6], argv[7], step_sets) != 0) return 1;
     return 0;
 }
