@@ -39,7 +39,9 @@ class IbvsController(FmuShell):
         self.add_array_parameter("K", K_4_5_2_IMAGE, "u = K (x - x*), x = [q - v^v; v^v] (Section 4.5.2: [2I, -I])")
         self.add_array_parameter("Ke_tilde", KE_TILDE_4_5_2, "K~_e of (4.25), 3 x 6 (default: printed, Section "
                                  "4.5.2)")
-        self.add_parameter("predictor_enabled", True, "predictor (4.23)-(4.25) on; off: u = K (x_D - x*)")
+        self.add_parameter("predictor_enabled", True, "predictor (4.23)-(4.25) on; off: u = K (x_D - x*). Tunable: "
+                           "a change takes effect at the next step; z runs while off (synchronized when switched "
+                           "on)", tunable=True)
         self.add_parameter("delay", 0.2, "camera-link delay D [s] (a multiple of the step)", unit="s", min=0.0)
         self.add_parameter("lambda_estimate", 1.05, "lambda^ = estimate of 1/z* (Section 4.5.2: upper bound 1.05)",
                            unit="1/m", min=0.0, exclusive_min=True)
@@ -77,6 +79,9 @@ class IbvsController(FmuShell):
         self.first_sample = self._sample()
         self.model = self._build(float(self.delay) if self.delay > 0.0 else 1.0)
         self._write(self.model.start(self.first_sample))
+
+    def retune(self, changed):
+        self.model.enabled = bool(self.predictor_enabled)  # z runs either way (fmus/models/ibvs.py)
 
     def step(self, current_time, step_size):
         self.follow_host_grid(step_size)

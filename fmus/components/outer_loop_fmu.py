@@ -27,6 +27,14 @@ class OuterLoop(FmuShell):
     (Table 3.4 with property 5: M2 = b L3, M1 = b L2); failed design conditions of Theorem 3.1 / Remark 3.3 are
     logged as warnings.
     T_max is 0 for npsi_linear, which has no thrust bound.
+
+    Tunable in flight (set between steps, used from the next step): ``saturation`` (the levels' saturation
+    function; no state involved, the integrator is kept) and ``integral`` (the platform's user controller
+    engaged with or without the integral term of (3.11)/Section 5.4 "to remove steady error"): switched on, the
+    integrator starts at xi = 0, as when a controller is engaged (a bumpless xi would need the law inverted
+    through the saturations, which the thesis does not do); switched off, xi is dropped. The bounds phi_m,
+    theta_m, T_max change with the levels in use at once. ``integral`` with body_nested is refused (use
+    body_nested_integral). Every other parameter is fixed.
     """
 
     description = "Outer-loop controller: nested saturation in B or N^psi, or u = Kx in N^psi (thesis Ch. 3-5)"
@@ -37,10 +45,13 @@ class OuterLoop(FmuShell):
         self.add_parameter("controller", "body_nested",
                            "body_nested | body_nested_integral | body_tracking | npsi_nested | npsi_linear",
                            allowed=CONTROLLERS)
-        self.add_parameter("saturation", "smooth", "smooth (3.18) | hard", allowed=KINDS)
+        self.add_parameter("saturation", "smooth", "smooth (3.18) | hard; tunable (from the next step)",
+                           allowed=KINDS, tunable=True)
         self.add_parameter("mass", 1.6, "vehicle mass m [kg]", unit="kg", min=0.0, exclusive_min=True)
         self.add_parameter("g", 9.8, "gravity [m/s^2]", unit="m/s2", min=0.0, exclusive_min=True)
-        self.add_parameter("integral", False, "integral term for npsi_nested and body_tracking (Remark 3.3)")
+        self.add_parameter("integral", False, "integral term for npsi_nested and body_tracking (Remark 3.3); "
+                           "tunable: switched on, the integrator starts from xi = 0 at the next step",
+                           tunable=True)
         for name, value, what in (("k1", 0.9, "innermost gain"), ("k2", 0.8, "middle gain"),
                                   ("k3", 3.6, "outer gain (integral controllers)")):
             self.add_array_parameter(name, np.full(3, value), f"{what}, per axis (Remark 3.4)", min=0.0,
@@ -77,19 +88,32 @@ class OuterLoop(FmuShell):
         self.model = None
 
     def initialize(self):
+        self._use(self._make_model())
+        self._update_outputs()
+
+    def retune(self, changed):
+        model = self._make_model()  # refuses (ValueError) before anything changes, e.g. integral with body_nested
+        if hasattr(model, "xi") and hasattr(self.model, "xi") and model.integral and self.model.integral:
+            model.xi = self.model.xi.copy()  # only the saturation changed: the integrator goes on
+        self._use(model)
+
+    def _make_model(self):
         gains = [self.k1, self.k2, self.k3]
         M, L = [self.M1, self.M2, self.M3], [self.L1, self.L2, self.L3]
-        self.model = make_controller(str(self.controller), gains=gains, M=M, L=L, K=self.K,
-                                     saturation=str(self.saturation), mass=float(self.mass), g=float(self.g),
-                                     integral=bool(self.integral))
-        if not isinstance(self.model, NPsiLinearController):
-            n = len(self.model.k)
+        model = make_controller(str(self.controller), gains=gains, M=M, L=L, K=self.K,
+                                saturation=str(self.saturation), mass=float(self.mass), g=float(self.g),
+                                integral=bool(self.integral))
+        if not isinstance(model, NPsiLinearController):
+            n = len(model.k)
             design = check_nested_conditions(M[:n], L[:n], gains[:n])
             for c in design.failed():
                 self.log(f"OuterLoop: design condition {c}", Fmi2Status.warning)
-        self.phi_m, self.theta_m = self.model.phi_m, self.model.theta_m
-        self.T_max = self.model.T_max if math.isfinite(self.model.T_max) else 0.0
-        self._update_outputs()
+        return model
+
+    def _use(self, model):
+        self.model = model
+        self.phi_m, self.theta_m = model.phi_m, model.theta_m
+        self.T_max = model.T_max if math.isfinite(model.T_max) else 0.0
 
     def step(self, current_time, step_size):
         self.model.step(step_size, self._inputs_now())

@@ -21,6 +21,16 @@ class Predictor(FmuShell):
     outputs there. K, Ke, Ke_tilde are in the chosen ``coordinates``; K is used only with ``control_source =
     nominal``.
 
+    ``enabled`` (DLY_PRED_ON) is tunable. On the platform DLY_PRED_ON is a parameter of the mc_delay module that
+    "makes the comparison between the performance with and without the predictor very convenient" (Section 2.2.2),
+    i.e. it is switched while flying. z keeps being integrated with the applied control while the predictor is
+    off, so its error e = z - x obeys (4.15)/(4.22) whatever the controller does and, once the transient of the
+    start has died out, switching on hands the OuterLoop a prediction already synchronized with the vehicle
+    (freezing z, or restarting it from the delayed measurement, would hand over a stale state and a transient of
+    its own). The change takes effect at the next step: the outputs at the communication point of the switch are
+    those of the old mode; from the next one on they are those of a run that had the new mode all along (the
+    same z).
+
     Step: the history of z is kept on the grid of the first ``fmi2DoStep`` (no step parameter to keep in sync
     with the host); every later step must have that size (canHandleVariableCommunicationStepSize="false"), and
     ``delay`` (known forms) or ``delay_estimate`` (unknown_delay) must be a multiple of it, checked at the first
@@ -39,7 +49,8 @@ class Predictor(FmuShell):
         self.add_parameter("form", "known_delay", " | ".join(FORMS) + ": (4.14a) | (4.21) | (4.23)-(4.25) | "
                            "(4.30)-(4.31)", allowed=FORMS)
         self.add_parameter("enabled", True, "predictor on (DLY_PRED_ON); off: p_pred = p_D, v_pred = v_D, "
-                           "u_correction = 0")
+                           "u_correction = 0. Tunable: a change between steps takes effect at the next step; z is "
+                           "integrated while off, so switching on gives a synchronized prediction", tunable=True)
         self.add_parameter("coordinates", "pv", " | ".join(FMU_COORDINATES) + ": x = [p; v] (4.43) | [p + v; v] "
                            "(4.44), errors in N^psi", allowed=FMU_COORDINATES)
         self.add_parameter("control_source", "applied", " | ".join(CONTROL_SOURCES) + ": integrate the applied "
@@ -95,6 +106,12 @@ class Predictor(FmuShell):
                                          self.v_d.copy())
         self.model = self._build(delay if delay > 0.0 else 1.0)  # provisional grid (class docstring)
         self._write(self.model.start(self.first_sample))
+
+    def retune(self, changed):
+        # z, the histories and the error e = z - x do not depend on the mode (the applied control is integrated
+        # either way: (4.15)/(4.22) hold whatever the controller), so the switch only changes what the outputs
+        # are made of, from the next step on; DLY_PRED_ON switched in flight (Figure 4.4's experiment).
+        self.model.enabled = bool(self.enabled)
 
     def step(self, current_time, step_size):
         self.follow_host_grid(step_size)

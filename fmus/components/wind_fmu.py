@@ -11,6 +11,11 @@ class Wind(FmuShell):
 
     Outputs at the end of each step, no inputs: gust_velocity (air velocity in N, the plant's wind_velocity),
     rate_disturbance (the plant's wind_rate) and uvw (gust components along the mean-wind axes).
+
+    ``enabled`` (tunable: wind switched on or off in flight, from the next step): off, all three outputs are
+    zero (no mean wind, turbulence or gust). The turbulence filters and their noise keep running while off, so
+    the wind switched on at t is, from then on, exactly the wind of a run that had it on all along (a stationary
+    process, no start-up transient of the filters). Every other parameter is fixed.
     """
 
     description = "Wind of Section 3.4: von Karman or Dryden turbulence (MIL-F-8785C), mean wind, 1-cosine gust"
@@ -48,6 +53,9 @@ class Wind(FmuShell):
                                depends_on=[], unit="rad/s")
         self.add_vector_output("uvw", 3, "gust components u, v, w along the mean-wind axes [m/s]", depends_on=[],
                                unit="m/s")
+        # declared last, so that the value references of the older variables stay as they were
+        self.add_parameter("enabled", True, "wind on; off: the outputs are zero while the turbulence filters go on "
+                           "(tunable: switched in flight from the next step)", tunable=True)
         self.hidden_state = ("model_state", "start_time", "stop_time")
         self.model_state = None
         self.start_time = 0.0
@@ -80,8 +88,16 @@ class Wind(FmuShell):
         self.model_state.step(current_time, step_size)
         self._update_outputs()
 
+    def retune(self, changed):
+        """``enabled`` is read at every step: nothing to rebuild."""
+
     def _update_outputs(self):
         m = self.model_state
-        self.gust_velocity[:] = m.air_velocity
-        self.rate_disturbance[:] = m.rates
-        self.uvw[:] = m.uvw
+        if self.enabled:
+            self.gust_velocity[:] = m.air_velocity
+            self.rate_disturbance[:] = m.rates
+            self.uvw[:] = m.uvw
+        else:
+            self.gust_velocity[:] = 0.0
+            self.rate_disturbance[:] = 0.0
+            self.uvw[:] = 0.0

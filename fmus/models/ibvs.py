@@ -23,7 +23,10 @@ bound 1.05), gain K~_e (default the printed K~_e of Section 4.5.2), integrating 
 
     u~ = K (z - x*) - K~_e (z(t - D) - x_D)                                      (4.25)
 
-Without it: u = K (x_D - x*) (the delayed measurement used as if current).
+Without it: u = K (x_D - x*) (the delayed measurement used as if current). The predictor runs either way (z
+started at the first valid sample, integrated with the applied control, so e = z - x obeys (4.26) whatever
+the control is): ``enabled`` only selects the law, and switching the predictor on in flight (the IbvsController
+FMU's tunable ``predictor_enabled``) hands the law a z already synchronized with the vehicle.
 
 Measurements. q (and alpha) arrive over the delayed camera link: q_D = q(t - D). The velocity comes undelayed
 from the Measurements FMU (or the plant); the model of Section 4.3 measures the whole state x_D = x(t - D), so by
@@ -124,7 +127,7 @@ class IbvsControllerModel:
 
     def step(self, s: IbvsInputs) -> IbvsOutput:
         """Advance over the step just ended, then take the inputs at the new grid point."""
-        if self.mode == MODE_SERVOING and self.enabled:
+        if self.mode == MODE_SERVOING:
             realised = virtual_control_npsi(*thrust_attitude_npsi(self.u, self.g, self.mass), self.g, self.mass)
             self.core.advance(self.psi_dot, realised)
         self.history.push(np.concatenate([[s.psi], s.v]))
@@ -140,12 +143,12 @@ class IbvsControllerModel:
         self.mode = MODE_SERVOING
         x_D = self.measured_state(s)
         self.psi_target = self.history.back(self.d)[0] + wrap_half_pi(float(s.alpha) - self.alpha_star)
+        if self._need_start:
+            self.core.start(x_D)  # z(0) = x_D, history before holds z(0)
+            self._need_start = False
+        else:
+            self.core.sample(x_D)
         if self.enabled:
-            if self._need_start:
-                self.core.start(x_D)  # z(0) = x_D, history before holds z(0)
-                self._need_start = False
-            else:
-                self.core.sample(x_D)
             self.u = self.K @ (self.core.z - self.x_star) + self.core.correction()  # (4.25)
         else:
             self.u = self.K @ (x_D - self.x_star)
