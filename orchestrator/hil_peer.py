@@ -138,7 +138,8 @@ def main(argv=None) -> int:
         link.open(args.connect_timeout)
         # the first datagram tells a udpin bridge where we are; a TCP bridge just sees an autopilot's heartbeat
         d = link.dialect
-        link.mav.heartbeat_send(d.MAV_TYPE_QUADROTOR, d.MAV_AUTOPILOT_GENERIC, ARMED | HIL_ENABLED, 0, d.MAV_STATE_ACTIVE)
+        link.mav.heartbeat_send(d.MAV_TYPE_QUADROTOR, d.MAV_AUTOPILOT_GENERIC, ARMED | HIL_ENABLED, 0,
+                                d.MAV_STATE_ACTIVE)
     except LinkError as exc:
         print(f"hil_peer: {exc}", file=sys.stderr)
         return 1

@@ -92,8 +92,8 @@ class HilBridge:
     step, so nothing waits in Initialization Mode)."""
 
     def __init__(self, connection: str, *, g: float = 9.8, earth_field=(0.124, 0.031, 0.555),
-                 home=(53.5232, -113.5263, 668.0), timeout: float = 1.0, first_timeout: float = 30.0, rotor_speed_max: float = 1000.0,
-                 control_range: str = "unit", idle_throttle: float = 0.0):
+                 home=(53.5232, -113.5263, 668.0), timeout: float = 1.0, first_timeout: float = 30.0,
+                 rotor_speed_max: float = 1000.0, control_range: str = "unit", idle_throttle: float = 0.0):
         self.connection = connection
         self.g, self.earth_field, self.home = float(g), tuple(float(a) for a in earth_field), tuple(home)
         self.timeout, self.first_timeout = float(timeout), float(first_timeout)
@@ -101,7 +101,6 @@ class HilBridge:
         self.idle_throttle = float(idle_throttle)
         self.link: MavlinkLink | None = None
         self.answered = 0  # HIL_ACTUATOR_CONTROLS taken so far
-        self.armed = False
 
     # ------------------------------------------------------------------ actuators
     def idle(self) -> list:
@@ -157,11 +156,10 @@ class HilBridge:
             messages = self.link.receive(deadline)
             if not messages:
                 what = "answer" if self.answered else "first answer"
-                raise LinkError(f"no HIL_ACTUATOR_CONTROLS from the autopilot at {self.connection} within {timeout:g} s "
-                                f"of wall time ({what} to the HIL_SENSOR of t = {time_usec / _US:.6g} s)")
+                raise LinkError(f"no HIL_ACTUATOR_CONTROLS from the autopilot at {self.connection} within "
+                                f"{timeout:g} s of wall time ({what} to the HIL_SENSOR of t = {time_usec / _US:.6g} s)")
             for msg in messages:
                 if msg.get_type() == "HIL_ACTUATOR_CONTROLS" and msg.time_usec >= time_usec:
                     self.answered += 1
-                    self.armed = bool(msg.mode & ARMED)
                     return self.throttles(msg.controls, msg.mode)
 

@@ -78,11 +78,13 @@ class MavlinkLink:
         self._listener: socket.socket | None = None
         self._peer = None  # udpin: the address the first datagram came from
         self._pending: list = []  # messages of that datagram, returned by the next receive
+        self._open_timeout = 0.0
 
     # ------------------------------------------------------------------ opening
     def open(self, timeout: float) -> None:
         """Connect, listen and accept, or bind, within ``timeout`` seconds of wall time."""
         deadline = time.monotonic() + timeout
+        self._open_timeout = timeout
         where = f"{self.kind}:{self.host}:{self.port}"
         try:
             if self.kind == "tcp":
@@ -100,6 +102,9 @@ class MavlinkLink:
         except OSError as exc:
             self.close()
             raise LinkError(f"{where}: {exc.strerror or exc}") from None
+        except LinkError:
+            self.close()
+            raise
         if self.kind.startswith("tcp"):
             self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)  # one small message per step
 
@@ -110,7 +115,7 @@ class MavlinkLink:
             except (ConnectionRefusedError, socket.timeout) as exc:
                 if time.monotonic() + _RETRY_S >= deadline:  # the peer may start after us: retry until the deadline
                     raise LinkError(f"tcp:{self.host}:{self.port}: no autopilot accepted the connection within the "
-                                    f"connect timeout ({exc.strerror or exc})") from None
+                                    f"connect timeout ({self._open_timeout:g} s; {exc.strerror or exc})") from None
                 time.sleep(_RETRY_S)
 
     def _accept_tcp(self, deadline: float) -> socket.socket:
@@ -121,7 +126,8 @@ class MavlinkLink:
         self._listener = listener
         ready, _, _ = select.select([listener], [], [], max(deadline - time.monotonic(), 0.0))
         if not ready:
-            raise LinkError(f"tcpin:{self.host}:{self.port}: no autopilot connected within the connect timeout")
+            raise LinkError(f"tcpin:{self.host}:{self.port}: no autopilot connected within the connect timeout "
+                            f"({self._open_timeout:g} s)")
         sock, _ = listener.accept()
         listener.close()
         self._listener = None
@@ -131,6 +137,7 @@ class MavlinkLink:
         ready, _, _ = select.select([self.sock], [], [], max(deadline - time.monotonic(), 0.0))
         if not ready:
             raise LinkError(f"udpin:{self.host}:{self.port}: no datagram from an autopilot within the connect timeout "
+                            f"({self._open_timeout:g} s) "
                             "(with udpin the autopilot must send first, e.g. its HEARTBEAT)")
         data, self._peer = self.sock.recvfrom(65536)
         self._pending = [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
