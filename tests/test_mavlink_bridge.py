@@ -80,13 +80,16 @@ def started_bridge(path, values, inputs):
     return model, inst, port
 
 
-def run_steps(path, values, states, reply=None):
+def run_steps(path, values, states, reply=None, transport=("tcpin", "tcp")):
     """Step a bridge through ``states`` (rows of p, v, eta, omega; the first is the initial one) against a
-    recording peer over TCP; (peer, outputs after each step by name, the FMU)."""
-    tcp = free_port()
-    peer = Peer(f"tcp:127.0.0.1:{tcp}", reply)
+    recording peer (``transport``: the bridge's and the peer's connection kinds, TCP by default);
+    (peer, outputs after each step by name)."""
+    number = free_port()
+    peer = Peer(f"{transport[1]}:127.0.0.1:{number}", reply)
     peer.start()
-    model, inst, port = started_bridge(path, {"connection": f"tcpin:127.0.0.1:{tcp}", **values}, states[0])
+    time.sleep(0.1)  # a listening or bound peer is ready before the bridge's first packet
+    model, inst, port = started_bridge(path, {"connection": f"{transport[0]}:127.0.0.1:{number}", **values},
+                                       states[0])
     names = [v.name for v in model.by_causality("output")]
     out_port = real_port(model, names)
     outputs = []
@@ -95,8 +98,8 @@ def run_steps(path, values, states, reply=None):
         inst.write(port)
         inst.do_step(k * H, H)
         outputs.append(dict(zip(names, inst.read(out_port).tolist())))
-    inst.close()  # fmi2Terminate closes the link: the peer's receive ends
-    peer.join(10.0)
+    inst.close()  # fmi2Terminate closes the link: a TCP peer's receive ends (a UDP one idles; all is received)
+    peer.join(10.0 if transport[1].startswith("tcp") else 0.1)
     return peer, outputs
 
 
@@ -196,6 +199,21 @@ def test_disarmed_answers_and_the_time_before_the_first_one_hold_idle_throttle(b
     model, inst, _ = started_bridge(bridge_fmu, {"idle_throttle": 0.25}, [0.0] * 12)
     assert inst.read(real_port(model, ["rotor_speed_cmd[1]"]))[0] == pytest.approx(500.0)
     inst.close()
+
+
+@pytest.mark.parametrize("transport", [("tcp", "tcpin"), ("udpout", "udpin")])
+def test_the_bridge_also_connects_out_over_tcp_and_talks_udp(bridge_fmu, transport):
+    peer, outputs = run_steps(bridge_fmu, {}, [[0.0] * 12] * 3, transport=transport,
+                              reply=lambda m: [([0.64] * 4, 128, m.time_usec)])
+    assert [m.time_usec for m in peer.of_type("HIL_SENSOR")] == [1000, 2000]
+    assert [o["rotor_speed_cmd[4]"] for o in outputs] == pytest.approx([800.0, 800.0])
+
+
+def test_the_peer_autopilot_refuses_a_bad_connection_with_exit_2():
+    done = subprocess.run([sys.executable, "-m", "orchestrator.hil_peer", "--connect", "tcp:localhost"], cwd=ROOT,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert "connection 'tcp:localhost' is not KIND:HOST:PORT" in done.stderr and "Traceback" not in done.stderr
 
 
 def test_a_bad_connection_string_fails_initialization_with_one_line(bridge_fmu):
