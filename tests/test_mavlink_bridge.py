@@ -40,6 +40,7 @@ class Peer(threading.Thread):
         self.link = MavlinkLink(connection, 1, 1)
         self.reply = reply or (lambda msg: [([0.5] * 4, 128, msg.time_usec)])
         self.answers, self.received, self.error = answers, [], None
+        self.last_answer_at = None  # time.monotonic() of the last answer sent
 
     def run(self):
         try:
@@ -55,6 +56,7 @@ class Peer(threading.Thread):
                         for controls, mode, stamp in self.reply(msg):
                             self.link.mav.hil_actuator_controls_send(stamp, list(controls) + [0.0] * 12, mode, 1)
                         sent += 1
+                        self.last_answer_at = time.monotonic()
         except Exception as exc:  # the bridge closing the link ends the peer
             self.error = exc
         finally:
@@ -277,13 +279,13 @@ def test_a_killed_peer_ends_the_run_cleanly_naming_the_bridge_and_the_time(tmp_p
 
     port = free_port()
     peer = start_peer_autopilot(port)
-    killer = threading.Timer(3.0, peer.kill)  # mid-run: the 10 s hover takes several seconds of wall time
+    killed_at = []
+    killer = threading.Timer(3.0, lambda: (peer.kill(), killed_at.append(time.monotonic())))  # mid-run
     killer.start()
     try:
-        start = time.monotonic()
         result = orchestrator.run(str(SCENARIO), set={"bridge.connection": f"tcpin:127.0.0.1:{port}",
                                                       "stop_time": 600}, out=tmp_path / "run")
-        elapsed = time.monotonic() - start
+        ended_at = time.monotonic()
     finally:
         killer.cancel()
         peer.kill()
@@ -293,7 +295,7 @@ def test_a_killed_peer_ends_the_run_cleanly_naming_the_bridge_and_the_time(tmp_p
     assert f"[error] MavlinkBridge: tcpin:127.0.0.1:{port}: the autopilot " in outcome.reason
     assert "closed the connection" in outcome.reason or "is gone (Connection reset by peer)" in outcome.reason
     assert f"(do_step at t={outcome.time:.9g})" in outcome.reason
-    assert elapsed < 3.0 + 2.0 + 10.0  # killed at 3 s; the bridge's answer timeout is 2 s; start-up margin
+    assert ended_at - killed_at[0] < 2.0 + 3.0  # within the answer timeout (2 s) plus a margin for a busy machine
     rows = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()
     assert len(rows) > 10  # the rows recorded before the peer died are kept
 
@@ -305,15 +307,14 @@ def test_a_silent_peer_ends_the_run_after_the_timeout(tmp_path):
     peer = Peer(f"udpin:127.0.0.1:{port}", answers=200)  # answers 200 sensor messages, then stays silent
     peer.start()
     time.sleep(0.2)  # bound before the bridge's first datagram (else ICMP port unreachable: "gone")
-    start = time.monotonic()
     result = orchestrator.run(str(SCENARIO), set={"bridge.connection": f"udpout:127.0.0.1:{port}",
                                                   "bridge.timeout": 0.5}, out=tmp_path / "run")
-    elapsed = time.monotonic() - start
+    silent_for = time.monotonic() - peer.last_answer_at
     outcome = result.outcome
     assert outcome.status == "failed" and outcome.component == "bridge"
     assert outcome.time == pytest.approx(0.2, abs=1e-9)  # the step after the last answer
     assert "MavlinkBridge: no HIL_ACTUATOR_CONTROLS from the autopilot at udpout:127.0.0.1" in outcome.reason
     assert "within 0.5 s" in outcome.reason and "t = 0.201 s" in outcome.reason
-    assert elapsed < 0.5 + 10.0
+    assert 0.5 <= silent_for < 0.5 + 3.0  # the timeout, then the end of the run (margin for a busy machine)
     rows = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()
     assert len(rows) == 1 + 21  # header, t = 0 .. 0.2 s every 10 ms
