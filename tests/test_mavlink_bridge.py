@@ -292,8 +292,8 @@ def test_a_killed_peer_ends_the_run_cleanly_naming_the_bridge_and_the_time(tmp_p
     outcome = result.outcome
     assert outcome.status == "failed"
     assert outcome.component == "bridge" and 0.0 < outcome.time < 600
-    assert f"[error] MavlinkBridge: tcpin:127.0.0.1:{port}: the autopilot " in outcome.reason
-    assert "closed the connection" in outcome.reason or "is gone (Connection reset by peer)" in outcome.reason
+    # a FIN, a reset or a broken pipe, whichever the kill gave at that moment
+    assert f"[error] MavlinkBridge: tcpin:127.0.0.1:{port}: the autopilot closed the connection" in outcome.reason
     assert f"(do_step at t={outcome.time:.9g})" in outcome.reason
     assert ended_at - killed_at[0] < 2.0 + 3.0  # within the answer timeout (2 s) plus a margin for a busy machine
     rows = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()

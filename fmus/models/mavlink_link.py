@@ -152,7 +152,14 @@ class MavlinkLink:
             else:
                 self.sock.sendall(buf)
         except OSError as exc:
-            raise LinkError(f"{self.connection}: the autopilot is gone ({exc.strerror or exc})") from None
+            raise self._gone(exc) from None
+
+    def _gone(self, exc: OSError) -> LinkError:
+        """The error of a send or receive that failed: a TCP peer's FIN, RST or a broken pipe is the autopilot
+        closing the connection (it exited or was killed); on connected UDP, ECONNREFUSED is ICMP port unreachable."""
+        if isinstance(exc, (BrokenPipeError, ConnectionResetError)):
+            return LinkError(f"{self.connection}: the autopilot closed the connection ({exc.strerror})")
+        return LinkError(f"{self.connection}: the autopilot is gone ({exc.strerror or exc})")
 
     def receive(self, deadline: float) -> list:
         """The messages that arrive until some do or ``deadline`` (time.monotonic) passes (then [])."""
@@ -168,8 +175,8 @@ class MavlinkLink:
                 return []
             try:
                 data = self.sock.recv(65536)
-            except OSError as exc:  # connected UDP: ICMP port unreachable comes back as ECONNREFUSED
-                raise LinkError(f"{self.connection}: the autopilot is gone ({exc.strerror or exc})") from None
+            except OSError as exc:
+                raise self._gone(exc) from None
             if not data and self.kind.startswith("tcp"):
                 raise LinkError(f"{self.connection}: the autopilot closed the connection")
             messages = [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
