@@ -206,11 +206,37 @@ class RigidBody:
         x = self.x
         f = self.derivative
         for _ in range(n):
+            # classical RK4; the stages and their sum are written out over the 13 states (_rk4_stage, _rk4_sum:
+            # half the time of zip comprehensions, the same operations in the same order)
             k1 = f(x, *args)
-            k2 = f([a + half * b for a, b in zip(x, k1)], *args)
-            k3 = f([a + half * b for a, b in zip(x, k2)], *args)
-            k4 = f([a + dt * b for a, b in zip(x, k3)], *args)
-            x = [a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
+            k2 = f(_rk4_stage(x, half, k1), *args)
+            k3 = f(_rk4_stage(x, half, k2), *args)
+            k4 = f(_rk4_stage(x, dt, k3), *args)
+            x = _rk4_sum(x, sixth, k1, k2, k3, k4)
             norm = math.sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
             x[6], x[7], x[8], x[9] = x[6] / norm, x[7] / norm, x[8] / norm, x[9] / norm  # keep |q| = 1
         self.x = x
+
+
+def _rk4_stage(x: list, a: float, k: list) -> list:
+    """x + a k over the 13 states."""
+    return [x[0] + a * k[0], x[1] + a * k[1], x[2] + a * k[2], x[3] + a * k[3], x[4] + a * k[4], x[5] + a * k[5],
+            x[6] + a * k[6], x[7] + a * k[7], x[8] + a * k[8], x[9] + a * k[9], x[10] + a * k[10],
+            x[11] + a * k[11], x[12] + a * k[12]]
+
+
+def _rk4_sum(x: list, s: float, k1: list, k2: list, k3: list, k4: list) -> list:
+    """x + s (k1 + 2 k2 + 2 k3 + k4) over the 13 states."""
+    return [x[0] + s * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+            x[1] + s * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+            x[2] + s * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
+            x[3] + s * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]),
+            x[4] + s * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]),
+            x[5] + s * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5]),
+            x[6] + s * (k1[6] + 2.0 * k2[6] + 2.0 * k3[6] + k4[6]),
+            x[7] + s * (k1[7] + 2.0 * k2[7] + 2.0 * k3[7] + k4[7]),
+            x[8] + s * (k1[8] + 2.0 * k2[8] + 2.0 * k3[8] + k4[8]),
+            x[9] + s * (k1[9] + 2.0 * k2[9] + 2.0 * k3[9] + k4[9]),
+            x[10] + s * (k1[10] + 2.0 * k2[10] + 2.0 * k3[10] + k4[10]),
+            x[11] + s * (k1[11] + 2.0 * k2[11] + 2.0 * k3[11] + k4[11]),
+            x[12] + s * (k1[12] + 2.0 * k2[12] + 2.0 * k3[12] + k4[12])]
