@@ -62,7 +62,7 @@ class Variable:
 class FmuModel:
     """An FMI 2.0 co-simulation FMU: its parsed model description and extracted folder."""
 
-    path: Path
+    path: Path | None  # None: a model description without a file (a remote component's)
     guid: str
     model_identifier: str
     model_name: str
@@ -104,6 +104,8 @@ class FmuModel:
         return result & inputs
 
     def extract(self) -> Path:
+        if self.path is None:
+            raise RuntimeError(f"{self.model_identifier}: a model description without an FMU file has no binary")
         if self.unzip_dir is None:
             self.unzip_dir = _extract(self.path)
         return self.unzip_dir
@@ -111,22 +113,42 @@ class FmuModel:
 
 def load_model(path: Path) -> FmuModel:
     """Read an FMU's model description; raise UserError if it is not an FMI 2.0 co-simulation FMU."""
-    from fmpy import read_model_description
-
     path = Path(path)
     if not path.is_file():
         raise UserError(f"FMU file {path} does not exist")
     try:
-        md = read_model_description(str(path), validate=False)
-    except (zipfile.BadZipFile, KeyError, OSError, ValueError, Exception) as exc:
+        with zipfile.ZipFile(path) as zf:
+            xml = zf.read("modelDescription.xml")
+    except (zipfile.BadZipFile, KeyError, OSError) as exc:
         raise UserError(f"{path} is not a readable FMU: {type(exc).__name__}: {exc}") from None
+    model = model_from_xml(xml, str(path))
+    _check_binary(path, model.model_identifier)
+    model.path = path.resolve()
+    return model
+
+
+def model_from_xml(xml: bytes, where: str) -> FmuModel:
+    """An FmuModel from the text of a modelDescription.xml (an FMU's, or one a remote component's server sent:
+    orchestrator/remote.py), without a file behind it (``path`` None); ``where`` names its origin in errors.
+    UserError if it is not an FMI 2.0 co-simulation model description."""
+    import io
+
+    from fmpy import read_model_description
+
+    archive = io.BytesIO()  # fmpy reads a model description from a file, a folder or an FMU: give it a tiny FMU
+    with zipfile.ZipFile(archive, "w") as zf:
+        zf.writestr("modelDescription.xml", xml)
+    archive.seek(0)
+    try:
+        md = read_model_description(archive, validate=False)
+        extras = _variable_extras(xml)
+    except Exception as exc:  # lxml's XMLSyntaxError, fmpy's own for a broken document
+        raise UserError(f"{where} is not a readable FMU: {type(exc).__name__}: {exc}") from None
     if md.fmiVersion != "2.0":
-        raise UserError(f"{path} is an FMI {md.fmiVersion} FMU; this master imports FMI 2.0 co-simulation FMUs")
+        raise UserError(f"{where} is an FMI {md.fmiVersion} FMU; this master imports FMI 2.0 co-simulation FMUs")
     if md.coSimulation is None:
-        raise UserError(f"{path} has no co-simulation interface (model exchange only); "
+        raise UserError(f"{where} has no co-simulation interface (model exchange only); "
                         "export it for co-simulation")
-    _check_binary(path, md.coSimulation.modelIdentifier)
-    extras = _variable_extras(path)
     variables = {}
     for v in md.modelVariables:
         unit, lo, hi, allowed, exclusive = extras.get(v.name, (None, None, None, None, False))
@@ -141,7 +163,7 @@ def load_model(path: Path) -> FmuModel:
     inputs = {v.name for v in md.modelVariables if v.causality == "input"}
     initial = {u.variable.name: tuple(d.name for d in u.dependencies if d.name in inputs)
                for u in md.initialUnknowns if u.dependencies is not None}
-    return FmuModel(path.resolve(), md.guid, md.coSimulation.modelIdentifier, md.modelName,
+    return FmuModel(None, md.guid, md.coSimulation.modelIdentifier, md.modelName,
                     md.generationTool or "", variables, deps, initial_dependencies=initial)
 
 
@@ -171,13 +193,12 @@ def _check_binary(path: Path, model_identifier: str) -> None:
 VENDOR_TOOL = "quadrotor-cosim"
 
 
-def _variable_extras(path: Path) -> dict[str, tuple]:
+def _variable_extras(xml: bytes) -> dict[str, tuple]:
     """unit, min, max, allowed strings and exclusive minimum per variable, read from modelDescription.xml itself:
     fmpy does not read min/max of FMI 2.0 Integer variables, nor vendor annotations."""
     import xml.etree.ElementTree as ET
 
-    with zipfile.ZipFile(path) as zf:
-        root = ET.fromstring(zf.read("modelDescription.xml"))
+    root = ET.fromstring(xml)
     out: dict[str, tuple] = {}
     mv = root.find("ModelVariables")
     for sv in (mv if mv is not None else []):
@@ -367,8 +388,24 @@ class TypedPort:
         self.values = np.ctypeslib.as_array(self.buffer) if self.n else np.zeros(0, dtype=np.intc)
 
 
+def values_by_type(model: FmuModel, values: dict[str, Any]) -> dict[str, tuple[list[int], list[Any]]]:
+    """Values by variable name grouped by the FMI call that sets them: type -> (value references, values), an
+    Enumeration as an Integer."""
+    groups: dict[str, tuple[list[int], list[Any]]] = {}
+    for name, value in values.items():
+        var = model.variables[name]
+        vrs, vals = groups.setdefault("Integer" if var.type == "Enumeration" else var.type, ([], []))
+        vrs.append(var.vr)
+        vals.append(value)
+    return groups
+
+
 class FmuInstance:
     """One instance of an FmuModel, with its log; the master holds one per component."""
+
+    #: its _set_real, _get_real and _do_step are the FMU's C functions, which the compiled step kernel calls
+    #: directly (a RemoteInstance's are Python: the Python step kernel calls those)
+    NATIVE_CALLS = True
 
     def __init__(self, model: FmuModel, instance_name: str):
         from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
@@ -435,13 +472,7 @@ class FmuInstance:
         """Set typed values by variable name (parameters, start values) outside the hot path."""
         from fmpy.fmi1 import FMICallException
 
-        groups: dict[str, tuple[list[int], list[Any]]] = {}
-        for name, value in values.items():
-            var = self.model.variables[name]
-            kind = "Integer" if var.type == "Enumeration" else var.type
-            vrs, vals = groups.setdefault(kind, ([], []))
-            vrs.append(var.vr)
-            vals.append(value)
+        groups = values_by_type(self.model, values)
         setters = {"Real": self._slave.setReal, "Integer": self._slave.setInteger,
                    "Boolean": self._slave.setBoolean,
                    "String": self._slave.setString}
@@ -637,6 +668,8 @@ class StepKernel:
             if len(cols) and (cols.min() < 0 or cols.max() >= ring.shape[1]):
                 raise ValueError(f"step kernel column out of range 0..{ring.shape[1] - 1}")
         self.implementation = implementation or step_kernel_implementation()
+        if not getattr(inst, "NATIVE_CALLS", True):  # no C function table to hand the compiled kernel
+            self.implementation = "python"
         if self.implementation == "c" and _fmi_step is None:
             raise RuntimeError("the compiled step kernel orchestrator._fmi_step is not installed")
         self.inst = inst
