@@ -326,7 +326,6 @@ class Fault:
     value: np.ndarray | None = None  # bias, override value, or noise sigma per element
     rng: np.random.Generator | None = None
     frozen: np.ndarray | None = None
-    mask: np.ndarray | None = None  # override: the elements it replaces (None: all)
 
 
 class Link:
@@ -452,7 +451,7 @@ class Link:
             elif f.kind == "noise":
                 out = out + f.rng.normal(0.0, 1.0, len(out)) * f.value
             elif f.kind == "override":
-                out = f.value if f.mask is None else np.where(f.mask, f.value, out)
+                out = f.value
         return out
 
     def report(self) -> dict[str, Any]:

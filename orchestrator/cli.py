@@ -91,6 +91,9 @@ def _parser() -> argparse.ArgumentParser:
     register_lmi(sub)
     register_campaign(sub)
     register_export(sub)
+    from .remote_server import register as register_serve
+
+    register_serve(sub)
 
     pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of a "
                                      "results folder into it")
@@ -106,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot, "design": _design,
                 "lmi": _lmi, "campaign": _campaign, "report": _campaign,
-                "export": lambda a: a.func(a)}[args.command](args)
+                "export": lambda a: a.func(a), "serve": lambda a: a.func(a)}[args.command](args)
     except UserError as exc:
         print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
         return exc.exit_code
@@ -127,12 +130,16 @@ def _run(args) -> int:
     print(f"{s['scenario']['name']}: {o.status} at t = {o.time:.6g} s after {o.steps} steps, "
           f"wall {o.wall_time:.3f} s" + (f", real-time factor {rtf:.1f}" if rtf else ""))
     print(f"results: {result.out_dir}")
+    from .remote import describe_round_trips
+
+    for line in describe_round_trips(s):
+        print(line)
     if args.plot and result.out_dir is not None:
         try:
             _plot_folder(result.out_dir)
         except UserError as exc:  # nothing quadrotor-like to plot does not fail the run
             print(f"note: nothing plotted: {exc}", file=sys.stderr)
-    if o.status in ("terminated", "stopped"):  # an FMU asked to end the simulation, or an event did: normal ends
+    if o.status == "terminated":  # an FMU asked to end the simulation: a normal end
         print(f"note: {o.reason}", file=sys.stderr)
         return 0
     if o.status != "completed":

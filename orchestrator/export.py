@@ -88,6 +88,10 @@ def plan(system) -> ExportSystem:
             raise system.scenario.error(("components", name, "inputs_from"), "inputs read from a CSV table cannot be "
                                         "exported: SSP and OSP have no input tables (connect a source FMU instead, "
                                         "or leave the key out to export the system without them)")
+        if getattr(comp, "remote", None) is not None:
+            raise system.scenario.error(("components", name, "remote"), f"a remote component ({comp.remote}) "
+                                        "cannot be exported: SSP and OSP archive the FMU files themselves (export "
+                                        "with fmu: and the served FMU's file instead)")
     used: dict[str, set[str]] = {n: set() for n in system.components}
     for c in system.connections:
         used[c.source].add(c.source_var.name)

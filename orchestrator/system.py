@@ -18,8 +18,8 @@ from .build import builtin_components, build_fmu
 from .errors import UserError, did_you_mean
 from .fmu import FmuModel, Variable, coerce_value, load_model
 from .channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Loss, channel_seed, read_histogram
-from .events import Event, resolve_events
 from .input_table import InputTable, read_input_table
+from .remote import DEFAULT_TIMEOUT, CurveKeys, RemoteEndpoint, fetch_model, load_key
 from .scenario import LoadedScenario
 
 _INDEX = re.compile(r"^(?P<base>[^\[\]]+)\[(?P<index>[\d,]+)\]$")
@@ -36,6 +36,8 @@ class Component:
     feedthrough_inputs: set[str]
     seed: int | None = None
     inputs_from: InputTable | None = None  # input values from a CSV table (orchestrator/input_table.py)
+    #: a served FMU (scenario ``remote:``): its address, reply timeout and CURVE keys (orchestrator/remote.py)
+    remote: RemoteEndpoint | None = None
 
 
 @dataclass
@@ -73,7 +75,6 @@ class System:
     order: list[str]  # execution (and initialization) order
     notes: list[str] = field(default_factory=list)  # reported roundings and choices
     channels: dict[str, Channel] = field(default_factory=dict)  # by name, every channel a connection uses
-    events: list[Event] = field(default_factory=list)  # scenario events (orchestrator/events.py)
 
 
 def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
@@ -89,7 +90,9 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
 
     components: dict[str, Component] = {}
     for name, cspec in spec.components.items():
-        model = _resolve_fmu(loaded, name, cspec.fmu, fmu_cache)
+        endpoint = _remote_endpoint(loaded, name, cspec) if cspec.remote is not None else None
+        model = _resolve_fmu(loaded, name, cspec.fmu, fmu_cache) if endpoint is None else \
+            _fetch_remote(loaded, name, endpoint)
         step = cspec.step if cspec.step is not None else base
         ratio = _multiple(step, base)
         if ratio is None or ratio < 1:
@@ -125,7 +128,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                 table = read_input_table(table_path, {v.name: v for v in model.by_causality("input")})
             except ValueError as exc:
                 raise err(("components", name, "inputs_from"), str(exc)) from None
-        components[name] = Component(name, model, ratio * base, ratio, values, ft, seed, table)
+        components[name] = Component(name, model, ratio * base, ratio, values, ft, seed, table, endpoint)
 
     channels = {name: resolve_channel(loaded, ("channels", name), name, cspec, None)
                 for name, cspec in spec.channels.items()}
@@ -192,7 +195,6 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         if channel is not None:
             _check_channel_grid(loaded, key, channel, components[src_comp], connections, components, base)
 
-    events = resolve_events(loaded, components, connections, used_channels, n_steps, _endpoint)
     _check_delay_lines(loaded, connections)
     order = _execution_order(loaded, components, connections, spec.algorithm)
 
@@ -219,7 +221,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         raise err(("channels", unused[0]), f"channel {unused[0]!r} is declared but no connection names it "
                                            f"(connections say channel: {unused[0]})")
     return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
-                  record_every, record, order, notes, used_channels, events)
+                  record_every, record, order, notes, used_channels)
 
 
 def _check_channel_grid(loaded, key, channel: Channel, source: Component, connections: list[Connection],
@@ -381,6 +383,29 @@ def _resolve_fmu(loaded: LoadedScenario, name: str, ref: str, cache: Path | None
         return load_model(path)
     except UserError as exc:
         raise loaded.error(key, str(exc)) from None
+
+
+def _remote_endpoint(loaded: LoadedScenario, name: str, cspec) -> RemoteEndpoint:
+    """Address, timeout and CURVE keys (files relative to the scenario) of a remote component."""
+    curve = None
+    if cspec.curve is not None:
+        keys = {}
+        for key, secret in (("server_key", False), ("client_key", True)):
+            path = Path(getattr(cspec.curve, key)).expanduser()
+            try:
+                keys[key] = load_key(path if path.is_absolute() else loaded.path.parent / path, secret)
+            except ValueError as exc:
+                raise loaded.error(("components", name, "curve", key), str(exc)) from None
+        curve = CurveKeys(keys["server_key"][0], *keys["client_key"])
+    return RemoteEndpoint(cspec.remote, cspec.timeout if cspec.timeout is not None else DEFAULT_TIMEOUT, curve)
+
+
+def _fetch_remote(loaded: LoadedScenario, name: str, endpoint: RemoteEndpoint) -> FmuModel:
+    """The model description the server of a remote component sends (the handshake)."""
+    try:
+        return fetch_model(endpoint)
+    except UserError as exc:
+        raise loaded.error(("components", name, "remote"), f"remote component {name!r}: {exc}") from None
 
 
 def _expand_value(loaded, key, name: str, value: Any) -> list[tuple[str, Any]]:

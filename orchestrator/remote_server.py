@@ -1,0 +1,542 @@
+"""``orchestrator serve FMU``: serve an FMU to masters over ZeroMQ (the wire format is in remote.py and README.md,
+"Remote components").
+
+One ROUTER socket takes every client; each connection (a ROUTER identity) gets an FMU instance of its own,
+created by its INSTANTIATE and freed by FREE or when the connection closes (the socket's monitor reports the
+disconnection of the file descriptor the connection's messages came from). Clients are served in turn, one
+message at a time: a client whose FMU hangs holds up the others, which is what one board running one inner
+loop is anyway.
+"""
+from __future__ import annotations
+
+import ipaddress
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import UserError, did_you_mean
+from .fmu import FmuCallError, FmuInstance, FmuModel, RealPort, TypedPort, coerce_value, load_model
+from .remote import (ENTER_INITIALIZATION_MODE, ERROR, EXIT_INITIALIZATION_MODE, FLAG_TERMINATED, FREE,
+                     FUNCTION_CODES, GET_BOOLEAN, GET_INTEGER, GET_REAL, HELLO, INSTANTIATE, MAX_MESSAGE_BYTES,
+                     MESSAGE_NAMES, PROTOCOL, REPLY, REPLY_BIT, REQUEST, SET_BOOLEAN, SET_INTEGER, SET_OUTPUTS,
+                     SET_REAL, SET_STRING, SETUP_EXPERIMENT, DO_STEP, TIMES, load_key)
+
+DEFAULT_BIND = "127.0.0.1:5555"
+#: log text sent with one reply at most (the newest lines are kept)
+MAX_LOG_BYTES = 64 << 10
+
+
+class ProtocolError(Exception):
+    """A message the server cannot take: answered with an ERROR reply carrying this text."""
+
+
+@dataclass
+class _Client:
+    number: int
+    fd: int | None = None  # the connection's file descriptor (zmq.SRCFD): how a disconnection is matched to it
+    instance: FmuInstance | None = None
+    stream: RealPort | None = None  # the outputs every DO_STEP reply carries (SET_OUTPUTS)
+    ports: dict = field(default_factory=dict)  # value-reference lists read before, by bytes
+
+
+@dataclass(frozen=True)
+class ServerKeys:
+    """CURVE keys of a server: its key pair and the public keys of the clients it lets in (Z85)."""
+
+    public: bytes
+    secret: bytes
+    clients: frozenset[bytes]
+
+
+class ModelServer:
+    """Serves one FMU at one address. ``values``: parameters set on every instance right after it is created
+    (the master's own parameter values come after them)."""
+
+    def __init__(self, model: FmuModel, xml: bytes, values: dict[str, Any], bind: str,
+                 keys: ServerKeys | None = None, out=None):
+        import zmq
+
+        self.zmq = zmq
+        self.model, self.xml, self.values, self.keys = model, xml, values, keys
+        self.out = out if out is not None else sys.stderr
+        self.clients: dict[bytes, _Client] = {}
+        self._numbered = 0
+        self.ctx = zmq.Context()
+        self.auth = None
+        self.router = self.ctx.socket(zmq.ROUTER)
+        self.router.setsockopt(zmq.LINGER, 0)
+        self.router.setsockopt(zmq.ROUTER_MANDATORY, 1)  # a reply to a vanished client raises instead of vanishing
+        self.router.setsockopt(zmq.MAXMSGSIZE, MAX_MESSAGE_BYTES)
+        self.router.setsockopt(zmq.IPV6, int(bind.startswith("tcp://[")))
+        if keys is not None:
+            from zmq.auth.thread import ThreadAuthenticator
+
+            self.auth = ThreadAuthenticator(self.ctx)
+            self.auth.start()
+            self.auth.configure_curve_callback("*", credentials_provider=_AllowedKeys(keys.clients, self._say))
+            self.router.curve_server = True
+            self.router.curve_publickey = keys.public
+            self.router.curve_secretkey = keys.secret
+        self.monitor = self.router.get_monitor_socket(zmq.EVENT_DISCONNECTED)
+        try:
+            self.router.bind(bind)
+        except zmq.ZMQError as exc:
+            self.close()
+            raise UserError(f"--bind: cannot listen at {bind}: {exc}") from None
+        self.address = self.router.getsockopt(zmq.LAST_ENDPOINT).decode()
+        self._string_names = {v.vr: v.name for v in model.variables.values() if v.type == "String"}
+
+    def _say(self, text: str) -> None:
+        print(f"orchestrator serve: {text}", file=self.out, flush=True)
+
+    # -------------------------------------------------------------- loop
+    def serve(self, until=None) -> None:
+        """Answer messages until ``until()`` is true (checked every 0.2 s) or KeyboardInterrupt."""
+        zmq = self.zmq
+        poller = zmq.Poller()
+        poller.register(self.router, zmq.POLLIN)
+        poller.register(self.monitor, zmq.POLLIN)
+        while until is None or not until():
+            events = dict(poller.poll(200))
+            if self.monitor in events:  # first: a new connection can reuse a closed one's file descriptor
+                self._disconnections()
+            if self.router in events:
+                while self.router.poll(0):
+                    self._answer(self.router.recv_multipart(copy=False))
+
+    def _disconnections(self) -> None:
+        from zmq.utils.monitor import recv_monitor_message
+
+        while self.monitor.poll(0):
+            fd = recv_monitor_message(self.monitor)["value"]
+            for identity, client in list(self.clients.items()):
+                if client.fd == fd:
+                    self._drop(identity, "disconnected")
+
+    def _drop(self, identity: bytes, why: str) -> None:
+        client = self.clients.pop(identity)
+        freed = self._free(client)
+        if freed:  # (a master that only fetched the model description goes without a word)
+            self._say(f"client {client.number} {why}; its instance {freed!r} is freed")
+
+    @staticmethod
+    def _free(client: _Client) -> str | None:
+        inst, client.instance, client.stream = client.instance, None, None
+        client.ports.clear()
+        if inst is None:
+            return None
+        inst.close()
+        return inst.name
+
+    def _answer(self, frames) -> None:
+        identity = frames[0].bytes
+        message = frames[-1].bytes
+        client = self.clients.get(identity)
+        if client is None:
+            self._numbered += 1
+            client = self.clients[identity] = _Client(self._numbered)
+        try:
+            client.fd = frames[-1].get(self.zmq.SRCFD)
+        except Exception:  # a libzmq without the (deprecated) property: the client is freed when a reply fails
+            pass
+        try:
+            reply = self._handle(client, message)
+        except ProtocolError as exc:
+            reply = REPLY.pack(ERROR, 3, 0, 0, 0) + str(exc).encode("utf-8")
+        try:
+            self.router.send_multipart([f.bytes for f in frames[:-1]] + [reply])
+        except self.zmq.ZMQError:  # the client is gone (EHOSTUNREACH): free what it had
+            if identity in self.clients:
+                self._drop(identity, "went away before its reply")
+
+    # -------------------------------------------------------------- messages
+    def _handle(self, client: _Client, message: bytes) -> bytes:
+        if len(message) < REQUEST.size:
+            raise ProtocolError(f"a message of {len(message)} bytes is shorter than the 8-byte header")
+        kind, _, version, n = REQUEST.unpack_from(message)
+        body = memoryview(message)[REQUEST.size:]
+        if kind == HELLO:
+            if version != PROTOCOL:
+                raise ProtocolError(f"this server speaks protocol version {PROTOCOL}, the client {version}")
+            return REPLY.pack(HELLO | REPLY_BIT, 0, 0, 0, len(self.xml)) + self.xml
+        if kind == INSTANTIATE:
+            return self._instantiate(client, bytes(body))
+        if kind == FREE:
+            freed = self._free(client)
+            if freed:
+                self._say(f"client {client.number} freed its instance {freed!r}")
+            return REPLY.pack(FREE | REPLY_BIT, 0, 0, 0, 0)
+        if kind not in MESSAGE_NAMES:
+            raise ProtocolError(f"unknown message type {kind}")
+        inst = client.instance
+        if inst is None:
+            raise ProtocolError(f"{MESSAGE_NAMES[kind]} before INSTANTIATE: this connection has no FMU instance "
+                                "(it was never made, was freed, or failed fatally)")
+        handler = self._HANDLERS[kind]
+        status, function, flags, count, data = handler(self, client, inst, n, body)
+        log = self._log(inst)
+        if status == 4:  # fatal: FMI 2.0 allows only freeing the instance
+            self._say(f"client {client.number}: instance {inst.name!r} failed fatally; freed")
+            self._free(client)
+        return REPLY.pack(kind | REPLY_BIT, status, function, flags, count) + data + log
+
+    @staticmethod
+    def _log(inst: FmuInstance) -> bytes:
+        if not inst.log:
+            return b""
+        text = "".join(line + "\n" for line in inst.log).encode("utf-8", "replace")
+        inst.log.clear()  # sent: the server keeps no log of its own that grows with the run
+        return text[-MAX_LOG_BYTES:]
+
+    def _instantiate(self, client: _Client, body: bytes) -> bytes:
+        name, sep, guid = body.partition(b"\0")
+        if not sep:
+            raise ProtocolError("INSTANTIATE carries the instance name, a NUL byte and the GUID")
+        if guid.decode("utf-8", "replace") != self.model.guid:
+            raise ProtocolError(f"the master expects GUID {guid.decode('utf-8', 'replace')}, this server serves "
+                                f"{self.model.model_identifier} with GUID {self.model.guid} (resolve the scenario "
+                                "again)")
+        self._free(client)
+        name = name.decode("utf-8", "replace")
+        try:
+            inst = FmuInstance(self.model, name)
+        except FmuCallError as exc:
+            text = "".join(line + "\n" for line in exc.log).encode("utf-8", "replace")
+            return REPLY.pack(INSTANTIATE | REPLY_BIT, exc.status, FUNCTION_CODES["fmi2Instantiate"], 0, 0) + text
+        client.instance = inst
+        status, function = self._fmi(inst.set_values, self.values) if self.values else (0, 0)
+        self._say(f"client {client.number} instantiated {name!r}")
+        return REPLY.pack(INSTANTIATE | REPLY_BIT, status, function, 0, 0) + self._log(inst)
+
+    @staticmethod
+    def _fmi(call, *args) -> tuple[int, int]:
+        """(status, function code) of an FmuInstance call that raises FmuCallError above warning."""
+        try:
+            call(*args)
+        except FmuCallError as exc:
+            return exc.status, FUNCTION_CODES.get(exc.function, 0)
+        return 0, 0
+
+    @staticmethod
+    def _arrays(body: memoryview, n: int, item: str, what: str, extra: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """(values, value references) of a body of n values of ``item`` then n uint32."""
+        size = np.dtype(item).itemsize
+        if len(body) != extra + n * (size + 4):
+            raise ProtocolError(f"{what} with {n} values must have {REQUEST.size + extra + n * (size + 4)} bytes, "
+                                f"got {REQUEST.size + len(body)}")
+        values = np.frombuffer(body, dtype=item, count=n, offset=extra)
+        vrs = np.frombuffer(body, dtype="<u4", count=n, offset=extra + n * size)
+        return values, vrs
+
+    @staticmethod
+    def _exact(body: memoryview, size: int, what: str) -> None:
+        if len(body) != size:
+            raise ProtocolError(f"{what} must have {REQUEST.size + size} bytes, got {REQUEST.size + len(body)}")
+
+    def _setup(self, client, inst, n, body):
+        self._exact(body, TIMES.size, "SETUP_EXPERIMENT")
+        start, stop = TIMES.unpack_from(body)
+        return (*self._fmi(inst.setup_experiment, start, stop), 0, 0, b"")
+
+    def _enter(self, client, inst, n, body):
+        self._exact(body, 0, "ENTER_INITIALIZATION_MODE")
+        return (*self._fmi(inst.enter_initialization_mode), 0, 0, b"")
+
+    def _exit(self, client, inst, n, body):
+        self._exact(body, 0, "EXIT_INITIALIZATION_MODE")
+        return (*self._fmi(inst.exit_initialization_mode), 0, 0, b"")
+
+    def _set_real(self, client, inst, n, body):
+        values, vrs = self._arrays(body, n, "<f8", "SET_REAL")
+        status = inst.set_real_status(vrs, values) if n else 0
+        return (status, 1 if status > 1 else 0, 0, 0, b"")
+
+    def _set_discrete(self, client, inst, n, body, kind: str):
+        values, vrs = self._arrays(body, n, "<i4", f"SET_{kind.upper()}")
+        port = TypedPort([int(v) for v in vrs], kind)
+        port.values[:] = values != 0 if kind == "Boolean" else values
+        status = inst.write_typed_status(port) if n else 0
+        return (status, FUNCTION_CODES[f"fmi2Set{kind}"] if status > 1 else 0, 0, 0, b"")
+
+    def _set_string(self, client, inst, n, body):
+        if len(body) < 4 * n:
+            raise ProtocolError(f"SET_STRING with {n} values is shorter than its {n} value references")
+        vrs = np.frombuffer(body, dtype="<u4", count=n)
+        texts = bytes(body[4 * n:]).split(b"\0")
+        if len(texts) != n + 1 or texts[-1]:
+            raise ProtocolError(f"SET_STRING with {n} values needs {n} NUL-terminated strings after the value "
+                                "references")
+        values = {}
+        for vr, text in zip(vrs, texts):
+            if int(vr) not in self._string_names:
+                raise ProtocolError(f"{self.model.model_identifier} has no String variable with value reference {vr}")
+            values[self._string_names[int(vr)]] = text.decode("utf-8", "replace")
+        return (*self._fmi(inst.set_values, values), 0, 0, b"")
+
+    def _port(self, client, body: memoryview, n: int, what: str, kind: str | None = None):
+        self._exact(body, 4 * n, what)
+        key = (kind, bytes(body))
+        port = client.ports.get(key)
+        if port is None:
+            vrs = np.frombuffer(body, dtype="<u4").tolist()
+            port = RealPort(vrs) if kind is None else TypedPort(vrs, kind)
+            if len(client.ports) >= 64:  # a client reading ever new lists: do not keep them all
+                client.ports.clear()
+            client.ports[key] = port
+        return port
+
+    def _get_real(self, client, inst, n, body):
+        port = self._port(client, body, n, "GET_REAL")
+        status, function = self._fmi(inst.read, port) if n else (0, 0)
+        return (status, function, 0, n, _le64(port.values) if status <= 1 else b"")
+
+    def _get_discrete(self, client, inst, n, body, kind: str):
+        port = self._port(client, body, n, f"GET_{kind.upper()}", kind)
+        status, function = self._fmi(inst.read_typed, port) if n else (0, 0)
+        return (status, function, 0, n, np.ascontiguousarray(port.values, "<i4").tobytes() if status <= 1 else b"")
+
+    def _set_outputs(self, client, inst, n, body):
+        self._exact(body, 4 * n, "SET_OUTPUTS")
+        client.stream = RealPort(np.frombuffer(body, dtype="<u4").tolist()) if n else None
+        return (0, 0, 0, 0, b"")
+
+    def _do_step(self, client, inst, n, body):
+        if len(body) < TIMES.size:
+            raise ProtocolError("DO_STEP starts with t and h (two float64)")
+        t, h = TIMES.unpack_from(body)
+        values, vrs = self._arrays(body, n, "<f8", "DO_STEP", extra=TIMES.size)
+        if n:
+            status = inst.set_real_status(vrs, values)
+            if status > 1:
+                return (status, 1, 0, 0, b"")
+        status, function = self._fmi(inst.do_step, t, h)
+        if status > 1:
+            flags = FLAG_TERMINATED if status == 2 and inst.terminated() else 0
+            return (status, function, flags, 0, b"")
+        port = client.stream
+        if port is None:
+            return (0, 0, 0, 0, b"")
+        status, function = self._fmi(inst.read, port)
+        return (status, function, 0, port.n, _le64(port.values) if status <= 1 else b"")
+
+    _HANDLERS = {SETUP_EXPERIMENT: _setup, ENTER_INITIALIZATION_MODE: _enter, EXIT_INITIALIZATION_MODE: _exit,
+                 SET_REAL: _set_real, SET_INTEGER: lambda s, *a: s._set_discrete(*a, "Integer"),
+                 SET_BOOLEAN: lambda s, *a: s._set_discrete(*a, "Boolean"), SET_STRING: _set_string,
+                 GET_REAL: _get_real, GET_INTEGER: lambda s, *a: s._get_discrete(*a, "Integer"),
+                 GET_BOOLEAN: lambda s, *a: s._get_discrete(*a, "Boolean"), SET_OUTPUTS: _set_outputs,
+                 DO_STEP: _do_step}
+
+    def close(self) -> None:
+        """Free every instance (fmi2Terminate, fmi2FreeInstance) and stop listening."""
+        for identity in list(self.clients):
+            self._free(self.clients.pop(identity))
+        if self.auth is not None:
+            self.auth.stop()
+        try:
+            self.router.disable_monitor()
+        except Exception:
+            pass
+        self.monitor.close(linger=0)
+        self.router.close(linger=0)
+        self.ctx.term()
+
+
+def _le64(values: np.ndarray) -> bytes:
+    return np.ascontiguousarray(values, dtype="<f8").tobytes()
+
+
+class _AllowedKeys:
+    """The CURVE callback: a client key is let in when it is one of the given public keys."""
+
+    def __init__(self, keys: frozenset[bytes], say):
+        self.keys, self.say = keys, say
+
+    def callback(self, domain: str, key: bytes) -> bool:
+        if key in self.keys:
+            return True
+        self.say(f"refused a connection whose CURVE key {key.decode(errors='replace')} is not an allowed client key")
+        return False
+
+
+# ---------------------------------------------------------------------------------------------- command line
+def register(sub) -> None:
+    s = sub.add_parser("serve", help="serve an FMU to masters over the network (a scenario component says "
+                                     "remote: tcp://HOST:PORT)")
+    s.add_argument("fmu", nargs="?", help="built-in FMU name (see `orchestrator fmus`) or path to an FMI 2.0 CS FMU")
+    s.add_argument("--bind", default=DEFAULT_BIND, metavar="HOST:PORT",
+                   help=f"address to listen at (default {DEFAULT_BIND}; port 0 picks a free one, printed on "
+                        "stdout); a host other than the loopback needs --allow-remote")
+    s.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                   help="a parameter of every instance (YAML value, e.g. kp=[4,4,4]), repeatable")
+    s.add_argument("--allow-remote", action="store_true",
+                   help="allow a --bind address other than the loopback: whoever reaches it can run the FMU")
+    s.add_argument("--curve-secret-key", type=Path, metavar="FILE",
+                   help="this server's CURVE key pair (server.key_secret from --generate-keys): clients must "
+                        "authenticate")
+    s.add_argument("--curve-client-key", type=Path, action="append", default=[], metavar="FILE_OR_DIR",
+                   help="a client public key (client.key) or a folder of them, let in with CURVE; repeatable")
+    s.add_argument("--generate-keys", type=Path, metavar="DIR",
+                   help="write a server and a client CURVE key pair into DIR and exit")
+    s.set_defaults(func=run)
+
+
+def run(args) -> int:
+    if args.generate_keys is not None:
+        return _generate_keys(args.generate_keys)
+    if not args.fmu:
+        raise UserError("serve: give the FMU to serve (a built-in name from `orchestrator fmus` or a path to an "
+                        ".fmu), or --generate-keys DIR")
+    model, xml, path = _load(args.fmu)
+    values = _parameters(model, args.overrides)
+    endpoint = bind_address(args.bind, args.allow_remote)
+    keys = _server_keys(args.curve_secret_key, args.curve_client_key)
+    if not _is_loopback(endpoint) and keys is None:
+        print("orchestrator serve: warning: listening beyond this machine without CURVE authentication: anyone "
+              "who reaches the port can instantiate and step the FMU", file=sys.stderr)
+    import signal
+
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, stop)
+    server = ModelServer(model, xml, values, endpoint, keys)
+    try:
+        print(f"serving {model.model_identifier} ({path}) at {server.address}"
+              + (" with CURVE authentication" if keys else ""), flush=True)
+        server.serve()
+    except KeyboardInterrupt:
+        print("orchestrator serve: stopped", file=sys.stderr)
+    finally:
+        server.close()
+    return 0
+
+
+def _load(ref: str) -> tuple[FmuModel, bytes, Path]:
+    import zipfile
+
+    from .build import build_fmu, builtin_components
+
+    builtins = builtin_components()
+    if ref in builtins:
+        path = build_fmu(builtins[ref]).path
+    else:
+        path = Path(ref).expanduser()
+        if not path.is_file():
+            looks_like_name = "/" not in ref and not ref.endswith(".fmu")
+            raise UserError(f"serve: {ref!r} is neither a built-in FMU{did_you_mean(ref, builtins) if looks_like_name else ''}"
+                            f" nor an existing file (looked for {path.absolute()}); built-in FMUs: "
+                            f"{', '.join(builtins)}")
+    model = load_model(path)
+    with zipfile.ZipFile(path) as zf:
+        return model, zf.read("modelDescription.xml"), path
+
+
+class _SetKey:
+    """What system._expand_value and _lookup need of a scenario, for the --set of serve: errors name the flag."""
+
+    def __init__(self, item: str):
+        self.item = item
+
+    def error(self, key, problem: str) -> UserError:
+        return UserError(f"serve --set {self.item!r}: {problem}")
+
+
+def _parameters(model: FmuModel, overrides: list[str]) -> dict[str, Any]:
+    from .scenario import parse_yaml_value
+    from .system import _expand_value, _lookup
+
+    values: dict[str, Any] = {}
+    for item in overrides:
+        where = _SetKey(item)
+        name, sep, text = item.partition("=")
+        if not sep or not name:
+            raise UserError(f"serve --set {item!r}: expected NAME=VALUE for a parameter of the served FMU (e.g. "
+                            "--set kp=[4,4,4])")
+        value = parse_yaml_value(text, f"serve --set {item!r}")
+        for var_name, v in _expand_value(where, (), name, value):
+            var = _lookup(where, (), model, var_name, ("parameter",), "served FMU")
+            try:
+                values[var.name] = coerce_value(var, v)
+            except ValueError as exc:
+                raise UserError(f"serve --set {item!r}: {exc}") from None
+    return values
+
+
+def bind_address(text: str, allow_remote: bool) -> str:
+    """The ZeroMQ endpoint of --bind HOST:PORT (or PORT), refused when it is not the loopback and
+    --allow-remote was not given."""
+    host, sep, port = text.rpartition(":")
+    if not sep:
+        host, port = "127.0.0.1", text
+    host = host.strip("[]") if host.startswith("[") else host
+    host = "127.0.0.1" if host == "localhost" else host  # ZeroMQ binds addresses and interfaces, not host names
+    if not port.isdigit() or not 0 <= int(port) < 65536 or not host:
+        raise UserError(f"--bind {text!r}: expected HOST:PORT (e.g. 127.0.0.1:5555; port 0 picks a free one)")
+    if not _is_loopback(host) and not allow_remote:
+        raise UserError(f"--bind {text!r} listens beyond this machine: whoever reaches {host}:{port} can instantiate "
+                        "the FMU and run its code on this machine. Add --allow-remote to mean it, and protect the "
+                        "port with --curve-secret-key and --curve-client-key (README, \"Remote components\")")
+    shown = f"[{host}]" if ":" in host else host
+    return f"tcp://{shown}:{'*' if int(port) == 0 else port}"
+
+
+def _is_loopback(host: str) -> bool:
+    if host.startswith("tcp://"):
+        host = host[6:].rpartition(":")[0].strip("[]")
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def _server_keys(secret_file: Path | None, client_files: list[Path]) -> ServerKeys | None:
+    if secret_file is None:
+        if client_files:
+            raise UserError("--curve-client-key needs --curve-secret-key (the server's own key pair)")
+        return None
+    if not client_files:
+        raise UserError("--curve-secret-key needs at least one --curve-client-key: the public keys of the masters "
+                        "to let in")
+    try:
+        public, secret = load_key(secret_file, secret=True)
+        clients = set()
+        for item in client_files:
+            files = sorted(item.glob("*.key")) if item.is_dir() else [item]
+            if not files:
+                raise ValueError(f"the folder {item} holds no public key files (*.key)")
+            for f in files:
+                clients.add(load_key(f, secret=False)[0])
+    except ValueError as exc:
+        raise UserError(f"serve: {exc}") from None
+    return ServerKeys(public, secret, frozenset(clients))
+
+
+def _generate_keys(folder: Path) -> int:
+    import zmq.auth
+
+    names = ["server.key", "server.key_secret", "client.key", "client.key_secret"]
+    taken = [n for n in names if (folder / n).exists()]
+    if taken:
+        raise UserError(f"--generate-keys {folder}: {', '.join(taken)} already exist(s); keys are never overwritten "
+                        "(choose an empty folder)")
+    mask = os.umask(0o077)  # the secret keys are never readable by others, not even for a moment
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        for who in ("server", "client"):
+            zmq.auth.create_certificates(str(folder), who)
+            (folder / f"{who}.key").chmod(0o644)  # public keys are meant to be handed out
+    except OSError as exc:
+        raise UserError(f"--generate-keys {folder}: {exc.strerror or exc}") from None
+    finally:
+        os.umask(mask)
+    print(f"wrote {', '.join(str(folder / n) for n in names)}\n"
+          f"server: orchestrator serve FMU --curve-secret-key {folder / 'server.key_secret'} "
+          f"--curve-client-key {folder / 'client.key'} ...\n"
+          f"scenario: curve: {{server_key: {folder / 'server.key'}, client_key: {folder / 'client.key_secret'}}}")
+    return 0
