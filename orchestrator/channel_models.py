@@ -326,6 +326,7 @@ class Fault:
     value: np.ndarray | None = None  # bias, override value, or noise sigma per element
     rng: np.random.Generator | None = None
     frozen: np.ndarray | None = None
+    mask: np.ndarray | None = None  # override: the elements it replaces (None: all)
 
 
 class Link:
@@ -451,7 +452,7 @@ class Link:
             elif f.kind == "noise":
                 out = out + f.rng.normal(0.0, 1.0, len(out)) * f.value
             elif f.kind == "override":
-                out = f.value
+                out = f.value if f.mask is None else np.where(f.mask, f.value, out)
         return out
 
     def report(self) -> dict[str, Any]:

@@ -139,7 +139,7 @@ def _run(args) -> int:
             _plot_folder(result.out_dir)
         except UserError as exc:  # nothing quadrotor-like to plot does not fail the run
             print(f"note: nothing plotted: {exc}", file=sys.stderr)
-    if o.status == "terminated":  # an FMU asked to end the simulation: a normal end
+    if o.status in ("terminated", "stopped"):  # an FMU asked to end the simulation, or an event did: normal ends
         print(f"note: {o.reason}", file=sys.stderr)
         return 0
     if o.status != "completed":

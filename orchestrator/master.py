@@ -31,6 +31,7 @@ import numpy as np
 
 from .fmu import DISCRETE_TYPES, FmuCallError, FmuInstance, RealPort, StepKernel, TypedPort, step_kernel_implementation
 from .channel_models import Link, Realisation
+from .events import OutputChange, OutputManipulator
 from .remote import RemoteInstance
 from .signal_history import SignalHistory
 from .system import Component, System, describe_connection
@@ -53,7 +54,7 @@ class StopRun(Exception):
 
 @dataclass
 class Outcome:
-    status: str = "running"  # completed | failed | diverged | interrupted | timeout | crashed
+    status: str = "running"  # completed | stopped | terminated | failed | diverged | interrupted | timeout | crashed
     reason: str = ""
     component: str | None = None
     time: float | None = None
@@ -97,6 +98,8 @@ class Master:
         self.progress: np.ndarray | None = None
         self._stop_request: tuple[str, str] | None = None
         self.links: list[Link] = []  # the runners of connections with a channel model
+        self.link_of: dict[int, Link] = {}  # by scenario connection
+        self.manipulators: dict[str, OutputManipulator] = {}  # by component, for events' override and bias
         self._plan()
 
     # ------------------------------------------------------------------ planning
@@ -154,6 +157,16 @@ class Master:
             ch = channel(c.source, c.source_var.name, explicit)
             offset = (1 if (gs and c.feedthrough) else 0) - c.delay_steps
             self.inputs[c.target].append((ch, offset, c))
+        # Outputs that events override or bias get a channel, where the manipulator changes them for every reader
+        self._manipulated: dict[str, list[str]] = {}
+        for event in sys_.events:
+            for action in event.actions:
+                if isinstance(action, OutputChange):
+                    names = self._manipulated.setdefault(action.component, [])
+                    for var in action.variables:
+                        if var not in names:
+                            names.append(var)
+                            channel(action.component, var, None)
         # Recorded outputs of slow components without feedthrough are published like connected ones, so that a
         # recording shows what the rest of the system saw; other recorded-only outputs are read at record time.
         recorded_only: dict[str, list] = {n: [] for n in sys_.components}
@@ -286,8 +299,18 @@ class Master:
         self._step_order = [_TableRunner(name, table, cols, self.history.data, self.history.mask,
                                          self.system.start_time, self.system.base_step)
                             for name, table, cols in self.tables]
+        self.manipulators: dict[str, OutputManipulator] = {}
         for r in self.runners:
             self._step_order += [link for link in self.links if link.target == r.name] + [r]
+            if r.name in self._manipulated:
+                names = self._manipulated[r.name]
+                publish_later = r.ratio > 1 and not r.comp.feedthrough_inputs
+                m = OutputManipulator(r.name, names, np.array([self._channel_of[(r.name, v, None)] for v in names],
+                                                              dtype=np.intp),
+                                      self.history.data, self.history.mask, r.ratio,
+                                      0 if (publish_later or r.ratio == 1) else 1)
+                self.manipulators[r.name] = m
+                self._step_order.append(m)
 
     def _plan_links(self, row0: np.ndarray) -> None:
         sys_ = self.system
@@ -309,6 +332,7 @@ class Master:
                         sys_.start_time, sys_.base_step, row0[out_cols])
             link.target, link.index = c.target, index
             self.links.append(link)
+        self.link_of = {link.index: link for link in self.links}
 
     # ------------------------------------------------------------------ run
     def run(self) -> Outcome:
@@ -514,6 +538,10 @@ class Master:
     def channel_row(self, k: int) -> np.ndarray:
         return self.history.row(k)
 
+    def channel_of(self, comp: str, var: str) -> int | None:
+        """The history column of an output the system reads (connected, published or manipulated), or None."""
+        return self._channel_of.get((comp, var, None))
+
     def channel_label(self, ch: int) -> str:
         comp, var, _ = self.channels[ch]
         return f"{comp}.{var}"
@@ -606,6 +634,7 @@ class _TableFeed:
     delay_steps: int = 0
     initial: float | None = None
     feedthrough: bool = False
+    channel: None = None
 
 
 class _TableRunner:

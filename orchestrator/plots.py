@@ -43,6 +43,7 @@ _RC = {"svg.hashsalt": MARK, "figure.dpi": DPI, "savefig.dpi": DPI, "axes.grid":
 DESIRED = {"color": "tab:blue", "linestyle": "-.", "linewidth": 1.4}
 ACTUAL = {"color": "tab:red", "linestyle": "-", "linewidth": 1.4}
 BOUND = {"color": "0.35", "linestyle": "--", "linewidth": 1.0}
+EVENT = {"color": "tab:green", "linestyle": ":", "linewidth": 1.0}
 START = {"marker": "o", "color": "k", "markerfacecolor": "none", "markersize": 8, "linestyle": "none"}
 HOVER_POINT = {"marker": "+", "color": "tab:blue", "markersize": 14, "markeredgewidth": 2, "linestyle": "none"}
 END = {"marker": "^", "color": "k", "markerfacecolor": "none", "markersize": 8, "linestyle": "none"}
@@ -78,6 +79,15 @@ class _Data:
     available: dict[str, str]  # every component of the run -> its model identifier
     scenario: str
     status: str  # "" for a completed run, else e.g. " (diverged at t = 3.2 s)"
+    events: list[tuple[float, str]] = ()  # (time, label) of the scenario events that fired
+
+    def mark_events(self, axes) -> None:
+        """A dotted vertical line at each event, labelled above the top plot (scenario events, events.csv)."""
+        for n, (t, label) in enumerate(self.events):
+            for ax in axes:
+                ax.axvline(t, **EVENT)
+            axes[0].annotate(label, xy=(t, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -2 - 9 * (n % 3)),
+                             textcoords="offset points", fontsize="x-small", color=EVENT["color"], va="top")
 
     def _name(self, kind: str) -> str:
         if kind not in self.components:
@@ -154,7 +164,9 @@ def _load(folder: Path, components: Mapping[str, str] | None) -> _Data:
         at = outcome.get("time_s")
         suffix = f" ({status}" + (f" at t = {at:.4g} s)" if isinstance(at, (int, float)) else ")")
     available = {n: str(c.get("model_identifier", "?")) for n, c in comps.items() if isinstance(c, dict)}
-    return _Data(folder, columns[labels[0]], columns, found, available, scenario, suffix)
+    events = [(float(e["time"]), e.get("description") or e.get("actions") or f"event {e.get('event')}")
+              for e in summary.get("events") or [] if isinstance(e, dict) and isinstance(e.get("time"), (int, float))]
+    return _Data(folder, columns[labels[0]], columns, found, available, scenario, suffix, events)
 
 
 # ---- the figures: each takes the data and returns a matplotlib Figure, or raises _Missing ----
@@ -268,6 +280,7 @@ def _time_rows(d: _Data, what: str, rows: Sequence[tuple[str, np.ndarray | None,
             ax.legend(loc="upper right")
     axes[-1].set_xlabel("time (s)")
     axes[0].set_title(d.title(what))
+    d.mark_events(axes)
     return fig
 
 
@@ -308,6 +321,7 @@ def _thrust(d: _Data):
     ax.set_ylabel("thrust $T$ (N)")
     ax.legend(loc="best")
     ax.set_title(d.title("thrust $T$"))
+    d.mark_events([ax])
     return fig
 
 

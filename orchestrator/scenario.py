@@ -198,6 +198,74 @@ class ConnectionSpec(_Strict):
     description: str | None = None
 
 
+class LinkChangeSpec(ChannelSpec):
+    """An event's change of a channel: the keys given replace the channel's, for packets sent from then on."""
+
+    connection: int | str | None = Field(None, description="index of the scenario connection (0-based) or "
+                                                            "'FROM -> TO'")
+    channel: str | None = Field(None, description="a channel under channels: (every connection naming it)")
+    delay: DelayValue | None = None  # type: ignore[assignment]  (None: keep the channel's)
+    every: int | None = Field(None, ge=1)  # type: ignore[assignment]
+    order: Literal["in_order", "reorder"] | None = None  # type: ignore[assignment]
+
+    @model_validator(mode="after")
+    def _one_target(self):
+        if (self.connection is None) == (self.channel is None):
+            raise ValueError("name either connection: (index or 'FROM -> TO') or channel: (a name under channels:)")
+        return self
+
+
+class FaultSpec(_Strict):
+    connection: int | str = Field(description="index of the scenario connection (0-based) or 'FROM -> TO'")
+    kind: Literal["stuck", "bias", "dropout", "noise"] = Field(
+        description="stuck: the receiver keeps the value it had; bias: value added; dropout: no sample arrives; "
+                    "noise: normal noise of standard deviation sigma added")
+    duration: float | None = Field(None, gt=0, description="[s]; default: to the end of the run")
+    value: float | list[float] | None = Field(None, description="bias: added to every element (or one each)")
+    sigma: float | list[float] | None = Field(None, description="noise: standard deviation (or one per element)")
+
+    @model_validator(mode="after")
+    def _keys(self):
+        need = {"bias": "value", "noise": "sigma"}.get(self.kind)
+        for key in ("value", "sigma"):
+            if key == need and getattr(self, key) is None:
+                raise ValueError(f"a {self.kind} fault needs {key}")
+            if key != need and getattr(self, key) is not None:
+                raise ValueError(f"{key} does not apply to a {self.kind} fault")
+        return self
+
+
+class EventSpec(_Strict):
+    at: float | None = Field(None, description="time [s]: fires at the first communication point at or after it")
+    when: str | None = Field(None, description="condition 'SIGNAL OP NUMBER' on a signal, e.g. 'plant.p[3] < -1.0' "
+                                               "(OP one of < <= > >=; SIGNAL may be 'A - B')")
+    repeat: bool | float = Field(False, description="at: a period [s] to fire again; when: true to fire each time "
+                                                    "the condition becomes true again")
+    description: str | None = None
+    set: dict[str, Any] = Field(default_factory=dict, description="COMPONENT.NAME: value, for tunable "
+                                                                  "parameters and inputs no connection drives")
+    override: dict[str, Any] = Field(default_factory=dict, description="COMPONENT.VARIABLE: value replacing an "
+                                     "output (what every reader and the recording see) or an input")
+    bias: dict[str, Any] = Field(default_factory=dict, description="COMPONENT.VARIABLE: value added to an output or "
+                                                                   "an input")
+    reset: list[str] = Field(default_factory=list, description="COMPONENT.VARIABLE whose override or bias ends")
+    link: LinkChangeSpec | list[LinkChangeSpec] | None = None
+    fault: FaultSpec | list[FaultSpec] | None = None
+    stop: bool | str | None = Field(None, description="end the run here (status stopped); a text is the reason")
+
+    @model_validator(mode="after")
+    def _trigger(self):
+        if (self.at is None) == (self.when is None):
+            raise ValueError("give either at: (a time) or when: (a condition)")
+        if self.at is not None and not isinstance(self.repeat, bool) and self.repeat <= 0:
+            raise ValueError(f"repeat: {self.repeat:g} s must be a positive period")
+        if self.when is not None and not isinstance(self.repeat, bool):
+            raise ValueError("a condition's repeat is true or false (fire again each time it becomes true)")
+        if not (self.set or self.override or self.bias or self.reset or self.link or self.fault or self.stop):
+            raise ValueError("the event does nothing: give set, override, bias, reset, link, fault or stop")
+        return self
+
+
 class RecordSpec(_Strict):
     interval: float | None = Field(None, gt=0, description="recording interval [s], a multiple of base_step")
     variables: list[str] | Literal["all"] = "all"
@@ -221,6 +289,10 @@ class Scenario(_Strict):
     channels: dict[str, ChannelSpec] = Field(default_factory=dict, description="named channel models (one "
                                              "realisation each, shared by the connections that name it)")
     record: RecordSpec = Field(default_factory=RecordSpec)
+    events: list[EventSpec] = Field(default_factory=list, description="what happens during the run "
+                                                                      "(orchestrator/events.py)")
+    events_file: str | None = Field(None, description="a libcosim scenario file (JSON or YAML: time-based "
+                                                      "override / bias / reset of variables), relative to this file")
 
     @field_validator("components")
     @classmethod
@@ -238,6 +310,8 @@ _FIELDS = {
     ("channels", "*", "jitter"): JitterSpec, ("connections", "*", "channel", "jitter"): JitterSpec,
     ("channels", "*", "loss"): LossSpec, ("connections", "*", "channel", "loss"): LossSpec,
     ("channels", "*", "delay"): TableDelaySpec, ("connections", "*", "channel", "delay"): TableDelaySpec,
+    ("events", "*"): EventSpec, ("events", "*", "link"): LinkChangeSpec, ("events", "*", "link", "*"): LinkChangeSpec,
+    ("events", "*", "fault"): FaultSpec, ("events", "*", "fault", "*"): FaultSpec,
     ("channels", "*", "delay", "sawtooth"): SawtoothSpec,
     ("connections", "*", "channel", "delay", "sawtooth"): SawtoothSpec,
 }
@@ -311,12 +385,16 @@ def _apply_override(raw: dict, item: str, file: str) -> None:
     set_value(raw, target, parse_yaml_value(text, f"--set {item!r}"), file, f"--set {item!r}")
 
 
+#: top-level keys --set does not replace whole (they are edited key by key, or not at all)
+_STRUCTURE = ("components", "connections", "record", "channels", "events")
+
+
 def set_value(raw: dict, target: str, value: Any, file: str, what: str | None = None) -> None:
     """What --set does, with the value already parsed: ``target`` is COMPONENT.NAME or a top-level key."""
     what = what or f"set {target!r}"
     if "." not in target:
-        if target in ("components", "connections", "record") or target not in Scenario.model_fields:
-            allowed = [k for k in Scenario.model_fields if k not in ("components", "connections", "record")]
+        if target in _STRUCTURE or target not in Scenario.model_fields:
+            allowed = [k for k in Scenario.model_fields if k not in _STRUCTURE]
             raise UserError(f"{what}: {target!r} is not a top-level key that --set can change"
                             f"{did_you_mean(target, allowed)}; those are: {', '.join(allowed)}")
         raw[target] = value

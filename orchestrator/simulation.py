@@ -18,6 +18,7 @@ import numpy as np
 
 from . import isolation
 from .errors import UserError
+from .events import EVENTS_FILE, EventRunner
 from .fmu import extraction_root, step_kernel_implementation, step_kernel_note
 from .master import Master, Outcome
 from .observers import DivergenceGuard, ProgressBar, RealTimePacer, Recorder
@@ -28,7 +29,7 @@ from .system import System, describe_connection, resolve
 
 #: written by the simulation process's fault handler (a Python traceback on SIGSEGV/SIGABRT); read and removed
 FAULT_FILE = ".faulthandler.log"
-RESULT_FILES = (SERIES_FILE, SUMMARY_FILE, "timeseries.parquet", MARKER_FILE, FAULT_FILE)
+RESULT_FILES = (SERIES_FILE, SUMMARY_FILE, "timeseries.parquet", MARKER_FILE, FAULT_FILE, EVENTS_FILE)
 
 
 @dataclass
@@ -59,7 +60,7 @@ class RunResult:
 def simulate(system: System, progress: bool | None = False, observers: list | None = None, *, sink=None,
              shared_progress: np.ndarray | None = None, record_buffer: np.ndarray | None = None,
              stop: isolation.StopHandlers | None = None,
-             realtime: float | None = None) -> tuple[Master, Recorder, Outcome]:
+             realtime: float | None = None, events_log: Path | None = None) -> tuple[Master, Recorder, Outcome]:
     """Run a resolved system. ``observers`` are added after the divergence guard and the progress bar; they
     find the recording as ``master.recorder`` (a campaign's stability monitor ends diverging runs early).
     With ``sink`` the recording is handed to it in blocks instead of being kept in memory (in
@@ -73,6 +74,8 @@ def simulate(system: System, progress: bool | None = False, observers: list | No
     observers = [DivergenceGuard(system.scenario.spec.divergence_limit, recorder)]
     if progress is not False:
         observers.append(ProgressBar(system.n_steps, progress))
+    if system.events:  # who changes the run, before those who only watch it are last
+        observers.append(EventRunner(system.events, events_log))
     observers.extend(extra)
     if realtime is not None:  # last: it waits, after the others have looked at the step
         observers.append(RealTimePacer(realtime, system.base_step))
@@ -118,6 +121,8 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
                    "feedthrough_inputs": sorted(c.feedthrough_inputs)}
             for name, c in system.components.items()},
         "connections": [describe_connection(system, c) for c in system.connections],
+        **({"events": next((o.fired for o in master.observers if isinstance(o, EventRunner)), [])}
+           if master is not None and system.events else {}),
         # what the channel models realised, per connection with a channel (orchestrator/channel_models.py)
         **({"links": [link.report() for link in master.links]} if master is not None and master.links else {}),
         "notes": system.notes,
@@ -213,10 +218,12 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
 
         sink = CsvSink(out_dir / SERIES_FILE, labels, on_commit=commit)
         master, _, outcome = simulate(system, progress, observers, sink=sink, shared_progress=shared,
-                                      record_buffer=buffer, stop=handlers, realtime=realtime)
+                                      record_buffer=buffer, stop=handlers, realtime=realtime,
+                                      events_log=out_dir / EVENTS_FILE if system.events else None)
         summary = summarize(system, master, outcome)
         try:
-            summary["files"] = [SERIES_FILE] + write_parquet_copy(out_dir) + [SUMMARY_FILE]
+            summary["files"] = [SERIES_FILE] + write_parquet_copy(out_dir) + [SUMMARY_FILE] + (
+                [EVENTS_FILE] if system.events else [])
             write_summary(out_dir, summary)
         except OSError as exc:  # a full disk: the outcome still reaches the user
             outcome.status = "failed" if outcome.status == "completed" else outcome.status

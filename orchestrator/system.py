@@ -18,6 +18,7 @@ from .build import builtin_components, build_fmu
 from .errors import UserError, did_you_mean
 from .fmu import FmuModel, Variable, coerce_value, load_model
 from .channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Loss, channel_seed, read_histogram
+from .events import Event, resolve_events
 from .input_table import InputTable, read_input_table
 from .remote import DEFAULT_TIMEOUT, CurveKeys, RemoteEndpoint, fetch_model, load_key
 from .scenario import LoadedScenario
@@ -75,6 +76,7 @@ class System:
     order: list[str]  # execution (and initialization) order
     notes: list[str] = field(default_factory=list)  # reported roundings and choices
     channels: dict[str, Channel] = field(default_factory=dict)  # by name, every channel a connection uses
+    events: list[Event] = field(default_factory=list)  # scenario events (orchestrator/events.py)
 
 
 def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
@@ -195,6 +197,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         if channel is not None:
             _check_channel_grid(loaded, key, channel, components[src_comp], connections, components, base)
 
+    events = resolve_events(loaded, components, connections, used_channels, n_steps, _endpoint)
     _check_delay_lines(loaded, connections)
     order = _execution_order(loaded, components, connections, spec.algorithm)
 
@@ -221,7 +224,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         raise err(("channels", unused[0]), f"channel {unused[0]!r} is declared but no connection names it "
                                            f"(connections say channel: {unused[0]})")
     return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
-                  record_every, record, order, notes, used_channels)
+                  record_every, record, order, notes, used_channels, events)
 
 
 def _check_channel_grid(loaded, key, channel: Channel, source: Component, connections: list[Connection],
