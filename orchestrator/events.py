@@ -148,7 +148,7 @@ class Event:
 
 # ---------------------------------------------------------------------- resolution (system.resolve calls it)
 def resolve_events(loaded, components: dict, connections: list, channels: dict[str, Channel], n_steps: int,
-                   endpoint) -> list[Event]:
+                   endpoint, notes: list[str]) -> list[Event]:
     """The scenario's events (and those of its events_file) against the resolved components and connections.
     Connections an event acts on become links (their Connection.channel a plain one, which is bit for bit the
     plain delay); ``endpoint`` is system._endpoint."""
@@ -167,10 +167,13 @@ def resolve_events(loaded, components: dict, connections: list, channels: dict[s
         err = _error(loaded, key)
         at_step = period = None
         if e.at is not None:
-            if not (spec.start_time <= e.at <= spec.start_time + n_steps * h * (1 + GRID_TOL)):
-                raise err(("at",), f"time {e.at:g} s is outside the run ({spec.start_time:g} .. "
-                                   f"{spec.start_time + n_steps * h:g} s)")
+            end = spec.start_time + n_steps * h
+            if e.at < spec.start_time:
+                raise err(("at",), f"time {e.at:g} s is before the run starts ({spec.start_time:g} s)")
             at_step = max(0, math.ceil((e.at - spec.start_time) / h - GRID_TOL))
+            if at_step > n_steps:  # a run shortened with --set stop_time: the later events just do not come
+                notes.append(f"event {number} at t = {e.at:g} s is after the end of the run ({end:g} s): it will "
+                             "not fire")
             if not isinstance(e.repeat, bool):
                 period = max(1, round(e.repeat / h))
         condition = _condition(err, e.when, components, endpoint, loaded, key) if e.when is not None else None
@@ -198,10 +201,10 @@ def resolve_events(loaded, components: dict, connections: list, channels: dict[s
             steps = math.inf if fault.duration is None else max(1, round(fault.duration / h))
             seed = int.from_bytes(__import__("hashlib").sha256(f"{spec.seed}:event:{number}:{j}".encode())
                                   .digest()[:8], "little")
+            conn = spec.connections[index]
             actions.append(ConnectionFault(index, fault.kind, steps, value, seed,
-                                           f"{fault.kind} fault on {elements[0].label.split(' -> ')[0]} -> "
-                                           f"{elements[0].target}" + (f" for {fault.duration:g} s"
-                                                                      if fault.duration else "")))
+                                           f"{fault.kind} fault on {conn.source} -> {conn.to}" +
+                                           (f" for {fault.duration:g} s" if fault.duration else "")))
         if e.stop:
             reason = e.stop if isinstance(e.stop, str) else f"event {number}" + (
                 f" ({e.description})" if e.description else "") + " stops the run"

@@ -197,7 +197,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         if channel is not None:
             _check_channel_grid(loaded, key, channel, components[src_comp], connections, components, base)
 
-    events = resolve_events(loaded, components, connections, used_channels, n_steps, _endpoint)
+    events = resolve_events(loaded, components, connections, used_channels, n_steps, _endpoint, notes)
     _check_delay_lines(loaded, connections)
     order = _execution_order(loaded, components, connections, spec.algorithm)
 

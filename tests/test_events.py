@@ -43,6 +43,14 @@ def test_a_timed_event_fires_once_at_the_first_communication_point_at_or_after_i
     assert np.all(u[k <= 101] < 50) and np.all(u[k >= 102] > 50)
 
 
+def test_an_event_after_the_end_is_a_note_not_an_error():
+    sc = ramp_scenario(delay=0.0)
+    sc["events"] = [{"at": 9.0, "stop": True}]
+    result = run(sc)
+    assert result.outcome.status == "completed" and result.summary["events"] == []
+    assert any("after the end of the run" in note for note in result.summary["notes"])
+
+
 def test_a_periodic_event_and_a_repeating_condition():
     sc = ramp_scenario(delay=0.0, stop=2.0)
     sc["components"]["src"]["parameters"].update(shape="sine", frequency=1.0)
@@ -217,7 +225,7 @@ def test_a_libcosim_scenario_file_drives_the_same_events(tmp_path):
 
 # ---------------------------------------------------------------------- errors
 @pytest.mark.parametrize("event, message", [
-    ({"at": 9.0, "stop": True}, "outside the run"),
+    ({"at": -1.0, "stop": True}, "before the run starts"),
     ({"at": 1.0}, "the event does nothing"),
     ({"at": 1.0, "when": "src.y > 1", "stop": True}, "either at"),
     ({"when": "src.y >> 1", "stop": True}, "expected SIGNAL OP NUMBER"),
