@@ -34,7 +34,9 @@ What the shell adds over ``pythonfmu.Fmi2Slave``:
   those of pythonfmu's loop (bit for bit; a repeated reference is set in order, the last value stays). A
   reference that names no variable, or one that cannot be set (a vector output element, a constant), is
   logged as one line and raised with ``fmi2_status`` = fmi2Error before anything is set (the instance stays
-  usable); a variable of another type is pythonfmu's TypeError (fmi2Fatal);
+  usable); a variable of another type is pythonfmu's TypeError (fmi2Fatal). The
+  components whose model math runs on floats (``list_ports = True``) keep their vector inputs and outputs as
+  Python lists of floats instead, and a plan moves a list slice: no numpy<->float conversion on either side;
 * parameters in Step Mode (after ``fmi2ExitInitializationMode``): a host may set a parameter declared
   ``tunable=True`` (variability ``tunable``) between two steps; the value is checked against its declared
   bounds and given to the component's :meth:`FmuShell.retune`, which makes the model use it from the next
@@ -195,6 +197,11 @@ class FmuShell(Fmi2Slave):
     #: True: every do_step must have the step size of the first (a history kept on that grid); declared as
     #: canHandleVariableCommunicationStepSize="false". Enforce it with :meth:`check_constant_step` (or :meth:`follow_host_grid`).
     constant_step: bool = False
+    #: True: vector inputs and outputs (``u[1]``..``u[n]``) are Python lists of floats instead of numpy arrays, for
+    #: components whose model math runs on floats: fmi2Set/GetReal then move a list slice (about half the cost of a
+    #: numpy slice from or to a list) and the model reads and writes them without numpy<->float conversions. The
+    #: component stores floats into them (``self.y[:] = floats``), never replaces them. Parameters stay numpy.
+    list_ports: bool = False
     #: Identity written into and required from serialized states; set when the first instance is created.
     _state_identity: str | None = None
 
@@ -287,7 +294,7 @@ class FmuShell(Fmi2Slave):
                                     description=description))
 
     def add_vector_input(self, name: str, size: int, description: str, *, unit: str | None = None) -> np.ndarray:
-        setattr(self, name, np.zeros(size))
+        setattr(self, name, [0.0] * size if self.list_ports else np.zeros(size))
         self._arrays.append(name)
         declared = _Declared(unit)
         for i in range(size):
@@ -311,7 +318,7 @@ class FmuShell(Fmi2Slave):
 
     def add_vector_output(self, name: str, size: int, description: str,
                           depends_on: Iterable[str] | None = (), *, unit: str | None = None) -> np.ndarray:
-        setattr(self, name, np.zeros(size))
+        setattr(self, name, [0.0] * size if self.list_ports else np.zeros(size))
         self._arrays.append(name)
         deps = None if depends_on is None else tuple(depends_on)
         declared = _Declared(unit)
@@ -497,6 +504,8 @@ class FmuShell(Fmi2Slave):
                 return self._qcs_direct_get(key, _REAL, float)
         if plan.__class__ is list:  # one slice of one float64 array: the vector-port case, without a loop
             array = getattr(self, plan[0])
+            if array.__class__ is list:  # list_ports: it holds floats
+                return array[plan[1]]
             if array.__class__ is np.ndarray and array.dtype is _FLOAT64:
                 return array[plan[1]].tolist()
             return _run_get(self, (plan[2],), float)
@@ -530,9 +539,9 @@ class FmuShell(Fmi2Slave):
             plan = self._qcs_plan(_SET + _REAL, key, len(values))
             if plan is None:
                 return self._qcs_direct_set(key, values, _REAL)
-        if plan.__class__ is list:  # all values into one slice of one array
+        if plan.__class__ is list:  # all values into one slice of one array (as many values as the slice holds)
             array = getattr(self, plan[0])
-            if array.__class__ is np.ndarray:
+            if array.__class__ is np.ndarray or array.__class__ is list:
                 array[plan[1]] = values
                 return
             plan = (plan[2],)
@@ -578,7 +587,7 @@ class FmuShell(Fmi2Slave):
                 def set_slice(values):
                     self._outputs_stale = True
                     array = getattr(self, name)
-                    if array.__class__ is np.ndarray:
+                    if array.__class__ is np.ndarray or array.__class__ is list:
                         array[selection] = values
                     else:
                         _run_set(self, (step,), values)
@@ -597,6 +606,8 @@ class FmuShell(Fmi2Slave):
                 if self._initialization_mode and self._outputs_stale:
                     self._initialize_outputs()
                 array = getattr(self, name)
+                if array.__class__ is list:
+                    return array[selection]
                 if array.__class__ is np.ndarray and array.dtype is _FLOAT64:
                     return array[selection].tolist()
                 return _run_get(self, steps, convert)
@@ -711,7 +722,8 @@ class FmuShell(Fmi2Slave):
         out = []
         for storage in self._qcs_checked(vrs, code, setting=False):
             if storage[0] == _ELEMENT:
-                out.append(convert(getattr(self, storage[1])[storage[2]]))
+                array = getattr(self, storage[1])
+                out.append(convert(array[storage[2][0] if array.__class__ is list else storage[2]]))
             elif storage[0] == _ATTRIBUTE:
                 out.append(convert(getattr(self, storage[1])))
             else:
@@ -725,7 +737,8 @@ class FmuShell(Fmi2Slave):
             return
         for storage, value in zip(self._qcs_checked(vrs, code, setting=True), values):
             if storage[0] == _ELEMENT:
-                getattr(self, storage[1])[storage[2]] = value
+                array = getattr(self, storage[1])
+                array[storage[2][0] if array.__class__ is list else storage[2]] = value
             elif storage[0] == _ATTRIBUTE:
                 setattr(self, storage[1], value)
             else:
@@ -755,7 +768,7 @@ class FmuShell(Fmi2Slave):
         except ValueError as exc:
             for name, value in old.items():
                 if name in self._arrays:
-                    getattr(self, name)[...] = value  # in place: models and closures hold these arrays
+                    _assign_in_place(getattr(self, name), value)  # models and closures hold these arrays
                 else:
                     setattr(self, name, value)
             message = f"{self._short_message(exc)} ({function} in Step Mode; the previous value is kept)"
@@ -772,7 +785,7 @@ class FmuShell(Fmi2Slave):
         super()._set_fmu_state(state["variables"])
         for name, value in state["hidden"].items():
             if name in self._arrays:
-                getattr(self, name)[...] = value  # in place: models and closures hold these arrays
+                _assign_in_place(getattr(self, name), value)  # models and closures hold these arrays
             else:
                 setattr(self, name, copy.deepcopy(value))
         self._outputs_stale = False  # the state holds its outputs, also when taken in Initialization Mode
@@ -912,17 +925,28 @@ def _structured_name(name: str, index: tuple[int, ...]) -> str:
 
 
 def _element_getter(owner: object, name: str, index: tuple[int, ...]):
+    key = index[0] if len(index) == 1 else index  # a vector is indexed by an int: numpy array or list_ports list
+
     def getter() -> float:
-        return float(getattr(owner, name)[index])
+        return float(getattr(owner, name)[key])
     getter.qcs_element = (name, index)  # what the access plans read directly (register_variable)
     return getter
 
 
 def _element_setter(owner: object, name: str, index: tuple[int, ...]):
+    key = index[0] if len(index) == 1 else index
+
     def setter(value: float) -> None:
-        getattr(owner, name)[index] = value
+        getattr(owner, name)[key] = value
     setter.qcs_element = (name, index)
     return setter
+
+
+def _assign_in_place(target, value) -> None:
+    if target.__class__ is list:
+        target[:] = value
+    else:
+        target[...] = value
 
 
 # ---------------------------------------------------------------------------------------------- access plans
@@ -989,8 +1013,10 @@ def _run_get(owner: FmuShell, plan: tuple, convert) -> list:
             if array.__class__ is np.ndarray:
                 values = array[how].tolist()  # Python scalars; for float64, bit-identical to float(array[i])
                 out += values if convert is float and array.dtype is _FLOAT64 else map(convert, values)
+            elif array.__class__ is list and how.__class__ is slice:  # list_ports: floats already
+                out += array[how]
             else:  # not a plain ndarray (a subclass, or replaced by the component): index it as pythonfmu would
-                out += [convert(array[index]) for index in extra]
+                out += [convert(array[index[0] if array.__class__ is list else index]) for index in extra]
         elif kind == _ATTRIBUTE:
             values = what(owner)
             if extra == 1:
@@ -1010,11 +1036,11 @@ def _run_set(owner: FmuShell, plan: tuple, values) -> None:
             return
         if kind == _ELEMENT:
             picked, array = step[3], getattr(owner, step[1])
-            if array.__class__ is np.ndarray:
+            if array.__class__ is np.ndarray or (array.__class__ is list and step[2].__class__ is slice):
                 array[step[2]] = values[picked] if picked.__class__ is slice else picked(values)
             else:  # not a plain ndarray (a subclass, or replaced by the component): as pythonfmu's setter
                 for index, position in step[4]:
-                    array[index] = values[position]
+                    array[index[0] if array.__class__ is list else index] = values[position]
         elif kind == _ATTRIBUTE:
             setattr(owner, step[1], values[step[2]])
         else:

@@ -12,6 +12,7 @@ class AttitudeController(FmuShell):
 
     description = "Inner loop: PID on Euler angles (3.15), yaw PID (4.41a), Section 3.4 PD with feed-forward"
     default_step = 0.001
+    list_ports = True  # the model reads and returns floats
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -46,4 +47,4 @@ class AttitudeController(FmuShell):
         self._update_outputs()
 
     def _update_outputs(self):
-        self.tau[:] = self.model.torque(self.eta, self.omega, self.eta_d, self.eta_d_dot, self.eta_d_ddot)
+        self.tau[:] = self.model.torque_floats(self.eta, self.omega, self.eta_d, self.eta_d_dot, self.eta_d_ddot)

@@ -39,6 +39,7 @@ class OuterLoop(FmuShell):
 
     description = "Outer-loop controller: nested saturation in B or N^psi, or u = Kx in N^psi (thesis Ch. 3-5)"
     default_step = 0.001
+    list_ports = True  # the model reads and returns floats
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -89,7 +90,7 @@ class OuterLoop(FmuShell):
 
     def initialize(self):
         self._use(self._make_model())
-        self._update_outputs()
+        self._update_outputs(self._inputs_now())
 
     def retune(self, changed):
         model = self._make_model()  # refuses (ValueError) before anything changes, e.g. integral with body_nested
@@ -116,15 +117,16 @@ class OuterLoop(FmuShell):
         self.T_max = model.T_max if math.isfinite(model.T_max) else 0.0
 
     def step(self, current_time, step_size):
-        self.model.step(step_size, self._inputs_now())
-        self._update_outputs()
+        inputs = self._inputs_now()  # the same inputs for the integrator over the step and the outputs at its end
+        self.model.step(step_size, inputs)
+        self._update_outputs(inputs)
 
     def _inputs_now(self) -> OuterLoopInputs:
         return OuterLoopInputs(p=self.p, v=self.v, eta=self.eta, omega=self.omega, psi_dot=float(self.psi_dot),
                                p_d=self.p_d, v_d=self.v_d, a_d=self.a_d, psi_d=float(self.psi_d),
                                u_offset=self.u_offset)
 
-    def _update_outputs(self):
-        out = self.model.output(self._inputs_now())
+    def _update_outputs(self, inputs):
+        out = self.model.output(inputs)
         self.T, self.phi_d, self.theta_d, self.psi_d_out = out.T, out.phi_d, out.theta_d, out.psi_d
         self.u[:] = out.u

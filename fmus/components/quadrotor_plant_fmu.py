@@ -15,6 +15,7 @@ class QuadrotorPlant(FmuShell):
 
     description = "Quadrotor rigid-body plant of Section 2.1 (NED), optional rotors, drag, wind, ideal attitude"
     default_step = 0.001
+    list_ports = True  # the model steps and publishes floats
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -87,15 +88,6 @@ class QuadrotorPlant(FmuShell):
         self._update_outputs()
 
     def _update_outputs(self):
-        # element by element: a 3-list into a numpy slice costs 0.5 us, three element stores 0.1 us
         m = self.model
-        p, v, eta, omega, eta_dot = m.outputs()
-        self.p[0], self.p[1], self.p[2] = p
-        self.v[0], self.v[1], self.v[2] = v
-        self.eta[0], self.eta[1], self.eta[2] = eta
-        self.omega[0], self.omega[1], self.omega[2] = omega
-        self.eta_dot[0], self.eta_dot[1], self.eta_dot[2] = eta_dot
-        if m.uses_rotors:
-            self.rotor_speed[0], self.rotor_speed[1], self.rotor_speed[2], self.rotor_speed[3] = m.rotors._speeds
-        else:
-            self.rotor_speed[:] = 0.0
+        self.p[:], self.v[:], self.eta[:], self.omega[:], self.eta_dot[:] = m.outputs()  # floats into the lists
+        self.rotor_speed[:] = m.rotors._speeds if m.uses_rotors else (0.0, 0.0, 0.0, 0.0)

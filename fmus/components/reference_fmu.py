@@ -29,6 +29,7 @@ class Reference(FmuShell):
 
     description = "Outer-loop reference: hover, line, triangle, polyline or circle, with height and yaw sinusoids"
     default_step = 0.001
+    list_ports = True  # the trajectory gives floats
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -97,8 +98,4 @@ class Reference(FmuShell):
 
     def _update_outputs(self, t):
         self.now = t
-        p, v, a, self.psi_d, self.psi_d_dot, self.psi_d_ddot = self.model.sample_floats(t)
-        # element by element: a 3-list into a numpy slice costs 0.5 us, three element stores 0.1 us
-        self.p_d[0], self.p_d[1], self.p_d[2] = p
-        self.v_d[0], self.v_d[1], self.v_d[2] = v
-        self.a_d[0], self.a_d[1], self.a_d[2] = a
+        self.p_d[:], self.v_d[:], self.a_d[:], self.psi_d, self.psi_d_dot, self.psi_d_ddot = self.model.sample_floats(t)

@@ -26,6 +26,9 @@ TORQUE_MODES = ("virtual_control", "simplified", "pd_feedforward")
 
 
 def _floats(v) -> list:
+    """The floats of an input, once; a list (the FMU's list ports) as it is: the per-step paths only read it."""
+    if v.__class__ is list:
+        return v
     return v.tolist() if isinstance(v, np.ndarray) else [float(a) for a in v]
 
 
@@ -98,8 +101,12 @@ class AttitudePid:
         self._integral = integral
 
     def torque(self, eta, omega, eta_d, eta_d_dot, eta_d_ddot) -> np.ndarray:
+        return np.array(self.torque_floats(eta, omega, eta_d, eta_d_dot, eta_d_ddot))
+
+    def torque_floats(self, eta, omega, eta_d, eta_d_dot, eta_d_ddot) -> list:
+        """:meth:`torque` as a list of 3 floats: the per-step path."""
         if self.mode == "virtual_control":
-            return self._torque_virtual(eta, omega, eta_d, eta_d_dot, eta_d_ddot)
+            return self._torque_virtual(eta, omega, eta_d, eta_d_dot, eta_d_ddot).tolist()
         (e0, e1, e2), (w0, w1, w2) = self._errors_floats(_floats(eta), _floats(omega), _floats(eta_d),
                                                          _floats(eta_d_dot))
         (p0, p1, p2), (i0, i1, i2), (d0, d1, d2) = self._gains
@@ -115,7 +122,7 @@ class AttitudePid:
         t0, t1, t2 = tau
         limited = [min(max(t0, -l0), l0), min(max(t1, -l1), l1), min(max(t2, -l2), l2)]
         self._saturated = [_sign(t0 - limited[0]), _sign(t1 - limited[1]), _sign(t2 - limited[2])]
-        return np.array(limited)
+        return limited
 
     def _torque_virtual(self, eta, omega, eta_d, eta_d_dot, eta_d_ddot) -> np.ndarray:
         eta, omega = np.asarray(eta, dtype=float), np.asarray(omega, dtype=float)

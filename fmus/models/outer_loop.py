@@ -110,8 +110,11 @@ def _arcsin(x: float) -> float:
 
 
 # The per-step paths below work on Python floats: numpy on 3-vectors costs a microsecond per call, more than the
-# arithmetic. _floats turns an input (numpy array or sequence) into a list of floats once.
+# arithmetic. _floats turns an input (numpy array or sequence) into a list of floats once; a list (the FMU's list
+# ports) is taken as it is: these paths only read their inputs.
 def _floats(v) -> list:
+    if v.__class__ is list:
+        return v
     return v.tolist() if isinstance(v, np.ndarray) else [float(a) for a in v]
 
 
@@ -216,14 +219,14 @@ class OuterLoopOutput:
     """Thrust and attitude references for the inner loop, the virtual control and the bounds the levels imply.
 
     ``u`` is the virtual control the thrust/attitude mapping inverts: u (3.6)/(3.11), u~ (3.14) in B, u^psi in
-    N^psi. The bounds are for a_d = 0; ``T_max`` is inf for the linear law.
+    N^psi, as a list of 3 floats. The bounds are for a_d = 0; ``T_max`` is inf for the linear law.
     """
 
     T: float
     phi_d: float
     theta_d: float
     psi_d: float
-    u: np.ndarray
+    u: list
     phi_m: float
     theta_m: float
     T_max: float
@@ -349,8 +352,7 @@ class BodyFrameNestedSaturation(_NestedSaturation):
         u = self.nested_floats(delta1, delta2)
         g_eff = self.g - float(x.a_d[2]) if self.tracking else self.g  # (3.14): g - p_d3''
         thrust, phi, theta = thrust_attitude_body(u, g_eff, self.mass)  # (3.10)
-        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), np.array(u), self.phi_m, self.theta_m,
-                               self.T_max)
+        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
 
     def step(self, h: float, x: OuterLoopInputs) -> None:
         if self.integral:
@@ -371,8 +373,7 @@ class NPsiNestedSaturation(_NestedSaturation):
         # the feedforward R_psi^T a_d makes the error dynamics exactly (5.2)
         u = [un[0] + ra[0] + o0, un[1] + ra[1] + o1, un[2] + ra[2] + o2]
         thrust, phi, theta = thrust_attitude_npsi_floats(u, self.g, self.mass)  # (4.45)
-        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), np.array(u), self.phi_m, self.theta_m,
-                               self.T_max)
+        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
 
     def step(self, h: float, x: OuterLoopInputs) -> None:
         if self.integral:

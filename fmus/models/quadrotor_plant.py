@@ -24,6 +24,9 @@ def _wrap(angle: np.ndarray) -> np.ndarray:
 
 
 def _floats(v) -> list:
+    """A new list of the floats of v (the FMU's list ports are copied, never kept)."""
+    if v.__class__ is list:
+        return v[:]
     return v.tolist() if isinstance(v, np.ndarray) else [float(a) for a in v]
 
 
