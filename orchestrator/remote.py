@@ -164,14 +164,11 @@ class _Link:
         wait = timeout
         while True:
             events = self.poller.poll(wait * 1000.0)
-            if len(events) == 1 and events[0][0] is sock:
-                return sock.recv(copy=True)
             for s, _ in events:
-                if s is self.monitor:
-                    self._read_events()
-            for s, _ in events:
-                if s is sock:
+                if s is sock:  # a reply that arrived is taken even if the connection closed right after it
                     return sock.recv(copy=True)
+            if events:
+                self._read_events()
             wait = deadline - time.monotonic()
             if wait <= 0:
                 self.broken = LinkError("timeout", self._silence(timeout))
@@ -388,19 +385,19 @@ class RemoteInstance:
         self._alive = True
 
     # -------------------------------------------------------------- messages
-    def _exchange(self, message: bytes, request: int, function: str, timeout: float, when: str) -> tuple:
+    def _exchange(self, message: bytes, request: int, function: str, timeout: float,
+                  t: float | None = None) -> tuple:
+        """(reply, status, function code, flags, count) of a request; RemoteError naming the component, the
+        address and the step's time ``t`` (else the FMI call) when no proper reply comes."""
         try:
             reply = self._link.exchange(message, timeout)
-        except LinkError as exc:
-            raise RemoteError(self.name, function, self.log, f"remote component {self.name!r} at "
-                                                             f"{self.endpoint.address}: {exc.detail} {when}") from None
-        try:
-            status, code, flags, count = _check_reply(reply, request, MESSAGE_NAMES[request])
-        except ValueError as exc:
-            self._link.broken = LinkError("lost", str(exc))
+            return (reply, *_check_reply(reply, request, MESSAGE_NAMES[request]))
+        except (LinkError, ValueError) as exc:
+            if isinstance(exc, ValueError):  # not a reply to this request: nothing more can be trusted
+                self._link.broken = LinkError("lost", str(exc))
+            when = f"during the step from t = {t:.6g} s" if t is not None else f"(in {function})"
             raise RemoteError(self.name, function, self.log, f"remote component {self.name!r} at "
                                                              f"{self.endpoint.address}: {exc} {when}") from None
-        return reply, status, code, flags, count
 
     def _log_from(self, reply: bytes, offset: int) -> None:
         if len(reply) > offset:
@@ -413,7 +410,7 @@ class RemoteInstance:
             self._flush()
         timeout = max(self.endpoint.timeout, SETUP_TIMEOUT) if setup else self.endpoint.timeout
         reply, status, code, flags, n = self._exchange(REQUEST.pack(request, 0, 0, count) + body, request, function,
-                                                       timeout, f"(in {function})")
+                                                       timeout)
         end = REPLY.size + n * reply_item
         self._log_from(reply, end)
         if status > 1:
@@ -506,8 +503,7 @@ class RemoteInstance:
         else:
             message = STEP_HEAD.pack(DO_STEP, 0, 0, 0, t, h)
         t0 = time.perf_counter()
-        reply, status, code, flags, count = self._exchange(message, DO_STEP, "fmi2DoStep", self.endpoint.timeout,
-                                                           f"during the step from t = {t:.6g} s")
+        reply, status, code, flags, count = self._exchange(message, DO_STEP, "fmi2DoStep", self.endpoint.timeout, t)
         self.stats.add(time.perf_counter() - t0)
         end = REPLY.size + 8 * count
         self._outputs = _native_f64(reply[REPLY.size: end])
@@ -587,7 +583,7 @@ class RemoteInstance:
         try:
             if self._alive and link.broken is None:
                 link.exchange(REQUEST.pack(FREE, 0, 0, 0), min(self.endpoint.timeout, 1.0))
-        except LinkError:
+        except Exception:  # no reply, or a request still unanswered (a run interrupted mid-step)
             pass  # the server frees the instance of a connection that closes anyway
         finally:
             self._alive = False

@@ -309,10 +309,12 @@ class ModelServer:
             raise ProtocolError("DO_STEP starts with t and h (two float64)")
         t, h = TIMES.unpack_from(body)
         values, vrs = self._arrays(body, n, "<f8", "DO_STEP", extra=TIMES.size)
-        if n:
-            status = inst.set_real_status(vrs, values)
+        if n:  # the same inputs change step after step: a port per list, set from its own buffers
+            port = self._port(client, body[TIMES.size + 8 * n:], n, "DO_STEP")
+            port.values[:] = values
+            status, function = self._fmi(inst.write, port)
             if status > 1:
-                return (status, 1, 0, 0, b"")
+                return (status, function, 0, 0, b"")
         status, function = self._fmi(inst.do_step, t, h)
         if status > 1:
             flags = FLAG_TERMINATED if status == 2 and inst.terminated() else 0

@@ -152,6 +152,38 @@ def test_remote_steps_through_the_python_kernel_and_local_ones_keep_theirs(serve
     assert master.instances["inner"].round_trip_stats()["steps"] == 50
 
 
+def test_integer_and_boolean_ports_and_two_instances_of_one_server(serve, tmp_path):
+    """Two components served by one server (an instance per connection, each with its own parameters), Integer and
+    Boolean start values, parameters, connections through a delay and recording: as in-process, value for value."""
+    from orchestrator.build import build_fmu
+    from orchestrator.simulation import run_scenario
+
+    probe = build_fmu(ROOT / "tests" / "fmu_sources" / "discrete_probe_fmu.py").path
+    server = serve(probe)
+    text = """
+stop_time: 0.2
+base_step: 0.01
+components:
+  a: {A, start: {n_in: 5}}
+  b: {B, parameters: {offset: 100}}
+connections:
+  - {from: a.steps, to: b.n_in, delay: 0.03}
+  - {from: a.parity, to: b.b_in, delay: 0.03}
+"""
+    local = tmp_path / "local.yaml"
+    local.write_text(text.replace("A,", f"fmu: {probe},").replace("B,", f"fmu: {probe},"))
+    remote = tmp_path / "remote.yaml"
+    remote.write_text(text.replace("A,", f"remote: '{server.address}',").replace("B,", f"remote: '{server.address}',"))
+    a = run_scenario(local, write=False)
+    b = run_scenario(remote, write=False)
+    assert a.outcome.status == b.outcome.status == "completed", b.outcome.reason
+    assert a.labels == b.labels and {"b.n_out", "b.b_out", "a.parity"} <= set(a.labels)
+    assert a.rows.tobytes() == b.rows.tobytes()
+    assert b.column("b.n_out")[-1] == 100 + 20 - 3  # a's count, 3 steps late, plus b's own offset
+    said = server.stop()
+    assert "instantiated 'a'" in said and "instantiated 'b'" in said
+
+
 # ---------------------------------------------------------------------------------------------- faults
 def test_killing_the_server_mid_run_ends_the_run_naming_the_component(serve, tmp_path):
     server = serve("AttitudeController")
