@@ -243,3 +243,48 @@ def test_bad_events_are_clear_errors(tmp_path, event, message):
     proc = subprocess.run([CLI, "run", str(path), "--out", str(tmp_path / "o")], capture_output=True, text=True)
     assert proc.returncode == 2 and message in proc.stderr and "bad.yaml" in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_one_libcosim_scenario_file_drives_libcosim_and_this_master_alike(tmp_path):
+    """The same JSON file, given to libcosim's scenario manager on the OSP export and to this master as
+    events_file (under Jacobi, the algorithm libcosim steps): the same values at every step."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+
+    from orchestrator.cli import main as cli
+
+    sc = ramp_scenario(delay=0.0, stop=4.0, algorithm="jacobi")
+    sc["record"]["variables"] = ["src.y", "rx0.u[1]", "rx0.y[1]"]
+    (tmp_path / "ev.json").write_text(json.dumps({
+        "description": "bias, override, reset", "defaults": {"model": "src", "variable": "y"},
+        "events": [{"time": 1.0, "action": "bias", "value": 2.0}, {"time": 2.0, "action": "override", "value": -3.0},
+                   {"time": 3.0, "action": "reset"}], "end": 4.0}))
+    plain = tmp_path / "plain.yaml"
+    plain.write_text(yaml.safe_dump(sc))
+    assert cli(["export", str(plain), str(tmp_path / "osp"), "--format", "osp"]) == 0
+    log_output_level(CosimLogLevel.ERROR)
+    ex = CosimExecution.from_osp_config_file(str(tmp_path / "osp" / "OspSystemStructure.xml"))
+    observer = CosimObserver.create_time_series(buffer_size=500)
+    ex.add_observer(observer)
+    manipulator = CosimManipulator.create_scenario_manager()
+    ex.add_manipulator(manipulator)
+    assert ex.load_scenario(manipulator, str(tmp_path / "ev.json"))
+    signals = [("src", "y"), ("rx0", "u[1]"), ("rx0", "y[1]")]
+    index = {n: ex.slave_index_from_instance_name(n) for n, _ in signals}
+    refs = {n: {(v.name.decode() if isinstance(v.name, bytes) else v.name): v.reference
+                for v in ex.slave_variables(i)} for n, i in index.items()}
+    for n, v in signals:
+        assert observer.start_time_series(index[n], refs[n][v], CosimVariableType.REAL)
+    assert ex.step(401)
+    theirs = np.column_stack([np.asarray(observer.time_series_real_samples(index[n], refs[n][v], 0, 450)[2][:401])
+                              for n, v in signals])
+    sc["events_file"] = "ev.json"
+    with_events = tmp_path / "events.yaml"
+    with_events.write_text(yaml.safe_dump(sc))
+    ours = orchestrator.run(with_events).rows[:, 1:]
+    assert ours.shape == theirs.shape == (401, 3)
+    assert np.abs(ours - theirs).max() <= 1e-12
+    assert ours[150, 0] == pytest.approx(3.5) and ours[250, 0] == -3.0  # the events acted
