@@ -344,7 +344,7 @@ class Link:
                  h: float, initial: np.ndarray):
         self.name, self.label = f"link {label}", label
         self.ratio, self.publish_later, self.inst = 1, False, None
-        self.call, self.state = _link_step, self
+        self.call, self.state = None, self
         self.channel, self.realisation = channel, realisation
         self.ring, self.mask, self.src_cols, self.out_cols = ring, mask, src_cols, out_cols
         self.read_offset, self.n_send, self.phase, self.t0, self.h = read_offset, n_send, phase, t0, h
@@ -368,9 +368,20 @@ class Link:
     def _plan_constant(self) -> None:
         d = self.channel.model.delay
         self._const = math.ceil(d.value / self.h - GRID_TOL) if d.kind == "constant" else None
+        # a constant delay without loss or jitter on a source that publishes every row is the plain delay line:
+        # stepped without packets (what a connection becomes for an event's fault or override)
+        # (until the model changes: from then on packets of two models may be in flight, which the packet model orders)
+        plain = self.channel.model.is_plain and self.n_send == 1 and self.call is not _link_step
+        self.call = _plain_link_step if plain else _link_step
 
     def model_changed(self) -> None:
-        """The channel's model was swapped (an event): forget what was derived from the old one."""
+        """The channel's model was swapped (an event): forget what was derived from the old one, and put the
+        samples a plain link has in flight into its arrival slots, where the packet model finds them."""
+        if self.call is _plain_link_step:
+            for j in range(max(0, self.m_done - self._const + 1), self.m_done + 1):
+                self.slot_j[(j + self._const) & (len(self.slot_j) - 1)] = j
+            self._next_send = self.m_done + 1
+        self.call = _link_step
         self.nominal_j, self.nominal_m = -1, 0
         self._plan_constant()
 
@@ -459,6 +470,33 @@ class Link:
         ch = self.channel
         return {"connection": self.label, "channel": ch.name if ch.shared else None,
                 **self.stats.report(self.h)}
+
+
+def _plain_link_step(s: Link, k: int, t: float) -> int:
+    """_link_step for a plain link: sample m - D arrives at row m, every one."""
+    m_to = k + s.read_offset
+    d = s._const
+    st = s.stats
+    for m in range(s.m_done + 1, m_to + 1):
+        j = m - d
+        st.sent += 1
+        if j >= 0:
+            if s.faults and any(f.kind == "dropout" and f.start <= m < f.end for f in s.faults):
+                st.dropped_by_fault += 1
+            else:
+                s.held = s.ring[j & s.mask, s.src_cols]
+                s.held_j = j
+                st.accepted += 1
+                st.delay_sum += d
+                st.delay_min = min(st.delay_min, d)
+                st.delay_max = max(st.delay_max, d)
+        if s.held_j >= 0:
+            st.age_sum += m - s.held_j
+            st.rows += 1
+        s.ring[m & s.mask, s.out_cols] = s.value(m) if s.faults else s.held
+    s.m_done = m_to
+    s._next_send = m_to + 1
+    return 0
 
 
 def _link_step(s: Link, k: int, t: float) -> int:
