@@ -288,3 +288,19 @@ def test_one_libcosim_scenario_file_drives_libcosim_and_this_master_alike(tmp_pa
     assert ours.shape == theirs.shape == (401, 3)
     assert np.abs(ours - theirs).max() <= 1e-12
     assert ours[150, 0] == pytest.approx(3.5) and ours[250, 0] == -3.0  # the events acted
+
+
+def test_the_time_plots_mark_the_events(tmp_path):
+    from orchestrator.plots import EVENT, make_figures
+
+    out = tmp_path / "freeze"
+    result = orchestrator.run(ROOT / "scenarios/chapter3/section_3_4_hover_vicon_freeze.yaml", set={"stop_time": 8.5},
+                              out=out)
+    assert result.outcome.status == "completed" and len(result.summary["events"]) == 1
+    figures = make_figures(out, only=["positions"])
+    fig = next(iter(figures.values()))
+    for ax in fig.axes:
+        marks = [line for line in ax.get_lines() if line.get_linestyle() == EVENT["linestyle"]
+                 and line.get_color() == EVENT["color"]]
+        assert len(marks) == 1 and list(marks[0].get_xdata()) == [8.0, 8.0]
+    assert "Vicon position freezes" in " ".join(t.get_text() for t in fig.axes[0].texts)
