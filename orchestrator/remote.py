@@ -225,18 +225,24 @@ class _Link:
         self.ctx.term()
 
 
-def _check_reply(reply: bytes, request: int, what: str) -> tuple[int, int, int, int]:
-    """(status, function, flags, count) of a reply, or ValueError for a malformed one or an ERROR reply."""
+def _check_reply(reply: bytes, request: int, what: str, item: int = 1,
+                 expected: int | None = None) -> tuple[int, int, int, int]:
+    """(status, function, flags, count) of a reply whose body has count items of ``item`` bytes (``expected``
+    of them when given, as a GET must, unless the status is above Warning), or ValueError for a malformed one or
+    an ERROR reply."""
     if len(reply) < REPLY.size:
         raise ValueError(f"the server's reply to {what} is {len(reply)} bytes, shorter than a reply header")
-    kind, status, function, flags, count = REPLY.unpack_from(reply)
+    kind, status, function, flags, n = REPLY.unpack_from(reply)
     if kind == ERROR:
         text = reply[REPLY.size:].decode("utf-8", "replace").strip()
         raise ValueError(f"the server refused {what}: {text or '(no reason given)'}")
     if kind != request | REPLY_BIT:
         raise ValueError(f"the server answered {what} with a reply of type {kind} (expected "
                          f"{request | REPLY_BIT}): it does not speak this protocol")
-    return status, function, flags, count
+    if len(reply) < REPLY.size + n * item or (expected is not None and status <= 1 and n != expected):
+        raise ValueError(f"the server's reply to {what} announces {n} values in {len(reply) - REPLY.size} bytes"
+                         + (f" (expected {expected} values)" if expected is not None else ""))
+    return status, function, flags, n
 
 
 def fetch_model(endpoint: RemoteEndpoint) -> FmuModel:
@@ -251,8 +257,6 @@ def fetch_model(endpoint: RemoteEndpoint) -> FmuModel:
         link.close()
     try:
         status, _, _, count = _check_reply(reply, HELLO, "HELLO")
-        if len(reply) < REPLY.size + count:
-            raise ValueError(f"its model description is cut short ({len(reply) - REPLY.size} of {count} bytes)")
     except ValueError as exc:
         raise UserError(f"{endpoint.address}: {exc}") from None
     xml = reply[REPLY.size: REPLY.size + count]
@@ -385,13 +389,14 @@ class RemoteInstance:
         self._alive = True
 
     # -------------------------------------------------------------- messages
-    def _exchange(self, message: bytes, request: int, function: str, timeout: float,
-                  t: float | None = None) -> tuple:
-        """(reply, status, function code, flags, count) of a request; RemoteError naming the component, the
-        address and the step's time ``t`` (else the FMI call) when no proper reply comes."""
+    def _exchange(self, message: bytes, request: int, function: str, timeout: float, t: float | None = None,
+                  item: int = 0, expected: int | None = None) -> tuple:
+        """(reply, status, function code, flags, count) of a request whose reply carries count values of ``item``
+        bytes; RemoteError naming the component, the address and the step's time ``t`` (else the FMI call) when
+        no proper reply comes."""
         try:
             reply = self._link.exchange(message, timeout)
-            return (reply, *_check_reply(reply, request, MESSAGE_NAMES[request]))
+            return (reply, *_check_reply(reply, request, MESSAGE_NAMES[request], item, expected))
         except (LinkError, ValueError) as exc:
             if isinstance(exc, ValueError):  # not a reply to this request: nothing more can be trusted
                 self._link.broken = LinkError("lost", str(exc))
@@ -410,7 +415,7 @@ class RemoteInstance:
             self._flush()
         timeout = max(self.endpoint.timeout, SETUP_TIMEOUT) if setup else self.endpoint.timeout
         reply, status, code, flags, n = self._exchange(REQUEST.pack(request, 0, 0, count) + body, request, function,
-                                                       timeout)
+                                                       timeout, item=reply_item, expected=count if reply_item else None)
         end = REPLY.size + n * reply_item
         self._log_from(reply, end)
         if status > 1:
@@ -503,7 +508,8 @@ class RemoteInstance:
         else:
             message = STEP_HEAD.pack(DO_STEP, 0, 0, 0, t, h)
         t0 = time.perf_counter()
-        reply, status, code, flags, count = self._exchange(message, DO_STEP, "fmi2DoStep", self.endpoint.timeout, t)
+        reply, status, code, flags, count = self._exchange(message, DO_STEP, "fmi2DoStep", self.endpoint.timeout, t,
+                                                           item=8)
         self.stats.add(time.perf_counter() - t0)
         end = REPLY.size + 8 * count
         self._outputs = _native_f64(reply[REPLY.size: end])

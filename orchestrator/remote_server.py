@@ -292,12 +292,14 @@ class ModelServer:
     def _get_real(self, client, inst, n, body):
         port = self._port(client, body, n, "GET_REAL")
         status, function = self._fmi(inst.read, port) if n else (0, 0)
-        return (status, function, 0, n, _le64(port.values) if status <= 1 else b"")
+        return (status, function, 0, n, _le64(port.values)) if status <= 1 else (status, function, 0, 0, b"")
 
     def _get_discrete(self, client, inst, n, body, kind: str):
         port = self._port(client, body, n, f"GET_{kind.upper()}", kind)
         status, function = self._fmi(inst.read_typed, port) if n else (0, 0)
-        return (status, function, 0, n, np.ascontiguousarray(port.values, "<i4").tobytes() if status <= 1 else b"")
+        if status > 1:
+            return (status, function, 0, 0, b"")
+        return (status, function, 0, n, np.ascontiguousarray(port.values, "<i4").tobytes())
 
     def _set_outputs(self, client, inst, n, body):
         self._exact(body, 4 * n, "SET_OUTPUTS")
@@ -323,7 +325,7 @@ class ModelServer:
         if port is None:
             return (0, 0, 0, 0, b"")
         status, function = self._fmi(inst.read, port)
-        return (status, function, 0, port.n, _le64(port.values) if status <= 1 else b"")
+        return (status, function, 0, port.n, _le64(port.values)) if status <= 1 else (status, function, 0, 0, b"")
 
     _HANDLERS = {SETUP_EXPERIMENT: _setup, ENTER_INITIALIZATION_MODE: _enter, EXIT_INITIALIZATION_MODE: _exit,
                  SET_REAL: _set_real, SET_INTEGER: lambda s, *a: s._set_discrete(*a, "Integer"),

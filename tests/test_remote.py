@@ -32,10 +32,12 @@ MISBEHAVING = ROOT / "tests" / "fmu_sources" / "misbehaving_fmu.py"
 
 
 class Server:
-    """`orchestrator serve ...` in a process of its own; ``address`` is what it prints it listens at."""
+    """`orchestrator serve ...` in a process of its own (or a script that serves); ``address`` is what it prints
+    it listens at."""
 
-    def __init__(self, *args: str):
-        self.proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "serve", *map(str, args)],
+    def __init__(self, *args: str, command: list[str] | None = None):
+        command = command or [sys.executable, "-m", "orchestrator.cli", "serve"]
+        self.proc = subprocess.Popen([*command, *map(str, args)],
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=os.environ.copy())
         line = self.proc.stdout.readline()  # the FMU is built into the cache first: this may take a while
         m = re.search(r" at (tcp://\S+)", line)
@@ -68,12 +70,18 @@ class Server:
 
 @pytest.fixture
 def serve():
+    """serve(*args): a server of `orchestrator serve args`; serve.script(path): one of a Python script."""
     servers = []
 
     def start(*args):
         servers.append(Server(*args))
         return servers[-1]
 
+    def script(path):
+        servers.append(Server(command=[sys.executable, str(path)]))
+        return servers[-1]
+
+    start.script = script
     yield start
     for s in servers:
         s.stop()
@@ -274,6 +282,34 @@ connections:
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["outcome"]["time_s"] == pytest.approx(0.24)
     assert any("asked to raise" in line for line in summary["outcome"]["fmu_log"])
+
+
+def test_a_reply_that_announces_more_than_it_carries_ends_the_run(serve, write_scenario, tmp_path):
+    """A server whose DO_STEP replies lose their last byte from t = 0.1 s on: the master reads no value it was
+    not sent and ends the run naming the component and the time."""
+    script = tmp_path / "short_server.py"
+    script.write_text("""
+import struct, sys
+from orchestrator import remote_server as rs
+from orchestrator.cli import main
+
+step = rs.ModelServer._do_step
+def short(self, client, inst, n, body):
+    status, function, flags, count, data = step(self, client, inst, n, body)
+    t, = struct.unpack_from("<d", body)
+    return (status, function, flags, count, data[:-1] if t >= 0.1 - 1e-9 else data)
+rs.ModelServer._HANDLERS[rs.DO_STEP] = short
+sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
+""")
+    server = serve.script(script)
+    path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address))
+    r = run_cli("run", str(path), "--set", "stop_time=1", "--out", str(tmp_path / "out"), "--no-progress")
+    assert r.returncode == 1, r.stderr
+    assert "remote component 'feedback' at tcp://127.0.0.1:" in r.stderr
+    # (feedback.y[1] is read twice: for its delayed connection with an initial value, and for the recording)
+    assert "reply to DO_STEP announces 2 values in 15 bytes during the step from t = 0.1 s" in r.stderr
+    labels, rows = read_series(tmp_path / "out")
+    assert rows[-1, 0] == pytest.approx(0.1)
 
 
 # ---------------------------------------------------------------------------------------------- security
