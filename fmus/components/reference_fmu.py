@@ -65,10 +65,11 @@ class Reference(FmuShell):
         self.add_output("psi_d_dot", "reference yaw rate [rad/s]", depends_on=[], unit="rad/s")
         self.add_output("psi_d_ddot", "reference yaw acceleration [rad/s^2]", depends_on=[], unit="rad/s2")
         # the time of the outputs and the start of the trajectory in use (a switch moves it): FMU state
-        self.hidden_state = ("model", "now", "origin")
+        self.hidden_state = ("model", "now", "origin", "published")
         self.model = None
         self._t0 = 0.0
         self.now = self.origin = 0.0
+        self.published = False  # a constant reference's outputs are set: later steps leave them
 
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
         self._t0 = float(start_time)
@@ -76,12 +77,13 @@ class Reference(FmuShell):
     def initialize(self):
         self.origin = float(self.start_time)
         self.model = self._build(self.origin)
+        self.published = False
         self._update_outputs(self._t0)
 
     def retune(self, changed):
         origin = max(float(self.start_time), self.now) if "trajectory" in changed else self.origin
         self.model = self._build(origin)  # a ValueError (e.g. a line whose end is its new start) refuses
-        self.origin = origin
+        self.origin, self.published = origin, False
 
     def _build(self, origin):
         if not 2 <= int(self.n_vertices) <= MAX_VERTICES:
@@ -98,4 +100,7 @@ class Reference(FmuShell):
 
     def _update_outputs(self, t):
         self.now = t
+        if self.published:  # a constant reference (hover without sinusoids): every sample is the one published
+            return
         self.p_d[:], self.v_d[:], self.a_d[:], self.psi_d, self.psi_d_dot, self.psi_d_ddot = self.model.sample_floats(t)
+        self.published = self.model.constant

@@ -119,6 +119,11 @@ class Trajectory:
         """Position, velocity, acceleration of the path alone at tau = t - start_time >= 0."""
         raise NotImplementedError
 
+    @property
+    def constant(self) -> bool:
+        """True when every sample is the same (a hover point without sinusoids, before and after start_time)."""
+        return False
+
     def path_floats(self, tau: float) -> tuple[list, list, list]:
         """:meth:`path` as lists of floats (subclasses with a float formula override it)."""
         p, v, a = self.path(tau)
@@ -156,6 +161,10 @@ class Hover(Trajectory):
 
     def path(self, tau):
         return self.point, _ZERO3, _ZERO3
+
+    @property
+    def constant(self) -> bool:
+        return self.height.amplitude == 0.0 and self.yaw.amplitude == 0.0
 
     def path_floats(self, tau):
         return self.point.tolist(), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
