@@ -57,6 +57,7 @@ class AttitudePid:
         # floats for the per-step path (numpy on 3-vectors costs more than the arithmetic)
         self._gains = (self.kp.tolist(), self.ki.tolist(), self.kd.tolist())
         self._integral_limit, self._torque_limit = self.integral_limit.tolist(), self.torque_limit.tolist()
+        self._integrating = bool(np.any(self.ki != 0.0))  # without integral gains the integral never enters
         self._j = self.J.tolist()
 
     @property
@@ -88,7 +89,11 @@ class AttitudePid:
         return e_eta, e_omega
 
     def advance(self, h: float, eta, omega, eta_d, eta_d_dot) -> None:
-        """Integrate e_eta over a held step (conditional integration as anti-windup)."""
+        """Integrate e_eta over a held step (conditional integration as anti-windup). With k_i = 0 on every axis
+        the integral does not enter (3.15) and is left at 0 (the step's cost, 2 us, saved; the C twin does the
+        same, so that the two stay bit-identical: the integral's sign shows in the sign of a zero torque)."""
+        if not self._integrating:
+            return
         pi, two_pi = math.pi, 2.0 * math.pi
         integral, saturated = list(self._integral), self._saturated
         for i, (a, b, lim) in enumerate(zip(_floats(eta), _floats(eta_d), self._integral_limit)):

@@ -368,9 +368,11 @@ static void evaluate_torque(Values *v) {
     }
 }
 
-/* AttitudePid.advance: integrate e_eta over a held step (conditional integration as anti-windup). */
+/* AttitudePid.advance: integrate e_eta over a held step (conditional integration as anti-windup); with ki = 0
+ * on every axis the integral does not enter (3.15) and stays 0, as in the Python model. */
 static void advance(Values *v, double h) {
-    const double *eta = v->reals + VR_ETA, *eta_d = v->reals + VR_ETA_D;
+    const double *eta = v->reals + VR_ETA, *eta_d = v->reals + VR_ETA_D, *ki = v->reals + VR_KI;
+    if (ki[0] == 0.0 && ki[1] == 0.0 && ki[2] == 0.0) return;
     for (int i = 0; i < 3; i++) {
         const double lim = v->integral_limit[i];
         const double e = wrap(eta[i], eta_d[i]);
