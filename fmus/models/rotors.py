@@ -75,7 +75,11 @@ class Rotors:
     def speeds_for_floats(self, thrust: float, t1: float, t2: float, t3: float) -> list:
         """:meth:`speeds_for` on floats: f = M^-1 [T, tau] (2.7), Omega_i = sqrt(f_i / c_f)."""
         c_f, sqrt = self.c_f, math.sqrt
-        return [sqrt(max(a * thrust + b * t1 + c * t2 + d * t3, 0.0) / c_f) for a, b, c, d in self._unmix]
+        (a0, b0, c0, d0), (a1, b1, c1, d1), (a2, b2, c2, d2), (a3, b3, c3, d3) = self._unmix  # written out: per step
+        return [sqrt(max(a0 * thrust + b0 * t1 + c0 * t2 + d0 * t3, 0.0) / c_f),
+                sqrt(max(a1 * thrust + b1 * t1 + c1 * t2 + d1 * t3, 0.0) / c_f),
+                sqrt(max(a2 * thrust + b2 * t1 + c2 * t2 + d2 * t3, 0.0) / c_f),
+                sqrt(max(a3 * thrust + b3 * t1 + c3 * t2 + d3 * t3, 0.0) / c_f)]
 
     def hold_speeds(self, thrust: float) -> np.ndarray:
         return self.speeds_for(thrust, (0.0, 0.0, 0.0))
@@ -135,7 +139,8 @@ class Rotors:
         reaction_torque, without the lists in between.
         """
         lo, hi, before = self.speed_min, self.speed_max, self._speeds
-        c0, c1, c2, c3 = (min(max(c, lo), hi) for c in command)
+        c0, c1, c2, c3 = command
+        c0, c1, c2, c3 = min(max(c0, lo), hi), min(max(c1, lo), hi), min(max(c2, lo), hi), min(max(c3, lo), hi)
         b0, b1, b2, b3 = before
         if self.tau_m > 0.0:
             decay = math.exp(-h / self.tau_m)
