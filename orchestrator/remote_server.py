@@ -147,6 +147,9 @@ class ModelServer:
             reply = self._handle(client, message)
         except ProtocolError as exc:
             reply = REPLY.pack(ERROR, 3, 0, 0, 0) + str(exc).encode("utf-8")
+        except Exception as exc:  # a fault of the server itself: the client hears of it, the others keep going
+            self._say(f"client {client.number}: {type(exc).__name__}: {exc}")
+            reply = REPLY.pack(ERROR, 3, 0, 0, 0) + f"the server failed: {type(exc).__name__}: {exc}".encode()
         try:
             self.router.send_multipart([f.bytes for f in frames[:-1]] + [reply])
         except self.zmq.ZMQError:  # the client is gone (EHOSTUNREACH): free what it had
