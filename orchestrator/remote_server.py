@@ -26,6 +26,8 @@ from .remote import (ENTER_INITIALIZATION_MODE, ERROR, EXIT_INITIALIZATION_MODE,
                      SET_REAL, SET_STRING, SETUP_EXPERIMENT, DO_STEP, TIMES, load_key)
 
 DEFAULT_BIND = "127.0.0.1:5555"
+#: how long a stopped server waits for an FMU call in progress to return before the process ends anyway
+STOP_GRACE_S = 5
 #: log text sent with one reply at most (the newest lines are kept)
 MAX_LOG_BYTES = 64 << 10
 
@@ -406,15 +408,22 @@ def run(args) -> int:
               "who reaches the port can instantiate and step the FMU", file=sys.stderr)
     import signal
 
+    stopping: list[int] = []
+
     def stop(signum, frame):
+        if not stopping:  # an FMU hung in a call may swallow the interrupt: the loop also checks the flag,
+            stopping.append(signum)  # and the process ends by SIGALRM if the call does not return within 5 s
+            signal.signal(signal.SIGALRM, signal.SIG_DFL)
+            signal.alarm(STOP_GRACE_S)
         raise KeyboardInterrupt
 
     signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
     server = ModelServer(model, xml, values, endpoint, keys)
     try:
         print(f"serving {model.model_identifier} ({path}) at {server.address}"
               + (" with CURVE authentication" if keys else ""), flush=True)
-        server.serve()
+        server.serve(until=lambda: bool(stopping))
     except KeyboardInterrupt:
         print("orchestrator serve: stopped", file=sys.stderr)
     finally:

@@ -262,6 +262,9 @@ record:
                      r"its FMU hangs.*\) during the step from t = 0\.499 s", r.stderr), r.stderr
     labels, rows = read_series(tmp_path / "out")
     assert rows[-1, 0] == pytest.approx(0.499) and np.array_equal(rows[:, 1], rows[:, 2])  # the echo, until then
+    stopping = time.monotonic()
+    server.stop()  # SIGTERM, while its FMU still sleeps: the server ends (not killed by the fixture's SIGKILL)
+    assert time.monotonic() - stopping < 9 and server.proc.returncode != -9, server.proc.returncode
 
 
 def test_fmu_errors_come_back_with_the_fmu_log(serve, misbehaving_fmu, write_scenario, tmp_path):
