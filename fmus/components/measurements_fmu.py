@@ -20,6 +20,7 @@ class Measurements(FmuShell):
 
     description = "Vicon + AHRS measurements of Sections 2.2 and 3.4: noise, bias, sample-and-hold, velocity filter"
     default_step = 0.001
+    list_ports = True  # the AHRS samples every step, on floats
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -75,14 +76,14 @@ class Measurements(FmuShell):
         self._update_outputs()
 
     def step(self, current_time, step_size):
-        for message in self.model.step(current_time + step_size, step_size, self.p, self.eta, self.omega):
-            self.log(f"Measurements: {message}", Fmi2Status.warning)
-        self._update_outputs()
-
-    def _update_outputs(self):
         m = self.model
-        self.p_meas[:] = m.p_meas
-        self.v_meas[:] = m.v_meas
-        self.eta_meas[:] = m.eta_meas
-        self.omega_meas[:] = m.omega_meas
-        self.psi_dot_meas = m.psi_dot_meas
+        for message in m.step(current_time + step_size, step_size, self.p, self.eta, self.omega):
+            self.log(f"Measurements: {message}", Fmi2Status.warning)
+        self._update_outputs(*m.sampled)  # between samples the outputs hold
+
+    def _update_outputs(self, vicon=True, ahrs=True):
+        m = self.model
+        if vicon:
+            self.p_meas[:], self.v_meas[:] = m.p_meas.tolist(), m.v_meas.tolist()
+        if ahrs:
+            self.eta_meas[:], self.omega_meas[:], self.psi_dot_meas = m.eta_meas, m.omega_meas, m.psi_dot_meas

@@ -63,7 +63,15 @@ def yaw_rate(eta, omega) -> float:
 
 
 def _floats(v) -> list:
+    """The floats of an input; a list (the FMU's list ports) as it is: only read."""
+    if v.__class__ is list:
+        return v
     return v.tolist() if isinstance(v, np.ndarray) else [float(a) for a in v]
+
+
+# The AHRS draws 12 normals per sample; they are drawn in blocks of this many samples (numpy's Generator gives the
+# same stream in one call as in many: the realisation is that of one draw per sample, at a fraction of the cost).
+_AHRS_BLOCK = 32
 
 
 def _vector(name: str, value, nonnegative: bool = False) -> np.ndarray:
@@ -206,13 +214,15 @@ class Ahrs:
         self.rng = rng
         self.noise = bool(noise)
         self.clock: SampleClock | None = None
-        self.bias = np.zeros(6)
-        self.eta_meas = np.zeros(3)
-        self.omega_meas = np.zeros(3)
+        self.bias = [0.0] * 6  # floats, as the measurements: the AHRS samples every step by default
+        self.eta_meas = [0.0] * 3
+        self.omega_meas = [0.0] * 3
+        self._draws: list = []  # normals drawn ahead, 12 per sample (_AHRS_BLOCK)
+        self._drawn = 0
 
     def start(self, t0: float, eta, omega) -> None:
         self.clock = SampleClock("ahrs", self.rate, t0)
-        self.bias = self.bias0.copy() if self.noise else np.zeros(6)
+        self.bias = self.bias0.tolist() if self.noise else [0.0] * 6
         self._measure(eta, omega, 0.0)
 
     def update(self, t: float, eta, omega) -> bool:
@@ -226,14 +236,17 @@ class Ahrs:
         # on floats: the AHRS samples every step by default, and numpy on 3- and 6-vectors costs more than the sums
         x = _floats(eta) + _floats(omega)
         if self.noise:
-            draw = self.rng.standard_normal(12).tolist()
+            i = self._drawn
+            if i == len(self._draws):
+                self._draws, i = self.rng.standard_normal(12 * _AHRS_BLOCK).tolist(), 0
+            draw, self._drawn = self._draws[i:i + 12], i + 12
             root = math.sqrt(dt)
             # Brownian bias over dt
-            bias = [b + w * root * d for b, w, d in zip(self.bias.tolist(), self._walk_std, draw)]
-            self.bias = np.array(bias)
+            bias = [b + w * root * d for b, w, d in zip(self.bias, self._walk_std, draw)]
+            self.bias = bias
             x = [a + b + n * d for a, b, n, d in zip(x, bias, self._noise_std, draw[6:])]
-        self.eta_meas = np.array([wrap_angle(x[0]), x[1], wrap_angle(x[2])])
-        self.omega_meas = np.array(x[3:6])
+        self.eta_meas = [wrap_angle(x[0]), x[1], wrap_angle(x[2])]
+        self.omega_meas = x[3:6]
 
 
 class MeasurementModel:
@@ -251,6 +264,7 @@ class MeasurementModel:
         self.ahrs = Ahrs(ahrs_rate, eta_noise, omega_noise, eta_bias, omega_bias, eta_bias_random_walk,
                          omega_bias_random_walk, ahrs_rng, noise)
         self.psi_dot_meas = 0.0
+        self.sampled = (True, True)  # whether the last step took a Vicon, an AHRS sample
 
     @property
     def warnings(self) -> list[str]:
@@ -269,11 +283,11 @@ class MeasurementModel:
         return self.vicon.v_meas
 
     @property
-    def eta_meas(self) -> np.ndarray:
+    def eta_meas(self) -> list:
         return self.ahrs.eta_meas
 
     @property
-    def omega_meas(self) -> np.ndarray:
+    def omega_meas(self) -> list:
         return self.ahrs.omega_meas
 
     def start(self, t0: float, p, eta, omega) -> None:
@@ -285,7 +299,9 @@ class MeasurementModel:
     def step(self, t: float, step_size: float, p, eta, omega) -> list[str]:
         """Advance to the step boundary t (inputs at t); returns timing messages to report (each once)."""
         messages = [m for m in (self.vicon.clock.check_step(step_size), self.ahrs.clock.check_step(step_size)) if m]
-        self.vicon.update(t, p)
-        if self.ahrs.update(t, eta, omega):
+        vicon = self.vicon.update(t, p)
+        ahrs = self.ahrs.update(t, eta, omega)
+        if ahrs:
             self.psi_dot_meas = yaw_rate(self.ahrs.eta_meas, self.ahrs.omega_meas)
+        self.sampled = (vicon, ahrs)
         return messages
