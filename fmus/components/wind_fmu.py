@@ -20,6 +20,7 @@ class Wind(FmuShell):
 
     description = "Wind of Section 3.4: von Karman or Dryden turbulence (MIL-F-8785C), mean wind, 1-cosine gust"
     default_step = 0.001
+    list_ports = True  # outputs as floats (the plant reads floats)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -94,10 +95,7 @@ class Wind(FmuShell):
     def _update_outputs(self):
         m = self.model_state
         if self.enabled:
-            self.gust_velocity[:] = m.air_velocity
-            self.rate_disturbance[:] = m.rates
-            self.uvw[:] = m.uvw
+            self.gust_velocity[:], self.rate_disturbance[:], self.uvw[:] = \
+                m.air_velocity.tolist(), m.rates.tolist(), m.uvw.tolist()
         else:
-            self.gust_velocity[:] = 0.0
-            self.rate_disturbance[:] = 0.0
-            self.uvw[:] = 0.0
+            self.gust_velocity[:] = self.rate_disturbance[:] = self.uvw[:] = (0.0, 0.0, 0.0)

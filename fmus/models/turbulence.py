@@ -345,6 +345,7 @@ class TurbulenceBank:
 
     _CACHE_SIZE = 16
     _CHUNK = 1 << 15
+    _BLOCK = 32  # steps whose normals are drawn at once (the same stream as one draw per step, a third of the cost)
 
     def __init__(self, A, B, C, seed: int):
         self.A, self.B, self.C = np.asarray(A, float), np.asarray(B, float), np.asarray(C, float)
@@ -359,6 +360,8 @@ class TurbulenceBank:
         self.rng = np.random.default_rng(seed)
         self.x = factor @ self.rng.standard_normal(n)
         self._transitions: dict[float, tuple] = {}
+        self._normals = np.zeros((0, n))  # rows drawn ahead for the next steps, the next one at _next
+        self._next = 0
 
     @property
     def output(self) -> np.ndarray:
@@ -387,9 +390,17 @@ class TurbulenceBank:
         return cached
 
     def step(self, h: float) -> np.ndarray:
-        ad, f, _ = self.transition(h)
-        self.x = ad @ self.x + f @ self.rng.standard_normal(self.x.size)
+        self.advance(h)
         return self.output
+
+    def advance(self, h: float) -> None:
+        """:meth:`step` without computing the output."""
+        ad, f, _ = self.transition(h)
+        i = self._next
+        if i == len(self._normals):
+            self._normals, i = self.rng.standard_normal((self._BLOCK, self.x.size)), 0
+        self._next = i + 1
+        self.x = ad @ self.x + f @ self._normals[i]
 
     def run(self, steps: int, h: float) -> np.ndarray:
         """Outputs after each of ``steps`` steps of h, shape (steps, 6): ``steps`` calls of step(h) at once.
@@ -399,7 +410,10 @@ class TurbulenceBank:
         """
         _, _, blocks = self.transition(h)
         out = np.zeros((steps, self.C.shape[0]))
-        for first in range(0, steps, self._CHUNK):
+        drawn = min(steps, len(self._normals) - self._next)  # normals step() drew ahead come first
+        for k in range(drawn):
+            out[k] = self.step(h)
+        for first in range(drawn, steps, self._CHUNK):
             count = min(self._CHUNK, steps - first)
             z = self.rng.standard_normal((count, self.x.size))
             for g, ad_g, f_g in blocks:
@@ -486,7 +500,7 @@ class WindModel:
     def step(self, t: float, h: float) -> None:
         """Advance from t to t + h; the outputs are those at t + h."""
         if self.bank is not None:
-            self.bank.step(h)
+            self.bank.advance(h)
         self._update(t + h)
 
     def _update(self, t: float) -> None:
