@@ -95,6 +95,7 @@ import collections
 import copy
 import enum
 import json
+import keyword
 import math
 import operator
 import os
@@ -580,6 +581,10 @@ class FmuShell(Fmi2Slave):
             plan = self._qcs_plan(slot, key, len(key), note=False)  # get_<type>/set_<type> will note them
             if plan is None:
                 return None
+        if self.list_ports and code == _REAL and plan.__class__ is tuple:
+            written = self._qcs_written_out(slot, key)
+            if written is not None:
+                return written
         if slot & _SET:
             if plan.__class__ is list:
                 name, selection, step = plan
@@ -618,6 +623,45 @@ class FmuShell(Fmi2Slave):
                 self._initialize_outputs()
             return _run_get(self, plan, convert)
         return get_values
+
+    def _qcs_written_out(self, slot: int, vrs: tuple):
+        """For list_ports components: the Real get or set of ``vrs`` as one function written out for them, one
+        list slice per run of consecutive elements of a port and one attribute per scalar (what the plan does,
+        without walking its steps: about half the cost); None when the references are not all list elements
+        and plain attributes (parameters, getters of their own), which then keep the plan."""
+        setting = bool(slot & _SET)
+        if any(vr in self._parameter_of for vr in vrs):
+            return None
+        runs: list[list] = []  # [name, first index, end index, first position] or [name, None, None, position]
+        for position, storage in enumerate(self._qcs_checked(vrs, _REAL, setting)):
+            kind, name = storage[0], storage[1]
+            if kind == _CALL or not (name.isidentifier() and not keyword.iskeyword(name)):
+                return None
+            if kind == _ELEMENT:
+                if getattr(self, name).__class__ is not list or len(storage[2]) != 1:
+                    return None
+                i, last = storage[2][0], runs[-1] if runs else None
+                if last and last[0] == name and last[1] is not None and last[2] == i \
+                        and last[3] + (last[2] - last[1]) == position:
+                    last[2] = i + 1
+                else:
+                    runs.append([name, i, i + 1, position])
+            else:
+                runs.append([name, None, None, position])
+        if setting:
+            lines = ["o._outputs_stale = True"]
+            for name, first, end, position in runs:
+                lines.append(f"o.{name} = v[{position}]" if first is None else
+                             f"o.{name}[{first}:{end}] = v[{position}:{position + end - first}]")
+            source = "def access(v):\n    " + "\n    ".join(lines) + "\n"
+        else:
+            parts = [f"float(o.{name})" if first is None else f"*o.{name}[{first}:{end}]"
+                     for name, first, end, _ in runs]
+            source = ("def access():\n    if o._initialization_mode and o._outputs_stale:\n"
+                      "        o._initialize_outputs()\n    return [" + ", ".join(parts) + "]\n")
+        namespace = {"o": self}
+        exec(compile(source, f"<{type(self).__name__} access plan>", "exec"), namespace)  # noqa: S102
+        return namespace["access"]
 
     def _qcs_refuse(self, function: str, vr, problem: str) -> VariableAccessError:
         known = isinstance(vr, (int, np.integer)) and vr in self._qcs_access

@@ -130,6 +130,40 @@ def test_sets_equal_pythonfmus_loop_for_every_fmu(name):
         assert fast.counts == reference.counts == binary.counts and sum(fast.counts) > 0
 
 
+LIST_PORT_SHELLS = sorted(name for name in SHELLS if getattr(_shell_class(name), "list_ports", False))
+
+
+@pytest.mark.parametrize("name", LIST_PORT_SHELLS)
+def test_written_out_access_of_list_ports_equals_pythonfmus_loop(name):
+    """Components with list ports: the functions written out for our binary (one slice per run of a port) give
+    pythonfmu's values bit for bit, for inputs and outputs in order, reversed, shuffled and repeated."""
+    cls_ = _shell_class(name)
+    fast, reference = cls_(instance_name="fast"), cls_(instance_name="reference")
+    for shell in (fast, reference):
+        shell.enter_initialization_mode()
+        shell.exit_initialization_mode()
+    ports = [vr for vr in _vrs(fast, Real) if fast.vars[vr].causality.name in ("input", "output")]
+    inputs = [vr for vr in ports if fast.vars[vr].causality.name == "input"]
+    assert ports and fast.list_ports
+    rng = random.Random(15)
+    written = 0
+    for k in range(3):
+        for request in _requests(inputs, rng)[-6:] if inputs else []:
+            values = _random_values(Real, len(request), rng)
+            for _ in range(2):  # the access function from the second call on
+                _binary_set(fast, Real, request, values)
+            Fmi2Slave.set_real(reference, request, values)
+            written += fast._qcs_access_function(4, request).__code__.co_filename.startswith("<")
+        for shell in (fast, reference):
+            shell.do_step(k * shell.default_step, shell.default_step)
+        for request in _requests(ports, rng)[-6:]:
+            _binary_get(fast, Real, request)
+            assert _bits(_binary_get(fast, Real, request)) == _bits(Fmi2Slave.get_real(reference, request))
+            written += fast._qcs_access_function(0, request).__code__.co_filename.startswith("<")
+    assert _everything(fast) == _everything(reference)
+    assert written > 0
+
+
 def test_a_vector_moves_in_one_slice_and_a_component_that_rebinds_its_array_is_still_read():
     shell = _shell_class("GainSum")(instance_name="rebind")
     u = [shell.vars[vr].value_reference for vr in _vrs(shell, Real) if shell.vars[vr].name.startswith("u[")]
