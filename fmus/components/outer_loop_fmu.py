@@ -90,6 +90,9 @@ class OuterLoop(FmuShell):
 
     def initialize(self):
         self._use(self._make_model())
+        # the inputs as the model reads them: the port lists themselves (set in place) and the two scalars
+        self._model_inputs = OuterLoopInputs(p=self.p, v=self.v, eta=self.eta, omega=self.omega, psi_dot=0.0,
+                                       p_d=self.p_d, v_d=self.v_d, a_d=self.a_d, psi_d=0.0, u_offset=self.u_offset)
         self._update_outputs(self._inputs_now())
 
     def retune(self, changed):
@@ -122,11 +125,10 @@ class OuterLoop(FmuShell):
         self._update_outputs(inputs)
 
     def _inputs_now(self) -> OuterLoopInputs:
-        return OuterLoopInputs(p=self.p, v=self.v, eta=self.eta, omega=self.omega, psi_dot=float(self.psi_dot),
-                               p_d=self.p_d, v_d=self.v_d, a_d=self.a_d, psi_d=float(self.psi_d),
-                               u_offset=self.u_offset)
+        inputs = self._model_inputs
+        inputs.psi_dot, inputs.psi_d = float(self.psi_dot), float(self.psi_d)
+        return inputs
 
     def _update_outputs(self, inputs):
-        out = self.model.output(inputs)
-        self.T, self.phi_d, self.theta_d, self.psi_d_out = out.T, out.phi_d, out.theta_d, out.psi_d
-        self.u[:] = out.u
+        self.T, self.phi_d, self.theta_d, self.u[:] = self.model.references(inputs)
+        self.psi_d_out = inputs.psi_d

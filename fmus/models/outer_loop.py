@@ -239,8 +239,24 @@ def _per_axis(value, name: str) -> np.ndarray:
     return arr
 
 
+class _Controller:
+    """What every outer-loop controller offers: :meth:`output` from its ``references`` (T, phi_d, theta_d, u),
+    the per-step path that the FMU takes without building an OuterLoopOutput."""
+
+    phi_m: float
+    theta_m: float
+    T_max: float
+
+    def references(self, x: OuterLoopInputs) -> tuple[float, float, float, list]:
+        raise NotImplementedError
+
+    def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
+        thrust, phi, theta, u = self.references(x)
+        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
+
+
 # ---------------------------------------------------------------------------------------------- nested core
-class _NestedSaturation:
+class _NestedSaturation(_Controller):
     """Gains, saturation levels and integrator shared by the body-frame and N^psi nested saturations.
 
     ``gains``, ``M``, ``L``: one entry per level, innermost first (k1, k2[, k3]); each entry a scalar or a
@@ -347,12 +363,11 @@ class BodyFrameNestedSaturation(_NestedSaturation):
             v = _floats(x.v)
         return _body_errors(_floats(x.eta), p, p_d, v)  # delta1 = p^b - p_d^b, p^b = R^T p^n (3.4)
 
-    def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
+    def references(self, x: OuterLoopInputs) -> tuple[float, float, float, list]:
         delta1, delta2 = self._errors_floats(x)
         u = self.nested_floats(delta1, delta2)
         g_eff = self.g - float(x.a_d[2]) if self.tracking else self.g  # (3.14): g - p_d3''
-        thrust, phi, theta = thrust_attitude_body(u, g_eff, self.mass)  # (3.10)
-        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
+        return (*thrust_attitude_body(u, g_eff, self.mass), u)  # (3.10)
 
     def step(self, h: float, x: OuterLoopInputs) -> None:
         if self.integral:
@@ -366,14 +381,13 @@ class NPsiNestedSaturation(_NestedSaturation):
         super().__init__(gains, M, L, saturation, mass, g)
         self.theta_m, self.phi_m, self.T_max = npsi_bounds(self.M_outer, self.mass, self.g)
 
-    def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
+    def references(self, x: OuterLoopInputs) -> tuple[float, float, float, list]:
         ep, ev, ra = npsi_errors_floats(x)
         un = self.nested_floats(ep, ev)
         o0, o1, o2 = _floats(x.u_offset)
         # the feedforward R_psi^T a_d makes the error dynamics exactly (5.2)
         u = [un[0] + ra[0] + o0, un[1] + ra[1] + o1, un[2] + ra[2] + o2]
-        thrust, phi, theta = thrust_attitude_npsi_floats(u, self.g, self.mass)  # (4.45)
-        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
+        return (*thrust_attitude_npsi_floats(u, self.g, self.mass), u)  # (4.45)
 
     def step(self, h: float, x: OuterLoopInputs) -> None:
         if self.integral:
@@ -381,7 +395,7 @@ class NPsiNestedSaturation(_NestedSaturation):
             self._advance(h, (0.0, 0.0, float(x.psi_dot)), npsi_errors_floats(x)[0])
 
 
-class NPsiLinearController:
+class NPsiLinearController(_Controller):
     """u^psi = K [p^psi; v^psi] (+ R_psi^T a_d + u_offset), coordinates (4.43), mapped by (4.45); no state, no
     bounds."""
 
@@ -396,14 +410,13 @@ class NPsiLinearController:
         self.T_max = math.inf
         self._K = self.K.tolist()
 
-    def output(self, x: OuterLoopInputs) -> OuterLoopOutput:
+    def references(self, x: OuterLoopInputs) -> tuple[float, float, float, list]:
         ep, ev, ra = npsi_errors_floats(x)
         e = ep + ev  # x of (4.43)
         o = _floats(x.u_offset)
         # u = K x (4.43) + R_psi^T a_d + the (4.21) offset
         u = [sum(kij * ej for kij, ej in zip(row, e)) + ra[i] + o[i] for i, row in enumerate(self._K)]
-        thrust, phi, theta = thrust_attitude_npsi_floats(u, self.g, self.mass)  # (4.45)
-        return OuterLoopOutput(thrust, phi, theta, float(x.psi_d), u, self.phi_m, self.theta_m, self.T_max)
+        return (*thrust_attitude_npsi_floats(u, self.g, self.mass), u)  # (4.45)
 
     def step(self, h: float, x: OuterLoopInputs) -> None:
         """Static law: nothing to advance."""

@@ -234,19 +234,26 @@ class Ahrs:
 
     def _measure(self, eta, omega, dt: float) -> None:
         # on floats: the AHRS samples every step by default, and numpy on 3- and 6-vectors costs more than the sums
-        x = _floats(eta) + _floats(omega)
+        x0, x1, x2 = _floats(eta)
+        x3, x4, x5 = _floats(omega)
         if self.noise:
             i = self._drawn
             if i == len(self._draws):
                 self._draws, i = self.rng.standard_normal(12 * _AHRS_BLOCK).tolist(), 0
-            draw, self._drawn = self._draws[i:i + 12], i + 12
+            d0, d1, d2, d3, d4, d5, n0, n1, n2, n3, n4, n5 = self._draws[i:i + 12]
+            self._drawn = i + 12
             root = math.sqrt(dt)
-            # Brownian bias over dt
-            bias = [b + w * root * d for b, w, d in zip(self.bias, self._walk_std, draw)]
-            self.bias = bias
-            x = [a + b + n * d for a, b, n, d in zip(x, bias, self._noise_std, draw[6:])]
-        self.eta_meas = [wrap_angle(x[0]), x[1], wrap_angle(x[2])]
-        self.omega_meas = x[3:6]
+            b0, b1, b2, b3, b4, b5 = self.bias
+            w0, w1, w2, w3, w4, w5 = self._walk_std
+            # Brownian bias over dt (written out over the six channels: this runs every step)
+            b0, b1, b2 = b0 + w0 * root * d0, b1 + w1 * root * d1, b2 + w2 * root * d2
+            b3, b4, b5 = b3 + w3 * root * d3, b4 + w4 * root * d4, b5 + w5 * root * d5
+            self.bias = [b0, b1, b2, b3, b4, b5]
+            s0, s1, s2, s3, s4, s5 = self._noise_std
+            x0, x1, x2 = x0 + b0 + s0 * n0, x1 + b1 + s1 * n1, x2 + b2 + s2 * n2
+            x3, x4, x5 = x3 + b3 + s3 * n3, x4 + b4 + s4 * n4, x5 + b5 + s5 * n5
+        self.eta_meas = [wrap_angle(x0), x1, wrap_angle(x2)]
+        self.omega_meas = [x3, x4, x5]
 
 
 class MeasurementModel:
