@@ -1,5 +1,6 @@
-"""The campaign loop: prepare, open (or resume) the store, keep the executor busy with the delays the searches
-need, commit every result as it arrives, and write the report at the end.
+"""The campaign loop: prepare, open (or resume) the store, keep the executor busy with the values (delays, or a
+``search:`` parameter) the searches need, each in all its repetitions, commit every result as it arrives, and
+write the report at the end.
 
 Resume semantics: the results folder holds ``campaign.sqlite``; a folder whose store has the same campaign
 hash is resumed (explicitly with ``--resume``, or detected), one with a different campaign is an error, and a
@@ -17,7 +18,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..errors import UserError
-from .search import SearchState, as_search, plan
+from .search import SearchState, as_search, plan, value_verdicts
 from .spec import PreparedCampaign, load_campaign, prepare
 from .store import STORE_FILE, Store, disk_full
 
@@ -125,17 +126,25 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
             raise _folder_error(out, exc) from None
         stored = store.runs()
         # a run that timed out under a smaller run_timeout than the campaign now gives gets its chance again
-        retry = [(r["variation"], r["delay_units"]) for r in stored if r["verdict"] == "timeout" and
+        retry = [(r["variation"], r["delay_units"], r["repetition"]) for r in stored
+                 if r["verdict"] == "timeout" and
                  (r["metrics"].get("run_timeout_s") or 0.0) < prepared.variations[r["variation"]].run_timeout]
         if retry:
             store.forget(retry)
             say(f"{len(retry)} run(s) that timed out under a smaller run_timeout will run again")
             stored = store.runs()
         stability = loaded.spec.stability
-        known: dict[int, dict[int, str]] = {v.index: {} for v in prepared.variations}
+        count, fraction = loaded.spec.repetitions.count, loaded.spec.repetitions.stable_fraction
+        # variation -> grid index -> repetition -> what the run means to the search
+        known: dict[int, dict[int, dict[int, str]]] = {v.index: {} for v in prepared.variations}
         for r in stored:
-            known[r["variation"]][r["delay_units"]] = as_search(r["verdict"], stability.undecided, stability.on_error)
-        states = {v.index: plan(v.search, known[v.index]) for v in prepared.variations}
+            known[r["variation"]].setdefault(r["delay_units"], {})[r["repetition"]] = as_search(
+                r["verdict"], stability.undecided, stability.on_error)
+
+        def replan(v) -> SearchState:
+            return plan(v.search, value_verdicts(known[v.index], count, fraction))
+
+        states = {v.index: replan(v) for v in prepared.variations}
         n_var = len(prepared.variations)
         if mode == "resume":
             say(f"resuming {prepared.name} in {out}: {len(stored)} runs stored, "
@@ -144,7 +153,7 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
         say(f"{prepared.name}: {n_var} variation(s) on {executor.workers} worker(s) ({executor.kind}); "
             f"results in {out}")
         outcome = CampaignOutcome(out, mode == "resume", len(stored), 0, states)
-        bar = _progress_bar(progress, len(stored), states, n_var)
+        bar = _progress_bar(progress, len(stored), states, n_var, count)
         criterion = prepared.criterion.as_dict()
         pending: set[tuple[int, int]] = set()
         try:
@@ -154,14 +163,17 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
                 order = sorted(prepared.variations, key=lambda v: (-states[v.index].remaining, v.index))
                 for v in order:
                     for units in states[v.index].needed:
-                        key = (v.index, units)
-                        if key in pending or executor.in_flight() >= capacity:
-                            continue
-                        job = {"campaign": prepared.hash, "variation": v.index, "units": units,
-                               "delay_s": float(f"{units * v.resolution:.12g}"), "base": v.base,
-                               "criterion": criterion, "fmus": prepared.fmus, "timeout_s": v.run_timeout}
-                        executor.submit(key, job)
-                        pending.add(key)
+                        for rep in range(count):
+                            key = (v.index, units, rep)
+                            if (key in pending or rep in known[v.index].get(units, {})
+                                    or executor.in_flight() >= capacity):
+                                continue
+                            job = {"campaign": prepared.hash, "variation": v.index, "units": units,
+                                   "delay_s": float(f"{units * v.resolution:.12g}"), "base": v.base,
+                                   "criterion": criterion, "fmus": prepared.fmus, "timeout_s": v.run_timeout,
+                                   "repetition": rep, "seed": v.seeds[rep] if v.seeds else None}
+                            executor.submit(key, job)
+                            pending.add(key)
                 if not pending:
                     break
                 for key, result in executor.poll(0.5):
@@ -175,14 +187,15 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
                     if store.add(result):
                         outcome.ran += 1
                     var = prepared.variations[key[0]]
-                    known[key[0]][key[1]] = as_search(result["verdict"], stability.undecided, stability.on_error)
+                    known[key[0]].setdefault(key[1], {})[key[2]] = as_search(result["verdict"], stability.undecided,
+                                                                             stability.on_error)
                     was_done = states[key[0]].done
-                    states[key[0]] = plan(var.search, known[key[0]])
+                    states[key[0]] = replan(var)
                     if states[key[0]].done and not was_done:
                         found = sum(s.done for s in states.values())
                         _write(bar, say, f"[{found}/{n_var}] {var.label}: "
                                          f"{describe_margin(states[key[0]], var.resolution, var.info)}")
-                    _update_bar(bar, outcome.ran + len(stored), states, n_var)
+                    _update_bar(bar, outcome.ran + len(stored), states, n_var, count)
         except KeyboardInterrupt:
             outcome.interrupted = True
             executor.close(cancel=True)
@@ -230,22 +243,22 @@ def _write(bar, say, text: str) -> None:
         say(text)
 
 
-def _progress_bar(progress: bool | None, done: int, states, n_var: int):
+def _progress_bar(progress: bool | None, done: int, states, n_var: int, count: int = 1):
     enabled = sys.stderr.isatty() if progress is None else progress
     if not enabled:
         return None
     from tqdm import tqdm
 
-    bar = tqdm(total=done + sum(s.remaining for s in states.values()), initial=done, unit="run", file=sys.stderr,
-               desc="campaign", mininterval=0.5, dynamic_ncols=True)
+    bar = tqdm(total=done + count * sum(s.remaining for s in states.values()), initial=done, unit="run",
+               file=sys.stderr, desc="campaign", mininterval=0.5, dynamic_ncols=True)
     bar.set_postfix_str(f"margins {sum(s.done for s in states.values())}/{n_var}")
     return bar
 
 
-def _update_bar(bar, done: int, states, n_var: int) -> None:
+def _update_bar(bar, done: int, states, n_var: int, count: int = 1) -> None:
     if bar is None:
         return
-    bar.total = done + sum(s.remaining for s in states.values())
+    bar.total = done + count * sum(s.remaining for s in states.values())  # remaining values x their repetitions
     bar.n = done
     bar.set_postfix_str(f"margins {sum(s.done for s in states.values())}/{n_var}", refresh=False)
     bar.refresh()

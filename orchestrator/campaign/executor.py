@@ -21,7 +21,7 @@ from typing import Any
 from ..errors import UserError
 from .worker import execute
 
-Key = tuple[int, int]
+Key = tuple[int, ...]  # (variation, grid index, repetition)
 
 
 #: the worker process itself (not its simulation process, which worker.py replaces) died twice on this run
@@ -30,7 +30,8 @@ WORKER_DIED = ("the worker process died while running this delay, and again when
 
 
 def _crash_result(job: dict[str, Any], reason: str, error: str | None = None) -> dict[str, Any]:
-    return {"variation": job["variation"], "units": job["units"], "delay_s": job["delay_s"], "verdict": "error",
+    return {"variation": job["variation"], "units": job["units"], "repetition": job.get("repetition", 0),
+            "delay_s": job["delay_s"], "verdict": "error",
             "status": "error", "reason": reason, "error": error or reason, "metrics": {}, "time_reached_s": None,
             "stop_time_s": None, "steps": 0, "worker": "", "wall_time_s": 0.0}
 
@@ -318,8 +319,8 @@ class DaskExecutor:
         self._check_connected()
         # the task key only has to be unique on the scheduler; it never reaches a result (reports are identical
         # to a local campaign's)
-        fut = self.client.submit(execute, job, pure=False, key=f"qcs-run-{job['campaign'][:12]}-{key[0]}-{key[1]}-"
-                                                                f"{time.monotonic_ns()}")
+        task = f"qcs-run-{job['campaign'][:12]}-{'-'.join(map(str, key))}-{time.monotonic_ns()}"
+        fut = self.client.submit(execute, job, pure=False, key=task)
         self._futures[fut] = (key, job)
 
     def _check_connected(self) -> None:

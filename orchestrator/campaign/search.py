@@ -133,3 +133,22 @@ def as_search(verdict: str, undecided: str = "unstable", on_error: str = "stop")
     if verdict in ("error", "timeout"):  # a run killed past run_timeout is a failed run like an error
         return "error" if on_error == "stop" else "unstable"
     return "unstable"  # diverged
+
+
+def value_verdicts(runs: Mapping[int, Mapping[int, str]], count: int = 1, stable_fraction: float = 1.0
+                   ) -> dict[int, str]:
+    """What each value means to the search once all ``count`` repetitions of it are known, from the search
+    verdicts of its runs (grid index -> repetition -> stable | unstable | error): error if any run is one (it
+    stops the search, as stability.on_error says), stable if at least ``stable_fraction`` of the runs are,
+    else unstable. A value with repetitions still to come is left out: the search waits for it."""
+    out = {}
+    for units, reps in runs.items():
+        verdicts = [reps[r] for r in range(count) if r in reps]
+        if len(verdicts) < count:
+            continue
+        if "error" in verdicts:
+            out[units] = "error"
+        else:
+            stable = verdicts.count("stable")
+            out[units] = "stable" if stable >= stable_fraction * count - 1e-9 else "unstable"
+    return out

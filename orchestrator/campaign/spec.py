@@ -35,17 +35,34 @@ class LinkSpec(_Strict):
     scale: float = Field(1.0, gt=0, description="this link's delay is scale x the searched delay")
 
 
-class DelaySpec(_Strict):
-    links: list[LinkSpec] = Field(min_length=1, description="connections whose delay is varied, scaled together")
-    range: list[float] = Field(min_length=2, max_length=2, description="[low, high] search bracket [s]")
-    tolerance: float = Field(gt=0, description="width of the final bracket [s]")
+class _GridSearchSpec(_Strict):
+    """What the delay search and a parameter search share: a bracket on a grid, bisected or multisected."""
+
+    range: list[float] = Field(min_length=2, max_length=2, description="[low, high] search bracket")
+    tolerance: float = Field(gt=0, description="width of the final bracket")
+    method: Literal["bisection", "multisection"] = "bisection"
+    points: int = Field(1, ge=1, le=64, description="multisection: values per round")
+    spot_check: int = Field(0, ge=0, le=20, description="values sampled below the margin (monotonicity check)")
+    extra: list[float] = Field(default_factory=list, description="values run for every variation besides the "
+                                                                 "search (trend plots)")
+
+    @model_validator(mode="after")
+    def _check(self):
+        lo, hi = self.range
+        if lo < 0 or hi <= lo:
+            raise ValueError(f"range must be [low, high] with 0 <= low < high, got {self.range}")
+        if self.method == "bisection" and self.points != 1:
+            raise ValueError("points applies to method: multisection (bisection tests one value per round)")
+        if any(d < 0 for d in self.extra):
+            raise ValueError(f"extra values must be >= 0, got {self.extra}")
+        return self
+
+
+class DelaySpec(_GridSearchSpec):
+    links: list[LinkSpec] = Field(min_length=1, description="connections whose delay is varied, scaled together "
+                                                            "(a connection with a channel: the channel's delay)")
     resolution: float | None = Field(None, gt=0, description="delay grid [s] (default: the coarsest that keeps "
                                                              "every link on its receiver's step)")
-    method: Literal["bisection", "multisection"] = "bisection"
-    points: int = Field(1, ge=1, le=64, description="multisection: delays per round")
-    spot_check: int = Field(0, ge=0, le=20, description="delays sampled below the margin (monotonicity check)")
-    extra: list[float] = Field(default_factory=list, description="delays run for every variation besides the "
-                                                                 "search (trend plots)")
 
     @field_validator("links", mode="before")
     @classmethod
@@ -56,16 +73,28 @@ class DelaySpec(_Strict):
             return [{"connection": v} if isinstance(v, (int, str)) and not isinstance(v, bool) else v for v in value]
         return value
 
-    @model_validator(mode="after")
-    def _check(self):
-        lo, hi = self.range
-        if lo < 0 or hi <= lo:
-            raise ValueError(f"range must be [low, high] with 0 <= low < high, got {self.range}")
-        if self.method == "bisection" and self.points != 1:
-            raise ValueError("points applies to method: multisection (bisection tests one delay per round)")
-        if any(d < 0 for d in self.extra):
-            raise ValueError(f"extra delays must be >= 0, got {self.extra}")
-        return self
+
+class ParameterSearchSpec(_GridSearchSpec):
+    """The largest value of one scenario number (a channel's loss rate, jitter spread, sawtooth high end, a
+    gain) at which the loop is still stable, instead of the delay."""
+
+    parameter: str = Field(min_length=1, description="what --set would name: channels.NAME.KEY[.KEY], "
+                                                     "COMPONENT.PARAMETER or a top-level key")
+    resolution: float | None = Field(None, gt=0, description="grid of the values tried (default: tolerance)")
+
+
+class RepetitionsSpec(_Strict):
+    count: int = Field(ge=1, le=1000, description="runs per variation and value, seeds S, S+1, ... S+count-1 "
+                                                  "(S: the scenario's seed)")
+    stable_fraction: float = Field(1.0, gt=0, le=1, description="a value counts as stable when at least this "
+                                                                "fraction of its repetitions is stable")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _count(cls, value):
+        if isinstance(value, int) and not isinstance(value, bool):
+            return {"count": value}
+        return value
 
 
 class GrowthStopSpec(_Strict):
@@ -128,7 +157,10 @@ class Campaign(_Strict):
     scenario: str = Field(description="base scenario file, relative to the campaign file")
     set_: dict[str, Any] = Field(default_factory=dict, alias="set")
     add_connections: list[dict[str, Any]] = Field(default_factory=list)
-    delay: DelaySpec
+    delay: DelaySpec | None = Field(None, description="search the delay of some connections (or their channels)")
+    search: ParameterSearchSpec | None = Field(None, description="search another scenario number instead")
+    repetitions: RepetitionsSpec = Field(default_factory=lambda: RepetitionsSpec(count=1),
+                                         description="Monte-Carlo runs over seeds per variation and value")
     variations: VariationsSpec = Field(default_factory=VariationsSpec)
     stability: StabilitySpec
     theory: list[TheoryEntry] = Field(default_factory=list)
@@ -143,8 +175,21 @@ class Campaign(_Strict):
             return [{"when": {}, "values": value}]
         return value
 
+    @model_validator(mode="after")
+    def _one_search(self):
+        if (self.delay is None) == (self.search is None):
+            raise ValueError("give either delay: (search the delay of some links) or search: (search another "
+                             "parameter, e.g. {parameter: channels.radio.loss.rate, range: [0, 0.5], tolerance: "
+                             "0.01})" + ("" if self.delay is None else ", not both"))
+        return self
 
-_FIELDS = {(): Campaign, ("delay",): DelaySpec, ("delay", "links", "*"): LinkSpec, ("stability",): StabilitySpec,
+    @property
+    def searched(self) -> _GridSearchSpec:
+        return self.delay if self.delay is not None else self.search
+
+
+_FIELDS = {(): Campaign, ("delay",): DelaySpec, ("delay", "links", "*"): LinkSpec, ("search",): ParameterSearchSpec,
+           ("repetitions",): RepetitionsSpec, ("stability",): StabilitySpec,
            ("stability", "growth_stop"): GrowthStopSpec, ("stability", "deviation"): DeviationSpec,
            ("variations",): VariationsSpec, ("variations", "cases", "*"): CaseSpec, ("theory", "*"): TheoryEntry}
 
@@ -217,6 +262,7 @@ class Variation:
     info: dict[str, Any] = field(default_factory=dict)  # lag, hold, receiver steps
     base: dict[str, Any] = field(default_factory=dict)  # what a worker needs to build the scenario
     run_timeout: float = 0.0  # s of wall time
+    seeds: list[int] = field(default_factory=list)  # scenario seed of each repetition (empty: one run, as is)
 
 
 def yaml_value(value: Any) -> str:
@@ -242,7 +288,11 @@ def display(value: Any) -> str:
 
 
 def is_target(name: str) -> bool:
-    return name in TOP_LEVEL_TARGETS or ("." in name and all(NAME.match(p) for p in name.split(".", 1)))
+    """COMPONENT.PARAMETER, a top-level scenario key, or channels.NAME.KEY[.KEY...] (a key of a named channel)."""
+    parts = name.split(".")
+    if name in TOP_LEVEL_TARGETS or (len(parts) == 2 and all(NAME.match(p) for p in parts)):
+        return True
+    return len(parts) >= 3 and parts[0] == "channels" and all(NAME.match(p) for p in parts)
 
 
 def expand_variations(loaded: LoadedCampaign) -> list[Variation]:
@@ -331,7 +381,8 @@ def expand_variations(loaded: LoadedCampaign) -> list[Variation]:
 
 def _target_problem(name: str) -> str:
     return (f"{name!r} is neither COMPONENT.PARAMETER nor a top-level scenario key"
-            f"{did_you_mean(name, TOP_LEVEL_TARGETS)} ({', '.join(TOP_LEVEL_TARGETS)})")
+            f"{did_you_mean(name, TOP_LEVEL_TARGETS)} ({', '.join(TOP_LEVEL_TARGETS)}), nor channels.NAME.KEY "
+            f"(a key of a named channel)")
 
 
 def _is_number(x) -> bool:
@@ -359,9 +410,11 @@ class PreparedCampaign:
         dims = list(spec.variations.grid) + (["case"] if spec.variations.cases else [])
         return {"name": self.name, "description": spec.description, "thesis": spec.thesis,
                 "campaign_file": str(self.loaded.path), "scenario_file": str(self.scenario_path),
-                "dimensions": dims, "delay": spec.delay.model_dump(mode="json"),
+                "dimensions": dims, "delay": spec.delay.model_dump(mode="json") if spec.delay else None,
+                "search": spec.search.model_dump(mode="json") if spec.search else None,
+                "repetitions": spec.repetitions.model_dump(mode="json"),
                 "stability": spec.stability.model_dump(mode="json"), "links": [
-                    v for v in (self.variations[0].info.get("links") if self.variations else [])]}
+                    v for v in ((self.variations[0].info.get("links") or []) if self.variations else [])]}
 
 
 def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCampaign:
@@ -380,11 +433,138 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
     scenario_path = scenario_path.resolve()
     text = read_text_file(scenario_path, "scenario")
     raw, lines = _load_yaml(text, str(scenario_path))
-    if not isinstance(raw, dict) or not isinstance(raw.get("connections"), list):
+    if not isinstance(raw, dict) or (spec.delay is not None and not isinstance(raw.get("connections"), list)):
         raise err(("scenario",), f"{scenario_path} has no connections list, so there is no delay to vary")
-    conns = raw["connections"]
-    links = []
-    for i, link in enumerate(spec.delay.links):
+    links = _delay_links(loaded, raw["connections"], scenario_path) if spec.delay is not None else []
+    # what the search sets, as --set targets: a variation that sets one of them would be overwritten by it
+    channel_of = {i: _channel_of(raw["connections"][i]) for i, _ in links}
+    searched = ([spec.search.parameter] if spec.search is not None else
+                sorted({f"channels.{name}.delay" for kind, name in channel_of.values() if kind == "named"}))
+    if spec.search is not None and not is_target(spec.search.parameter):
+        raise err(("search", "parameter"), _target_problem(spec.search.parameter))
+    criterion = Criterion.from_spec(spec.stability)
+    record_vars = criterion.variables()
+    variations = expand_variations(loaded)
+    if not variations:
+        raise err(("variations",), "no variations")
+    fmus: dict[str, str] = {}
+    d = spec.searched
+    where = "delay" if spec.delay is not None else "search"
+    reps = spec.repetitions
+    for var in variations:
+        for o in var.overrides:
+            hit = next((t for t in searched if o.target == t or o.target.startswith(t + ".")), None)
+            if hit is not None:
+                raise err(o.key, f"variation {var.label}: {o.target} is what the "
+                                 f"{'delay' if spec.delay is not None else 'parameter'} search sets"
+                                 f"{f' (it sets {hit})' if hit != o.target else ''}; vary it with the search's "
+                                 f"range instead")
+        texts = [o.text() for o in var.overrides]
+        base = {"scenario_text": text, "scenario_path": str(scenario_path), "overrides": texts,
+                "links": links, "add_connections": copy.deepcopy(spec.add_connections),
+                "record": {"interval": spec.stability.record_interval, "variables": record_vars}}
+        if spec.search is not None:
+            base["parameter"] = spec.search.parameter
+        var.base = base
+        # the scenario as this variation runs it (at the low end of the range), resolved against its FMUs
+        try:
+            loaded_s = build_scenario(base, d.range[0], lines=lines)
+            unsearched = build_scenario(base, None, lines=lines).spec if channel_of else None
+        except UserError as exc:
+            raise _variation_error(loaded, var, exc) from None
+        if unsearched is not None:
+            _check_channel_delays(loaded, var, unsearched, channel_of)
+        sspec = loaded_s.spec
+        steps = {name: (c.step if c.step is not None else sspec.base_step) for name, c in sspec.components.items()}
+        receivers = []
+        for index, scale in links:
+            target = str(sspec.connections[index].to).split(".")[0]
+            if target not in steps:
+                raise err(("delay", "links"), f"connection {index} goes to unknown component {target!r}")
+            # a channel's link runs on the base step (arrival rounded up to it) and its receiver reads the value
+            # held at its own communication points: the channel's delay need only be on the base step
+            step = sspec.base_step if channel_of[index][0] != "plain" else steps[target]
+            receivers.append((index, scale, step))
+        if spec.delay is None:
+            resolution = d.resolution if d.resolution is not None else d.tolerance
+        else:
+            resolution = d.resolution if d.resolution is not None else _default_resolution(sspec.base_step,
+                                                                                           receivers)
+        for index, scale, step in receivers:
+            if _multiple(scale * resolution, step) is None:
+                whose = ("the base step (a channel delay is rounded up to it)" if channel_of[index][0] != "plain"
+                         else "its receiver's step")
+                raise err(("delay", "resolution") if d.resolution is not None else ("delay", "links"),
+                          f"variation {var.label}: the delay of connection {index} (scale {scale:g} x a multiple "
+                          f"of the resolution {resolution:g} s) is not a multiple of {whose} "
+                          f"{step:g} s; choose delay.resolution so that scale x resolution is a multiple of the "
+                          f"step")
+        total = sspec.stop_time - sspec.start_time
+        if total < 2 * criterion.window - GRID_TOL:
+            raise err(("stability", "window"), f"variation {var.label}: the run ({total:g} s) is shorter than two "
+                                               f"windows of {criterion.window:g} s; the criterion compares the "
+                                               f"final window with the one before")
+        lo = math.ceil(d.range[0] / resolution - GRID_TOL)
+        hi = math.floor(d.range[1] / resolution + GRID_TOL)
+        if hi <= lo:
+            raise err((where, "range"), f"the range {d.range} holds fewer than two values of the grid "
+                                        f"{resolution:g}")
+        try:
+            system = resolve(loaded_s, fmu_cache)
+        except UserError as exc:
+            raise _variation_error(loaded, var, exc) from None
+        if spec.search is not None or any(kind != "plain" for kind, _ in channel_of.values()):
+            # a parameter or a channel's delay: the scenario's checks (loss rate < 1, max_delay) at the high end
+            top = float(f"{hi * resolution:.12g}")
+            try:
+                resolve(build_scenario(base, top, lines=lines), fmu_cache)
+            except UserError as exc:
+                raise err((where, "range"), f"variation {var.label}: at the high end of the range, {top:g}: "
+                                            f"{exc}") from None
+        labels = [f"{c}.{v.name}" for c, v in system.record]
+        try:
+            criterion.columns(labels)
+        except ValueError as exc:
+            raise err(("stability", "signals"), f"variation {var.label}: {exc}") from None
+        if not fmus:
+            fmus = {name: c.model.guid for name, c in system.components.items()}
+        tol = max(1, math.floor(d.tolerance / resolution + GRID_TOL))
+        extra = []
+        for j, x in enumerate(d.extra):
+            units = _multiple(x, resolution)
+            if units is None:
+                raise err((where, "extra", j), f"value {x:g} is not on the search grid ({resolution:g})")
+            extra.append(units)
+        var.search = SearchSpec(lo, hi, tol, d.points, d.spot_check, tuple(sorted(set(extra))))
+        var.run_timeout = (spec.run_timeout if spec.run_timeout is not None else
+                           default_run_timeout(sum(system.n_steps // c.step_ratio
+                                                   for c in system.components.values())))
+        var.resolution = resolution
+        var.info = (loop_info(system, links, resolution) if links else
+                    {"parameter": spec.search.parameter, "resolution_s": resolution})
+        if reps.count > 1:
+            _check_seeds(loaded, var, system, sspec.seed)
+            var.seeds = [sspec.seed + r for r in range(reps.count)]
+            var.info.update(repetitions=reps.count, stable_fraction=reps.stable_fraction, seeds=var.seeds)
+    payload = {"format": 1, "scenario_text": text, "fmus": fmus, "criterion": criterion.as_dict(),
+               "variations": [{"overrides": v.base["overrides"], "links": links, "search": list(v.search.key()),
+                               "resolution": v.resolution, **({"seeds": v.seeds} if v.seeds else {})}
+                              for v in variations],
+               "add_connections": spec.add_connections, "record": variations[0].base["record"],
+               "undecided": spec.stability.undecided, "on_error": spec.stability.on_error}
+    if spec.search is not None:  # only when used, so that a plain campaign's hash (and its old stores) is kept
+        payload["parameter"] = spec.search.parameter
+    if reps.count > 1:
+        payload["repetitions"] = [reps.count, reps.stable_fraction]
+    digest = hashlib.sha256(json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str).encode())
+    return PreparedCampaign(loaded, scenario_path, text, criterion, variations, fmus, digest.hexdigest())
+
+
+def _delay_links(loaded: LoadedCampaign, conns: list, scenario_path: Path) -> list[tuple[int, float]]:
+    """(connection index, scale) of every link the delay search varies."""
+    err = loaded.error
+    links: list[tuple[int, float]] = []
+    for i, link in enumerate(loaded.spec.delay.links):
         key = ("delay", "links", i, "connection")
         if isinstance(link.connection, int):
             if not 0 <= link.connection < len(conns):
@@ -401,81 +581,51 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
         if index in [l[0] for l in links]:
             raise err(key, f"connection {index} is listed twice")
         links.append((index, link.scale))
-    criterion = Criterion.from_spec(spec.stability)
-    record_vars = criterion.variables()
-    variations = expand_variations(loaded)
-    if not variations:
-        raise err(("variations",), "no variations")
-    fmus: dict[str, str] = {}
-    d = spec.delay
-    for var in variations:
-        texts = [o.text() for o in var.overrides]
-        base = {"scenario_text": text, "scenario_path": str(scenario_path), "overrides": texts,
-                "links": links, "add_connections": copy.deepcopy(spec.add_connections),
-                "record": {"interval": spec.stability.record_interval, "variables": record_vars}}
-        var.base = base
-        # the scenario as this variation runs it (at the low end of the range), resolved against its FMUs
-        try:
-            loaded_s = build_scenario(base, d.range[0], lines=lines)
-        except UserError as exc:
-            raise _variation_error(loaded, var, exc) from None
-        sspec = loaded_s.spec
-        steps = {name: (c.step if c.step is not None else sspec.base_step) for name, c in sspec.components.items()}
-        receivers = []
-        for index, scale in links:
-            target = str(sspec.connections[index].to).split(".")[0]
-            if target not in steps:
-                raise err(("delay", "links"), f"connection {index} goes to unknown component {target!r}")
-            receivers.append((index, scale, steps[target]))
-        resolution = d.resolution if d.resolution is not None else _default_resolution(sspec.base_step, receivers)
-        for index, scale, step in receivers:
-            if _multiple(scale * resolution, step) is None:
-                raise err(("delay", "resolution") if d.resolution is not None else ("delay", "links"),
-                          f"variation {var.label}: the delay of connection {index} (scale {scale:g} x a multiple "
-                          f"of the resolution {resolution:g} s) is not a multiple of its receiver's step "
-                          f"{step:g} s; choose delay.resolution so that scale x resolution is a multiple of the "
-                          f"step")
-        total = sspec.stop_time - sspec.start_time
-        if total < 2 * criterion.window - GRID_TOL:
-            raise err(("stability", "window"), f"variation {var.label}: the run ({total:g} s) is shorter than two "
-                                               f"windows of {criterion.window:g} s; the criterion compares the "
-                                               f"final window with the one before")
-        try:
-            system = resolve(loaded_s, fmu_cache)
-        except UserError as exc:
-            raise _variation_error(loaded, var, exc) from None
-        labels = [f"{c}.{v.name}" for c, v in system.record]
-        try:
-            criterion.columns(labels)
-        except ValueError as exc:
-            raise err(("stability", "signals"), f"variation {var.label}: {exc}") from None
-        if not fmus:
-            fmus = {name: c.model.guid for name, c in system.components.items()}
-        lo = math.ceil(d.range[0] / resolution - GRID_TOL)
-        hi = math.floor(d.range[1] / resolution + GRID_TOL)
-        if hi <= lo:
-            raise err(("delay", "range"), f"the range {d.range} holds fewer than two delays of the grid "
-                                          f"{resolution:g} s")
-        tol = max(1, math.floor(d.tolerance / resolution + GRID_TOL))
-        extra = []
-        for j, x in enumerate(d.extra):
-            units = _multiple(x, resolution)
-            if units is None:
-                raise err(("delay", "extra", j), f"delay {x:g} s is not on the delay grid ({resolution:g} s)")
-            extra.append(units)
-        var.search = SearchSpec(lo, hi, tol, d.points, d.spot_check, tuple(sorted(set(extra))))
-        var.run_timeout = (spec.run_timeout if spec.run_timeout is not None else
-                           default_run_timeout(sum(system.n_steps // c.step_ratio
-                                                   for c in system.components.values())))
-        var.resolution = resolution
-        var.info = loop_info(system, links, resolution)
-    payload = {"format": 1, "scenario_text": text, "fmus": fmus, "criterion": criterion.as_dict(),
-               "variations": [{"overrides": v.base["overrides"], "links": links, "search": list(v.search.key()),
-                               "resolution": v.resolution} for v in variations],
-               "add_connections": spec.add_connections, "record": variations[0].base["record"],
-               "undecided": spec.stability.undecided, "on_error": spec.stability.on_error}
-    digest = hashlib.sha256(json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str).encode())
-    return PreparedCampaign(loaded, scenario_path, text, criterion, variations, fmus, digest.hexdigest())
+    named: dict[str, float] = {}
+    for i, (index, scale) in enumerate(links):
+        kind, name = _channel_of(conns[index])
+        if kind == "named":
+            if named.setdefault(name, scale) != scale:
+                raise err(("delay", "links", i), f"connection {index} names channel {name!r}, which another link "
+                                                 f"of the search names with scale {named[name]:g}: a channel has "
+                                                 f"one delay, so its links need the same scale")
+    return links
+
+
+def _channel_of(conn: Any) -> tuple[str, str | None]:
+    """('named', NAME) for a connection naming a channel, ('inline', None) for its own channel, else ('plain',
+    None): where the delay search puts the link's delay."""
+    channel = conn.get("channel") if isinstance(conn, dict) else None
+    if isinstance(channel, str):
+        return "named", channel
+    return ("inline", None) if isinstance(channel, dict) else ("plain", None)
+
+
+def _check_channel_delays(loaded: LoadedCampaign, var: Variation, sspec: Scenario, channel_of: dict) -> None:
+    """The delay search sets a channel's constant delay: a table or sawtooth d(t) has no one base delay to set."""
+    for index, (kind, name) in channel_of.items():
+        if kind == "plain":
+            continue
+        channel = sspec.channels.get(name) if kind == "named" else sspec.connections[index].channel
+        if channel is not None and not isinstance(channel.delay, (int, float)):
+            what = f"channel {name!r}" if kind == "named" else f"the channel of connection {index}"
+            raise loaded.error(("delay", "links"), f"variation {var.label}: {what} has a time-varying delay "
+                                                   f"(table or sawtooth), not one base delay the delay search can "
+                                                   f"set; search one of its numbers instead, e.g. search: "
+                                                   f"{{parameter: channels.{name or 'NAME'}.delay.sawtooth.high, "
+                                                   f"...}}")
+
+
+def _check_seeds(loaded: LoadedCampaign, var: Variation, system, scenario_seed: int) -> None:
+    """Repetitions differ by the scenario's seed: a channel with a seed of its own would repeat one realisation."""
+    from ..channel_models import channel_seed
+
+    fixed = [c for c in system.channels.values() if c.seed != channel_seed(scenario_seed, c.name)]
+    if fixed:
+        raise loaded.error(("repetitions",), f"variation {var.label}: channel {fixed[0].name!r} has a seed of its "
+                                             f"own, so every repetition would draw the same packets; remove its "
+                                             f"seed (repetitions vary the scenario's seed, from which channel "
+                                             f"seeds derive)")
 
 
 #: default run_timeout = RUN_TIMEOUT_FLOOR_S + RUN_TIMEOUT_PER_FMU_STEP_S x the FMU steps of the run (every
@@ -568,7 +718,11 @@ def loop_info(system, links: list[tuple[int, float]], resolution: float) -> dict
         vector = lambda name: name.rsplit("[", 1)[0]  # noqa: E731
         return f"{cs[0].source}.{vector(cs[0].source_var.name)} -> {cs[0].target}.{vector(cs[0].target_var.name)}"
 
-    return {"links": [{"connection": i, "scale": s, "label": label(i)} for i, s in links],
+    def channel(index: int) -> dict[str, str]:
+        c = next(c for c in system.connections if c.index == index)
+        return {"channel": c.channel.name} if c.channel is not None else {}
+
+    return {"links": [{"connection": i, "scale": s, "label": label(i), **channel(i)} for i, s in links],
             "algorithm": system.algorithm, "base_step_s": h, "resolution_s": resolution,
             "link_lag_steps": link_lag, "loop_lag_steps": lag_steps, "lag_s": lag_steps * h,
             "return_path": back is not None, "return_delay_s": back[2] if back else 0.0, "hold_s": hold}

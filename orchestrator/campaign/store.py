@@ -4,15 +4,18 @@ Every finished run is committed in its own transaction as it arrives, so a campa
 ``kill -9``) loses only the runs still executing, and a rerun resumes from what is stored: the search replays
 from the stored verdicts (orchestrator/campaign/search.py), so nothing stored is run again.
 
-Schema (``SCHEMA_VERSION`` 1):
+Schema (``SCHEMA_VERSION`` 2; a version-1 store, without repetitions, is migrated when a campaign resumes it
+and read as repetition 0 by the report):
 
 * ``meta(key, value)``: ``campaign_hash`` (sha256 of everything that decides what runs: scenario text, overrides
   of every variation, delay grid and search, stability criterion, FMU GUIDs), ``name``, ``created_at``,
   ``schema_version``, ``report`` (JSON: names, dimensions, criterion; refreshed at every run, like labels and
   theory numbers, which do not change what runs);
 * ``variations(id, label, params, theory, search, resolution_s, info)``: params/theory/search/info JSON;
-* ``runs(variation, delay_units, delay_s, verdict, status, reason, metrics, error, time_reached_s, stop_time_s,
-  steps, wall_time_s, worker, session, finished_at)``, primary key (variation, delay_units);
+* ``runs(variation, delay_units, repetition, delay_s, verdict, status, reason, metrics, error, time_reached_s,
+  stop_time_s, steps, wall_time_s, worker, session, finished_at)``, primary key (variation, delay_units,
+  repetition): ``delay_units`` is the grid index of the searched value (a delay, or the parameter of a
+  ``search:`` campaign), ``delay_s`` that value, ``repetition`` the Monte-Carlo repetition (0 .. count - 1);
 * ``sessions(id, started_at, finished_at, executor, workers, runs_done, outcome)``: one row per invocation.
 """
 from __future__ import annotations
@@ -26,17 +29,18 @@ from typing import Any
 from ..errors import UserError
 
 STORE_FILE = "campaign.sqlite"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 _SCHEMA = """
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE variations (id INTEGER PRIMARY KEY, label TEXT NOT NULL, params TEXT NOT NULL, theory TEXT NOT NULL,
                          search TEXT NOT NULL, resolution_s REAL NOT NULL, info TEXT NOT NULL);
 CREATE TABLE runs (variation INTEGER NOT NULL REFERENCES variations(id), delay_units INTEGER NOT NULL,
+                   repetition INTEGER NOT NULL DEFAULT 0,
                    delay_s REAL NOT NULL, verdict TEXT NOT NULL, status TEXT NOT NULL, reason TEXT NOT NULL,
                    metrics TEXT NOT NULL, error TEXT, time_reached_s REAL, stop_time_s REAL, steps INTEGER,
                    wall_time_s REAL NOT NULL, worker TEXT NOT NULL, session INTEGER, finished_at TEXT NOT NULL,
-                   PRIMARY KEY (variation, delay_units));
+                   PRIMARY KEY (variation, delay_units, repetition));
 CREATE TABLE sessions (id INTEGER PRIMARY KEY, started_at TEXT NOT NULL, finished_at TEXT, executor TEXT NOT NULL,
                        workers INTEGER NOT NULL, runs_done INTEGER NOT NULL DEFAULT 0, outcome TEXT);
 """
@@ -183,11 +187,28 @@ class Store:
         runs, so editing them does not make it a different campaign)."""
         self.conn.execute("BEGIN IMMEDIATE")
         try:
+            if not self._has_repetitions():
+                self._migrate_v1()
             self._refresh(prepared)
             self.conn.execute("COMMIT")
         except BaseException:
             _rollback(self.conn)
             raise
+
+    def _has_repetitions(self) -> bool:
+        return any(row[1] == "repetition" for row in self.conn.execute("PRAGMA table_info(runs)"))
+
+    def _migrate_v1(self) -> None:
+        """Version 1 -> 2 inside the caller's transaction: the runs table gains the repetition column (0 for
+        every stored run, the only one a version-1 campaign had) in its primary key."""
+        c = self.conn
+        cols = ("variation, delay_units, delay_s, verdict, status, reason, metrics, error, time_reached_s, "
+                "stop_time_s, steps, wall_time_s, worker, session, finished_at")
+        c.execute("ALTER TABLE runs RENAME TO runs_v1")
+        c.execute(next(stmt for stmt in _SCHEMA.split(";") if "CREATE TABLE runs" in stmt))
+        c.execute(f"INSERT INTO runs ({cols}) SELECT {cols} FROM runs_v1")
+        c.execute("DROP TABLE runs_v1")
+        c.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'", (str(SCHEMA_VERSION),))
 
     def _refresh(self, prepared) -> None:
         c = self.conn
@@ -218,10 +239,13 @@ class Store:
 
     @_reads
     def runs(self) -> list[dict[str, Any]]:
-        cols = ("variation", "delay_units", "delay_s", "verdict", "status", "reason", "metrics", "error",
-                "time_reached_s", "stop_time_s", "steps", "wall_time_s", "worker", "session", "finished_at")
+        cols = ("variation", "delay_units", "repetition", "delay_s", "verdict", "status", "reason", "metrics",
+                "error", "time_reached_s", "stop_time_s", "steps", "wall_time_s", "worker", "session", "finished_at")
+        v2 = self._has_repetitions()
+        names = [c if c != "repetition" or v2 else "0 AS repetition" for c in cols]  # a version-1 store
         out = []
-        for row in self.conn.execute(f"SELECT {', '.join(cols)} FROM runs ORDER BY variation, delay_units"):
+        for row in self.conn.execute(f"SELECT {', '.join(names)} FROM runs ORDER BY variation, delay_units"
+                                     + (", repetition" if v2 else "")):
             r = dict(zip(cols, row))
             r["metrics"] = json.loads(r["metrics"])
             out.append(r)
@@ -252,8 +276,9 @@ class Store:
         c.execute("BEGIN IMMEDIATE")
         try:
             cur = c.execute(
-                "INSERT OR IGNORE INTO runs VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                (result["variation"], result["units"], result["delay_s"], result["verdict"], result["status"],
+                "INSERT OR IGNORE INTO runs VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (result["variation"], result["units"], result.get("repetition", 0), result["delay_s"],
+                 result["verdict"], result["status"],
                  result.get("reason") or "", _json(metrics), result.get("error"), result.get("time_reached_s"),
                  result.get("stop_time_s"), result.get("steps"), float(result.get("wall_time_s") or 0.0),
                  result.get("worker") or "", self.session, _now()))
@@ -267,12 +292,13 @@ class Store:
         return new
 
     @_writes
-    def forget(self, keys: list[tuple[int, int]]) -> None:
-        """Delete the stored runs (variation, delay_units), in one transaction, so that they run again."""
+    def forget(self, keys: list[tuple[int, int, int]]) -> None:
+        """Delete the stored runs (variation, delay_units, repetition), in one transaction, so that they run
+        again."""
         c = self.conn
         c.execute("BEGIN IMMEDIATE")
         try:
-            c.executemany("DELETE FROM runs WHERE variation = ? AND delay_units = ?", keys)
+            c.executemany("DELETE FROM runs WHERE variation = ? AND delay_units = ? AND repetition = ?", keys)
             c.execute("COMMIT")
         except BaseException:
             _rollback(c)

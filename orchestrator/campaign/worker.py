@@ -38,10 +38,16 @@ STARTUP_TIMEOUT_S = 120.0
 _PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])
 
 
-def build_scenario(base: dict[str, Any], delay_s: float, lines: dict | None = None):
-    """The variation's LoadedScenario with the varied links at ``delay_s`` (x their scale), the campaign's extra
-    connections and the recording the criterion needs."""
+def build_scenario(base: dict[str, Any], value: float | None, lines: dict | None = None, seed: int | None = None):
+    """The variation's LoadedScenario with the searched number at ``value`` (None: as the scenario and the
+    variation have it), the campaign's extra connections and the recording the criterion needs.
+
+    The delay search puts ``value`` x each link's scale into the connection's ``delay``, or, for a connection
+    with a channel, into the channel's (constant) delay: its own channel's, or the named channel's
+    (``channels.NAME.delay``, after the variation's overrides, like the searched parameter of a parameter
+    search). ``seed``: the scenario's seed for this repetition (None: the scenario's own)."""
     from ..scenario import _load_yaml, scenario_from_mapping
+    from .spec import yaml_value
 
     text, path = base["scenario_text"], base["scenario_path"]
     key = (hashlib.sha256(text.encode()).hexdigest(), path)
@@ -49,16 +55,30 @@ def build_scenario(base: dict[str, Any], delay_s: float, lines: dict | None = No
         _parsed[key] = _load_yaml(text, path)
     raw0, lines0 = _parsed[key]
     raw = copy.deepcopy(raw0)
-    conns = raw["connections"]
-    for index, scale in base["links"]:
-        conns[index]["delay"] = float(f"{scale * delay_s:.12g}")
-    conns.extend(copy.deepcopy(base["add_connections"]))
+    conns = raw["connections"] if base["links"] else raw.get("connections")
+    last: list[str] = []  # applied after the variation's overrides
+    for index, scale in base["links"] if value is not None else ():
+        delay = float(f"{scale * value:.12g}")
+        channel = conns[index].get("channel")
+        if isinstance(channel, str):
+            last.append(f"channels.{channel}.delay={yaml_value(delay)}")
+        elif isinstance(channel, dict):
+            channel["delay"] = delay
+        else:
+            conns[index]["delay"] = delay
+    if base.get("parameter") and value is not None:
+        last.append(f"{base['parameter']}={yaml_value(value)}")
+    if seed is not None:
+        last.append(f"seed={seed}")
+    if base["add_connections"]:
+        raw.setdefault("connections", []).extend(copy.deepcopy(base["add_connections"]))
     record = raw.get("record") if isinstance(raw.get("record"), dict) else {}
     interval = base["record"]["interval"] or record.get("interval")
     raw["record"] = {"variables": list(base["record"]["variables"])}
     if interval is not None:
         raw["record"]["interval"] = interval
-    return scenario_from_mapping(raw, path, lines if lines is not None else lines0, base["overrides"])
+    return scenario_from_mapping(raw, path, lines if lines is not None else lines0,
+                                 base["overrides"] + sorted(set(last), key=last.index))
 
 
 def execute(job: dict[str, Any]) -> dict[str, Any]:
@@ -68,7 +88,8 @@ def execute(job: dict[str, Any]) -> dict[str, Any]:
 
 
 def _base_result(job: dict[str, Any]) -> dict[str, Any]:
-    return {"variation": job["variation"], "units": job["units"], "delay_s": job["delay_s"], "verdict": "error",
+    return {"variation": job["variation"], "units": job["units"], "repetition": job.get("repetition", 0),
+            "delay_s": job["delay_s"], "verdict": "error",
             "status": "error", "reason": "", "error": None, "metrics": {}, "time_reached_s": None,
             "stop_time_s": None, "steps": 0, "worker": f"{socket.gethostname()}:{os.getpid()}"}
 
@@ -246,7 +267,7 @@ def _execute(job: dict[str, Any], conn: Connection | None = None) -> dict[str, A
     result = _base_result(job)
     try:
         criterion = Criterion.from_dict(job["criterion"])
-        loaded = build_scenario(job["base"], job["delay_s"])
+        loaded = build_scenario(job["base"], job["delay_s"], seed=job.get("seed"))
         cache = os.environ.get("QCS_FMU_CACHE")
         system = resolve(loaded, Path(cache) if cache else None)
         changed = {n: c.model.guid for n, c in system.components.items()
