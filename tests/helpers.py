@@ -43,3 +43,42 @@ def scalar_loop_with(scenario_text: str, name: str, fmu) -> str:
     to: {name}.u[1]
   - from: {name}.y[1]
     to: feedback.u[1]""")
+
+
+def kill9_campaign_after(campaign, out: Path, stored_target: int, workers: int = 2, timeout: float = 120.0) -> int:
+    """Start ``orchestrator campaign run`` on ``campaign`` into ``out``, kill -9 it once its store holds at least
+    ``stored_target`` runs, check that its worker processes exit by themselves, and return the runs stored."""
+    import signal
+    import sqlite3
+    import subprocess
+    import time
+
+    import psutil
+
+    def stored() -> int:
+        try:
+            conn = sqlite3.connect(f"file:{out / 'campaign.sqlite'}?mode=ro", uri=True, timeout=5)
+            try:
+                return conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+            finally:
+                conn.close()
+        except sqlite3.Error:
+            return 0
+
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.campaign.cli", "campaign", "run", str(campaign),
+                             "--out", str(out), "--workers", str(workers), "--no-progress"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=os.environ.copy())
+    deadline = time.monotonic() + timeout
+    while stored() < stored_target and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    children = psutil.Process(proc.pid).children(recursive=True) if proc.poll() is None else []
+    assert proc.poll() is None, f"the campaign ended before the kill: {proc.stderr.read().decode()}"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    proc.stderr.close()
+    # the pool's workers notice that the coordinator is gone and exit by themselves
+    gone, alive = psutil.wait_procs(children, timeout=15)
+    for p in alive:  # our own processes, by pid, should the watchdog fail
+        p.kill()
+    assert not alive, "worker processes outlived the killed campaign"
+    return stored()

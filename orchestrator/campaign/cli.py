@@ -129,8 +129,10 @@ def _print_table(rows) -> None:
         return "" if x is None else f"{x:.6g}"
 
     for r in rows:
-        text = (f"  {r['label']}: {r['status']}, margin {f(r['margin_s'])} s, bracket [{f(r['bracket_lo_s'])}, "
-                f"{f(r['bracket_hi_s'])}], total latency {f(r['total_latency_s'])} s, {r['runs']} runs")
+        unit = "" if r["parameter"] else " s"  # a search: campaign's parameter has no unit, nor a loop latency
+        text = (f"  {r['label']}: {r['status']}, margin {f(r['margin_s'])}{unit}, bracket [{f(r['bracket_lo_s'])}, "
+                f"{f(r['bracket_hi_s'])}]" + (f", total latency {f(r['total_latency_s'])} s" if unit else "")
+                + f", {r['runs']} runs")
         if r["non_monotone_s"]:
             text += f", NON-MONOTONE at {r['non_monotone_s']}"
         if r["error_text"]:

@@ -7,7 +7,9 @@ of workers or the scheduler. Wall times and worker names stay in the store and a
 
 Margins are reported as the configured link delay and as the total loop latency: delay + the master's
 algorithmic lag around the loop + fixed delays on the way back + the hold (half the slower step of the link's
-ends, the mean delay of a zero-order hold), which is what theory's delay means.
+ends, the mean delay of a zero-order hold), which is what theory's delay means. A ``search:`` campaign reports
+the largest stable value of its parameter instead (no latency columns, no unit suffixes), and a campaign with
+repetitions the fraction of stable runs per value (report_fractions.py).
 """
 from __future__ import annotations
 
@@ -18,7 +20,8 @@ import re
 from pathlib import Path
 from typing import Any
 
-from .search import SearchSpec, SearchState, as_search, plan
+from .search import SearchSpec, SearchState, as_search, plan, value_verdicts
+from .report_fractions import fraction_plot, fractions_csv, fractions_md, repetitions_text
 from .store import Store
 
 REPORT_DIR = "report"
@@ -53,23 +56,36 @@ def _clean(text: str | None) -> str:
     return _TMP.sub("<fmu>", text.splitlines()[0])[:300]
 
 
+def quantity(meta: dict) -> tuple[str, str]:
+    """(what the campaign searches, its unit as a suffix): ("delay", " s"), or a search: campaign's parameter."""
+    search = meta.get("search")
+    return (search["parameter"], "") if search else ("delay", " s")
+
+
 def describe_margin(st: SearchState, resolution: float, info: dict) -> str:
     d = lambda u: float(f"{u * resolution:.12g}")  # noqa: E731
+    name = info.get("parameter")  # a search: campaign's parameter (no unit, no loop latency), else the delay
+    unit, at = ("", f"{name} = ") if name else (" s", "")
     extra = info.get("lag_s", 0.0) + info.get("return_delay_s", 0.0) + info.get("hold_s", 0.0)
     if st.status == "found":
         lo, hi = st.bracket
-        text = (f"margin {d(lo):.6g} s (bracket {d(lo):.6g} .. {d(hi):.6g} s); total loop latency "
-                f"{d(lo) + extra:.6g} s (lag {info.get('lag_s', 0):.6g} + hold {info.get('hold_s', 0):.6g} s)")
+        text = (f"largest stable {name} " if name else "margin ") + \
+            f"{d(lo):.6g}{unit} (bracket {d(lo):.6g} .. {d(hi):.6g}{unit})"
+        if not name:
+            text += (f"; total loop latency {d(lo) + extra:.6g} s (lag {info.get('lag_s', 0):.6g} + hold "
+                     f"{info.get('hold_s', 0):.6g} s)")
     elif st.status == "above_range":
-        text = f"stable over the whole range: margin >= {d(st.margin):.6g} s (total latency >= {d(st.margin) + extra:.6g} s)"
+        text = "stable over the whole range: " + (f"{name} >= {d(st.margin):.6g}" if name else
+                                                  f"margin >= {d(st.margin):.6g} s (total latency >= "
+                                                  f"{d(st.margin) + extra:.6g} s)")
     elif st.status == "below_range":
-        text = f"not stable even at the bottom of the range, {d(st.bracket[1]):.6g} s"
+        text = f"not stable even at the bottom of the range, {at}{d(st.bracket[1]):.6g}{unit}"
     elif st.status == "error":
-        text = f"search stopped by a failed run (error or timeout) at {d(st.error_at):.6g} s"
+        text = f"search stopped by a failed run (error or timeout) at {at}{d(st.error_at):.6g}{unit}"
     else:
         text = "incomplete"
     if st.non_monotone:
-        text += f"; NON-MONOTONE at {', '.join(f'{d(u):.6g}' for u in st.non_monotone)} s"
+        text += f"; NON-MONOTONE at {', '.join(f'{d(u):.6g}' for u in st.non_monotone)}{unit}"
     return text
 
 
@@ -88,11 +104,15 @@ def summarize(store: Store) -> tuple[dict, list[dict], list[dict]]:
     for v in store.variations():
         spec = SearchSpec(*v["search"][:5], tuple(v["search"][5]))
         vr = by_var.get(v["id"], [])
-        known = {r["delay_units"]: as_search(r["verdict"], undecided, on_error) for r in vr}
+        info = v["info"]
+        count, fraction = info.get("repetitions", 1), info.get("stable_fraction", 1.0)
+        by_value: dict[int, dict[int, str]] = {}
+        for r in vr:
+            by_value.setdefault(r["delay_units"], {})[r["repetition"]] = as_search(r["verdict"], undecided, on_error)
+        known = value_verdicts(by_value, count, fraction)
         st = plan(spec, known)
         res = v["resolution_s"]
         d = (lambda u: None if u is None else float(f"{u * res:.12g}"))
-        info = v["info"]
         lag, hold, back = info.get("lag_s", 0.0), info.get("hold_s", 0.0), info.get("return_delay_s", 0.0)
         margin = d(st.margin) if st.status in ("found", "above_range") else None
         counts = {f"n_{k}": sum(1 for r in vr if r["verdict"] == k) for k in ("stable", "undecided", "diverged",
@@ -104,13 +124,21 @@ def summarize(store: Store) -> tuple[dict, list[dict], list[dict]]:
             "margin_s": margin, "bracket_lo_s": d(st.bracket[0]), "bracket_hi_s": d(st.bracket[1]),
             "tolerance_s": d(spec.tol), "resolution_s": res, "algorithm": info.get("algorithm"),
             "lag_s": lag, "return_delay_s": back, "hold_s": hold,
-            "total_latency_s": None if margin is None else float(f"{margin + lag + back + hold:.12g}"),
+            "total_latency_s": (None if margin is None or info.get("parameter") else
+                                float(f"{margin + lag + back + hold:.12g}")),
             "search_runs": len(set(st.used)), "runs": len(vr), **counts,
             "non_monotone_s": [d(u) for u in st.non_monotone],
             "error_text": _clean(first_error["reason"]) if first_error else "",
             "error_delay_s": first_error["delay_s"] if first_error else None,
-            "run_list": vr,
+            "run_list": vr, "parameter": info.get("parameter"), "repetitions": count, "stable_fraction": fraction,
+            "seeds": info.get("seeds", []),
+            "fractions": [{"units": u, "value": d(u), "runs": len(reps),
+                           "stable": sum(1 for x in reps.values() if x == "stable"),
+                           "fraction": sum(1 for x in reps.values() if x == "stable") / len(reps),
+                           "counts_as": known.get(u, "incomplete")} for u, reps in sorted(by_value.items())],
         })
+        rows[-1]["fraction_stable_at_margin"] = next((f["fraction"] for f in rows[-1]["fractions"]
+                                               if margin is not None and f["units"] == st.margin), None)
     return meta, rows, runs
 
 
@@ -139,9 +167,11 @@ def write_report(folder: Path, store: Store | None = None) -> list[Path]:
     files: dict[str, bytes] = {}
     dims = meta.get("dimensions", [])
     theory_names = sorted({k for r in rows for k in r["theory"]})
-    files["margins.csv"] = _margins_csv(rows, dims, theory_names)
+    files["margins.csv"] = _margins_csv(meta, rows, dims, theory_names)
     files["margins.md"] = _margins_md(meta, rows, dims, theory_names).encode()
-    files["runs.csv"] = _runs_csv(rows)
+    files["runs.csv"] = _runs_csv(meta, rows)
+    if _repeated(rows):
+        files["fractions.csv"] = fractions_csv(rows, dims)
     files.update(_plots(meta, rows, dims, theory_names))
     written = []
     for name, data in sorted(files.items()):
@@ -165,55 +195,100 @@ _COLUMNS = ["status", "margin_s", "bracket_lo_s", "bracket_hi_s", "tolerance_s",
             "n_undecided", "n_diverged", "n_error", "n_timeout"]
 
 
-def _margins_csv(rows, dims, theory_names) -> bytes:
+#: what a parameter search has no use for: the loop latency belongs to a delay
+_LATENCY_COLUMNS = ("algorithm", "lag_s", "return_delay_s", "hold_s", "total_latency_s")
+
+
+def _repeated(rows) -> bool:
+    return any(r["repetitions"] > 1 for r in rows)
+
+
+def _header(meta, name: str) -> str:
+    """A column name; a parameter search's numbers have no unit, so they lose the _s suffix."""
+    return name[:-2] if meta.get("search") and name.endswith("_s") else name
+
+
+def _columns(meta, rows) -> list[str]:
+    cols = [c for c in _COLUMNS if not (meta.get("search") and c in _LATENCY_COLUMNS)]
+    return cols + (["repetitions", "stable_fraction", "fraction_stable_at_margin"] if _repeated(rows) else [])
+
+
+def _margins_csv(meta, rows, dims, theory_names) -> bytes:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["variation", "label"] + dims + _COLUMNS + ["non_monotone_s", "error_text"]
-               + [f"theory_{t}_s" for t in theory_names])
+    cols = _columns(meta, rows)
+    w.writerow(["variation", "label"] + dims + [_header(meta, c) for c in cols + ["non_monotone_s"]]
+               + ["error_text"] + [_header(meta, f"theory_{t}_s") for t in theory_names])
     for r in rows:
         w.writerow([r["variation"], r["label"]] + [_shown(r["params"].get(k, "")) for k in dims]
-                   + [_num(r[c]) for c in _COLUMNS]
+                   + [_num(r[c]) for c in cols]
                    + [";".join(_num(x) for x in r["non_monotone_s"]), r["error_text"]]
                    + [_num(r["theory"].get(t)) for t in theory_names])
     return buf.getvalue().encode()
 
 
-def _runs_csv(rows) -> bytes:
+def _runs_csv(meta, rows) -> bytes:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     keys = ["t_end", "fraction_run", "final_envelope", "previous_envelope", "growth_ratio", "peak", "deviation"]
-    w.writerow(["variation", "label", "delay_units", "delay_s", "verdict", "status"] + keys + ["reason"])
+    value = ["units", "value"] if meta.get("search") else ["delay_units", "delay_s"]
+    reps = ["repetition", "seed"] if _repeated(rows) else []
+    w.writerow(["variation", "label"] + value + reps + ["verdict", "status"] + keys + ["reason"])
     for r in rows:
         for x in r["run_list"]:
-            w.writerow([r["variation"], r["label"], x["delay_units"], _num(x["delay_s"]), x["verdict"], x["status"]]
+            seed = ([x["repetition"], r["seeds"][x["repetition"]] if x["repetition"] < len(r["seeds"]) else ""]
+                    if reps else [])
+            w.writerow([r["variation"], r["label"], x["delay_units"], _num(x["delay_s"])] + seed
+                       + [x["verdict"], x["status"]]
                        + [_num(x["metrics"].get(k)) for k in keys] + [_clean(x["reason"])])
     return buf.getvalue().encode()
 
 
+def _searched_text(meta) -> str:
+    """The sentence saying what the search varies, over which range, to which tolerance."""
+    delay, search = meta.get("delay") or {}, meta.get("search")
+    spec = search if search else delay
+    if search:
+        what = (f"Searched: the largest {search['parameter']} at which the loop is stable; search "
+                f"{spec.get('method')} over {spec.get('range')} to {spec.get('tolerance')}")
+    else:
+        links = ", ".join(f"{l['label']} (x{l['scale']:g}" + (f", the base delay of channel {l['channel']}"
+                                                               if l.get("channel") else "") + ")"
+                          for l in meta.get("links", []))
+        what = (f"Varied delay: {links}; search {spec.get('method')} over {spec.get('range')} s to "
+                f"{spec.get('tolerance')} s")
+    return (what + (f", {spec.get('points')} values per round" if spec.get("method") == "multisection" else "")
+            + (f", {spec.get('spot_check')} spot checks below each margin" if spec.get("spot_check") else "") + ".")
+
+
 def _margins_md(meta, rows, dims, theory_names) -> str:
     st = meta.get("stability", {})
-    delay = meta.get("delay", {})
-    links = ", ".join(f"{l['label']} (x{l['scale']:g})" for l in meta.get("links", []))
-    lines = [f"# Delay margins: {meta.get('name', '')}", ""]
+    name, unit = quantity(meta)
+    param = bool(meta.get("search"))
+    lines = [f"# Margins in {name}: {meta.get('name', '')}" if param else f"# Delay margins: {meta.get('name', '')}",
+             ""]
     if meta.get("thesis"):
         lines += [f"Thesis: {meta['thesis']}", ""]
     if meta.get("description"):
         lines += [str(meta["description"]).strip(), ""]
-    lines += [f"Varied delay: {links}; search {delay.get('method')} over {delay.get('range')} s to "
-              f"{delay.get('tolerance')} s" + (f", {delay.get('points')} delays per round"
-                                                if delay.get("method") == "multisection" else "")
-              + (f", {delay.get('spot_check')} spot checks below each margin" if delay.get("spot_check") else "")
-              + ".",
+    lines += [_searched_text(meta),
               f"Stable: the error ({', '.join(st.get('signals', []))}, 2-norm) stays within {st.get('bound')} over "
               f"the final {st.get('window')} s and grows at most {st.get('growth')}x over the window before; "
               f"diverged beyond {st.get('diverge_above')}"
               + (f" or growing {st['growth_stop']['factor']}x per window over {st['growth_stop']['windows']} windows"
                  if st.get("growth_stop") else "")
-              + f"; undecided runs count as {st.get('undecided')}.",
-              "Total latency = margin + algorithmic lag of the master around the loop + fixed delays on the way "
-              "back + hold (half the slower step of the link's ends).", ""]
-    head = ["variation"] + ["status", "margin [s]", "bracket [s]", "lag [s]", "hold [s]", "total latency [s]",
-                            "runs (search)", "monotone"] + [f"{t} [s]" for t in theory_names]
+              + f"; undecided runs count as {st.get('undecided')}."]
+    if not param:
+        lines.append("Total latency = margin + algorithmic lag of the master around the loop + fixed delays on the "
+                     "way back + hold (half the slower step of the link's ends).")
+    if _repeated(rows):
+        lines.append(repetitions_text(rows))
+    lines.append("")
+    u = f" [{unit.strip()}]" if unit else ""
+    head = (["variation", "status", f"margin{u}", f"bracket{u}"]
+            + ([] if param else ["lag [s]", "hold [s]", "total latency [s]"])
+            + (["stable at margin"] if _repeated(rows) else [])
+            + ["runs (search)", "monotone"] + [f"{t}{u}" for t in theory_names])
     lines.append("| " + " | ".join(head) + " |")
     lines.append("|" + "|".join("---" for _ in head) + "|")
     for r in rows:
@@ -222,21 +297,52 @@ def _margins_md(meta, rows, dims, theory_names) -> str:
         margin = _num(r["margin_s"], 6)
         if r["status"] == "above_range":
             margin = ">= " + margin
-        cells = [r["label"], r["status"], margin, bracket, _num(r["lag_s"], 6), _num(r["hold_s"], 6),
-                 _num(r["total_latency_s"], 6), f"{r['runs']} ({r['search_runs']})",
-                 "yes" if not r["non_monotone_s"] else "NO: " + ", ".join(_num(x, 6) for x in r["non_monotone_s"])]
+        cells = ([r["label"], r["status"], margin, bracket]
+                 + ([] if param else [_num(r["lag_s"], 6), _num(r["hold_s"], 6), _num(r["total_latency_s"], 6)])
+                 + ([_num(r["fraction_stable_at_margin"], 4)] if _repeated(rows) else [])
+                 + [f"{r['runs']} ({r['search_runs']})",
+                    "yes" if not r["non_monotone_s"] else "NO: " + ", ".join(_num(x, 6) for x in r["non_monotone_s"])])
         cells += [_num(r["theory"].get(t), 6) for t in theory_names]
         lines.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")
+    lines += _margin_against_tables(meta, rows, dims)
+    if _repeated(rows):
+        lines += fractions_md(rows, name)
     errors = [r for r in rows if r["error_text"]]
     if errors:
         lines += ["", "Runs that failed (recorded as their result):", ""]
         for r in errors:
-            lines.append(f"- {r['label']}, delay {_num(r['error_delay_s'], 6)} s: {r['error_text']}")
+            lines.append(f"- {r['label']}, {name} {_num(r['error_delay_s'], 6)}{unit}: {r['error_text']}")
     n_timeout = sum(r["n_timeout"] for r in rows)
     if n_timeout:
         lines += ["", f"{n_timeout} run(s) had no result within run_timeout and were killed (verdict timeout in "
                       f"runs.csv; counted like errors, as stability.on_error says)."]
     return "\n".join(lines) + "\n"
+
+
+def _margin_against_tables(meta, rows, dims) -> list[str]:
+    """For each numeric grid dimension with several values (a loss rate): the margin against it, one row per
+    value, the other dimensions as columns."""
+    name, unit = quantity(meta)
+    u = f" [{unit.strip()}]" if unit else ""
+    out = []
+    for dim in [d for d in dims if d != "case"]:
+        values = sorted({r["params"].get(dim) for r in rows if _is_numeric([r["params"].get(dim)])})
+        if len(values) < 2 or len(values) != len({_shown(r["params"].get(dim)) for r in rows}):
+            continue
+        others = [d for d in dims if d != dim]
+        out += ["", f"Margin in {name} against {dim}:", ""]
+        head = [dim] + others + ["status", f"margin{u}", f"bracket{u}"] + (["stable at margin"] if _repeated(rows)
+                                                                           else [])
+        out += ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+        for r in sorted(rows, key=lambda r: (r["params"].get(dim), r["variation"])):
+            margin = (">= " if r["status"] == "above_range" else "") + _num(r["margin_s"], 6)
+            bracket = (f"{_num(r['bracket_lo_s'], 6)} .. {_num(r['bracket_hi_s'], 6)}"
+                       if r["bracket_lo_s"] is not None or r["bracket_hi_s"] is not None else "")
+            cells = ([_shown(r["params"].get(dim))] + [_shown(r["params"].get(o)) for o in others]
+                     + [r["status"], margin, bracket]
+                     + ([_num(r["fraction_stable_at_margin"], 4)] if _repeated(rows) else []))
+            out.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")
+    return out
 
 
 # ------------------------------------------------------------------------------------------------ plots
@@ -259,6 +365,8 @@ def _plots(meta, rows, dims, theory_names) -> dict[str, bytes]:
                                                                        theory_names))
         if any(r["theory"] for r in rows):
             files["theory_comparison.png"] = _png(_theory_plot(plt, meta, rows, theory_names))
+        if _repeated(rows):
+            files["fraction_stable.png"] = _png(fraction_plot(plt, meta, rows, quantity(meta)))
         if any(x["metrics"].get("deviation") is not None for r in rows for x in r["run_list"]):
             files["deviation_vs_delay.png"] = _png(_deviation_plot(plt, meta, rows))
     return files
@@ -279,6 +387,15 @@ def _png(fig) -> bytes:
 
 def _is_numeric(values) -> bool:
     return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
+
+
+def _margin_label(meta) -> str:
+    if meta.get("search"):
+        return f"margin: largest stable {meta['search']['parameter']}"
+    channels = sorted({l["channel"] for l in meta.get("links", []) if l.get("channel")})
+    if channels:
+        return f"delay margin [s] (base delay of channel {', '.join(channels)})"
+    return "delay margin [s] (configured link delay)"
 
 
 def _margin_vs(plt, meta, rows, dims, dim, values, theory_names):
@@ -318,7 +435,7 @@ def _margin_vs(plt, meta, rows, dims, dim, values, theory_names):
     if not numeric:
         ax.set_xticks(list(range(len(values))), [_shown(v) for v in values])
     ax.set_xlabel(dim)
-    ax.set_ylabel("delay margin [s] (configured link delay)")
+    ax.set_ylabel(_margin_label(meta))
     ax.set_ylim(bottom=0, top=top * 1.1 if top > 0 else None)
     ax.grid(True, alpha=0.3)
     ax.set_title(f"{meta.get('name', '')}: margin against {dim}")
@@ -339,6 +456,8 @@ def _theory_plot(plt, meta, rows, theory_names):
 
     series = [("co-simulation margin (configured delay)", lambda r: r["margin_s"], {}),
               ("co-simulation total loop latency", lambda r: r["total_latency_s"], {})]
+    if meta.get("search"):  # no latency to a parameter
+        series = [("co-simulation margin", lambda r: r["margin_s"], {})]
     series += [(f"theory: {t}", (lambda r, t=t: r["theory"].get(t)), {"hatch": "//", "alpha": 0.85})
                for t in theory_names]
     n = len(series)
@@ -358,7 +477,7 @@ def _theory_plot(plt, meta, rows, theory_names):
                 top = max(top, v)
     ax.set_yticks(y, [r["label"] for r in rows], fontsize=7)
     ax.set_xlim(0, top * 1.15 if top > 0 else 1)
-    ax.set_xlabel("delay [s]")
+    ax.set_xlabel(quantity(meta)[0] if meta.get("search") else "delay [s]")
     ax.set_title(f"{meta.get('name', '')}: co-simulation margins and theory")
     ax.grid(True, axis="x", alpha=0.3)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08 * 8 / min(height, 40)), ncol=2)
@@ -383,7 +502,8 @@ def _deviation_plot(plt, meta, rows):
     for verdict, m in markers.items():
         ax.plot([], [], m, color="0.3", fillstyle="none" if verdict != "diverged" else "full", label=verdict)
     ax.set_yscale("log")
-    ax.set_xlabel("configured delay [s]")
+    name, unit = quantity(meta)
+    ax.set_xlabel("configured delay [s]" if not meta.get("search") else name)
     ax.set_ylabel("largest deviation over the final part of the run")
     ax.set_title(f"{meta.get('name', '')}: deviation against delay (cf. Figure 5.6)")
     ax.grid(True, which="both", alpha=0.3)
