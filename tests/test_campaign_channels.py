@@ -290,3 +290,34 @@ def test_bad_channel_campaigns_exit_2(radio, tmp_path, capsys, body, expected):
     assert re.search(expected, err), err
     assert not (tmp_path / "out").exists()
 
+
+
+# ------------------------------------------------------------------------------------------ where the delay goes
+def prepared_campaign(folder: Path, scenario_text: str, delay: str = DELAY):
+    from orchestrator.campaign.spec import load_campaign, prepare
+
+    scenario = write(folder, "scenario.yaml", scenario_text)
+    return prepare(load_campaign(write(folder, "c.yaml", HEAD.format(radio=scenario) + delay + SHORT_STABILITY)))
+
+
+def test_the_delay_search_sets_an_inline_channels_delay(tmp_path):
+    from orchestrator.campaign.worker import build_scenario
+
+    text = SCALAR.read_text().replace("    delay: 1.0\n", "    channel: {delay: 1.0, loss: {model: bernoulli, "
+                                                           "rate: 0.3}}\n")
+    prepared = prepared_campaign(tmp_path, text)
+    spec = build_scenario(prepared.variations[0].base, 1.37).spec
+    channel = spec.connections[1].channel
+    assert channel.delay == 1.37 and channel.loss.rate == 0.3 and spec.connections[1].delay == 0.0
+    assert prepared.variations[0].info["links"][0]["channel"] == "connection 1"
+
+
+def test_a_channel_delay_is_on_the_base_step_not_the_receivers(radio, tmp_path):
+    """The plant steps every 20 ms: a plain delay into it must be a multiple of 20 ms, a channel's delay only of
+    the 10 ms base step (the link delivers on the base grid, the plant reads what it holds at its own steps)."""
+    slow = "  plant:\n    fmu: LinearStateSpace\n    step: 0.02\n"
+    plain = SCALAR.read_text().replace("  plant:\n    fmu: LinearStateSpace\n", slow)
+    assert prepared_campaign(tmp_path, plain).variations[0].resolution == 0.02
+    over_radio = radio.read_text().replace("  plant:\n    fmu: LinearStateSpace\n", slow)
+    assert over_radio != radio.read_text()
+    assert prepared_campaign(tmp_path, over_radio).variations[0].resolution == 0.01
