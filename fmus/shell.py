@@ -37,6 +37,7 @@ What the shell adds over ``pythonfmu.Fmi2Slave``:
   usable); a variable of another type is pythonfmu's TypeError (fmi2Fatal). The
   components whose model math runs on floats (``list_ports = True``) keep their vector inputs and outputs as
   Python lists of floats instead, and a plan moves a list slice: no numpy<->float conversion on either side;
+  for them our binary gets each Real reference list as one function written out for it (``_qcs_written_out``);
 * parameters in Step Mode (after ``fmi2ExitInitializationMode``): a host may set a parameter declared
   ``tunable=True`` (variability ``tunable``) between two steps; the value is checked against its declared
   bounds and given to the component's :meth:`FmuShell.retune`, which makes the model use it from the next

@@ -389,6 +389,36 @@ def test_a_fixed_parameter_set_in_step_mode_is_refused_by_both_binaries(gain_sum
     assert status == 4 and any("K[1,1]" in line and "is a fixed parameter" in line for line in errors)
 
 
+def outer_loop_trace(path: str) -> list:
+    """An OuterLoop (list ports) through fmpy: changing subsets of its inputs set, steps, outputs and inputs read."""
+    from tests.helpers import fmu_in_initialization
+
+    rng = random.Random(16)
+    model, inst = fmu_in_initialization(path, "outer", {"controller": "npsi_nested", "integral": True})
+    s = inst._slave
+    inputs = [v.vr for v in model.variables.values() if v.causality == "input"]
+    outputs = [v.vr for v in model.variables.values() if v.causality == "output"]
+    out = []
+    inst.exit_initialization_mode()
+    for k in range(60):
+        request = inputs[:13] if k % 3 else rng.sample(inputs, rng.randint(1, len(inputs)))
+        s.setReal(request, [rng.uniform(-1, 1) for _ in request])
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+        out.append(_plain(_bits(s.getReal(outputs))))
+        out.append(_plain(_bits(s.getReal(inputs[::-1] + outputs[:2] * 2))))
+    inst.close()
+    return out
+
+
+def test_list_ports_through_both_binaries(tmp_path_factory):
+    from orchestrator.build import build_fmu, builtin_components
+
+    source = builtin_components()["OuterLoop"]
+    ours = build_fmu(source).path
+    stock = _build_without_compiler(source, tmp_path_factory.mktemp("stock_outer"))
+    assert _in_child("outer_loop_trace", str(ours)) == _in_child("outer_loop_trace", str(stock))
+
+
 def test_our_binary_gives_the_results_of_pythonfmus_binary(gain_sum_fmus):
     ours, stock = gain_sum_fmus
     trace = _in_child("gain_sum_trace", str(ours), "ours")
