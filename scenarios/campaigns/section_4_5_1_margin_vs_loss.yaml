@@ -11,6 +11,7 @@
 #   loss rate         0      0.1    0.2    0.4
 #   predictor off     0.444  0.440  0.440  0.431 s
 #   predictor on      0.837  0.835  0.831  0.829 s
+# (the constant-delay section_4_5_1_known_delay_predictor.yaml under the same search: 0.444 and 0.837 s, as at loss 0).
 # Runs are 10 s instead of the scenario's 20 s (the criterion compares the last two 3 s windows): 8 variations
 # x 9 runs = 72 runs, 130 s on 2 cores.
 name: section-4.5.1-margin-vs-loss
