@@ -21,7 +21,7 @@ import pytest
 
 from orchestrator.campaign.search import SearchSpec, plan
 from tests.conftest import ROOT
-from tests.helpers import scalar_loop_with
+from tests.helpers import kill9_campaign_after, scalar_loop_with
 
 CAMPAIGN = ROOT / "scenarios" / "campaigns" / "validation_scalar_delay.yaml"
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
@@ -113,30 +113,13 @@ def test_rerun_of_a_finished_campaign_runs_nothing(reference):
 
 # ------------------------------------------------------------------------------------------ kill -9 and resume
 def test_kill_at_a_random_moment_and_resume(reference, tmp_path):
-    import psutil
-
     ref_out, _ = reference
     total = stored_runs(ref_out)
     out = tmp_path / "killed"
     target = random.Random().randint(1, total - 2)  # stored runs at the moment of the kill
     print(f"killing after {target} of {total} stored runs")
-    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.campaign.cli", "campaign", "run", str(CAMPAIGN),
-                             "--out", str(out), "--workers", "2", "--no-progress"], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, env=os.environ.copy())
-    deadline = time.monotonic() + 120
-    while stored_runs(out) < target and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.02)
-    children = psutil.Process(proc.pid).children(recursive=True) if proc.poll() is None else []
-    assert proc.poll() is None, f"the campaign ended before the kill: {proc.stderr.read().decode()}"
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    proc.stderr.close()
-    # the pool's workers notice that the coordinator is gone and exit by themselves
-    gone, alive = psutil.wait_procs(children, timeout=15)
-    for p in alive:  # our own processes, by pid, should the watchdog fail
-        p.kill()
-    assert not alive, "worker processes outlived the killed campaign"
-    at_kill = stored_runs(out)
+    # the pool's workers notice that the coordinator is gone and exit by themselves (the helper checks it)
+    at_kill = kill9_campaign_after(CAMPAIGN, out, target)
     assert target <= at_kill < total
     # resume, with a different number of workers: results do not depend on it
     res = campaign_cli("campaign", "run", CAMPAIGN, "--out", out, "--workers", 1, "--no-progress")
