@@ -9,7 +9,6 @@ import math
 import os
 import random
 import re
-import signal
 import socket
 import sqlite3
 import subprocess
