@@ -3,7 +3,9 @@
 The same model classes the FMUs bundle (fmus.models), stepped at the same rates with the same semantics as
 the master's Gauss-Seidel algorithm (reference and plant first, then the outer loop and the inner loop reading
 the end-of-step values; outer loop and reference may run slower, holding their outputs), but no FMI, no
-co-simulation master. Its results must equal the co-simulation's (tests/test_closed_loop.py checks it).
+co-simulation master. Its results must equal the co-simulation's (tests/test_closed_loop.py checks it). It calls
+the models' per-step float paths, as the FMUs do (QuadrotorPlantModel.outputs, Trajectory.sample_floats, the
+controllers' references, AttitudePid.torque_floats), so that its time is the model math of the co-simulation.
 """
 from __future__ import annotations
 
@@ -47,45 +49,43 @@ def section_3_4_hover(stop_time: float = 20.0, h: float = 0.001, outer_ratio: in
     plant = QuadrotorPlantModel(RigidBody(1.6, (0.03, 0.03, 0.05), 9.8, 0.001, p0=(-1.0, -1.0, -0.8)),
                                 Rotors(0.25, 8.5e-6, 0.016, 0.0002, time_constant=motor_time_constant),
                                 rotor_torques=rotor_inertia_torques, motor_model=motor_time_constant > 0)
-    zero3, zero4 = np.zeros(3), np.zeros(4)
+    zero3, zero4 = [0.0] * 3, [0.0] * 4
     n = int(round(stop_time / h))
     h_outer = outer_ratio * h
 
-    def sample_reference(t):
-        s = ref.sample(t)
-        return s
-
     def outer_inputs(s):
-        b = plant.body
-        return OuterLoopInputs(p=b.p, v=b.v, eta=b.eta, omega=plant.omega, psi_dot=float(plant.eta_dot[2]),
-                               p_d=s.p, v_d=s.v, a_d=s.a, psi_d=s.psi)
+        p, v, eta, omega, eta_dot = plant.outputs()
+        return OuterLoopInputs(p=p, v=v, eta=list(eta), omega=omega, psi_dot=eta_dot[2], p_d=s[0], v_d=s[1],
+                               a_d=s[2], psi_d=s[3])
+
+    def outer_references(x):  # (T, phi_d, theta_d, psi_d)
+        thrust, phi, theta, _ = outer.references(x)
+        return thrust, phi, theta, x.psi_d
 
     def inner_torque(out, s):
-        eta, omega = plant.body.eta, plant.omega
-        eta_d = np.array([out.phi_d, out.theta_d, out.psi_d])
-        rates, accels = np.array([0.0, 0.0, s.psi_dot]), np.array([0.0, 0.0, s.psi_ddot])
-        return eta, omega, eta_d, rates, accels
+        _, _, eta, omega, _ = plant.outputs()
+        return list(eta), omega, [out[1], out[2], out[3]], [0.0, 0.0, s[4]], [0.0, 0.0, s[5]]
 
     # initialization, in data-flow order: reference, plant, outer loop, inner loop
-    s = sample_reference(0.0)
-    out = outer.output(outer_inputs(s))
-    tau = inner.torque(*inner_torque(out, s))
+    s = ref.sample_floats(0.0)  # (p_d, v_d, a_d, psi_d, psi_d_dot, psi_d_ddot)
+    out = outer_references(outer_inputs(s))
+    tau = inner.torque_floats(*inner_torque(out, s))
     ts, ps, etas = [0.0], [plant.body.p.copy()], [plant.body.eta.copy()]
     wall0 = time.perf_counter()
     for k in range(n):
         due = k % outer_ratio == 0
         if due:
-            s_next = sample_reference((k + outer_ratio) * h)  # a non-feedthrough source publishes at t_{k+n}
-        plant.step(h, out.T, tau, zero4, zero3, zero3, zero3, zero3)
+            s_next = ref.sample_floats((k + outer_ratio) * h)  # a non-feedthrough source publishes at t_{k+n}
+        plant.step(h, out[0], tau, zero4, zero3, zero3, zero3, zero3)
         if k % outer_ratio == outer_ratio - 1:
             s = s_next
         if due:
             x = outer_inputs(s)
             outer.step(h_outer, x)
-            out = outer.output(x)
+            out = outer_references(x)
         args = inner_torque(out, s)
         inner.advance(h, *args[:4])
-        tau = inner.torque(*args)
+        tau = inner.torque_floats(*args)
         if (k + 1) % record_every == 0:
             ts.append((k + 1) * h)
             ps.append(plant.body.p.copy())
