@@ -109,6 +109,16 @@ class SawtoothDelaySpec(_Strict):
     sawtooth: SawtoothSpec
 
 
+def _exactly_the_key(spec, need: str | None, keys: tuple[str, ...], what: str):
+    """``spec`` (a variant chosen by one of its keys) has the key ``need`` and none of the other ``keys``."""
+    for key in keys:
+        if key == need and getattr(spec, key) is None:
+            raise ValueError(f"{what} needs {need}")
+        if key != need and getattr(spec, key) is not None:
+            raise ValueError(f"{key} does not apply to {what}" + (f" (it takes {need})" if need else ""))
+    return spec
+
+
 class JitterSpec(_Strict):
     distribution: Literal["uniform", "normal", "histogram"]
     spread: float | None = Field(None, gt=0, description="uniform: the extra delay is uniform on [-spread, spread]")
@@ -120,12 +130,7 @@ class JitterSpec(_Strict):
     @model_validator(mode="after")
     def _keys(self):
         need = {"uniform": "spread", "normal": "sigma", "histogram": "file"}[self.distribution]
-        for key in ("spread", "sigma", "file"):
-            if key == need and getattr(self, key) is None:
-                raise ValueError(f"distribution {self.distribution} needs {need}")
-            if key != need and getattr(self, key) is not None:
-                raise ValueError(f"{key} does not apply to distribution {self.distribution} (it takes {need})")
-        return self
+        return _exactly_the_key(self, need, ("spread", "sigma", "file"), f"distribution {self.distribution}")
 
 
 class LossSpec(_Strict):
@@ -226,13 +231,8 @@ class FaultSpec(_Strict):
 
     @model_validator(mode="after")
     def _keys(self):
-        need = {"bias": "value", "noise": "sigma"}.get(self.kind)
-        for key in ("value", "sigma"):
-            if key == need and getattr(self, key) is None:
-                raise ValueError(f"a {self.kind} fault needs {key}")
-            if key != need and getattr(self, key) is not None:
-                raise ValueError(f"{key} does not apply to a {self.kind} fault")
-        return self
+        return _exactly_the_key(self, {"bias": "value", "noise": "sigma"}.get(self.kind), ("value", "sigma"),
+                                f"a {self.kind} fault")
 
 
 class EventSpec(_Strict):

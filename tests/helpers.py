@@ -45,25 +45,31 @@ def scalar_loop_with(scenario_text: str, name: str, fmu) -> str:
     to: feedback.u[1]""")
 
 
+def stored_runs(folder: Path) -> int:
+    """Runs in a campaign's store, read without disturbing the campaign writing it (0 while there is none)."""
+    import sqlite3
+
+    try:
+        conn = sqlite3.connect(f"file:{folder / 'campaign.sqlite'}?mode=ro", uri=True, timeout=5)
+        try:
+            return conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+        finally:
+            conn.close()
+    except sqlite3.Error:
+        return 0
+
+
 def kill9_campaign_after(campaign, out: Path, stored_target: int, workers: int = 2, timeout: float = 120.0) -> int:
     """Start ``orchestrator campaign run`` on ``campaign`` into ``out``, kill -9 it once its store holds at least
     ``stored_target`` runs, check that its worker processes exit by themselves, and return the runs stored."""
     import signal
-    import sqlite3
     import subprocess
     import time
 
     import psutil
 
     def stored() -> int:
-        try:
-            conn = sqlite3.connect(f"file:{out / 'campaign.sqlite'}?mode=ro", uri=True, timeout=5)
-            try:
-                return conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
-            finally:
-                conn.close()
-        except sqlite3.Error:
-            return 0
+        return stored_runs(out)
 
     proc = subprocess.Popen([sys.executable, "-m", "orchestrator.campaign.cli", "campaign", "run", str(campaign),
                              "--out", str(out), "--workers", str(workers), "--no-progress"],

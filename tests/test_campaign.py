@@ -20,7 +20,7 @@ import pytest
 
 from orchestrator.campaign.search import SearchSpec, plan
 from tests.conftest import ROOT
-from tests.helpers import kill9_campaign_after, scalar_loop_with
+from tests.helpers import kill9_campaign_after, scalar_loop_with, stored_runs
 
 CAMPAIGN = ROOT / "scenarios" / "campaigns" / "validation_scalar_delay.yaml"
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
@@ -41,17 +41,6 @@ def report_files(folder: Path) -> dict[str, bytes]:
 def margins(folder: Path) -> dict[str, dict]:
     with open(folder / "report" / "margins.csv", newline="") as f:
         return {row["algorithm"]: row for row in csv.DictReader(f)}
-
-
-def stored_runs(folder: Path) -> int:
-    try:
-        conn = sqlite3.connect(f"file:{folder / 'campaign.sqlite'}?mode=ro", uri=True, timeout=5)
-        try:
-            return conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
-        finally:
-            conn.close()
-    except sqlite3.Error:
-        return 0
 
 
 @pytest.fixture(scope="module")
