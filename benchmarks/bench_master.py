@@ -49,7 +49,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from benchmarks.report import check_step_kernel, emit  # noqa: E402
+from benchmarks.report import check_step_kernel, emit, seconds_per_step  # noqa: E402
 from orchestrator.build import build_fmu, cache_dir, replace_linux_binary  # noqa: E402
 from orchestrator.fmu import FmuInstance, RealPort, StepKernel, _fmi_step, load_model  # noqa: E402
 
@@ -124,14 +124,7 @@ def bench_kernel_alone(model, steps: int, ports: bool = True) -> float:
     cols = np.arange(n)
     kernel = StepKernel(inst, RealPort(vr_in[:n]), RealPort(vr_out[:n]), H, ring, np.zeros(n), cols, cols,
                         np.zeros(n), np.zeros(n, bool), implementation="c")
-    call, state = kernel.call, kernel.state
-    t0 = time.perf_counter()
-    for k in range(steps):
-        if call(state, k, k * H):
-            raise RuntimeError(inst.log)
-    dt = time.perf_counter() - t0
-    inst.close()
-    return dt / steps
+    return seconds_per_step(kernel, inst, steps, H)
 
 
 def with_pythonfmu_binary(fmu: Path, folder: Path) -> Path:

@@ -30,7 +30,7 @@ import yaml
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from benchmarks.report import check_step_kernel, emit  # noqa: E402
+from benchmarks.report import check_step_kernel, emit, seconds_per_step  # noqa: E402
 from orchestrator.build import builtin_fmu_path  # noqa: E402
 from orchestrator.fmu import FmuInstance, RealPort, StepKernel, load_model  # noqa: E402
 from orchestrator.master import Master  # noqa: E402
@@ -67,14 +67,7 @@ def bench_kernel_alone(model, steps: int) -> float:
     ring = input_rows()
     kernel = StepKernel(inst, RealPort(vr_in), RealPort(vr_out), H, ring, np.zeros(15), np.arange(15),
                         np.arange(15, 18), np.zeros(15), np.zeros(15, bool))
-    call, state = kernel.call, kernel.state
-    t0 = time.perf_counter()
-    for k in range(steps):
-        if call(state, k, k * H):
-            raise RuntimeError(inst.log)
-    dt = time.perf_counter() - t0
-    inst.close()
-    return dt / steps
+    return seconds_per_step(kernel, inst, steps, H)
 
 
 def hover_variant(folder: Path, inner: str, stop: float) -> Path:

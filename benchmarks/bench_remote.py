@@ -32,7 +32,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from benchmarks.bench_native_twin import H, INPUTS, input_rows  # noqa: E402
-from benchmarks.report import check_step_kernel, emit  # noqa: E402
+from benchmarks.report import check_step_kernel, emit, seconds_per_step  # noqa: E402
 from orchestrator.build import builtin_fmu_path  # noqa: E402
 from orchestrator.fmu import FmuInstance, RealPort, StepKernel, load_model  # noqa: E402
 from orchestrator.remote import RemoteEndpoint, RemoteInstance, RoundTripStats, fetch_model  # noqa: E402
@@ -104,14 +104,7 @@ def bench_kernel(inst, model, steps: int) -> float:
     ring = input_rows()
     kernel = StepKernel(inst, RealPort(vr_in), vr_out, H, ring, np.zeros(15), np.arange(15), np.arange(15, 18),
                         np.zeros(15), np.zeros(15, bool))
-    call, state = kernel.call, kernel.state
-    t0 = time.perf_counter()
-    for k in range(steps):
-        if call(state, k, k * H):
-            raise RuntimeError(inst.log)
-    dt = time.perf_counter() - t0
-    inst.close()
-    return dt / steps
+    return seconds_per_step(kernel, inst, steps, H)
 
 
 def hover_file(folder: Path, stop: float, address: str | None) -> Path:

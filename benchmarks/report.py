@@ -59,6 +59,20 @@ def check_step_kernel(program: str, *, needs_kernel: bool = True) -> dict:
     raise SystemExit(2)
 
 
+def seconds_per_step(kernel, inst, steps: int, h: float) -> float:
+    """Wall seconds per call of a StepKernel in a bare loop (steps k = 0 .. steps-1 at t = k h); closes inst."""
+    import time
+
+    call, state = kernel.call, kernel.state
+    t0 = time.perf_counter()
+    for k in range(steps):
+        if call(state, k, k * h):
+            raise RuntimeError(inst.log)
+    dt = time.perf_counter() - t0
+    inst.close()
+    return dt / steps
+
+
 def emit(report: dict, json_path: Path | None) -> int:
     """Print the report (with the step kernel that was importable added as ``step_kernel``) and write it to
     ``json_path``; a Python-fallback kernel nobody asked for is also said loudly on stderr."""
