@@ -225,7 +225,8 @@ def _compiler() -> list[str]:
     return shlex.split(os.environ.get("CC", "")) or [shutil.which("gcc") or shutil.which("cc") or ""]
 
 
-def _compile_shared_library(sources: list[Path], target: Path, libraries: tuple[str, ...]) -> str | None:
+def _compile_shared_library(sources: list[Path], target: Path, libraries: tuple[str, ...],
+                            include: tuple[Path, ...] = ()) -> str | None:
     """Compile C sources into the shared library ``target`` (written atomically) against fmpy's FMI headers;
     None when done, else why it could not be (see _no_compiler, or the compiler's errors)."""
     import subprocess
@@ -238,7 +239,8 @@ def _compile_shared_library(sources: list[Path], target: Path, libraries: tuple[
 
     target.parent.mkdir(parents=True, exist_ok=True)
     partial = target.with_name(f".{target.name}.{os.getpid()}.partial")
-    cmd = [*compiler, *C_FLAGS, "-I", str(Path(fmpy.__file__).parent / "c-code"), *map(str, sources),
+    cmd = [*compiler, *C_FLAGS, "-I", str(Path(fmpy.__file__).parent / "c-code"),
+           *[a for d in include for a in ("-I", str(d))], *map(str, sources),
            "-o", str(partial), *libraries]
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
@@ -311,8 +313,16 @@ NATIVE_DESCRIPTION = "modelDescription.xml"
 NATIVE_LIBRARIES = ("-lm",)
 
 
+#: headers every native FMU may include (qcs_fmi2_common.h: the FMI functions they share); bundled into each one
+NATIVE_COMMON = FMUS_ROOT / "native" / "common"
+
+
 def _native_sources(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.iterdir() if p.is_file() and p.suffix in (".c", ".h"))
+    """The FMU's own C files and the common headers, which its sources/ carry beside them."""
+    own = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix in (".c", ".h"))
+    names = {p.name for p in own}
+    common = sorted(p for p in NATIVE_COMMON.glob("*.h") if p.name not in names) if NATIVE_COMMON.is_dir() else []
+    return own + common
 
 
 def native_source_hash(folder: Path) -> str:
@@ -374,7 +384,8 @@ def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = F
     cache.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="qcs_native_") as tmp:
         library = Path(tmp) / f"{model_id}.so"
-        problem = _compile_shared_library([p for p in sources if p.suffix == ".c"], library, NATIVE_LIBRARIES)
+        problem = _compile_shared_library([p for p in sources if p.suffix == ".c"], library, NATIVE_LIBRARIES,
+                                          include=(NATIVE_COMMON,))
         if problem:
             raise UserError(f"compiling the native FMU {model_id} from {folder} failed: {problem}")
         partial = cache / f".{model_id}-{digest[:16]}.{os.getpid()}.partial.fmu"

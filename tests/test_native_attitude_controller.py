@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
-from orchestrator.build import build_fmu, builtin_components, builtin_fmu_path, validate
+from orchestrator.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
 from tests.helpers import fmu_in_initialization
 
@@ -32,14 +32,11 @@ def _description(path):
 
 
 # ---------------------------------------------------------------------------------------------- the FMU itself
-def test_it_is_a_builtin_that_validates_clean_and_carries_its_source(paths):
+def test_it_is_a_builtin(paths):
+    # that it validates clean and carries sources that compile on their own: tests/test_native_fmus.py
     assert builtin_components()[NATIVE] == SOURCE
     result = build_fmu(SOURCE)
     assert result.model_identifier == NATIVE and result.path == paths[NATIVE]
-    assert validate(result.path) == []
-    with zipfile.ZipFile(result.path) as z:
-        assert set(z.namelist()) == {"modelDescription.xml", f"binaries/linux64/{NATIVE}.so",
-                                     "sources/attitude_controller.c"}
 
 
 def test_its_variables_are_those_of_the_python_inner_loop(paths):

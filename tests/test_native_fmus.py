@@ -1,6 +1,8 @@
 """The native C FMUs the build compiles: DelayLine (fmus/native/delay_line) and the Counter test FMU
 (tests/fmu_sources/counter), in fmpy's low-level FMU2Slave, in libcosim and in the master."""
 import shutil
+import subprocess
+from pathlib import Path
 import zipfile
 
 import numpy as np
@@ -91,16 +93,30 @@ def counter(fmu_cache, tmp_path_factory):
 
 
 # ---------------------------------------------------------------------------------------------- the build
-@pytest.mark.parametrize("source, model_id", [(DELAY_LINE_SOURCE, "DelayLine"), (COUNTER_SOURCE, "Counter")])
-def test_native_fmus_validate_clean_and_carry_their_sources(source, model_id):
+@pytest.mark.parametrize("source, model_id", [(DELAY_LINE_SOURCE, "DelayLine"), (COUNTER_SOURCE, "Counter"),
+                                             (ROOT / "fmus" / "native" / "attitude_controller", "AttitudeControllerC")])
+def test_native_fmus_validate_clean_and_carry_their_sources(source, model_id, tmp_path):
     result = build_fmu(source)
     assert result.model_identifier == model_id
     assert validate(result.path) == []
     c_files = sorted(p.name for p in source.glob("*.c"))
+    common = sorted(p.name for p in (ROOT / "fmus" / "native" / "common").glob("*.h"))
+    assert common == ["qcs_fmi2_common.h"]
     with zipfile.ZipFile(result.path) as z:
         names = set(z.namelist())
         assert z.read("modelDescription.xml") == (source / "modelDescription.xml").read_bytes()
-    assert names == {"modelDescription.xml", f"binaries/linux64/{model_id}.so", *(f"sources/{n}" for n in c_files)}
+        z.extractall(tmp_path)
+    assert names == {"modelDescription.xml", f"binaries/linux64/{model_id}.so",
+                     *(f"sources/{n}" for n in c_files + common)}
+    # the sources compile on their own, against the FMI headers only, as another platform's build would
+    import fmpy
+
+    sources = tmp_path / "sources"
+    proc = subprocess.run(["gcc", "-shared", "-fPIC", "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-I",
+                           str(Path(fmpy.__file__).parent / "c-code"), "-I", str(sources),
+                           *[str(sources / n) for n in c_files], "-o", str(tmp_path / "again.so"), "-lm"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
 
 
 def test_delay_line_is_a_builtin_fmu():

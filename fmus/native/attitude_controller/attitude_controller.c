@@ -21,17 +21,13 @@
  * each double operation is rounded once, as in CPython.
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
-
-#include "fmi2Functions.h"
 
 /* Must equal the guid in modelDescription.xml (the build checks that it appears here). */
 #define ATTITUDE_GUID "{3b8f6d52-9c1e-4a7b-b0d4-6e2a91c5f873}"
 #define MODEL "AttitudeControllerC"
+#include "qcs_fmi2_common.h"
 
 /* Value references, as in modelDescription.xml (those of the Python AttitudeController). */
 #define VR_TORQUE_MODE 0
@@ -51,9 +47,6 @@
 #define N_REALS (VR_LAST + 1) /* reals[vr] for vr 1..36; reals[0] unused (the String) */
 
 #define MAX_MODE_LENGTH 127
-
-typedef enum { INSTANTIATED, INITIALIZATION, STEPPING, TERMINATED } Phase;
-static const char *PHASE_NAMES[] = {"Instantiated", "Initialization Mode", "Step Mode", "Terminated"};
 
 typedef enum { VIRTUAL_CONTROL, SIMPLIFIED, PD_FEEDFORWARD, N_MODES } Mode;
 /* fmus.models.attitude_pid.TORQUE_MODES, in its order (the refusal lists them so) */
@@ -86,38 +79,6 @@ typedef struct {
     uint32_t values_size;
 } StateHeader;
 
-__attribute__((format(printf, 4, 5)))
-static void log_message(const Instance *inst, fmi2Status status, const char *category, const char *format, ...) {
-    if (!inst->callbacks.logger) return;
-    if (status == fmi2OK && !inst->logging_on) return;
-    char message[1024];
-    va_list args;
-    va_start(args, format);
-    vsnprintf(message, sizeof message, format, args);
-    va_end(args);
-    /* The message goes as the format itself, '%' escaped: hosts in Python (fmpy) cannot read variadic
-     * arguments, and a printf-style host prints the escaped format as the message. */
-    char escaped[2 * sizeof message];
-    size_t j = 0;
-    for (const char *p = message; *p; p++) {
-        if (*p == '%') escaped[j++] = '%';
-        escaped[j++] = *p;
-    }
-    escaped[j] = '\0';
-    inst->callbacks.logger(inst->callbacks.componentEnvironment, inst->instance_name, status, category, escaped);
-}
-
-#define log_error(inst, ...) log_message(inst, fmi2Error, "logStatusError", __VA_ARGS__)
-
-static int phase_allowed(Instance *inst, const char *function, unsigned mask) {
-    if (mask & (1u << inst->v.phase)) return 1;
-    log_error(inst, MODEL ": %s is not allowed in %s", function, PHASE_NAMES[inst->v.phase]);
-    return 0;
-}
-
-#define IN(phase) (1u << (phase))
-#define ANY_PHASE (IN(INSTANTIATED) | IN(INITIALIZATION) | IN(STEPPING) | IN(TERMINATED))
-#define BEFORE_STEPPING (IN(INSTANTIATED) | IN(INITIALIZATION))
 
 static void set_defaults(Values *v) {
     memset(v, 0, sizeof *v);
@@ -409,68 +370,11 @@ static int outputs_ready(Instance *inst) {
 }
 
 /* ------------------------------------------------------------------------- instance */
-const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+static void init_instance(Instance *inst) { set_defaults(&inst->v); }
 
-const char *fmi2GetVersion(void) { return fmi2Version; }
+QCS_FMI2_INSTANCE_FUNCTIONS(ATTITUDE_GUID, init_instance, QCS_NOTHING)
 
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
-                              fmi2Boolean visible, fmi2Boolean loggingOn) {
-    (void)fmuResourceLocation;
-    (void)visible;
-    if (!functions || !functions->allocateMemory || !functions->freeMemory) return NULL;
-    Instance scratch = {.callbacks = *functions, .instance_name = (char *)(instanceName ? instanceName : "?")};
-    if (fmuType != fmi2CoSimulation) {
-        log_error(&scratch, MODEL ": only Co-Simulation is implemented (fmuType = %d)", (int)fmuType);
-        return NULL;
-    }
-    if (!fmuGUID || strcmp(fmuGUID, ATTITUDE_GUID) != 0) {
-        log_error(&scratch, MODEL ": fmuGUID %s does not match this binary's %s", fmuGUID ? fmuGUID : "(null)",
-                  ATTITUDE_GUID);
-        return NULL;
-    }
-    Instance *inst = functions->allocateMemory(1, sizeof(Instance));
-    if (!inst) return NULL;
-    const char *name = instanceName ? instanceName : "";
-    inst->instance_name = functions->allocateMemory(strlen(name) + 1, 1);
-    if (!inst->instance_name) {
-        functions->freeMemory(inst);
-        return NULL;
-    }
-    strcpy(inst->instance_name, name);
-    inst->callbacks = *functions;
-    inst->logging_on = loggingOn;
-    set_defaults(&inst->v);
-    return inst;
-}
-
-void fmi2FreeInstance(fmi2Component c) {
-    Instance *inst = c;
-    if (!inst) return;
-    inst->callbacks.freeMemory(inst->instance_name);
-    inst->callbacks.freeMemory(inst);
-}
-
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
-                               const fmi2String categories[]) {
-    (void)nCategories;
-    (void)categories;
-    if (!c) return fmi2Error;
-    ((Instance *)c)->logging_on = loggingOn;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
-                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
-    (void)toleranceDefined;
-    (void)tolerance;
-    (void)stopTimeDefined;
-    (void)stopTime;
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2SetupExperiment", IN(INSTANTIATED))) return fmi2Error;
-    inst->v.time = startTime;
-    return fmi2OK;
-}
+QCS_FMI2_SETUP_AND_TERMINATE()
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     Instance *inst = c;
@@ -485,13 +389,6 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     if (!inst || !phase_allowed(inst, "fmi2ExitInitializationMode", IN(INITIALIZATION))) return fmi2Error;
     if (inst->v.outputs_stale && !initialize_outputs(inst)) return fmi2Error; /* stays in Initialization Mode */
     inst->v.phase = STEPPING;
-    return fmi2OK;
-}
-
-fmi2Status fmi2Terminate(fmi2Component c) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2Terminate", IN(STEPPING) | IN(INITIALIZATION))) return fmi2Error;
-    inst->v.phase = TERMINATED;
     return fmi2OK;
 }
 
@@ -550,37 +447,9 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     return fmi2OK;
 }
 
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
-    (void)value;
-    if (!c) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    log_error(c, MODEL ": has no Integer variables (value reference %u)", vr[0]);
-    return fmi2Error;
-}
+QCS_FMI2_NO_VARIABLES(Integer)
 
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
-    (void)value;
-    if (!c) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    log_error(c, MODEL ": has no Integer variables (value reference %u)", vr[0]);
-    return fmi2Error;
-}
-
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[]) {
-    (void)value;
-    if (!c) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    log_error(c, MODEL ": has no Boolean variables (value reference %u)", vr[0]);
-    return fmi2Error;
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[]) {
-    (void)value;
-    if (!c) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    log_error(c, MODEL ": has no Boolean variables (value reference %u)", vr[0]);
-    return fmi2Error;
-}
+QCS_FMI2_NO_VARIABLES(Boolean)
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
     Instance *inst = c;
@@ -626,80 +495,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     return fmi2OK;
 }
 
-fmi2Status fmi2CancelStep(fmi2Component c) {
-    if (!c) return fmi2Error;
-    log_error(c, MODEL ": fmi2CancelStep: fmi2DoStep never returns fmi2Pending");
-    return fmi2Error;
-}
+QCS_FMI2_NO_DERIVATIVES()
 
-fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                       const fmi2Integer order[], const fmi2Real value[]) {
-    (void)vr;
-    (void)nvr;
-    (void)order;
-    (void)value;
-    if (!c) return fmi2Error;
-    log_error(c, MODEL ": cannot interpolate inputs (canInterpolateInputs is false)");
-    return fmi2Error;
-}
-
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                        const fmi2Integer order[], fmi2Real value[]) {
-    (void)vr;
-    (void)nvr;
-    (void)order;
-    (void)value;
-    if (!c) return fmi2Error;
-    log_error(c, MODEL ": provides no output derivatives (maxOutputDerivativeOrder is 0)");
-    return fmi2Error;
-}
-
-fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
-                                        size_t nUnknown, const fmi2ValueReference vKnown_ref[], size_t nKnown,
-                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
-    (void)vUnknown_ref;
-    (void)nUnknown;
-    (void)vKnown_ref;
-    (void)nKnown;
-    (void)dvKnown;
-    (void)dvUnknown;
-    if (!c) return fmi2Error;
-    log_error(c, MODEL ": provides no directional derivatives");
-    return fmi2Error;
-}
-
-/* fmi2DoStep never returns fmi2Pending or fmi2Discard: the only status there is to report is the time. */
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    (void)s;
-    (void)value;
-    return c ? fmi2Discard : fmi2Error;
-}
-
-fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    if (!c) return fmi2Error;
-    if (s != fmi2LastSuccessfulTime) return fmi2Discard;
-    *value = ((Instance *)c)->v.time;
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
-    (void)s;
-    (void)value;
-    return c ? fmi2Discard : fmi2Error;
-}
-
-fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
-    if (!c) return fmi2Error;
-    if (s != fmi2Terminated) return fmi2Discard;
-    *value = fmi2False; /* the inner loop never asks to stop */
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
-    (void)s;
-    (void)value;
-    return c ? fmi2Discard : fmi2Error;
-}
+QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* the inner loop never asks to stop */
 
 /* ------------------------------------------------------------------------- FMU state */
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {

@@ -10,12 +10,10 @@
  * Written for this project against the FMI 2.0 headers; compiled by orchestrator/build.py.
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
-#include <stdio.h>
-#include <string.h>
 
-#include "fmi2Functions.h"
+#define MODEL "DelayLine"
+#include "qcs_fmi2_common.h"
 
 /* Must equal the guid in modelDescription.xml (the build checks that it appears here). */
 #define DELAY_LINE_GUID "{5f0c2a8e-7d1b-4c3e-9a61-d1e7a0b4c916}"
@@ -34,10 +32,6 @@
 #define VR_INITIAL 100 /* initial[i] is VR_INITIAL + i, i = 1..16 */
 #define VR_U 200       /* u[i] */
 #define VR_Y 300       /* y[i] */
-
-typedef enum { INSTANTIATED, INITIALIZATION, STEPPING, TERMINATED } Phase;
-
-static const char *PHASE_NAMES[] = {"Instantiated", "Initialization Mode", "Step Mode", "Terminated"};
 
 /* Everything that an FMU state holds besides the samples; plain values, so a state is a memcpy. */
 typedef struct {
@@ -77,39 +71,6 @@ typedef struct {
     uint64_t n_samples;
 } StateHeader;
 
-__attribute__((format(printf, 4, 5)))
-static void log_message(const Instance *inst, fmi2Status status, const char *category, const char *format, ...) {
-    if (!inst->callbacks.logger) return;
-    if (status == fmi2OK && !inst->logging_on) return;
-    char message[1024];
-    va_list args;
-    va_start(args, format);
-    vsnprintf(message, sizeof message, format, args);
-    va_end(args);
-    /* The message goes as the format itself, '%' escaped: hosts in Python (fmpy) cannot read variadic
-     * arguments, and a printf-style host prints the escaped format as the message. */
-    char escaped[2 * sizeof message];
-    size_t j = 0;
-    for (const char *p = message; *p; p++) {
-        if (*p == '%') escaped[j++] = '%';
-        escaped[j++] = *p;
-    }
-    escaped[j] = '\0';
-    inst->callbacks.logger(inst->callbacks.componentEnvironment, inst->instance_name, status, category,
-                           escaped);
-}
-
-#define log_error(inst, ...) log_message(inst, fmi2Error, "logStatusError", __VA_ARGS__)
-
-static int phase_allowed(Instance *inst, const char *function, unsigned mask) {
-    if (mask & (1u << inst->v.phase)) return 1;
-    log_error(inst, "DelayLine: %s is not allowed in %s", function, PHASE_NAMES[inst->v.phase]);
-    return 0;
-}
-
-#define IN(phase) (1u << (phase))
-#define ANY_PHASE (IN(INSTANTIATED) | IN(INITIALIZATION) | IN(STEPPING) | IN(TERMINATED))
-#define BEFORE_STEPPING (IN(INSTANTIATED) | IN(INITIALIZATION))
 
 static void set_defaults(Values *v) {
     memset(v, 0, sizeof *v);
@@ -137,71 +98,15 @@ static void free_samples(Instance *inst) {
 }
 
 /* ------------------------------------------------------------------------------------------- instance */
-const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
-
-const char *fmi2GetVersion(void) { return fmi2Version; }
-
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
-                              fmi2Boolean visible, fmi2Boolean loggingOn) {
-    (void)fmuResourceLocation;
-    (void)visible;
-    if (!functions || !functions->allocateMemory || !functions->freeMemory) return NULL;
-    Instance scratch = {.callbacks = *functions, .instance_name = (char *)(instanceName ? instanceName : "?")};
-    if (fmuType != fmi2CoSimulation) {
-        log_error(&scratch, "DelayLine: only Co-Simulation is implemented (fmuType = %d)", (int)fmuType);
-        return NULL;
-    }
-    if (!fmuGUID || strcmp(fmuGUID, DELAY_LINE_GUID) != 0) {
-        log_error(&scratch, "DelayLine: fmuGUID %s does not match this binary's %s", fmuGUID ? fmuGUID : "(null)",
-                  DELAY_LINE_GUID);
-        return NULL;
-    }
-    Instance *inst = functions->allocateMemory(1, sizeof(Instance));
-    if (!inst) return NULL;
-    const char *name = instanceName ? instanceName : "";
-    inst->instance_name = functions->allocateMemory(strlen(name) + 1, 1);
-    if (!inst->instance_name) {
-        functions->freeMemory(inst);
-        return NULL;
-    }
-    strcpy(inst->instance_name, name);
-    inst->callbacks = *functions;
-    inst->logging_on = loggingOn;
+static void init_instance(Instance *inst) {
     inst->samples = NULL;
     inst->n_samples = 0;
     set_defaults(&inst->v);
-    return inst;
 }
 
-void fmi2FreeInstance(fmi2Component c) {
-    Instance *inst = c;
-    if (!inst) return;
-    free_samples(inst);
-    inst->callbacks.freeMemory(inst->instance_name);
-    inst->callbacks.freeMemory(inst);
-}
+QCS_FMI2_INSTANCE_FUNCTIONS(DELAY_LINE_GUID, init_instance, free_samples)
 
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
-                               const fmi2String categories[]) {
-    (void)nCategories;
-    (void)categories;
-    if (!c) return fmi2Error;
-    ((Instance *)c)->logging_on = loggingOn;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
-                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
-    (void)toleranceDefined;
-    (void)tolerance;
-    (void)stopTimeDefined;
-    (void)stopTime;
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2SetupExperiment", IN(INSTANTIATED))) return fmi2Error;
-    inst->v.time = startTime;
-    return fmi2OK;
-}
+QCS_FMI2_SETUP_AND_TERMINATE()
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     Instance *inst = c;
@@ -214,13 +119,6 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     Instance *inst = c;
     if (!inst || !phase_allowed(inst, "fmi2ExitInitializationMode", IN(INITIALIZATION))) return fmi2Error;
     inst->v.phase = STEPPING;
-    return fmi2OK;
-}
-
-fmi2Status fmi2Terminate(fmi2Component c) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2Terminate", IN(STEPPING) | IN(INITIALIZATION))) return fmi2Error;
-    inst->v.phase = TERMINATED;
     return fmi2OK;
 }
 
@@ -339,21 +237,7 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     return fmi2OK;
 }
 
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
-    (void)value;
-    if (!c) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    log_error(c, "DelayLine: has no String variables (value reference %u)", vr[0]);
-    return fmi2Error;
-}
-
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
-    (void)value;
-    if (!c) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    log_error(c, "DelayLine: has no String variables (value reference %u)", vr[0]);
-    return fmi2Error;
-}
+QCS_FMI2_NO_VARIABLES(String)
 
 /* ------------------------------------------------------------------------------------------- stepping */
 /* d for the first step size h, or 0 (logged) when delay is not a positive multiple of h. */
@@ -416,80 +300,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     return fmi2OK;
 }
 
-fmi2Status fmi2CancelStep(fmi2Component c) {
-    if (!c) return fmi2Error;
-    log_error(c, "DelayLine: fmi2CancelStep: fmi2DoStep never returns fmi2Pending");
-    return fmi2Error;
-}
+QCS_FMI2_NO_DERIVATIVES()
 
-fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                       const fmi2Integer order[], const fmi2Real value[]) {
-    (void)vr;
-    (void)nvr;
-    (void)order;
-    (void)value;
-    if (!c) return fmi2Error;
-    log_error(c, "DelayLine: cannot interpolate inputs (canInterpolateInputs is false)");
-    return fmi2Error;
-}
-
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                        const fmi2Integer order[], fmi2Real value[]) {
-    (void)vr;
-    (void)nvr;
-    (void)order;
-    (void)value;
-    if (!c) return fmi2Error;
-    log_error(c, "DelayLine: provides no output derivatives (maxOutputDerivativeOrder is 0)");
-    return fmi2Error;
-}
-
-fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
-                                        size_t nUnknown, const fmi2ValueReference vKnown_ref[], size_t nKnown,
-                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
-    (void)vUnknown_ref;
-    (void)nUnknown;
-    (void)vKnown_ref;
-    (void)nKnown;
-    (void)dvKnown;
-    (void)dvUnknown;
-    if (!c) return fmi2Error;
-    log_error(c, "DelayLine: provides no directional derivatives");
-    return fmi2Error;
-}
-
-/* fmi2DoStep never returns fmi2Pending or fmi2Discard: the only status there is to report is the time. */
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    (void)s;
-    (void)value;
-    return c ? fmi2Discard : fmi2Error;
-}
-
-fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    if (!c) return fmi2Error;
-    if (s != fmi2LastSuccessfulTime) return fmi2Discard;
-    *value = ((Instance *)c)->v.time;
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
-    (void)s;
-    (void)value;
-    return c ? fmi2Discard : fmi2Error;
-}
-
-fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
-    if (!c) return fmi2Error;
-    if (s != fmi2Terminated) return fmi2Discard;
-    *value = fmi2False; /* a delay line never asks to stop */
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
-    (void)s;
-    (void)value;
-    return c ? fmi2Discard : fmi2Error;
-}
+QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* a delay line never asks to stop */
 
 /* ------------------------------------------------------------------------------------------- FMU state */
 /* Copy the instance into a state (reusing its sample buffer when it has the right size). */
