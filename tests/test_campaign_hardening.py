@@ -521,3 +521,33 @@ def test_a_full_disk_while_writing_the_report(healthy_reference, tmp_path, monke
     monkeypatch.undo()
     assert main(["report", str(folder)]) == 0
     assert report_files(folder) == before
+
+
+def test_a_job_submitted_to_a_pool_a_worker_just_left_is_rerun_not_an_error():
+    """A worker that dies between two polls leaves the pool broken for the next submit (BrokenProcessPool from
+    submit itself): that job and those in flight are rerun, the campaign goes on."""
+    from orchestrator.campaign.executor import LocalExecutor
+    from orchestrator.campaign.spec import load_campaign, prepare
+
+    prepared = prepare(load_campaign(ROOT / "scenarios" / "campaigns" / "validation_scalar_delay.yaml"))
+    v = prepared.variations[0]
+    job = {"campaign": prepared.hash, "variation": 0, "units": 100, "delay_s": 1.0, "base": v.base,
+           "criterion": prepared.criterion.as_dict(), "fmus": prepared.fmus}
+    ex = LocalExecutor(2)
+    try:
+        ex.submit((0, 0, 0), job)
+        deadline = time.monotonic() + 60
+        while not ex._pool._processes and time.monotonic() < deadline:
+            time.sleep(0.01)
+        next(iter(ex._pool._processes.values())).kill()
+        while not ex._pool._broken and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert ex._pool._broken
+        ex.submit((0, 1, 0), job)  # raised BrokenProcessPool before
+        results = []
+        while len(results) < 2 and time.monotonic() < deadline:
+            results += ex.poll(0.2)
+        assert sorted(key for key, _ in results) == [(0, 0, 0), (0, 1, 0)]
+        assert [r["verdict"] for _, r in results] == ["stable", "stable"]
+    finally:
+        ex.close(cancel=True)

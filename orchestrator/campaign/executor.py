@@ -78,7 +78,19 @@ class LocalExecutor:
         return len(self._futures) + len(self._suspects) + (1 if self._solo else 0)
 
     def submit(self, key: Key, job: dict) -> None:
-        self._futures[self._pool.submit(execute, job)] = (key, job)
+        try:
+            self._futures[self._pool.submit(execute, job)] = (key, job)
+        except cf.process.BrokenProcessPool:  # a worker died since the last poll: nothing in flight is known good
+            self._suspects.append((key, job))
+            self._replace_broken_pool()
+
+    def _replace_broken_pool(self) -> None:
+        """Every job in flight is suspect: restart the pool, rerun them one by one in a pool of their own."""
+        for key, job in self._futures.values():
+            self._suspects.append((key, job))
+        self._futures.clear()
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        self._pool = self._new_pool(self.workers)
 
     def poll(self, timeout: float) -> list[tuple[Key, dict]]:
         out: list[tuple[Key, dict]] = []
@@ -99,12 +111,7 @@ class LocalExecutor:
             except Exception as exc:  # execute() never raises; a pickling problem would land here
                 out.append((key, _crash_result(job, f"{type(exc).__name__}: {exc}")))
         if broken:
-            # every job in flight is suspect: restart the pool, rerun them one by one in a pool of their own
-            for fut, (key, job) in list(self._futures.items()):
-                self._suspects.append((key, job))
-            self._futures.clear()
-            self._pool.shutdown(wait=False, cancel_futures=True)
-            self._pool = self._new_pool(self.workers)
+            self._replace_broken_pool()
         return out
 
     def _poll_solo(self) -> list[tuple[Key, dict]]:
