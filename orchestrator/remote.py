@@ -382,7 +382,9 @@ class RemoteInstance:
         self._link = _Link(endpoint)
         try:
             name = instance_name.encode("utf-8") + b"\0" + model.guid.encode("utf-8")
-            self._call(INSTANTIATE, len(name), name, "fmi2Instantiate", setup=True)
+            # checked: a failed fmi2Instantiate (or a failed --set value of the server) is the run's reason, not
+            # the "SETUP_EXPERIMENT before INSTANTIATE" its next request would be refused with
+            self._checked(INSTANTIATE, len(name), name, "fmi2Instantiate", setup=True)
         except BaseException:
             self._link.close()
             raise

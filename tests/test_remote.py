@@ -315,6 +315,29 @@ sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
     assert rows[-1, 0] == pytest.approx(0.1)
 
 
+def test_a_failed_instantiation_is_the_reason_given(serve, write_scenario, tmp_path):
+    """A server whose fmi2Instantiate (or its --set values) fails: the run names that call and relays the log,
+    not the SETUP_EXPERIMENT the server would refuse next."""
+    script = tmp_path / "failing_server.py"
+    script.write_text("""
+import sys
+from orchestrator import remote_server as rs
+from orchestrator.cli import main
+
+def refuse(self, client, body):
+    return rs.REPLY.pack(rs.INSTANTIATE | rs.REPLY_BIT, 3, rs.FUNCTION_CODES["fmi2Instantiate"], 0, 0) + \\
+        b"no licence for this FMU on this board\\n"
+rs.ModelServer._instantiate = refuse
+sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
+""")
+    server = serve.script(script)
+    path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address))
+    r = run_cli("run", str(path), "--set", "stop_time=1", "--out", str(tmp_path / "out"), "--no-progress")
+    assert r.returncode == 1, r.stderr
+    assert "fmi2Instantiate returned" in r.stderr and "in feedback" in r.stderr, r.stderr
+    assert "no licence for this FMU on this board" in r.stderr and "before INSTANTIATE" not in r.stderr
+
+
 # ---------------------------------------------------------------------------------------------- security
 def test_a_non_local_bind_needs_the_flag():
     r = run_cli("serve", "GainSum", "--bind", "0.0.0.0:0")
