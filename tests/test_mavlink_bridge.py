@@ -92,16 +92,18 @@ def run_steps(path, values, states, reply=None, transport=("tcpin", "tcp")):
     time.sleep(0.1)  # a listening or bound peer is ready before the bridge's first packet
     model, inst, port = started_bridge(path, {"connection": f"{transport[0]}:127.0.0.1:{number}", **values},
                                        states[0])
-    names = [v.name for v in model.by_causality("output")]
-    out_port = real_port(model, names)
-    outputs = []
-    for k, state in enumerate(states[1:]):
-        port.values[:] = state
-        inst.write(port)
-        inst.do_step(k * H, H)
-        outputs.append(dict(zip(names, inst.read(out_port).tolist())))
-    inst.close()  # fmi2Terminate closes the link: a TCP peer's receive ends (a UDP one idles; all is received)
-    peer.join(10.0 if transport[1].startswith("tcp") else 0.1)
+    try:
+        names = [v.name for v in model.by_causality("output")]
+        out_port = real_port(model, names)
+        outputs = []
+        for k, state in enumerate(states[1:]):
+            port.values[:] = state
+            inst.write(port)
+            inst.do_step(k * H, H)
+            outputs.append(dict(zip(names, inst.read(out_port).tolist())))
+    finally:
+        inst.close()  # fmi2Terminate closes the link: a TCP peer's receive ends (a UDP one idles; all is received)
+        peer.join(10.0 if transport[1].startswith("tcp") else 0.1)
     return peer, outputs
 
 
@@ -180,6 +182,40 @@ def test_hil_gps_comes_at_its_rate_in_dege7_mm_and_cm_per_s(bridge_fmu):
     assert m.vel == round(math.hypot(123, 50))
     assert m.cog == round((math.degrees(math.atan2(-0.5, 1.234)) + 360.0) * 100.0)
     assert peer.of_type("ODOMETRY") == []  # off by default
+
+
+def test_speeds_beyond_what_hil_gps_carries_are_sent_saturated_to_its_integer_fields(bridge_fmu):
+    # a diverging run below the divergence limit (1e3): 400 m/s does not fit int16 cm/s, 806 m/s not uint16
+    v = [400.0, -700.0, 350.0]
+    peer, outputs = run_steps(bridge_fmu, {}, [[0.0, 0.0, -1.0] + v + [0.0] * 6] * 3)
+    (m,) = peer.of_type("HIL_GPS")
+    assert (m.vn, m.ve, m.vd) == (32767, -32768, 32767)  # int16 limits
+    assert m.vel == 65534  # uint16 below 65535, which means "unknown"
+    assert m.cog == round((math.degrees(math.atan2(-700.0, 400.0)) + 360.0) * 100.0)  # from the true velocity
+    assert m.alt == 669000 and len(peer.of_type("HIL_SENSOR")) == 2 and len(outputs) == 2
+
+
+@pytest.mark.parametrize("name, index, value, what", [("v", 2, math.nan, "nan is not finite"),
+                                                       ("p", 3, -math.inf, "-inf is not finite"),
+                                                       ("omega", 1, 1e39, "1e+39 is beyond the float32 range")])
+def test_a_plant_state_no_message_can_carry_fails_the_step_naming_the_input(bridge_fmu, name, index, value, what):
+    from orchestrator.fmu import FmuCallError
+
+    state = [[0.0, 0.0, -1.0] + [0.0] * 9 for _ in range(3)]
+    state[2][("p", "v", "eta", "omega").index(name) * 3 + index - 1] = value
+    with pytest.raises(FmuCallError) as failed:
+        run_steps(bridge_fmu, {}, state)
+    errors = [line for line in str(failed.value).splitlines() if line.startswith("[error]")]
+    assert errors == [f"[error] MavlinkBridge: input {name}[{index}] = {what}" + (
+        "" if "float32" not in what else " of MAVLink's fields") + ": no MAVLink message can carry this plant "
+        "state (has the run diverged?) (do_step at t=0.001)"]
+
+
+def test_the_barometer_above_the_troposphere_formula_reads_zero_not_a_complex_number(bridge_fmu):
+    peer, outputs = run_steps(bridge_fmu, {}, [[0.0, 0.0, -50000.0] + [0.0] * 9] * 2)
+    (m,) = peer.of_type("HIL_SENSOR")
+    assert m.abs_pressure == 0.0 and m.pressure_alt == pytest.approx(288.15 / 0.0065)
+    assert outputs[0]["abs_pressure"] == 0.0
 
 
 def test_lockstep_waits_for_the_answer_and_skips_answers_to_older_sensor_messages(bridge_fmu):

@@ -3,7 +3,7 @@ import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from fmus.models.hil_sensors import CONTROL_RANGES, Imu
-from fmus.models.mavlink_hil import HilBridge, message_schedule, sensor_reading
+from fmus.models.mavlink_hil import HilBridge, message_schedule, sensor_reading, unsendable
 from fmus.models.mavlink_link import LinkError, load_dialect, parse_connection
 from fmus.shell import FmuShell, ParameterError, UsageError
 
@@ -94,6 +94,9 @@ class MavlinkBridge(FmuShell):
             return
         if self.failure:
             raise UsageError(self.failure)
+        reason = unsendable(self._named_inputs_and_acceleration(reading))
+        if reason:
+            raise UsageError(f"{reason}: no MAVLink message can carry this plant state (has the run diverged?)")
         time_usec = round((current_time + step_size) * _US)
         try:
             if self.bridge.link is None:
@@ -112,6 +115,14 @@ class MavlinkBridge(FmuShell):
     def close_link(self):
         if self.bridge is not None:
             self.bridge.close()
+
+    def _named_inputs_and_acceleration(self, reading):
+        """(name, value) of what the messages carry as floats: the inputs (FMI names, 1-based) and the
+        accelerometer, derived from v's change over the step."""
+        for name in ("p", "v", "eta", "omega"):
+            yield from ((f"input {name}[{i + 1}]", x) for i, x in enumerate(getattr(self, name)))
+        yield from ((f"accelerometer[{i + 1}] (from v's change over the step)", x)
+                    for i, x in enumerate(reading.accelerometer))
 
     def _set_rotors(self, throttles):
         speeds = self.bridge.rotor_speeds(throttles)

@@ -61,7 +61,9 @@ def magnetic_field(eta, earth_field) -> tuple:
 
 def standard_atmosphere(altitude: float) -> tuple[float, float]:
     """(pressure [hPa], temperature [degC]) at ``altitude`` [m] above mean sea level, ISA troposphere."""
-    temperature = SEA_LEVEL_TEMPERATURE_K - LAPSE_RATE_K_PER_M * altitude
+    # the formula reaches 0 K at 44.3 km; above, a negative base to a fractional power would be a complex number:
+    # the barometer of a vehicle that climbed there (a diverging run) reads 0 hPa instead
+    temperature = max(SEA_LEVEL_TEMPERATURE_K - LAPSE_RATE_K_PER_M * altitude, 0.0)
     pressure = SEA_LEVEL_PRESSURE_HPA * (temperature / SEA_LEVEL_TEMPERATURE_K) ** _ISA_EXPONENT
     return pressure, temperature - 273.15
 

@@ -9,7 +9,11 @@ Per exchange at simulated time t (time_usec = t in microseconds, integer, so rat
 * HIL_SENSOR every exchange: accelerometer, gyroscope, magnetometer, barometer (fmus.models.hil_sensors), with
   fields_updated = SENSOR_FIELDS (accel, gyro, mag, abs_pressure, pressure_alt, temperature; no airspeed);
 * HIL_GPS at ``gps_rate`` (when t reaches the next multiple of its period): 3D fix, lat/lon [degE7], alt [mm
-  above MSL], eph/epv 0.3 (x100), ground speed, vn/ve/vd [cm/s], course over ground [cdeg], 10 satellites;
+  above MSL], eph/epv 0.3 (x100), ground speed, vn/ve/vd [cm/s], course over ground [cdeg], 10 satellites.
+  Its integer fields are clamped to what they can carry (the message's types): vn/ve/vd to int16 (+-327.67 m/s),
+  the ground speed to uint16 below 65535 (which means "unknown": at most 655.34 m/s), latitude to +-90 deg,
+  longitude to +-180 deg, alt to int32 (+-2147 km). A diverging run (say 400 m/s, still below the
+  orchestrator's divergence limit) thus sends saturated values instead of failing to pack the message;
 * ODOMETRY at ``odometry_rate`` (the Vicon-like pose of the thesis platform, as PX4 takes external vision):
   frame_id MAV_FRAME_LOCAL_NED, position [m], attitude quaternion (w, x, y, z, body FRD to NED), velocity in NED
   (child_frame_id MAV_FRAME_LOCAL_NED) [m/s], body rates [rad/s], covariances unknown (NaN), estimator MOCAP.
@@ -35,6 +39,25 @@ SENSOR_FIELDS = 0b1101111111111
 ARMED = 128  # MAV_MODE_FLAG_SAFETY_ARMED
 SYSTEM_ID, COMPONENT_ID = 1, 51  # the simulator's MAVLink address (PX4 ignores it on the simulator link)
 _US = 1_000_000
+FLOAT32_MAX = 3.4028234663852886e38  # the largest value of MAVLink's float fields
+INT16, INT32 = (-(1 << 15), (1 << 15) - 1), (-(1 << 31), (1 << 31) - 1)
+UINT16_KNOWN = (0, (1 << 16) - 2)  # UINT16_MAX is "unknown" in HIL_GPS
+
+
+def clamped(value: float, limits: tuple) -> int:
+    """``value`` rounded to an integer field and clamped to its ``limits`` (lowest, highest); finite values only."""
+    return min(max(round(value), limits[0]), limits[1])
+
+
+def unsendable(named_values) -> str:
+    """'' when every (name, value) fits a MAVLink float field, else what is wrong with the first that does not
+    (NaN, an infinity or beyond float32): no message can carry such a plant state, the step has to fail."""
+    for name, value in named_values:
+        x = float(value)
+        if not abs(x) <= FLOAT32_MAX:  # NaN compares false
+            what = "not finite" if not math.isfinite(x) else "beyond the float32 range of MAVLink's fields"
+            return f"{name} = {x!r} is {what}"
+    return ""
 
 
 @dataclass(frozen=True)
@@ -135,10 +158,12 @@ class HilBridge:
             mav.heartbeat_send(d.MAV_TYPE_QUADROTOR, d.MAV_AUTOPILOT_INVALID, 0, 0, d.MAV_STATE_ACTIVE)
         if schedule.take("gps", time_usec):
             lat, lon, alt = geodetic(p, *self.home)
-            vn, ve, vd = (round(100.0 * float(a)) for a in v)
+            vn, ve, vd = (clamped(100.0 * float(a), INT16) for a in v)
+            speed = clamped(100.0 * math.hypot(float(v[0]), float(v[1])), UINT16_KNOWN)
             cog = round(math.degrees(math.atan2(float(v[1]), float(v[0]))) * 100.0) % 36000
-            mav.hil_gps_send(time_usec, d.GPS_FIX_TYPE_3D_FIX, round(lat * 1e7), round(lon * 1e7), round(alt * 1e3),
-                             30, 30, round(math.hypot(vn, ve)), vn, ve, vd, cog, 10)
+            mav.hil_gps_send(time_usec, d.GPS_FIX_TYPE_3D_FIX, clamped(lat * 1e7, (-900_000_000, 900_000_000)),
+                             clamped(lon * 1e7, (-1_800_000_000, 1_800_000_000)), clamped(alt * 1e3, INT32),
+                             30, 30, speed, vn, ve, vd, cog, 10)
         if schedule.take("odometry", time_usec):
             nan = float("nan")
             mav.odometry_send(time_usec, d.MAV_FRAME_LOCAL_NED, d.MAV_FRAME_LOCAL_NED, *map(float, p),
