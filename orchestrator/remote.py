@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 import re
 import struct
 import sys
@@ -145,7 +146,13 @@ class _Link:
         for name in self.EVENTS:
             mask |= getattr(zmq, name)
         self.monitor = self.sock.get_monitor_socket(mask)
-        self.sock.connect(endpoint.address)
+        try:
+            self.sock.connect(endpoint.address)
+        except zmq.ZMQError as exc:  # a host the address pattern lets through but ZeroMQ cannot parse ("_", "...")
+            self.close()
+            raise UserError(f"{endpoint.address}: ZeroMQ cannot connect to this address ({os.strerror(exc.errno)}); expected "
+                            "tcp://HOST:PORT with HOST a host name or an IP address (e.g. tcp://127.0.0.1:5555, the "
+                            "address `orchestrator serve` prints)") from None
         self.poller = zmq.Poller()
         self.poller.register(self.sock, zmq.POLLIN)
         self.poller.register(self.monitor, zmq.POLLIN)

@@ -481,6 +481,9 @@ def test_bad_serve_arguments(args, expected):
     ("{fmu: GainSum, remote: 'tcp://127.0.0.1:5555'}", "components.feedback: give either fmu:"),
     ("{parameters: {K: [[-2.0]]}}", "components.feedback: fmu: is missing"),
     ("{remote: 'http://127.0.0.1:5555'}", "components.feedback.remote: remote: 'http://127.0.0.1:5555' is not a"),
+    ("{remote: 'tcp://_:5555'}", "components.feedback.remote: remote component 'feedback': tcp://_:5555: ZeroMQ "
+                                 "cannot connect to this address"),
+    ("{remote: 'tcp://...:5555'}", "tcp://...:5555: ZeroMQ cannot connect to this address (Invalid argument)"),
     ("{fmu: GainSum, timeout: 2}", "components.feedback: timeout apply to a remote: component"),
     ("{remote: 'tcp://127.0.0.1:5555', timeout: 0}", "components.feedback.timeout: Input should be greater than 0"),
     ("{remote: 'tcp://127.0.0.1:5555', curve: {server_key: a, client_key: b, server: c}}",
