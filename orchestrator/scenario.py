@@ -36,8 +36,9 @@ class ComponentSpec(_Strict):
                                               "CS FMU, relative to the scenario file")
     remote: str | None = Field(None, description="instead of fmu: the tcp://HOST:PORT of an `orchestrator serve` "
                                                  "serving the FMU (README, \"Remote components\")")
-    timeout: float | None = Field(None, gt=0, description="remote: the longest wait for a step's reply [s] "
-                                                          "(default 5)")
+    timeout: float | None = Field(None, gt=0, le=1e6, description="remote: the longest wait for a step's reply "
+                                                                  "[s] (default 5, at most 1e6: ZeroMQ's poll "
+                                                                  "takes milliseconds as a C long)")
     curve: CurveSpec | None = Field(None, description="remote: CURVE keys, for a server that requires them")
     step: float | None = Field(None, gt=0, description="communication step [s], a multiple of base_step")
     parameters: dict[str, Any] = Field(default_factory=dict)

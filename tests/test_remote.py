@@ -486,6 +486,8 @@ def test_bad_serve_arguments(args, expected):
     ("{remote: 'tcp://...:5555'}", "tcp://...:5555: ZeroMQ cannot connect to this address (Invalid argument)"),
     ("{fmu: GainSum, timeout: 2}", "components.feedback: timeout apply to a remote: component"),
     ("{remote: 'tcp://127.0.0.1:5555', timeout: 0}", "components.feedback.timeout: Input should be greater than 0"),
+    ("{remote: 'tcp://127.0.0.1:5555', timeout: 1e300}",
+     "components.feedback.timeout: Input should be less than or equal to 1000000"),
     ("{remote: 'tcp://127.0.0.1:5555', curve: {server_key: a, client_key: b, server: c}}",
      "components.feedback.curve.server: unknown key (did you mean 'server_key'?)"),
 ])
