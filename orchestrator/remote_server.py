@@ -66,6 +66,7 @@ class ModelServer:
         self.model, self.xml, self.values, self.keys = model, xml, values, keys
         self.out = out if out is not None else sys.stderr
         self.clients: dict[bytes, _Client] = {}
+        self._stalled: set[bytes] = set()  # identities dropped because they do not read their replies
         self._numbered = 0
         self.ctx = zmq.Context()
         self.auth = None
@@ -119,11 +120,13 @@ class ModelServer:
                 if client.fd == fd:
                     self._drop(identity, "disconnected")
 
-    def _drop(self, identity: bytes, why: str) -> None:
+    def _drop(self, identity: bytes, why: str, always: bool = False) -> None:
         client = self.clients.pop(identity)
         freed = self._free(client)
         if freed:  # (a master that only fetched the model description goes without a word)
             self._say(f"client {client.number} {why}; its instance {freed!r} is freed")
+        elif always:
+            self._say(f"client {client.number} {why}; dropped")
 
     @staticmethod
     def _free(client: _Client) -> str | None:
@@ -136,6 +139,8 @@ class ModelServer:
 
     def _answer(self, frames) -> None:
         identity = frames[0].bytes
+        if identity in self._stalled:  # dropped for not reading its replies: its further requests go unanswered
+            return
         message = frames[-1].bytes
         client = self.clients.get(identity)
         if client is None:
@@ -152,10 +157,17 @@ class ModelServer:
         except Exception as exc:  # a fault of the server itself: the client hears of it, the others keep going
             self._say(f"client {client.number}: {type(exc).__name__}: {exc}")
             reply = REPLY.pack(ERROR, 3, 0, 0, 0) + f"the server failed: {type(exc).__name__}: {exc}".encode()
-        try:
-            self.router.send_multipart([f.bytes for f in frames[:-1]] + [reply])
-        except self.zmq.ZMQError:  # the client is gone (EHOSTUNREACH): free what it had
-            if identity in self.clients:
+        try:  # never blocks: a client that sends and does not read would otherwise hold up every other one
+            self.router.send_multipart([f.bytes for f in frames[:-1]] + [reply], flags=self.zmq.NOBLOCK)
+        except self.zmq.ZMQError as exc:
+            if identity not in self.clients:
+                return
+            if exc.errno == self.zmq.EAGAIN:  # its replies fill the send queue (SNDHWM): it does not read them
+                if len(self._stalled) >= 1024:  # (identities are per connection: forget the oldest ones)
+                    self._stalled.clear()
+                self._stalled.add(identity)
+                self._drop(identity, "does not read its replies", always=True)
+            else:  # the client is gone (EHOSTUNREACH): free what it had
                 self._drop(identity, "went away before its reply")
 
     # -------------------------------------------------------------- messages

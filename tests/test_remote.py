@@ -459,6 +459,35 @@ def test_a_client_that_vanishes_frees_its_instance(serve, misbehaving_fmu):
     assert "disconnected; its instance 'gone' is freed" in server.stop()
 
 
+def test_a_client_that_never_reads_its_replies_holds_up_nobody(serve):
+    """A DEALER that sends 20,000 HELLOs and reads none of the replies fills the server's send queue: the server
+    drops it instead of blocking, and another client is answered."""
+    import zmq
+
+    server = serve("GainSum")
+    ctx = zmq.Context()
+    greedy = ctx.socket(zmq.DEALER)
+    greedy.setsockopt(zmq.LINGER, 0)
+    greedy.setsockopt(zmq.RCVHWM, 1)
+    greedy.setsockopt(zmq.SNDTIMEO, 2000)  # (a server that blocks stops reading: do not wait for it forever)
+    greedy.connect(server.address)
+    hello = struct.pack("<BBHI", 1, 0, 1, 0)
+    try:
+        for _ in range(20000):
+            greedy.send_multipart([b"", hello])
+    except zmq.Again:
+        pass
+    ctx2, sock = raw_client(server.address)
+    sock.setsockopt(zmq.RCVTIMEO, 5000)
+    sock.send(hello)
+    assert sock.recv()[:2] == b"\x81\x00"
+    for s in (sock, greedy):
+        s.close()
+    ctx2.term()
+    ctx.term()
+    assert re.search(r"client \d+ does not read its replies; dropped", server.stop())
+
+
 # ---------------------------------------------------------------------------------------------- bad input
 @pytest.mark.parametrize("args, expected", [
     (["AttitudeControler"], "'AttitudeControler' is neither a built-in FMU (did you mean 'AttitudeController'"),
