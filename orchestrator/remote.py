@@ -197,7 +197,8 @@ class _Link:
 
         zmq = self.zmq
         while self.monitor.poll(0):
-            event = recv_monitor_message(self.monitor)["event"]
+            message = recv_monitor_message(self.monitor)
+            event = message["event"]
             if event == zmq.EVENT_CONNECT_RETRIED:
                 self.refused = True
             elif event == zmq.EVENT_CONNECTED:
@@ -210,15 +211,28 @@ class _Link:
                 raise self.broken
             elif event in (zmq.EVENT_HANDSHAKE_FAILED_AUTH, zmq.EVENT_HANDSHAKE_FAILED_PROTOCOL,
                            zmq.EVENT_HANDSHAKE_FAILED_NO_DETAIL):
-                if self.endpoint.curve is None:
-                    why = ("the server refused the connection's security handshake: it requires CURVE "
-                           "authentication (give the component curve: {server_key: ..., client_key: ...})")
-                elif event == zmq.EVENT_HANDSHAKE_FAILED_AUTH:
+                # a protocol failure's value is ZeroMQ's error code: only a mechanism mismatch says that one side
+                # uses CURVE and the other not; a listener that is no ZeroMQ socket ends with "no detail"
+                mismatch = (event == zmq.EVENT_HANDSHAKE_FAILED_PROTOCOL
+                            and message["value"] == zmq.PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH)
+                if not mismatch and event != zmq.EVENT_HANDSHAKE_FAILED_AUTH:
+                    # (a CURVE server may also close before its error reaches us: then ask its greeting)
+                    mismatch = _greeting_mechanism(self.endpoint.address) == (
+                        b"NULL" if self.endpoint.curve is not None else b"CURVE")
+                if event == zmq.EVENT_HANDSHAKE_FAILED_AUTH and self.endpoint.curve is not None:
                     why = ("the server refused this client's CURVE key: it is not among the client keys the "
                            "server allows (--curve-client-key)")
+                elif mismatch and self.endpoint.curve is None:
+                    why = ("the server refused the connection's security handshake: it requires CURVE "
+                           "authentication (give the component curve: {server_key: ..., client_key: ...})")
+                elif mismatch:
+                    why = "the CURVE handshake failed: the server does not use CURVE"
+                elif self.endpoint.curve is not None:
+                    why = ("the CURVE handshake failed: the server's public key is not the one given as "
+                           "curve.server_key, or what listens there is not an `orchestrator serve` (ZeroMQ) endpoint")
                 else:
-                    why = ("the CURVE handshake failed: the server does not use CURVE, or its public key is not "
-                           "the one given as curve.server_key")
+                    why = ("the handshake failed: what listens there is not an `orchestrator serve` (ZeroMQ) "
+                           "endpoint")
                 self.broken = LinkError("refused", why)
                 raise self.broken
 
@@ -230,6 +244,30 @@ class _Link:
         self.monitor.close(linger=0)
         self.sock.close(linger=0)
         self.ctx.term()
+
+
+def _greeting_mechanism(address: str, timeout: float = 1.0) -> bytes | None:
+    """The security mechanism a ZMTP 3 peer at a tcp:// address announces in its greeting (b"NULL", b"CURVE"),
+    or None when what answers there is no ZeroMQ peer (or nothing answers)."""
+    import socket
+
+    m = ADDRESS.match(address)
+    host, port = m.group("host").strip("[]"), int(m.group("port"))
+    got = b""
+    try:  # ZMTP 3 peers send their greeting in steps, each after the other side's: signature, version, mechanism
+        with socket.create_connection((host, port), timeout=timeout) as conn:
+            for send, until in ((b"", 10), (b"\xff" + bytes(8) + b"\x7f", 11), (b"\x03", 32)):
+                conn.sendall(send)
+                while len(got) < until:
+                    chunk = conn.recv(64)
+                    if not chunk:
+                        return None
+                    got += chunk
+                if got[0] != 0xFF or got[9] != 0x7F:
+                    return None
+    except OSError:
+        return None
+    return got[12:32].rstrip(b"\0")
 
 
 def _check_reply(reply: bytes, request: int, what: str, item: int = 1,

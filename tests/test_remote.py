@@ -238,6 +238,41 @@ def test_nothing_listening_is_a_resolve_error(write_scenario):
     assert time.monotonic() - started < 60
 
 
+def test_a_listener_that_is_not_zeromq_is_named_so(write_scenario):
+    """A plain TCP service at the address (it answers and closes): not mistaken for a server requiring CURVE."""
+    import threading
+
+    listener = socket.socket()
+    listener.bind(("127.0.0.1", 0))
+    listener.listen(16)
+    listener.settimeout(0.2)
+    done = threading.Event()
+
+    def answer():
+        while not done.is_set():
+            try:
+                conn, _ = listener.accept()
+            except OSError:
+                continue
+            with conn:
+                conn.sendall(b"HTTP/1.0 400 Bad Request\r\n\r\n")
+
+    thread = threading.Thread(target=answer, daemon=True)
+    thread.start()
+    try:
+        address = f"tcp://127.0.0.1:{listener.getsockname()[1]}"
+        path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", address, "timeout: 5"))
+        r = run_cli("run", str(path), "--no-progress")
+    finally:
+        done.set()
+        thread.join()
+        listener.close()
+    assert r.returncode == 2
+    err = one_paragraph(r.stderr, "orchestrator run: error: ")
+    assert f"{address}: the handshake failed: what listens there is not an `orchestrator serve` (ZeroMQ) endpoint" \
+        in err and "CURVE" not in err
+
+
 def test_a_reply_past_the_timeout_ends_the_run(serve, misbehaving_fmu, write_scenario, tmp_path):
     server = serve(misbehaving_fmu)
     path = write_scenario(f"""
