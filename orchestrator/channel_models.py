@@ -136,24 +136,28 @@ class _LossStream:
         self.loss, self.rng = loss, rng
         self.bad = None
 
-    def draw(self, n: int) -> np.ndarray:
+    def draw(self, n: int) -> tuple[np.ndarray, np.ndarray | None]:
+        """(lost, the chain's state after each packet) for the next n packets; the states are None for a model
+        without memory."""
         loss = self.loss
         if loss is None:
-            return np.zeros(n, dtype=bool)
+            return np.zeros(n, dtype=bool), None
         u = self.rng.random(n)
         if loss.model == "bernoulli":
-            return u < loss.rate
+            return u < loss.rate, None
         switch = self.rng.random(n)
         bad = self.bad
         if bad is None:
             bad = bool(self.rng.random() < loss.p / (loss.p + loss.r))
         out = np.empty(n, dtype=bool)
+        after = np.empty(n, dtype=bool)
         p, r, lg, lb = loss.p, loss.r, loss.loss_good, loss.loss_bad
         for i in range(n):
             out[i] = u[i] < (lb if bad else lg)
             bad = (switch[i] >= r) if bad else (switch[i] < p)
+            after[i] = bad
         self.bad = bad
-        return out
+        return out, after
 
 
 @dataclass(frozen=True)
@@ -252,7 +256,8 @@ def read_histogram(path: Path) -> tuple[tuple[float, ...], tuple[float, ...]]:
 # ---------------------------------------------------------------------- one realisation per channel
 class Realisation:
     """The per-packet draws of one channel (jitter [s] and lost), shared by every link that names it. Links ask
-    for packets in increasing order; blocks no link can ask for again are dropped."""
+    for packets in increasing order; blocks no link can ask for again are dropped. Packets are drawn a block
+    ahead; a change of model (an event) redraws those not asked for yet, so it applies from the next packet."""
 
     def __init__(self, channel: Channel):
         self.channel = channel
@@ -260,30 +265,68 @@ class Realisation:
         self._jitter_rng = np.random.Generator(np.random.PCG64(jitter_seq))
         self._redraw_rng = np.random.Generator(np.random.PCG64(spare_seq))
         self._loss = _LossStream(channel.model.loss, np.random.Generator(np.random.PCG64(loss_seq)))
-        self._blocks: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._blocks: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray | None]] = {}
         self._next_block = 0
+        self._asked = -1  # the newest packet a link has asked for
+        self._truncated: dict[int, float] = {}  # packets whose normal jitter was redrawn, for every link alike
+
+    def _draw(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        model = self.channel.model
+        jit = model.jitter.draw(self._jitter_rng, n) if model.jitter is not None else np.zeros(n)
+        return (jit,) + self._loss.draw(n)
 
     def set_model(self, model: ChannelModel) -> None:
-        """Packets drawn from now on follow the new model (blocks already drawn are kept: they were sent)."""
+        """Packets after the newest one asked for follow the new model: the rest of its block is redrawn (the
+        Gilbert-Elliott chain going on from that packet's state), later blocks are drawn anew."""
+        old_loss = self.channel.model.loss
         self.channel.model = model
         self._loss.loss = model.loss
-        if model.loss is None or model.loss.model != "gilbert_elliott":
+        b, i = divmod(self._asked, BLOCK) if self._asked >= 0 else (-1, BLOCK - 1)
+        for later in [k for k in self._blocks if k > b]:
+            del self._blocks[later]
+        self._next_block = b + 1
+        gilbert = model.loss is not None and model.loss.model == "gilbert_elliott"
+        same_chain = gilbert and old_loss is not None and old_loss.model == "gilbert_elliott"
+        if b >= 0:
+            jit, lost, after = self._blocks[b]
+            self._loss.bad = bool(after[i]) if same_chain and after is not None else None
+            if i + 1 < BLOCK:
+                tail = self._draw(BLOCK - i - 1)
+                jit, lost = jit.copy(), lost.copy()
+                jit[i + 1:], lost[i + 1:] = tail[0], tail[1]
+                if tail[2] is not None:
+                    full = np.zeros(BLOCK, dtype=bool) if after is None else after.copy()
+                    full[i + 1:] = tail[2]
+                    after = full
+                self._blocks[b] = (jit, lost, after)
+        elif not same_chain:
             self._loss.bad = None
 
     def packet(self, p: int) -> tuple[float, bool]:
+        self._asked = max(self._asked, p)
         b, i = divmod(p, BLOCK)
         while b >= self._next_block:
-            model = self.channel.model
-            jit = model.jitter.draw(self._jitter_rng, BLOCK) if model.jitter is not None else np.zeros(BLOCK)
-            self._blocks[self._next_block] = (jit, self._loss.draw(BLOCK))
+            self._blocks[self._next_block] = self._draw(BLOCK)
             self._blocks.pop(self._next_block - 3, None)
             self._next_block += 1
-        jit, lost = self._blocks[b]
+        jit, lost, _ = self._blocks[b]
         return float(jit[i]), bool(lost[i])
 
-    def redraw(self, jitter: Jitter) -> float:
-        """A fresh jitter value, for truncation by rejection (deterministic: its own stream, used in order)."""
-        return float(jitter.draw(self._redraw_rng, 1)[0])
+    def truncated(self, p: int, jitter_s: float, jitter: Jitter, low: float, high: float) -> float:
+        """Packet p's jitter redrawn until it lies in [low, high] (the whole delay within [0, max_delay]), once
+        for all the links of the channel; deterministic: its own stream, used in packet order."""
+        if low <= jitter_s <= high:
+            return jitter_s
+        if p not in self._truncated:
+            tries = 0
+            while not (low <= jitter_s <= high) and tries < 1000:
+                jitter_s = float(jitter.draw(self._redraw_rng, 1)[0])
+                tries += 1
+            self._truncated[p] = min(max(jitter_s, low), high)
+            if len(self._truncated) > 4 * BLOCK:  # links ask in order: the oldest are never asked again
+                for old in sorted(self._truncated)[:2 * BLOCK]:
+                    del self._truncated[old]
+        return self._truncated[p]
 
 
 # ---------------------------------------------------------------------- the runner of one connection
@@ -337,17 +380,18 @@ class Link:
     __slots__ = ("name", "ratio", "publish_later", "inst", "call", "state", "label", "channel", "realisation",
                  "ring", "mask", "src_cols", "out_cols", "read_offset", "n_send", "phase", "t0", "h", "max_steps",
                  "held", "held_j", "m_done", "slot_j", "nominal_j", "nominal_m", "stats", "faults", "_const",
-                 "_next_send", "target", "index")
+                 "_next_send", "target", "index", "source_ratio", "target_ratio")
 
     def __init__(self, label: str, channel: Channel, realisation: Realisation, ring: np.ndarray, mask: int,
-                 src_cols: np.ndarray, out_cols: np.ndarray, read_offset: int, n_send: int, phase: int, t0: float,
-                 h: float, initial: np.ndarray):
+                 src_cols: np.ndarray, out_cols: np.ndarray, read_offset: int, source_ratio: int, phase: int,
+                 t0: float, h: float, initial: np.ndarray):
         self.name, self.label = f"link {label}", label
         self.ratio, self.publish_later, self.inst = 1, False, None
         self.call, self.state = None, self
         self.channel, self.realisation = channel, realisation
         self.ring, self.mask, self.src_cols, self.out_cols = ring, mask, src_cols, out_cols
-        self.read_offset, self.n_send, self.phase, self.t0, self.h = read_offset, n_send, phase, t0, h
+        self.read_offset, self.source_ratio, self.phase, self.t0, self.h = read_offset, source_ratio, phase, t0, h
+        self.n_send = source_ratio * channel.model.every
         self.max_steps = max(0, math.ceil(channel.max_delay / h - GRID_TOL))
         self.held = np.array(initial, dtype=float)
         self.held_j = -(1 << 62)
@@ -361,8 +405,8 @@ class Link:
         self.stats = LinkStats()
         self.faults: list[Fault] = []
         self._const = None
-        self._next_send = phase
-        self.target, self.index = None, None  # receiving component and scenario connection (set by the master)
+        self._next_send = 0  # the source's output after initialization is the first packet, then the grid
+        self.target, self.index, self.target_ratio = None, None, 1  # receiving component and scenario connection (set by the master)
         self._plan_constant()
 
     def _plan_constant(self) -> None:
@@ -380,7 +424,8 @@ class Link:
         if self.call is _plain_link_step:
             for j in range(max(0, self.m_done - self._const + 1), self.m_done + 1):
                 self.slot_j[(j + self._const) & (len(self.slot_j) - 1)] = j
-            self._next_send = self.m_done + 1
+        self.n_send = self.source_ratio * self.channel.model.every
+        self._next_send = self.next_send(self.m_done + 1)
         self.call = _link_step
         self.nominal_j, self.nominal_m = -1, 0
         self._plan_constant()
@@ -399,8 +444,9 @@ class Link:
 
     def send(self, j: int) -> None:
         st = self.stats
+        p = st.sent  # packet numbers count sends: the same packet on every link of a channel
         st.sent += 1
-        jitter_s, lost = self.realisation.packet((j - self.phase) // self.n_send)
+        jitter_s, lost = self.realisation.packet(p)
         if lost:
             st.lost += 1
             st.burst += 1
@@ -408,21 +454,31 @@ class Link:
             return
         st.burst = 0
         a = self._nominal_arrival(j)
-        jit = self.channel.model.jitter
+        model = self.channel.model
+        jit = model.jitter
         if jit is not None:
+            constant = model.delay.kind == "constant"
+            base = model.delay.value if constant else (a - j) * self.h
             if jit.distribution == "normal":  # truncated: the whole delay within [0, max_delay], redrawn
-                base = (a - j) * self.h
-                tries = 0
-                while not (0.0 <= base + jitter_s <= self.channel.max_delay) and tries < 1000:
-                    jitter_s = self.realisation.redraw(jit)
-                    tries += 1
-            a += math.ceil(jitter_s / self.h - GRID_TOL)
+                jitter_s = self.realisation.truncated(p, jitter_s, jit, -base, self.channel.max_delay - base)
+            if constant:  # the whole delay rounded up onto the grid once
+                a = j + math.ceil((base + jitter_s) / self.h - GRID_TOL)
+            else:  # the nominal arrival is on the grid already (receive-time d(t)); the jitter on top
+                a += math.ceil(jitter_s / self.h - GRID_TOL)
         a = min(max(a, j), j + self.max_steps)
         slot = a & (len(self.slot_j) - 1)
         if self.slot_j[slot] >= 0:  # two packets arrive at the same row: the older is superseded at once
             st.stale += 1
         if j > self.slot_j[slot]:
             self.slot_j[slot] = j
+
+    def next_send(self, m: int) -> int:
+        """The first row at or after m on the send grid: the rows the source publishes at, every `every`-th."""
+        if m <= 0:
+            return 0
+        if m <= self.phase:
+            return self.phase
+        return self.phase + -(-(m - self.phase) // self.n_send) * self.n_send
 
     def receive(self, m: int) -> None:
         slot = m & (len(self.slot_j) - 1)
@@ -495,7 +551,6 @@ def _plain_link_step(s: Link, k: int, t: float) -> int:
             st.rows += 1
         s.ring[m & s.mask, s.out_cols] = s.value(m) if s.faults else s.held
     s.m_done = m_to
-    s._next_send = m_to + 1
     return 0
 
 
@@ -505,7 +560,7 @@ def _link_step(s: Link, k: int, t: float) -> int:
     while m <= m_to:
         if m == s._next_send:
             s.send(m)
-            s._next_send += s.n_send
+            s._next_send = s.next_send(m + 1)
         s.receive(m)
         st = s.stats
         if s.held_j >= 0:

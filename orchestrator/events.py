@@ -34,7 +34,8 @@ if TYPE_CHECKING:
     from .master import Master
 
 EVENTS_FILE = "events.csv"
-_CONDITION = re.compile(r"^\s*(?P<signal>.+?)\s*(?P<op><=|>=|<|>)\s*(?P<value>[-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*$")
+_CONDITION = re.compile(r"^\s*(?P<signal>.+?)\s*(?P<op><=|>=|<|>)\s*"
+                        r"(?P<value>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*$")
 _OPS = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal}
 
 
@@ -98,8 +99,9 @@ class ConnectionFault:
         start = link.m_done + 1  # the first row its receiver reads from this communication point on
         rng = np.random.Generator(np.random.PCG64(self.seed)) if self.kind == "noise" else None
         fault = Fault(self.kind, start, start + self.steps, self.value, rng)
-        if self.kind == "stuck":  # the receiver keeps what it was last given, before this communication point
-            fault.frozen = link.ring[link.m_done & link.mask, link.out_cols].copy()
+        if self.kind == "stuck":  # the receiver keeps what it read in its last step before this point
+            last = ((k - 1) // link.target_ratio) * link.target_ratio + link.read_offset if k > 0 else 0
+            fault.frozen = link.ring[last & link.mask, link.out_cols].copy()
         link.faults.append(fault)
 
 
@@ -140,10 +142,16 @@ class Event:
     index: int
     description: str
     at_step: int | None
-    period_steps: int | None
+    period: float | None  # s, of a timed event that repeats
     condition: Condition | None
     repeat: bool
     actions: list
+    at: float | None = None  # s
+
+
+def _first_step_at(t: float, t0: float, h: float) -> int:
+    """The first communication point at or after time t."""
+    return max(0, math.ceil((t - t0) / h - GRID_TOL))
 
 
 # ---------------------------------------------------------------------- resolution (system.resolve calls it)
@@ -170,12 +178,12 @@ def resolve_events(loaded, components: dict, connections: list, channels: dict[s
             end = spec.start_time + n_steps * h
             if e.at < spec.start_time:
                 raise err(("at",), f"time {e.at:g} s is before the run starts ({spec.start_time:g} s)")
-            at_step = max(0, math.ceil((e.at - spec.start_time) / h - GRID_TOL))
+            at_step = _first_step_at(e.at, spec.start_time, h)
             if at_step > n_steps:  # a run shortened with --set stop_time: the later events just do not come
                 notes.append(f"event {number} at t = {e.at:g} s is after the end of the run ({end:g} s): it will "
                              "not fire")
             if not isinstance(e.repeat, bool):
-                period = max(1, round(e.repeat / h))
+                period = e.repeat  # each firing at the first point at or after at + n repeat, never drifting
         condition = _condition(err, e.when, components, endpoint, loaded, key) if e.when is not None else None
         actions: list = []
         for name, value in e.set.items():
@@ -194,6 +202,9 @@ def resolve_events(loaded, components: dict, connections: list, channels: dict[s
             fkey = key + ("fault",) + ((j,) if isinstance(e.fault, list) else ())
             index = _connection_index(loaded, fkey + ("connection",), fault.connection)
             elements = [c for c in connections if c.index == index]
+            if fault.kind in ("bias", "noise") and elements[0].target_var.type != "Real":
+                raise loaded.error(fkey + ("kind",), f"a {fault.kind} fault adds to the value, and connection "
+                                   f"{index} carries {elements[0].target_var.type} values; use stuck or dropout")
             _make_link(loaded, index, connections, channels)
             value = None
             if fault.kind in ("bias", "noise"):
@@ -210,7 +221,7 @@ def resolve_events(loaded, components: dict, connections: list, channels: dict[s
                 f" ({e.description})" if e.description else "") + " stops the run"
             actions.append(Stop(reason, "stop"))
         events.append(Event(number, e.description or "", at_step, period, condition,
-                            bool(e.repeat) if e.when is not None else period is not None, actions))
+                            bool(e.repeat) if e.when is not None else period is not None, actions, e.at))
     return events
 
 
@@ -392,7 +403,7 @@ def _condition(err, text: str, components, endpoint, loaded, key) -> Condition:
         raise err(("when",), str(exc)) from None
     signals = []
     for ref in [a] + ([b] if b else []):
-        comp, members = endpoint(loaded, key + ("when",), ref, components, None)
+        comp, members = endpoint(loaded, key + ("when",), ref, components, "output")
         if len(members) != 1 or members[0].type not in ("Real", "Integer", "Boolean", "Enumeration"):
             raise err(("when",), f"{ref} is not one number: name one element, e.g. {ref}[1]")
         signals.append((comp, members[0].name))
@@ -446,6 +457,7 @@ class EventRunner:
         self.fired: list[dict[str, Any]] = []
         self._next = {e.index: e.at_step for e in events}
         self._armed = {e.index: True for e in events}
+        self._fired = {e.index: 0 for e in events}  # firings of a repeating timed event so far
         self._readers: dict[int, list] = {}
 
     def start(self, master: "Master") -> None:
@@ -467,8 +479,12 @@ class EventRunner:
             if e.condition is None:
                 if self._next[e.index] != k:
                     continue
-                self._next[e.index] = k + e.period_steps if e.period_steps and \
-                    k + e.period_steps <= master.system.n_steps else None
+                self._next[e.index] = None
+                if e.period:
+                    self._fired[e.index] += 1
+                    sys_ = master.system
+                    nxt = _first_step_at(e.at + self._fired[e.index] * e.period, sys_.start_time, sys_.base_step)
+                    self._next[e.index] = max(nxt, k + 1) if nxt <= sys_.n_steps else None
             else:
                 values = [read(k) for read in self._readers[e.index]]
                 value = values[0] - values[1] if len(values) == 2 else values[0]
@@ -497,11 +513,8 @@ class EventRunner:
 
 
 def _reader(master: "Master", comp: str, var: str):
-    ch = master.channel_of(comp, var)
-    if ch is not None:
-        return lambda k: float(master.history.row(k)[ch])
-    inst = master.instances[comp]
-    return lambda k: float(inst.get_real_by_name([var])[0])
+    ch = master.channel_of(comp, var)  # the master gives every output a condition reads a channel
+    return lambda k: float(master.history.row(k)[ch])
 
 
 # ---------------------------------------------------------------------- output manipulation in the step order

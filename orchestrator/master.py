@@ -157,9 +157,12 @@ class Master:
             ch = channel(c.source, c.source_var.name, explicit)
             offset = (1 if (gs and c.feedthrough) else 0) - c.delay_steps
             self.inputs[c.target].append((ch, offset, c))
-        # Outputs that events override or bias get a channel, where the manipulator changes them for every reader
+        # Outputs that events override or bias get a channel, where the manipulator changes them for every reader;
+        # those a condition reads get one too, so that it sees them as the rest of the system does (published)
         self._manipulated: dict[str, list[str]] = {}
         for event in sys_.events:
+            for comp, var in event.condition.signals if event.condition is not None else ():
+                channel(comp, var, None)
             for action in event.actions:
                 if isinstance(action, OutputChange):
                     names = self._manipulated.setdefault(action.component, [])
@@ -253,7 +256,7 @@ class Master:
             ins = r.ins
 
             def initial_value(ch, c):
-                if (c.delay_steps > 0 or c.channel is not None) and c.initial is not None:
+                if c.delay_steps > 0 and c.initial is not None:
                     return c.initial
                 if c.source in done:
                     return row0[link_source.get(ch, ch)]
@@ -277,9 +280,9 @@ class Master:
             for port in r.discrete_out:
                 row0[port.cols] = inst.read_typed(port.port)
             done.add(r.name)
-        for parts in self._link_parts.values():  # what a receiver holds until its first packet arrives
-            for src, col, c in parts:
-                row0[col] = c.initial if c.initial is not None else row0[src]
+        for parts in self._link_parts.values():  # what a receiver holds until its first packet arrives: as on a
+            for src, col, c in parts:          # plain connection, `initial` when no packet can arrive at once
+                row0[col] = c.initial if c.initial is not None and c.delay_steps > 0 else row0[src]
         self.history.fill_before_start(row0, self.explicit_initial)
         self._plan_links(row0)
         for index, r in enumerate(self.runners):
@@ -328,9 +331,10 @@ class Master:
             out_cols = np.array([p[1] for p in parts], dtype=np.intp)
             label = sys_.scenario.spec.connections[index]
             link = Link(f"{label.source} -> {label.to}", ch, realisations[ch.name], self.history.data,
-                        self.history.mask, src_cols, out_cols, read_offset, source.step_ratio * ch.model.every, phase,
+                        self.history.mask, src_cols, out_cols, read_offset, source.step_ratio, phase,
                         sys_.start_time, sys_.base_step, row0[out_cols])
             link.target, link.index = c.target, index
+            link.target_ratio = sys_.components[c.target].step_ratio
             self.links.append(link)
         self.link_of = {link.index: link for link in self.links}
 

@@ -164,9 +164,33 @@ def _load(folder: Path, components: Mapping[str, str] | None) -> _Data:
         at = outcome.get("time_s")
         suffix = f" ({status}" + (f" at t = {at:.4g} s)" if isinstance(at, (int, float)) else ")")
     available = {n: str(c.get("model_identifier", "?")) for n, c in comps.items() if isinstance(c, dict)}
-    events = [(float(e["time"]), e.get("description") or e.get("actions") or f"event {e.get('event')}")
-              for e in summary.get("events") or [] if isinstance(e, dict) and isinstance(e.get("time"), (int, float))]
+    events = _events(folder, summary)
     return _Data(folder, columns[labels[0]], columns, found, available, scenario, suffix, events)
+
+
+def _events(folder: Path, summary: dict) -> list[tuple[float, str]]:
+    """(time, label) of the events that fired: events.csv, written as they fire (so a crashed run has it too),
+    else summary.json's list."""
+    import csv
+
+    rows: list = []
+    path = folder / "events.csv"
+    if path.is_file():
+        try:
+            with open(path, newline="", encoding="utf-8") as f:
+                rows = list(csv.DictReader(f))
+        except (OSError, UnicodeDecodeError, csv.Error):
+            rows = []
+    if not rows:
+        rows = [e for e in summary.get("events") or [] if isinstance(e, dict)]
+    out = []
+    for e in rows:
+        try:
+            t = float(e["time"])
+        except (KeyError, TypeError, ValueError):
+            continue
+        out.append((t, e.get("description") or e.get("actions") or f"event {e.get('event')}"))
+    return out
 
 
 # ---- the figures: each takes the data and returns a matplotlib Figure, or raises _Missing ----

@@ -230,15 +230,19 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
 def _check_channel_grid(loaded, key, channel: Channel, source: Component, connections: list[Connection],
                         components: dict[str, Component], base: float) -> None:
     """Connections sharing a channel share its packets, so packet n must mean the same send instant to all."""
+    def grid(comp: Component) -> tuple[int, int]:  # rows a source's packets leave at: every n, from the phase
+        return comp.step_ratio * channel.model.every, int(comp.step_ratio > 1 and bool(comp.feedthrough_inputs))
+
     n_send = source.step_ratio * channel.model.every
-    other_ratio = {c.name: c.step_ratio for c in components.values()}
     for other in connections:
         if other.channel is channel and other.index != key[1]:
-            other_n = other_ratio[other.source] * channel.model.every
-            if other_n != n_send:
+            other_n = components[other.source].step_ratio * channel.model.every
+            if grid(components[other.source]) != grid(source):
                 raise loaded.error(key + ("channel",), f"channel {channel.name!r} is shared with connection "
-                                   f"{other.index} ({other.label}), whose source sends every {other_n * base:g} s, "
-                                   f"but this connection's source {source.name} sends every {n_send * base:g} s; "
+                                   f"{other.index} ({other.label}), whose source sends every {other_n * base:g} s"
+                                   f"{' (publishing a step late)' if grid(components[other.source])[1] else ''}, "
+                                   f"but this connection's source {source.name} sends every {n_send * base:g} s"
+                                   f"{' (publishing a step late)' if grid(source)[1] else ''}; "
                                    "connections sharing a channel share its packets, so their sources must send "
                                    "on the same grid (give this connection a channel of its own)")
             return

@@ -310,3 +310,55 @@ def test_set_changes_a_key_of_a_named_channel():
     assert result.summary["connections"][0]["channel"]["loss"] == {"model": "bernoulli", "rate": 0.5}
     with pytest.raises(UserError, match="no channel 'radi'.*did you mean 'radio'"):
         orchestrator.run(sc, set=["channels.radi.delay=0.2"])
+
+
+# ---------------------------------------------------------------------- found in review
+def test_a_link_event_changes_loss_from_the_next_packet_on():
+    sc = ramp_scenario({"delay": 0.05, "jitter": {"distribution": "uniform", "spread": 0.01},
+                        "loss": {"model": "bernoulli", "rate": 0.0}})
+    sc["events"] = [{"at": 1.0, "link": {"connection": 0, "loss": {"model": "bernoulli", "rate": 0.99}}}]
+    link = run(sc).summary["links"][0]
+    after = link["packets_sent"] - 101  # packets 0 .. 100 were sent before the change, at rows 0 .. 100
+    assert link["packets_lost"] >= 0.95 * after and link["packets_lost"] <= after
+
+
+def test_a_link_event_changes_the_rate():
+    sc = ramp_scenario(delay=0.05)
+    sc["events"] = [{"at": 1.0, "link": {"connection": 0, "every": 4}}]
+    k, j = samples(run(sc))
+    late = k >= 110
+    assert np.all(j[late] % 4 == 0) and len(np.unique(j[late])) == len(j[late]) // 4 + (len(j[late]) % 4 > 0)
+
+
+def test_connections_sharing_a_channel_share_truncated_normal_jitter_too():
+    radio = {"delay": 0.05, "jitter": {"distribution": "normal", "sigma": 0.05}, "max_delay": 0.1, "order": "reorder"}
+    shared = run(ramp_scenario(["radio", "radio"], receivers=2, channels={"radio": radio}))
+    assert np.array_equal(shared.rows[:, 1], shared.rows[:, 2])
+
+
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_constant_channels_equal_plain_delays_with_initial_values_and_slow_components(algorithm):
+    # a zero delay with an initial value (which a plain connection ignores), and a source slower than the base
+    # step that publishes a step late (feedthrough), delayed with an initial value
+    def chain(channel: bool):
+        sc = ramp_scenario(delay=None, algorithm=algorithm)
+        sc["components"]["mid"] = {"fmu": "GainSum", "step": 0.02, "parameters": {"nu": 1, "ny": 1, "K": [[1.0]]}}
+        sc["connections"] = [{"from": "src.y", "to": "mid.u[1]", "initial": 5.0},
+                             {"from": "mid.y[1]", "to": "rx0.u[1]", "initial": 5.0}]
+        for conn, delay in zip(sc["connections"], (0.0, 0.04)):
+            if channel:
+                conn["channel"] = {"delay": delay}
+            else:
+                conn["delay"] = delay
+        return run(sc)
+    assert np.array_equal(chain(False).rows, chain(True).rows)
+
+
+def test_a_time_varying_delay_with_jitter_rounds_the_nominal_arrival_then_the_jitter():
+    result = run(ramp_scenario({"delay": {"table": [[0.0, 0.05]]}, "jitter": {"distribution": "uniform",
+                                                                            "spread": 0.004}}, stop=20.0))
+    delay = result.summary["links"][0]["delay_s"]
+    assert delay["min"] == pytest.approx(0.05) and delay["max"] == pytest.approx(0.06)
+    constant = run(ramp_scenario({"delay": 0.05, "jitter": {"distribution": "uniform", "spread": 0.004}}, stop=20.0))
+    delay = constant.summary["links"][0]["delay_s"]  # rounded once: 0.046 .. 0.054 s up to the grid
+    assert delay["min"] == pytest.approx(0.05) and delay["max"] == pytest.approx(0.06)

@@ -229,6 +229,8 @@ def test_a_libcosim_scenario_file_drives_the_same_events(tmp_path):
     ({"at": 1.0}, "the event does nothing"),
     ({"at": 1.0, "when": "src.y > 1", "stop": True}, "either at"),
     ({"when": "src.y >> 1", "stop": True}, "expected SIGNAL OP NUMBER"),
+    ({"when": "src.y > 1.2.3", "stop": True}, "expected SIGNAL OP NUMBER"),
+    ({"when": "rx0.u[1] > 1", "stop": True}, "expected output"),
     ({"when": "src.yy > 1", "stop": True}, "did you mean 'y'"),
     ({"at": 1.0, "fault": {"connection": 3, "kind": "stuck"}}, "connection 3 does not exist"),
     ({"at": 1.0, "fault": {"connection": "src.y -> rx1.u[1]", "kind": "stuck"}}, "no connection"),
@@ -304,3 +306,61 @@ def test_the_time_plots_mark_the_events(tmp_path):
                  and line.get_color() == EVENT["color"]]
         assert len(marks) == 1 and list(marks[0].get_xdata()) == [8.0, 8.0]
     assert "Vicon position freezes" in " ".join(t.get_text() for t in fig.axes[0].texts)
+    # a run that died keeps events.csv, written as the events fired; the markers come from it
+    summary = json.loads((out / "summary.json").read_text())
+    summary.pop("events")
+    (out / "summary.json").write_text(json.dumps(summary))
+    fig = next(iter(make_figures(out, only=["positions"]).values()))
+    assert "Vicon position freezes" in " ".join(t.get_text() for t in fig.axes[0].texts)
+
+
+# ---------------------------------------------------------------------- found in review
+def test_a_condition_sees_a_slow_output_as_published_whether_or_not_it_is_recorded():
+    def stop_time(record_it: bool) -> float:
+        sc = ramp_scenario(delay=0.0)
+        sc["components"]["src"]["step"] = 0.1
+        if record_it:
+            sc["record"]["variables"].append("src.y")
+        sc["events"] = [{"when": "src.y > 0.5", "stop": True}]
+        return run(sc).outcome.time
+    assert stop_time(False) == stop_time(True) == pytest.approx(0.6)
+
+
+def test_a_repeating_event_fires_at_the_first_point_after_each_exact_multiple():
+    sc = ramp_scenario(delay=0.0, stop=0.6)
+    sc["events"] = [{"at": 0.5, "repeat": 0.015, "reset": ["rx0.u[1]"]}]
+    times = [round(e["time"], 9) for e in run(sc).summary["events"]]
+    assert times == [0.5, 0.52, 0.53, 0.55, 0.56, 0.58, 0.59]
+
+
+def test_stuck_on_a_slow_receiver_keeps_the_value_it_last_read():
+    sc = ramp_scenario(delay=0.05)
+    sc["components"]["rx0"]["step"] = 0.05
+    sc["events"] = [{"at": 1.0, "fault": {"connection": 0, "kind": "stuck", "duration": 0.5}}]
+    result = run(sc)
+    k, u = np.rint(result.rows[:, 0] / H).astype(int), result.rows[:, 1]
+    assert u[100] == pytest.approx(0.91)  # read in its step from 0.95 (the sample of 0.91)
+    assert np.all(u[(k > 100) & (k <= 150)] == u[100])
+
+
+def test_integer_and_boolean_signals_in_conditions_and_faults(write_scenario, tmp_path):
+    from orchestrator.build import build_fmu
+
+    probe = build_fmu(ROOT / "tests" / "fmu_sources" / "discrete_probe_fmu.py").path
+    base = f"""
+stop_time: 0.2
+base_step: 0.01
+components:
+  a: {{fmu: {probe}}}
+  b: {{fmu: {probe}}}
+connections:
+  - {{from: a.parity, to: b.b_in, delay: 0.03}}
+"""
+    # a condition on an Integer output no connection reads (it is given a channel of its own)
+    stop = write_scenario(base + "events:\n  - {when: 'b.steps > 5', stop: true}\n", "stop.yaml")
+    result = orchestrator.run(stop)
+    assert result.outcome.status == "stopped" and result.summary["events"][0]["step"] == 6
+    bias = write_scenario(base + "events:\n  - {at: 0.1, fault: {connection: 0, kind: bias, value: 1}}\n",
+                          "bias.yaml")
+    with pytest.raises(UserError, match="carries Boolean values; use stuck or dropout"):
+        orchestrator.run(bias)

@@ -155,7 +155,7 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
         outcome = CampaignOutcome(out, mode == "resume", len(stored), 0, states)
         bar = _progress_bar(progress, len(stored), states, n_var, count)
         criterion = prepared.criterion.as_dict()
-        pending: set[tuple[int, int]] = set()
+        pending: set[tuple[int, ...]] = set()  # (variation, grid index, repetition)
         try:
             while True:
                 capacity = executor.capacity
