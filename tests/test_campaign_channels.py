@@ -321,3 +321,27 @@ def test_a_channel_delay_is_on_the_base_step_not_the_receivers(radio, tmp_path):
     over_radio = radio.read_text().replace("  plant:\n    fmu: LinearStateSpace\n", slow)
     assert over_radio != radio.read_text()
     assert prepared_campaign(tmp_path, over_radio).variations[0].resolution == 0.01
+
+
+def test_repetitions_refuse_a_component_seed_set_by_hand(tmp_path, capsys):
+    from orchestrator.campaign.cli import main
+
+    scenario = write(tmp_path, "noisy.yaml", """
+stop_time: 5.0
+base_step: 0.01
+components:
+  wind: {fmu: Wind, parameters: {seed: 11}}
+  sink: {fmu: GainSum, parameters: {nu: 1, ny: 1, K: [[1.0]]}}
+connections:
+  - {from: "wind.uvw[1]", to: "sink.u[1]", channel: {delay: 0.1}}
+record: {variables: ["sink.y[1]"]}
+""")
+    campaign = write(tmp_path, "c.yaml", f"""
+scenario: {scenario}
+delay: {{links: [0], range: [0.0, 1.0], tolerance: 0.1}}
+repetitions: 3
+stability: {{signals: ["sink.y[1]"], diverge_above: 1.0e6, window: 1.0, bound: 1.0e6}}
+""")
+    code = main(["campaign", "run", str(campaign), "--out", str(tmp_path / "out"), "--workers", "1", "--no-progress"])
+    err = capsys.readouterr().err
+    assert code == 2 and "component 'wind' has its seed parameter set" in err, err

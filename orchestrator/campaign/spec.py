@@ -626,6 +626,13 @@ def _check_seeds(loaded: LoadedCampaign, var: Variation, system, scenario_seed: 
                                              f"own, so every repetition would draw the same packets; remove its "
                                              f"seed (repetitions vary the scenario's seed, from which channel "
                                              f"seeds derive)")
+    # a component's seed parameter set by hand (not derived from the scenario's seed) would not vary either
+    own = [n for n, c in system.components.items() if c.seed is None and "seed" in c.values]
+    if own:
+        raise loaded.error(("repetitions",), f"variation {var.label}: component {own[0]!r} has its seed parameter "
+                                             f"set, so every repetition would draw the same noise; remove it "
+                                             f"(repetitions vary the scenario's seed, from which component seeds "
+                                             f"derive)")
 
 
 #: default run_timeout = RUN_TIMEOUT_FLOOR_S + RUN_TIMEOUT_PER_FMU_STEP_S x the FMU steps of the run (every
