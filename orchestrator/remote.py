@@ -160,6 +160,7 @@ class _Link:
         self.refused = False  # a connection attempt was refused (nothing listens there)
         self.connected = False  # TCP connected at least once
         self.broken: LinkError | None = None
+        self.refuse_ends = False  # a refused connection ends the wait at once (the server was there and is gone)
 
     def exchange(self, message: bytes, timeout: float) -> bytes:
         """Send a request and wait at most ``timeout`` seconds for its reply; LinkError if none comes."""
@@ -176,21 +177,27 @@ class _Link:
                     return sock.recv(copy=True)
             if events:
                 self._read_events()
+                if self.refuse_ends and self.refused and not self.connected:  # the server is gone: no use waiting
+                    self.broken = LinkError("refused", f"no reply ({self._why_silent()})")
+                    raise self.broken
             wait = deadline - time.monotonic()
             if wait <= 0:
                 self.broken = LinkError("timeout", self._silence(timeout))
                 raise self.broken
 
     def _silence(self, timeout: float) -> str:
-        if self.refused and not self.connected:
-            why = "connection refused: nothing listens there (is `orchestrator serve` running?)"
+        return f"no reply within {timeout:g} s ({self._why_silent()})"
+
+    def _why_silent(self) -> str:
+        if self.refused and not self.connected:  # (ZeroMQ retries an unresolvable host name the same way)
+            why = "connection refused or host unresolvable: nothing listens there (is `orchestrator serve` running?)"
         elif not self.connected:
             why = "no connection could be made (host unreachable or a firewall?)"
         elif not self.established:
             why = "the connection was made but the ZeroMQ handshake did not complete"
         else:
             why = "the server or its FMU hangs, or the network lost the message"
-        return f"no reply within {timeout:g} s ({why})"
+        return why
 
     def _read_events(self) -> None:
         from zmq.utils.monitor import recv_monitor_message
@@ -429,7 +436,9 @@ class RemoteInstance:
             name = instance_name.encode("utf-8") + b"\0" + model.guid.encode("utf-8")
             # checked: a failed fmi2Instantiate (or a failed --set value of the server) is the run's reason, not
             # the "SETUP_EXPERIMENT before INSTANTIATE" its next request would be refused with
+            self._link.refuse_ends = True  # (the handshake reached the server when the scenario was resolved)
             self._checked(INSTANTIATE, len(name), name, "fmi2Instantiate", setup=True)
+            self._link.refuse_ends = False
         except BaseException:
             self._link.close()
             raise

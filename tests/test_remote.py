@@ -226,6 +226,22 @@ def test_killing_the_server_mid_run_ends_the_run_naming_the_component(serve, tmp
     assert summary["remote"]["inner"]["steps"] > 100
 
 
+def test_a_server_gone_between_resolve_and_run_fails_at_once(serve, tmp_path):
+    from orchestrator.scenario import load_scenario
+    from orchestrator.simulation import simulate
+    from orchestrator.system import resolve
+
+    server = serve("GainSum")
+    path = tmp_path / "scalar_remote.yaml"
+    path.write_text(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address, "timeout: 1"))
+    system = resolve(load_scenario(path, ["stop_time=1"]))
+    server.stop()
+    started = time.monotonic()
+    _, _, outcome = simulate(system)
+    assert outcome.status == "failed" and "connection refused" in outcome.reason, outcome.reason
+    assert time.monotonic() - started < 15  # not the 30 s an instantiation may take on a server that is there
+
+
 def test_nothing_listening_is_a_resolve_error(write_scenario):
     port = free_port()
     path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", f"tcp://127.0.0.1:{port}", "timeout: 0.5"))
@@ -234,7 +250,7 @@ def test_nothing_listening_is_a_resolve_error(write_scenario):
     assert r.returncode == 2
     err = one_paragraph(r.stderr, "orchestrator run: error: ")
     assert "components.feedback.remote: remote component 'feedback'" in err
-    assert f"tcp://127.0.0.1:{port}: no reply within 0.5 s (connection refused" in err
+    assert f"tcp://127.0.0.1:{port}: no reply within 0.5 s (connection refused or host unresolvable" in err
     assert time.monotonic() - started < 60
 
 
