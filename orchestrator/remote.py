@@ -377,6 +377,9 @@ def describe_round_trips(summary: dict) -> list[str]:
     """One line per remote component of a run's summary: its measured round trip per step."""
     lines = []
     for name, r in (summary.get("remote") or {}).items():
+        if not r["steps"]:  # (the run ended before its first step)
+            lines.append(f"remote {name} ({r['address']}): no steps")
+            continue
         lines.append(f"remote {name} ({r['address']}): round trip per step p50 {_duration(r['p50_s'])}, p99 "
                      f"{_duration(r['p99_s'])}, max {_duration(r['max_s'])}, mean {_duration(r['mean_s'])} over "
                      f"{r['steps']} steps")

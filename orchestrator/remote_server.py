@@ -105,11 +105,16 @@ class ModelServer:
         poller.register(self.monitor, zmq.POLLIN)
         while until is None or not until():
             events = dict(poller.poll(200))
-            if self.monitor in events:  # first: a new connection can reuse a closed one's file descriptor
+            if self.router in events or self.monitor in events:
+                # Disconnections are matched by file descriptor (SRCFD; ZMQ_ROUTER_NOTIFY is a draft API that
+                # pyzmq's libzmq is built without), and a new connection may reuse a closed one's descriptor.
+                # libzmq queues the DISCONNECTED event before it closes the descriptor, so before a new
+                # connection can have it and send: reading the monitor before every message handles a closed
+                # connection's event before any message of the one that reuses its descriptor.
                 self._disconnections()
-            if self.router in events:
                 while self.router.poll(0):
                     self._answer(self.router.recv_multipart(copy=False))
+                    self._disconnections()
 
     def _disconnections(self) -> None:
         from zmq.utils.monitor import recv_monitor_message
@@ -409,7 +414,7 @@ def run(args) -> int:
     if args.generate_keys is not None:
         return _generate_keys(args.generate_keys)
     if not args.fmu:
-        raise UserError("serve: give the FMU to serve (a built-in name from `orchestrator fmus` or a path to an "
+        raise UserError("give the FMU to serve (a built-in name from `orchestrator fmus` or a path to an "
                         ".fmu), or --generate-keys DIR")
     model, xml, path = _load(args.fmu)
     values = _parameters(model, args.overrides)
@@ -455,7 +460,7 @@ def _load(ref: str) -> tuple[FmuModel, bytes, Path]:
         path = Path(ref).expanduser()
         if not path.is_file():
             looks_like_name = "/" not in ref and not ref.endswith(".fmu")
-            raise UserError(f"serve: {ref!r} is neither a built-in FMU{did_you_mean(ref, builtins) if looks_like_name else ''}"
+            raise UserError(f"{ref!r} is neither a built-in FMU{did_you_mean(ref, builtins) if looks_like_name else ''}"
                             f" nor an existing file (looked for {path.absolute()}); built-in FMUs: "
                             f"{', '.join(builtins)}")
     model = load_model(path)
@@ -541,7 +546,7 @@ def _server_keys(secret_file: Path | None, client_files: list[Path]) -> ServerKe
             for f in files:
                 clients.add(load_key(f, secret=False)[0])
     except ValueError as exc:
-        raise UserError(f"serve: {exc}") from None
+        raise UserError(str(exc)) from None
     return ServerKeys(public, secret, frozenset(clients))
 
 

@@ -68,7 +68,8 @@ class ComponentSpec(_Strict):
                              "for an FMU served by `orchestrator serve`)")
         extra = [key for key in ("timeout", "curve") if getattr(self, key) is not None]
         if self.remote is None and extra:
-            raise ValueError(f"{' and '.join(extra)} apply to a remote: component, and this one has fmu: "
+            raise ValueError(f"{' and '.join(extra)} appl{'ies' if len(extra) == 1 else 'y'} to a remote: component, "
+                             f"and this one has fmu: "
                              f"{self.fmu}")
         return self
 

@@ -46,7 +46,23 @@ class Server:
             raise AssertionError(f"the server did not start: {line!r} {self.proc.stderr.read()!r}")
         self.address = m.group(1)
         self.said = None
+        self.heard = ""  # stderr read while it runs (wait_for)
         self.port = int(self.address.rsplit(":", 1)[1])
+
+    def wait_for(self, text: str, seconds: float = 30.0) -> bool:
+        """Read its stderr until a line holds ``text`` (True) or ``seconds`` pass (False)."""
+        import select
+
+        deadline = time.monotonic() + seconds
+        while text not in self.heard:
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([self.proc.stderr], [], [], left)[0]:
+                return False
+            chunk = os.read(self.proc.stderr.fileno(), 65536)  # (unbuffered: select sees what is left)
+            if not chunk:
+                return False
+            self.heard += chunk.decode("utf-8", "replace")
+        return True
 
     def local(self) -> str:
         return f"tcp://127.0.0.1:{self.port}"
@@ -62,7 +78,7 @@ class Server:
             except subprocess.TimeoutExpired:
                 self.proc.kill()
         self.proc.wait(10)
-        self.said = self.proc.stderr.read()
+        self.said = self.heard + self.proc.stderr.read()
         self.proc.stdout.close()
         self.proc.stderr.close()
         return self.said
@@ -140,6 +156,13 @@ def test_hover_with_served_inner_loop_is_bit_identical(serve, tmp_path):
     assert re.search(r"remote inner \(tcp://127\.0\.0\.1:\d+\): round trip per step p50 \d+", served.stdout)
     said = server.stop()
     assert "client 2 instantiated 'inner'" in said and "freed its instance 'inner'" in said
+
+
+def test_a_run_without_steps_says_so():
+    from orchestrator.remote import RoundTripStats, describe_round_trips
+
+    summary = {"remote": {"inner": {"address": "tcp://127.0.0.1:5555", **RoundTripStats().report()}}}
+    assert describe_round_trips(summary) == ["remote inner (tcp://127.0.0.1:5555): no steps"]
 
 
 def test_remote_steps_through_the_python_kernel_and_local_ones_keep_theirs(serve, tmp_path):
@@ -506,8 +529,7 @@ def test_a_client_that_vanishes_frees_its_instance(serve, misbehaving_fmu):
     assert sock.recv()[:2] == b"\x82\x00"
     sock.close()
     ctx.term()
-    time.sleep(1.0)
-    assert "disconnected; its instance 'gone' is freed" in server.stop()
+    assert server.wait_for("disconnected; its instance 'gone' is freed"), server.stop()
 
 
 def test_a_client_that_never_reads_its_replies_holds_up_nobody(serve):
@@ -550,11 +572,13 @@ def test_a_client_that_never_reads_its_replies_holds_up_nobody(serve):
     (["AttitudeController", "--bind", "127.0.0.1:http"], "expected HOST:PORT"),
     ([], "give the FMU to serve"),
     (["AttitudeController", "--curve-client-key", "x.key"], "needs --curve-secret-key"),
+    (["AttitudeController", "--curve-secret-key", "no/such.key_secret", "--curve-client-key", "x.key"],
+     "error: cannot read the CURVE key file no/such.key_secret"),
 ])
 def test_bad_serve_arguments(args, expected):
     r = run_cli("serve", *args)
     assert r.returncode == 2
-    assert expected in one_paragraph(r.stderr, "orchestrator serve: error: ")
+    assert expected in one_paragraph(r.stderr, "orchestrator serve: error: ") and "error: serve:" not in r.stderr
 
 
 @pytest.mark.parametrize("component, expected", [
@@ -564,7 +588,7 @@ def test_bad_serve_arguments(args, expected):
     ("{remote: 'tcp://_:5555'}", "components.feedback.remote: remote component 'feedback': tcp://_:5555: ZeroMQ "
                                  "cannot connect to this address"),
     ("{remote: 'tcp://...:5555'}", "tcp://...:5555: ZeroMQ cannot connect to this address (Invalid argument)"),
-    ("{fmu: GainSum, timeout: 2}", "components.feedback: timeout apply to a remote: component"),
+    ("{fmu: GainSum, timeout: 2}", "components.feedback: timeout applies to a remote: component"),
     ("{remote: 'tcp://127.0.0.1:5555', timeout: 0}", "components.feedback.timeout: Input should be greater than 0"),
     ("{remote: 'tcp://127.0.0.1:5555', timeout: 1e300}",
      "components.feedback.timeout: Input should be less than or equal to 1000000"),
