@@ -31,7 +31,7 @@ import numpy as np
 from fmus.models.attitude_pid import AttitudePid
 from fmus.models.hil_sensors import throttle_for_thrust
 from fmus.models.mavlink_hil import ARMED
-from fmus.models.mavlink_link import LinkError, MavlinkLink
+from fmus.models.mavlink_link import WAIT_MAX_S, LinkError, MavlinkLink
 from fmus.models.outer_loop import OuterLoopInputs, make_controller
 from fmus.models.references import Hover
 from fmus.models.rigid_body import euler_from_rotation, euler_rates, rotation_from_quaternion
@@ -114,6 +114,14 @@ def _triple(text: str) -> tuple:
     return values
 
 
+def _seconds(text: str) -> float:
+    """A wait in seconds: positive and at most WAIT_MAX_S (a longer one would overflow select())."""
+    value = float(text)
+    if not 0.0 < value <= WAIT_MAX_S:
+        raise argparse.ArgumentTypeError(f"expected seconds in (0, {WAIT_MAX_S:g}], got {text!r}")
+    return value
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m orchestrator.hil_peer", description=__doc__.split("\n\n")[0])
     parser.add_argument("--connect", required=True, help="tcp:HOST:PORT | udpin:HOST:PORT | ... (the bridge's peer)")
@@ -124,8 +132,8 @@ def main(argv=None) -> int:
     parser.add_argument("--thrust-coefficient", type=float, default=8.5e-6)
     parser.add_argument("--torque-ratio", type=float, default=0.016)
     parser.add_argument("--rotor-speed-max", type=float, default=1000.0, help="the bridge's rotor_speed_max")
-    parser.add_argument("--connect-timeout", type=float, default=30.0, help="wait for the bridge [s]")
-    parser.add_argument("--idle-timeout", type=float, default=60.0, help="exit 1 after this long without a message")
+    parser.add_argument("--connect-timeout", type=_seconds, default=30.0, help="wait for the bridge [s]")
+    parser.add_argument("--idle-timeout", type=_seconds, default=60.0, help="exit 1 after this long without a message")
     args = parser.parse_args(argv)
     try:
         link = MavlinkLink(args.connect, 1, 1)  # the autopilot's usual MAVLink address

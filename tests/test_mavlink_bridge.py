@@ -254,6 +254,25 @@ def test_the_peer_autopilot_refuses_a_bad_connection_with_exit_2():
     assert "connection 'tcp:localhost' is not KIND:HOST:PORT" in done.stderr and "Traceback" not in done.stderr
 
 
+@pytest.mark.parametrize("name, value", [("timeout", "1.0e+300"), ("connect_timeout", "1000001")])
+def test_a_wait_longer_than_select_takes_is_refused_before_the_run_with_exit_2(capsys, tmp_path, name, value):
+    from orchestrator.cli import main
+
+    assert main(["run", str(SCENARIO), "--out", str(tmp_path / "o"), "--set", f"bridge.{name}={value}"]) == 2
+    err = capsys.readouterr().err
+    assert f"components.bridge.parameters.{name}: {name} = {float(value):g} s is above its maximum 1e+06 s" in err
+    assert "Traceback" not in err and not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("option", ["--connect-timeout", "--idle-timeout"])
+def test_the_peer_autopilot_refuses_a_wait_select_cannot_take_with_exit_2(option):
+    done = subprocess.run([sys.executable, "-m", "orchestrator.hil_peer", "--connect", "tcp:127.0.0.1:4560",
+                           option, "1e300"], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert f"argument {option}: expected seconds in (0, 1e+06], got '1e300'" in done.stderr
+    assert "Traceback" not in done.stderr
+
+
 def test_a_bad_connection_string_fails_initialization_with_one_line(bridge_fmu):
     from orchestrator.fmu import FmuCallError
 

@@ -4,7 +4,7 @@ from pythonfmu.enums import Fmi2Status
 
 from fmus.models.hil_sensors import CONTROL_RANGES, Imu
 from fmus.models.mavlink_hil import HilBridge, message_schedule, sensor_reading, unsendable
-from fmus.models.mavlink_link import LinkError, load_dialect, parse_connection
+from fmus.models.mavlink_link import WAIT_MAX_S, LinkError, load_dialect, parse_connection
 from fmus.shell import FmuShell, ParameterError, UsageError
 
 _US = 1_000_000
@@ -29,10 +29,11 @@ class MavlinkBridge(FmuShell):
         super().__init__(**kwargs)
         self.add_parameter("connection", "", "tcpin:HOST:PORT | tcp:HOST:PORT | udpout:HOST:PORT | udpin:HOST:PORT "
                            "(PX4 SITL: tcpin:0.0.0.0:4560); empty: no autopilot")
+        # at most WAIT_MAX_S: select() takes no wait beyond a C long's milliseconds (1e300 s was an OverflowError)
         self.add_parameter("timeout", 1.0, "wall-clock wait for each answer [s]", unit="s", min=0.0,
-                           exclusive_min=True)
+                           exclusive_min=True, max=WAIT_MAX_S)
         self.add_parameter("connect_timeout", 30.0, "wall-clock wait for the connection and the first answer [s]",
-                           unit="s", min=0.0, exclusive_min=True)
+                           unit="s", min=0.0, exclusive_min=True, max=WAIT_MAX_S)
         self.add_parameter("g", 9.8, "gravity in the specific force [m/s^2]", unit="m/s2", min=0.0)
         self.add_array_parameter("earth_field", np.array([0.124, 0.031, 0.555]),
                                  "earth magnetic field (north, east, down) [gauss]; default about Edmonton (ANCL)")

@@ -20,6 +20,7 @@ import time
 
 KINDS = ("tcp", "tcpin", "udpout", "udpin")
 _RETRY_S = 0.05
+WAIT_MAX_S = 1e6  # the longest wait a deadline may be (11.6 days): select() overflows far beyond it
 
 
 class LinkError(RuntimeError):
