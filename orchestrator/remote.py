@@ -312,10 +312,24 @@ def fetch_model(endpoint: RemoteEndpoint) -> FmuModel:
     except ValueError as exc:
         raise UserError(f"{endpoint.address}: {exc}") from None
     xml = reply[REPLY.size: REPLY.size + count]
-    if b"<!DOCTYPE" in xml or b"<!ENTITY" in xml:  # entities could pull local files into the parsed description
-        raise UserError(f"{endpoint.address}: the model description it sent declares a DOCTYPE or entities, "
-                        "which a modelDescription.xml never needs; refused")
+    _refuse_a_doctype(xml, endpoint.address)  # entities could pull local files or URLs into the description
     return model_from_xml(xml, f"the model description served at {endpoint.address}")
+
+
+def _refuse_a_doctype(xml: bytes, address: str) -> None:
+    """UserError if a served model description declares a DOCTYPE (which entities need), in whatever encoding it
+    is written, or is no well-formed XML: parsed by lxml (fmpy's parser, installed with it) without resolving
+    entities, loading a DTD or touching the network, before fmpy parses it."""
+    from lxml import etree
+
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)
+    try:
+        docinfo = etree.fromstring(xml, parser).getroottree().docinfo
+    except etree.XMLSyntaxError as exc:
+        raise UserError(f"{address}: the model description it sent is no well-formed XML: {exc}") from None
+    if docinfo.doctype or docinfo.internalDTD is not None:
+        raise UserError(f"{address}: the model description it sent declares a DOCTYPE or entities, which a "
+                        "modelDescription.xml never needs; refused")
 
 
 # ---------------------------------------------------------------------------------------------- statistics

@@ -412,6 +412,30 @@ sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
     assert "no licence for this FMU on this board" in r.stderr and "before INSTANTIATE" not in r.stderr
 
 
+def test_a_served_description_with_a_doctype_is_refused_in_any_encoding(serve, write_scenario, tmp_path):
+    """A server that sends its model description in UTF-16 with a DOCTYPE declaring an external entity: a byte
+    search for "<!DOCTYPE" does not see it, the parser does."""
+    script = tmp_path / "doctype_server.py"
+    script.write_text("""
+import re, sys
+from orchestrator import remote_server as rs
+from orchestrator.cli import main
+
+init = rs.ModelServer.__init__
+def evil(self, model, xml, *args, **kwargs):
+    text = re.sub(r"^<\\?xml[^>]*\\?>", "", xml.decode("utf-8").lstrip())
+    doctype = '<!DOCTYPE fmiModelDescription [<!ENTITY host SYSTEM "file:///etc/hostname">]>'
+    init(self, model, ('<?xml version="1.0" encoding="UTF-16"?>' + doctype + text).encode("utf-16"), *args, **kwargs)
+rs.ModelServer.__init__ = evil
+sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
+""")
+    server = serve.script(script)
+    path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address))
+    r = run_cli("run", str(path), "--set", "stop_time=1", "--out", str(tmp_path / "out"), "--no-progress")
+    assert r.returncode == 2, r.stderr
+    assert "declares a DOCTYPE or entities" in one_paragraph(r.stderr, "orchestrator run: error: ")
+
+
 # ---------------------------------------------------------------------------------------------- security
 def test_a_non_local_bind_needs_the_flag():
     r = run_cli("serve", "GainSum", "--bind", "0.0.0.0:0")
