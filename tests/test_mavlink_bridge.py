@@ -16,7 +16,7 @@ from scipy.spatial.transform import Rotation
 from tests.conftest import ROOT
 from tests.helpers import fmu_in_initialization, real_port
 
-from fmus.models.mavlink_link import MavlinkLink
+from fmus.models.mavlink_link import LinkError, MavlinkLink
 
 SCENARIO = ROOT / "scenarios" / "hil" / "mavlink_hover.yaml"
 INPUTS = [f"{name}[{i}]" for name in ("p", "v", "eta", "omega") for i in (1, 2, 3)]
@@ -38,6 +38,7 @@ class Peer(threading.Thread):
     def __init__(self, connection, reply=None, answers=None):
         super().__init__(daemon=True)
         self.link = MavlinkLink(connection, 1, 1)
+        self.link.bind()  # listening or bound now, before the bridge's first packet or connection attempt
         self.reply = reply or (lambda msg: [([0.5] * 4, 128, msg.time_usec)])
         self.answers, self.received, self.error = answers, [], None
         self.last_answer_at = None  # time.monotonic() of the last answer sent
@@ -89,7 +90,6 @@ def run_steps(path, values, states, reply=None, transport=("tcpin", "tcp")):
     number = free_port()
     peer = Peer(f"{transport[1]}:127.0.0.1:{number}", reply)
     peer.start()
-    time.sleep(0.1)  # a listening or bound peer is ready before the bridge's first packet
     model, inst, port = started_bridge(path, {"connection": f"{transport[0]}:127.0.0.1:{number}", **values},
                                        states[0])
     try:
@@ -247,6 +247,40 @@ def test_the_bridge_also_connects_out_over_tcp_and_talks_udp(bridge_fmu, transpo
     assert [o["rotor_speed_cmd[4]"] for o in outputs] == pytest.approx([800.0, 800.0])
 
 
+def test_udpin_takes_datagrams_from_its_first_peer_only_and_its_port_is_not_shared():
+    port = free_port()
+    link = MavlinkLink(f"udpin:127.0.0.1:{port}", 1, 1)
+    link.bind()
+    second = MavlinkLink(f"udpin:127.0.0.1:{port}", 1, 1)
+    with pytest.raises(LinkError, match=f"udpin:127.0.0.1:{port}: Address already in use"):
+        second.bind()  # no SO_REUSEADDR: a second run cannot bind it and take half of the datagrams
+    first = MavlinkLink(f"udpout:127.0.0.1:{port}", 7, 1)
+    intruder = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)  # unconnected: it hears no ICMP refusal
+    encoder = first.dialect.MAVLink(None, srcSystem=8, srcComponent=1)
+    injected = encoder.hil_actuator_controls_encode(1000, [1.0] * 16, 128, 1).pack(encoder)
+    try:
+        first.open(1.0)
+        first.mav.heartbeat_send(2, 8, 0, 0, 4)  # the first datagram: its sender is the peer
+        intruder.sendto(injected, ("127.0.0.1", port))  # queued before the socket is connected to the peer
+        time.sleep(0.1)
+        link.open(5.0)
+        intruder.sendto(injected, ("127.0.0.1", port))
+        first.mav.hil_actuator_controls_send(1000, [0.5] + [0.0] * 15, 128, 1)
+        intruder.sendto(injected, ("127.0.0.1", port))
+        time.sleep(0.2)  # all datagrams have arrived
+        taken = []
+        while True:
+            messages = link.receive(time.monotonic() + 0.2)
+            if not messages:
+                break
+            taken += messages
+        assert [(m.get_srcSystem(), m.get_type()) for m in taken] == [(7, "HEARTBEAT"), (7, "HIL_ACTUATOR_CONTROLS")]
+        assert taken[1].controls[0] == 0.5
+    finally:
+        for each in (link, first, intruder):
+            each.close()
+
+
 def test_the_peer_autopilot_refuses_a_bad_connection_with_exit_2():
     done = subprocess.run([sys.executable, "-m", "orchestrator.hil_peer", "--connect", "tcp:localhost"], cwd=ROOT,
                           capture_output=True, text=True, timeout=60)
@@ -360,8 +394,7 @@ def test_a_silent_peer_ends_the_run_after_the_timeout(tmp_path):
 
     port = free_port()
     peer = Peer(f"udpin:127.0.0.1:{port}", answers=200)  # answers 200 sensor messages, then stays silent
-    peer.start()
-    time.sleep(0.2)  # bound before the bridge's first datagram (else ICMP port unreachable: "gone")
+    peer.start()  # bound in Peer(): the bridge's first datagram finds it (else ICMP port unreachable: "gone")
     result = orchestrator.run(str(SCENARIO), set={"bridge.connection": f"udpout:127.0.0.1:{port}",
                                                   "bridge.timeout": 0.5}, out=tmp_path / "run")
     silent_for = time.monotonic() - peer.last_answer_at

@@ -7,7 +7,12 @@ Connection strings (as pymavlink's mavutil spells them):
 * ``tcp:HOST:PORT``: connect to a listening peer (retried until ``connect_timeout``);
 * ``tcpin:HOST:PORT``: listen and accept one peer (PX4's simulator_mavlink connects to the simulator on TCP 4560);
 * ``udpout:HOST:PORT``: send datagrams to HOST:PORT and take replies from there only;
-* ``udpin:HOST:PORT``: bind HOST:PORT; the peer is whoever sends the first datagram (its HEARTBEAT).
+* ``udpin:HOST:PORT``: bind HOST:PORT; the peer is whoever sends the first datagram (its HEARTBEAT), and the
+  socket is then connected to it: datagrams from anyone else on that port (an injected HIL_ACTUATOR_CONTROLS)
+  are dropped. No SO_REUSEADDR on UDP, so a second run cannot bind the same port and split the traffic.
+
+:meth:`MavlinkLink.bind` listens or binds ahead of :meth:`MavlinkLink.open` (which does it otherwise), for a caller
+that must be reachable before it starts waiting.
 
 Every wait has a wall-clock deadline; a peer that closes the connection, refuses it or stays silent past the
 deadline raises :class:`LinkError` with a message saying which and where.
@@ -82,30 +87,51 @@ class MavlinkLink:
         self._open_timeout = 0.0
 
     # ------------------------------------------------------------------ opening
+    def bind(self) -> None:
+        """tcpin: bind and listen; udpin: bind (no-ops for the other kinds, and once done)."""
+        if (self.kind == "tcpin" and self._listener is None) or (self.kind == "udpin" and self.sock is None):
+            self._opening(self._bind)
+
+    def _bind(self) -> None:
+        if self.kind == "tcpin":
+            listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            self._listener = listener
+            # TCP only: lets a new run listen while the last one's connection is in TIME_WAIT; two listeners on one
+            # port are still refused. (On UDP it would let two sockets share the port and split the datagrams.)
+            listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            listener.bind((self.host, self.port))
+            listener.listen(1)
+        else:
+            self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            self.sock.bind((self.host, self.port))
+
     def open(self, timeout: float) -> None:
         """Connect, listen and accept, or bind, within ``timeout`` seconds of wall time."""
-        deadline = time.monotonic() + timeout
         self._open_timeout = timeout
-        where = f"{self.kind}:{self.host}:{self.port}"
+        self.bind()
+        self._opening(self._open, time.monotonic() + timeout)
+
+    def _opening(self, action, *args) -> None:
+        """``action(*args)``; an OSError becomes a LinkError naming the connection, and any failure closes."""
         try:
-            if self.kind == "tcp":
-                self.sock = self._connect_tcp(deadline)
-            elif self.kind == "tcpin":
-                self.sock = self._accept_tcp(deadline)
-            elif self.kind == "udpout":
-                self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-                self.sock.connect((self.host, self.port))
-            else:
-                self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-                self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-                self.sock.bind((self.host, self.port))
-                self._wait_for_udp_peer(deadline)
+            action(*args)
         except OSError as exc:
             self.close()
-            raise LinkError(f"{where}: {exc.strerror or exc}") from None
+            raise LinkError(f"{self.kind}:{self.host}:{self.port}: {exc.strerror or exc}") from None
         except LinkError:
             self.close()
             raise
+
+    def _open(self, deadline: float) -> None:
+        if self.kind == "tcp":
+            self.sock = self._connect_tcp(deadline)
+        elif self.kind == "tcpin":
+            self.sock = self._accept_tcp(deadline)
+        elif self.kind == "udpout":
+            self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            self.sock.connect((self.host, self.port))
+        else:
+            self._wait_for_udp_peer(deadline)
         if self.kind.startswith("tcp"):
             self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)  # one small message per step
 
@@ -120,11 +146,7 @@ class MavlinkLink:
                 time.sleep(_RETRY_S)
 
     def _accept_tcp(self, deadline: float) -> socket.socket:
-        listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-        listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        listener.bind((self.host, self.port))
-        listener.listen(1)
-        self._listener = listener
+        listener = self._listener
         ready, _, _ = select.select([listener], [], [], max(deadline - time.monotonic(), 0.0))
         if not ready:
             raise LinkError(f"tcpin:{self.host}:{self.port}: no autopilot connected within the connect timeout "
@@ -141,14 +163,13 @@ class MavlinkLink:
                             f"({self._open_timeout:g} s) "
                             "(with udpin the autopilot must send first, e.g. its HEARTBEAT)")
         data, self._peer = self.sock.recvfrom(65536)
+        self.sock.connect(self._peer)  # from now on the kernel takes datagrams from this peer only
         self._pending = [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
 
     # ------------------------------------------------------------------ traffic
     def write(self, buf: bytes) -> None:
         try:
-            if self.kind == "udpin":
-                self.sock.sendto(buf, self._peer)
-            elif self.kind == "udpout":
+            if self.kind.startswith("udp"):
                 self.sock.send(buf)
             else:
                 self.sock.sendall(buf)
@@ -175,9 +196,11 @@ class MavlinkLink:
             if not ready:
                 return []
             try:
-                data = self.sock.recv(65536)
+                data, sender = self.sock.recvfrom(65536)
             except OSError as exc:
                 raise self._gone(exc) from None
+            if self._peer is not None and sender != self._peer:
+                continue  # udpin: queued from someone else before the socket was connected to the peer
             if not data and self.kind.startswith("tcp"):
                 raise LinkError(f"{self.connection}: the autopilot closed the connection")
             messages = [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
