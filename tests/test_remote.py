@@ -84,20 +84,32 @@ class Server:
         return self.said
 
 
+PATCHED_SERVER = """
+import re, struct, sys
+from orchestrator import remote_server as rs
+from orchestrator.cli import main
+{patch}
+sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
+"""
+
+
 @pytest.fixture
-def serve():
-    """serve(*args): a server of `orchestrator serve args`; serve.script(path): one of a Python script."""
+def serve(tmp_path):
+    """serve(*args): a server of `orchestrator serve args`; serve.patched(code): one serving GainSum after ``code``
+    (which may replace parts of orchestrator.remote_server, imported as rs) ran."""
     servers = []
 
     def start(*args):
         servers.append(Server(*args))
         return servers[-1]
 
-    def script(path):
-        servers.append(Server(command=[sys.executable, str(path)]))
+    def patched(code):
+        script = tmp_path / f"patched_server_{len(servers)}.py"
+        script.write_text(PATCHED_SERVER.replace("{patch}", code))
+        servers.append(Server(command=[sys.executable, str(script)]))
         return servers[-1]
 
-    start.script = script
+    start.patched = patched
     yield start
     for s in servers:
         s.stop()
@@ -364,21 +376,14 @@ connections:
 def test_a_reply_that_announces_more_than_it_carries_ends_the_run(serve, write_scenario, tmp_path):
     """A server whose DO_STEP replies lose their last byte from t = 0.1 s on: the master reads no value it was
     not sent and ends the run naming the component and the time."""
-    script = tmp_path / "short_server.py"
-    script.write_text("""
-import struct, sys
-from orchestrator import remote_server as rs
-from orchestrator.cli import main
-
+    server = serve.patched("""
 step = rs.ModelServer._do_step
 def short(self, client, inst, n, body):
     status, function, flags, count, data = step(self, client, inst, n, body)
     t, = struct.unpack_from("<d", body)
     return (status, function, flags, count, data[:-1] if t >= 0.1 - 1e-9 else data)
 rs.ModelServer._HANDLERS[rs.DO_STEP] = short
-sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
 """)
-    server = serve.script(script)
     path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address))
     r = run_cli("run", str(path), "--set", "stop_time=1", "--out", str(tmp_path / "out"), "--no-progress")
     assert r.returncode == 1, r.stderr
@@ -392,19 +397,12 @@ sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
 def test_a_failed_instantiation_is_the_reason_given(serve, write_scenario, tmp_path):
     """A server whose fmi2Instantiate (or its --set values) fails: the run names that call and relays the log,
     not the SETUP_EXPERIMENT the server would refuse next."""
-    script = tmp_path / "failing_server.py"
-    script.write_text("""
-import sys
-from orchestrator import remote_server as rs
-from orchestrator.cli import main
-
+    server = serve.patched("""
 def refuse(self, client, body):
     return rs.REPLY.pack(rs.INSTANTIATE | rs.REPLY_BIT, 3, rs.FUNCTION_CODES["fmi2Instantiate"], 0, 0) + \\
         b"no licence for this FMU on this board\\n"
 rs.ModelServer._instantiate = refuse
-sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
 """)
-    server = serve.script(script)
     path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address))
     r = run_cli("run", str(path), "--set", "stop_time=1", "--out", str(tmp_path / "out"), "--no-progress")
     assert r.returncode == 1, r.stderr
@@ -415,21 +413,14 @@ sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
 def test_a_served_description_with_a_doctype_is_refused_in_any_encoding(serve, write_scenario, tmp_path):
     """A server that sends its model description in UTF-16 with a DOCTYPE declaring an external entity: a byte
     search for "<!DOCTYPE" does not see it, the parser does."""
-    script = tmp_path / "doctype_server.py"
-    script.write_text("""
-import re, sys
-from orchestrator import remote_server as rs
-from orchestrator.cli import main
-
+    server = serve.patched("""
 init = rs.ModelServer.__init__
 def evil(self, model, xml, *args, **kwargs):
     text = re.sub(r"^<\\?xml[^>]*\\?>", "", xml.decode("utf-8").lstrip())
     doctype = '<!DOCTYPE fmiModelDescription [<!ENTITY host SYSTEM "file:///etc/hostname">]>'
     init(self, model, ('<?xml version="1.0" encoding="UTF-16"?>' + doctype + text).encode("utf-16"), *args, **kwargs)
 rs.ModelServer.__init__ = evil
-sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
 """)
-    server = serve.script(script)
     path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address))
     r = run_cli("run", str(path), "--set", "stop_time=1", "--out", str(tmp_path / "out"), "--no-progress")
     assert r.returncode == 2, r.stderr
