@@ -64,8 +64,21 @@ def start(args: list[str], pattern: str) -> tuple[subprocess.Popen, str]:
     m = re.search(pattern, line)
     if m is None:
         proc.kill()
+        proc.wait()
+        proc.stdout.close()
         raise RuntimeError(f"the server did not start: {line!r}")
     return proc, m.group(1)
+
+
+def stop(proc: subprocess.Popen) -> None:
+    """End a server started by ``start``: SIGTERM, SIGKILL if it has not ended within 10 s; its pipe closed."""
+    proc.terminate()
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+    proc.stdout.close()
 
 
 def stats_report(stats: RoundTripStats) -> dict:
@@ -145,10 +158,17 @@ def main() -> int:
         endpoint = RemoteEndpoint(address)
         remote_model = fetch_model(endpoint)
         local_model = load_model(builtin_fmu_path("AttitudeController"))
-        bench_kernel(FmuInstance(local_model, "inner"), local_model, 500)  # warm-up
-        local_step = bench_kernel(FmuInstance(local_model, "inner"), local_model, args.steps)
+        for steps in (500, args.steps):  # a warm-up, then the measured loop
+            local = FmuInstance(local_model, "inner")
+            try:
+                local_step = bench_kernel(local, local_model, steps)
+            finally:
+                local.close()
         remote = RemoteInstance(remote_model, "inner", endpoint)
-        remote_step = bench_kernel(remote, remote_model, args.steps)
+        try:
+            remote_step = bench_kernel(remote, remote_model, args.steps)
+        finally:
+            remote.close()
         walls: dict[str, list[float]] = {"in_process": [], "remote": []}
         rows: dict[str, np.ndarray] = {}
         hover_rtt = None
@@ -165,8 +185,7 @@ def main() -> int:
                             hover_rtt = stats
     finally:
         for proc in (server, echo):
-            proc.terminate()
-            proc.wait(10)
+            stop(proc)
     same = rows["in_process"].tobytes() == rows["remote"].tobytes()
     best = {k: min(v) for k, v in walls.items()}
     report = {
