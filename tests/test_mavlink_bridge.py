@@ -352,6 +352,7 @@ def test_the_peer_autopilot_hovers_the_shipped_scenario_within_5_cm_of_p_d_after
         assert peer.wait(30) == 0, peer.stderr.read()  # the end of the run closed the link: the peer exits 0
     finally:
         peer.kill()
+        peer.wait(30)
     assert result.outcome.status == "completed", result.outcome.reason
     assert result.time[-1] == pytest.approx(10.0)
     p = np.array([result[f"plant.p[{i}]"] for i in (1, 2, 3)])
@@ -368,16 +369,28 @@ def test_a_killed_peer_ends_the_run_cleanly_naming_the_bridge_and_the_time(tmp_p
 
     port = free_port()
     peer = start_peer_autopilot(port)
-    killed_at = []
-    killer = threading.Timer(3.0, lambda: (peer.kill(), killed_at.append(time.monotonic())))  # mid-run
+    csv = tmp_path / "run" / "timeseries.csv"
+    killed_at, stop = [], threading.Event()
+
+    def kill_once_rows_are_recorded():  # mid-run, however long the start took on a busy machine
+        while not stop.wait(0.05):
+            if csv.exists() and len(csv.read_text().splitlines()) > 11:  # header and > 10 rows on disk
+                peer.kill()
+                killed_at.append(time.monotonic())
+                return
+
+    killer = threading.Thread(target=kill_once_rows_are_recorded, daemon=True)
     killer.start()
     try:
         result = orchestrator.run(str(SCENARIO), set={"bridge.connection": f"tcpin:127.0.0.1:{port}",
                                                       "stop_time": 600}, out=tmp_path / "run")
         ended_at = time.monotonic()
     finally:
-        killer.cancel()
+        stop.set()
+        killer.join(10.0)
         peer.kill()
+        peer.wait(30)  # reaped: no zombie
+    assert killed_at, "the run ended before the peer was killed"
     outcome = result.outcome
     assert outcome.status == "failed"
     assert outcome.component == "bridge" and 0.0 < outcome.time < 600
