@@ -5,7 +5,7 @@ One ROUTER socket takes every client; each connection (a ROUTER identity) gets a
 created by its INSTANTIATE and freed by FREE or when the connection closes (the socket's monitor reports the
 disconnection of the file descriptor the connection's messages came from). Clients are served in turn, one
 message at a time: a client whose FMU hangs holds up the others, which is what one board running one inner
-loop is anyway.
+loop is anyway. Replies never block: a client that does not read them is dropped when its send queue is full.
 """
 from __future__ import annotations
 
