@@ -117,6 +117,8 @@ class ModelServer:
                     self._disconnections()
 
     def _disconnections(self) -> None:
+        if not self.monitor.poll(0):  # (called before every message: the usual case costs one poll)
+            return
         from zmq.utils.monitor import recv_monitor_message
 
         while self.monitor.poll(0):
