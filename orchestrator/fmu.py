@@ -400,6 +400,21 @@ def values_by_type(model: FmuModel, values: dict[str, Any]) -> dict[str, tuple[l
     return groups
 
 
+def callback_functions(logger):
+    """fmi2CallbackFunctions with this Python logger(env, instance_name, status, category, message) and the C
+    runtime's calloc/free; the struct holds the ctypes callbacks, so keeping it keeps them alive."""
+    from fmpy import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE, fmi2StepFinishedTYPE)
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    callbacks.stepFinished = fmi2StepFinishedTYPE()
+    return callbacks
+
+
 class FmuInstance:
     """One instance of an FmuModel, with its log; the master holds one per component."""
 
@@ -408,9 +423,7 @@ class FmuInstance:
     NATIVE_CALLS = True
 
     def __init__(self, model: FmuModel, instance_name: str):
-        from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-        from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE
-        from fmpy import calloc, free
+        from fmpy.fmi2 import FMU2Slave
 
         self.model = model
         self.name = instance_name
@@ -424,12 +437,7 @@ class FmuInstance:
             self.log.append(f"[{FMI2_STATUS.get(status, status)}] {text}")
 
         # Keep references: ctypes callbacks must outlive the instance.
-        self._logger = fmi2CallbackLoggerTYPE(logger)
-        self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = self._logger
-        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        self._callbacks.stepFinished = fmi2StepFinishedTYPE()
+        self._callbacks = callback_functions(logger)
         self._alive = False
         try:
             self._slave.instantiate(callbacks=self._callbacks, loggingOn=True)

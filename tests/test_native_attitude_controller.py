@@ -128,21 +128,13 @@ class Slave:
         self.tau = [self.vr[f"tau[{i}]"] for i in (1, 2, 3)]
 
     def _callbacks(self):
-        from fmpy import calloc, free
-        from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
-                               fmi2CallbackLoggerTYPE, fmi2StepFinishedTYPE)
+        from orchestrator.fmu import callback_functions
 
         def logger(env, instance, status, category, message):
             if status == 3:  # fmi2Error
                 self.log.append(message.decode().replace("%%", "%"))
 
-        self._logger = fmi2CallbackLoggerTYPE(logger)
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = self._logger
-        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        callbacks.stepFinished = fmi2StepFinishedTYPE()
-        return callbacks
+        return callback_functions(logger)
 
     def set_parameters(self, parameters):
         for name, value in parameters.items():

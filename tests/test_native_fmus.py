@@ -22,9 +22,9 @@ class Slave:
     """An FMU2Slave on an extracted FMU, with its log and the value references by name."""
 
     def __init__(self, extracted, md, name):
-        from fmpy import calloc, free
-        from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2StepFinishedTYPE)
+        from fmpy.fmi2 import FMU2Slave
+
+        from orchestrator.fmu import callback_functions
 
         self.md = md
         self.log = []
@@ -34,12 +34,7 @@ class Slave:
         def logger(env, instance, status, category, message):
             self.log.append((status, message.decode().replace("%%", "%")))
 
-        self._logger = fmi2CallbackLoggerTYPE(logger)
-        self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = self._logger
-        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        self._callbacks.stepFinished = fmi2StepFinishedTYPE()
+        self._callbacks = callback_functions(logger)
         self.slave.instantiate(callbacks=self._callbacks)
         self.vars = {v.name: v for v in md.modelVariables}
 

@@ -500,40 +500,7 @@ QCS_FMI2_NO_DERIVATIVES()
 QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* the inner loop never asks to stop */
 
 /* ------------------------------------------------------------------------- FMU state */
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    Instance *inst = c;
-    if (!inst || !FMUstate) return fmi2Error;
-    Values *state = *FMUstate;
-    if (!state) {
-        state = inst->callbacks.allocateMemory(1, sizeof(Values));
-        if (!state) {
-            log_error(inst, MODEL ": cannot allocate an FMU state");
-            return fmi2Error;
-        }
-    }
-    *state = inst->v;
-    *FMUstate = state;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
-    Instance *inst = c;
-    if (!inst) return fmi2Error;
-    if (!FMUstate) {
-        log_error(inst, MODEL ": fmi2SetFMUstate with a null state");
-        return fmi2Error;
-    }
-    inst->v = *(const Values *)FMUstate;
-    return fmi2OK;
-}
-
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    Instance *inst = c;
-    if (!inst || !FMUstate) return fmi2Error;
-    if (*FMUstate) inst->callbacks.freeMemory(*FMUstate);
-    *FMUstate = NULL;
-    return fmi2OK;
-}
+QCS_FMI2_VALUES_STATE()
 
 /* The serialized form: a header, then the Values. Read back only by this same binary. */
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {

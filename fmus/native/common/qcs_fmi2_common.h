@@ -164,6 +164,44 @@ __attribute__((unused)) static int qcs_phase_allowed(const fmi2CallbackFunctions
         return fmi2OK;                                                                                            \
     }
 
+/* fmi2GetFMUstate, fmi2SetFMUstate and fmi2FreeFMUstate of an FMU whose whole state is its Values struct (plain
+ * values: a state is a copy). */
+#define QCS_FMI2_VALUES_STATE()                                                                                   \
+    fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {                                        \
+        Instance *inst = c;                                                                                       \
+        if (!inst || !FMUstate) return fmi2Error;                                                                 \
+        Values *state = *FMUstate;                                                                                \
+        if (!state) {                                                                                             \
+            state = inst->callbacks.allocateMemory(1, sizeof(Values));                                            \
+            if (!state) {                                                                                         \
+                log_error(inst, MODEL ": cannot allocate an FMU state");                                          \
+                return fmi2Error;                                                                                 \
+            }                                                                                                     \
+        }                                                                                                         \
+        *state = inst->v;                                                                                         \
+        *FMUstate = state;                                                                                        \
+        return fmi2OK;                                                                                            \
+    }                                                                                                             \
+                                                                                                                  \
+    fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {                                          \
+        Instance *inst = c;                                                                                       \
+        if (!inst) return fmi2Error;                                                                              \
+        if (!FMUstate) {                                                                                          \
+            log_error(inst, MODEL ": fmi2SetFMUstate with a null state");                                         \
+            return fmi2Error;                                                                                     \
+        }                                                                                                         \
+        inst->v = *(const Values *)FMUstate;                                                                      \
+        return fmi2OK;                                                                                            \
+    }                                                                                                             \
+                                                                                                                  \
+    fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {                                       \
+        Instance *inst = c;                                                                                       \
+        if (!inst || !FMUstate) return fmi2Error;                                                                 \
+        if (*FMUstate) inst->callbacks.freeMemory(*FMUstate);                                                     \
+        *FMUstate = NULL;                                                                                         \
+        return fmi2OK;                                                                                            \
+    }
+
 /* INIT or RELEASE with nothing to do */
 #define QCS_NOTHING(inst) ((void)(inst))
 

@@ -192,29 +192,7 @@ QCS_FMI2_NO_DERIVATIVES()
 QCS_FMI2_STATUS_FUNCTIONS(ASKED_TO_TERMINATE)
 
 /* The state is the plain Values struct. */
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    Instance *inst = c;
-    if (!inst || !FMUstate) return fmi2Error;
-    if (!*FMUstate) *FMUstate = inst->callbacks.allocateMemory(1, sizeof(Values));
-    if (!*FMUstate) return fmi2Error;
-    memcpy(*FMUstate, &inst->v, sizeof(Values));
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
-    Instance *inst = c;
-    if (!inst || !FMUstate) return fmi2Error;
-    memcpy(&inst->v, FMUstate, sizeof(Values));
-    return fmi2OK;
-}
-
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    Instance *inst = c;
-    if (!inst || !FMUstate) return fmi2Error;
-    if (*FMUstate) inst->callbacks.freeMemory(*FMUstate);
-    *FMUstate = NULL;
-    return fmi2OK;
-}
+QCS_FMI2_VALUES_STATE()
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
     (void)c, (void)FMUstate, (void)size;
