@@ -18,10 +18,11 @@ README.md, "Scenario events", documents the keys.
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -187,16 +188,16 @@ def resolve_events(loaded, components: dict, connections: list, channels: dict[s
         condition = _condition(err, e.when, components, endpoint, loaded, key) if e.when is not None else None
         actions: list = []
         for name, value in e.set.items():
-            actions.append(_set_action(err, loaded, key, components, driven, table_driven, name, value, endpoint))
+            actions.append(_set_action(loaded, key, components, driven, table_driven, name, value, endpoint))
         for mode in ("override", "bias"):
             for name, value in getattr(e, mode).items():
-                actions.append(_value_action(err, loaded, key + (mode, name), components, connections, driven,
+                actions.append(_value_action(loaded, key + (mode, name), components, connections, driven,
                                              table_driven, name, mode, value, endpoint, channels))
         for j, name in enumerate(e.reset):
-            actions.append(_value_action(err, loaded, key + ("reset", j), components, connections, driven,
+            actions.append(_value_action(loaded, key + ("reset", j), components, connections, driven,
                                          table_driven, name, "reset", None, endpoint, channels))
         for j, change in enumerate(_listed(e.link)):
-            actions.append(_channel_change(err, loaded, key + ("link",) + ((j,) if isinstance(e.link, list) else ()),
+            actions.append(_channel_change(loaded, key + ("link",) + ((j,) if isinstance(e.link, list) else ()),
                                            change, connections, channels))
         for j, fault in enumerate(_listed(e.fault)):
             fkey = key + ("fault",) + ((j,) if isinstance(e.fault, list) else ())
@@ -210,7 +211,7 @@ def resolve_events(loaded, components: dict, connections: list, channels: dict[s
             if fault.kind in ("bias", "noise"):
                 value = _vector(loaded, fkey, fault.value if fault.kind == "bias" else fault.sigma, len(elements))
             steps = math.inf if fault.duration is None else max(1, round(fault.duration / h))
-            seed = int.from_bytes(__import__("hashlib").sha256(f"{spec.seed}:event:{number}:{j}".encode())
+            seed = int.from_bytes(hashlib.sha256(f"{spec.seed}:event:{number}:{j}".encode())
                                   .digest()[:8], "little")
             conn = spec.connections[index]
             actions.append(ConnectionFault(index, fault.kind, steps, value, seed,
@@ -255,7 +256,7 @@ def _connection_index(loaded, key: tuple, ref) -> int:
     raise loaded.error(key, f"no connection {ref!r}{did_you_mean(text, labels)}; connections: {', '.join(labels)}")
 
 
-def _make_link(loaded, index: int, connections: list, channels: dict[str, Channel], max_delay: float = 0.0) -> Channel:
+def _make_link(loaded, index: int, connections: list, channels: dict[str, Channel]) -> Channel:
     """The channel of scenario connection ``index``; a plain connection gets a constant one (its delay)."""
     elements = [c for c in connections if c.index == index]
     ch = elements[0].channel
@@ -263,18 +264,15 @@ def _make_link(loaded, index: int, connections: list, channels: dict[str, Channe
         from .channel_models import channel_seed
 
         name = f"connection {index}"
-        ch = Channel(name, ChannelModel(DelaySchedule("constant", value=elements[0].delay)),
-                     max(elements[0].delay, max_delay), channel_seed(loaded.spec.seed, name), shared=False,
-                     index=index)
+        ch = Channel(name, ChannelModel(DelaySchedule("constant", value=elements[0].delay)), elements[0].delay,
+                     channel_seed(loaded.spec.seed, name), shared=False, index=index)
         for c in elements:
             c.channel = ch
         channels[name] = ch
-    elif max_delay > ch.max_delay:
-        ch.max_delay = max_delay
     return ch
 
 
-def _set_action(err, loaded, key, components, driven, table_driven, name, value, endpoint) -> SetValues:
+def _set_action(loaded, key, components, driven, table_driven, name, value, endpoint) -> SetValues:
     from .fmu import coerce_value
     from .system import _expand_value
 
@@ -304,7 +302,7 @@ def _set_action(err, loaded, key, components, driven, table_driven, name, value,
     return SetValues(comp, values, f"set {name} = {json.dumps(value)}")
 
 
-def _value_action(err, loaded, key, components, connections, driven, table_driven, name, mode, value, endpoint,
+def _value_action(loaded, key, components, connections, driven, table_driven, name, mode, value, endpoint,
                   channels):
     from .fmu import coerce_value
 
@@ -346,7 +344,7 @@ def _value_action(err, loaded, key, components, connections, driven, table_drive
                             "outputs, inputs and tunable parameters")
 
 
-def _channel_change(err, loaded, key, change, connections, channels) -> ChannelChange:
+def _channel_change(loaded, key, change, connections, channels) -> ChannelChange:
     from .system import resolve_channel
     from .scenario import ChannelSpec
 
