@@ -1,25 +1,37 @@
-"""Every shipped scenario of Chapters 3-5 and the validation set, rerun and compared with stored results (issue 15).
+"""Every shipped scenario of Chapters 3-5 and the validation set, rerun and compared with stored results.
 
-The stored results (tests/data/regression/*.npz) were recorded with the model math as it was before it was
-rewritten for speed; every recorded row must agree to 1e-12 relative, with an absolute floor for values near
-zero of 1e-12 times the largest magnitude of the variable (all elements of a vector variable: inner.tau[1..3]).
-The floor is per variable, not per element, because an element that stays near zero while the others do not is
-rounding noise of the others: the yaw torque of a hover without yaw motion (1e-4 N m made of terms a thousand
-times larger), the yaw rate of a planar run (1e-37 rad/s). For the same reason a variable that is noise
-altogether (the roll command while the triangle's first edge runs along n1, 1e-17 rad) takes its floor from a
-magnitude of at least SCALE_MIN (SI units: 1e-15 absolute; every signal here that is not noise is larger).
-Bitwise equality is out of reach: numpy's 3x3 matrix products go through OpenBLAS (fused multiply-adds) and its
-exp differs from libm's in the last bit, where the float code uses plain products and math.exp; those last-bit
-differences are all that is left (the worst value is 0.18 of its tolerance when this was written).
+Same bits where the arithmetic is fully determined. Since issue 19 every result of the models is made of IEEE-754
+additions, multiplications, divisions and square roots in an order fixed by our code (fmus/models/portable_linalg.py
+replaces BLAS, LAPACK and numpy's CPU-dispatched loops; the wind's covariance factor is a Cholesky factor, not an
+eigendecomposition), numpy's PCG64 streams, and the C library's transcendental functions (math.sin, cos, atan2,
+exp...). The first two give the same bits on every CPU and library build (tests/test_portable_bits.py runs the
+scenarios under other BLAS kernels, numpy SIMD paths and thread counts); the third does not: glibc on x86_64
+selects FMA-compiled variants of sin, cos, exp, ... on CPUs that have FMA, which differ from the others in the last
+bit for about 1 in 1500 arguments, and other C libraries (musl, macOS, Windows) may differ again. So:
+
+* where this machine's libm gives the same bits as the recording machine's (LIBM_FINGERPRINT: the bits of those
+  functions over fixed arguments), every recorded value must be bit-identical to the stored one;
+* elsewhere every value must agree to RTOL relative, with an absolute floor of RTOL times the largest magnitude of
+  the variable (all elements of a vector variable: inner.tau[1..3]) and at least SCALE_MIN. The floor is per
+  variable because an element that stays near zero while the others do not is rounding noise of the others (the
+  yaw torque of a hover without yaw motion, 1e-4 N m made of terms a thousand times larger; the roll command while
+  the triangle's first edge runs along n1, 1e-17 rad). RTOL = 1e-12 leaves a margin of 10^4 over what a libm
+  variant does: with glibc's non-FMA variants (GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA, checked by
+  tests/test_portable_bits.py) and the SSE3 BLAS kernels, 29 of the 37 scenarios stay bit-identical and the largest
+  deviation of the others is 8.6e-17 relative (the yaw angle of the Section 4.5.1 runs); a change of the model
+  moves results by far more (the reordered sums of issue 19 alone moved the predictor's z(t - D) - x_D by 1.7e-11).
 
 Long scenarios are shortened to STOP_TIME_FAST (1 ms steps) or STOP_TIME_SLOW (10 ms steps) so that the file
 stays fast; the delays, disturbances and saturations of the scenarios act within that time.
 
-Record again (only when a change of results is intended and explained):
+Record again (only when a change of results is intended and explained in the commit):
     python tests/test_regression.py --record
 """
 from __future__ import annotations
 
+import hashlib
+import math
+import struct
 import sys
 from pathlib import Path
 
@@ -31,6 +43,7 @@ DATA = ROOT / "tests" / "data" / "regression"
 SCENARIO_DIRS = ("chapter3", "chapter4", "chapter5", "validation")
 RTOL = 1e-12
 SCALE_MIN = 1e-3
+LIBM_FUNCTIONS = ("sin", "cos", "tan", "exp", "log", "log1p", "atan", "atan2", "asin", "acos", "hypot", "pow")
 # simulated seconds per scenario: 1 kHz scenarios are shortened to this much; 10 ms ones run longer
 STOP_TIME_FAST = 2.5
 STOP_TIME_SLOW = 15.0
@@ -46,6 +59,38 @@ def stop_time_for(path: Path) -> float:
     raw = yaml.safe_load(path.read_text())
     limit = STOP_TIME_FAST if float(raw["base_step"]) < 0.005 else STOP_TIME_SLOW
     return min(float(raw["stop_time"]), limit)
+
+
+def libm_fingerprint() -> str:
+    """SHA-256 of the C library's results for the functions the models call, over fixed arguments.
+
+    The arguments are many (4096 per function) so that the variants that differ in 1 of 1500 results are told
+    apart; they come from a fixed PCG64 stream and are rounded to float64 by IEEE operations only.
+    """
+    import numpy as np
+
+    args = np.random.Generator(np.random.PCG64(19)).uniform(-1.0, 1.0, 4096).tolist()
+    h = hashlib.sha256()
+    for name in LIBM_FUNCTIONS:
+        f = getattr(math, name)
+        if name in ("atan2", "hypot"):
+            values = [f(a, 0.75) for a in args]
+        elif name == "pow":
+            values = [f(abs(a) * 4.0, 1.37) for a in args]
+        elif name in ("log", "log1p"):
+            values = [f(abs(a) * 8.0 + 1e-3) for a in args]
+        elif name in ("asin", "acos"):
+            values = [f(a) for a in args]
+        else:
+            values = [f(a * 12.0) for a in args]
+        h.update(name.encode() + struct.pack(f"<{len(values)}d", *values))
+    return h.hexdigest()
+
+
+def rows_digest(rows) -> str:
+    import numpy as np
+
+    return hashlib.sha256(np.ascontiguousarray(rows, dtype="<f8").tobytes()).hexdigest()
 
 
 def data_file(path: Path) -> Path:
@@ -64,7 +109,7 @@ def record() -> None:
     for path in scenarios():
         result = simulate(path)
         np.savez_compressed(data_file(path), rows=result.rows, labels=np.array(result.labels),
-                            status=np.array(result.outcome.status))
+                            status=np.array(result.outcome.status), libm=np.array(libm_fingerprint()))
         print(f"{path.relative_to(ROOT)}: {result.outcome.status}, {result.rows.shape}")
 
 
@@ -82,6 +127,14 @@ def _id(path: Path) -> str:
     return f"{path.parent.name}/{path.stem}"
 
 
+def deviations(labels, want, got) -> np.ndarray:
+    """|got - want| in units of each value's tolerance: RTOL relative, floored per variable (module docstring)."""
+    floor = RTOL * np.maximum(variable_max(["time"] + list(labels), want), SCALE_MIN)
+    scale = np.maximum(RTOL * np.abs(want), floor)
+    both_nan = np.isnan(got) & np.isnan(want)
+    return np.where(both_nan, 0.0, np.abs(got - want) / scale)
+
+
 @pytest.mark.parametrize("path", scenarios(), ids=_id)
 def test_results_equal_the_recorded_ones(path):
     stored = np.load(data_file(path))
@@ -90,14 +143,17 @@ def test_results_equal_the_recorded_ones(path):
     assert list(result.labels) == list(stored["labels"])
     want, got = stored["rows"], result.rows
     assert got.shape == want.shape
-    floor = RTOL * np.maximum(variable_max(["time"] + list(stored["labels"]), want), SCALE_MIN)
-    diff = np.abs(got - want)
-    bad = ~(diff <= np.maximum(RTOL * np.abs(want), floor)) & ~(np.isnan(got) & np.isnan(want))
-    if bad.any():
-        row, col = np.argwhere(bad)[0]
-        label = "time" if col == 0 else result.labels[col - 1]
-        pytest.fail(f"{int(bad.sum())} values differ; first: {label} at t = {want[row, 0]}: "
-                    f"{got[row, col]!r} instead of {want[row, col]!r}")
+    dev = deviations(stored["labels"], want, got)
+    worst = np.nanmax(np.where(np.isnan(dev), np.inf, dev)) if dev.size else 0.0
+    row, col = np.unravel_index(int(np.argmax(np.where(np.isnan(dev), np.inf, dev))), dev.shape)
+    label = "time" if col == 0 else result.labels[col - 1]
+    where = (f"largest deviation {worst:.3g} of the tolerance in {label} at t = {want[row, 0]}: "
+             f"{got[row, col]!r} instead of {want[row, col]!r}")
+    if libm_fingerprint() == str(stored["libm"]):
+        # this libm computes what the recording machine's did: nothing else may change a bit
+        assert rows_digest(got) == rows_digest(want), f"not bit-identical with the same libm; {where}"
+    else:
+        assert worst <= 1.0, f"{int((dev > 1.0).sum())} values differ beyond the tolerance; {where}"
 
 
 def test_every_shipped_scenario_has_recorded_results():

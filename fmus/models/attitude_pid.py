@@ -20,6 +20,7 @@ import math
 
 import numpy as np
 
+from .portable_linalg import matmul, solve
 from .rigid_body import euler_rate_matrix
 
 TORQUE_MODES = ("virtual_control", "simplified", "pd_feedforward")
@@ -71,7 +72,7 @@ class AttitudePid:
     def errors(self, eta, omega, eta_d, eta_d_dot):
         e_eta = wrap_angle(np.asarray(eta, dtype=float) - eta_d)  # e_eta = eta - eta_d, yaw wrapped
         phi, theta, _ = eta
-        e_omega = euler_rate_matrix(phi, theta) @ omega - eta_d_dot  # e_omega = W w - eta_dot_d (Section 3.3.2)
+        e_omega = matmul(euler_rate_matrix(phi, theta), omega) - eta_d_dot  # e_omega = W w - eta_dot_d (Section 3.3.2)
         return e_eta, e_omega
 
     @staticmethod
@@ -143,7 +144,7 @@ class AttitudePid:
         """Solve tau_bar + E3 eta_ddot_d = W_dot w + W J^-1 (-w x Jw + tau) for tau (Section 3.3.2)."""
         phi, theta, _ = eta
         w_mat = euler_rate_matrix(phi, theta)
-        phi_dot, theta_dot, _ = w_mat @ omega
+        phi_dot, theta_dot, _ = matmul(w_mat, omega)
         sp, cp, tt, ct = math.sin(phi), math.cos(phi), math.tan(theta), math.cos(theta)
         sec2 = 1.0 / (ct * ct)
         # dW/dt from (2.8), differentiating each entry in phi and theta
@@ -151,5 +152,5 @@ class AttitudePid:
             [0.0, cp * tt * phi_dot + sp * sec2 * theta_dot, -sp * tt * phi_dot + cp * sec2 * theta_dot],
             [0.0, -sp * phi_dot, -cp * phi_dot],
             [0.0, (cp * phi_dot + sp * tt * theta_dot) / ct, (-sp * phi_dot + cp * tt * theta_dot) / ct]])
-        omega_dot = np.linalg.solve(w_mat, accel - w_dot @ omega)
-        return self.J @ omega_dot + np.cross(omega, self.J @ omega)
+        omega_dot = solve(w_mat, accel - matmul(w_dot, omega))
+        return matmul(self.J, omega_dot) + np.cross(omega, matmul(self.J, omega))

@@ -42,6 +42,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .portable_linalg import matmul
+
 #: Pixy (CMUcam5)-like defaults: 320 x 200 pixels, about 75 deg horizontal field of view, 50 Hz.
 PIXY_WIDTH, PIXY_HEIGHT, PIXY_FOCAL, PIXY_RATE = 320.0, 200.0, 208.0, 50.0
 #: Section 4.5.2: object points in N [m] and their desired normalized image positions.
@@ -69,7 +71,7 @@ def rot_z(psi: float) -> np.ndarray:
 def rotation_zyx(eta) -> np.ndarray:
     """R = Rz(psi) Ry(theta) Rx(phi), body to N (2.8)."""
     phi, theta, psi = (float(a) for a in eta)
-    return rot_z(psi) @ rot_y(theta) @ rot_x(phi)
+    return matmul(matmul(rot_z(psi), rot_y(theta)), rot_x(phi))
 
 
 def skew(w) -> np.ndarray:
@@ -86,10 +88,10 @@ def wrap_half_pi(a: float) -> float:
 def points_in_camera(points_n, p, eta, offset=None, r_bc=None) -> np.ndarray:
     """p_o^c = R_b^c (R^T (p_o^n - p^n) - p_b^c) for each row of ``points_n`` (Section 2.1.3)."""
     pts = np.atleast_2d(np.asarray(points_n, dtype=float))
-    body = (pts - np.asarray(p, dtype=float)) @ rotation_zyx(eta)  # rows R^T (p_o - p)
+    body = matmul(pts - np.asarray(p, dtype=float), rotation_zyx(eta))  # rows R^T (p_o - p)
     if offset is not None:
         body = body - np.asarray(offset, dtype=float)
-    return body if r_bc is None else body @ np.asarray(r_bc, dtype=float).T
+    return body if r_bc is None else matmul(body, np.asarray(r_bc, dtype=float).T)
 
 
 def project(points_c, f: float) -> tuple[np.ndarray, np.ndarray]:
@@ -143,8 +145,8 @@ def virtual_plane(y, phi: float, theta: float, f: float = 1.0, r_bc=None) -> tup
     y = np.atleast_2d(np.asarray(y, dtype=float))
     rays = np.column_stack([y, np.full(len(y), float(f))])
     if r_bc is not None:
-        rays = rays @ np.asarray(r_bc, dtype=float)  # rows R_b^c^T d^c
-    rays = rays @ (rot_y(theta) @ rot_x(phi)).T
+        rays = matmul(rays, np.asarray(r_bc, dtype=float))  # rows R_b^c^T d^c
+    rays = matmul(rays, matmul(rot_y(theta), rot_x(phi)).T)
     ok = rays[:, 2] > 0.0
     yv = np.zeros((len(y), 2))
     yv[ok] = f * rays[ok, :2] / rays[ok, 2:3]
@@ -153,7 +155,7 @@ def virtual_plane(y, phi: float, theta: float, f: float = 1.0, r_bc=None) -> tup
 
 def virtual_coordinates(points_n, p, psi: float) -> np.ndarray:
     """p_o^v = R_psi^T (p_o^n - p^n) (Section 2.1.3, camera at p)."""
-    return (np.atleast_2d(np.asarray(points_n, dtype=float)) - np.asarray(p, dtype=float)) @ rot_z(psi)
+    return matmul(np.atleast_2d(np.asarray(points_n, dtype=float)) - np.asarray(p, dtype=float), rot_z(psi))
 
 
 # ---------------------------------------------------------------------------------------------- moments
@@ -192,7 +194,7 @@ def image_features(yv, m_star: float, f: float = 1.0) -> np.ndarray:
 
 def feature_rate(q, v_v, psi_dot: float, z_star: float) -> np.ndarray:
     """(2.19): q' = -sk(psi_dot b3) q - v^v / z* (= (4.46): -psi_dot A0bar q - lambda v^v, lambda = 1/z*)."""
-    return -skew([0.0, 0.0, psi_dot]) @ np.asarray(q, dtype=float) - np.asarray(v_v, dtype=float) / z_star
+    return matmul(-skew([0.0, 0.0, psi_dot]), np.asarray(q, dtype=float)) - np.asarray(v_v, dtype=float) / z_star
 
 
 @dataclass

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .portable_linalg import matmul
+
 
 class GainSum:
     """y = K u + c: a gain matrix, a sum (K a row of +-1) or a bias, with direct feedthrough."""
@@ -12,4 +14,4 @@ class GainSum:
         self.c = np.asarray(c, dtype=float).reshape(self.k.shape[0])
 
     def output(self, u: np.ndarray) -> np.ndarray:
-        return self.k @ u + self.c
+        return matmul(self.k, u) + self.c

@@ -54,6 +54,7 @@ import numpy as np
 
 from .camera import wrap_half_pi
 from .outer_loop import thrust_attitude_npsi, virtual_control_npsi, yaw_rotation
+from .portable_linalg import matmul
 from .predictor import (
     KE_TILDE_4_5_2, K_4_5_2_IMAGE, HistoryBuffer, SynchronizationPredictor, delay_steps, to_coordinates,
     visual_servoing_matrices)
@@ -117,7 +118,7 @@ class IbvsControllerModel:
         """x_D = [q_D - v^v_D; v^v_D] with v^v_D = R_psi(t - D)^T v(t - D) (module text)."""
         past = self.history.back(self.d)
         v_d = np.asarray(s.v, dtype=float) if self.velocity_delayed else past[1:]
-        return to_coordinates(np.asarray(s.q, dtype=float), yaw_rotation(past[0]).T @ v_d, "image")
+        return to_coordinates(np.asarray(s.q, dtype=float), matmul(yaw_rotation(past[0]).T, v_d), "image")
 
     def start(self, s: IbvsInputs) -> IbvsOutput:
         self.history.fill(np.concatenate([[s.psi], s.v]))
@@ -149,8 +150,8 @@ class IbvsControllerModel:
         else:
             self.core.sample(x_D)
         if self.enabled:
-            self.u = self.K @ (self.core.z - self.x_star) + self.core.correction()  # (4.25)
+            self.u = matmul(self.K, self.core.z - self.x_star) + self.core.correction()  # (4.25)
         else:
-            self.u = self.K @ (x_D - self.x_star)
+            self.u = matmul(self.K, x_D - self.x_star)
         thrust, phi, theta = thrust_attitude_npsi(self.u, self.g, self.mass)  # (4.45)
         return IbvsOutput(thrust, phi, theta, self.psi_target, self.u.copy(), self.mode, self.core.z.copy())

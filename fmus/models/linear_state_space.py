@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from .matrix_exponential import zoh_discretize
+from .portable_linalg import matmul
 
 
 class LinearStateSpace:
@@ -31,10 +32,10 @@ class LinearStateSpace:
         return bool(np.any(self.d != 0.0))
 
     def output(self, u: np.ndarray) -> np.ndarray:
-        return self.c @ self.x + self.d @ u
+        return matmul(self.c, self.x) + matmul(self.d, u)
 
     def advance(self, u: np.ndarray, h: float) -> None:
         if h != self._h:
             self._phi, self._gamma = zoh_discretize(self.a, self.b, h)
             self._h = h
-        self.x = self._phi @ self.x + self._gamma @ u
+        self.x = matmul(self._phi, self.x) + matmul(self._gamma, u)

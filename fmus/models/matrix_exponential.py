@@ -1,7 +1,12 @@
-"""Matrix exponential and zero-order-hold discretisation in numpy alone (FMUs bundle no scipy)."""
+"""Matrix exponential and zero-order-hold discretisation in numpy alone (FMUs bundle no scipy).
+
+Products and the solve go through portable_linalg, so the discretised models have the same bits on every machine.
+"""
 from __future__ import annotations
 
 import numpy as np
+
+from .portable_linalg import matmul, norm1, solve
 
 # Pade(13) coefficients of Higham (2005), "The scaling and squaring method for the matrix exponential revisited".
 _B13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
@@ -16,19 +21,23 @@ def expm(a: np.ndarray) -> np.ndarray:
     n = a.shape[0]
     if n == 0:
         return a.copy()
-    norm = np.linalg.norm(a, 1)
-    s = max(0, int(np.ceil(np.log2(norm / _THETA13)))) if norm > _THETA13 else 0
+    norm = norm1(a)
+    if not np.isfinite(norm):
+        raise ValueError("the matrix exponential needs a finite matrix")
+    s = 0  # the least s with norm / 2^s <= theta_13, counted exactly (no log2 rounding at powers of two)
+    while norm / 2.0 ** s > _THETA13:
+        s += 1
     a = a / (2.0 ** s)
     b = _B13
     ident = np.eye(n)
-    a2 = a @ a
-    a4 = a2 @ a2
-    a6 = a4 @ a2
-    u = a @ (a6 @ (b[13] * a6 + b[11] * a4 + b[9] * a2) + b[7] * a6 + b[5] * a4 + b[3] * a2 + b[1] * ident)
-    v = a6 @ (b[12] * a6 + b[10] * a4 + b[8] * a2) + b[6] * a6 + b[4] * a4 + b[2] * a2 + b[0] * ident
-    r = np.linalg.solve(v - u, v + u)
+    a2 = matmul(a, a)
+    a4 = matmul(a2, a2)
+    a6 = matmul(a4, a2)
+    u = matmul(a, matmul(a6, b[13] * a6 + b[11] * a4 + b[9] * a2) + b[7] * a6 + b[5] * a4 + b[3] * a2 + b[1] * ident)
+    v = matmul(a6, b[12] * a6 + b[10] * a4 + b[8] * a2) + b[6] * a6 + b[4] * a4 + b[2] * a2 + b[0] * ident
+    r = solve(v - u, v + u)
     for _ in range(s):
-        r = r @ r
+        r = matmul(r, r)
     return r
 
 

@@ -56,6 +56,7 @@ from typing import Sequence
 
 import numpy as np
 
+from .portable_linalg import dot, matmul
 from .saturation import KINDS, Saturation
 
 N3 = np.array([0.0, 0.0, 1.0])
@@ -93,14 +94,14 @@ def rotation_zoh(w, h: float) -> tuple[np.ndarray, np.ndarray]:
     Rodrigues: exp(-sk(w) s) = I - sin(|w|s)/|w| sk(w) + (1 - cos(|w|s))/|w|^2 sk(w)^2, integrated over [0, h].
     """
     w = np.asarray(w, dtype=float)
-    a = float(np.linalg.norm(w)) * h
+    a = math.sqrt(dot(w, w)) * h
     if a < 1e-3:  # series, so that small rates lose no digits to cancellation
         a2 = a * a
         s_a, c_a, d_a = 1 - a2 / 6 + a2 * a2 / 120, 0.5 - a2 / 24 + a2 * a2 / 720, 1 / 6 - a2 / 120 + a2 * a2 / 5040
     else:
         s_a, c_a, d_a = math.sin(a) / a, (1 - math.cos(a)) / (a * a), (a - math.sin(a)) / a ** 3
     S = skew(w)
-    S2 = S @ S
+    S2 = matmul(S, S)
     eye = np.eye(3)
     return eye - h * s_a * S + h * h * c_a * S2, h * eye - h * h * c_a * S + h ** 3 * d_a * S2
 
@@ -182,7 +183,7 @@ def virtual_control_body(thrust: float, phi: float, theta: float, g_eff: float, 
 def thrust_attitude_npsi(u, g: float, mass: float) -> tuple[float, float, float]:
     """(T, phi_d, theta_d) from the N^psi virtual control: (4.45a), (4.45b) and the corrected (4.45c)."""
     f = np.asarray(u, dtype=float) - g * N3
-    thrust = mass * math.sqrt(f @ f)  # (4.45a)
+    thrust = mass * math.sqrt(matmul(f, f))  # (4.45a)
     if thrust == 0.0:  # free fall: no attitude is implied, keep level
         return 0.0, 0.0, 0.0
     phi = _arcsin(mass * u[1] / thrust)  # (4.45b)
@@ -350,8 +351,8 @@ class BodyFrameNestedSaturation(_NestedSaturation):
 
     def _errors(self, x: OuterLoopInputs) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         rt = rotation_zyx(x.eta).T
-        delta1 = rt @ (np.asarray(x.p) - x.p_d)  # delta1 = p^b - p_d^b, p^b = R^T p^n (3.4)
-        delta2 = rt @ (np.asarray(x.v) - x.v_d) if self.tracking else rt @ x.v  # (3.13) / v^b
+        delta1 = matmul(rt, np.asarray(x.p) - x.p_d)  # delta1 = p^b - p_d^b, p^b = R^T p^n (3.4)
+        delta2 = matmul(rt, np.asarray(x.v) - x.v_d) if self.tracking else matmul(rt, x.v)  # (3.13) / v^b
         return delta1, delta2, rt
 
     def _errors_floats(self, x: OuterLoopInputs) -> tuple:
@@ -428,7 +429,7 @@ class NPsiLinearController(_Controller):
 def npsi_errors(x: OuterLoopInputs) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(p^psi, v^psi, R_psi^T): errors to the reference in N^psi, rotated by the measured yaw."""
     rt = yaw_rotation(x.eta[2]).T  # p^psi = R_psi^T p^n, v^psi = R_psi^T v^n (4.42), (5.1)
-    return rt @ (np.asarray(x.p) - x.p_d), rt @ (np.asarray(x.v) - x.v_d), rt
+    return matmul(rt, np.asarray(x.p) - x.p_d), matmul(rt, np.asarray(x.v) - x.v_d), rt
 
 
 def npsi_errors_floats(x: OuterLoopInputs) -> tuple:
@@ -539,7 +540,7 @@ def check_nested_conditions(M: Sequence, L: Sequence, gains: Sequence | None = N
     pairs = list(range(len(M) - 1))
     ratios = np.array([M[i] / L[i + 1] for i in pairs])
     b = float(ratios.max())
-    sq3 = [(L[i + 1].min() - b * L[i + 1].max()) / math.sqrt(L[i + 1] @ L[i + 1]) - b for i in pairs]
+    sq3 = [(L[i + 1].min() - b * L[i + 1].max()) / math.sqrt(matmul(L[i + 1], L[i + 1])) - b for i in pairs]
     a_hi = min([1.0 - 2.0 * b] + sq3)
     a_lo = max(2.0 * M[i].max() ** 2 / (b * L[i + 1].min() ** 2) for i in pairs)
     if a is None:  # mid-interval keeps both the strict (3.8) and the non-strict (3.9) clear of rounding
@@ -558,8 +559,8 @@ def check_nested_conditions(M: Sequence, L: Sequence, gains: Sequence | None = N
             Condition("(3.8)" + sfx, "max M_1j < sqrt(ab/2) min L_2j", float(lo_.max()),
                       math.sqrt(max(a * b, 0.0) / 2) * li.min(), lo_.max() < math.sqrt(max(a * b, 0.0) / 2) * li.min()),
             Condition("(3.9)" + sfx, "(a+b) sqrt(sum L_2j^2) <= min L_2j - b max L_2j",
-                      (a + b) * math.sqrt(li @ li), li.min() - b * li.max(),
-                      _at_most((a + b) * math.sqrt(li @ li), li.min() - b * li.max())),
+                      (a + b) * math.sqrt(matmul(li, li)), li.min() - b * li.max(),
+                      _at_most((a + b) * math.sqrt(matmul(li, li)), li.min() - b * li.max())),
         ]
     if u_m is not None:
         u_m = _per_axis(u_m, "u_m")

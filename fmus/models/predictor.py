@@ -57,6 +57,7 @@ import numpy as np
 
 from .matrix_exponential import zoh_discretize
 from .outer_loop import A0_BAR, thrust_attitude_npsi, virtual_control_npsi, yaw_rotation
+from .portable_linalg import matmul
 
 FORMS = ("known_delay", "known_delay_control", "unknown_lambda", "unknown_delay")
 CONTROL_FORMS = FORMS[1:]  # the correction -K~_e (z_D - x_D) goes into the control: (4.21), (4.25), (4.31)
@@ -201,7 +202,7 @@ class SynchronizationPredictor:
         self.Ke_tilde = _matrix(Ke_tilde, (m, n), "Ke_tilde") if form in CONTROL_FORMS else None
         self.K = _matrix(K, (m, n), "K") if control_source == "nominal" else None
         # injection gain L of the delayed term: K_e (4.14a) or B K~_e (4.21), (4.23), (4.30)
-        self.L = self.Ke if form == "known_delay" else self.B @ self.Ke_tilde
+        self.L = self.Ke if form == "known_delay" else matmul(self.B, self.Ke_tilde)
         if form == "unknown_delay":
             if delay_estimate is None:
                 raise ValueError("form unknown_delay needs delay_estimate (D0)")
@@ -239,7 +240,7 @@ class SynchronizationPredictor:
         """-K~_e (z_D - x_D), to add to the control: (4.21), (4.25), (4.31); zero for (4.14a)."""
         if self.Ke_tilde is None:
             return np.zeros(self.m)
-        return -self.Ke_tilde @ self.e_D
+        return matmul(-self.Ke_tilde, self.e_D)
 
     # -------------------------------------------------------------- integration
     def advance(self, chi: float, u=None) -> np.ndarray:
@@ -251,22 +252,22 @@ class SynchronizationPredictor:
         if self._cache_key != chi:
             self._phi, self._gamma = zoh_discretize(self._m_eff(chi), np.eye(self.n), self.step_size)
             self._cache_key = chi
-        self.z = self._phi @ self.z + self._gamma @ w
+        self.z = matmul(self._phi, self.z) + matmul(self._gamma, w)
         self.history.push(self.z)
         return self.z
 
     def _m_eff(self, chi: float) -> np.ndarray:
         m_eff = chi * self.A0 + self.lam * self.A1
-        return m_eff + self.B @ self.K if self.K is not None else m_eff
+        return m_eff + matmul(self.B, self.K) if self.K is not None else m_eff
 
     def _held(self, u) -> np.ndarray:
         """w of z' = M z + w: the held control and delayed-correction terms."""
         if self.control_source == "applied":
             if u is None:
                 raise ValueError("control_source applied needs the applied control u")
-            w = self.B @ np.asarray(u, dtype=float).reshape(self.m) + self.L @ self.e_D
+            w = matmul(self.B, np.asarray(u, dtype=float).reshape(self.m)) + matmul(self.L, self.e_D)
         elif self.form == "known_delay":
-            w = self.L @ self.e_D  # (4.14a) with u(z) = K z in M
+            w = matmul(self.L, self.e_D)  # (4.14a) with u(z) = K z in M
         else:
             w = np.zeros(self.n)  # (4.21), (4.23) + (4.25), (4.32): the correction cancels in B u~ + B K~_e e_D
         return w
@@ -337,7 +338,7 @@ class MotionControlPredictor:
         """x_D: the delayed measurement in the predictor's coordinates, against the reference and yaw at t - D."""
         ref = self.reference.back(self.core.d)
         rt = yaw_rotation(ref[0]).T
-        return to_coordinates(rt @ (np.asarray(s.p_D) - ref[1:4]), rt @ (np.asarray(s.v_D) - ref[4:7]),
+        return to_coordinates(matmul(rt, np.asarray(s.p_D) - ref[1:4]), matmul(rt, np.asarray(s.v_D) - ref[4:7]),
                               self.coordinates)
 
     def start(self, s: MotionSample, z0=None) -> MotionPredictorOutput:
@@ -358,7 +359,7 @@ class MotionControlPredictor:
         """Integrate z over the step starting at the last sample: yaw rate, applied u^psi and a_d held."""
         if self.core.control_source == "applied":
             realised = virtual_control_npsi(*thrust_attitude_npsi(u, self.g, self.mass), self.g, self.mass)
-            u_fb = realised - yaw_rotation(self.last.psi).T @ np.asarray(a_d, dtype=float)
+            u_fb = realised - matmul(yaw_rotation(self.last.psi).T, np.asarray(a_d, dtype=float))
         else:
             u_fb = None
         return self.core.advance(psi_dot, u_fb)
@@ -368,7 +369,7 @@ class MotionControlPredictor:
         if self.enabled:
             p_psi, v_psi = from_coordinates(self.core.z, self.coordinates)
             r = yaw_rotation(s.psi)
-            p_pred, v_pred = r @ p_psi + s.p_d, r @ v_psi + s.v_d  # read back as p^psi = R^T (p - p_d) = z_p
+            p_pred, v_pred = matmul(r, p_psi) + s.p_d, matmul(r, v_psi) + s.v_d  # read back as p^psi = R^T (p - p_d) = z_p
             u_corr = self.core.correction()
         else:
             p_pred, v_pred, u_corr = np.array(s.p_D, dtype=float), np.array(s.v_D, dtype=float), np.zeros(3)

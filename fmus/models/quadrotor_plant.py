@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from .portable_linalg import solve
 from .rigid_body import RigidBody, euler_rate_matrix, euler_rates, quaternion_from_euler
 from .rotors import Rotors
 
@@ -111,7 +112,7 @@ class QuadrotorPlantModel:
     def _omega_ideal(self, eta) -> list:
         """omega^b = W^-1 eta_dot (2.8) with the Euler rates of the held command."""
         phi, theta = eta[0], eta[1]
-        return np.linalg.solve(euler_rate_matrix(phi, theta), np.array(self._eta_dot_ideal)).tolist()
+        return solve(euler_rate_matrix(phi, theta), np.array(self._eta_dot_ideal)).tolist()
 
     @property
     def omega(self) -> np.ndarray:

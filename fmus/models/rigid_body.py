@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from .portable_linalg import inv
+
 
 
 def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
@@ -66,7 +68,7 @@ class RigidBody:
         self.J = np.diag(inertia) if np.ndim(inertia) == 1 else np.asarray(inertia, dtype=float)
         if self.J.shape != (3, 3) or np.any(np.linalg.eigvalsh(0.5 * (self.J + self.J.T)) <= 0):
             raise ValueError("inertia must be a positive definite 3x3 matrix or three positive moments")
-        self.J_inv = np.linalg.inv(self.J)
+        self.J_inv = inv(self.J)
         self._j, self._j_inv = self.J.tolist(), self.J_inv.tolist()
         self._diagonal = not np.any(self.J - np.diag(np.diag(self.J))) and not np.any(
             self.J_inv - np.diag(np.diag(self.J_inv)))

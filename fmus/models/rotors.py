@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from .portable_linalg import inv
+
 DELTA = np.array([-1.0, -1.0, 1.0, 1.0])  # drag-torque sign of each rotor, from the third row of (2.7)
 
 
@@ -37,7 +39,7 @@ class Rotors:
                              f"{time_constant}, {speed_min}, {speed_max}")
         self.c_f = float(thrust_coefficient)
         self.mix = mixer_matrix(arm_length, torque_ratio)
-        self.unmix = np.linalg.inv(self.mix)
+        self.unmix = inv(self.mix)
         self._mix, self._unmix = self.mix.tolist(), self.unmix.tolist()
         self.J_r = float(rotor_inertia)
         self.tau_m = float(time_constant)

@@ -59,7 +59,9 @@ def smooth_saturation(x, L, M) -> np.ndarray:
     beta = np.asarray(M, dtype=float) - L
     ax = np.abs(x)
     # d >= 0 on the branch where it is used, so the exponential never overflows
-    e = np.exp(-2.0 * np.maximum(ax - L, 0.0))
+    # math.exp per element: numpy's exp on arrays takes a SIMD path chosen for the CPU (other last bits)
+    d = -2.0 * np.maximum(ax - L, 0.0)
+    e = np.fromiter(map(math.exp, d.ravel().tolist()), float, d.size).reshape(d.shape)
     # (3.18) rearranged: L + beta (1 - e) / D = M - 2 beta^2 e / D, D = 1 + (2 beta - 1) e; subtracting a small
     # decreasing term from M keeps the rounded result nondecreasing, which L + tail does not (1-ulp dips)
     denom = np.where(beta > 0.0, 1.0 + (2.0 * beta - 1.0) * e, 1.0)  # beta = 0 (hard corner): gap is 0

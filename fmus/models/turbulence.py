@@ -50,10 +50,12 @@ r 1; Dryden 8; 4 unit white noises for u, v, w, p; q and r are filters of the v,
 strictly proper). Over a step h it is advanced exactly: x_{k+1} = Ad x_k + w_k, Ad = e^{A h},
 w_k ~ N(0, Qd), Qd = int_0^h e^{As} B B^T e^{A^T s} ds (Van Loan: one matrix exponential of
 [[-A, BB^T], [0, A^T]] h, taken over h / 2^k with ||A|| h / 2^k <= 1 and doubled back, so long steps do not
-overflow the -A block). Qd is positive semi-definite and badly conditioned for small h; it is factored by a
-symmetric eigendecomposition with the (rounding-level) negative eigenvalues set to zero, Qd = F F^T, and
-w_k = F z_k with z_k ~ N(0, I). The initial state is drawn from the stationary covariance P
-(A P + P A^T + B B^T = 0, solved by Kronecker vectorisation), so the statistics hold from t = 0;
+overflow the -A block). Qd is positive definite (each filter is controllable from its noise) but badly
+conditioned for small h; it is factored by Cholesky, Qd = F F^T with F lower triangular and a non-negative
+diagonal: the one such factor, so a seed gives the same turbulence on every machine (an eigendecomposition leaves
+the signs of its vectors to the LAPACK kernel). All of the linear algebra here goes through portable_linalg, whose
+bits do not depend on the CPU or the BLAS build, and w_k = F z_k with z_k ~ N(0, I). The initial state is drawn
+from the stationary covariance P (A P + P A^T + B B^T = 0, solved by Kronecker vectorisation), so the statistics hold from t = 0;
 P - Ad P Ad^T = Qd, so they hold at every step and for every step size. All of this is computed per decoupled
 group of states (u; v with r; w with q; p), so the blocks stay exactly independent. Ad and F are cached per
 step size. (A zero-order hold of the noise instead needs per-step noise of variance 1/h, i.e. amplitude
@@ -97,6 +99,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .matrix_exponential import expm
+from .portable_linalg import cholesky_psd, matmul, matvec, norm1, solve
 
 FOOT = 0.3048  # m
 MODELS = ("von_karman", "dryden", "discrete_gust", "none")
@@ -208,7 +211,8 @@ def turbulence_system(model: str, V: float, scales: TurbulenceScales, span: floa
         start += n
     if normalize_variance:
         for i, block in enumerate(rows):
-            var = float(C[i, block] @ stationary_covariance(A[block, block], B[block, i:i + 1]) @ C[i, block])
+            var = float(matvec(C[i:i + 1, block], matvec(stationary_covariance(A[block, block], B[block, i:i + 1]),
+                                                          C[i, block]))[0])
             target = (scales.sigma_u, scales.sigma_v, scales.sigma_w)[i] ** 2
             B[block, i] *= math.sqrt(target / var)
     s = scales
@@ -253,7 +257,7 @@ def stationary_covariance(A, B) -> np.ndarray:
     n = A.shape[0]
     eye = np.eye(n)
     lhs = np.kron(eye, A) + np.kron(A, eye)  # vec(A P + P A^T) for column-major vec
-    p = np.linalg.solve(lhs, -(B @ B.T).reshape(-1, order="F")).reshape((n, n), order="F")
+    p = solve(lhs, -matmul(B, B.T).reshape(-1, order="F")).reshape((n, n), order="F")
     return 0.5 * (p + p.T)
 
 
@@ -262,26 +266,30 @@ def discretize(A, B, h: float):
     if not h > 0.0:
         raise ValueError(f"step must be positive, got {h}")
     n = A.shape[0]
-    norm = float(np.abs(A).sum(axis=0).max()) * h
+    norm = norm1(A) * h
     halvings = max(0, math.ceil(math.log2(norm))) if norm > 1.0 else 0
     sub = h / 2.0 ** halvings
     m = np.zeros((2 * n, 2 * n))
     m[:n, :n] = -A * sub
-    m[:n, n:] = (B @ B.T) * sub
+    m[:n, n:] = matmul(B, B.T) * sub
     m[n:, n:] = A.T * sub
     e = expm(m)
     ad = e[n:, n:].T  # e^{A sub}
-    qd = ad @ e[:n, n:]  # Van Loan: Qd = F22^T F12
+    qd = matmul(ad, e[:n, n:])  # Van Loan: Qd = F22^T F12
     for _ in range(halvings):  # x over 2 sub-steps: Ad^2, Ad Qd Ad^T + Qd
-        qd = ad @ qd @ ad.T + qd
-        ad = ad @ ad
+        qd = matmul(matmul(ad, qd), ad.T) + qd
+        ad = matmul(ad, ad)
     return ad, 0.5 * (qd + qd.T)
 
 
 def covariance_factor(Q) -> np.ndarray:
-    """F with F F^T = Q for a symmetric positive semi-definite Q (rounding-level negative eigenvalues -> 0)."""
-    w, v = np.linalg.eigh(0.5 * (Q + Q.T))
-    return v * np.sqrt(np.clip(w, 0.0, None))
+    """F with F F^T = Q for a symmetric positive semi-definite Q: its Cholesky factor (lower, diagonal >= 0).
+
+    Unique for a positive definite Q, so the same seed draws the same turbulence on every machine; an
+    eigendecomposition (the factor until issue 19) left the signs of the vectors, and the basis of nearly equal
+    eigenvalues, to the LAPACK kernel the CPU selected. See portable_linalg.cholesky_psd for singular Q.
+    """
+    return cholesky_psd(Q)
 
 
 def independent_groups(A, B) -> list[np.ndarray]:
@@ -321,6 +329,22 @@ def _times(P, Y) -> np.ndarray:
     return out
 
 
+def _sparse_rows(m) -> list:
+    """Each row of m as its nonzero entries (column, value), for :func:`_sparse_matvec`."""
+    return [[(j, float(v)) for j, v in enumerate(row) if v != 0.0] for row in np.asarray(m, dtype=float)]
+
+
+def _sparse_matvec(rows, x) -> list:
+    """m @ x for m given by :func:`_sparse_rows`, summed in column order in Python floats (same bits anywhere)."""
+    out = []
+    for row in rows:
+        total = 0.0
+        for j, v in row:
+            total += v * x[j]
+        out.append(total)
+    return out
+
+
 def propagate(Ad, x0, inputs) -> np.ndarray:
     """States x_1..x_N of x_{k+1} = Ad x_k + inputs[k] (rows), computed as a parallel (doubling) scan in numpy.
 
@@ -329,13 +353,13 @@ def propagate(Ad, x0, inputs) -> np.ndarray:
     y = np.array(inputs, dtype=float).T.copy()  # (n, N): contiguous rows
     if y.shape[1] == 0:
         return y.T
-    y[:, 0] += Ad @ x0
+    y[:, 0] += matvec(Ad, x0)
     power = np.array(Ad, dtype=float)
     shift = 1
     while shift < y.shape[1]:
         # after this pass y_k holds the inputs k - 2 shift + 1 .. k, each propagated to k
         y[:, shift:] += _times(power, y[:, :-shift])
-        power = power @ power
+        power = matmul(power, power)
         shift *= 2
     return y.T
 
@@ -358,22 +382,24 @@ class TurbulenceBank:
             self.covariance[np.ix_(g, g)] = p
             factor[np.ix_(g, g)] = covariance_factor(p)
         self.rng = np.random.default_rng(seed)
-        self.x = factor @ self.rng.standard_normal(n)
+        self.x = matvec(factor, self.rng.standard_normal(n))
+        self._c_rows = _sparse_rows(self.C)
         self._transitions: dict[float, tuple] = {}
         self._normals = np.zeros((0, n))  # rows drawn ahead for the next steps, the next one at _next
         self._next = 0
 
     @property
     def output(self) -> np.ndarray:
-        return self.C @ self.x
+        return np.array(_sparse_matvec(self._c_rows, self.x.tolist()))
 
     @property
     def stationary_std(self) -> np.ndarray:
         """Exact standard deviation of each output of the filters (also of their sampled sequence)."""
-        return np.sqrt(np.diag(self.C @ self.covariance @ self.C.T))
+        return np.sqrt(np.diag(matmul(matmul(self.C, self.covariance), self.C.T)))
 
     def transition(self, h: float):
-        """(Ad, F, blocks) for step h, cached: x_{k+1} = Ad x_k + F z_k, z_k ~ N(0, I); blocks per group."""
+        """(Ad, F, blocks, rows) for step h, cached: x_{k+1} = Ad x_k + F z_k, z_k ~ N(0, I); blocks per group;
+        rows: [Ad F] by state, its nonzero entries as (column, value), columns of x first, then of z."""
         key = float(h)
         cached = self._transitions.get(key)
         if cached is None:
@@ -386,7 +412,7 @@ class TurbulenceBank:
                 f_g = covariance_factor(qd_g)
                 ad[np.ix_(g, g)], f[np.ix_(g, g)] = ad_g, f_g
                 blocks.append((g, ad_g, f_g))
-            cached = self._transitions[key] = (ad, f, blocks)
+            cached = self._transitions[key] = (ad, f, blocks, _sparse_rows(np.hstack([ad, f])))
         return cached
 
     def step(self, h: float) -> np.ndarray:
@@ -395,12 +421,12 @@ class TurbulenceBank:
 
     def advance(self, h: float) -> None:
         """:meth:`step` without computing the output."""
-        ad, f, _ = self.transition(h)
+        rows = self.transition(h)[3]
         i = self._next
         if i == len(self._normals):
-            self._normals, i = self.rng.standard_normal((self._BLOCK, self.x.size)), 0
+            self._normals, i = self.rng.standard_normal((self._BLOCK, self.x.size)).tolist(), 0
         self._next = i + 1
-        self.x = ad @ self.x + f @ self._normals[i]
+        self.x = np.array(_sparse_matvec(rows, self.x.tolist() + self._normals[i]))
 
     def run(self, steps: int, h: float) -> np.ndarray:
         """Outputs after each of ``steps`` steps of h, shape (steps, 6): ``steps`` calls of step(h) at once.
@@ -408,7 +434,7 @@ class TurbulenceBank:
         Draws the same random numbers in the same order as the calls would, so the result equals theirs to
         rounding; for long runs (statistics, spectra) where a Python loop would take minutes.
         """
-        _, _, blocks = self.transition(h)
+        blocks = self.transition(h)[2]
         out = np.zeros((steps, self.C.shape[0]))
         drawn = min(steps, len(self._normals) - self._next)  # normals step() drew ahead come first
         for k in range(drawn):
