@@ -25,14 +25,16 @@ Faults (sensor faults and overrides from scenario events) act on the value a lin
 from __future__ import annotations
 
 import bisect
-import csv
 import hashlib
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from .files import read_csv_table
 
 GRID_TOL = 1e-9
 BLOCK = 1024  # packets drawn at once
@@ -91,7 +93,7 @@ class Jitter:
     values: tuple[float, ...] = ()
     weights: tuple[float, ...] = ()
 
-    @property
+    @cached_property
     def bounds(self) -> tuple[float, float]:
         if self.distribution == "uniform":
             return -self.spread, self.spread
@@ -99,13 +101,22 @@ class Jitter:
             return -math.inf, math.inf
         return min(self.values), max(self.values)
 
+    @cached_property
+    def _histogram(self) -> tuple[np.ndarray, np.ndarray]:
+        """(values, cumulative distribution) once: a measured histogram can have millions of rows, and each
+        block of packets would otherwise rebuild both."""
+        p = np.asarray(self.weights, dtype=float)
+        cdf = np.cumsum(p / p.sum())
+        return np.asarray(self.values, dtype=float), cdf / cdf[-1]
+
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
         if self.distribution == "uniform":
             return rng.uniform(-self.spread, self.spread, n)
         if self.distribution == "normal":
             return rng.normal(0.0, self.sigma, n)
-        p = np.asarray(self.weights, dtype=float)
-        return np.asarray(self.values)[rng.choice(len(p), size=n, p=p / p.sum())]
+        values, cdf = self._histogram
+        # what rng.choice(len(p), n, p=p) does (the same draws), without its per-call O(len(p)) checks
+        return values[cdf.searchsorted(rng.random(n), side="right")]
 
 
 @dataclass(frozen=True)
@@ -225,32 +236,21 @@ def channel_seed(scenario_seed: int, name: str) -> int:
 def read_histogram(path: Path) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """An empirical delay histogram: a CSV with a header and one column of observed values [s], or two columns
     (value [s], weight >= 0). Raises ValueError saying what is wrong."""
-    try:
-        with open(path, newline="", encoding="utf-8") as f:
-            rows = [r for r in csv.reader(f) if r and any(x.strip() for x in r)]
-    except OSError as exc:
-        raise ValueError(f"cannot read {path}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError:
-        raise ValueError(f"{path} is not UTF-8 text") from None
-    if len(rows) < 2:
-        raise ValueError(f"{path}: expected a header line and at least one row of values")
-    width = len(rows[0])
-    if width not in (1, 2):
+    names, rows = read_csv_table(path, "histogram file")
+    if len(names) not in (1, 2):
         raise ValueError(f"{path}: expected one column (observed values) or two (value, weight), "
-                         f"the header has {width}")
-    values, weights = [], []
-    for line, row in enumerate(rows[1:], start=2):
-        try:
-            nums = [float(x) for x in row]
-        except ValueError:
-            raise ValueError(f"{path}:{line}: {row!r} is not a row of numbers") from None
-        if len(nums) != width or not all(math.isfinite(x) for x in nums):
-            raise ValueError(f"{path}:{line}: expected {width} finite number(s), got {row!r}")
-        values.append(nums[0])
-        weights.append(nums[1] if width == 2 else 1.0)
-    if min(weights) < 0 or sum(weights) <= 0:
-        raise ValueError(f"{path}: weights must be >= 0 with a positive sum")
-    return tuple(values), tuple(weights)
+                         f"the header has {len(names)}")
+    if not len(rows):
+        raise ValueError(f"{path}: expected a header line and at least one row of values")
+    finite = np.isfinite(rows).all(axis=1)
+    if not finite.all():
+        i = int(np.flatnonzero(~finite)[0])
+        raise ValueError(f"{path}: data row {i + 1} is {rows[i].tolist()}; expected {len(names)} finite number(s)")
+    values = rows[:, 0]
+    weights = rows[:, 1] if len(names) == 2 else np.ones(len(rows))
+    if weights.min() < 0 or not weights.sum() > 0 or not math.isfinite(weights.sum()):
+        raise ValueError(f"{path}: weights must be >= 0 with a positive finite sum")
+    return tuple(values.tolist()), tuple(weights.tolist())
 
 
 # ---------------------------------------------------------------------- one realisation per channel

@@ -11,6 +11,11 @@ class UserError(Exception):
     exit_code = 2
 
 
+class InputFileError(UserError, ValueError):
+    """A file the user named cannot be read as what it should be (missing, not a regular file, too large); a
+    ValueError too, so that a reader's caller that names the scenario key (ValueError -> ScenarioError) does."""
+
+
 class ScenarioError(UserError):
     """A problem at a key of a scenario file; the message names the file, the key path and the line."""
 

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .channel_models import GRID_TOL, Channel, ChannelModel, DelaySchedule, Fault
-from .errors import UserError, did_you_mean
+from .errors import InputFileError, UserError, did_you_mean
 
 if TYPE_CHECKING:
     from .master import Master
@@ -274,7 +274,7 @@ def _make_link(loaded, index: int, connections: list, channels: dict[str, Channe
 
 def _set_action(loaded, key, components, driven, table_driven, name, value, endpoint) -> SetValues:
     from .fmu import coerce_value
-    from .system import _expand_value
+    from .system import _expand_value, check_finite
 
     k = key + ("set", name)
     comp, _ = endpoint(loaded, k, name, components, None)
@@ -296,6 +296,7 @@ def _set_action(loaded, key, components, driven, table_driven, name, value, endp
             raise loaded.error(k, f"{comp}.{var_name} is a {var.causality}; set changes tunable parameters and "
                                   "inputs (override: replaces an output)")
         try:
+            check_finite(var, v)
             values[var_name] = coerce_value(var, v)
         except ValueError as exc:
             raise loaded.error(k, str(exc)) from None
@@ -313,6 +314,15 @@ def _value_action(loaded, key, components, connections, driven, table_driven, na
         values = value if isinstance(value, list) else [value] * len(members)
         if len(values) != len(members):
             raise loaded.error(key, f"{len(values)} values for {len(members)} element(s) of {name}")
+        from .system import check_finite
+
+        for m, v in zip(members, values):
+            if not isinstance(v, (int, float)):
+                raise loaded.error(key, f"{mode} {name}: expected a number for {m.name}, got {v!r}")
+            try:
+                check_finite(m, v)
+            except ValueError as exc:
+                raise loaded.error(key, str(exc)) from None
         values = np.array([float(v) for v in values])
     causality = members[0].causality
     if causality == "output":
@@ -418,9 +428,10 @@ def _libcosim_events(loaded) -> list[tuple[tuple, Any]]:
     path = Path(loaded.spec.events_file).expanduser()
     if not path.is_absolute():
         path = loaded.path.parent / path
-    if not path.is_file():
-        raise loaded.error(("events_file",), f"{path} does not exist")
-    data, lines = load_yaml_file(path, "events")  # JSON is YAML
+    try:
+        data, lines = load_yaml_file(path, "events")  # JSON is YAML
+    except InputFileError as exc:
+        raise loaded.error(("events_file",), str(exc)) from None
     if not isinstance(data, dict) or not isinstance(data.get("events"), list):
         raise UserError(f"{path}: expected a libcosim scenario: a mapping with an events list")
     defaults = data.get("defaults") or {}

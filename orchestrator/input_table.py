@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import did_you_mean
+from .files import read_csv_table
 from .fmu import Variable, coerce_value
 
 
@@ -45,33 +47,31 @@ class InputTable:
 
 def read_input_table(path: Path, inputs: dict[str, Variable]) -> InputTable:
     """Parse and check a table for a component with these inputs; raise ValueError saying what is wrong."""
-    from fmpy.util import read_csv
+    from .system import check_finite  # (system.py reads these tables)
 
-    try:
-        traj = read_csv(str(path))
-    except OSError as exc:
-        raise ValueError(f"cannot read {path}: {exc.strerror or exc}") from None
-    except (ValueError, IndexError, TypeError) as exc:
-        raise ValueError(f"{path} is not a CSV table of numbers with a header row: {exc}") from None
-    names = list(traj.dtype.names or ())
-    if not names or names[0] != "time":
-        raise ValueError(f"{path}: the first column must be 'time', got {names[:1] or 'none'}")
-    if traj.size == 0:
+    names, rows = read_csv_table(path, "inputs_from table")
+    if names[0] != "time":
+        raise ValueError(f"{path}: the first column must be 'time', got {names[0]!r}")
+    if not len(rows):
         raise ValueError(f"{path}: the table has no rows")
-    times = np.atleast_1d(np.asarray(traj["time"], dtype=float))
+    times = rows[:, 0]
     if not np.all(np.isfinite(times)) or np.any(np.diff(times) < 0):
         raise ValueError(f"{path}: the time column must be finite and non-decreasing")
     variables, columns = [], []
-    for name in names[1:]:
+    for j, name in enumerate(names[1:], start=1):
         if name not in inputs:
-            from .errors import did_you_mean
-
             raise ValueError(f"{path}: column {name!r} is not an input of the component"
                              f"{did_you_mean(name, inputs)}; its inputs: {', '.join(inputs)}")
+        if name in names[:j]:
+            raise ValueError(f"{path}: column {name!r} is given twice")
         var = inputs[name]
-        column = np.atleast_1d(np.asarray(traj[name], dtype=float))
-        if column.ndim != 1:
-            raise ValueError(f"{path}: column {name!r} holds several values per row")
+        column = rows[:, j]
+        for i in [hits[0] for hits in map(np.flatnonzero, (np.isnan(column), column == np.inf, column == -np.inf))
+                  if len(hits)]:
+            try:
+                check_finite(var, float(column[i]))
+            except ValueError as exc:
+                raise ValueError(f"{path}: column {name!r}, data row {i + 1}: {exc}") from None
         if var.type != "Real":
             for x in column:  # Integer/Boolean columns must hold such values (and within the declared bounds)
                 try:

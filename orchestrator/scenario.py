@@ -17,6 +17,7 @@ from pydantic import (BaseModel, ConfigDict, Discriminator, Field, Tag, Validati
                       model_validator)
 
 from .errors import ScenarioError, UserError, did_you_mean
+from .files import check_regular, read_bounded
 
 NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -180,7 +181,7 @@ class ChannelSpec(_Strict):
         "in_order", description="in_order: a late sample never replaces a newer one; reorder: every arrival does")
     max_delay: float | None = Field(None, gt=0, description="largest delay a packet can have [s]: sizes the delay "
                                                              "line (default: the largest the model gives)")
-    seed: int | None = Field(None, description="default: from the scenario's seed and the channel's name")
+    seed: int | None = Field(None, ge=0, description="default: from the scenario's seed and the channel's name")
     description: str | None = None
 
     @field_validator("delay")
@@ -222,6 +223,10 @@ class LinkChangeSpec(ChannelSpec):
         return self
 
 
+#: a standard deviation: zero (no noise) or more
+_NonNegative = Annotated[float, Field(ge=0)]
+
+
 class FaultSpec(_Strict):
     connection: int | str = Field(description="index of the scenario connection (0-based) or 'FROM -> TO'")
     kind: Literal["stuck", "bias", "dropout", "noise"] = Field(
@@ -229,7 +234,8 @@ class FaultSpec(_Strict):
                     "noise: normal noise of standard deviation sigma added")
     duration: float | None = Field(None, gt=0, description="[s]; default: to the end of the run")
     value: float | list[float] | None = Field(None, description="bias: added to every element (or one each)")
-    sigma: float | list[float] | None = Field(None, description="noise: standard deviation (or one per element)")
+    sigma: _NonNegative | list[_NonNegative] | None = Field(None, description="noise: standard deviation >= 0 (or "
+                                                                               "one per element)")
 
     @model_validator(mode="after")
     def _keys(self):
@@ -344,12 +350,10 @@ class LoadedScenario:
 
 def load_scenario(path: str | Path, overrides: list[str] | None = None) -> LoadedScenario:
     path = Path(path)
-    if not path.is_file():
-        raise UserError(f"scenario file {path} does not exist" if not path.exists() else
-                        f"scenario file {path} is not a file")
     if path.suffix.lower() == ".ssp":  # an SSP 1.0 archive (orchestrator/ssp_import.py)
-        from .ssp_import import ssp_scenario
+        from .ssp_import import MAX_ARCHIVE_BYTES, ssp_scenario
 
+        check_regular(path, MAX_ARCHIVE_BYTES, "SSP archive")
         raw, lines, _ = ssp_scenario(path)
         return scenario_from_mapping(raw, path, lines, overrides)
     raw, lines = load_yaml_file(path, "scenario")
@@ -449,13 +453,7 @@ def load_yaml_file(path: Path, what: str = "scenario") -> tuple[Any, dict[tuple,
 def read_text_file(path: Path, what: str = "scenario") -> str:
     """The text of a scenario or campaign file (at most MAX_FILE_BYTES, UTF-8), or a UserError saying why not."""
     path = Path(path)
-    try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise UserError(f"{path}: {size} bytes is too large for a {what} file (limit {MAX_FILE_BYTES} bytes)")
-        data = path.read_bytes()
-    except OSError as exc:
-        raise UserError(f"cannot read {what} file {path}: {exc.strerror or exc}") from None
+    data = read_bounded(path, MAX_FILE_BYTES, f"{what} file")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

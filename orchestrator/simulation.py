@@ -19,11 +19,13 @@ import numpy as np
 from . import isolation
 from .errors import UserError
 from .events import EVENTS_FILE, EventRunner
+from .files import memory_bytes
 from .fmu import extraction_root, step_kernel_implementation, step_kernel_note
 from .master import Master, Outcome
 from .observers import DivergenceGuard, ProgressBar, RealTimePacer, Recorder
-from .results import (MARKER_FILE, SERIES_FILE, SUMMARY_FILE, CsvSink, environment, prepare_output_dir,
-                      read_series, write_parquet_copy, write_summary)
+from .results import (MARKER_FILE, SERIES_FILE, SUMMARY_FILE, CsvSink, environment, failed_for, prepare_output_dir,
+                      read_series, reserve_summary_space, summary_write_problem, write_final_summary,
+                      write_parquet_copy, write_summary)
 from .scenario import LoadedScenario, load_scenario
 from .system import System, describe_connection, resolve
 
@@ -155,7 +157,7 @@ def check_recording_size(system: System, out_dir: Path | None) -> None:
                            "record less often (record.interval), fewer variables, or a shorter run")
     else:
         need = rows * cols * 8
-        limit = _memory_bytes() // 2
+        limit = memory_bytes() // 2
         if limit and need > limit:
             raise err(key, f"the recording of {cols - 1} variables over {system.n_steps * system.base_step:g} s is "
                            f"{rows:.3g} rows, {need / 2 ** 30:.3g} GiB in memory (more than half of this machine's "
@@ -167,13 +169,6 @@ def _existing_parent(path: Path) -> Path:
     while not path.exists() and path != path.parent:
         path = path.parent
     return path
-
-
-def _memory_bytes() -> int:
-    try:
-        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (ValueError, OSError, AttributeError):
-        return 0
 
 
 def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, force: bool = False,
@@ -206,7 +201,11 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
     started = Outcome(status="running", reason="the simulation is running")
     summary0 = summarize(system, None, started)
     summary0["files"] = [SERIES_FILE, SUMMARY_FILE]
-    write_summary(out_dir, summary0)
+    try:
+        write_summary(out_dir, summary0)
+    except OSError as exc:
+        raise UserError(f"cannot write {out_dir / SUMMARY_FILE}: {exc.strerror or exc}") from None
+    reserve_summary_space(out_dir)
     extraction_root()  # made here, so a child that dies cannot leave its own behind: this process removes it
     # the recorder's buffer in memory shared with this process: the rows not yet in the CSV survive a crash
     buffer = isolation.shared_rows(*Recorder.buffer_shape(system.n_steps, system.record_every, labels)) \
@@ -220,16 +219,24 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
         master, _, outcome = simulate(system, progress, observers, sink=sink, shared_progress=shared,
                                       record_buffer=buffer, stop=handlers, realtime=realtime,
                                       events_log=out_dir / EVENTS_FILE if system.events else None)
-        summary = summarize(system, master, outcome)
+        files = [SERIES_FILE]
         try:
-            summary["files"] = [SERIES_FILE] + write_parquet_copy(out_dir) + [SUMMARY_FILE] + (
-                [EVENTS_FILE] if system.events else [])
-            write_summary(out_dir, summary)
-        except OSError as exc:  # a full disk: the outcome still reaches the user
-            outcome.status = "failed" if outcome.status == "completed" else outcome.status
-            outcome.reason = (outcome.reason + "; " if outcome.reason else "") + \
-                f"summary.json could not be written: {exc.strerror or exc}"
-            summary = summarize(system, master, outcome)
+            files += write_parquet_copy(out_dir)
+        except OSError as exc:  # a full disk: the outcome still reaches the user, and the CSV is whole
+            outcome.status, outcome.reason = failed_for(outcome.status, outcome.reason, "timeseries.parquet "
+                                                        f"could not be written: {exc.strerror or exc}")
+        summary = summarize(system, master, outcome)
+        summary["files"] = files + [SUMMARY_FILE] + ([EVENTS_FILE] if system.events else [])
+        try:
+            shortened = write_final_summary(out_dir, summary)
+        except OSError as exc:
+            shortened = None
+            outcome.status, outcome.reason = failed_for(outcome.status, outcome.reason, "summary.json could not "
+                                                        f"be written: {exc.strerror or exc}")
+        if shortened is not None:
+            outcome.status, outcome.reason = failed_for(outcome.status, outcome.reason,
+                                                        summary_write_problem(shortened))
+        summary = summarize(system, master, outcome) | {"files": summary["files"]}
         return {"outcome": asdict(outcome), "summary": summary}
 
     wall0 = time.perf_counter()
@@ -307,7 +314,9 @@ def _after_death(system: System, out_dir: Path, end: isolation.ChildEnd, wall: f
     summary = summarize(system, None, outcome)
     summary["files"] = [SERIES_FILE, SUMMARY_FILE]
     try:
-        write_summary(out_dir, summary)
+        shortened = write_final_summary(out_dir, summary)
+        if shortened is not None:
+            outcome.reason += f"; {summary_write_problem(shortened)}"
     except OSError as exc:
         outcome.reason += f"; summary.json could not be written: {exc.strerror or exc}"
     return outcome, summary

@@ -16,6 +16,7 @@ from typing import Any
 
 from .build import builtin_components, build_fmu
 from .errors import UserError, did_you_mean
+from .files import check_regular, file_kind
 from .fmu import FmuModel, Variable, coerce_value, load_model
 from .channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Loss, channel_seed, read_histogram
 from .events import Event, resolve_events
@@ -106,6 +107,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                 for var_name, v in _expand_value(loaded, (("components", name, section, key)), key, value):
                     var = _lookup(loaded, ("components", name, section, key), model, var_name, allowed, name)
                     try:
+                        check_finite(var, v)
                         values[var.name] = coerce_value(var, v)
                     except ValueError as exc:
                         raise err(("components", name, section, key), str(exc)) from None
@@ -225,6 +227,24 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                                            f"(connections say channel: {unused[0]})")
     return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
                   record_every, record, order, notes, used_channels, events)
+
+
+def check_finite(var: Variable, value: Any) -> None:
+    """Refuse NaN, an infinity or a number beyond the doubles for a Real variable (ValueError saying which): the
+    FMU's own arithmetic would take it as it is and fail, or fly, far from the cause. An infinity passes only
+    where the FMU declares it as the variable's bound (min="-INF" or max="INF": the variable documents it)."""
+    if var.type != "Real" or isinstance(value, bool) or not isinstance(value, (int, float)):
+        return  # not a number: coerce_value says what was expected
+    try:
+        x = float(value)
+    except OverflowError:
+        raise ValueError(f"{var.name}: expected a finite number, got an integer of {value.bit_length()} bits, "
+                         f"beyond the largest double (1.8e308)") from None
+    if math.isnan(x):
+        raise ValueError(f"{var.name} = nan: expected a finite number")
+    if math.isinf(x) and (var.max if x > 0 else var.min) != x:
+        raise ValueError(f"{var.name} = {x}: expected a finite number (the FMU declares no infinite "
+                         f"{'maximum' if x > 0 else 'minimum'} for it)")
 
 
 def _check_channel_grid(loaded, key, channel: Channel, source: Component, connections: list[Connection],
@@ -381,6 +401,8 @@ def _resolve_fmu(loaded: LoadedScenario, name: str, ref: str, cache: Path | None
         path = Path(ref).expanduser()
         if not path.is_absolute():
             path = loaded.path.parent / path
+        if path.exists() and not path.is_file():
+            raise loaded.error(key, f"{path} is {file_kind(path.stat().st_mode)}, not a regular file (an .fmu archive)")
         if not path.is_file():
             looks_like_name = "/" not in ref and not ref.endswith(".fmu")
             hint = did_you_mean(ref, builtins) if looks_like_name else ""
@@ -392,6 +414,10 @@ def _resolve_fmu(loaded: LoadedScenario, name: str, ref: str, cache: Path | None
         raise loaded.error(key, str(exc)) from None
 
 
+#: a ZeroMQ certificate is a few hundred bytes
+MAX_KEY_FILE_BYTES = 64 << 10
+
+
 def _remote_endpoint(loaded: LoadedScenario, name: str, cspec) -> RemoteEndpoint:
     """Address, timeout and CURVE keys (files relative to the scenario) of a remote component."""
     curve = None
@@ -399,8 +425,11 @@ def _remote_endpoint(loaded: LoadedScenario, name: str, cspec) -> RemoteEndpoint
         keys = {}
         for key, secret in (("server_key", False), ("client_key", True)):
             path = Path(getattr(cspec.curve, key)).expanduser()
+            path = path if path.is_absolute() else loaded.path.parent / path
             try:
-                keys[key] = load_key(path if path.is_absolute() else loaded.path.parent / path, secret)
+                if path.exists():  # (a missing one: load_key says so)
+                    check_regular(path, MAX_KEY_FILE_BYTES, "CURVE key file")
+                keys[key] = load_key(path, secret)
             except ValueError as exc:
                 raise loaded.error(("components", name, "curve", key), str(exc)) from None
         curve = CurveKeys(keys["server_key"][0], *keys["client_key"])

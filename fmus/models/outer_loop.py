@@ -239,6 +239,28 @@ def _per_axis(value, name: str) -> np.ndarray:
     return arr
 
 
+def _check_bounds_finite(controller) -> None:
+    """The bounds the levels imply must be numbers: a level near the largest double makes T_max overflow."""
+    bounds = {"theta_m": controller.theta_m, "phi_m": controller.phi_m, "T_max": controller.T_max}
+    bad = [f"{k} = {v}" for k, v in bounds.items() if not math.isfinite(v)]
+    if bad:
+        raise ValueError(f"the outer saturation levels M = {controller.M_outer.tolist()} are too large: the bounds "
+                         f"they imply are not finite ({', '.join(bad)})")
+
+
+def finite_matrix(value, shape: tuple[int, int], name: str) -> np.ndarray:
+    """``value`` as a float array of ``shape`` with only finite entries; ValueError naming the wrong shape or the
+    first entry that is not finite (1-based, as the FMU's variables name them)."""
+    a = np.array(value, dtype=float)
+    if a.shape != shape:
+        raise ValueError(f"{name} must be a finite {shape[0]} x {shape[1]} matrix, got shape {a.shape}")
+    bad = np.argwhere(~np.isfinite(a))
+    if len(bad):
+        i, j = bad[0]
+        raise ValueError(f"{name} must be finite: {name}[{i + 1},{j + 1}] = {a[i, j]}")
+    return a
+
+
 class _Controller:
     """What every outer-loop controller offers: :meth:`output` from its ``references`` (T, phi_d, theta_d, u),
     the per-step path that the FMU takes without building an OuterLoopOutput."""
@@ -342,11 +364,12 @@ class BodyFrameNestedSaturation(_NestedSaturation):
                  tracking: bool = False):
         super().__init__(gains, M, L, saturation, mass, g)
         self.tracking = bool(tracking)
-        mo = self.M_outer
+        mo = self.M_outer.tolist()  # Python floats: an overflow gives inf, which the check below refuses
         # |u1| <= M_1 in (3.10a); |u2| <= M_2 and c_theta >= c_theta_m in (3.10b); c c <= 1 in (3.10c)
         self.theta_m = _arcsin(mo[0] / self.g)
         self.phi_m = _arcsin(mo[1] / (self.g * math.cos(self.theta_m)))
         self.T_max = self.mass * (self.g + mo[2])
+        _check_bounds_finite(self)
 
     def _errors(self, x: OuterLoopInputs) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         rt = rotation_zyx(x.eta).T
@@ -380,6 +403,7 @@ class NPsiNestedSaturation(_NestedSaturation):
     def __init__(self, gains, M, L, saturation: str = "smooth", mass: float = 1.6, g: float = 9.8):
         super().__init__(gains, M, L, saturation, mass, g)
         self.theta_m, self.phi_m, self.T_max = npsi_bounds(self.M_outer, self.mass, self.g)
+        _check_bounds_finite(self)
 
     def references(self, x: OuterLoopInputs) -> tuple[float, float, float, list]:
         ep, ev, ra = npsi_errors_floats(x)
@@ -400,9 +424,7 @@ class NPsiLinearController(_Controller):
     bounds."""
 
     def __init__(self, K, mass: float = 1.6, g: float = 9.8):
-        self.K = np.asarray(K, dtype=float)
-        if self.K.shape != (3, 6) or not np.all(np.isfinite(self.K)):
-            raise ValueError(f"K must be a finite 3x6 matrix, got shape {self.K.shape}")
+        self.K = finite_matrix(K, (3, 6), "K")
         if mass <= 0.0 or g <= 0.0:
             raise ValueError(f"mass and g must be positive, got mass = {mass}, g = {g}")
         self.mass, self.g = float(mass), float(g)
@@ -449,11 +471,10 @@ def thrust_attitude_npsi_floats(u, g: float, mass: float) -> tuple[float, float,
 
 def npsi_bounds(M, mass: float, g: float) -> tuple[float, float, float]:
     """(theta_m, phi_m, T_max) of (4.45) when |u_j| <= M_j: tan = M_j / (g - M_3), T <= m ||(M1, M2, g + M3)||."""
-    M = np.asarray(M, dtype=float)
-    if M[2] >= g:
-        return math.pi / 2, math.pi / 2, mass * math.hypot(M[0], M[1], g + M[2])
-    return (math.atan(M[0] / (g - M[2])), math.atan(M[1] / (g - M[2])),
-            mass * math.hypot(M[0], M[1], g + M[2]))
+    m0, m1, m2 = np.asarray(M, dtype=float).tolist()  # Python floats: an overflow is inf, never a warning
+    if m2 >= g:
+        return math.pi / 2, math.pi / 2, mass * math.hypot(m0, m1, g + m2)
+    return math.atan(m0 / (g - m2)), math.atan(m1 / (g - m2)), mass * math.hypot(m0, m1, g + m2)
 
 
 # ---------------------------------------------------------------------------------------------- factory
@@ -534,6 +555,11 @@ def check_nested_conditions(M: Sequence, L: Sequence, gains: Sequence | None = N
     outer pair. ``a`` defaults to the middle of the interval (3.7)-(3.9) allow, ``a_range``; when that is
     empty, to its upper end, so that the failure shows in (3.8).
     """
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # overflows become failed conditions
+        return _nested_conditions(M, L, gains, a, u_m)
+
+
+def _nested_conditions(M, L, gains, a, u_m) -> NestedSaturationDesign:
     M = [_per_axis(m, "M") for m in M]
     L = [_per_axis(li, "L") for li in L]
     pairs = list(range(len(M) - 1))
@@ -573,6 +599,11 @@ def check_nested_conditions(M: Sequence, L: Sequence, gains: Sequence | None = N
             eig = min(np.linalg.eigvalsh(np.array([[k1, k1 / 2, k1 / 2], [k1 / 2, k2, k2 / 2],
                                                    [k1 / 2, k2 / 2, k3]])).min() for k1, k2, k3 in zip(*k))
             cond.append(Condition("(3.12)", "min eigenvalue > 0", float(eig), 0.0, eig > 0.0))
+    # a quantity that overflowed to inf or nan proves nothing: every condition built on it fails
+    derived_finite = all(math.isfinite(x) for x in (b, a, a_lo, a_hi))
+    for c in cond:
+        c.holds = bool(c.holds) and math.isfinite(c.lhs) and math.isfinite(c.rhs) and (
+            derived_finite or c.name in ("k2 > k1/4", "(3.12)"))
     return NestedSaturationDesign(u_m, b, a, (float(a_lo), float(a_hi)), M, L, cond)
 
 

@@ -56,7 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .matrix_exponential import zoh_discretize
-from .outer_loop import A0_BAR, thrust_attitude_npsi, virtual_control_npsi, yaw_rotation
+from .outer_loop import A0_BAR, finite_matrix, thrust_attitude_npsi, virtual_control_npsi, yaw_rotation
 
 FORMS = ("known_delay", "known_delay_control", "unknown_lambda", "unknown_delay")
 CONTROL_FORMS = FORMS[1:]  # the correction -K~_e (z_D - x_D) goes into the control: (4.21), (4.25), (4.31)
@@ -388,10 +388,7 @@ def _copy_sample(s: MotionSample) -> MotionSample:
 def _matrix(value, shape: tuple[int, int], name: str) -> np.ndarray:
     if value is None:
         raise ValueError(f"{name} ({shape[0]} x {shape[1]}) is required for this form")
-    a = np.asarray(value, dtype=float)
-    if a.shape != shape or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be a finite {shape[0]} x {shape[1]} matrix, got shape {a.shape}")
-    return a.copy()
+    return finite_matrix(value, shape, name)
 
 
 def _choice_message(name: str, value, allowed) -> str:

@@ -26,10 +26,13 @@ transition is written.
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 
 KINDS = ("smooth", "hard")
+#: the largest M - L for which 2 (M - L)^2 in (3.18), and its denominator, stay finite
+MAX_LEVEL_GAP = math.sqrt(sys.float_info.max) / 4
 
 
 def check_levels(L, M, *, smooth: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -43,6 +46,11 @@ def check_levels(L, M, *, smooth: bool) -> tuple[np.ndarray, np.ndarray]:
     if np.any(L > M):
         raise ValueError(f"saturation needs L <= M componentwise, got L = {L}, M = {M}"
                          + ("" if not smooth else " (L == M means a hard corner)"))
+    # (3.18) squares the gap: compared against the largest gap whose 2 beta^2 is a double, so that an overflow
+    # cannot turn the saturation into nan (checked for both kinds: the kind is tunable in flight)
+    if np.any(M - L > MAX_LEVEL_GAP):
+        raise ValueError(f"saturation levels too far apart: M - L = {float(np.max(M - L)):g} exceeds "
+                         f"{MAX_LEVEL_GAP:.3g}, beyond which (3.18) overflows doubles")
     return L, M
 
 

@@ -213,9 +213,7 @@ class LoadedCampaign:
 
 def load_campaign(path: str | Path) -> LoadedCampaign:
     path = Path(path)
-    if not path.is_file():
-        raise UserError(f"campaign file {path} does not exist")
-    raw, lines = load_yaml_file(path, "campaign")
+    raw, lines = load_yaml_file(path, "campaign")  # a missing or not regular file: a UserError saying which
     if not isinstance(raw, dict):
         raise ScenarioError(str(path), "", f"expected a mapping of campaign keys at the top level, got "
                                            f"{type(raw).__name__}")
@@ -428,10 +426,11 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
     scenario_path = Path(spec.scenario).expanduser()
     if not scenario_path.is_absolute():
         scenario_path = loaded.path.parent / scenario_path
-    if not scenario_path.is_file():
-        raise err(("scenario",), f"scenario file {scenario_path} does not exist")
+    try:
+        text = read_text_file(scenario_path, "scenario")
+    except UserError as exc:
+        raise err(("scenario",), str(exc)) from None
     scenario_path = scenario_path.resolve()
-    text = read_text_file(scenario_path, "scenario")
     raw, lines = _load_yaml(text, str(scenario_path))
     if not isinstance(raw, dict) or (spec.delay is not None and not isinstance(raw.get("connections"), list)):
         raise err(("scenario",), f"{scenario_path} has no connections list, so there is no delay to vary")
