@@ -297,15 +297,15 @@ def test_non_finite_parameters_are_refused_before_the_run(tmp_path, capsys, over
     assert not (tmp_path / "o").exists()
 
 
-def test_non_finite_values_in_a_scenario_file_and_in_events(write_scenario, capsys):
+def test_non_finite_values_in_a_scenario_file_and_in_events(write_scenario, capsys, tmp_path):
     text = GOOD.replace("x0: [1.0]", "x0: [.nan]")
-    assert main(["run", str(write_scenario(text)), "--out", "unused"]) == 2
+    assert main(["run", str(write_scenario(text)), "--out", str(tmp_path / "o")]) == 2
     assert "components.plant.parameters.x0: x0[1] = nan: expected a finite number" in capsys.readouterr().err
     events = GOOD + "events:\n  - {at: 0.5, override: {plant.y: .inf}}\n"
-    assert main(["run", str(write_scenario(events)), "--out", "unused"]) == 2
+    assert main(["run", str(write_scenario(events)), "--out", str(tmp_path / "o")]) == 2
     assert "events[0].override.plant.y: y[1] = inf: expected a finite number" in capsys.readouterr().err
     events = GOOD + "events:\n  - {at: 0.5, bias: {plant.y: abc}}\n"
-    assert main(["run", str(write_scenario(events)), "--out", "unused"]) == 2
+    assert main(["run", str(write_scenario(events)), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "bias plant.y: expected a number for y[1], got 'abc'" in err and "Traceback" not in err
 
@@ -327,18 +327,18 @@ def test_an_infinity_passes_where_the_fmu_declares_it_as_a_bound():
     ({"kind": "noise", "sigma": -1.0}, "sigma: Input should be greater than or equal to 0"),
     ({"kind": "noise", "sigma": [0.1, -0.5]}, "sigma[1]: Input should be greater than or equal to 0"),
 ])
-def test_a_noise_fault_needs_a_non_negative_sigma(write_scenario, capsys, fault, expected):
+def test_a_noise_fault_needs_a_non_negative_sigma(write_scenario, capsys, tmp_path, fault, expected):
     events = {"events": [{"at": 0.5, "fault": {"connection": 1, **fault}}]}
     path = write_scenario(GOOD + yaml.safe_dump(events))
-    assert main(["run", str(path), "--out", "unused"]) == 2
+    assert main(["run", str(path), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     _one_paragraph(err)
     assert "events[0].fault.sigma" in err and expected.split(": ", 1)[1] in err
 
 
-def test_a_negative_channel_seed_is_refused(write_scenario, capsys):
+def test_a_negative_channel_seed_is_refused(write_scenario, capsys, tmp_path):
     text = GOOD.replace("    delay: 0.1\n", "    channel: {delay: 0.1, seed: -1}\n")
-    assert main(["run", str(write_scenario(text)), "--out", "unused"]) == 2
+    assert main(["run", str(write_scenario(text)), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "connections[1].channel.seed" in err and "greater than or equal to 0" in err and "Traceback" not in err
 
