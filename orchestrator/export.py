@@ -410,10 +410,16 @@ def _check_out(out: Path, fmt: str, force: bool) -> None:
 def _is_our_ssp(path: Path) -> bool:
     from lxml import etree
 
+    from .files import check_regular
+    from .ssp_import import MAX_ARCHIVE_BYTES, MAX_XML_BYTES
+
     try:
+        check_regular(path, MAX_ARCHIVE_BYTES, "SSP archive")  # a FIFO would block the open, /dev/zero never end
         with zipfile.ZipFile(path) as z:
+            if z.getinfo("SystemStructure.ssd").file_size > MAX_XML_BYTES:  # ours are kilobytes
+                return False
             root = etree.fromstring(z.read("SystemStructure.ssd"))
-    except (OSError, KeyError, zipfile.BadZipFile, etree.XMLSyntaxError):
+    except (UserError, OSError, KeyError, zipfile.BadZipFile, etree.XMLSyntaxError):
         return False
     return (root.get("generationTool") or "").startswith("quadrotor-cosim")
 

@@ -17,13 +17,14 @@ import logging
 import os
 import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError, did_you_mean
-from .results import PLOT_MARK, SERIES_FILE, SUMMARY_FILE, read_series
+from .errors import InputFileError, UserError, did_you_mean
+from .files import MAX_TABLE_BYTES, file_kind, read_bounded
+from .results import PLOT_MARK, SERIES_FILE, SUMMARY_FILE, read_series, written_by_plot
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +49,8 @@ START = {"marker": "o", "color": "k", "markerfacecolor": "none", "markersize": 8
 HOVER_POINT = {"marker": "+", "color": "tab:blue", "markersize": 14, "markeredgewidth": 2, "linestyle": "none"}
 END = {"marker": "^", "color": "k", "markerfacecolor": "none", "markersize": 8, "linestyle": "none"}
 _HOVER_TOLERANCE = 1e-6  # m: a reference that moves less than this over the final window is a hover point
+#: a run's summary.json is tens of kB (its event list and round-trip statistics grow it); far larger is not one
+MAX_SUMMARY_BYTES = 16 << 20
 
 
 class _Missing(Exception):
@@ -80,6 +83,7 @@ class _Data:
     scenario: str
     status: str  # "" for a completed run, else e.g. " (diverged at t = 3.2 s)"
     events: list[tuple[float, str]] = ()  # (time, label) of the scenario events that fired
+    summary: Mapping = field(default_factory=dict)  # the run's summary.json, {} when it has none
 
     def mark_events(self, axes) -> None:
         """A dotted vertical line at each event, labelled above the top plot (scenario events, events.csv)."""
@@ -116,22 +120,26 @@ class _Data:
 
 def _load(folder: Path, components: Mapping[str, str] | None) -> _Data:
     folder = Path(folder)
-    if not folder.is_dir():
-        raise UserError(f"no results folder {folder}")
-    if not (folder / SERIES_FILE).is_file():
+    try:
+        kind = file_kind(folder.stat().st_mode)
+    except OSError:
+        raise UserError(f"no results folder {folder}") from None
+    if kind != "a directory":
+        raise UserError(f"{folder} is {kind or 'a file'}, not a results folder (a folder written by "
+                        f"'orchestrator run')")
+    if not os.path.lexists(folder / SERIES_FILE):
         raise UserError(f"{folder} is not a results folder: it has no {SERIES_FILE}")
     summary: dict = {}
-    if (folder / SUMMARY_FILE).is_file():
-        try:
-            summary = json.loads((folder / SUMMARY_FILE).read_text(encoding="utf-8"))
-        except (ValueError, OSError) as exc:
-            raise UserError(f"{folder / SUMMARY_FILE} cannot be read: {exc}") from None
+    if os.path.lexists(folder / SUMMARY_FILE):
+        summary = _read_summary(folder / SUMMARY_FILE)
     elif not components:
         raise UserError(f"{folder} has no {SUMMARY_FILE}, which tells what kind of FMU each component is")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # numpy's "input contained no data"
         try:
             labels, rows = read_series(folder)
+        except InputFileError:  # not a regular file, or too large: its message names the file already
+            raise
         except ValueError as exc:
             raise UserError(f"{folder / SERIES_FILE} cannot be read: {exc}") from None
     if rows.size == 0 or rows.shape[1] != len(labels):
@@ -165,21 +173,36 @@ def _load(folder: Path, components: Mapping[str, str] | None) -> _Data:
         suffix = f" ({status}" + (f" at t = {at:.4g} s)" if isinstance(at, (int, float)) else ")")
     available = {n: str(c.get("model_identifier", "?")) for n, c in comps.items() if isinstance(c, dict)}
     events = _events(folder, summary)
-    return _Data(folder, columns[labels[0]], columns, found, available, scenario, suffix, events)
+    return _Data(folder, columns[labels[0]], columns, found, available, scenario, suffix, events, summary)
+
+
+def _read_summary(path: Path) -> dict:
+    """summary.json of a results folder, a regular file within MAX_SUMMARY_BYTES holding a JSON object."""
+    try:
+        summary = json.loads(read_bounded(path, MAX_SUMMARY_BYTES, "run summary"))
+    except InputFileError:
+        raise
+    except ValueError as exc:  # (UnicodeDecodeError and JSONDecodeError are ValueErrors)
+        raise UserError(f"{path} cannot be read: expected the JSON summary 'orchestrator run' writes: {exc}") from None
+    if not isinstance(summary, dict):
+        raise UserError(f"{path}: expected the JSON object 'orchestrator run' writes, not a {type(summary).__name__}")
+    return summary
 
 
 def _events(folder: Path, summary: dict) -> list[tuple[float, str]]:
     """(time, label) of the events that fired: events.csv, written as they fire (so a crashed run has it too),
     else summary.json's list."""
     import csv
+    import io
 
     rows: list = []
     path = folder / "events.csv"
-    if path.is_file():
+    if os.path.lexists(path):
         try:
-            with open(path, newline="", encoding="utf-8") as f:
-                rows = list(csv.DictReader(f))
-        except (OSError, UnicodeDecodeError, csv.Error):
+            text = read_bounded(path, MAX_TABLE_BYTES, "table of fired events").decode("utf-8")
+            rows = list(csv.DictReader(io.StringIO(text, newline="")))
+        except (InputFileError, UnicodeDecodeError, csv.Error) as exc:  # the events are marks, not the plot
+            log.info("the events are not marked: %s", exc)
             rows = []
     if not rows:
         rows = [e for e in summary.get("events") or [] if isinstance(e, dict)]
@@ -381,12 +404,16 @@ def _image_points(d: _Data):
 
 def _desired_image(d: _Data, cam: str) -> np.ndarray | None:
     """Desired image positions: the scenario's ``desired_image`` of the camera, else the FMU's default."""
-    try:
-        summary = json.loads((d.folder / SUMMARY_FILE).read_text(encoding="utf-8"))
-        import yaml
+    from .scenario import load_yaml_file
 
-        params = (yaml.safe_load(Path(summary["scenario"]["file"]).read_text(encoding="utf-8"))["components"][cam]
-                  .get("parameters") or {})
+    try:
+        summary = d.summary
+        try:
+            scenario, _ = load_yaml_file(Path(summary["scenario"]["file"]), "scenario")
+        except UserError as exc:
+            log.info("image_points: no desired image points drawn: %s", exc)
+            return None
+        params = scenario["components"][cam].get("parameters") or {}
         if "desired_image" in params:
             desired = np.asarray(params["desired_image"], dtype=float)
         else:
@@ -460,7 +487,7 @@ def make_figures(folder: Path, *, only: Sequence[str] | None = None,
 
 
 def _ours(path: Path) -> bool:
-    return not path.exists() or (path.is_file() and MARK.encode() in path.read_bytes())
+    return not os.path.lexists(path) or written_by_plot(path)
 
 
 def plot_results(folder: Path, *, formats: Sequence[str] = ("png",), only: Sequence[str] | None = None,

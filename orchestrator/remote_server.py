@@ -538,15 +538,22 @@ def _server_keys(secret_file: Path | None, client_files: list[Path]) -> ServerKe
     if not client_files:
         raise UserError("--curve-secret-key needs at least one --curve-client-key: the public keys of the masters "
                         "to let in")
+    from .files import check_regular
+    from .system import MAX_KEY_FILE_BYTES
+
+    def key(path: Path, secret: bool) -> tuple[bytes, bytes | None]:
+        check_regular(path, MAX_KEY_FILE_BYTES, "CURVE key file")  # zmq reads /dev/zero or a FIFO forever
+        return load_key(path, secret)
+
     try:
-        public, secret = load_key(secret_file, secret=True)
+        public, secret = key(secret_file, secret=True)
         clients = set()
         for item in client_files:
             files = sorted(item.glob("*.key")) if item.is_dir() else [item]
             if not files:
                 raise ValueError(f"the folder {item} holds no public key files (*.key)")
             for f in files:
-                clients.add(load_key(f, secret=False)[0])
+                clients.add(key(f, secret=False)[0])
     except ValueError as exc:
         raise UserError(str(exc)) from None
     return ServerKeys(public, secret, frozenset(clients))

@@ -385,3 +385,167 @@ def test_design_conditions_fail_when_their_quantities_overflow():
     assert not math.isfinite(design.a_range[0])
     assert {c.name for c in design.failed()} >= {"b bound", "(3.7)", "(3.8)", "(3.9)"}
     assert design.condition("k2 > k1/4").holds
+
+
+# ---------------------------------------------------------------- the reads of plot, lmi --write-params, serve, export
+def _plottable(tmp_path) -> Path:
+    from tests.test_plots import write_results
+
+    folder, _, _ = write_results(tmp_path / "res")
+    return folder
+
+
+def _sparse(path: Path, size: int) -> Path:
+    with open(path, "wb") as f:  # its size is over the limit, its content never read
+        f.truncate(size)
+    return path
+
+
+@pytest.mark.parametrize("case", ["device", "summary fifo", "summary 100 MB", "summary a list", "series fifo"])
+def test_plot_refuses_a_results_folder_whose_files_are_not_regular_or_too_large(tmp_path, case):
+    """Before: /dev/zero was 'no results folder', a FIFO summary.json or timeseries.csv 'has no ...', a 100 MB
+    summary.json was read whole, a JSON list gave an AttributeError traceback."""
+    from orchestrator.plots import MAX_SUMMARY_BYTES
+
+    folder = _plottable(tmp_path)
+    summary, series = folder / "summary.json", folder / "timeseries.csv"
+    if case == "device":
+        folder, expected = Path("/dev/zero"), "/dev/zero is a character device, not a results folder"
+    elif case == "summary fifo":
+        summary.unlink()
+        os.mkfifo(summary)
+        expected = f"run summary {summary} is a FIFO (named pipe), not a regular file"
+    elif case == "summary 100 MB":
+        _sparse(summary, 100 << 20)
+        expected = f"{summary}: {100 << 20} bytes is too large for a run summary (limit {MAX_SUMMARY_BYTES} bytes)"
+    elif case == "summary a list":
+        summary.write_text("[1, 2]")
+        expected = f"{summary}: expected the JSON object 'orchestrator run' writes, not a list"
+    else:
+        series.unlink()
+        os.mkfifo(series)
+        expected = f"results CSV {series} is a FIFO (named pipe), not a regular file"
+    code, err, _ = _bounded(["plot", str(folder)], tmp_path)
+    assert code == 2, err
+    _one_paragraph(err)
+    assert expected in err
+    assert not list(Path(tmp_path / "res").glob("*.png"))
+
+
+def test_plot_does_not_read_a_figure_of_its_names_it_cannot_bound(tmp_path):
+    """A 1 GB file named positions.png was read whole to look for the plot mark (MemoryError under 500 MB)."""
+    folder = _plottable(tmp_path)
+    _sparse(folder / "positions.png", 1 << 30)
+    code, err, _ = _bounded(["plot", str(folder)], tmp_path)
+    assert code == 2, err
+    _one_paragraph(err)
+    assert f"not replacing {folder / 'positions.png'}: not written by orchestrator plot" in err
+    assert (folder / "positions.png").stat().st_size == 1 << 30
+
+
+def test_an_events_log_over_its_limit_is_left_out_of_the_figures_with_a_note(tmp_path, capsys):
+    folder = _plottable(tmp_path)
+    log = _sparse(folder / "events.csv", MAX_TABLE_BYTES + 1)
+    assert main(["plot", str(folder), "--only", "positions"]) == 0
+    err = capsys.readouterr().err
+    assert (f"note: the events are not marked: {log}: {MAX_TABLE_BYTES + 1} bytes is too large for a table of "
+            f"fired events (limit {MAX_TABLE_BYTES} bytes)") in err
+    assert (folder / "positions.png").is_file()
+
+
+CAMERA_SCENARIO = """
+stop_time: 1.0
+base_step: 0.01
+components:
+  cam:
+    fmu: Camera
+    parameters: {desired_image: [[0.1, 0.2, 1.0], [-0.3, 0.4, 1.0]]}
+"""
+
+
+def _data_naming(scenario_file: Path):
+    from orchestrator import plots
+
+    t = np.zeros(1)
+    return plots._Data(scenario_file.parent, t, {"time": t}, {}, {}, "s", "",
+                       summary={"scenario": {"file": str(scenario_file)}, "components": {}})
+
+
+def test_the_desired_image_points_come_from_the_scenario_file_named_in_the_summary(tmp_path):
+    from orchestrator.plots import _desired_image
+
+    scenario = tmp_path / "camera.yaml"
+    scenario.write_text(CAMERA_SCENARIO)
+    assert _desired_image(_data_naming(scenario), "cam").tolist() == [[0.1, 0.2], [-0.3, 0.4]]
+
+
+@pytest.mark.parametrize("case", ["directory", "too large"])
+def test_a_scenario_file_in_the_summary_that_cannot_be_read_leaves_out_the_desired_points(tmp_path, caplog, case):
+    """Before: read without a limit or a check (a FIFO blocked the plot, /dev/zero filled the memory), any failure
+    silently dropped the desired points; now within the scenario files' limits, and the note says why."""
+    from orchestrator.plots import _desired_image
+    from orchestrator.scenario import MAX_FILE_BYTES
+
+    scenario = tmp_path / "camera.yaml"
+    if case == "directory":
+        scenario.mkdir()
+        expected = f"scenario file {scenario} is a directory, not a regular file"
+    else:
+        _sparse(scenario, MAX_FILE_BYTES + 1)
+        expected = f"{scenario}: {MAX_FILE_BYTES + 1} bytes is too large for a scenario file"
+    with caplog.at_level("INFO", logger="orchestrator.plots"):
+        assert _desired_image(_data_naming(scenario), "cam") is None
+    assert f"image_points: no desired image points drawn: {expected}" in caplog.text
+
+
+@pytest.mark.parametrize("kind", ["device", "fifo", "directory", "too large", "alias bomb"])
+def test_write_params_reads_its_scenario_within_the_scenario_limits(tmp_path, kind):
+    """Before: /dev/zero, a FIFO and a folder 'did not exist', a large file was read whole and an alias bomb
+    was expanded by yaml.safe_dump into the copy."""
+    from orchestrator.scenario import MAX_FILE_BYTES
+    from tests.test_bad_input import BOMB
+
+    if kind == "too large":
+        path = str(_sparse(tmp_path / "big.yaml", MAX_FILE_BYTES + 1))
+        expected = f"{path}: {MAX_FILE_BYTES + 1} bytes is too large for a scenario file"
+    elif kind == "alias bomb":
+        path = tmp_path / "bomb.yaml"
+        path.write_text(BOMB)
+        expected = "expands to more than 100000 values (YAML aliases"
+    else:
+        path, expected = _hostile(tmp_path, kind)
+        expected = "scenario file " + expected
+    out = tmp_path / "copy.yaml"
+    code, err, _ = _bounded(["lmi", "known-delay", "--no-cross-check", "--write-params", str(path),
+                             "--component", "pred", "--out", str(out)], tmp_path)
+    assert code == 2, err
+    _one_paragraph(err)
+    assert "--write-params: " in err and expected in err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("which", ["secret", "client"])
+@pytest.mark.parametrize("kind", ["device", "fifo"])
+def test_serve_refuses_curve_key_files_that_are_not_regular(tmp_path, which, kind):
+    """Before: zmq read a FIFO or /dev/zero as a key file forever."""
+    hostile, expected = _hostile(tmp_path, kind)
+    keys = tmp_path / "keys"
+    assert main(["serve", "--generate-keys", str(keys)]) == 0
+    secret = hostile if which == "secret" else str(keys / "server.key_secret")
+    client = hostile if which == "client" else str(keys / "client.key")
+    code, err, _ = _bounded(["serve", "GainSum", "--curve-secret-key", secret, "--curve-client-key", client],
+                            tmp_path)
+    assert code == 2, err
+    _one_paragraph(err)
+    assert f"CURVE key file {expected}" in err
+
+
+def test_export_force_over_a_fifo_refuses_without_opening_it(tmp_path):
+    """Before: --force opened the FIFO as a zip archive to see whether it was an earlier export, and blocked."""
+    fifo = tmp_path / "old.ssp"
+    os.mkfifo(fifo)
+    code, err, _ = _bounded(["export", str(HOVER), str(fifo), "--format", "ssp", "--force"], tmp_path)
+    assert code == 2, err
+    _one_paragraph(err)
+    assert f"{fifo} exists and is not an SSP archive written by this tool" in err
+    assert fifo.is_fifo()

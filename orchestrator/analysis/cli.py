@@ -280,19 +280,19 @@ def write_gain_scenario(scenario: Path | None, component: str | None, out: Path 
                    if v is None]
         raise UserError(f"writing a gain needs --write-params SCENARIO, --component NAME and --out NEW_SCENARIO "
                         f"together; missing {', '.join(missing)}")
+    from ..scenario import _load_yaml, read_text_file
+
     scenario, out = Path(scenario), Path(out)
-    if not scenario.is_file():
-        raise UserError(f"--write-params: scenario file {scenario} does not exist")
+    try:  # within a scenario file's limits (regular file, size, YAML alias expansion): the copy is dumped whole
+        text = read_text_file(scenario, "scenario")
+        data, _ = _load_yaml(text, str(scenario))
+    except UserError as exc:
+        raise UserError(f"--write-params: {exc}") from None
     if out.exists():
         raise UserError(f"--out: {out} already exists; choose a new path (an existing scenario is never "
                         f"overwritten)")
     if out.resolve() == scenario.resolve():
         raise UserError("--out must differ from the scenario being copied")
-    text = scenario.read_text()
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise UserError(f"{scenario}: not valid YAML: {exc}") from None
     comps = data.get("components") if isinstance(data, dict) else None
     if not isinstance(comps, dict):
         raise UserError(f"{scenario}: components: missing or not a mapping")
