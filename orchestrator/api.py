@@ -87,6 +87,39 @@ def run(scenario: str | Path | Mapping[str, Any] | LoadedScenario, *, set: Overr
     return Result(result)
 
 
+def compare(comparison: str | Path, *, out: str | Path | None = None, rerun: bool = False,
+            progress: bool | None = False, formats: Sequence[str] = ("png",)) -> list[Path]:
+    """Draw the overlays of a comparison file (scenarios/comparisons/*.yaml) into ``out`` (default
+    results/<file name>), running first each of its runs whose results folder (``out``/NN-label) is missing, did
+    not finish, or holds another scenario than the file now gives (the scenario hash after overrides differs);
+    ``rerun`` runs them all again. A failed or diverged run is drawn with its status in its label. Returns the
+    figure files written."""
+    from .plots import load_comparison, plot_overlays
+
+    spec = load_comparison(comparison)
+    out = Path(out) if out is not None else Path("results") / spec.path.stem
+    folders = []
+    for entry in spec.runs:
+        folder = out / entry.key
+        loaded = load(entry.scenario, entry.overrides)
+        if rerun or not _has_run(folder, loaded.hash()):
+            run(loaded, out=folder, force=True, progress=progress)
+        folders.append(folder)
+    return plot_overlays(folders, out, labels=[e.label for e in spec.runs], styles=[e.style for e in spec.runs],
+                         formats=formats, only=spec.figures, title=spec.title)
+
+
+def _has_run(folder: Path, scenario_hash: str) -> bool:
+    """Whether the folder holds a finished run of the scenario with this hash."""
+    from .plots import read_summary
+
+    if not ((folder / SUMMARY_FILE).is_file() and (folder / SERIES_FILE).is_file()):
+        return False
+    summary = read_summary(folder / SUMMARY_FILE)
+    return ((summary.get("scenario") or {}).get("sha256") == scenario_hash
+            and (summary.get("outcome") or {}).get("status") not in (None, "running"))
+
+
 class Result:
     """A finished run: its outcome, summary and recorded columns."""
 

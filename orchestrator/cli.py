@@ -95,12 +95,25 @@ def _parser() -> argparse.ArgumentParser:
 
     register_serve(sub)
 
-    pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of a "
-                                     "results folder into it")
-    pl.add_argument("results", type=Path, help="results folder written by 'orchestrator run'")
+    from .plots import FIGURES, OVERLAYS
+
+    pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of results "
+                                     "folders into them, or several runs overlaid in one figure each",
+                        epilog="examples: orchestrator plot results/hover; orchestrator plot results/a results/b "
+                               "--overlay --label 'no predictor' --label predictor --out results/ab; orchestrator "
+                               "plot --compare scenarios/comparisons/figure_4_13.yaml")
+    pl.add_argument("results", type=Path, nargs="*", help="results folders written by 'orchestrator run'")
     pl.add_argument("--only", nargs="+", action="extend", metavar="NAME",
-                    help="draw only these figures: trajectory_3d plane_p1p2 positions tracking_error "
-                         "euler_angles thrust")
+                    help=f"draw only these figures: {' '.join(FIGURES)} (overlays: {' '.join(OVERLAYS)})")
+    pl.add_argument("--overlay", action="store_true",
+                    help="draw the runs together, one figure per kind they share, with a legend, into --out")
+    pl.add_argument("--label", action="append", metavar="TEXT",
+                    help="legend label of a run in --overlay, once per folder in order (default: scenario names)")
+    pl.add_argument("--compare", type=Path, metavar="FILE",
+                    help="a comparison file (scenarios/comparisons/): run what is missing and draw its overlays")
+    pl.add_argument("--rerun", action="store_true", help="with --compare: run every run again")
+    pl.add_argument("--out", type=Path, metavar="DIR",
+                    help="folder of the overlays (default: results/overlay; with --compare results/<file name>)")
     return p
 
 
@@ -202,15 +215,32 @@ def _lmi(args) -> int:
 
 
 def _plot(args) -> int:
-    _plot_folder(args.results, args.only)
+    if args.compare is not None:
+        if args.results or args.overlay or args.label or args.only:
+            raise UserError("plot --compare takes the runs, labels and figures from its file: give no results "
+                            "folders, --overlay, --label or --only with it")
+        from .api import compare
+
+        return _with_notes(lambda: compare(args.compare, out=args.out, rerun=args.rerun, progress=None))
+    if args.rerun:
+        raise UserError("plot --rerun belongs to --compare FILE")
+    if not args.results:
+        raise UserError("plot: give a results folder (or several with --overlay), or --compare FILE")
+    if args.overlay:
+        from .plots import plot_overlays
+
+        out = args.out if args.out is not None else Path("results") / "overlay"
+        return _with_notes(lambda: plot_overlays(args.results, out, labels=args.label, only=args.only))
+    if args.label or args.out is not None:
+        raise UserError("plot: --label and --out belong to --overlay (a single folder's figures go into it)")
+    for folder in args.results:
+        _plot_folder(folder, args.only)
     return 0
 
 
-def _plot_folder(folder: Path, only: list[str] | None = None) -> None:
-    """Plot a results folder, print the files written; what was skipped goes to stderr as notes."""
+def _with_notes(draw) -> int:
+    """Run ``draw`` (which returns the files written) with the plotter's notes on stderr; print the files."""
     import logging
-
-    from .plots import plot_results
 
     log = logging.getLogger("orchestrator.plots")
     handler = logging.StreamHandler(sys.stderr)
@@ -219,12 +249,20 @@ def _plot_folder(folder: Path, only: list[str] | None = None) -> None:
     log.addHandler(handler)
     log.setLevel(logging.INFO)
     try:
-        files = plot_results(folder, only=only)
+        files = draw()
     finally:
         log.removeHandler(handler)
         log.setLevel(level)
     for path in files:
         print(path)
+    return 0
+
+
+def _plot_folder(folder: Path, only: list[str] | None = None) -> None:
+    """Plot a results folder, print the files written; what was skipped goes to stderr as notes."""
+    from .plots import plot_results
+
+    _with_notes(lambda: plot_results(folder, only=only))
 
 
 def _build(args) -> int:

@@ -9,6 +9,10 @@
 # prediction error z(t - D) - x_D after 5 s is 6e-5 instead of 2e-15: the predictor (4.14a) is exact only for
 # the delay it was built for. summary.json "links" reports the realised delays, loss rate (4.7 % here) and the
 # longest burst (18 packets).
+# Delivered in order at 1 kHz, "0.2 +- 0.02 s" acts as about 0.188 s: a packet is superseded before it arrives
+# whenever a later one drew a shorter delay, so 80 % of the packets that are not lost arrive stale and are
+# discarded (summary.json links: stale_discarded 15324 of 19068 delivered, mean_age_s 0.1879, delay_s mean 0.185
+# over the accepted packets; orchestrator run this file). The predictor still assumes 0.2 s.
 name: section-4.5.1-known-delay-predictor-jitter-loss
 thesis: Section 4.5.1, Figure 4.4, (4.14a), (4.19); Chapter 6 (time-varying delay)
 stop_time: 20.0

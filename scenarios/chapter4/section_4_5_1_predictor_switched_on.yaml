@@ -4,6 +4,11 @@
 # applied control all along, so it is synchronized when it takes over) and with the predictor (4.14a) from
 # t = 10 s on. Until 10 s the run equals section_4_5_1_known_delay_predictor with enabled: false bit for bit.
 # events.csv and the plots mark the switch.
+# Why it shows nothing: by t = 10 s the hover has converged (|p - p_d| = 3.3e-5 m), so the switch changes the
+# flight by at most 7e-7 m (max |p3| difference to the no-predictor run over the whole run; orchestrator run this
+# file and section_4_5_1_known_delay_no_predictor.yaml, compare plant.p[3] in timeseries.csv).
+# section_4_5_1_predictor_switched_on_early.yaml switches at 0.25 s, where the effect is visible
+# (scenarios/comparisons/section_4_5_1_predictor_switch.yaml overlays the three).
 name: section-4.5.1-predictor-switched-on
 thesis: Section 4.5.1, Figure 4.4, (4.14a), (4.19)
 stop_time: 20.0

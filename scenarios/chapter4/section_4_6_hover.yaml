@@ -2,6 +2,11 @@
 # (0.025 s Vicon + 0.1 s added), controller (4.48) u = -4 v^psi - 2 p^psi, predictor (4.30)-(4.31) with
 # D0 = 0.12 s, Delta D = 0.05 s and the K~_e printed in Section 4.6; hover at [0, 0, -1] m.
 #   (--set pred.enabled=false gives the run without the predictor, Figure 4.9.)
+#   Against the thesis ("performance is improved significantly" with the predictor, Figure 4.10): here the run
+#   with the predictor is slightly slower: |p - p_d| = 0.311 m at 1 s with it, 0.286 m without (0.175 / 0.161 m at
+#   2 s; orchestrator run this file, and again with --set pred.enabled=false, |p - p_d| from timeseries.csv).
+#   D = 0.125 s is well inside the exact delay margin of K = -[2I, 4I] on the outer-loop model, 0.359 s
+#   (phase margin atan(4 w / 2) / w at w^2 = 8 + sqrt(68)), so there is little for the predictor to improve.
 #   plant: ideal-attitude plant: the attitude follows (phi_d, theta_d, psi_d) exactly, the model the
 #   analysis of Chapter 4 is proved on.
 #   outer: u = K x in N^psi, x = [p^psi; v^psi] (4.43), K = -[2I, 4I], mapped to (T, phi_d, theta_d) by (4.45)
