@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import atexit
 import ctypes
+import hashlib
 import os
 import re
 import shutil
+import stat
 import tempfile
 import zipfile
 from dataclasses import dataclass, field
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 import numpy as np
@@ -74,6 +76,8 @@ class FmuModel:
     #: initial unknown -> the inputs it depends on in Initialization Mode, where the FMU declares them
     #: (ModelStructure/InitialUnknowns with a dependencies attribute; undeclared ones are left out)
     initial_dependencies: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    #: what fmpy's validation found that does not matter to co-simulation (shown as notes before a run)
+    notes: list[str] = field(default_factory=list)
 
     def by_causality(self, causality: str) -> list[Variable]:
         return [v for v in self.variables.values() if v.causality == causality]
@@ -115,16 +119,121 @@ def load_model(path: Path) -> FmuModel:
     """Read an FMU's model description; raise UserError if it is not an FMI 2.0 co-simulation FMU."""
     path = Path(path)
     if not path.is_file():
-        raise UserError(f"FMU file {path} does not exist")
+        raise UserError(f"FMU file {path} does not exist" if not path.exists() else
+                        f"FMU file {path} is not a regular file")
     try:
         with zipfile.ZipFile(path) as zf:
-            xml = zf.read("modelDescription.xml")
+            check_archive(zf, path, "FMU")
+            xml = read_member(zf, path, "modelDescription.xml", MAX_MODEL_DESCRIPTION_BYTES)
     except (zipfile.BadZipFile, KeyError, OSError) as exc:
         raise UserError(f"{path} is not a readable FMU: {type(exc).__name__}: {exc}") from None
     model = model_from_xml(xml, str(path))
     _check_binary(path, model.model_identifier)
     model.path = path.resolve()
     return model
+
+
+# ------------------------------------------------------------------------------------------ archive limits
+#: What an FMU or SSP archive may hold, uncompressed: a zip bomb (a few MB expanding to GBs) stops here. The
+#: sizes are checked in the zip directory first and counted again while extracting, since a directory can lie.
+#: Our own FMUs hold a few dozen files of a few MB.
+MAX_ARCHIVE_MEMBERS = 10_000
+MAX_MEMBER_BYTES = 1 << 30
+MAX_ARCHIVE_BYTES = 4 << 30
+MAX_MODEL_DESCRIPTION_BYTES = 16 << 20
+_CHUNK = 1 << 20
+
+
+def size_text(n: int) -> str:
+    for unit, shift in (("GiB", 30), ("MiB", 20), ("KiB", 10)):
+        if n >= 1 << shift and n % (1 << shift) == 0:
+            return f"{n >> shift} {unit}"
+    return f"{n} bytes"
+
+
+def _member_problem(m: zipfile.ZipInfo) -> str | None:
+    """Why a member cannot be extracted safely: a name reaching outside the folder, or a link."""
+    name = m.filename.replace("\\", "/")
+    parts = PurePosixPath(name).parts
+    if name.startswith("/") or ".." in parts or (parts and ":" in parts[0]):
+        return "would be written outside its folder"
+    if stat.S_ISLNK(m.external_attr >> 16):
+        return "is a symbolic link (links are not extracted)"
+    return None
+
+
+def check_archive(zf: zipfile.ZipFile, path: Path, what: str) -> list[zipfile.ZipInfo]:
+    """The members of an FMU or SSP archive (``what``), or a UserError naming the file and the limit it exceeds
+    by its zip directory: too many members, a member or the whole too large, an unsafe name, a link."""
+    members = zf.infolist()
+    if len(members) > MAX_ARCHIVE_MEMBERS:
+        raise UserError(f"{path}: the {what} holds {len(members)} files, more than the {MAX_ARCHIVE_MEMBERS} this "
+                        f"master extracts (orchestrator.fmu.MAX_ARCHIVE_MEMBERS); is it an {what} at all?")
+    total = 0
+    for m in members:
+        problem = _member_problem(m)
+        if problem:
+            raise UserError(f"{path}: the {what} member {m.filename!r} {problem}; refusing to extract the {what}")
+        if m.file_size > MAX_MEMBER_BYTES:
+            raise UserError(f"{path}: the {what} member {m.filename!r} is {size_text(m.file_size)} uncompressed, "
+                            f"more than the limit of {size_text(MAX_MEMBER_BYTES)} per file "
+                            f"(orchestrator.fmu.MAX_MEMBER_BYTES); a zip bomb?")
+        total += m.file_size
+    if total > MAX_ARCHIVE_BYTES:
+        raise UserError(f"{path}: the {what} is {size_text(total)} uncompressed, more than the limit of "
+                        f"{size_text(MAX_ARCHIVE_BYTES)} (orchestrator.fmu.MAX_ARCHIVE_BYTES); a zip bomb?")
+    return members
+
+
+def read_member(zf: zipfile.ZipFile, path: Path, name: str, limit: int) -> bytes:
+    """A member's bytes, at most ``limit`` of them (counted as read: the directory's size may lie)."""
+    info = zf.getinfo(name)
+    too_large = f"{path}: its {name} is larger than the limit of {size_text(limit)}; is it an FMU at all?"
+    if info.file_size > limit:
+        raise UserError(too_large)
+    with zf.open(info) as f:
+        data = f.read(limit + 1)
+    if len(data) > limit:
+        raise UserError(too_large)
+    return data
+
+
+def extract_archive(path: Path, target: Path, what: str) -> None:
+    """Extract an FMU or SSP archive into ``target`` (made here, through a temporary sibling, so a failed
+    extraction leaves nothing to reuse), within the limits above; a UserError names the file and the limit."""
+    tmp = target.with_name(target.name + f".{os.getpid()}.partial")
+    try:
+        with zipfile.ZipFile(path) as zf:
+            members = check_archive(zf, path, what)
+            total = 0
+            for m in members:
+                out = tmp.joinpath(*PurePosixPath(m.filename.replace("\\", "/")).parts)
+                if m.is_dir():
+                    out.mkdir(parents=True, exist_ok=True)
+                    continue
+                out.parent.mkdir(parents=True, exist_ok=True)
+                written = 0
+                with zf.open(m) as src, open(out, "wb") as dst:
+                    while chunk := src.read(_CHUNK):
+                        written += len(chunk)
+                        total += len(chunk)
+                        if written > min(m.file_size, MAX_MEMBER_BYTES) or total > MAX_ARCHIVE_BYTES:
+                            raise UserError(f"{path}: the {what} member {m.filename!r} holds more than its zip "
+                                            f"directory says ({size_text(m.file_size)}), or more than the limits "
+                                            f"of {size_text(MAX_MEMBER_BYTES)} per file and "
+                                            f"{size_text(MAX_ARCHIVE_BYTES)} in all; a damaged {what} or a zip bomb")
+                        dst.write(chunk)
+        try:
+            tmp.rename(target)
+        except OSError:
+            if not target.is_dir():  # else another process extracted the same archive first
+                raise
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, NotImplementedError) as exc:
+        raise UserError(f"{path}: the {what} cannot be extracted (damaged?): {type(exc).__name__}: {exc}") from None
+    except OSError as exc:
+        raise UserError(f"{path}: the {what} cannot be extracted into {target.parent}: {exc}") from None
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def model_from_xml(xml: bytes, where: str) -> FmuModel:
@@ -164,7 +273,47 @@ def model_from_xml(xml: bytes, where: str) -> FmuModel:
     initial = {u.variable.name: tuple(d.name for d in u.dependencies if d.name in inputs)
                for u in md.initialUnknowns if u.dependencies is not None}
     return FmuModel(None, md.guid, md.coSimulation.modelIdentifier, md.modelName,
-                    md.generationTool or "", variables, deps, initial_dependencies=initial)
+                    md.generationTool or "", variables, deps, initial_dependencies=initial,
+                    notes=_validate(xml, md, where))
+
+
+#: fmpy's problems that do not matter to co-simulation, which are notes rather than errors: units are only
+#: shown in messages here, never converted. Everything else fmpy finds (the schema, causality and variability,
+#: start values, the ModelStructure the master takes the feedthrough from) refuses the FMU.
+HARMLESS_PROBLEM = re.compile(r'^The (display )?unit "[^"]*" of (the )?variable')
+_validated: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {}  # sha256 of the XML -> (refused, harmless)
+_schema = None
+
+
+def _validate(xml: bytes, md, where: str) -> list[str]:
+    """fmpy's validation (fmpy.validation: the FMI 2.0 schema, then validate_model_description with the
+    ModelStructure; variable names are not checked against the naming convention: the master uses them as they
+    are, and fmpy's grammar costs half a second per FMU), once per model description text. A UserError lists
+    the problems that refuse the FMU; the harmless ones are returned as notes."""
+    global _schema
+    key = hashlib.sha256(xml).hexdigest()
+    if key not in _validated:
+        import fmpy
+        from fmpy.validation import validate_model_description
+        from lxml import etree
+
+        if _schema is None:
+            _schema = etree.XMLSchema(file=str(Path(fmpy.__file__).parent / "schema" / "fmi2" /
+                                               "fmi2ModelDescription.xsd"))
+        parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)
+        if _schema.validate(etree.fromstring(xml, parser)):
+            problems = validate_model_description(md, validate_variable_names=False, validate_model_structure=True)
+        else:
+            problems = [f"line {e.line}: {e.message}" for e in _schema.error_log]
+        _validated[key] = (tuple(p for p in problems if not HARMLESS_PROBLEM.match(p)),
+                           tuple(p for p in problems if HARMLESS_PROBLEM.match(p)))
+    refused, harmless = _validated[key]
+    if refused:
+        shown = "; ".join(p.rstrip(".") for p in refused[:10]) + (f"; and {len(refused) - 10} more" if len(refused) > 10 else "")
+        raise UserError(f"{where} is not a valid FMI 2.0 FMU: fmpy's validation (fmpy.validation) finds "
+                        f"{len(refused)} problem(s) in its modelDescription.xml: {shown}. Fix the FMU's model "
+                        f"description (a master cannot rely on what it declares otherwise)")
+    return [f"{where}: {p} (fmpy's validation; harmless for co-simulation)" for p in harmless]
 
 
 def _check_binary(path: Path, model_identifier: str) -> None:
@@ -299,15 +448,15 @@ def _process_alive(pid: int) -> bool:
 
 
 def _extract(path: Path) -> Path:
-    # One extraction per FMU file and process: campaigns instantiate the same FMU many times.
+    # One extraction per FMU file and process tree: campaigns instantiate the same FMU many times, and the
+    # simulation processes forked off one command share its folder (a finished extraction is never rewritten).
     key = (str(path.resolve()), path.stat().st_mtime)
     root = extraction_root()
     if key in _extracted and _extracted[key].is_dir():
         return _extracted[key]
-    from fmpy import extract
-
-    target = root / f"{len(_extracted)}_{path.stem}"
-    extract(str(path), str(target))
+    target = root / f"{path.stem}_{hashlib.sha256(repr(key).encode()).hexdigest()[:12]}"
+    if not target.is_dir():
+        extract_archive(path, target, "FMU")
     _extracted[key] = target
     return target
 

@@ -195,7 +195,8 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
     check_recording_size(system, out_dir)
     if out_dir is not None:
         out_dir = prepare_output_dir(out_dir, force, RESULT_FILES)
-    for note in system.notes + [n for n in [step_kernel_note()] if n]:
+    model_notes = list(dict.fromkeys(n for c in system.components.values() for n in c.model.notes))
+    for note in system.notes + model_notes + [n for n in [step_kernel_note()] if n]:
         print(f"note: {note}", file=sys.stderr)
     labels = [f"{c}.{v.name}" for c, v in system.record]
     if out_dir is None:

@@ -20,7 +20,6 @@ transformations, components that are not FMUs, units other than the FMU's own, E
 from __future__ import annotations
 
 import hashlib
-import os
 import re
 import sys
 import zipfile
@@ -39,8 +38,6 @@ QCS = "https://github.com/quadrotor-cosim/ssp-annotations"
 NS = {"ssc": SSC, "ssd": SSD, "ssv": SSV, "ssm": SSM}
 
 SSD_NAME = "SystemStructure.ssd"
-MAX_ARCHIVE_BYTES = 4 << 30  # uncompressed: a zip bomb stops here
-MAX_MEMBERS = 10_000
 MAX_XML_BYTES = 16 << 20
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -101,31 +98,25 @@ def _schema_problems(root, schema: str) -> list[str]:
 
 
 def _extract(path: Path) -> Path:
-    """The archive's files in this process's extraction folder (removed at exit), checked for unsafe names and
-    sizes first."""
-    from .fmu import extraction_root
+    """The archive's files in this process's extraction folder (removed at exit), within the archive limits of
+    orchestrator/fmu.py (member count and sizes, names, links)."""
+    from .fmu import check_archive, extract_archive, extraction_root
 
     try:
-        digest = hashlib.sha256(path.read_bytes()).hexdigest()[:16]
+        if not path.is_file():
+            raise UserError(f"{path} is not a regular file (an SSP archive)")
+        with open(path, "rb") as f:  # in chunks: an archive may be GBs
+            digest = hashlib.file_digest(f, "sha256").hexdigest()[:16]
         archive = zipfile.ZipFile(path)
     except (OSError, zipfile.BadZipFile) as exc:
         raise UserError(f"{path} is not a readable SSP archive (a zip file): {exc}") from None
     folder = extraction_root() / f"ssp_{digest}"
     with archive:
-        members = archive.infolist()
-        if len(members) > MAX_MEMBERS or sum(m.file_size for m in members) > MAX_ARCHIVE_BYTES:
-            raise UserError(f"{path}: the archive holds more than {MAX_MEMBERS} files or {MAX_ARCHIVE_BYTES >> 30} "
-                            f"GiB uncompressed")
-        for m in members:
-            parts = PurePosixPath(m.filename.replace("\\", "/")).parts
-            if m.filename.startswith(("/", "\\")) or ".." in parts or (parts and ":" in parts[0]):
-                raise UserError(f"{path}: the archive member {m.filename!r} would be written outside its folder")
+        check_archive(archive, path, "SSP archive")
         if SSD_NAME not in archive.namelist():
             raise UserError(f"{path}: an SSP archive holds {SSD_NAME} at its top level; this one does not")
-        if not (folder / SSD_NAME).is_file():
-            tmp = folder.with_name(folder.name + f".{os.getpid()}.partial")
-            archive.extractall(tmp)
-            tmp.rename(folder)
+    if not (folder / SSD_NAME).is_file():
+        extract_archive(path, folder, "SSP archive")
     return folder
 
 

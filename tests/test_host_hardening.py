@@ -1,0 +1,249 @@
+"""FMU loading limits, fmpy's validation on load, signals to campaigns, an orphaned simulation process and the
+Python FMUs' binary on a foreign machine (issue 19).
+
+Archives are built in tmp_path: the size limits are module constants (orchestrator.fmu) lowered here, or the zip
+directory is made to lie, so nothing large is ever written to disk.
+"""
+import io
+import os
+import signal
+import struct
+import subprocess
+import sys
+import time
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import ROOT
+from tests.helpers import stored_runs
+
+SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
+
+
+# ------------------------------------------------------------------------------------------ archive limits
+def fmu_with(source: Path, target: Path, extra: dict[str, bytes] = (), infos=()) -> Path:
+    """A copy of the FMU ``source`` with ``extra`` members (name -> bytes, deflated) and raw ZipInfo members."""
+    with zipfile.ZipFile(source) as src, zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            dst.writestr(item, src.read(item))
+        for name, data in dict(extra).items():
+            dst.writestr(name, data)
+        for info, data in infos:
+            dst.writestr(info, data)
+    return target
+
+
+def lie_about_size(fmu: Path, member: str, declared: int) -> None:
+    """Make the local header and the zip directory of ``member`` declare ``declared`` uncompressed bytes."""
+    data = bytearray(fmu.read_bytes())
+    name = member.encode()
+    for signature, size_at, name_at in ((b"PK\x03\x04", 22, 30), (b"PK\x01\x02", 24, 46)):
+        at = data.find(signature)
+        while at >= 0 and data[at + name_at: at + name_at + len(name)] != name:
+            at = data.find(signature, at + 1)
+        assert at >= 0, (member, signature)
+        struct.pack_into("<I", data, at + size_at, declared)
+    fmu.write_bytes(bytes(data))
+
+
+def load_error(path: Path) -> str:
+    from orchestrator.errors import UserError
+    from orchestrator.fmu import load_model
+
+    with pytest.raises(UserError) as info:
+        load_model(path).extract()
+    text = str(info.value)
+    assert str(path) in text and "\n" not in text, text
+    return text
+
+
+@pytest.fixture
+def no_extractions_left(monkeypatch, tmp_path):
+    """A fresh extraction folder of this process, under tmp_path: what a refused FMU left there can be seen."""
+    import tempfile
+
+    from orchestrator import fmu
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "tmp"))
+    (tmp_path / "tmp").mkdir()
+    monkeypatch.setattr(fmu, "_extract_root", None)
+    monkeypatch.setattr(fmu, "_extracted", {})
+    return tmp_path / "tmp"
+
+
+def extracted_bytes(folder: Path) -> int:
+    return sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
+
+
+def test_a_zip_bomb_member_is_refused_by_the_zip_directory(probe_fmu, tmp_path, monkeypatch, no_extractions_left):
+    """A member of 2 MiB + 1 of zeros (a few kB in the FMU) under a per-member limit of 2 MiB: refused on load,
+    nothing extracted; at the limit itself it loads."""
+    from orchestrator import fmu
+
+    monkeypatch.setattr(fmu, "MAX_MEMBER_BYTES", 2 << 20)
+    bomb = fmu_with(probe_fmu, tmp_path / "bomb.fmu", {"resources/zeros.bin": bytes((2 << 20) + 1)})
+    assert bomb.stat().st_size < probe_fmu.stat().st_size + (64 << 10)
+    text = load_error(bomb)
+    assert "'resources/zeros.bin' is 2097153 bytes uncompressed" in text and "limit of 2 MiB per file" in text
+    assert extracted_bytes(no_extractions_left) == 0
+    fine = fmu_with(probe_fmu, tmp_path / "fine.fmu", {"resources/zeros.bin": bytes(2 << 20)})
+    assert (fmu.load_model(fine).extract() / "resources" / "zeros.bin").stat().st_size == 2 << 20
+
+
+def test_the_total_size_and_the_number_of_members_are_capped(probe_fmu, tmp_path, monkeypatch):
+    from orchestrator import fmu
+
+    monkeypatch.setattr(fmu, "MAX_ARCHIVE_BYTES", 1 << 20)
+    members = len(zipfile.ZipFile(probe_fmu).infolist())
+    total = fmu_with(probe_fmu, tmp_path / "total.fmu", {f"resources/part{i}.bin": bytes(300 << 10) for i in range(4)})
+    assert "more than the limit of 1 MiB (orchestrator.fmu.MAX_ARCHIVE_BYTES)" in load_error(total)
+    monkeypatch.setattr(fmu, "MAX_ARCHIVE_BYTES", 4 << 30)
+    monkeypatch.setattr(fmu, "MAX_ARCHIVE_MEMBERS", members + 5)
+    many = fmu_with(probe_fmu, tmp_path / "many.fmu", {f"resources/{i}.txt": b"x" for i in range(6)})
+    assert f"holds {members + 6} files, more than the {members + 5}" in load_error(many)
+
+
+def test_a_size_that_the_zip_directory_hides_is_caught_while_extracting(probe_fmu, tmp_path, no_extractions_left):
+    """The directory (and the local header) say 10 bytes; the member inflates to 1 MiB: the extraction stops
+    with the FMU's name, and no partial folder is left to be reused."""
+    lying = fmu_with(probe_fmu, tmp_path / "lying.fmu", {"resources/zeros.bin": bytes(1 << 20)})
+    lie_about_size(lying, "resources/zeros.bin", 10)
+    text = load_error(lying)
+    assert "cannot be extracted" in text or "holds more than its zip directory says" in text, text
+    assert extracted_bytes(no_extractions_left) == 0
+
+
+def test_a_huge_model_description_is_refused_before_it_is_read(probe_fmu, tmp_path, monkeypatch):
+    from orchestrator import fmu
+
+    xml = zipfile.ZipFile(probe_fmu).read("modelDescription.xml")
+    monkeypatch.setattr(fmu, "MAX_MODEL_DESCRIPTION_BYTES", len(xml) + 100)
+    padded = xml.replace(b"</fmiModelDescription>", b"<!--" + b" " * 200 + b"-->\n</fmiModelDescription>")
+    huge = tmp_path / "huge.fmu"
+    with zipfile.ZipFile(probe_fmu) as src, zipfile.ZipFile(huge, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            dst.writestr(item, padded if item.filename == "modelDescription.xml" else src.read(item))
+    assert f"its modelDescription.xml is larger than the limit of {len(xml) + 100} bytes" in load_error(huge)
+    lie_about_size(huge, "modelDescription.xml", len(xml))  # within the limit by its headers
+    assert "is not a readable FMU" in load_error(huge)
+    assert fmu.load_model(probe_fmu).model_identifier  # the real one is within the limit
+
+
+@pytest.mark.parametrize("name,expected", [
+    ("../outside.txt", "would be written outside its folder"),
+    ("/etc/qcs_absolute.txt", "would be written outside its folder"),
+    ("resources/../../outside.txt", "would be written outside its folder"),
+    ("C:/windows.txt", "would be written outside its folder"),
+    ("resources/link", "is a symbolic link"),
+])
+def test_traversal_and_links_are_refused(probe_fmu, tmp_path, no_extractions_left, name, expected):
+    info = zipfile.ZipInfo(name)
+    if name.endswith("link"):
+        info.external_attr = (0o120777 << 16)  # S_IFLNK: a symbolic link to /etc/passwd
+    bad = fmu_with(probe_fmu, tmp_path / "bad.fmu", infos=[(info, b"/etc/passwd")])
+    text = load_error(bad)
+    assert f"member {name!r} {expected}" in text, text
+    assert extracted_bytes(no_extractions_left) == 0
+    assert not (tmp_path / "outside.txt").exists()
+
+
+def test_the_cli_refuses_a_zip_bomb_in_one_paragraph_exit_2(probe_fmu, tmp_path, monkeypatch, capsys):
+    from orchestrator import fmu
+    from orchestrator.cli import main
+
+    monkeypatch.setattr(fmu, "MAX_MEMBER_BYTES", 1 << 20)
+    bomb = fmu_with(probe_fmu, tmp_path / "bomb.fmu", {"resources/zeros.bin": bytes(3 << 20)})
+    scenario = tmp_path / "bomb.yaml"
+    scenario.write_text(SCALAR.read_text().replace("fmu: GainSum", f"fmu: {bomb}"))
+    assert main(["run", str(scenario), "--out", str(tmp_path / "out"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("orchestrator run: error: ") and err.count("\n") == 1, err
+    assert str(bomb) in err and "limit of 1 MiB per file" in err and "Traceback" not in err
+
+
+def test_ssp_archives_share_the_limits(tmp_path, monkeypatch):
+    from orchestrator import fmu
+    from orchestrator.errors import UserError
+    from orchestrator.ssp_import import ssp_scenario
+
+    monkeypatch.setattr(fmu, "MAX_MEMBER_BYTES", 1 << 20)
+    ssp = tmp_path / "bomb.ssp"
+    with zipfile.ZipFile(ssp, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("SystemStructure.ssd", "<x/>")
+        z.writestr("resources/zeros.bin", bytes((1 << 20) + 1))
+    with pytest.raises(UserError, match=r"bomb\.ssp: the SSP archive member 'resources/zeros.bin' is 1048577 bytes"):
+        ssp_scenario(ssp)
+
+
+# ------------------------------------------------------------------------------------------ fmpy's validation
+MODEL_DESCRIPTION = """<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="HandMade" guid="{{8c4e810f-3df3-4a00-8276-176fa3c9f000}}"
+    variableNamingConvention="structured" generationTool="tests/test_host_hardening.py">
+  <CoSimulation modelIdentifier="HandMade"/>
+  {units}
+  <ModelVariables>
+    <ScalarVariable name="count" valueReference="0" causality="output" variability="{variability}">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="height" valueReference="1" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="1"/><Unknown index="2"/></Outputs>
+    <InitialUnknowns><Unknown index="1"/><Unknown index="2"/></InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"""
+UNITS = '<UnitDefinitions><Unit name="m"><BaseUnit m="1"/></Unit></UnitDefinitions>'
+
+
+def hand_made_fmu(path: Path, variability: str = "discrete", units: str = UNITS) -> Path:
+    """An FMU of a model description alone (and an empty binary for this platform: enough to load it)."""
+    import fmpy
+
+    with zipfile.ZipFile(path, "w") as z:
+        z.writestr("modelDescription.xml", MODEL_DESCRIPTION.format(variability=variability, units=units))
+        z.writestr(f"binaries/{fmpy.platform}/HandMade{fmpy.sharedLibraryExtension}", b"")
+    return path
+
+
+def test_an_fmu_fmpy_refuses_is_refused_with_fmpys_problems(tmp_path):
+    from fmpy.validation import validate_fmu
+
+    from orchestrator.fmu import load_model
+
+    good = load_model(hand_made_fmu(tmp_path / "good.fmu"))
+    assert good.notes == [] and good.variables["count"].variability == "discrete"
+    bad = hand_made_fmu(tmp_path / "bad.fmu", variability="continuous")
+    expected = validate_fmu(str(bad))
+    assert len(expected) == 1 and "must have variability" in expected[0]
+    text = load_error(bad)
+    assert "fmpy's validation (fmpy.validation) finds 1 problem(s)" in text and expected[0].rstrip(".") in text
+
+
+def test_a_harmless_problem_is_a_note_and_the_run_shows_it(tmp_path):
+    from fmpy.validation import validate_fmu
+
+    from orchestrator.fmu import load_model
+
+    undefined_unit = hand_made_fmu(tmp_path / "unit.fmu", units="")
+    problems = validate_fmu(str(undefined_unit))
+    assert problems == ['The unit "m" of variable "height" (line 10) is not defined.']
+    model = load_model(undefined_unit)
+    assert model.notes == [f"{undefined_unit}: {problems[0]} (fmpy's validation; harmless for co-simulation)"]
+
+
+def test_the_cli_refuses_an_invalid_fmu_exit_2(tmp_path):
+    from tests.helpers import run_cli
+
+    bad = hand_made_fmu(tmp_path / "bad.fmu", variability="continuous")
+    scenario = tmp_path / "bad.yaml"
+    scenario.write_text(SCALAR.read_text().replace("fmu: GainSum", f"fmu: {bad}"))
+    res = run_cli("run", str(scenario), "--out", str(tmp_path / "out"), "--no-progress")
+    assert res.returncode == 2, res.stderr
+    assert res.stderr.startswith("orchestrator run: error: ") and res.stderr.count("\n") == 1, res.stderr
+    assert str(bad) in res.stderr and 'The variable "count"' in res.stderr
+    assert not (tmp_path / "out").exists()
