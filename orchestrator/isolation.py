@@ -179,19 +179,29 @@ def _child(work, progress: Progress, write_end: int, timeout, fault_file, parent
         result = work(progress.array, handlers)
         data = json.dumps(result, default=str).encode()
         view = memoryview(data)
-        while view:
-            view = view[os.write(write_end, view):]
+        try:
+            while view:
+                view = view[os.write(write_end, view):]
+        except BrokenPipeError:
+            if os.getppid() == parent:
+                raise
+            # the watcher was killed (kill -9): the results folder is complete, summary.json included, and nobody
+            # is left to read the result or the empty fault log
+            if fault_file is not None:
+                faulthandler.disable()
+                Path(fault_file).unlink(missing_ok=True)
     except BaseException:
         traceback.print_exc()
         code = 70
     finally:
-        try:
-            sys.stdout.flush()
-            sys.stderr.flush()
-        finally:
-            # os._exit: no atexit handlers (they belong to the parent: its temporary folders) and no interpreter
-            # teardown, where pythonfmu's export library has been seen to abort
-            os._exit(code)
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):  # a terminal or pipe that went away with the watcher
+                pass
+        # os._exit: no atexit handlers (they belong to the parent: its temporary folders) and no interpreter
+        # teardown, where pythonfmu's export library has been seen to abort
+        os._exit(code)
 
 
 def _watch(pid: int, read_end: int, progress: Progress, timeout, grace, fault_file) -> ChildEnd:

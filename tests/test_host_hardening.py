@@ -247,3 +247,60 @@ def test_the_cli_refuses_an_invalid_fmu_exit_2(tmp_path):
     assert res.stderr.startswith("orchestrator run: error: ") and res.stderr.count("\n") == 1, res.stderr
     assert str(bad) in res.stderr and 'The variable "count"' in res.stderr
     assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------------------------------------------ an orphaned simulation
+def wait_for(condition, what: str, deadline_s: float = 120.0, proc=None):
+    """Poll ``condition`` until it is true (a generous deadline: the machine may be loaded)."""
+    deadline = time.monotonic() + deadline_s
+    while not condition():
+        if proc is not None and proc.poll() is not None:
+            raise AssertionError(f"the process ended (rc {proc.returncode}) before {what}: {proc.communicate()}")
+        if time.monotonic() > deadline:
+            raise AssertionError(f"no {what} within {deadline_s:g} s")
+        time.sleep(0.05)
+
+
+def children_of(pid: int) -> list[int]:
+    try:
+        text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
+    except OSError:
+        return []
+    return [int(c) for c in text.split()]
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs /proc to find the simulation process")
+def test_after_kill_9_of_run_the_simulation_ends_quietly_and_keeps_its_results(tmp_path):
+    """kill -9 of `orchestrator run` while it simulates: its simulation process stops as after SIGTERM, writes
+    summary.json (interrupted) and the CSV, and ends without a traceback (it used to print BrokenPipeError when it
+    handed its result to the dead watcher)."""
+    import json
+
+    scenario = tmp_path / "long.yaml"
+    scenario.write_text(SCALAR.read_text().replace("stop_time: 40.0", "stop_time: 1000000.0")
+                        .replace("interval: 0.01", "interval: 100.0"))
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", str(scenario), "--out", str(out),
+                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=os.environ.copy(), cwd=ROOT)
+    try:
+        wait_for(lambda: children_of(proc.pid) and (out / "timeseries.csv").is_file(), "simulation process",
+                 proc=proc)
+        (child,) = children_of(proc.pid)
+        proc.kill()  # our own process, by its handle
+        # the child holds the pipes it inherited: they reach EOF when it has ended
+        stdout, stderr = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    assert "Traceback" not in stderr and "BrokenPipeError" not in stderr, stderr
+    wait_for(lambda: not Path(f"/proc/{child}").exists() or "Z" in Path(f"/proc/{child}/stat").read_text().split()[2],
+             "end of the simulation process")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["outcome"]["status"] == "interrupted", summary["outcome"]
+    assert "SIGTERM" in summary["outcome"]["reason"]
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    assert rows[0].startswith("time") and len(rows) >= 2
+    assert not (out / ".faulthandler.log").exists()  # the fault log nobody is left to read
