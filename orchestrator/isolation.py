@@ -9,7 +9,8 @@ signal that arrives while it runs Python code (pythonfmu FMUs run in our interpr
   complete (``Progress``);
 * SIGINT, SIGTERM and SIGHUP reaching either process become a request to stop at the next block of steps
   (Master.request_stop): the run ends cleanly with status ``interrupted``; a second SIGINT, or a child that does
-  not stop within ``grace`` seconds, is killed;
+  not stop within ``grace`` seconds, is killed; a signal inherited as ignored (nohup, a background job) stays
+  ignored;
 * a wall-clock ``timeout`` is a request to stop with status ``timeout``, then a kill after ``grace``;
 * a child that dies (by a signal or an exit code, without its result) is reported with the signal, the component
   and the time it was at, and the parent cuts the CSV back to its last complete block.
@@ -25,6 +26,7 @@ import os
 import select
 import signal
 import sys
+import threading
 import time
 import traceback
 import warnings
@@ -52,6 +54,39 @@ def signal_name(number: int) -> str:
     text = {"SIGSEGV": "segmentation fault", "SIGABRT": "abort", "SIGBUS": "bus error", "SIGFPE":
             "floating-point exception", "SIGILL": "illegal instruction"}.get(name)
     return f"{name} ({text})" if text else name
+
+
+def catchable(sig: int) -> bool:
+    """False for a stop signal this process inherited as ignored (``nohup`` ignores SIGHUP, shells start
+    background jobs with SIGINT ignored): it stays ignored, as Unix tools leave it."""
+    return signal.getsignal(sig) is not signal.SIG_IGN
+
+
+class Interrupted(KeyboardInterrupt):
+    """A stop signal as an exception, where no FMU code runs (the campaign coordinator): exit 128 + signal."""
+
+    def __init__(self, sig: int):
+        super().__init__(f"interrupted by {signal_name(sig)}")
+        self.signal = sig
+
+
+class RaiseOnStopSignals:
+    """Within ``with``: SIGINT, SIGTERM and SIGHUP (those not inherited as ignored) raise Interrupted in the main
+    thread; the handlers before are restored after. Elsewhere than in the main thread it does nothing."""
+
+    def __enter__(self) -> "RaiseOnStopSignals":
+        self._previous = {}
+        if threading.current_thread() is threading.main_thread():
+            self._previous = {sig: signal.signal(sig, self._raise) for sig in STOP_SIGNALS if catchable(sig)}
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+
+    @staticmethod
+    def _raise(sig, frame) -> None:
+        raise Interrupted(sig)
 
 
 class Progress:
@@ -93,7 +128,8 @@ class StopHandlers:
 
     def install(self) -> "StopHandlers":
         for sig in STOP_SIGNALS + ((_TIMEOUT_SIGNAL,) if _TIMEOUT_SIGNAL else ()):
-            self._previous[sig] = signal.signal(sig, self._handle)
+            if catchable(sig):
+                self._previous[sig] = signal.signal(sig, self._handle)
         return self
 
     def restore(self) -> None:
@@ -156,8 +192,6 @@ def run_watched(work: Callable[[np.ndarray, StopHandlers], dict[str, Any]], *, t
 def _die_with(parent: int, grace: float) -> None:
     """If the watching process is killed (kill -9), stop as if told to, and exit after ``grace`` seconds if the
     simulation does not stop (an FMU hanging): an orphaned simulation would run on forever."""
-    import threading
-
     def watch() -> None:
         while os.getppid() == parent:
             time.sleep(0.5)
@@ -214,7 +248,7 @@ def _watch(pid: int, read_end: int, progress: Progress, timeout, grace, fault_fi
         except ProcessLookupError:
             pass
 
-    previous = {sig: signal.signal(sig, forward) for sig in STOP_SIGNALS}
+    previous = {sig: signal.signal(sig, forward) for sig in STOP_SIGNALS if catchable(sig)}
     chunks: list[bytes] = []
     deadline = None if timeout is None else time.monotonic() + timeout
     kill_at = None
@@ -280,8 +314,6 @@ def run_watched_here(work: Callable[[np.ndarray, StopHandlers], dict[str, Any]],
                      timeout: float | None = None) -> ChildEnd:
     """``work`` in this process, with the same stop handling (signals and ``timeout`` end it cleanly between
     blocks of steps), but no protection from a crash."""
-    import threading
-
     progress = Progress()
     handlers = StopHandlers(timeout).install()
     timer = None

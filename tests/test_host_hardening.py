@@ -269,6 +269,41 @@ def children_of(pid: int) -> list[int]:
     return [int(c) for c in text.split()]
 
 
+def signal_when(proc, ready, what: str, *signals):
+    """Send ``signals`` to ``proc`` (our own process) once ``ready()`` returns something true; return that, and
+    what the process wrote once it and every process holding its pipes ended."""
+    found = []
+    try:
+        wait_for(lambda: found.append(ready()) or found[-1], what, proc=proc)
+        for sig in signals:
+            proc.send_signal(sig)
+        stdout, stderr = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return found[-1], stdout, stderr
+
+
+def ignoring(signals):
+    """A preexec_fn: start with ``signals`` ignored, as nohup or a shell starting a background job does."""
+    def ignore():
+        for sig in signals:
+            signal.signal(sig, signal.SIG_IGN)
+
+    return ignore
+
+
+def start_long_run(tmp_path: Path, out: Path, ignore=()):
+    """`orchestrator run` of the scalar loop over 10^6 s (10^8 steps): still running whenever a test acts."""
+    scenario = tmp_path / "long.yaml"
+    scenario.write_text(SCALAR.read_text().replace("stop_time: 40.0", "stop_time: 1000000.0")
+                        .replace("interval: 0.01", "interval: 100.0"))
+    return subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", str(scenario), "--out", str(out),
+                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=os.environ.copy(), cwd=ROOT, preexec_fn=ignoring(ignore))
+
+
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs /proc to find the simulation process")
 def test_after_kill_9_of_run_the_simulation_ends_quietly_and_keeps_its_results(tmp_path):
     """kill -9 of `orchestrator run` while it simulates: its simulation process stops as after SIGTERM, writes
@@ -276,24 +311,11 @@ def test_after_kill_9_of_run_the_simulation_ends_quietly_and_keeps_its_results(t
     handed its result to the dead watcher)."""
     import json
 
-    scenario = tmp_path / "long.yaml"
-    scenario.write_text(SCALAR.read_text().replace("stop_time: 40.0", "stop_time: 1000000.0")
-                        .replace("interval: 0.01", "interval: 100.0"))
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", str(scenario), "--out", str(out),
-                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=os.environ.copy(), cwd=ROOT)
-    try:
-        wait_for(lambda: children_of(proc.pid) and (out / "timeseries.csv").is_file(), "simulation process",
-                 proc=proc)
-        (child,) = children_of(proc.pid)
-        proc.kill()  # our own process, by its handle
-        # the child holds the pipes it inherited: they reach EOF when it has ended
-        stdout, stderr = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+    proc = start_long_run(tmp_path, out)
+    # the simulation process holds the pipes it inherited: they reach EOF when it has ended
+    (child,), _, stderr = signal_when(proc, lambda: (out / "timeseries.csv").is_file() and children_of(proc.pid),
+                                      "simulation process", signal.SIGKILL)
     assert proc.returncode == -signal.SIGKILL
     assert "Traceback" not in stderr and "BrokenPipeError" not in stderr, stderr
     wait_for(lambda: not Path(f"/proc/{child}").exists() or "Z" in Path(f"/proc/{child}/stat").read_text().split()[2],
@@ -304,3 +326,104 @@ def test_after_kill_9_of_run_the_simulation_ends_quietly_and_keeps_its_results(t
     rows = (out / "timeseries.csv").read_text().splitlines()
     assert rows[0].startswith("time") and len(rows) >= 2
     assert not (out / ".faulthandler.log").exists()  # the fault log nobody is left to read
+
+
+# ------------------------------------------------------------------------------------------ signals to campaigns
+
+
+@pytest.fixture(scope="module")
+def hanging_campaign(fmu_cache, tmp_path_factory):
+    """A healthy variation that stores runs one after the other, beside one whose run hangs (until run_timeout,
+    600 s): the campaign is still running whenever a test signals it."""
+    from orchestrator.build import build_fmu
+    from tests.helpers import scalar_loop_with
+    from tests.test_campaign_hardening import MISBEHAVING_SOURCE, write_campaign
+
+    folder = tmp_path_factory.mktemp("signalled")
+    scenario = folder / "loop.yaml"
+    scenario.write_text(scalar_loop_with(SCALAR.read_text(), "odd", build_fmu(MISBEHAVING_SOURCE).path))
+    return write_campaign(folder, scenario, {"hang": {"at": 3.0, "how": "sleep"}, "healthy": {"at": -1.0}},
+                          run_timeout=600)
+
+
+def descendants(pid: int) -> list[int]:
+    found = []
+    for child in children_of(pid):
+        found += [child] + descendants(child)
+    return found
+
+
+def gone(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] == "Z"
+    except OSError:
+        return True
+
+
+def start_campaign(campaign: Path, out: Path, ignore=()):
+    return subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "campaign", "run", str(campaign), "--out",
+                             str(out), "--workers", "2", "--no-progress"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=os.environ.copy(), cwd=ROOT,
+                            preexec_fn=ignoring(ignore))
+
+
+def signal_when_stored(proc, out: Path, *signals, at_least: int = 1):
+    """Send ``signals`` once the store holds ``at_least`` runs; (stdout, stderr, the processes it had then)."""
+    family, stdout, stderr = signal_when(proc, lambda: stored_runs(out) >= at_least and descendants(proc.pid),
+                                         f"{at_least} stored run(s)", *signals)
+    assert len(family) >= 2, family  # the workers (and the simulation processes started so far)
+    return stdout, stderr, family
+
+
+def check_store(out: Path) -> int:
+    import sqlite3
+
+    conn = sqlite3.connect(f"file:{out / 'campaign.sqlite'}?mode=ro", uri=True)
+    try:
+        assert conn.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+        assert conn.execute("SELECT outcome FROM sessions ORDER BY id DESC").fetchone()[0] == "interrupted"
+        return conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+    finally:
+        conn.close()
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs /proc to see the worker processes")
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT], ids=lambda s: s.name)
+def test_a_signal_stops_a_campaign_cleanly_and_it_resumes(hanging_campaign, tmp_path, sig):
+    """SIGTERM and SIGHUP used to kill the campaign without a word: now, like SIGINT and like `orchestrator run`,
+    one line naming the signal, the workers and their simulation processes ended, the store consistent, exit
+    128 + signal; the same command resumes it."""
+    out = tmp_path / "out"
+    stdout, stderr, family = signal_when_stored(start_campaign(hanging_campaign, out), out, sig)
+    assert "Traceback" not in stderr, stderr
+    stored = check_store(out)
+    lines = [line for line in stdout.splitlines() if line.startswith("interrupted")]
+    assert lines == [f"interrupted by {sig.name}: {stored} new run(s) stored; run the same command again to "
+                     f"resume"], stdout
+    wait_for(lambda: all(gone(p) for p in family), "end of every worker and simulation process")
+    proc = start_campaign(hanging_campaign, out)
+    said = []  # "resuming ...", then "hardening: 2 variation(s) on ...": the campaign loop runs
+    _, stdout, stderr = signal_when(proc, lambda: said.append(proc.stdout.readline()) or len(said) >= 2,
+                                    "the campaign running again", signal.SIGTERM)
+    assert said[0].startswith(f"resuming hardening in {out}: {stored} runs stored"), said
+    assert proc.returncode == 128 + signal.SIGTERM, stderr
+    assert check_store(out) >= stored
+
+
+def test_a_campaign_started_with_sigint_and_sighup_ignored_keeps_ignoring_them(hanging_campaign, tmp_path):
+    """Inherited as ignored (nohup, a background job), SIGINT and SIGHUP stay ignored, as in `orchestrator run`;
+    SIGTERM, sent after them, is the one that stops it."""
+    out = tmp_path / "out"
+    proc = start_campaign(hanging_campaign, out, ignore=(signal.SIGINT, signal.SIGHUP))
+    stdout, stderr, _ = signal_when_stored(proc, out, signal.SIGINT, signal.SIGHUP, signal.SIGTERM)
+    assert proc.returncode == 128 + signal.SIGTERM, stdout + stderr
+    assert "interrupted by SIGTERM: " in stdout and "Traceback" not in stderr
+
+
+def test_orchestrator_run_started_with_sigint_ignored_keeps_ignoring_it(tmp_path):
+    out = tmp_path / "out"
+    proc = start_long_run(tmp_path, out, ignore=(signal.SIGINT,))
+    _, _, stderr = signal_when(proc, lambda: (out / "timeseries.csv").is_file() and children_of(proc.pid),
+                               "simulation process", signal.SIGINT, signal.SIGTERM)
+    assert proc.returncode == 143, stderr
+    assert "interrupted: interrupted by SIGTERM" in stderr

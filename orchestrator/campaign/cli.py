@@ -3,8 +3,8 @@
 ``register(subparsers)`` adds both to the ``orchestrator`` parser (orchestrator/cli.py) and ``run(args)`` executes
 them; ``python -m orchestrator.campaign.cli ...`` runs the same commands standalone. Exit codes: 0 every margin
 found, 1 a variation's search was stopped by a run that failed (all results and the report are written),
-2 bad input (campaign or scenario file, flag, results folder, unreachable scheduler), 130 interrupted (rerun the
-same command to resume).
+2 bad input (campaign or scenario file, flag, results folder, unreachable scheduler), 130 / 143 / 129
+interrupted by SIGINT / SIGTERM / SIGHUP (rerun the same command to resume).
 """
 from __future__ import annotations
 
@@ -71,9 +71,12 @@ def run(args) -> int:
     except UserError as exc:
         print(f"orchestrator {command}: error: {exc}", file=sys.stderr)
         return exc.exit_code
-    except KeyboardInterrupt:
-        print(f"orchestrator {command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:  # before or after the campaign loop (preparing it, writing the report)
+        from ..isolation import signal_name
+
+        sig = getattr(exc, "signal", 2)
+        print(f"orchestrator {command}: interrupted by {signal_name(sig)}", file=sys.stderr)
+        return 128 + sig
 
 
 def _report(args) -> int:

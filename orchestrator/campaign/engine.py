@@ -34,6 +34,7 @@ class CampaignOutcome:
     ran: int
     states: dict[int, SearchState]
     interrupted: bool = False
+    signal: int = 2  # the stop signal, when interrupted (SIGINT: Ctrl-C)
     wall_time: float = 0.0
     report_files: list[Path] = field(default_factory=list)
     rows: list[dict] = field(default_factory=list)  # report.summarize's rows
@@ -45,7 +46,7 @@ class CampaignOutcome:
     @property
     def exit_code(self) -> int:
         if self.interrupted:
-            return 130
+            return 128 + self.signal
         return 1 if self.errors else 0
 
 
@@ -96,6 +97,19 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
                  scheduler: str | None = None, resume: bool = False, progress: bool | None = None,
                  connect_timeout: float = 10.0, echo: Callable[[str], None] | None = None,
                  tls: dict[str, str | None] | None = None) -> CampaignOutcome:
+    """Run or resume a campaign. SIGINT, SIGTERM and SIGHUP stop it cleanly (orchestrator.isolation.Interrupted:
+    the workers are ended, what finished is stored, the report written; outside the main loop the exception
+    propagates); a signal inherited as ignored stays ignored."""
+    from ..isolation import RaiseOnStopSignals
+
+    with RaiseOnStopSignals():
+        return _run_campaign(campaign, out=out, workers=workers, scheduler=scheduler, resume=resume,
+                             progress=progress, connect_timeout=connect_timeout, echo=echo, tls=tls)
+
+
+def _run_campaign(campaign, *, out, workers, scheduler, resume, progress, connect_timeout, echo,
+                  tls) -> CampaignOutcome:
+    from ..isolation import signal_name
     from .executor import make_executor
     from .report import describe_margin, report_write_error, summarize, write_report
 
@@ -149,14 +163,15 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
         if mode == "resume":
             say(f"resuming {prepared.name} in {out}: {len(stored)} runs stored, "
                 f"{sum(s.done for s in states.values())}/{n_var} margins done")
-        store.start_session(executor.kind, executor.workers)
-        say(f"{prepared.name}: {n_var} variation(s) on {executor.workers} worker(s) ({executor.kind}); "
-            f"results in {out}")
         outcome = CampaignOutcome(out, mode == "resume", len(stored), 0, states)
-        bar = _progress_bar(progress, len(stored), states, n_var, count)
-        criterion = prepared.criterion.as_dict()
-        pending: set[tuple[int, ...]] = set()  # (variation, grid index, repetition)
-        try:
+        bar = None
+        store.start_session(executor.kind, executor.workers)
+        try:  # from the session's start: a signal from here on ends it as interrupted
+            say(f"{prepared.name}: {n_var} variation(s) on {executor.workers} worker(s) ({executor.kind}); "
+                f"results in {out}")
+            bar = _progress_bar(progress, len(stored), states, n_var, count)
+            criterion = prepared.criterion.as_dict()
+            pending: set[tuple[int, ...]] = set()  # (variation, grid index, repetition)
             while True:
                 capacity = executor.capacity
                 # the variations with the most runs still to come first, so that no worker idles at the end
@@ -196,11 +211,13 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
                         _write(bar, say, f"[{found}/{n_var}] {var.label}: "
                                          f"{describe_margin(states[key[0]], var.resolution, var.info)}")
                     _update_bar(bar, outcome.ran + len(stored), states, n_var, count)
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as exc:  # Ctrl-C, or isolation.Interrupted with its signal
             outcome.interrupted = True
+            outcome.signal = getattr(exc, "signal", outcome.signal)
             executor.close(cancel=True)
             executor = None
-            say(f"interrupted: {outcome.ran} new run(s) stored; run the same command again to resume")
+            say(f"interrupted by {signal_name(outcome.signal)}: {outcome.ran} new run(s) stored; run the same "
+                f"command again to resume")
         except BaseException:
             executor.close(cancel=True)
             executor = None
