@@ -262,11 +262,14 @@ def wait_for(condition, what: str, deadline_s: float = 120.0, proc=None):
 
 
 def children_of(pid: int) -> list[int]:
-    try:
-        text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
-    except OSError:
-        return []
-    return [int(c) for c in text.split()]
+    """The processes ``pid`` started, from any of its threads (Linux lists them per thread)."""
+    found = []
+    for task in Path(f"/proc/{pid}/task").glob("*/children"):
+        try:
+            found += [int(c) for c in task.read_text().split()]
+        except OSError:  # the thread or the process ended meanwhile
+            pass
+    return found
 
 
 def signal_when(proc, ready, what: str, *signals):
@@ -371,7 +374,7 @@ def signal_when_stored(proc, out: Path, *signals, at_least: int = 1):
     """Send ``signals`` once the store holds ``at_least`` runs; (stdout, stderr, the processes it had then)."""
     family, stdout, stderr = signal_when(proc, lambda: stored_runs(out) >= at_least and descendants(proc.pid),
                                          f"{at_least} stored run(s)", *signals)
-    assert len(family) >= 2, family  # the workers (and the simulation processes started so far)
+    assert len(family) >= 3, family  # the workers, and the simulation process of the run stored
     return stdout, stderr, family
 
 
@@ -427,3 +430,83 @@ def test_orchestrator_run_started_with_sigint_ignored_keeps_ignoring_it(tmp_path
                                "simulation process", signal.SIGINT, signal.SIGTERM)
     assert proc.returncode == 143, stderr
     assert "interrupted: interrupted by SIGTERM" in stderr
+
+
+# ------------------------------------------------------------------------------------------ a foreign machine
+FOREIGN_HOST = r"""
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "fmi2Functions.h"
+
+static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
+                   fmi2String message, ...)
+{
+    (void)env, (void)category;
+    printf("LOGGED %s %d %s\n", instance, (int)status, message);
+}
+
+int main(int argc, char **argv) /* binary guid resource-uri with-logger: instantiate with loggingOn = false */
+{
+    if (argc != 5) return 2;
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) return 2;
+    fmi2InstantiateTYPE *instantiate = (fmi2InstantiateTYPE *)dlsym(lib, "fmi2Instantiate");
+    fmi2CallbackFunctions callbacks = {atoi(argv[4]) ? logger : NULL, calloc, free, NULL, NULL};
+    fmi2Component c = instantiate("foreign", fmi2CoSimulation, argv[2], argv[3], &callbacks, fmi2False, fmi2False);
+    printf("instance %s\n", c ? "made" : "NULL");
+    return c ? 0 : 3;
+}
+"""
+
+
+def test_a_python_fmu_that_cannot_start_says_why_with_logging_off(tmp_path):
+    """A C host on a machine where the build's Python is gone and the Python found lacks a working numpy (a
+    numpy that fails to import comes first on PYTHONPATH): fmi2Instantiate returns NULL and, with loggingOn
+    false (fmpy's default), the host's logger still gets the ImportError and what the FMU needs; without a logger
+    the message goes to stderr."""
+    import shutil
+    import sysconfig
+
+    import fmpy
+
+    from orchestrator.build import builtin_fmu_path
+    from orchestrator.fmu import load_model
+
+    gcc = shutil.which("gcc")
+    libdir = sysconfig.get_config_var("LIBDIR")
+    soname = sysconfig.get_config_var("INSTSONAME")
+    if gcc is None or not (Path(libdir or "/") / (soname or "-")).is_file():
+        pytest.skip("needs gcc and a shared libpython to embed")
+    (tmp_path / "host.c").write_text(FOREIGN_HOST)
+    host = tmp_path / "host"
+    subprocess.run([gcc, "-O1", "-Wall", "-Werror", str(tmp_path / "host.c"), "-o", str(host), "-I",
+                    str(Path(fmpy.__file__).parent / "c-code"), "-ldl"], check=True, capture_output=True)
+    fmu = builtin_fmu_path("LinearStateSpace")
+    model = load_model(fmu)
+    unzipped = tmp_path / "fmu"
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(unzipped)
+    version = f"{sys.version_info.major}.{sys.version_info.minor}"
+    (unzipped / "resources" / "qcs_python.txt").write_text(
+        f"version={version}\nexecutable=/nonexistent/bin/python\nlibpython=/nonexistent/lib/libpython3.so\n"
+        "site=/nonexistent/site-packages\n")
+    broken = tmp_path / "broken_site" / "numpy"
+    broken.mkdir(parents=True)
+    (broken / "__init__.py").write_text("raise ImportError('numpy is broken on this machine')\n")
+    env = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp"), "LANG": "C.UTF-8",
+           "LD_LIBRARY_PATH": libdir, "PYTHONPATH": str(broken.parent)}
+    binary = unzipped / "binaries" / "linux64" / f"{model.model_identifier}.so"
+    args = [str(host), str(binary), model.guid, (unzipped / "resources").as_uri()]
+    logged = subprocess.run(args + ["1"], capture_output=True, text=True, env=env, timeout=120)
+    assert logged.returncode == 3 and "instance NULL" in logged.stdout, logged
+    messages = logged.stdout.split("LOGGED foreign ")[1:]
+    assert messages, logged.stdout + logged.stderr
+    assert all(m.startswith("4 ") for m in messages)  # fmi2Fatal
+    text = "".join(messages)
+    assert "ImportError: numpy is broken on this machine" in text, text
+    assert f"The embedded Python is {sys.version.split()[0]} from " in text and soname.split(".so")[0] in text
+    assert f"This FMU needs Python {version} with numpy (it was built with /nonexistent/bin/python)" in text
+    silent = subprocess.run(args + ["0"], capture_output=True, text=True, env=env, timeout=120)
+    assert silent.returncode == 3, silent
+    assert "foreign: fmi2Instantiate failed: " in silent.stderr and "numpy is broken" in silent.stderr, silent

@@ -159,6 +159,7 @@ typedef struct {
     char *resources;
     int visible;
     int logging_on;
+    int instantiating; /* in fmi2Instantiate: a failure is reported whatever loggingOn says */
     size_t n_categories;
     char **categories;
     PyObject *cls, *inst, *log_queue, *strings;
@@ -194,9 +195,22 @@ static void emit(const fmi2CallbackFunctions *cb, const char *instance, fmi2Stat
     free(escaped);
 }
 
+/* A failure to instantiate: the FMI standard lets an FMU log errors whatever loggingOn says, and a host that
+ * turned logging off (fmpy's default) or passed no logger would otherwise get NULL without a word. */
+static void report_start_failure(const fmi2CallbackFunctions *cb, const char *instance, fmi2Status status,
+                                 const char *text)
+{
+    if (cb && cb->logger) emit(cb, instance, status, NULL, text);
+    else fprintf(stderr, "%s: fmi2Instantiate failed: %s\n", instance, text);
+}
+
 /* pythonfmu's filter: only with logging on, and only the listed categories when a list was given. */
 static void slave_log(const Slave *s, fmi2Status status, const char *category, const char *text)
 {
+    if (s->instantiating) {
+        report_start_failure(&s->cb, s->name, status, text);
+        return;
+    }
     if (!s->logging_on) return;
     if (s->n_categories) {
         size_t i = 0;
@@ -420,6 +434,31 @@ static void choose_python_paths(const char *config)
     }
 }
 
+/* What a failed start tells the user: the Python this library runs on (or could not find) and the one the FMU
+ * was built with (resources/qcs_python.txt). */
+static void describe_needs(const char *resources, char *out, size_t outlen)
+{
+    char *config = read_text_file(resources, "qcs_python.txt");
+    char version[32] = "3.x", executable[PATH_MAX] = "an unrecorded Python", running[PATH_MAX + 64] = "";
+    if (config) {
+        config_value(config, "version", version, sizeof version);
+        config_value(config, "executable", executable, sizeof executable);
+    }
+    free(config);
+    Dl_info info;
+    if (p_Py_GetVersion && p_Py_InitializeEx) {
+        const char *lib = dladdr((void *)p_Py_InitializeEx, &info) && info.dli_fname ? info.dli_fname : "?";
+        char py[16] = "";
+        if (p_Py_GetVersion) sscanf(p_Py_GetVersion(), "%15s", py);
+        snprintf(running, sizeof running, "The embedded Python is %s from %s. ", py, lib);
+    }
+    snprintf(out, outlen,
+             "%sThis FMU needs Python %s with numpy (it was built with %s): in a C/C++ host, put the directory of "
+             "that Python's libpython%s.so.1.0 on LD_LIBRARY_PATH and a site-packages holding numpy on PYTHONPATH "
+             "(README.md, 'Using the FMUs in another tool')",
+             running, version, executable, version);
+}
+
 /* Resolve the C-API from the process (a Python host, or libpython preloaded) or load libpython. */
 static int find_python(const char *config, char *err, size_t errlen)
 {
@@ -613,9 +652,14 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     s->logging_on = loggingOn ? 1 : 0;
     s->last_successful_time = 0.0 / 0.0;
 
-    char err[1024];
+    char err[4 * PATH_MAX], needs[2 * PATH_MAX + 512]; /* err: find_python lists the libpythons it tried */
     if (!start_python(s->resources, err, sizeof err)) {
-        emit(functions, name, fmi2Fatal, NULL, err); /* whatever loggingOn says: there is no other way to tell */
+        describe_needs(s->resources, needs, sizeof needs);
+        size_t n = strlen(err) + strlen(needs) + 4;
+        char *text = malloc(n);
+        if (text) snprintf(text, n, "%s. %s", err, needs);
+        report_start_failure(functions, name, fmi2Fatal, text ? text : err);
+        free(text);
         free_slave(s);
         return NULL;
     }
@@ -623,11 +667,15 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     PyObject *res = p_PyUnicode_DecodeFSDefault(s->resources);
     s->cls = res ? p_PyObject_CallFunctionObjArgs(g_load_slave_class, res, NULL) : NULL;
     decref(res);
+    s->instantiating = 1;
     int ok = s->cls && create_python_slave(s);
     if (!ok) {
         python_failed(s, "fmi2Instantiate");
+        describe_needs(s->resources, needs, sizeof needs);
+        report_start_failure(&s->cb, s->name, fmi2Fatal, needs);
         decref(s->inst), decref(s->log_queue), decref(s->cls);
     }
+    s->instantiating = 0;
     p_PyGILState_Release(gil);
     if (!ok) {
         free_slave(s);
