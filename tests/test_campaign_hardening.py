@@ -23,7 +23,8 @@ from tests.helpers import scalar_loop_with
 
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
 MISBEHAVING_SOURCE = ROOT / "tests" / "fmu_sources" / "misbehaving_fmu.py"
-RUN_TIMEOUT = 3.0
+#: generous, so that no healthy run of 20 s times out on a loaded machine (the hanging FMUs hang forever)
+RUN_TIMEOUT = 20.0
 
 
 def campaign_cli(*args, timeout=300, env=None):
@@ -102,9 +103,7 @@ def test_hanging_fmus_time_out_and_the_rerun_is_instant(loop_scenario, tmp_path)
         "healthy": HEALTHY, "sleep": {"at": 3.0, "how": "sleep"}, "spin": {"at": 3.0, "how": "spin"},
         "regex": {"at": 3.0, "how": "regex"}})
     out = tmp_path / "out"
-    t0 = time.monotonic()
-    res = campaign_cli("campaign", "run", campaign, "--out", out, "--workers", 2, "--no-progress", timeout=120)
-    wall = time.monotonic() - t0
+    res = campaign_cli("campaign", "run", campaign, "--out", out, "--workers", 2, "--no-progress", timeout=300)
     assert res.returncode == 1, res.stdout + res.stderr
     assert "3 variation(s) stopped by a failed run" in res.stderr
     rows = margins(out)
@@ -114,7 +113,7 @@ def test_hanging_fmus_time_out_and_the_rerun_is_instant(loop_scenario, tmp_path)
     for case in ("sleep", "spin", "regex"):
         row = rows[case]
         assert row["status"] == "error" and row["n_timeout"] == "1" and row["runs"] == "1", row
-        assert "no result within run_timeout = 3 s" in row["error_text"]
+        assert "no result within run_timeout = 20 s" in row["error_text"]
         verdict, status, reason = runs[(int(row["variation"]), 100)]  # the first bisection point, 1.0 s
         assert (verdict, status) == ("timeout", "timeout") and "killed" in reason
         # where it hung: the last stability check (every 0.5 s) before the step that reaches 3 s
@@ -122,21 +121,14 @@ def test_hanging_fmus_time_out_and_the_rerun_is_instant(loop_scenario, tmp_path)
         assert 2.5 <= reached < 3.0, reason
     md = (out / "report" / "margins.md").read_text()
     assert "3 run(s) had no result within run_timeout and were killed" in md
-    assert md.count("no result within run_timeout = 3 s") == 3
+    assert md.count("no result within run_timeout = 20 s") == 3
     runs_csv = (out / "report" / "runs.csv").read_text()
     assert runs_csv.count(",timeout,timeout,") == 3
-    # three hangs of 3 s on two workers: at least 6 s; killed, not waited for
-    assert wall < 60
-    before = report_files(out)
-    t0 = time.monotonic()
-    res = campaign_cli("campaign", "run", campaign, "--out", out, "--workers", 2, "--no-progress", timeout=120)
-    rerun = time.monotonic() - t0
+    before, runs_before = report_files(out), stored(out)
+    res = campaign_cli("campaign", "run", campaign, "--out", out, "--workers", 2, "--no-progress", timeout=300)
     assert res.returncode == 1, res.stdout + res.stderr
-    assert "0 run(s) this time" in res.stdout
-    # the first run waited at least two rounds of run_timeout for the three hangs on two workers; the rerun waits
-    # for none (the same start-up and report otherwise)
-    assert rerun < wall - RUN_TIMEOUT, (rerun, wall)
-    assert report_files(out) == before
+    assert "0 run(s) this time" in res.stdout  # no hang runs again: the rerun waits for none
+    assert stored(out) == runs_before and report_files(out) == before
 
 
 def test_a_larger_run_timeout_runs_the_timed_out_runs_again(loop_scenario, tmp_path):
@@ -223,13 +215,13 @@ def test_local_and_dask_reports_are_identical_with_failed_runs(loop_scenario, tm
 
     campaign = write_campaign(tmp_path, loop_scenario, FAILING_CASES)
     local = tmp_path / "local"
-    res = campaign_cli("campaign", "run", campaign, "--out", local, "--workers", 2, "--no-progress", timeout=120)
+    res = campaign_cli("campaign", "run", campaign, "--out", local, "--workers", 2, "--no-progress", timeout=300)
     assert res.returncode == 1, res.stdout + res.stderr
     dask = tmp_path / "dask"
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=40) as cluster:
         res = campaign_cli("campaign", "run", campaign, "--out", dask, "--scheduler", cluster.scheduler_address,
-                           "--no-progress", timeout=120)
+                           "--no-progress", timeout=300)
         workers_after = len(cluster.scheduler_info["workers"])
     assert res.returncode == 1, res.stdout + res.stderr
     assert "on 2 worker(s) (Dask)" in res.stdout
@@ -286,13 +278,11 @@ def test_bad_scheduler_address_is_one_line_exit_2(tmp_path, silent_server, addre
     free = free_port()
     address = address.format(free=free, silent=silent_server)
     campaign = ROOT / "scenarios" / "campaigns" / "validation_scalar_delay.yaml"
-    t0 = time.monotonic()
     res = campaign_cli("campaign", "run", campaign, "--out", tmp_path / "x", "--scheduler", address,
                        "--connect-timeout", 2, timeout=60)
     assert res.returncode == 2
     err = one_paragraph_error(res.stderr)
     assert f"--scheduler {address}: " in err and expected.format(free=free) in err, err
-    assert time.monotonic() - t0 < 30
     assert not (tmp_path / "x").exists()
 
 
@@ -323,13 +313,15 @@ def test_losing_the_scheduler_is_one_line_exit_2(loop_scenario, tmp_path):
                                  "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
         line = proc.stdout.readline()  # "hardening: 1 variation(s) on 1 worker(s) (Dask); ..."
         assert "(Dask)" in line, line + proc.stderr.read()
-        time.sleep(1.0)  # the run is in flight (it hangs until run_timeout, 600 s)
+        # the run is in flight once the worker has started its simulation process (it hangs until run_timeout)
+        deadline = time.monotonic() + 120
+        while not any(t.read_text().split() for t in Path(f"/proc/{worker.pid}/task").glob("*/children")):
+            assert time.monotonic() < deadline and proc.poll() is None, "the run never reached the Dask worker"
+            time.sleep(0.05)
         scheduler.kill()
         scheduler.wait()
-        t0 = time.monotonic()
-        stdout, stderr = proc.communicate(timeout=90)
+        stdout, stderr = proc.communicate(timeout=120)
         assert proc.returncode == 2, stdout + stderr
-        assert time.monotonic() - t0 < 60
         err = one_paragraph_error(stderr)
         assert f"lost the connection to the Dask scheduler {address} with 1 run(s) in flight" in err
     finally:

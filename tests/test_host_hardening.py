@@ -510,3 +510,49 @@ def test_a_python_fmu_that_cannot_start_says_why_with_logging_off(tmp_path):
     silent = subprocess.run(args + ["0"], capture_output=True, text=True, env=env, timeout=120)
     assert silent.returncode == 3, silent
     assert "foreign: fmi2Instantiate failed: " in silent.stderr and "numpy is broken" in silent.stderr, silent
+
+
+# ------------------------------------------------------------------------------------------ run_timeout and start-up
+SLOW_START_SOURCE = '''"""Test FMU: y = u, after an initialization that takes init_s seconds (a slow FMU load on a busy machine)."""
+import time
+
+from fmus.shell import FmuShell
+
+
+class QcsTestSlowStart(FmuShell):
+    description = "Test FMU: echo y = u after a slow initialization"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.add_parameter("init_s", 0.0, "seconds that initialization takes")
+        self.u = self.add_vector_input("u", 1, "input")
+        self.y = self.add_vector_output("y", 1, "echo of u (direct feedthrough)", depends_on=["u"])
+
+    def initialize(self):
+        time.sleep(self.init_s)
+        self.y[0] = self.u[0]
+
+    def step(self, current_time, step_size):
+        self.y[0] = self.u[0]
+'''
+
+
+def test_run_timeout_counts_from_the_first_step_not_the_fmus_start_up(tmp_path):
+    """Under load a fresh simulation process loads, extracts and initializes its FMUs slowly; that time is not the
+    run's: an initialization of 6 s under run_timeout 5 s is a stable run (it was a timeout, which is how healthy
+    runs timed out on a busy machine right after a hanging run's process was replaced)."""
+    from orchestrator.build import build_fmu
+    from orchestrator.campaign.spec import load_campaign, prepare
+    from orchestrator.campaign.worker import execute
+    from tests.helpers import scalar_loop_with
+    from tests.test_campaign_hardening import write_campaign
+
+    source = tmp_path / "slow_start_fmu.py"
+    source.write_text(SLOW_START_SOURCE)
+    scenario = tmp_path / "loop.yaml"
+    scenario.write_text(scalar_loop_with(SCALAR.read_text(), "odd", build_fmu(source).path))
+    prepared = prepare(load_campaign(write_campaign(tmp_path, scenario, {"slow": {"init_s": 6.0}}, run_timeout=5.0)))
+    v = prepared.variations[0]
+    result = execute({"campaign": prepared.hash, "variation": v.index, "units": 100, "delay_s": 1.0, "base": v.base,
+                      "criterion": prepared.criterion.as_dict(), "fmus": prepared.fmus, "timeout_s": v.run_timeout})
+    assert result["verdict"] == "stable", result["reason"]

@@ -10,7 +10,8 @@ returns and holds the GIL) cannot be interrupted from inside its own process, bu
 A run with no result after ``job["timeout_s"]`` seconds of wall time is killed and returned as verdict
 ``timeout``; a child that dies (a segfaulting, aborting or exiting FMU) is replaced and the run tried once more
 in the fresh child, then returned as an ``error``. Either way the worker itself survives, in the local pool and
-on Dask alike, and the next run gets a fresh child (start-up, about a second, is not counted in the timeout).
+on Dask alike, and the next run gets a fresh child (start-up, and loading the FMUs up to the first step, are not
+counted in the timeout).
 """
 from __future__ import annotations
 
@@ -33,7 +34,8 @@ _parsed: dict[tuple[str, str], tuple[dict, dict]] = {}
 #: pythonfmu FMUs share one interpreter and its GIL: one simulation per process at a time (a Dask worker with
 #: several threads still runs them one after the other; use more worker processes instead).
 _lock = threading.Lock()
-#: how long a fresh simulation process may take to import the package before it counts as broken
+#: how long a fresh simulation process may take to import the package before it counts as broken, and how much
+#: longer than run_timeout a run may take to load and initialize its FMUs before its first step
 STARTUP_TIMEOUT_S = 120.0
 _PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])
 
@@ -159,14 +161,18 @@ class SimulationProcess:
                     self.stop()
                     self._start()
                 wall0 = time.perf_counter()
-                deadline = None if timeout is None else time.monotonic() + timeout
+                # run_timeout counts from the first step: loading, extracting and instantiating the FMUs (longer
+                # in a fresh process, and on a loaded machine) has STARTUP_TIMEOUT_S more
+                deadline = None if timeout is None else time.monotonic() + STARTUP_TIMEOUT_S + timeout
                 reached = None  # the last simulated time the child reported
                 self.conn.send(job)
                 while self.conn.poll(None if deadline is None else max(0.0, deadline - time.monotonic())):
                     message = self.conn.recv()
                     if not isinstance(message, tuple):
                         return message  # the result
-                    reached = message[1]  # ("reached", t)
+                    if message[0] == "started" and timeout is not None:
+                        deadline = time.monotonic() + timeout
+                    reached = message[1]  # ("started" | "reached", t)
             except (EOFError, BrokenPipeError, ConnectionResetError):  # the child died during the run
                 code = self.proc.wait() if self.proc is not None else None
                 self.stop()
@@ -186,11 +192,14 @@ class SimulationProcess:
             # no result within the limit: the FMU hangs (or the run is far slower than run_timeout allows)
             self.stop()
             result = _base_result(job)
-            where = "" if reached is None else f" (simulated time reached: t = {reached:.6g} s)"
+            if reached is None:
+                why = (f"the simulation did not start within {STARTUP_TIMEOUT_S + timeout:g} s of wall time (FMUs "
+                       f"loading, instantiating or initializing); the simulation process was killed")
+            else:
+                why = (f"no result within run_timeout = {timeout:g} s of wall time (simulated time reached: "
+                       f"t = {reached:.6g} s); the simulation process was killed")
             result.update(verdict="timeout", status="timeout", wall_time_s=time.perf_counter() - wall0,
-                          reason=f"no result within run_timeout = {timeout:g} s of wall time{where}; the "
-                                 f"simulation process was killed", metrics={"run_timeout_s": timeout},
-                          time_reached_s=reached)
+                          reason=why, metrics={"run_timeout_s": timeout}, time_reached_s=reached)
             return result
 
 
@@ -223,7 +232,7 @@ class _TimeReporter:
         self.conn = conn
 
     def start(self, master) -> None:
-        pass
+        self.conn.send(("started", master.time(0)))  # instantiated and initialized: run_timeout starts now
 
     def next_step(self, k: int) -> int | None:
         return None  # the stability monitor's checks are often enough
