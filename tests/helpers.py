@@ -12,6 +12,28 @@ def run_cli(*args: str, cwd: Path | None = None):
                           cwd=cwd, env=os.environ.copy(), timeout=300)
 
 
+def wait_until(condition, seconds: float = 60.0, poll: float = 0.05) -> bool:
+    """Poll ``condition()`` until it is true (True) or ``seconds`` pass (False): a generous deadline, so that a
+    busy machine makes a test slower, never wrong."""
+    import time
+
+    deadline = time.monotonic() + seconds
+    while not condition():
+        if time.monotonic() >= deadline:
+            return False
+        time.sleep(poll)
+    return True
+
+
+def lines_in(path: Path) -> int:
+    """Lines in a file that may still be being written (0 while it does not exist)."""
+    try:
+        with open(path, "rb") as f:
+            return sum(chunk.count(b"\n") for chunk in iter(lambda: f.read(1 << 16), b""))
+    except FileNotFoundError:
+        return 0
+
+
 def fmu_in_initialization(path, name, values=None, stop_time=10.0, start_time=0.0):
     """(model, instance) of an FMU file, parameters set, in initialization mode (call exit_initialization_mode)."""
     from orchestrator.fmu import FmuInstance, load_model

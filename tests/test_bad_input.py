@@ -5,7 +5,6 @@ import json
 import os
 import subprocess
 import sys
-import time
 import zipfile
 from pathlib import Path
 
@@ -21,13 +20,14 @@ BOMB = "\n".join([
 
 
 def _bounded(args, tmp_path, cwd=None):
-    """Run the CLI under /usr/bin/env with RLIMIT_AS 500 MB and return (code, stderr, seconds)."""
+    """Run the CLI with RLIMIT_AS 500 MB and return (code, stderr). The memory limit is what shows that nothing
+    was allocated: the refused sizes need gigabytes, so allocating them ends in a MemoryError, not in exit 2. A
+    run that started the simulation instead never ends: the timeout is only a guard against that hang."""
     code = ("import resource, sys, runpy; resource.setrlimit(resource.RLIMIT_AS, (500 << 20, 500 << 20)); "
             "sys.argv = ['orchestrator'] + sys.argv[1:]; runpy.run_module('orchestrator.cli', run_name='__main__')")
-    t0 = time.monotonic()
     res = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=cwd,
                          env=os.environ.copy(), timeout=120)
-    return res.returncode, res.stderr, time.monotonic() - t0
+    return res.returncode, res.stderr
 
 
 def _one_paragraph(err: str) -> None:
@@ -35,24 +35,25 @@ def _one_paragraph(err: str) -> None:
     assert "\n\n" not in err.strip()
 
 
-def test_yaml_alias_bomb_is_refused_quickly_in_bounded_memory(tmp_path):
+def test_yaml_alias_bomb_is_refused_in_bounded_memory(tmp_path):
     assert len(BOMB.encode()) < 400
     path = tmp_path / "bomb.yaml"
     path.write_text(BOMB)
-    code, err, took = _bounded(["run", str(path), "--out", str(tmp_path / "out")], tmp_path)
+    code, err = _bounded(["run", str(path), "--out", str(tmp_path / "out")], tmp_path)
     assert code == 2, err
     _one_paragraph(err)
     assert f"{path}:" in err and "expands to more than 100000 values (YAML aliases" in err
-    assert took < 5
+    assert not (tmp_path / "out").exists()
 
 
 def test_yaml_alias_bomb_in_a_campaign_file(tmp_path):
     path = tmp_path / "bomb_campaign.yaml"
     path.write_text(BOMB)
-    code, err, took = _bounded(["campaign", "run", str(path), "--out", str(tmp_path / "out")], tmp_path)
+    code, err = _bounded(["campaign", "run", str(path), "--out", str(tmp_path / "out")], tmp_path)
     assert code == 2, err
     _one_paragraph(err)
-    assert "expands to more than 100000 values" in err and took < 5
+    assert "expands to more than 100000 values" in err
+    assert not (tmp_path / "out").exists()
 
 
 def test_yaml_alias_bomb_in_a_set_value(write_scenario, capsys):
@@ -109,11 +110,11 @@ def test_huge_scenario_file_is_not_read(tmp_path, capsys):
 def test_absurd_sizes_are_refused_before_anything_is_allocated(write_scenario, tmp_path, edit, extra, expected):
     text = GOOD.replace(*edit) if edit else GOOD
     path = write_scenario(text)
-    code, err, took = _bounded(["run", str(path), "--out", str(tmp_path / "o"), *extra], tmp_path)
+    code, err = _bounded(["run", str(path), "--out", str(tmp_path / "o"), *extra], tmp_path)
     assert code == 2, err
     _one_paragraph(err)
     assert expected in err
-    assert took < 5
+    assert not (tmp_path / "o").exists()  # refused before the results folder was made, let alone the run
 
 
 @pytest.mark.parametrize("edit, expected", [

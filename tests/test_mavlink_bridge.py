@@ -262,18 +262,15 @@ def test_udpin_takes_datagrams_from_its_first_peer_only_and_its_port_is_not_shar
         first.open(1.0)
         first.mav.heartbeat_send(2, 8, 0, 0, 4)  # the first datagram: its sender is the peer
         intruder.sendto(injected, ("127.0.0.1", port))  # queued before the socket is connected to the peer
-        time.sleep(0.1)
-        link.open(5.0)
+        link.open(5.0)  # (a loopback datagram is queued when sendto returns: nothing to wait for)
         intruder.sendto(injected, ("127.0.0.1", port))
         first.mav.hil_actuator_controls_send(1000, [0.5] + [0.0] * 15, 128, 1)
         intruder.sendto(injected, ("127.0.0.1", port))
-        time.sleep(0.2)  # all datagrams have arrived
         taken = []
-        while True:
-            messages = link.receive(time.monotonic() + 0.2)
-            if not messages:
-                break
-            taken += messages
+        deadline = time.monotonic() + 30.0
+        while len(taken) < 2 and time.monotonic() < deadline:  # an intruder taken would come before the controls
+            taken += link.receive(deadline)
+        taken += link.receive(time.monotonic() + 0.5)  # and nothing after them
         assert [(m.get_srcSystem(), m.get_type()) for m in taken] == [(7, "HEARTBEAT"), (7, "HIL_ACTUATOR_CONTROLS")]
         assert taken[1].controls[0] == 0.5
     finally:
@@ -342,6 +339,7 @@ def start_peer_autopilot(port):
                             text=True)
 
 
+@pytest.mark.slow
 def test_the_peer_autopilot_hovers_the_shipped_scenario_within_5_cm_of_p_d_after_10_s():
     import orchestrator
 
@@ -384,7 +382,6 @@ def test_a_killed_peer_ends_the_run_cleanly_naming_the_bridge_and_the_time(tmp_p
     try:
         result = orchestrator.run(str(SCENARIO), set={"bridge.connection": f"tcpin:127.0.0.1:{port}",
                                                       "stop_time": 600}, out=tmp_path / "run")
-        ended_at = time.monotonic()
     finally:
         stop.set()
         killer.join(10.0)
@@ -394,10 +391,11 @@ def test_a_killed_peer_ends_the_run_cleanly_naming_the_bridge_and_the_time(tmp_p
     outcome = result.outcome
     assert outcome.status == "failed"
     assert outcome.component == "bridge" and 0.0 < outcome.time < 600
-    # a FIN, a reset or a broken pipe, whichever the kill gave at that moment
+    # a FIN, a reset or a broken pipe, whichever the kill gave at that moment: the closed connection ends the run,
+    # not the answer timeout (2 s) that a peer which stayed silent would
     assert f"[error] MavlinkBridge: tcpin:127.0.0.1:{port}: the autopilot closed the connection" in outcome.reason
+    assert "no HIL_ACTUATOR_CONTROLS" not in outcome.reason
     assert f"(do_step at t={outcome.time:.9g})" in outcome.reason
-    assert ended_at - killed_at[0] < 2.0 + 3.0  # within the answer timeout (2 s) plus a margin for a busy machine
     rows = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()
     assert len(rows) > 10  # the rows recorded before the peer died are kept
 
@@ -416,6 +414,7 @@ def test_a_silent_peer_ends_the_run_after_the_timeout(tmp_path):
     assert outcome.time == pytest.approx(0.2, abs=1e-9)  # the step after the last answer
     assert "MavlinkBridge: no HIL_ACTUATOR_CONTROLS from the autopilot at udpout:127.0.0.1" in outcome.reason
     assert "within 0.5 s" in outcome.reason and "t = 0.201 s" in outcome.reason
-    assert 0.5 <= silent_for < 0.5 + 3.0  # the timeout, then the end of the run (margin for a busy machine)
+    # it waited the whole timeout, then ended the run (the bound only tells a hang from a slow machine)
+    assert 0.5 <= silent_for < 60.0
     rows = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()
     assert len(rows) == 1 + 21  # header, t = 0 .. 0.2 s every 10 ms

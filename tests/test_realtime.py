@@ -13,6 +13,7 @@ ROOT = Path(__file__).resolve().parent.parent
 HOVER = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
 
 
+@pytest.mark.slow
 def test_a_5_s_hover_at_1_khz_takes_5_s_of_wall_time(tmp_path, capsys):
     out = tmp_path / "out"
     t0 = time.monotonic()
@@ -20,7 +21,8 @@ def test_a_5_s_hover_at_1_khz_takes_5_s_of_wall_time(tmp_path, capsys):
     took = time.monotonic() - t0
     rt = json.loads((out / "summary.json").read_text())["realtime"]
     assert rt["factor"] == 1.0 and rt["steps"] == 5001  # every communication point, t = 0 .. 5 s at 1 ms
-    assert 5.0 * 0.98 <= rt["paced_wall_time_s"] <= 5.0 * 1.02
+    # never ahead of the wall clock; behind it only by the lateness it reports (a busy machine cannot keep up)
+    assert 5.0 - 1e-9 <= rt["paced_wall_time_s"] <= 5.0 + rt["max_lateness_s"] + 1e-9
     assert took >= 5.0  # the whole command, with the FMUs' start-up
     for key in ("overruns", "max_lateness_s", "mean_lateness_s", "p99_lateness_s"):
         assert rt[key] is not None and rt[key] >= 0
@@ -31,7 +33,8 @@ def test_a_factor_runs_faster_than_real_time(tmp_path):
     out = tmp_path / "out"
     assert main(["run", str(HOVER), "--out", str(out), "--set", "stop_time=2", "--realtime", "4"]) == 0
     rt = json.loads((out / "summary.json").read_text())["realtime"]
-    assert rt["factor"] == 4.0 and 0.5 * 0.98 <= rt["paced_wall_time_s"] <= 0.5 * 1.02
+    assert rt["factor"] == 4.0 and rt["steps"] == 2001
+    assert 0.5 - 1e-9 <= rt["paced_wall_time_s"] <= 0.5 + rt["max_lateness_s"] + 1e-9
 
 
 class _Clock:

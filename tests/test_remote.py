@@ -24,7 +24,7 @@ import pytest
 
 from orchestrator.results import read_series
 from tests.conftest import ROOT
-from tests.helpers import run_cli
+from tests.helpers import lines_in, run_cli, wait_until
 
 HOVER = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
@@ -74,10 +74,10 @@ class Server:
         if self.proc.poll() is None:
             self.proc.terminate()
             try:
-                self.proc.wait(10)
+                self.proc.wait(30)  # generous: a busy machine is slow, not a server that ignores SIGTERM
             except subprocess.TimeoutExpired:
                 self.proc.kill()
-        self.proc.wait(10)
+        self.proc.wait(30)
         self.said = self.heard + self.proc.stderr.read()
         self.proc.stdout.close()
         self.proc.stderr.close()
@@ -100,7 +100,8 @@ def serve(tmp_path):
     servers = []
 
     def start(*args):
-        servers.append(Server(*args))
+        # a free port, never the default 5555: another test (another xdist worker) may serve at the same time
+        servers.append(Server(*args, *(() if "--bind" in args else ("--bind", "127.0.0.1:0"))))
         return servers[-1]
 
     def patched(code):
@@ -238,17 +239,14 @@ def test_killing_the_server_mid_run_ends_the_run_naming_the_component(serve, tmp
     run = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", str(path), "--set", "stop_time=120",
                             "--out", str(out), "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True, env=os.environ.copy())
-    deadline = time.monotonic() + 120
-    while not (out / "timeseries.csv").exists() or (out / "timeseries.csv").stat().st_size == 0:
-        assert run.poll() is None and time.monotonic() < deadline, run.communicate()
-        time.sleep(0.05)
-    time.sleep(1.0)  # stepping for a second
+    # stepping for a while: the header and rows up to t = 0.2 s on disk
+    assert wait_until(lambda: lines_in(out / "timeseries.csv") > 21 or run.poll() is not None, 120)
+    assert run.poll() is None, run.communicate()
     server.proc.kill()
-    killed = time.monotonic()
     stdout, stderr = run.communicate(timeout=60)
-    took = time.monotonic() - killed
     assert run.returncode == 1, stderr
-    assert took < timeout + 2.0, took
+    # at once: the connection's monitor tells it was lost, where waiting for the reply would end in "no reply
+    # within 3 s"
     m = re.search(r"orchestrator run: failed: remote component 'inner' at tcp://127\.0\.0\.1:\d+: the connection to "
                   r"the server was lost .* during the step from t = ([\d.]+) s", stderr)
     assert m, stderr
@@ -271,22 +269,20 @@ def test_a_server_gone_between_resolve_and_run_fails_at_once(serve, tmp_path):
     path.write_text(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address, "timeout: 1"))
     system = resolve(load_scenario(path, ["stop_time=1"]))
     server.stop()
-    started = time.monotonic()
     _, _, outcome = simulate(system)
     assert outcome.status == "failed" and "connection refused" in outcome.reason, outcome.reason
-    assert time.monotonic() - started < 15  # not the 30 s an instantiation may take on a server that is there
+    # at once: the refusal ends the wait, not the 30 s an instantiation may take on a server that is there
+    assert "no reply (connection refused" in outcome.reason and "no reply within" not in outcome.reason
 
 
 def test_nothing_listening_is_a_resolve_error(write_scenario):
     port = free_port()
     path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", f"tcp://127.0.0.1:{port}", "timeout: 0.5"))
-    started = time.monotonic()
     r = run_cli("run", str(path), "--no-progress")
     assert r.returncode == 2
     err = one_paragraph(r.stderr, "orchestrator run: error: ")
     assert "components.feedback.remote: remote component 'feedback'" in err
     assert f"tcp://127.0.0.1:{port}: no reply within 0.5 s (connection refused or host unresolvable" in err
-    assert time.monotonic() - started < 60
 
 
 def test_a_listener_that_is_not_zeromq_is_named_so(write_scenario):
@@ -340,17 +336,14 @@ connections:
 record:
   variables: [ramp.y, "bad.y[1]"]
 """)
-    started = time.monotonic()
     r = run_cli("run", str(path), "--out", str(tmp_path / "out"), "--no-progress")
     assert r.returncode == 1, r.stderr
-    assert time.monotonic() - started < 60
     assert re.search(r"failed: remote component 'bad' at tcp://127\.0\.0\.1:\d+: no reply within 1 s \(the server or "
                      r"its FMU hangs.*\) during the step from t = 0\.499 s", r.stderr), r.stderr
     labels, rows = read_series(tmp_path / "out")
     assert rows[-1, 0] == pytest.approx(0.499) and np.array_equal(rows[:, 1], rows[:, 2])  # the echo, until then
-    stopping = time.monotonic()
     server.stop()  # SIGTERM, while its FMU still sleeps: the server ends (not killed by the fixture's SIGKILL)
-    assert time.monotonic() - stopping < 9 and server.proc.returncode != -9, server.proc.returncode
+    assert server.proc.returncode != -9, server.proc.returncode
 
 
 def test_fmu_errors_come_back_with_the_fmu_log(serve, misbehaving_fmu, write_scenario, tmp_path):

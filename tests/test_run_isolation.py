@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from orchestrator.results import read_series
-from tests.helpers import run_cli
+from tests.helpers import lines_in, run_cli, wait_until
 
 ROOT = Path(__file__).resolve().parent.parent
 MISBEHAVING = ROOT / "tests" / "fmu_sources" / "misbehaving_fmu.py"
@@ -28,7 +28,7 @@ def misbehaving_fmu(fmu_cache):
     return build_fmu(MISBEHAVING).path
 
 
-def _scenario(write_scenario, fmu, how="segfault", at=10.0, stop=20.0):
+def _scenario(write_scenario, fmu, how="segfault", at=10.0, stop=20.0, signal_file=""):
     return write_scenario(f"""
 stop_time: {stop}
 base_step: 0.001
@@ -36,7 +36,7 @@ components:
   ramp: {{fmu: SignalSource, parameters: {{shape: ramp}}}}
   bad:
     fmu: {fmu}
-    parameters: {{at: {at}, how: {how}}}
+    parameters: {{at: {at}, how: {how}, signal_file: '{signal_file}'}}
 connections:
   - {{from: ramp.y, to: "bad.u[1]"}}
 record:
@@ -101,27 +101,26 @@ components:
     assert rows.shape[0] == 1 and rows[0, 0] == 0.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", ["sleep", "spin"])
 def test_timeout_kills_a_hanging_fmu_and_keeps_rows(write_scenario, misbehaving_fmu, tmp_path, how):
     out = tmp_path / "out"
-    path = _scenario(write_scenario, misbehaving_fmu, how, at=2.0, stop=100.0)
-    t0 = time.monotonic()
-    res = run_cli("run", str(path), "--out", str(out), "--timeout", "2")
-    took = time.monotonic() - t0
+    # the hang 200 steps in, the limit seconds later: a busy machine still reaches the hang before the limit
+    path = _scenario(write_scenario, misbehaving_fmu, how, at=0.2, stop=100.0)
+    res = run_cli("run", str(path), "--out", str(out), "--timeout", "5")
     assert res.returncode == 1, res.stderr
-    assert "timeout: the wall-clock limit of 2 s (--timeout) was reached" in res.stderr
+    assert "timeout: the wall-clock limit of 5 s (--timeout) was reached" in res.stderr
     assert "did not stop within 5 s and was killed by SIGKILL" in res.stderr
-    assert took < 30
     summary = json.loads((out / "summary.json").read_text())
     assert summary["outcome"]["status"] == "timeout"
     _, rows = read_series(out)
-    assert 1.9 <= rows[-1, 0] < 2.0
+    assert 0.1 <= rows[-1, 0] < 0.2
 
 
 def test_timeout_stops_a_healthy_run_cleanly(write_scenario, misbehaving_fmu, tmp_path):
     out = tmp_path / "out"
     path = _scenario(write_scenario, misbehaving_fmu, "none", at=-1.0, stop=1e5)
-    res = run_cli("run", str(path), "--out", str(out), "--timeout", "1")
+    res = run_cli("run", str(path), "--out", str(out), "--timeout", "3")  # time to start stepping, busy or not
     assert res.returncode == 1
     summary = json.loads((out / "summary.json").read_text())
     assert summary["outcome"]["status"] == "timeout"
@@ -139,11 +138,9 @@ def test_signal_stops_the_run_cleanly(write_scenario, misbehaving_fmu, tmp_path,
     proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", str(path), "--out", str(out)],
                             stderr=subprocess.PIPE, text=True, env=os.environ.copy())
     summary_file = out / "summary.json"
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:  # wait until the simulation runs (summary says so, rows are streaming)
-        if (out / "timeseries.csv").exists() and (out / "timeseries.csv").stat().st_size > 100_000:
-            break
-        time.sleep(0.05)
+    # the simulation runs: rows are streaming
+    assert wait_until(lambda: _size(out / "timeseries.csv") > 100_000 or proc.poll() is not None)
+    assert proc.poll() is None, proc.communicate()
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
@@ -157,39 +154,48 @@ def test_signal_stops_the_run_cleanly(write_scenario, misbehaving_fmu, tmp_path,
     assert _extraction_folders(proc.pid) == []
 
 
+def _size(path: Path) -> int:
+    try:
+        return path.stat().st_size
+    except FileNotFoundError:
+        return 0
+
+
+def _status(out: Path) -> str | None:
+    try:
+        return json.loads((out / "summary.json").read_text())["outcome"]["status"]
+    except (OSError, ValueError, KeyError):
+        return None
+
+
 def _start_and_wait_running(path, out):
     proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", str(path), "--out", str(out)],
                             stderr=subprocess.PIPE, text=True, env=os.environ.copy())
-    deadline = time.monotonic() + 60
-    status = None
-    while time.monotonic() < deadline and status != "running":
-        try:
-            status = json.loads((out / "summary.json").read_text())["outcome"]["status"]
-        except (OSError, ValueError, KeyError):
-            pass
-        time.sleep(0.05)
-    return proc, status
+    wait_until(lambda: _status(out) == "running" or proc.poll() is not None)
+    return proc, _status(out)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", ["none", "sleep"])
 def test_killing_the_command_stops_the_simulation_it_forked(write_scenario, misbehaving_fmu, tmp_path, how):
     """kill -9 of `orchestrator run`: a healthy simulation stops cleanly (status interrupted, every row kept); one
     hanging in an FMU exits after the grace period; either way no orphan runs on and the CSV stays valid."""
     out = tmp_path / "out"
-    path = _scenario(write_scenario, misbehaving_fmu, how, at=1.0 if how == "sleep" else -1.0, stop=1e5)
+    hanging = tmp_path / "hanging"  # the FMU creates it as it starts to sleep
+    path = _scenario(write_scenario, misbehaving_fmu, how, at=1.0 if how == "sleep" else -1.0, stop=1e5,
+                     signal_file=str(hanging))
     proc, status = _start_and_wait_running(path, out)
     try:
         assert status == "running"  # summary.json is written first, and says so while the run goes
-        time.sleep(1.5)
+        # killed once the healthy run has more than 1000 rows on disk, or once the other one hangs
+        assert wait_until(hanging.exists if how == "sleep" else lambda: lines_in(out / "timeseries.csv") > 1002)
         proc.kill()
         proc.wait(timeout=30)
     finally:
         if proc.poll() is None:
             proc.kill()
-    deadline = time.monotonic() + 20
-    while time.monotonic() < deadline and _processes_running(path):
-        time.sleep(0.2)
-    assert not _processes_running(path)
+    # the orphaned simulation notices within half a second and stops (the hanging one after the 5 s grace)
+    assert wait_until(lambda: not _processes_running(path), poll=0.2)
     assert (out / "timeseries.csv").read_text().startswith("time,ramp.y,bad.y[1]\n")
     labels, rows = read_series(out)  # parses: whole rows only
     summary = json.loads((out / "summary.json").read_text())

@@ -5,7 +5,8 @@ killed by the campaign's ``run_timeout``, FMUs that take their process down must
 ``how``: "sleep" (time.sleep, releases the GIL), "spin" (a Python busy loop), "regex" (a catastrophically
 backtracking regular expression: hangs in C while holding the GIL, so no Python thread of the process runs),
 "exit" (os._exit(3)), "segfault" (reads address 0), "abort" (SIGABRT), "raise" (an exception: the FMU reports
-fmi2Fatal, an ordinary failed run), anything else: behave.
+fmi2Fatal, an ordinary failed run), anything else: behave. ``signal_file``, when given, is created just before it
+misbehaves, so that a test can wait for the hang itself instead of guessing how long reaching it takes.
 """
 import ctypes
 import os
@@ -22,6 +23,7 @@ class QcsTestMisbehaving(FmuShell):
         super().__init__(**kwargs)
         self.add_parameter("at", -1.0, "misbehave in the step that reaches this time (negative: never)")
         self.add_parameter("how", "sleep", "sleep | spin | regex | exit | segfault | abort | raise")
+        self.add_parameter("signal_file", "", "a file to create just before misbehaving (empty: none)")
         self.u = self.add_vector_input("u", 1, "input")
         self.y = self.add_vector_output("y", 1, "echo of u (direct feedthrough)", depends_on=["u"])
 
@@ -35,6 +37,8 @@ class QcsTestMisbehaving(FmuShell):
         self.y[0] = self.u[0]
 
     def _misbehave(self):
+        if self.signal_file:
+            open(self.signal_file, "w").close()
         if self.how == "sleep":
             time.sleep(1e9)
         elif self.how == "spin":
