@@ -53,6 +53,7 @@ def reference(tmp_path_factory):
 
 
 # ------------------------------------------------------------------------------------------ validation margin
+@pytest.mark.slow
 def test_validation_margin_gauss_seidel_and_jacobi(reference):
     out, res = reference
     rows = margins(out)
@@ -81,6 +82,7 @@ def test_validation_margin_gauss_seidel_and_jacobi(reference):
     assert "| algorithm=jacobi | found | 1.19 | 1.19 .. 1.2 | 0.01 | 0.005 | 1.205 |" in md
 
 
+@pytest.mark.slow
 def test_report_command_rewrites_the_same_files(reference, tmp_path):
     out, _ = reference
     before = report_files(out)
@@ -90,6 +92,7 @@ def test_report_command_rewrites_the_same_files(reference, tmp_path):
     assert report_files(out) == before
 
 
+@pytest.mark.slow
 def test_rerun_of_a_finished_campaign_runs_nothing(reference):
     out, _ = reference
     before = report_files(out)
@@ -100,6 +103,7 @@ def test_rerun_of_a_finished_campaign_runs_nothing(reference):
 
 
 # ------------------------------------------------------------------------------------------ kill -9 and resume
+@pytest.mark.slow
 def test_kill_at_a_random_moment_and_resume(reference, tmp_path):
     ref_out, _ = reference
     total = stored_runs(ref_out)
@@ -118,6 +122,7 @@ def test_kill_at_a_random_moment_and_resume(reference, tmp_path):
     assert report_files(out) == report_files(ref_out)
 
 
+@pytest.mark.slow
 def test_a_worker_killed_from_outside_costs_nothing(reference, tmp_path):
     """A worker process dying (a crashing FMU, the OOM killer) breaks the pool: the runs in flight are rerun one
     at a time in a fresh pool, and the campaign ends with the same report."""
@@ -155,6 +160,7 @@ def test_a_changed_fmu_is_not_mixed_into_a_campaign():
 
 
 # ------------------------------------------------------------------------------------------ Dask
+@pytest.mark.slow
 def test_local_dask_cluster_gives_the_same_report(reference, tmp_path):
     from distributed import LocalCluster
 
@@ -224,6 +230,7 @@ def test_bad_campaign_file_exits_2_with_file_line_and_key(tmp_path, capsys, text
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_results_folder_is_never_silently_overwritten(reference, tmp_path, capsys):
     from orchestrator.campaign.cli import main
 

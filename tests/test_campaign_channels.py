@@ -119,6 +119,7 @@ delay: {{links: [1], range: [0.0, 2.0], tolerance: 0.001}}
     return outs["sweep"], outs["plain"]
 
 
+@pytest.mark.slow
 def test_margin_in_base_delay_versus_loss_rate(loss_sweep):
     sweep, plain = loss_sweep
     rows = {float(r["channels.radio.loss.rate"]): r for r in read_csv(sweep / "report" / "margins.csv")}
@@ -162,6 +163,7 @@ repetitions: {{count: 3, stable_fraction: 0.6}}
     return campaign, out, res
 
 
+@pytest.mark.slow
 def test_loss_rate_search_with_repetitions(monte_carlo):
     campaign, out, res = monte_carlo
     (row,) = read_csv(out / "report" / "margins.csv")
@@ -197,6 +199,7 @@ def test_loss_rate_search_with_repetitions(monte_carlo):
     assert (out / "report" / "fraction_stable.png").stat().st_size > 10000
 
 
+@pytest.mark.slow
 def test_kill9_mid_campaign_and_resume(monte_carlo, tmp_path):
     campaign, ref_out, _ = monte_carlo
     total = len(store_rows(ref_out))
@@ -215,6 +218,7 @@ def test_kill9_mid_campaign_and_resume(monte_carlo, tmp_path):
     assert report_files(out) == report_files(ref_out)
 
 
+@pytest.mark.slow
 def test_a_version_1_store_is_resumed(loss_sweep, tmp_path):
     """A store written before repetitions existed (no repetition column) is migrated on resume: nothing runs
     again and the report is the same."""

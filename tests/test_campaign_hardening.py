@@ -94,6 +94,7 @@ HEALTHY = {"at": -1.0}
 
 
 # ------------------------------------------------------------------------------------------ per-run timeout
+@pytest.mark.slow
 def test_hanging_fmus_time_out_and_the_rerun_is_instant(loop_scenario, tmp_path):
     """Three FMUs that hang at t = 3 s (sleeping, spinning in Python, stuck in C holding the GIL) beside a healthy
     variation, on 2 workers: the campaign ends, each hanging run is stored as timeout and stops its search
@@ -139,6 +140,7 @@ def test_hanging_fmus_time_out_and_the_rerun_is_instant(loop_scenario, tmp_path)
     assert report_files(out) == before
 
 
+@pytest.mark.slow
 def test_a_larger_run_timeout_runs_the_timed_out_runs_again(loop_scenario, tmp_path):
     """In process, on 1 worker: a run that timed out under run_timeout 1 s is run again when the campaign file
     then allows more (and only then)."""
@@ -185,6 +187,7 @@ def test_run_timeout_is_validated_and_defaults_from_the_scenario(loop_scenario, 
     assert v.run_timeout == default_run_timeout(6000) == 60.0 + 0.005 * 6000
 
 
+@pytest.mark.slow
 def test_crashing_fmus_are_that_runs_error_and_the_worker_survives(loop_scenario, tmp_path):
     """A segfault, an abort and os._exit in do_step: the simulation process dies, the run is tried once more in
     a fresh one and stored as an error naming the signal; the worker goes on with the other runs."""
@@ -215,6 +218,7 @@ FAILING_CASES = {"healthy": HEALTHY, "segfault": {"at": 3.0, "how": "segfault"},
                  "sleep": {"at": 3.0, "how": "sleep"}}
 
 
+@pytest.mark.slow
 def test_local_and_dask_reports_are_identical_with_failed_runs(loop_scenario, tmp_path):
     """A crashing FMU, a raising one and a hanging one beside a healthy variation: the process pool and a Dask
     cluster (processes, 1 thread per worker) store the same verdicts and write byte-identical reports (no task
@@ -303,6 +307,7 @@ def test_tls_flags_need_a_tls_address(tmp_path):
     assert "apply to a tls:// --scheduler only" in one_paragraph_error(res.stderr)
 
 
+@pytest.mark.slow
 def test_losing_the_scheduler_is_one_line_exit_2(loop_scenario, tmp_path):
     """The scheduler is killed while a run is in flight: a sentence, exit 2, nothing from Dask on stderr; the
     store keeps what finished."""
@@ -349,6 +354,7 @@ def make_certificate(folder: Path, name: str) -> tuple[Path, Path]:
     return cert, key
 
 
+@pytest.mark.slow
 def test_campaign_on_a_tls_cluster(loop_scenario, tmp_path):
     """A Dask cluster that speaks only TLS with client certificates: the campaign runs with --tls-ca-file,
     --tls-cert and --tls-key and gives the local report; without certificates, or with a certificate the cluster
@@ -413,6 +419,7 @@ def damaged_copies(reference: Path, tmp_path: Path):
     yield "a page overwritten", data[:4096 * 2] + noise[:4096] + data[4096 * 3:]
 
 
+@pytest.mark.slow
 def test_a_damaged_store_is_a_clear_error(healthy_reference, tmp_path):
     campaign, reference = healthy_reference
     for what, data in damaged_copies(reference, tmp_path):
@@ -431,6 +438,7 @@ def test_a_damaged_store_is_a_clear_error(healthy_reference, tmp_path):
         assert (folder / "campaign.sqlite").read_bytes() == data  # left as it was, for the user to look at
 
 
+@pytest.mark.slow
 def test_a_full_disk_stops_the_campaign_cleanly_and_it_resumes(healthy_reference, tmp_path, monkeypatch, capsys):
     """SQLite's own SQLITE_FULL ("database or disk is full", with the rollback SQLite does itself), from a page
     limit on the store's connection: a one-paragraph 'no space left on device', exit 2; the store passes
@@ -467,6 +475,7 @@ def test_a_full_disk_stops_the_campaign_cleanly_and_it_resumes(healthy_reference
     assert report_files(out) == report_files(reference)
 
 
+@pytest.mark.slow
 def test_a_real_full_disk(healthy_reference, tmp_path):
     """The same on a real, full file system: a 160 kB tmpfs mounted in a private mount namespace (unshare, no
     root needed where user namespaces are allowed), the store copied out afterwards and resumed."""
@@ -523,6 +532,7 @@ def test_a_full_disk_while_writing_the_report(healthy_reference, tmp_path, monke
     assert report_files(folder) == before
 
 
+@pytest.mark.slow
 def test_a_job_submitted_to_a_pool_a_worker_just_left_is_rerun_not_an_error():
     """A worker that dies between two polls leaves the pool broken for the next submit (BrokenProcessPool from
     submit itself): that job and those in flight are rerun, the campaign goes on."""

@@ -17,6 +17,7 @@ def _tracking_error(r):
     return np.linalg.norm(_vec(r, "plant.p") - _vec(r, "ref.p_d"), axis=1)
 
 
+@pytest.mark.slow
 def test_known_delay_predictor_converges_and_predicts():
     """Section 4.5.1 at D = 0.2 s with the LMI (4.19) gain: converges, and z(t - D) - x(t - D) stays ~ 0."""
     r = run_scenario(CH4 / "section_4_5_1_known_delay_predictor.yaml", write=False)
@@ -25,6 +26,7 @@ def test_known_delay_predictor_converges_and_predicts():
     assert {c["to"]: c["delay_s"] for c in r.summary["connections"]}["pred.p_D[1]"] == 0.2
 
 
+@pytest.mark.slow
 def test_known_delay_without_predictor_what_the_cosimulation_shows():
     """Figure 4.4 says u = Kx is unstable at D = 0.2 s. The co-simulation, like the exact linear margin of that
     loop (0.44 s), says it converges: the claim is not supported for the outer loop (thesis-errata.md)."""
@@ -36,6 +38,7 @@ def test_known_delay_without_predictor_what_the_cosimulation_shows():
     assert margin == pytest.approx(0.442, abs=1e-3)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("true_delay", [0.16, 0.18, 0.20])
 def test_unknown_delay_predictor_tracks_for_every_delay_in_the_interval(tmp_path, true_delay):
     """Section 4.5.1, D0 = 0.18 s, Delta D = 0.02 s: bounded tracking of the circle with the sinusoidal height

@@ -60,6 +60,7 @@ def test_initial_velocity_keeps_every_command_within_its_bound():
     assert np.linalg.norm(vec(r, "plant.p")[-1] - [0.0, 0.0, -1.2]) < 0.01
 
 
+@pytest.mark.slow
 def test_integral_controller_removes_a_constant_force():
     """Remark 3.3 / Table 3.4: zero steady-state error under a constant force; without the integrator an offset."""
     force = ["plant.force=[0.1, 0.06, 0.0]", "stop_time=40"]

@@ -94,6 +94,7 @@ def _predictor(enabled: bool, stop: float = 4.0):
     return raw
 
 
+@pytest.mark.slow
 def test_predictor_switched_on_in_flight_changes_the_trajectory_from_that_point_only():
     off = run(_predictor(False))
     switched = _predictor(False)
@@ -237,14 +238,17 @@ def test_a_libcosim_scenario_file_drives_the_same_events(tmp_path):
     ({"at": 1.0, "fault": {"connection": 0, "kind": "bias"}}, "a bias fault needs value"),
     ({"at": 1.0, "link": {"delay": 0.1}}, "name either connection"),
 ])
-def test_bad_events_are_clear_errors(tmp_path, event, message):
+def test_bad_events_are_clear_errors(tmp_path, capsys, event, message):
+    from orchestrator.cli import main
+
     sc = ramp_scenario(delay=0.0)
     sc["events"] = [event]
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(sc))
-    proc = subprocess.run([CLI, "run", str(path), "--out", str(tmp_path / "o")], capture_output=True, text=True)
-    assert proc.returncode == 2 and message in proc.stderr and "bad.yaml" in proc.stderr, proc.stderr
-    assert "Traceback" not in proc.stderr
+    code = main(["run", str(path), "--out", str(tmp_path / "o")])  # in this process: a traceback would raise here
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and "bad.yaml" in err, err
+    assert "Traceback" not in err
 
 
 def test_one_libcosim_scenario_file_drives_libcosim_and_this_master_alike(tmp_path):

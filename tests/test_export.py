@@ -82,6 +82,7 @@ def _libcosim_positions(export: Path, fmt: str, steps: int, every: int) -> np.nd
 
 
 # ---------------------------------------------------------------------- libcosim runs our exports
+@pytest.mark.slow
 @pytest.mark.parametrize("fmt", ["ssp", "osp"])
 @pytest.mark.parametrize("case", list(CASES))
 def test_libcosim_runs_the_export_like_orchestrator_run_with_algorithm_jacobi(tmp_path, case, fmt):

@@ -126,6 +126,7 @@ def test_ibvs_fmu_builds_validates_and_matches_the_model():
     inst.close()
 
 
+@pytest.mark.slow
 def test_margin_exceeds_the_lmi_bound_and_the_predictor_matters():
     # the corrected LMI (4.29) gives D_max = 0.2709 s (sufficient): the ideal loop converges there for both
     # lambda bounds; at 0.5 s it converges only with the predictor (without: u = K (x_D - x*) is unstable)

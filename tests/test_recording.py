@@ -59,6 +59,7 @@ def test_rows_the_guard_has_not_checked_are_not_handed_on():
     assert sink.blocks[-1][:, 0].tolist() == [3.0, 4.0]
 
 
+@pytest.mark.slow
 def test_peak_memory_of_a_600_s_run_is_that_of_a_60_s_run(write_scenario, tmp_path):
     """1 kHz, every step recorded (16 variables): the 600 s run keeps 82 MB of rows in memory without streaming."""
     path = write_scenario(LONG)
