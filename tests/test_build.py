@@ -134,6 +134,7 @@ def test_all_fmus_run_under_libcosim(probe_fmu):
     assert value("probe", "y[1]") == pytest.approx(3.0 * 0.98)
 
 
+@pytest.mark.slow
 def test_quadrotor_loop_runs_under_libcosim():
     """The four quadrotor FMUs, wired as scenarios/chapter3/section_3_4_hover.yaml, under libcosim (C++, Jacobi).
 

@@ -145,6 +145,7 @@ def test_a_worker_killed_from_outside_costs_nothing(reference, tmp_path):
     assert report_files(out) == report_files(ref_out)
 
 
+@pytest.mark.slow
 def test_a_changed_fmu_is_not_mixed_into_a_campaign():
     from orchestrator.campaign.spec import load_campaign, prepare
     from orchestrator.campaign.worker import execute
@@ -175,6 +176,7 @@ def test_local_dask_cluster_gives_the_same_report(reference, tmp_path):
     assert report_files(out) == report_files(ref_out)
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler_exits_2(tmp_path):
     with socket.socket() as s:  # a port nobody listens on
         s.bind(("127.0.0.1", 0))
@@ -258,6 +260,7 @@ def test_bad_flags_exit_2(tmp_path):
 
 
 # ------------------------------------------------------------------------------------------ failing runs
+@pytest.mark.slow
 def test_fmu_failure_is_that_runs_result(probe_fmu, tmp_path):
     """A probe FMU in the loop that fails at t = 3 s in one variation: the run is stored as an error with the FMU's
     message, that variation's search stops, and the other variation still finds its margin."""

@@ -275,6 +275,7 @@ def silent_server():
     srv.close()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("address,expected", [
     ("nonsense", "expected tcp://HOST:PORT with a port from 1 to 65535"),
     ("tcp://", "expected tcp://HOST:PORT"),
@@ -500,6 +501,7 @@ def test_a_real_full_disk(healthy_reference, tmp_path):
     assert report_files(kept) == report_files(reference)
 
 
+@pytest.mark.slow
 def test_a_full_disk_while_writing_the_report(healthy_reference, tmp_path, monkeypatch, capsys):
     """ENOSPC on the third report file: one paragraph, exit 2, the files written before are whole and nothing
     half-written is left; with space again the same command writes the same report."""

@@ -201,6 +201,7 @@ def test_export_does_not_replace_without_force(tmp_path, capsys):
 
 
 # ---------------------------------------------------------------------- our exports run here again
+@pytest.mark.slow
 @pytest.mark.parametrize("scenario, overrides", [
     (PREDICTOR, ["stop_time=1"]),  # DelayLines in place of the 0.2 s Vicon link
     (SCALAR, ["stop_time=3"]),  # explicit initial value, a direct_feedthrough override
@@ -215,6 +216,7 @@ def test_own_export_round_trips_bitwise(tmp_path, scenario, overrides, algorithm
     assert any(name.startswith("delay_") for name in again.summary["execution_order"])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
 def test_round_trip_with_delay_lines_after_their_sources(tmp_path, algorithm):
     """The Section 5.4 disturbed hover: four delayed links out of the sensors. A DelayLine has no feedthrough, but

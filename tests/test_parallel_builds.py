@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from orchestrator.build import build_fmu, builtin_components, source_hash, validate
 from orchestrator.fmu import load_model
 from tests.conftest import ROOT
@@ -20,6 +22,7 @@ print(result.path, result.rebuilt, flush=True)
 """
 
 
+@pytest.mark.slow
 def test_two_processes_building_one_fmu_at_once_both_get_it_whole(tmp_path):
     source = builtin_components()["GainSum"]
     cache = tmp_path / "cache"
