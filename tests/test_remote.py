@@ -144,6 +144,7 @@ def free_port() -> int:
 
 
 # ---------------------------------------------------------------------------------------------- the hover
+@pytest.mark.slow
 def test_hover_with_served_inner_loop_is_bit_identical(serve, tmp_path):
     server = serve("AttitudeController")
     remote = tmp_path / "hover_remote.yaml"
@@ -428,6 +429,7 @@ def test_a_non_local_bind_needs_the_flag():
     assert "--allow-remote" in err and "--curve-secret-key" in err
 
 
+@pytest.mark.slow
 def test_curve_lets_in_the_right_keys_only(serve, tmp_path):
     keys, others = tmp_path / "keys", tmp_path / "others"
     for folder in (keys, others):
