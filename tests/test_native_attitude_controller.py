@@ -1,6 +1,6 @@
 """AttitudeControllerC (fmus/native/attitude_controller), the native C twin of the pythonfmu AttitudeController:
 the same model description, the same results (bit for bit where the Python model computes on floats, to 1e-12 in
-virtual_control, which runs through numpy's BLAS/LAPACK there), the same parameter refusals, and it runs alone in
+virtual_control, whose 3x3 solve orders its operations otherwise there), the same parameter refusals, and it runs alone in
 fmpy, in libcosim and in a scenario where it replaces `inner.fmu` in one line."""
 import math
 import xml.etree.ElementTree as ET

@@ -15,8 +15,8 @@
  *
  * Bitwise with the Python model where it computes on Python floats (pd_feedforward, simplified): every
  * operation below is the one CPython performs, in its order (its float % and min/max included), and sin,
- * cos, tan come from the same libm. virtual_control runs in numpy there (a BLAS matrix-vector product and
- * LAPACK's solve), whose summation order is OpenBLAS's: agreement to rounding, not bitwise.
+ * cos, tan come from the same libm. virtual_control solves its 3x3 system there with portable_linalg's
+ * elimination (dividing by the pivot, where this LU multiplies by its reciprocal): agreement to rounding.
  * x86-64 SSE2 arithmetic without -ffast-math and without FMA contraction (the build does not target FMA):
  * each double operation is rounded once, as in CPython.
  */
