@@ -411,7 +411,8 @@ def _is_our_ssp(path: Path) -> bool:
     from lxml import etree
 
     from .files import check_regular
-    from .ssp_import import MAX_ARCHIVE_BYTES, MAX_XML_BYTES
+    from .fmu import MAX_ARCHIVE_BYTES
+    from .ssp_import import MAX_XML_BYTES
 
     try:
         check_regular(path, MAX_ARCHIVE_BYTES, "SSP archive")  # a FIFO would block the open, /dev/zero never end

@@ -351,7 +351,8 @@ class LoadedScenario:
 def load_scenario(path: str | Path, overrides: list[str] | None = None) -> LoadedScenario:
     path = Path(path)
     if path.suffix.lower() == ".ssp":  # an SSP 1.0 archive (orchestrator/ssp_import.py)
-        from .ssp_import import MAX_ARCHIVE_BYTES, ssp_scenario
+        from .fmu import MAX_ARCHIVE_BYTES
+        from .ssp_import import ssp_scenario
 
         check_regular(path, MAX_ARCHIVE_BYTES, "SSP archive")
         raw, lines, _ = ssp_scenario(path)

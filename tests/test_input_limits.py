@@ -57,7 +57,7 @@ def test_a_file_that_is_not_regular_is_refused_without_reading_it(tmp_path, prob
     text = {"histogram": HISTOGRAM, "inputs_from": PROBE.format(fmu=probe_fmu), "events_file": EVENTS}[where]
     scenario = tmp_path / "s.yaml"
     scenario.write_text(text.replace("FILE", path))
-    code, err, _ = _bounded(["run", str(scenario), "--out", str(tmp_path / "out")], tmp_path)
+    code, err = _bounded(["run", str(scenario), "--out", str(tmp_path / "out")], tmp_path)
     assert code == 2, err
     _one_paragraph(err)
     assert key in err and expected in err and "does not exist" not in err
@@ -69,7 +69,7 @@ def test_scenario_and_campaign_files_that_are_not_regular(tmp_path, kind):
     path, expected = _hostile(tmp_path, kind)
     for args in (["run", path, "--out", str(tmp_path / "out")], ["campaign", "run", path, "--out",
                                                                 str(tmp_path / "cout")]):
-        code, err, _ = _bounded(args, tmp_path)
+        code, err = _bounded(args, tmp_path)
         assert code == 2, err
         _one_paragraph(err)
         assert expected in err
@@ -425,7 +425,7 @@ def test_plot_refuses_a_results_folder_whose_files_are_not_regular_or_too_large(
         series.unlink()
         os.mkfifo(series)
         expected = f"results CSV {series} is a FIFO (named pipe), not a regular file"
-    code, err, _ = _bounded(["plot", str(folder)], tmp_path)
+    code, err = _bounded(["plot", str(folder)], tmp_path)
     assert code == 2, err
     _one_paragraph(err)
     assert expected in err
@@ -436,7 +436,7 @@ def test_plot_does_not_read_a_figure_of_its_names_it_cannot_bound(tmp_path):
     """A 1 GB file named positions.png was read whole to look for the plot mark (MemoryError under 500 MB)."""
     folder = _plottable(tmp_path)
     _sparse(folder / "positions.png", 1 << 30)
-    code, err, _ = _bounded(["plot", str(folder)], tmp_path)
+    code, err = _bounded(["plot", str(folder)], tmp_path)
     assert code == 2, err
     _one_paragraph(err)
     assert f"not replacing {folder / 'positions.png'}: not written by orchestrator plot" in err
@@ -516,7 +516,7 @@ def test_write_params_reads_its_scenario_within_the_scenario_limits(tmp_path, ki
         path, expected = _hostile(tmp_path, kind)
         expected = "scenario file " + expected
     out = tmp_path / "copy.yaml"
-    code, err, _ = _bounded(["lmi", "known-delay", "--no-cross-check", "--write-params", str(path),
+    code, err = _bounded(["lmi", "known-delay", "--no-cross-check", "--write-params", str(path),
                              "--component", "pred", "--out", str(out)], tmp_path)
     assert code == 2, err
     _one_paragraph(err)
@@ -533,7 +533,7 @@ def test_serve_refuses_curve_key_files_that_are_not_regular(tmp_path, which, kin
     assert main(["serve", "--generate-keys", str(keys)]) == 0
     secret = hostile if which == "secret" else str(keys / "server.key_secret")
     client = hostile if which == "client" else str(keys / "client.key")
-    code, err, _ = _bounded(["serve", "GainSum", "--curve-secret-key", secret, "--curve-client-key", client],
+    code, err = _bounded(["serve", "GainSum", "--curve-secret-key", secret, "--curve-client-key", client],
                             tmp_path)
     assert code == 2, err
     _one_paragraph(err)
@@ -544,7 +544,7 @@ def test_export_force_over_a_fifo_refuses_without_opening_it(tmp_path):
     """Before: --force opened the FIFO as a zip archive to see whether it was an earlier export, and blocked."""
     fifo = tmp_path / "old.ssp"
     os.mkfifo(fifo)
-    code, err, _ = _bounded(["export", str(HOVER), str(fifo), "--format", "ssp", "--force"], tmp_path)
+    code, err = _bounded(["export", str(HOVER), str(fifo), "--format", "ssp", "--force"], tmp_path)
     assert code == 2, err
     _one_paragraph(err)
     assert f"{fifo} exists and is not an SSP archive written by this tool" in err

@@ -583,7 +583,7 @@ def test_a_client_that_never_reads_its_replies_holds_up_nobody(serve):
     ([], "give the FMU to serve"),
     (["AttitudeController", "--curve-client-key", "x.key"], "needs --curve-secret-key"),
     (["AttitudeController", "--curve-secret-key", "no/such.key_secret", "--curve-client-key", "x.key"],
-     "error: cannot read the CURVE key file no/such.key_secret"),
+     "CURVE key file no/such.key_secret does not exist"),
 ])
 def test_bad_serve_arguments(args, expected):
     r = run_cli("serve", *args)

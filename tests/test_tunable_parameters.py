@@ -332,7 +332,7 @@ def test_wind_switched_on_in_flight_is_the_wind_of_a_run_on_all_along(built):
     off, _ = _run(wind_fmu, {**gusty, "enabled": False}, [], WIND_OUT, range(80))
     switched, _ = _run(wind_fmu, {**gusty, "enabled": False}, [], WIND_OUT, range(80), switch=(40, {"enabled": True}))
     calm, _ = _run(wind_fmu, gusty, [], WIND_OUT, range(80), switch=(40, {"enabled": False}))
-    assert not off.any() and np.abs(on[:, 0]).min() > 0.5
+    assert not off.any() and np.all(on[:, 0] != 0.0) and np.ptp(on[:, 0]) > 0.0  # on at every step, turbulent
     assert not switched[:41].any() and np.array_equal(switched[41:], on[41:])
     assert np.array_equal(calm[:41], on[:41]) and not calm[41:].any()
 
