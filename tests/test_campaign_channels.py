@@ -180,16 +180,16 @@ def test_loss_rate_search_with_repetitions(monte_carlo):
     runs = read_csv(out / "report" / "runs.csv")
     assert {(r["repetition"], r["seed"]) for r in runs} == {("0", "0"), ("1", "1"), ("2", "2")}
     fractions = read_csv(out / "report" / "fractions.csv")
-    assert [int(f["units"]) for f in fractions] == values
+    assert [int(f["grid_index"]) for f in fractions] == values
     for f in fractions:
         n, k, frac = int(f["runs"]), int(f["n_stable"]), float(f["fraction_stable"])
         assert n == 3 and 0.0 <= frac <= 1.0 and frac == pytest.approx(k / n)
         assert f["counts_as"] == ("stable" if k >= 2 else "unstable")
-        assert k == sum(1 for r in runs if r["units"] == f["units"] and r["verdict"] == "stable")
-    at_margin = next(f for f in fractions if float(f["value"]) == margin)
+        assert k == sum(1 for r in runs if r["grid_index"] == f["grid_index"] and r["verdict"] == "stable")
+    at_margin = next(f for f in fractions if float(f["channels.radio.loss.rate"]) == margin)
     assert at_margin["counts_as"] == "stable" and float(row["fraction_stable_at_margin"]) == float(
         at_margin["fraction_stable"])
-    assert next(f for f in fractions if float(f["value"]) == upper)["counts_as"] == "unstable"
+    assert next(f for f in fractions if float(f["channels.radio.loss.rate"]) == upper)["counts_as"] == "unstable"
     md = (out / "report" / "margins.md").read_text()
     assert "# Margins in channels.radio.loss.rate: scalar-loss-search" in md
     assert "Each value runs 3 times (seeds 0 .. 2" in md

@@ -128,16 +128,18 @@ def _run(args) -> int:
 
 
 def _print_table(rows) -> None:
-    def f(x):
-        return "" if x is None else f"{x:.6g}"
+    from .report import margin_text
 
     for r in rows:
-        unit = "" if r["parameter"] else " s"  # a search: campaign's parameter has no unit, nor a loop latency
-        text = (f"  {r['label']}: {r['status']}, margin {f(r['margin_s'])}{unit}, bracket [{f(r['bracket_lo_s'])}, "
-                f"{f(r['bracket_hi_s'])}]" + (f", total latency {f(r['total_latency_s'])} s" if unit else "")
-                + f", {r['runs']} runs")
+        text = f"  {r['label']}: {r['status']}, {margin_text(r)}, {r['runs']} runs"
         if r["non_monotone_s"]:
             text += f", NON-MONOTONE at {r['non_monotone_s']}"
+        elif r["status"] in ("found", "above_range"):
+            text += ", monotone " + (f"in {r['spot_checks']} spot checks" if r["monotone"] == "yes"
+                                     else "not checked (no spot_check)")
+        if r["n_stable_near_bound"]:
+            text += (f", note: {r['n_stable_near_bound']} stable run(s) within 10 % of the bound"
+                     + (", the margin's among them" if r["margin_near_bound"] else ""))
         if r["error_text"]:
             text += f", error: {r['error_text'][:120]}"
         print(text)

@@ -139,7 +139,54 @@ def summarize(store: Store) -> tuple[dict, list[dict], list[dict]]:
         })
         rows[-1]["fraction_stable_at_margin"] = next((f["fraction"] for f in rows[-1]["fractions"]
                                                if margin is not None and f["units"] == st.margin), None)
+        rows[-1]["spot_checks"] = len(st.spot) if st.done else 0
+        rows[-1]["monotone"] = ("no" if st.non_monotone else "yes" if rows[-1]["spot_checks"] else "not checked")
+        bound = stability.get("bound")
+        for r in vr:
+            r["note"] = near_bound_note(r, bound)
+        near = [r for r in vr if r["note"]]
+        rows[-1]["n_stable_near_bound"] = len(near)
+        rows[-1]["margin_near_bound"] = any(r["delay_units"] == st.margin for r in near) if margin is not None \
+            else False
     return meta, rows, runs
+
+
+#: a stable run whose final envelope is above this share of the bound gets a note: it passed, but narrowly
+NEAR_BOUND_SHARE = 0.9
+
+
+def near_bound_note(run: dict, bound: float | None) -> str:
+    """The note on a stable verdict within 10 % of its bound ("" for any other run)."""
+    envelope = run["metrics"].get("final_envelope")
+    if run["verdict"] != "stable" or bound is None or envelope is None or not envelope >= NEAR_BOUND_SHARE * bound:
+        return ""
+    return (f"stable within 10 % of its bound: final envelope {envelope:.4g} is {100 * envelope / bound:.0f} % of "
+            f"bound {bound:g}")
+
+
+def margin_text(row: dict) -> str:
+    """What a variation's search found, in words, with no empty values: the margin and its bracket when there is
+    one, else why there is none (below the range, a failed run, or a search that was interrupted)."""
+    unit = "" if row["parameter"] else " s"
+    lo, hi = row["bracket_lo_s"], row["bracket_hi_s"]
+    status = row["status"]
+    if status == "found":
+        text = f"margin {_num(row['margin_s'], 6)}{unit}, bracket [{_num(lo, 6)}, {_num(hi, 6)}]"
+    elif status == "above_range":
+        text = f"margin >= {_num(row['margin_s'], 6)}{unit} (stable over the whole range)"
+    elif status == "below_range":
+        text = f"margin not found: not stable even at the bottom of the range, {_num(hi, 6)}{unit}"
+    elif status == "error":
+        text = (f"margin not found: search stopped by a failed run at {_num(row['error_delay_s'], 6)}{unit}"
+                if row["error_delay_s"] is not None else "margin not found: search stopped by a failed run")
+    else:
+        st = row["state"]
+        total = row["runs"] + row["repetitions"] * st.remaining
+        text = (f"margin not found (interrupted after {row['runs']} of about {total} runs; bracket so far "
+                f"[{_num(lo, 6)}, {_num(hi, 6)}]{unit})")
+    if row["total_latency_s"] is not None:
+        text += f", total latency {'>= ' if status == 'above_range' else ''}{_num(row['total_latency_s'], 6)} s"
+    return text
 
 
 def report_write_error(folder: Path, exc: OSError):
@@ -171,7 +218,7 @@ def write_report(folder: Path, store: Store | None = None) -> list[Path]:
     files["margins.md"] = _margins_md(meta, rows, dims, theory_names).encode()
     files["runs.csv"] = _runs_csv(meta, rows)
     if _repeated(rows):
-        files["fractions.csv"] = fractions_csv(rows, dims)
+        files["fractions.csv"] = fractions_csv(meta, rows, dims)
     files.update(_plots(meta, rows, dims, theory_names))
     written = []
     for name, data in sorted(files.items()):
@@ -192,7 +239,8 @@ def write_report(folder: Path, store: Store | None = None) -> list[Path]:
 # ------------------------------------------------------------------------------------------------ tables
 _COLUMNS = ["status", "margin_s", "bracket_lo_s", "bracket_hi_s", "tolerance_s", "resolution_s", "algorithm",
             "lag_s", "return_delay_s", "hold_s", "total_latency_s", "search_runs", "runs", "n_stable",
-            "n_undecided", "n_diverged", "n_error", "n_timeout"]
+            "n_undecided", "n_diverged", "n_error", "n_timeout", "spot_checks", "monotone", "n_stable_near_bound",
+            "margin_near_bound"]
 
 
 #: what a parameter search has no use for: the loop latency belongs to a delay
@@ -231,17 +279,23 @@ def _runs_csv(meta, rows) -> bytes:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     keys = ["t_end", "fraction_run", "final_envelope", "previous_envelope", "growth_ratio", "peak", "deviation"]
-    value = ["units", "value"] if meta.get("search") else ["delay_units", "delay_s"]
     reps = ["repetition", "seed"] if _repeated(rows) else []
-    w.writerow(["variation", "label"] + value + reps + ["verdict", "status"] + keys + ["reason"])
+    w.writerow(["variation", "label"] + value_columns(meta) + reps + ["verdict", "status"] + keys
+               + ["reason", "note"])
     for r in rows:
         for x in r["run_list"]:
             seed = ([x["repetition"], r["seeds"][x["repetition"]] if x["repetition"] < len(r["seeds"]) else ""]
                     if reps else [])
             w.writerow([r["variation"], r["label"], x["delay_units"], _num(x["delay_s"])] + seed
                        + [x["verdict"], x["status"]]
-                       + [_num(x["metrics"].get(k)) for k in keys] + [_clean(x["reason"])])
+                       + [_num(x["metrics"].get(k)) for k in keys] + [_clean(x["reason"]), x["note"]])
     return buf.getvalue().encode()
+
+
+def value_columns(meta) -> list[str]:
+    """The names of the two columns that say which value a run tried: its index on the search grid (value =
+    grid_index x resolution) and the value itself, named after what it is (delay_s, or the searched parameter)."""
+    return ["grid_index", meta["search"]["parameter"] if meta.get("search") else "delay_s"]
 
 
 def _searched_text(meta) -> str:
@@ -292,19 +346,25 @@ def _margins_md(meta, rows, dims, theory_names) -> str:
     lines.append("| " + " | ".join(head) + " |")
     lines.append("|" + "|".join("---" for _ in head) + "|")
     for r in rows:
-        bracket = (f"{_num(r['bracket_lo_s'], 6)} .. {_num(r['bracket_hi_s'], 6)}"
-                   if r["bracket_lo_s"] is not None or r["bracket_hi_s"] is not None else "")
-        margin = _num(r["margin_s"], 6)
-        if r["status"] == "above_range":
-            margin = ">= " + margin
-        cells = ([r["label"], r["status"], margin, bracket]
-                 + ([] if param else [_num(r["lag_s"], 6), _num(r["hold_s"], 6), _num(r["total_latency_s"], 6)])
-                 + ([_num(r["fraction_stable_at_margin"], 4)] if _repeated(rows) else [])
-                 + [f"{r['runs']} ({r['search_runs']})",
-                    "yes" if not r["non_monotone_s"] else "NO: " + ", ".join(_num(x, 6) for x in r["non_monotone_s"])])
-        cells += [_num(r["theory"].get(t), 6) for t in theory_names]
+        cells = ([r["label"], r["status"], _margin_cell(r), _bracket_cell(r)]
+                 + ([] if param else [_num(r["lag_s"], 6), _num(r["hold_s"], 6), _cell(r["total_latency_s"])])
+                 + ([_cell(r["fraction_stable_at_margin"], 4)] if _repeated(rows) else [])
+                 + [f"{r['runs']} ({r['search_runs']})", _monotone_cell(r)])
+        cells += [_cell(r["theory"].get(t)) for t in theory_names]
         lines.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")
+    if any(r["margin_near_bound"] for r in rows):
+        lines += ["", "(near bound): the run at the margin was stable within 10 % of the stability bound."]
+    incomplete = [r for r in rows if r["status"] == "incomplete"]
+    if incomplete:
+        lines += [""] + [f"- {r['label']}: {margin_text(r)}" for r in incomplete]
     lines += _margin_against_tables(meta, rows, dims)
+    notes = [(r, x) for r in rows for x in r["run_list"] if x["note"]]
+    if notes:
+        lines += ["", "Stable verdicts within 10 % of the bound (they passed narrowly: a longer run or a tighter "
+                      "bound may judge them otherwise):", ""]
+        lines += [f"- {r['label']}, {name} {_num(x['delay_s'], 6)}{unit}"
+                  + (f" (repetition {x['repetition']})" if r["repetitions"] > 1 else "") + f": {x['note']}"
+                  for r, x in notes]
     if _repeated(rows):
         lines += fractions_md(rows, name)
     errors = [r for r in rows if r["error_text"]]
@@ -317,6 +377,37 @@ def _margins_md(meta, rows, dims, theory_names) -> str:
         lines += ["", f"{n_timeout} run(s) had no result within run_timeout and were killed (verdict timeout in "
                       f"runs.csv; counted like errors, as stability.on_error says)."]
     return "\n".join(lines) + "\n"
+
+
+def _cell(x: Any, digits: int = 6) -> str:
+    """A number in a Markdown table; a missing one says so rather than leaving the cell blank."""
+    return "n/a" if x is None else _num(x, digits)
+
+
+def _margin_cell(r) -> str:
+    if r["margin_s"] is None:
+        return "not found"
+    return (">= " if r["status"] == "above_range" else "") + _num(r["margin_s"], 6) + \
+        (" (near bound)" if r["margin_near_bound"] else "")
+
+
+def _bracket_cell(r) -> str:
+    lo, hi = r["bracket_lo_s"], r["bracket_hi_s"]
+    if lo is None and hi is None:
+        return "n/a"
+    if hi is None:
+        return f">= {_num(lo, 6)} (top of the range stable)"
+    if lo is None:
+        return f"< {_num(hi, 6)} (bottom of the range unstable)"
+    return f"{_num(lo, 6)} .. {_num(hi, 6)}"
+
+
+def _monotone_cell(r) -> str:
+    if r["non_monotone_s"]:
+        return "NO: " + ", ".join(_num(x, 6) for x in r["non_monotone_s"])
+    if r["monotone"] == "yes":
+        return f"yes ({r['spot_checks']} spot checks)"
+    return "not checked (no spot_check)" if r["status"] != "incomplete" else "not checked (incomplete)"
 
 
 def _margin_against_tables(meta, rows, dims) -> list[str]:
@@ -335,12 +426,9 @@ def _margin_against_tables(meta, rows, dims) -> list[str]:
                                                                            else [])
         out += ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
         for r in sorted(rows, key=lambda r: (r["params"].get(dim), r["variation"])):
-            margin = (">= " if r["status"] == "above_range" else "") + _num(r["margin_s"], 6)
-            bracket = (f"{_num(r['bracket_lo_s'], 6)} .. {_num(r['bracket_hi_s'], 6)}"
-                       if r["bracket_lo_s"] is not None or r["bracket_hi_s"] is not None else "")
             cells = ([_shown(r["params"].get(dim))] + [_shown(r["params"].get(o)) for o in others]
-                     + [r["status"], margin, bracket]
-                     + ([_num(r["fraction_stable_at_margin"], 4)] if _repeated(rows) else []))
+                     + [r["status"], _margin_cell(r), _bracket_cell(r)]
+                     + ([_cell(r["fraction_stable_at_margin"], 4)] if _repeated(rows) else []))
             out.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")
     return out
 

@@ -26,13 +26,13 @@ def repetitions_text(rows) -> str:
             f"{r['stable_fraction']:g} of its runs are, and the margin is the largest value stable in that sense.")
 
 
-def fractions_csv(rows, dims) -> bytes:
-    from .report import _shown
+def fractions_csv(meta, rows, dims) -> bytes:
+    from .report import _shown, value_columns
 
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["variation", "label"] + dims + ["units", "value", "runs", "n_stable", "fraction_stable",
-                                                "counts_as"])
+    w.writerow(["variation", "label"] + dims + value_columns(meta) + ["runs", "n_stable", "fraction_stable",
+                                                                   "counts_as"])
     for r in rows:
         for f in r["fractions"]:
             w.writerow([r["variation"], r["label"]] + [_shown(r["params"].get(k, "")) for k in dims]

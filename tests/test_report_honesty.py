@@ -1,0 +1,144 @@
+"""Campaign reports claim only what was checked (issue 23, item 4): monotonicity is "not checked" without spot
+checks, a stable verdict within 10 % of its bound carries a note, the columns of runs.csv say what they hold, and
+a campaign stopped before its margin was found says so instead of printing an empty value.
+
+The campaigns search the delay of Section 4.2.2's scalar loop x' = -x - 2 x(t - D) over 20 s on a 0.01 s grid: 5
+runs of a few milliseconds each. At D = 1.12 s the final 5 s envelope of |x| is 0.421, which is 94 % of a 0.45
+bound (noted) and 84 % of a 0.5 bound (not noted).
+"""
+import csv
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from orchestrator.campaign.store import Store
+from tests.conftest import ROOT
+
+SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
+RESOLUTION = 0.01  # the scenario's base step: the delay grid
+
+
+def campaign_cli(*args, timeout=300):
+    return subprocess.run([sys.executable, "-m", "orchestrator.campaign.cli", *map(str, args)], capture_output=True,
+                          text=True, env=os.environ.copy(), timeout=timeout)
+
+
+def read_csv(path: Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def run_campaign(folder: Path, name: str, *, bound: float, spot_check: int = 0, search: bool = False):
+    scenario = SCALAR
+    if search:  # the same loop with its delayed link over a named channel, whose delay a search: campaign varies
+        text = SCALAR.read_text().replace("    delay: 1.0\n    initial: 0.0", "    channel: link\n    initial: 0.0")
+        text = text.replace("connections:\n", "channels:\n  link: {delay: 1.0}\n\nconnections:\n", 1)
+        scenario = folder / f"{name}_scenario.yaml"
+        scenario.write_text(text)
+    what = ("search: {parameter: channels.link.delay, range: [0.0, 1.5], tolerance: 0.05, resolution: 0.01}\n"
+            "repetitions: 2" if search else
+            f"delay: {{links: [1], range: [0.0, 1.5], tolerance: 0.05, spot_check: {spot_check}}}")
+    campaign = folder / f"{name}.yaml"
+    campaign.write_text(f"""
+name: {name}
+scenario: {scenario}
+set: {{stop_time: 20.0}}
+{what}
+stability: {{signals: ["plant.x[1]"], diverge_above: 10.0, window: 5.0, bound: {bound}, growth: 2.0}}
+""")
+    out = folder / f"out_{name}"
+    res = campaign_cli("campaign", "run", campaign, "--out", out, "--workers", 1, "--no-progress")
+    assert res.returncode == 0, res.stdout + res.stderr
+    return out, res
+
+
+@pytest.fixture(scope="module")
+def narrow(tmp_path_factory):
+    return run_campaign(tmp_path_factory.mktemp("narrow"), "narrow", bound=0.45)
+
+
+def near_bound(run: dict, bound: float) -> bool:
+    return run["verdict"] == "stable" and float(run["final_envelope"]) >= 0.9 * bound
+
+
+def test_stable_verdicts_within_ten_percent_of_the_bound_carry_a_note(narrow):
+    out, res = narrow
+    runs = read_csv(out / "report" / "runs.csv")
+    noted = [r for r in runs if near_bound(r, 0.45)]
+    assert [r["delay_s"] for r in noted] == ["1.12"]  # the margin itself passed at 94 % of the bound
+    for r in runs:
+        assert bool(r["note"]) == near_bound(r, 0.45), r
+    assert "final envelope 0.4209 is 94 % of bound 0.45" in noted[0]["note"]
+    (row,) = read_csv(out / "report" / "margins.csv")
+    assert row["margin_s"] == "1.12" and row["n_stable_near_bound"] == "1" and row["margin_near_bound"] == "true"
+    md = (out / "report" / "margins.md").read_text()
+    assert "| 1.12 (near bound) |" in md
+    assert f"- {row['label']}, delay 1.12 s: stable within 10 % of its bound: final envelope 0.4209" in md
+    assert "1 stable run(s) within 10 % of the bound, the margin's among them" in res.stdout
+
+
+def test_monotone_is_not_claimed_without_spot_checks(narrow, tmp_path):
+    out, res = narrow
+    (row,) = read_csv(out / "report" / "margins.csv")
+    assert row["monotone"] == "not checked" and row["spot_checks"] == "0"
+    md = (out / "report" / "margins.md").read_text()
+    assert "| not checked (no spot_check) |" in md and "| yes" not in md
+    assert "monotone not checked (no spot_check)" in res.stdout
+    # with spot checks below the margin, all stable, the same search says yes; at bound 0.5 nothing is near it
+    checked, res = run_campaign(tmp_path, "checked", bound=0.5, spot_check=2)
+    (row,) = read_csv(checked / "report" / "margins.csv")
+    runs = read_csv(checked / "report" / "runs.csv")
+    spots = [r for r in runs if float(r["delay_s"]) < 1.12 and r["delay_s"] != "0.75"]
+    assert len(spots) == 2 and all(r["verdict"] == "stable" for r in spots)
+    assert row["margin_s"] == "1.12" and row["monotone"] == "yes" and row["spot_checks"] == "2"
+    assert "| yes (2 spot checks) |" in (checked / "report" / "margins.md").read_text()
+    assert "monotone in 2 spot checks" in res.stdout
+    assert row["n_stable_near_bound"] == "0" and not any(r["note"] for r in runs)
+    assert not any(near_bound(r, 0.5) for r in runs)
+
+
+def test_runs_csv_columns_say_what_they_hold(narrow, tmp_path):
+    out, _ = narrow
+    header = (out / "report" / "runs.csv").read_text().splitlines()[0].split(",")
+    assert header[2:4] == ["grid_index", "delay_s"] and "units" not in header and "delay_units" not in header
+    for r in read_csv(out / "report" / "runs.csv"):
+        assert float(r["delay_s"]) == pytest.approx(int(r["grid_index"]) * RESOLUTION, abs=1e-12)
+    # a search: campaign names the value column after the parameter it searches
+    searched, _ = run_campaign(tmp_path, "searched", bound=0.5, search=True)
+    (row,) = read_csv(searched / "report" / "margins.csv")
+    for name in ("runs.csv", "fractions.csv"):
+        rows = read_csv(searched / "report" / name)
+        assert "units" not in rows[0] and "value" not in rows[0], name
+        for r in rows:
+            assert float(r["channels.link.delay"]) == pytest.approx(int(r["grid_index"]) * float(row["resolution"]),
+                                                                   abs=1e-12)
+    assert float(row["margin"]) == 1.12  # the same loop, the same margin as the delay: search
+
+
+def test_an_interrupted_search_says_why_it_has_no_margin(narrow, tmp_path):
+    """A store the campaign left before its search finished (interrupted, killed, or read mid-campaign)."""
+    done, _ = narrow
+    out = tmp_path / "partial"
+    shutil.copytree(done, out, ignore=shutil.ignore_patterns("report", "campaign.lock"))
+    store = Store.open(out)
+    try:
+        runs = store.runs()
+        first = min(runs, key=lambda r: r["finished_at"])  # the search's first run: everything after it is needed
+        store.forget([(r["variation"], r["delay_units"], r["repetition"]) for r in runs if r is not first])
+    finally:
+        store.close()
+    res = campaign_cli("report", out)
+    assert res.returncode == 0, res.stderr
+    line = next(l for l in res.stdout.splitlines() if l.startswith("  "))
+    assert "incomplete, margin not found (interrupted after 1 of about " in line, line
+    assert "margin  s" not in line and "[, ]" not in line and ", ," not in line
+    md = (out / "report" / "margins.md").read_text()
+    table = [l for l in md.splitlines() if l.startswith("| ") and "incomplete" in l]
+    assert table and "| not found |" in table[0] and "|  |" not in table[0] and "| |" not in table[0]
+    assert "not checked (incomplete)" in table[0]
+    assert "margin not found (interrupted after 1 of about" in md
+
