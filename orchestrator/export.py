@@ -73,6 +73,23 @@ class ExportSystem:
     components: list[ExportComponent]
     connections: list[tuple[str, str, str, str]]  # (source, output, target, input)
     scenario: dict[str, Any] = field(default_factory=dict)  # what only this tool reads back (annotation)
+    #: components whose connected outputs libcosim publishes later than this master does (slow_feedthrough_warning)
+    slow_feedthrough: list[tuple[str, float, int]] = field(default_factory=list)  # (name, step, base steps per step)
+
+    def warnings(self) -> list[str]:
+        return [slow_feedthrough_warning(name, step, ratio, self.base_step)
+                for name, step, ratio in self.slow_feedthrough]
+
+
+def slow_feedthrough_warning(name: str, step: float, ratio: int, base_step: float) -> str:
+    """What differs for a component with direct feedthrough stepped slower than the base step. This master publishes
+    its outputs one base step after its step starts (it computes and applies at once, as a feedthrough controller
+    does), libcosim at the end of its step: downstream of it, libcosim runs ratio - 1 base steps later."""
+    late = (ratio - 1) * base_step
+    return (f"{name} has direct feedthrough and a step of {step:g} s ({ratio} base steps of {base_step:g} s): this "
+            f"master shows its outputs {base_step:g} s after its step starts, libcosim at the end of its step, "
+            f"{step:g} s after; every connection from {name} reaches its target {late:.6g} s later in libcosim than "
+            f"in 'orchestrator run --set algorithm=jacobi' (as if its delays were {late:.6g} s longer)")
 
 
 # ---------------------------------------------------------------------- the plan, from the resolved System
@@ -162,6 +179,9 @@ def plan(system) -> ExportSystem:
         # a DelayLine right after its source: hosts that initialize in declaration order see its first sample
         components.extend(lines[name])
 
+    sources = {c.source for c in system.connections}
+    slow = [(name, comp.step, comp.step_ratio) for name, comp in system.components.items()
+            if comp.step_ratio > 1 and comp.feedthrough_inputs and name in sources]
     record = [f"{c}.{v.name}" for c, v in system.record]
     scenario = {"name": system.scenario.name, "algorithm": system.algorithm, "seed": spec.seed,
                 "divergence_limit": spec.divergence_limit, "delay_rounding": spec.delay_rounding,
@@ -169,7 +189,7 @@ def plan(system) -> ExportSystem:
                 "file": str(system.scenario.path), "sha256": system.scenario.hash()}
     return ExportSystem(system.scenario.name, system.start_time,
                         system.start_time + system.n_steps * system.base_step, system.base_step, system.algorithm,
-                        components, connections, scenario)
+                        components, connections, scenario, slow)
 
 
 def _vector_name(group, end: str) -> str:
@@ -317,7 +337,8 @@ def osp_document(export: ExportSystem, fmu_names: dict[str, str]) -> bytes:
     root = etree.Element(f"{{{OSP_STRUCTURE}}}OspSystemStructure", nsmap={None: OSP_STRUCTURE}, version="0.1")
     root.append(_comment(f" {export.name}: exported by quadrotor-cosim {_version()} from "
                               f"{export.scenario['file']}. {ALGORITHM_NOTE}. "
-                              f"The scenario's algorithm: {export.algorithm}. "))
+                              f"The scenario's algorithm: {export.algorithm}. "
+                              + "".join(f"Warning: {w}. " for w in export.warnings())))
     etree.SubElement(root, f"{{{OSP_STRUCTURE}}}StartTime").text = repr(export.start_time)
     etree.SubElement(root, f"{{{OSP_STRUCTURE}}}EndTime").text = repr(export.stop_time)
     etree.SubElement(root, f"{{{OSP_STRUCTURE}}}BaseStepSize").text = repr(export.base_step)
@@ -411,7 +432,8 @@ def _is_our_ssp(path: Path) -> bool:
     from lxml import etree
 
     from .files import check_regular
-    from .ssp_import import MAX_ARCHIVE_BYTES, MAX_XML_BYTES
+    from .fmu import MAX_ARCHIVE_BYTES
+    from .ssp_import import MAX_XML_BYTES
 
     try:
         check_regular(path, MAX_ARCHIVE_BYTES, "SSP archive")  # a FIFO would block the open, /dev/zero never end
@@ -459,6 +481,8 @@ def run(args) -> int:
           + f", {len(exported.connections)} connections -> {args.out}")
     print(f"note: {ALGORITHM_NOTE}" + (f" (this scenario's algorithm is {exported.algorithm})"
                                        if exported.algorithm != "jacobi" else ""))
+    for warning in exported.warnings():
+        print(f"orchestrator export: warning: {warning}", file=sys.stderr)
     return 0
 
 

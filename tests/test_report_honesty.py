@@ -142,3 +142,54 @@ def test_an_interrupted_search_says_why_it_has_no_margin(narrow, tmp_path):
     assert "not checked (incomplete)" in table[0]
     assert "margin not found (interrupted after 1 of about" in md
 
+
+# ---------------------------------------------------------------------- the export's warning (issue 23, item 5)
+IBVS = ROOT / "scenarios" / "chapter4" / "section_4_5_2_visual_servoing.yaml"
+HOVER = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
+
+
+def test_export_warns_where_libcosim_steps_a_slow_feedthrough_component_differently(tmp_path, capsys):
+    """The camera (0.02 s step, feedthrough, 0.01 s base step) of the IBVS scenario: libcosim runs the export as
+    this master's Jacobi run with every camera link 0.01 s longer, as the warning says, and not as the plain one."""
+    import numpy as np
+
+    from orchestrator.cli import main as cli
+    from orchestrator.simulation import run_scenario
+    from tests.test_export import POSITIONS, _libcosim_positions
+
+    out = tmp_path / "ibvs_osp"
+    assert cli(["export", str(IBVS), str(out), "--format", "osp", "--set", "stop_time=2"]) == 0
+    warnings = [l for l in capsys.readouterr().err.splitlines() if "warning" in l]
+    assert len(warnings) == 1 and warnings[0].startswith("orchestrator export: warning: cam has direct feedthrough")
+    assert "reaches its target 0.01 s later in libcosim" in warnings[0]
+    libcosim = _libcosim_positions(out, "osp", steps=200, every=2)  # recorded every 0.02 s
+
+    def jacobi(scenario: Path) -> np.ndarray:
+        result = run_scenario(scenario, overrides=["algorithm=jacobi", "stop_time=2"], write=False)
+        assert result.outcome.status == "completed", result.outcome.reason
+        return result.rows[:, [1 + result.labels.index(p) for p in POSITIONS]]
+
+    text = IBVS.read_text()
+    later = text.replace("delay: 0.2}", "delay: 0.21}").replace("delay: 0.2, initial", "delay: 0.21, initial")
+    assert later.count("0.21") == 3  # the three camera links, not the predictor's own delay parameter
+    shifted = tmp_path / "ibvs_camera_later.yaml"
+    shifted.write_text(later)
+    assert np.abs(libcosim - jacobi(shifted)).max() <= 1e-9
+    assert np.abs(libcosim - jacobi(IBVS)).max() > 1e-4
+
+
+@pytest.mark.parametrize("slow, warned", [("plant", False), ("feedback", True)])
+def test_export_warns_only_for_slow_components_with_feedthrough(tmp_path, capsys, slow, warned):
+    """The scalar loop with one component at 0.02 s (2 base steps): the plant has no feedthrough (its outputs are
+    states at the end of its step, published then by both hosts), the feedback gain has."""
+    from orchestrator.cli import main as cli
+
+    fmu = {"plant": "LinearStateSpace", "feedback": "GainSum"}[slow]
+    text = SCALAR.read_text()
+    assert text.count(f"  {slow}:\n    fmu: {fmu}\n") == 1
+    scenario = tmp_path / "scalar_slow.yaml"
+    scenario.write_text(text.replace(f"  {slow}:\n    fmu: {fmu}\n", f"  {slow}:\n    fmu: {fmu}\n    step: 0.02\n"))
+    assert cli(["export", str(scenario), str(tmp_path / "scalar.ssp"), "--format", "ssp"]) == 0
+    err = capsys.readouterr().err
+    assert ("warning: feedback has direct feedthrough and a step of 0.02 s" in err) == warned, err
+    assert err.count("warning") == int(warned)
