@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -174,8 +174,28 @@ class Master:
         # recording shows what the rest of the system saw; other recorded-only outputs are read at record time.
         recorded_only: dict[str, list] = {n: [] for n in sys_.components}
         self.record_sources: list[tuple[str, Any, int | None, int]] = []
+        # A Real input without feedthrough is recorded at row k as the value set before the doStep from t_k
+        # (applied over the step starting at t_k), read from the history at the row its step kernel reads, not
+        # from the FMU after the step (which is the value applied over the step ending at t_k). A link (channel
+        # model) computes that row only in step k itself: its column of the last row of a block is filled in
+        # after the next block's first step (Master._fill_deferred); computing it earlier would move events on
+        # the link by one row.
+        applied: dict[tuple[str, str], tuple[int, int, bool]] = {}
+        for comp, ins in self.inputs.items():
+            for ch, off, c in ins:
+                if c.target_var.type == "Real" and not c.feedthrough:
+                    applied[(comp, c.target_var.name)] = (ch, off, c.channel is not None)
+        #: recorded applied inputs: [(position in the row, history column, row offset, receiver's step ratio,
+        #: fed by a link)]
+        self.record_applied: list[tuple[int, int, int, int, bool]] = []
         for comp, var in sys_.record:
             key = (comp, var.name, None)
+            if var.causality == "input" and (comp, var.name) in applied:
+                ch, off, linked = applied[(comp, var.name)]
+                self.record_applied.append((1 + len(self.record_sources), ch, off, sys_.components[comp].step_ratio,
+                                            linked))
+                self.record_sources.append((comp, var, ch, -2))
+                continue
             slow_state = sys_.components[comp].step_ratio > 1 and not sys_.components[comp].feedthrough_inputs
             # Integer and Boolean outputs are always published: they are read with their own FMI call
             discrete = var.type in DISCRETE_TYPES and var.causality == "output"
@@ -190,9 +210,11 @@ class Master:
         lookback = max([1 - off for ins in self.inputs.values() for _, off, _ in ins] + [1] +
                        [math.ceil(parts[0][2].channel.max_delay / sys_.base_step) + 2
                         for parts in self._link_parts.values()])
-        self.history = SignalHistory(len(self.channels), lookback)
+        # an applied input of the last recorded row of a block is read up to ratio - 1 - offset rows further back
+        reach = max([ratio - 1 - off for _, _, off, ratio, _ in self.record_applied] + [0])
+        self.history = SignalHistory(len(self.channels), lookback + reach)
         #: _advance never runs more steps than the ring holds, so recorded rows are still there at its end
-        self.chunk = self.history.size - 1
+        self.chunk = self.history.size - 1 - reach
 
     def lags(self) -> list[dict[str, Any]]:
         return [describe_connection(self.system, c) for c in self.system.connections]
@@ -381,6 +403,10 @@ class Master:
                 inst.close()
             if self.recorder is not None:
                 try:
+                    self._fill_deferred(finished=True)
+                except Exception:  # a link that cannot step any more: the row keeps its held value
+                    pass
+                try:
                     self.recorder.close()
                 except OSError as exc:
                     if out.status == "completed":
@@ -488,6 +514,8 @@ class Master:
         rec = self.recorder
         if rec is None:
             return
+        if k_to > k_from:  # the step of the deferred row has run
+            self._fill_deferred()
         every = rec.every
         first = (k_from // every + 1) * every
         if first > k_to:
@@ -507,6 +535,8 @@ class Master:
         else:
             rows = np.arange(first, k_to + 1, every) & self.history.mask
             block[:, self._rec_pos] = data[rows[:, None], self._rec_cols]
+        if self._applied is not None:
+            block[:, self._applied[0]] = self._applied_values(np.arange(first, k_to + 1, every), k_to - 1)
         rec.count += m
         rec.publish()
 
@@ -514,6 +544,8 @@ class Master:
         rec_cols, rec_pos = [], []
         only: dict[str, list[int]] = {}
         for i, (comp, var, ch, pos) in enumerate(self.record_sources):
+            if pos == -2:
+                continue  # an applied input (self.record_applied)
             if ch is not None:
                 rec_cols.append(ch)
                 rec_pos.append(1 + i)
@@ -522,6 +554,10 @@ class Master:
         self._rec_cols = np.array(rec_cols, dtype=np.intp)
         self._rec_pos = np.array(rec_pos, dtype=np.intp)
         self._rec_only = [(self._runner_of[c], np.array(p, dtype=np.intp)) for c, p in only.items()]
+        applied = self.record_applied
+        self._applied = tuple(np.array([a[i] for a in applied], dtype=np.intp) for i in range(4)) if applied else None
+        self._linked = np.array([a[4] for a in applied], dtype=bool) if any(a[4] for a in applied) else None
+        self._deferred: tuple[int, int] | None = None  # (recording row, macro step) whose link columns wait
         self._rec_slices = None
         if rec_cols and rec_cols == list(range(rec_cols[0], rec_cols[0] + len(rec_cols))) and \
                 rec_pos == list(range(rec_pos[0], rec_pos[0] + len(rec_pos))):
@@ -534,10 +570,49 @@ class Master:
         row = rec.data[rec.count]
         row[0] = self.system.start_time + (rec.total * rec.every) * self.system.base_step
         row[self._rec_pos] = self.history.row(k)[self._rec_cols]
+        if self._applied is not None:
+            row[self._applied[0]] = self._applied_values(np.array([k]), k - 1)[0]
         for r, positions in self._rec_only:
             row[positions] = r.inst.read(r.record_port)
         rec.count += 1
         rec.publish()
+
+    def _applied_values(self, steps: np.ndarray, links_done: int) -> np.ndarray:
+        """The applied inputs at macro steps ``steps``: what each receiver's step kernel set before the doStep of
+        its step containing t_k (a slow receiver holds its inputs over its step). A link column beyond
+        ``links_done`` (the last row the links have computed) holds the previous row's value until
+        _fill_deferred puts the right one there."""
+        _, cols, offsets, ratios = self._applied
+        rows = (steps[:, None] // ratios) * ratios + offsets
+        if self._linked is not None:
+            late = self._linked & (rows > links_done)
+            if late.any():
+                rows = np.where(late, np.maximum(links_done, 0), rows)
+                self._deferred = (self.recorder.total + len(steps) - 1, int(steps[-1]))
+                self.recorder.hold = 1
+        return self.history.data[rows & self.history.mask, cols]
+
+    def _fill_deferred(self, finished: bool = False) -> None:
+        """Put the link columns of the deferred recording row in, once its links have computed that row (at the
+        end of the run, by stepping them once more: no event can come after it; their statistics are kept)."""
+        if self._deferred is None:
+            return
+        total, k = self._deferred
+        rec = self.recorder
+        i = total - rec.flushed
+        self._deferred, rec.hold = None, 0
+        if not 0 <= i < rec.count:
+            return
+        if finished:
+            for link in self.links:
+                if link.m_done < k + link.read_offset:
+                    stats = replace(link.stats)
+                    link.call(link, k, self.time(k))
+                    link.stats = stats
+        pos, cols, offsets, ratios = self._applied
+        linked = self._linked
+        rows = ((k // ratios) * ratios + offsets)[linked]
+        rec.data[i, pos[linked]] = self.history.data[rows & self.history.mask, cols[linked]]
 
     def channel_row(self, k: int) -> np.ndarray:
         return self.history.row(k)

@@ -55,6 +55,8 @@ class Recorder:
         self.flushed = 0  # rows handed to the sink before data[0]
         self.checked = 0  # rows of data the divergence guard has passed (all of them when nobody guards)
         self.guarded = False
+        #: rows at the end kept back from the sink: the master still fills a column of them in (Master._deferred)
+        self.hold = 0
         self.published = published
         self._last_flush = time.monotonic()
 
@@ -100,6 +102,7 @@ class Recorder:
 
     def flush(self, everything: bool = False) -> None:
         n = self.count if (everything or not self.guarded) else min(self.checked, self.count)
+        n = min(n, self.count - self.hold)
         self._last_flush = time.monotonic()
         if self.sink is None or n <= 0:
             return
