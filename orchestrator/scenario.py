@@ -334,6 +334,9 @@ class LoadedScenario:
 
     def __init__(self, spec: Scenario, path: Path, lines: dict[tuple, int], raw: dict, overrides: list[str]):
         self.spec, self.path, self.lines, self.raw, self.overrides = spec, path, lines, raw, overrides
+        #: what the last system.resolve put on the grid (delay_rounding: nearest), and its notes
+        self.roundings: list[dict] = []
+        self.rounding_notes: list[str] = []
 
     @property
     def name(self) -> str:

@@ -127,6 +127,9 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
            if master is not None and system.events else {}),
         # what the channel models realised, per connection with a channel (orchestrator/channel_models.py)
         **({"links": [link.report() for link in master.links]} if master is not None and master.links else {}),
+        **({"delay_rounding": {"mode": system.scenario.spec.delay_rounding,
+                               "largest_s": max(abs(r["rounding_s"]) for r in system.roundings),
+                               "rounded": system.roundings}} if system.roundings else {}),
         "notes": system.notes,
         "versions": environment(),
     }

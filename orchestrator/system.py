@@ -78,6 +78,8 @@ class System:
     notes: list[str] = field(default_factory=list)  # reported roundings and choices
     channels: dict[str, Channel] = field(default_factory=dict)  # by name, every channel a connection uses
     events: list[Event] = field(default_factory=list)  # scenario events (orchestrator/events.py)
+    #: delays and channel times put on the grid by delay_rounding: nearest ({key, requested_s, used_s, rounding_s})
+    roundings: list[dict[str, Any]] = field(default_factory=list)
 
 
 def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
@@ -90,6 +92,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                                    f"multiple of base_step = {base:g} s")
     _check_grid(loaded, n_steps)
     notes: list[str] = []
+    loaded.roundings, loaded.rounding_notes = [], notes  # delays put on the grid (delay_rounding: nearest)
 
     components: dict[str, Component] = {}
     for name, cspec in spec.components.items():
@@ -171,8 +174,8 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                                             f"{dst_comp!r}'s step {target.step:g} s; change the delay or set "
                                             f"delay_rounding: nearest")
             on_grid = int(round(c.delay / target.step))
-            notes.append(f"connection {i} ({c.source} -> {c.to}): delay {c.delay:g} s rounded to "
-                         f"{on_grid * target.step:g} s (multiple of {dst_comp}'s step {target.step:g} s)")
+            record_rounding(loaded, key + ("delay",), c.delay, on_grid * target.step,
+                            f"connection {c.source} -> {c.to}, multiple of {dst_comp}'s step {target.step:g} s")
         if channel is None:
             steps = on_grid * ratio
         initial = c.initial
@@ -226,7 +229,7 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         raise err(("channels", unused[0]), f"channel {unused[0]!r} is declared but no connection names it "
                                            f"(connections say channel: {unused[0]})")
     return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
-                  record_every, record, order, notes, used_channels, events)
+                  record_every, record, order, notes, used_channels, events, list(loaded.roundings))
 
 
 def check_finite(var: Variable, value: Any) -> None:
@@ -272,15 +275,31 @@ def resolve_channel(loaded: LoadedScenario, key: tuple, name: str, cspec, index:
     """A channel mapping of the scenario as the model channel_models.py steps, checked against what it can do."""
     err = loaded.error
     d = cspec.delay
+
+    def on_grid(value: float, *where) -> float:
+        return _channel_time_on_grid(loaded, key + ("delay",) + where, value)
+
     if isinstance(d, float):
-        schedule = DelaySchedule("constant", value=d)
+        schedule = DelaySchedule("constant", value=_channel_time_on_grid(loaded, key + ("delay",), d))
     elif hasattr(d, "table"):
-        schedule = DelaySchedule("table", times=tuple(r[0] for r in d.table), delays=tuple(r[1] for r in d.table),
+        times = tuple(on_grid(r[0], "table", i, 0) for i, r in enumerate(d.table))
+        for i in range(1, len(times)):
+            if times[i] <= times[i - 1]:
+                raise err(key + ("delay", "table", i), f"times {d.table[i - 1][0]:g} s and {d.table[i][0]:g} s "
+                                                       f"are the same point {times[i]:g} s of the base grid; "
+                                                       "give rows at least one base step apart")
+        schedule = DelaySchedule("table", times=times,
+                                 delays=tuple(on_grid(r[1], "table", i, 1) for i, r in enumerate(d.table)),
                                  interpolation=d.interpolation)
     else:
         st = d.sawtooth
-        schedule = DelaySchedule("sawtooth", low=st.low, high=st.high,
-                                 period=st.period if st.period is not None else st.high - st.low, phase=st.phase)
+        low, high = on_grid(st.low, "sawtooth", "low"), on_grid(st.high, "sawtooth", "high")
+        period = on_grid(st.period, "sawtooth", "period") if st.period is not None else high - low
+        if high <= low or period <= 0:
+            raise err(key + ("delay", "sawtooth"), f"on the base grid the sawtooth is low {low:g} s, high {high:g} s, "
+                                                   f"period {period:g} s; choose values further apart")
+        schedule = DelaySchedule("sawtooth", low=low, high=high, period=period,
+                                 phase=on_grid(st.phase, "sawtooth", "phase"))
     jitter = None
     if cspec.jitter is not None:
         j = cspec.jitter
@@ -333,6 +352,30 @@ def resolve_channel(loaded: LoadedScenario, key: tuple, name: str, cspec, index:
             raise err(key + ("max_delay",), f"max_delay {max_delay:g} s is below the delay {schedule.bounds[1]:g} s")
     seed = cspec.seed if cspec.seed is not None else channel_seed(loaded.spec.seed, name)
     return Channel(name, model, max_delay, seed, shared=index is None, index=index)
+
+
+def _channel_time_on_grid(loaded: LoadedScenario, key: tuple, value: float) -> float:
+    """A time of a channel's delay schedule (a delay, a table time, a sawtooth's low, high, period or phase) on the
+    base grid: links deliver on that grid, so an off-grid value would act rounded up, or alternate between two
+    holds. The rule of plain delays: an error unless delay_rounding is nearest, which rounds and reports it."""
+    base = loaded.spec.base_step
+    n = _multiple(value, base)
+    if n is not None:
+        return value
+    if loaded.spec.delay_rounding == "error":
+        raise loaded.error(key, f"{value:g} s is not a multiple of base_step {base:g} s (a channel delivers on the "
+                                f"base grid); change it or set delay_rounding: nearest")
+    used = round(value / base) * base
+    record_rounding(loaded, key, value, used, f"multiple of base_step {base:g} s")
+    return used
+
+
+def record_rounding(loaded: LoadedScenario, key: tuple, requested: float, used: float, grid: str) -> None:
+    """Report a time put on the grid by delay_rounding: nearest (a note, and summary.json's delay_rounding)."""
+    where = ".".join(str(k) for k in key)
+    loaded.roundings.append({"key": where, "requested_s": requested, "used_s": used,
+                             "rounding_s": used - requested})
+    loaded.rounding_notes.append(f"{where}: {requested:g} s rounded to {used:g} s ({grid})")
 
 
 #: the types a connection carries (an Enumeration as the Integer it is)

@@ -97,14 +97,15 @@ def test_table_delay_delivers_the_source_at_t_minus_d_of_t_on_the_grid(interpola
 
 
 def test_sawtooth_delay_is_the_sampled_networks_hold():
-    # d rises from 25 to 225 ms at the rate of time and drops back every 200 ms: the receiver holds the sample
-    # taken at each period's start minus 25 ms, which is what a network sampling every 200 ms delivers
-    result = run(ramp_scenario({"delay": {"sawtooth": {"low": 0.025, "high": 0.225}}}))
+    # d rises from 30 to 230 ms at the rate of time and drops back every 200 ms: the receiver holds the sample
+    # taken at each period's start minus 30 ms, which is what a network sampling every 200 ms delivers
+    # (on the base grid of 10 ms: off-grid sawtooth times are an error, tests/test_verdicts.py)
+    result = run(ramp_scenario({"delay": {"sawtooth": {"low": 0.03, "high": 0.23}}}))
     k, j = samples(result)
     for kk, jj in zip(k, j):
         t = kk * H
         x = t / 0.2
-        d = 0.025 + 0.2 * (x - math.floor(x + 1e-9))
+        d = 0.03 + 0.2 * (x - math.floor(x + 1e-9))
         assert jj == max(0, math.floor((t - d) / H + 1e-9))
     late = k >= 30
     assert set(np.diff(j[late])) <= {0, 20}  # new samples only every 200 ms, 20 samples on

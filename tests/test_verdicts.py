@@ -89,3 +89,43 @@ def test_input_through_a_channel_is_recorded_where_applied(tmp_path, write):
     cols = _csv_columns(tmp_path / "run") if write else {"plant.x[1]": result["plant.x[1]"],
                                                           "plant.u[1]": result["plant.u[1]"]}
     assert np.array_equal(cols["plant.u[1]"], _expected_u(cols["plant.x[1]"], 25))
+
+
+# ---------------------------------------------------------------------- item 3: one rule for off-grid delays
+@pytest.mark.parametrize("channel, key", [
+    ({"delay": {"table": [[0.0, 0.1], [1.0, 0.123]]}}, r"connections\[1\]\.channel\.delay\.table\[1\]\[1\]"),
+    ({"delay": {"sawtooth": {"low": 0.1, "high": 0.3, "period": 0.205}}},
+     r"connections\[1\]\.channel\.delay\.sawtooth\.period"),
+    ({"delay": 0.123}, r"connections\[1\]\.channel\.delay"),
+])
+def test_off_grid_channel_delay_is_an_error_naming_the_key(channel, key):
+    with pytest.raises(UserError, match=key + r".*not a multiple of base_step 0.01 s.*delay_rounding: nearest"):
+        orchestrator.run(_scalar(channel=channel))
+
+
+def test_off_grid_table_delay_with_nearest_rounding_acts_rounded_and_is_reported():
+    """0.123 s rounds to 0.12 s (as a plain delay does), acts so, and summary.json gives the largest rounding."""
+    result = orchestrator.run(_scalar(channel={"delay": {"table": [[0.0, 0.123]]}}, rounding="nearest"))
+    assert np.array_equal(result["plant.u[1]"], _expected_u(result["plant.x[1]"], 12))
+    report = result.summary["delay_rounding"]
+    assert report["mode"] == "nearest"
+    assert report["largest_s"] == pytest.approx(0.003, abs=1e-12)
+    assert [r["key"] for r in report["rounded"]] == ["connections.1.channel.delay.table.0.1"]
+
+
+def test_plain_delay_rounding_is_in_the_same_report():
+    result = orchestrator.run(_scalar(delay=1.004, rounding="nearest"))
+    report = result.summary["delay_rounding"]
+    assert report["rounded"][0]["used_s"] == pytest.approx(1.0)
+    assert report["largest_s"] == pytest.approx(0.004, abs=1e-12)
+
+
+def test_sawtooth_period_rounded_gives_one_hold():
+    """A period of 0.207 s, rounded to 0.21 s: the receiver's held sample ages by the same saw every period."""
+    result = orchestrator.run(_scalar(channel={"delay": {"sawtooth": {"low": 0.1, "high": 0.31,
+                                                                     "period": 0.207}}}, rounding="nearest"))
+    assert result.summary["delay_rounding"]["rounded"][0]["used_s"] == pytest.approx(0.21)
+    x, u = result["plant.x[1]"], result["plant.u[1]"]
+    # the age of the sample applied at each row, from the recording: u(t_m) = K x(t_m - age_m)
+    ages = [next(a for a in range(0, 40) if m - a >= 0 and u[m] == K * x[m - a]) for m in range(40, 250)]
+    assert set(np.diff(np.flatnonzero(np.diff(ages) < 0))) == {21}  # the saw drops every 21 rows, always
