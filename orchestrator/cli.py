@@ -131,6 +131,15 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def _verdict_text(summary: dict) -> str:
+    """The flight's verdict for the one-line summary (quadrotor scenarios)."""
+    v = summary.get("verdict")
+    if not v or v["final_tracking_error_m"] is None:
+        return ""
+    return (f"; tracking error {v['final_tracking_error_m']:.3g} m at the end, largest distance "
+            f"{v['max_distance_m']:.3g} m, largest tilt {v['max_tilt_deg']:.3g} deg")
+
+
 def _run(args) -> int:
     from .api import run
 
@@ -141,7 +150,7 @@ def _run(args) -> int:
     s = result.summary
     rtf = s["real_time_factor"]
     print(f"{s['scenario']['name']}: {o.status} at t = {o.time:.6g} s after {o.steps} steps, "
-          f"wall {o.wall_time:.3f} s" + (f", real-time factor {rtf:.1f}" if rtf else ""))
+          f"wall {o.wall_time:.3f} s" + (f", real-time factor {rtf:.1f}" if rtf else "") + _verdict_text(s))
     print(f"results: {result.out_dir}")
     from .remote import describe_round_trips
 

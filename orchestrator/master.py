@@ -34,7 +34,7 @@ from .channel_models import Link, Realisation
 from .events import OutputChange, OutputManipulator
 from .remote import RemoteInstance
 from .signal_history import SignalHistory
-from .system import Component, System, describe_connection
+from .system import VEHICLE_OUTPUTS, Component, System, describe_connection
 
 
 class Observer(Protocol):
@@ -170,6 +170,10 @@ class Master:
                         if var not in names:
                             names.append(var)
                             channel(action.component, var, None)
+        if sys_.vehicle is not None:  # what the flight verdict reads (observers.FlightVerdict)
+            for comp, outputs in zip(sys_.vehicle, VEHICLE_OUTPUTS.values()):
+                for var in outputs:
+                    channel(comp, var, None)
         # Recorded outputs of slow components without feedthrough are published like connected ones, so that a
         # recording shows what the rest of the system saw; other recorded-only outputs are read at record time.
         recorded_only: dict[str, list] = {n: [] for n in sys_.components}

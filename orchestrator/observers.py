@@ -184,6 +184,93 @@ class DivergenceGuard:
         pass
 
 
+class FlightVerdict:
+    """The verdict on a quadrotor flight (System.vehicle): the final tracking error |p - p_d|, the largest distance
+    from the reference, the largest tilt acos(cos(roll) cos(pitch)) and the lowest height -p[3], over every base
+    step as the rest of the system saw it; the run ends as diverged at the first step beyond the scenario's
+    ``divergence`` criteria. It looks at the rows since its last look, every ``every`` steps (fewer than the
+    history holds)."""
+
+    def __init__(self, system, every: int = 50):
+        self.every = every
+        self.criteria = system.scenario.spec.divergence
+        self.plant, self.reference = system.vehicle
+        self.done = -1  # the last macro step looked at
+        self.final = self.max_distance = self.max_tilt = self.min_height = None
+        self.max_distance_at = self.max_tilt_at = self.min_height_at = self.final_at = None
+
+    def start(self, master: "Master") -> None:
+        from .system import VEHICLE_OUTPUTS
+        names = [(self.plant, v) for v in VEHICLE_OUTPUTS["plant"]] + \
+                [(self.reference, v) for v in VEHICLE_OUTPUTS["reference"]]
+        self.cols = np.array([master.channel_of(c, v) for c, v in names], dtype=np.intp)
+        self._look(master, master.k)
+
+    def next_step(self, k: int) -> int | None:
+        return _next_multiple(k, self.every)
+
+    def observe(self, master: "Master", k: int) -> None:
+        self._look(master, k)
+
+    def _look(self, master: "Master", k: int) -> None:
+        if k <= self.done:
+            return
+        steps = np.arange(self.done + 1, k + 1)
+        self.done = k
+        v = master.history.data[(steps & master.history.mask)[:, None], self.cols]
+        distance = np.sqrt(((v[:, :3] - v[:, 5:8]) ** 2).sum(axis=1))
+        tilt = np.degrees(np.arccos(np.clip(np.cos(v[:, 3]) * np.cos(v[:, 4]), -1.0, 1.0)))
+        height = -v[:, 2]
+        times = master.system.start_time + steps * master.system.base_step
+        self.final, self.final_at = float(distance[-1]), float(times[-1])
+        for name, values, best in (("distance", distance, np.nanargmax), ("tilt", tilt, np.nanargmax),
+                                   ("height", height, np.nanargmin)):
+            if np.isnan(values).all():  # a NaN is the divergence guard's to report
+                continue
+            i = int(best(values))
+            attr = ("max_" if name != "height" else "min_") + name
+            old = getattr(self, attr)
+            if old is None or (values[i] > old if name != "height" else values[i] < old):
+                setattr(self, attr, float(values[i]))
+                setattr(self, attr + "_at", float(times[i]))
+        c = self.criteria
+        if c is None:
+            return
+        beyond = np.zeros(len(steps), dtype=bool)
+        if c.distance is not None:
+            beyond |= distance > c.distance
+        if c.tilt is not None:
+            beyond |= tilt > c.tilt
+        if c.ground is not None:
+            beyond |= height < c.ground
+        if beyond.any():
+            i = int(np.argmax(beyond))
+            why = [f"{distance[i]:.4g} m from the reference (divergence.distance {c.distance:g} m)"
+                   if c.distance is not None and distance[i] > c.distance else None,
+                   f"tilted {tilt[i]:.4g} deg (divergence.tilt {c.tilt:g} deg)"
+                   if c.tilt is not None and tilt[i] > c.tilt else None,
+                   f"at height {height[i]:.4g} m, below the ground (divergence.ground {c.ground:g} m)"
+                   if c.ground is not None and height[i] < c.ground else None]
+            raise StopRun("diverged", f"the vehicle {self.plant} is " + " and ".join(w for w in why if w) +
+                          f" at t = {times[i]:.6g} s", self.plant, float(times[i]))
+
+    def finish(self, master: "Master", outcome: Outcome) -> None:
+        """The steps since the last look, at the end of the run, without stopping it again."""
+        criteria, self.criteria = self.criteria, None
+        try:
+            self._look(master, master.k)
+        finally:
+            self.criteria = criteria
+
+    def report(self) -> dict:
+        c = self.criteria
+        return {"final_tracking_error_m": self.final, "final_time_s": self.final_at,
+                "max_distance_m": self.max_distance, "max_distance_at_s": self.max_distance_at,
+                "max_tilt_deg": self.max_tilt, "max_tilt_at_s": self.max_tilt_at,
+                "min_height_m": self.min_height, "min_height_at_s": self.min_height_at,
+                "criteria": None if c is None else c.model_dump(exclude_none=True)}
+
+
 class ProgressBar:
     """tqdm progress on stderr for runs long enough to need one (about 200 updates per run)."""
 

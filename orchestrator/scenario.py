@@ -279,6 +279,23 @@ class RecordSpec(_Strict):
     variables: list[str] | Literal["all"] = "all"
 
 
+class DivergenceSpec(_Strict):
+    """When a quadrotor flight has failed (a QuadrotorPlant and a Reference in the system): the run ends as
+    diverged at the first base step beyond any of these."""
+    distance: float | None = Field(None, gt=0, description="largest distance |p - p_d| of the vehicle from the "
+                                                           "reference [m]")
+    tilt: float | None = Field(None, gt=0, le=180, description="largest tilt, the angle between the body z axis "
+                                                               "and the vertical, acos(cos(roll) cos(pitch)) [deg]")
+    ground: float | None = Field(None, description="height of the ground [m], up (-p[3] in NED): the vehicle "
+                                                   "below it has fallen")
+
+    @model_validator(mode="after")
+    def _some(self):
+        if self.distance is None and self.tilt is None and self.ground is None:
+            raise ValueError("give at least one of distance [m], tilt [deg], ground [m]")
+        return self
+
+
 class Scenario(_Strict):
     name: str | None = None
     description: str | None = None
@@ -292,6 +309,9 @@ class Scenario(_Strict):
     divergence_limit: float | None = Field(
         None, gt=0, description="end the run as diverged when a connected or recorded signal exceeds this "
                                 "magnitude")
+    divergence: DivergenceSpec | None = Field(
+        None, description="quadrotor scenarios: end the run as diverged when the vehicle is farther than distance "
+                          "from the reference, tilted beyond tilt, or below the ground")
     components: dict[str, ComponentSpec] = Field(min_length=1)
     connections: list[ConnectionSpec] = Field(default_factory=list)
     channels: dict[str, ChannelSpec] = Field(default_factory=dict, description="named channel models (one "
@@ -313,7 +333,7 @@ class Scenario(_Strict):
 
 _FIELDS = {
     (): Scenario, ("components", "*"): ComponentSpec, ("connections", "*"): ConnectionSpec, ("record",): RecordSpec,
-    ("components", "*", "curve"): CurveSpec,
+    ("components", "*", "curve"): CurveSpec, ("divergence",): DivergenceSpec,
     ("channels", "*"): ChannelSpec, ("connections", "*", "channel"): ChannelSpec,
     ("channels", "*", "jitter"): JitterSpec, ("connections", "*", "channel", "jitter"): JitterSpec,
     ("channels", "*", "loss"): LossSpec, ("connections", "*", "channel", "loss"): LossSpec,
@@ -411,6 +431,11 @@ def set_value(raw: dict, target: str, value: Any, file: str, what: str | None = 
     comp, name = target.split(".", 1)
     if comp == "channels":  # channels.NAME.KEY[.KEY...]: a key of a named channel (a campaign's loss rate)
         _set_channel_key(raw, name, value, file, what)
+        return
+    if comp == "divergence":  # divergence.distance|tilt|ground: one criterion (the schema checks the name)
+        if not isinstance(raw.get("divergence"), dict):
+            raw["divergence"] = {}
+        raw["divergence"][name] = value
         return
     components = raw.get("components") or {}
     if comp not in components:

@@ -22,7 +22,7 @@ from .events import EVENTS_FILE, EventRunner
 from .files import memory_bytes
 from .fmu import extraction_root, step_kernel_implementation, step_kernel_note
 from .master import Master, Outcome
-from .observers import DivergenceGuard, ProgressBar, RealTimePacer, Recorder
+from .observers import DivergenceGuard, FlightVerdict, ProgressBar, RealTimePacer, Recorder
 from .results import (MARKER_FILE, SERIES_FILE, SUMMARY_FILE, CsvSink, environment, failed_for, prepare_output_dir,
                       read_series, reserve_summary_space, summary_write_problem, write_final_summary,
                       write_parquet_copy, write_summary)
@@ -74,6 +74,8 @@ def simulate(system: System, progress: bool | None = False, observers: list | No
     recorder = Recorder(system.record_every, system.n_steps, labels, sink=sink, buffer=record_buffer,
                         published=published)
     observers = [DivergenceGuard(system.scenario.spec.divergence_limit, recorder)]
+    if system.vehicle is not None:
+        observers.append(FlightVerdict(system))
     if progress is not False:
         observers.append(ProgressBar(system.n_steps, progress))
     if system.events:  # who changes the run, before those who only watch it are last
@@ -97,8 +99,11 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
     # remote components measure the round trip of every step (orchestrator/remote.py)
     remote = {name: inst.round_trip_stats() for name, inst in (master.instances if master is not None else {}).items()
               if hasattr(inst, "round_trip_stats")}
+    verdict = next((o for o in (master.observers if master is not None else []) if isinstance(o, FlightVerdict)),
+                   None)
     return {
         **({"realtime": pacer.report()} if pacer is not None else {}),
+        **({"verdict": verdict.report()} if verdict is not None else {}),
         **({"remote": remote} if remote else {}),
         "scenario": {"name": system.scenario.name, "file": str(system.scenario.path),
                      "sha256": system.scenario.hash(), "overrides": system.scenario.overrides,
@@ -131,6 +136,7 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
                                "largest_s": max(abs(r["rounding_s"]) for r in system.roundings),
                                "rounded": system.roundings}} if system.roundings else {}),
         "notes": system.notes,
+        **({"warnings": system.warnings} if system.warnings else {}),
         "versions": environment(),
     }
 
@@ -196,6 +202,8 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
     model_notes = list(dict.fromkeys(n for c in system.components.values() for n in c.model.notes))
     for note in system.notes + model_notes + [n for n in [step_kernel_note()] if n]:
         print(f"note: {note}", file=sys.stderr)
+    for warning in system.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
     labels = [f"{c}.{v.name}" for c, v in system.record]
     if out_dir is None:
         master, recorder, outcome = _in_memory(system, progress, observers, timeout, realtime)

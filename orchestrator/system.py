@@ -80,6 +80,9 @@ class System:
     events: list[Event] = field(default_factory=list)  # scenario events (orchestrator/events.py)
     #: delays and channel times put on the grid by delay_rounding: nearest ({key, requested_s, used_s, rounding_s})
     roundings: list[dict[str, Any]] = field(default_factory=list)
+    #: the (QuadrotorPlant, Reference) components whose flight gets a verdict (observers.FlightVerdict), or None
+    vehicle: tuple[str, str] | None = None
+    warnings: list[str] = field(default_factory=list)  # what is legal but probably not meant (delays in ms)
 
 
 def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
@@ -229,7 +232,52 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         raise err(("channels", unused[0]), f"channel {unused[0]!r} is declared but no connection names it "
                                            f"(connections say channel: {unused[0]})")
     return System(loaded, components, connections, base, n_steps, spec.start_time, spec.algorithm,
-                  record_every, record, order, notes, used_channels, events, list(loaded.roundings))
+                  record_every, record, order, notes, used_channels, events, list(loaded.roundings),
+                  _vehicle(loaded, components), _delay_warnings(loaded, connections))
+
+
+#: a delay at least this share of the run, or above this many seconds, is probably meant in milliseconds
+DELAY_SHARE_WARNING = 0.25
+DELAY_PLAUSIBLE_S = 5.0
+
+
+def _delay_warnings(loaded: LoadedScenario, connections: list[Connection]) -> list[str]:
+    run = loaded.spec.stop_time - loaded.spec.start_time
+    out: list[str] = []
+    for index in dict.fromkeys(c.index for c in connections):
+        c = next(c for c in connections if c.index == index)
+        delay = min(c.channel.model.delay_bounds()[1], c.channel.max_delay) if c.channel is not None else \
+            c.requested_delay
+        if delay >= DELAY_SHARE_WARNING * run or delay > DELAY_PLAUSIBLE_S:
+            what = "channel delay (max_delay)" if c.channel is not None else "delay"
+            spec = loaded.spec.connections[index]
+            out.append(f"connections[{index}] ({spec.source} -> {spec.to}): the {what} of {delay:g} s is "
+                       f"{delay / run:.0%} of the run's {run:g} s; delays are in seconds (50 ms is 0.05)")
+    return out
+
+
+#: the outputs a flight verdict reads: position, roll and pitch of the plant, the reference position
+VEHICLE_OUTPUTS = {"plant": ("p[1]", "p[2]", "p[3]", "eta[1]", "eta[2]"), "reference": ("p_d[1]", "p_d[2]", "p_d[3]")}
+
+
+def _vehicle(loaded: LoadedScenario, components: dict[str, Component]) -> tuple[str, str] | None:
+    """The quadrotor whose flight gets a verdict: the system's one QuadrotorPlant and one Reference."""
+    def named(identifier: str) -> list[str]:
+        return [n for n, c in components.items() if c.model.model_identifier == identifier]
+
+    plants, references = named("QuadrotorPlant"), named("Reference")
+    vehicle = None
+    if len(plants) == 1 and len(references) == 1:
+        vehicle = plants[0], references[0]
+        for comp, outputs in zip(vehicle, VEHICLE_OUTPUTS.values()):
+            if any(components[comp].model.variables.get(v) is None for v in outputs):
+                vehicle = None
+    if loaded.spec.divergence is not None and vehicle is None:
+        raise loaded.error(("divergence",), f"divergence criteria judge a quadrotor flight: they need one "
+                                            f"QuadrotorPlant and one Reference component (with p, eta and p_d), "
+                                            f"and this system has {len(plants)} and {len(references)}; remove "
+                                            f"divergence or use divergence_limit")
+    return vehicle
 
 
 def check_finite(var: Variable, value: Any) -> None:

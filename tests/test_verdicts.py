@@ -1,6 +1,7 @@
 """Results a user can trust at a glance (issue 23, items 1-3): inputs recorded at the row they are applied, one
 rule for off-grid delays, and a verdict (tracking error, distance, tilt, divergence criteria) in every run."""
 import csv
+import json
 import math
 from pathlib import Path
 
@@ -10,6 +11,7 @@ import yaml
 
 import orchestrator
 from orchestrator.errors import UserError
+from tests.helpers import run_cli
 
 ROOT = Path(__file__).resolve().parent.parent
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
@@ -129,3 +131,128 @@ def test_sawtooth_period_rounded_gives_one_hold():
     # the age of the sample applied at each row, from the recording: u(t_m) = K x(t_m - age_m)
     ages = [next(a for a in range(0, 40) if m - a >= 0 and u[m] == K * x[m - a]) for m in range(40, 250)]
     assert set(np.diff(np.flatnonzero(np.diff(ages) < 0))) == {21}  # the saw drops every 21 rows, always
+
+
+# ---------------------------------------------------------------------- item 1: a verdict in every run
+def _hover(**changes) -> dict:
+    raw = yaml.safe_load(HOVER.read_text())
+    raw.update(changes)
+    return raw
+
+
+def _tilt_deg(roll, pitch):
+    return np.degrees(np.arccos(np.cos(roll) * np.cos(pitch)))
+
+
+def test_hover_verdict_agrees_with_its_own_recording():
+    """Final tracking error, largest distance and tilt from every base step; the recording (every 10th step)
+    gives the same final value and bounds the extremes from below (the distance at t = 0 is sqrt(2.16) m)."""
+    raw = _hover(stop_time=3.0)
+    raw.pop("divergence", None)
+    result = orchestrator.run(raw)
+    v = result.summary["verdict"]
+    p = np.column_stack([result[f"plant.p[{i}]"] for i in (1, 2, 3)])
+    p_d = np.column_stack([result[f"ref.p_d[{i}]"] for i in (1, 2, 3)])
+    distance = np.linalg.norm(p - p_d, axis=1)
+    tilt = _tilt_deg(result["plant.eta[1]"], result["plant.eta[2]"])
+    assert v["final_tracking_error_m"] == pytest.approx(distance[-1], rel=1e-12)
+    assert v["max_distance_m"] == pytest.approx(math.sqrt(2.16), rel=1e-12) and v["max_distance_at_s"] == 0.0
+    assert tilt.max() <= v["max_tilt_deg"] <= tilt.max() * 1.01
+    assert v["min_height_m"] == pytest.approx(0.8) and v["criteria"] is None
+
+
+def test_tilt_criterion_ends_the_run_at_the_first_step_beyond_it():
+    """divergence.tilt of 2 deg on the hover (which reaches 3.45 deg): diverged at the first base step whose
+    recorded tilt exceeds 2 deg, the rows up to then kept."""
+    free = _hover(stop_time=1.0, record={"interval": 0.001, "variables": ["plant.eta"]})
+    free.pop("divergence", None)
+    reference = orchestrator.run(free)
+    tilt = _tilt_deg(reference["plant.eta[1]"], reference["plant.eta[2]"])
+    first = reference.time[np.flatnonzero(tilt > 2.0)[0]]
+    result = orchestrator.run({**free, "divergence": {"tilt": 2.0}})
+    assert result.outcome.status == "diverged"
+    assert result.outcome.time == pytest.approx(first, abs=1e-12)
+    assert "divergence.tilt 2 deg" in result.outcome.reason and result.outcome.component == "plant"
+    assert result.time[-1] >= first
+
+
+def test_jacobi_hover_falls_and_ends_diverged(tmp_path):
+    """The shipped Section 3.4 hover under Jacobi falls (204 m in 20 s without a criterion): its criterion ends
+    it as diverged, exit 1, with the reason, the verdict and the rows recorded so far."""
+    out = tmp_path / "jacobi"
+    proc = run_cli("run", str(HOVER), "--set", "algorithm=jacobi", "--out", str(out))
+    assert proc.returncode == 1, proc.stderr
+    assert "diverged" in proc.stdout.splitlines()[0] and "largest tilt" in proc.stdout.splitlines()[0]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["outcome"]["status"] == "diverged"
+    assert "divergence." in summary["outcome"]["reason"]
+    assert summary["outcome"]["time_s"] < 20.0
+    assert len(_csv_columns(out)["time"]) > 1
+
+
+def test_delay_typed_in_milliseconds_warns_and_ends_diverged(tmp_path):
+    """A position measurement delay of 50 (meant as ms) on the shipped hover: a warning that delays are in
+    seconds (stderr and summary.json), and the vehicle, flying blind, ends diverged rather than completed."""
+    raw = yaml.safe_load(HOVER.read_text())
+    link = next(c for c in raw["connections"] if c["from"] == "plant.p")
+    link["delay"] = 50
+    scenario = tmp_path / "hover_ms.yaml"
+    scenario.write_text(yaml.safe_dump(raw))
+    proc = run_cli("run", str(scenario), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 1
+    assert "warning: connections[0] (plant.p -> outer.p): the delay of 50 s is 250% of the run" in proc.stderr
+    assert "delays are in seconds" in proc.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["outcome"]["status"] == "diverged"
+    assert any("delays are in seconds" in w for w in summary["warnings"])
+
+
+@pytest.mark.parametrize("delay, stop_time, warned", [(4.0, 40.0, False), (10.0, 40.0, True), (5.5, 100.0, True)])
+def test_channel_delay_share_and_plausibility_warnings(delay, stop_time, warned):
+    """A channel delay of at least 25 % of the run (10 s of 40 s) or above 5 s warns; 4 s of 40 s does not."""
+    raw = _scalar(channel={"delay": {"table": [[0.0, 1.0], [2.0, delay]]}}, stop_time=stop_time)
+    system = orchestrator.load(raw)
+    from orchestrator.system import resolve
+    warnings = resolve(system).warnings
+    assert bool(warnings) == warned
+    if warned:
+        assert warnings[0].startswith(f"connections[1] (feedback.y[1] -> plant.u[1]): the channel delay (max_delay) "
+                                      f"of {delay:g} s is") and "delays are in seconds" in warnings[0]
+
+
+def test_no_verdict_without_a_quadrotor():
+    result = orchestrator.run(_scalar())
+    assert result.outcome.status == "completed" and "verdict" not in result.summary
+
+
+def test_divergence_needs_a_quadrotor_and_valid_values():
+    with pytest.raises(UserError, match=r"divergence: divergence criteria judge a quadrotor flight.*has 0 and 0"):
+        orchestrator.run({**_scalar(), "divergence": {"distance": 1.0}})
+    with pytest.raises(UserError, match=r"divergence\.tilt"):
+        orchestrator.load(_hover(divergence={"tilt": -5.0}))
+    with pytest.raises(UserError, match=r"divergence.*at least one of distance"):
+        orchestrator.load(_hover(divergence={}))
+    with pytest.raises(UserError, match=r"divergence.*height"):
+        orchestrator.load(_hover(divergence={"height": 1.0}))
+
+
+def test_every_shipped_quadrotor_scenario_has_a_divergence_criterion():
+    from orchestrator.system import resolve
+    from orchestrator.scenario import load_scenario
+
+    judged = 0
+    for path in sorted((ROOT / "scenarios").glob("chapter*/*.yaml")):
+        system = resolve(load_scenario(path))
+        if system.vehicle is not None:
+            judged += 1
+            c = system.scenario.spec.divergence
+            assert c is not None and None not in (c.distance, c.tilt, c.ground), path.name
+    assert judged >= 30
+
+
+def test_set_changes_one_criterion_or_removes_them():
+    loaded = orchestrator.load(HOVER, set=["divergence.tilt=45"])
+    assert loaded.spec.divergence.tilt == 45.0 and loaded.spec.divergence.distance == 3.0
+    assert orchestrator.load(HOVER, set=["divergence=null"]).spec.divergence is None
+    with pytest.raises(UserError, match=r"divergence.*height"):
+        orchestrator.load(HOVER, set=["divergence.height=1"])

@@ -17,6 +17,7 @@ base_step: 0.001
 algorithm: gauss-seidel
 seed: 34
 divergence_limit: 1.0e3
+divergence: {distance: 3, tilt: 30, ground: 0.0}   # m, deg, m of height; the run reaches 1.47 m, 3.45 deg, 0.8 m
 
 components:
   ref:

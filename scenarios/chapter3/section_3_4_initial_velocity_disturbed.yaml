@@ -20,6 +20,7 @@ base_step: 0.001
 algorithm: gauss-seidel
 seed: 36
 divergence_limit: 1.0e3
+divergence: {distance: 30, tilt: 60, ground: 0.0}   # m, deg, m of height; the run reaches 16.4 m, 31.2 deg, 0.743 m
 components:
   ref:
     fmu: Reference

@@ -20,6 +20,7 @@ base_step: 0.001
 algorithm: gauss-seidel
 seed: 351
 divergence_limit: 1.0e3
+divergence: {distance: 3, tilt: 30, ground: 0.0}   # m, deg, m of height; the run reaches 0.469 m, 3.39 deg, 1 m
 components:
   ref:
     fmu: Reference

@@ -13,6 +13,7 @@ stop_time: 20.0
 base_step: 0.001
 algorithm: gauss-seidel
 divergence_limit: 1.0e3
+divergence: {distance: 3, tilt: 30, ground: 0.0}   # m, deg, m of height; the run reaches 0.2 m, 0 deg, 0.8 m
 
 components:
   ref:

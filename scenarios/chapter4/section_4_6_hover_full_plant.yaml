@@ -12,6 +12,7 @@ stop_time: 40.0
 base_step: 0.001
 algorithm: gauss-seidel
 divergence_limit: 1.0e3
+divergence: {distance: 3, tilt: 30, ground: 0.0}   # m, deg, m of height; the run reaches 0.469 m, 2.05 deg, 0.8 m
 
 components:
   ref:

@@ -22,6 +22,7 @@ base_step: 0.001
 algorithm: gauss-seidel
 seed: 54
 divergence_limit: 1.0e3
+divergence: {distance: 3, tilt: 30, ground: 0.0}   # m, deg, m of height; the run reaches 0.469 m, 1.86 deg, 0.8 m
 components:
   ref:
     fmu: Reference
