@@ -256,3 +256,13 @@ def test_set_changes_one_criterion_or_removes_them():
     assert orchestrator.load(HOVER, set=["divergence=null"]).spec.divergence is None
     with pytest.raises(UserError, match=r"divergence.*height"):
         orchestrator.load(HOVER, set=["divergence.height=1"])
+
+
+def test_input_from_a_table_is_recorded_as_the_table_at_that_row(tmp_path):
+    """inputs_from a ramp u = t: the row at t shows t (the value applied over the step from t), not t - h."""
+    (tmp_path / "ramp.csv").write_text('time,"u[1]"\n0.0,0.0\n1.0,1.0\n')
+    raw = _scalar(delay=0.0, stop_time=1.0)
+    raw["connections"] = [raw["connections"][0]]
+    raw["components"]["plant"]["inputs_from"] = str(tmp_path / "ramp.csv")
+    result = orchestrator.run(raw)
+    assert result["plant.u[1]"] == pytest.approx(result.time, abs=1e-12)
