@@ -48,7 +48,8 @@ def _master_jacobi(scenario: Path, overrides: list[str]) -> tuple[list[str], np.
     """What `orchestrator run --set algorithm=jacobi` records (in memory)."""
     from orchestrator.simulation import run_scenario
 
-    result = run_scenario(scenario, overrides=overrides + ["algorithm=jacobi"], write=False)
+    # the hover falls under Jacobi (its divergence criterion ends it at 0.86 s): compare the whole fall
+    result = run_scenario(scenario, overrides=overrides + ["algorithm=jacobi", "divergence=null"], write=False)
     assert result.outcome.status == "completed", result.outcome.reason
     return result.labels, result.rows
 
