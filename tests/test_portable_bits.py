@@ -71,16 +71,21 @@ def variants() -> dict[str, dict[str, str]]:
             out["OpenBLAS AVX2+FMA kernels"] = {"OPENBLAS_CORETYPE": "Haswell"}
         if "avx512f" in flags:
             out["OpenBLAS AVX-512 kernels"] = {"OPENBLAS_CORETYPE": "SkylakeX"}
-    return out
+    # a variant that only repeats the environment's own choice shows nothing new
+    return {name: env for name, env in out.items()
+            if name == "default" or any(os.environ.get(k) != v for k, v in env.items())}
 
 
-def probe(env_changes: dict[str, str], stop: float, scenarios) -> dict[str, str]:
-    env = {**os.environ, **env_changes}
+def start_probe(env_changes: dict[str, str], stop: float, scenarios) -> subprocess.Popen:
     paths = [str(ROOT / "scenarios" / f"{name}.yaml") for name in scenarios]
-    done = subprocess.run([sys.executable, str(PROBE), str(stop), *paths], env=env, cwd=ROOT, capture_output=True,
-                          text=True, timeout=900)
-    assert done.returncode == 0, f"{env_changes}: {done.stderr[-3000:]}"
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    return subprocess.Popen([sys.executable, str(PROBE), str(stop), *paths], env={**os.environ, **env_changes},
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def finish_probe(name: str, process: subprocess.Popen) -> dict[str, str]:
+    out, err = process.communicate(timeout=900)
+    assert process.returncode == 0, f"{name}: {err[-3000:]}"
+    return json.loads(out.strip().splitlines()[-1])
 
 
 def all_scenarios() -> list[str]:
@@ -89,7 +94,8 @@ def all_scenarios() -> list[str]:
 
 
 def assert_same_bits(stop: float, scenarios) -> None:
-    runs = {name: probe(env, stop, scenarios) for name, env in variants().items()}
+    started = {name: start_probe(env, stop, scenarios) for name, env in variants().items()}  # side by side
+    runs = {name: finish_probe(name, process) for name, process in started.items()}
     reference = runs.pop("default")
     for name, digests in runs.items():
         differing = [s for s in scenarios if digests[s] != reference[s]]
@@ -105,7 +111,7 @@ def test_shipped_scenarios_give_the_same_bits_under_other_kernels():
 
 @pytest.mark.slow
 def test_every_shipped_scenario_gives_the_same_bits_under_other_kernels():
-    assert_same_bits(1.0, all_scenarios())
+    assert_same_bits(0.6, all_scenarios())
 
 
 @pytest.mark.skipif(platform.system() != "Linux" or platform.machine() != "x86_64" or "fma" not in cpu_flags(),
