@@ -12,6 +12,22 @@ def run_cli(*args: str, cwd: Path | None = None):
                           cwd=cwd, env=os.environ.copy(), timeout=300)
 
 
+def campaign_cli(*args, timeout=300):
+    """Run the campaign CLI in a subprocess."""
+    import subprocess
+
+    return subprocess.run([sys.executable, "-m", "orchestrator.campaign.cli", *map(str, args)], capture_output=True,
+                          text=True, env=os.environ.copy(), timeout=timeout)
+
+
+def read_csv(path: Path) -> list[dict]:
+    """The rows of a CSV file with a header, as dictionaries."""
+    import csv
+
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def wait_until(condition, seconds: float = 60.0, poll: float = 0.05) -> bool:
     """Poll ``condition()`` until it is true (True) or ``seconds`` pass (False): a generous deadline, so that a
     busy machine makes a test slower, never wrong."""

@@ -11,14 +11,10 @@ t - 2D - ...), so the mean E[x] obeys x' = -x - 2 sum_g P(G = g) x(t - D - h g) 
 s + 1 + 2 e^{-sD} (1 - p) / (1 - p e^{-sh}) = 0. Its crossing, less the hold's h/2 (the master's zero-order
 hold, as in the validation campaign), is the margin the sample paths must show on the grid.
 """
-import csv
 import math
-import os
 import random
 import re
 import sqlite3
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +22,7 @@ import pytest
 from scipy.optimize import brentq
 
 from tests.conftest import ROOT
-from tests.helpers import kill9_campaign_after
+from tests.helpers import campaign_cli, kill9_campaign_after, read_csv
 
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
 H = 0.01  # base step = delay grid
@@ -48,16 +44,6 @@ def mean_margin(p: float) -> float:
     w = brentq(lambda w: 2 * abs(kernel(w)) - abs(1 + 1j * w), 0.1, 5.0)  # |e^{-iwD}| = 1
     phase = np.angle(-(1 + 1j * w) / 2 / kernel(w))  # e^{-iwD} = -(1 + iw) / (2 K(iw))
     return (-phase) % (2 * math.pi) / w - H / 2
-
-
-def campaign_cli(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "orchestrator.campaign.cli", *map(str, args)], capture_output=True,
-                          text=True, env=os.environ.copy(), timeout=timeout)
-
-
-def read_csv(path: Path) -> list[dict]:
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def report_files(folder: Path) -> dict[str, bytes]:

@@ -6,30 +6,17 @@ The campaigns search the delay of Section 4.2.2's scalar loop x' = -x - 2 x(t - 
 runs of a few milliseconds each. At D = 1.12 s the final 5 s envelope of |x| is 0.421, which is 94 % of a 0.45
 bound (noted) and 84 % of a 0.5 bound (not noted).
 """
-import csv
-import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from orchestrator.campaign.store import Store
 from tests.conftest import ROOT
+from tests.helpers import campaign_cli, read_csv
 
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
 RESOLUTION = 0.01  # the scenario's base step: the delay grid
-
-
-def campaign_cli(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "orchestrator.campaign.cli", *map(str, args)], capture_output=True,
-                          text=True, env=os.environ.copy(), timeout=timeout)
-
-
-def read_csv(path: Path) -> list[dict]:
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def run_campaign(folder: Path, name: str, *, bound: float, spot_check: int = 0, search: bool = False):
