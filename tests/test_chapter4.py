@@ -57,6 +57,7 @@ def test_unknown_delay_predictor_tracks_for_every_delay_in_the_interval(tmp_path
     assert err[r.time >= 15.0].max() < err[0]
 
 
+@pytest.mark.slow
 def test_section_4_6_hover_full_plant_with_predictor():
     r = run_scenario(CH4 / "section_4_6_hover_full_plant.yaml", write=False, overrides=["stop_time=20"])
     assert _tracking_error(r)[-1] < 1e-3

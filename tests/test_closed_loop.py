@@ -42,6 +42,7 @@ def test_cosimulation_equals_the_plain_python_loop(hover):
     assert np.abs(base.eta - vec(hover, "plant.eta")).max() < 1e-9
 
 
+@pytest.mark.slow
 def test_initial_velocity_keeps_every_command_within_its_bound():
     """Figure 3.6: from v(0) = [-9, 9, 0] m/s the commands saturate but stay bounded, and the vehicle converges.
 

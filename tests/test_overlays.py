@@ -163,6 +163,7 @@ def test_shipped_comparisons_name_existing_scenarios(name, labels):
     assert len(hashes) == len(spec.runs)  # every run a different experiment
 
 
+@pytest.mark.slow
 def test_figure_4_4_overlay_with_its_no_delay_curve(tmp_path):
     """The shipped Figure 4.4 comparison, shortened: the predictor run equals the no-delay run (the predictor
     (4.14a) removes the delay exactly from this loop) and the one without predictor differs."""

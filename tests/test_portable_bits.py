@@ -114,6 +114,7 @@ def test_every_shipped_scenario_gives_the_same_bits_under_other_kernels():
     assert_same_bits(0.6, all_scenarios())
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(platform.system() != "Linux" or platform.machine() != "x86_64" or "fma" not in cpu_flags(),
                     reason="glibc's FMA variants of libm exist on x86_64 CPUs with FMA only")
 def test_a_libm_without_fma_changes_results_only_within_the_regression_tolerance():

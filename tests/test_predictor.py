@@ -264,7 +264,8 @@ def test_known_delay_control_form_4_21_converges_like_4_14a():
     assert perr[-1] < 1e-3 * perr[0]
 
 
-@pytest.mark.parametrize("true_delay", [0.16, 0.18, 0.20])
+@pytest.mark.parametrize("true_delay", [pytest.param(0.16, marks=pytest.mark.slow), 0.18,
+                                        pytest.param(0.20, marks=pytest.mark.slow)])
 def test_unknown_delay_tracks_the_circle_with_bounded_error(true_delay):
     """Section 4.5.1: D0 = 0.18 s, Delta D = 0.02 s, (4.30)-(4.31) in (4.44) with the printed K~_e; the circle of
     radius 1 at 0.2828 m/s with the height and yaw sinusoids, from [0, 0, -0.8]. Bounded tracking error for the
@@ -502,6 +503,7 @@ record:
 """
 
 
+@pytest.mark.slow
 def test_cosimulated_loop_with_the_predictor_matches_the_model_loop(predictor_fmu, write_scenario):
     """The Gauss-Seidel master with a 0.2 s link, ideal-attitude plant, OuterLoop npsi_linear and the Predictor:
     the same trajectory as the model-level loop (the wiring and timing of the FMU are those of the model), the

@@ -237,16 +237,18 @@ def test_divergence_needs_a_quadrotor_and_valid_values():
 
 
 def test_every_shipped_quadrotor_scenario_has_a_divergence_criterion():
-    from orchestrator.system import resolve
-    from orchestrator.scenario import load_scenario
+    """Every shipped scenario that flies a QuadrotorPlant after a Reference (read from the file, not resolved:
+    resolving loads every FMU) carries all three criteria."""
+    import yaml
 
     judged = 0
     for path in sorted((ROOT / "scenarios").glob("chapter*/*.yaml")):
-        system = resolve(load_scenario(path))
-        if system.vehicle is not None:
+        raw = yaml.safe_load(path.read_text())
+        kinds = [c.get("fmu") for c in raw["components"].values()]
+        if kinds.count("QuadrotorPlant") == 1 and kinds.count("Reference") == 1:
             judged += 1
-            c = system.scenario.spec.divergence
-            assert c is not None and None not in (c.distance, c.tilt, c.ground), path.name
+            c = raw.get("divergence") or {}
+            assert all(isinstance(c.get(k), (int, float)) for k in ("distance", "tilt", "ground")), path.name
     assert judged >= 30
 
 

@@ -34,7 +34,12 @@ def _q_error(r):
     return np.abs(q - q_star).max(axis=1)
 
 
-@pytest.mark.parametrize("lam,delay", [(0.95, 0.2), (1.0, 0.2), (1.05, 0.2), (0.95, 0.27), (1.05, 0.27)])
+SLOW = pytest.mark.slow  # the thesis' case runs in the quick suite, the others with the slow tests
+
+
+@pytest.mark.parametrize("lam,delay", [pytest.param(0.95, 0.2, marks=SLOW), (1.0, 0.2),
+                                       pytest.param(1.05, 0.2, marks=SLOW), pytest.param(0.95, 0.27, marks=SLOW),
+                                       pytest.param(1.05, 0.27, marks=SLOW)])
 def test_features_and_points_converge(tmp_path, lam, delay):
     """For lambda across [0.95, 1.05] and delays up to the corrected LMI (4.29) bound, 0.2709 s (the thesis
     prints 0.204 s, which does not follow from its LMI: thesis-errata.md)."""
