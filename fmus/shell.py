@@ -2,7 +2,7 @@
 
 The component scripts in ``fmus/components`` subclass :class:`FmuShell`; the build step bundles this module
 (and the model modules a component imports) into the FMU under a package name unique to that FMU, because
-pythonfmu FMUs share one interpreter and its module table (see shared/notes/fmi-pitfalls.md).
+pythonfmu FMUs share one interpreter and its module table.
 
 What the shell adds over ``pythonfmu.Fmi2Slave``:
 

@@ -3,7 +3,7 @@
 Everything above this layer (system, master, observers) deals in names, value references and numpy arrays.
 The hot path calls the raw ctypes functions FMPy loaded, with argument arrays built once per port: FMPy's
 ``setReal``/``getReal`` rebuild ctypes arrays from Python lists on every call, which costs more than the
-pythonfmu callback itself for a dozen values (see shared/notes/fmi-pitfalls.md).
+pythonfmu callback itself for a dozen values.
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Reference trajectories for the quadrotor outer loop: p_d, v_d, a_d and psi_d, psi_d_dot, psi_d_ddot.
 
-Conventions (shared/notes/thesis-errata.md): navigation frame N is NED, n3 points down, so heights are
+Conventions (README, Thesis notes): navigation frame N is NED, n3 points down, so heights are
 negative (hover at p3 = -1.2 m); the yaw psi is in radians. Everything is analytic, no finite differences.
 
 Trajectories used in the thesis:

@@ -1,7 +1,7 @@
 r"""Delay bounds of Chapters 4 and 5 as semidefinite programs (cvxpy; Clarabel by default, SCS as a second solver).
 
 Every LMI below is derived again from the Lyapunov-Krasovskii functional (LKF) the thesis writes down, because
-several printed matrices are wrong (shared/notes/thesis-errata.md). Notation: the class of systems (4.11)
+several printed matrices are wrong (README, Thesis notes). Notation: the class of systems (4.11)
 
     x' = chi(t) A0 x + lambda A1 x + B u,   A0^T = -A0,   |chi(t)| <= eps,
 
