@@ -2,10 +2,11 @@
 import math
 
 import numpy as np
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Initial, Fmi2Variability
 from pythonfmu.enums import Fmi2Status
 
 from fmus.models.quadrotor_plant import INPUT_MODES, QuadrotorPlantModel
-from fmus.models.rigid_body import RigidBody
+from fmus.models.rigid_body import Ground, RigidBody
 from fmus.models.rotors import Rotors
 from fmus.shell import FmuShell, ParameterError
 
@@ -13,7 +14,7 @@ from fmus.shell import FmuShell, ParameterError
 class QuadrotorPlant(FmuShell):
     """Quadrotor rigid body (Section 2.1), NED frame, z down; defaults from Table 3.1 with g = 9.8."""
 
-    description = "Quadrotor rigid-body plant of Section 2.1 (NED), optional rotors, drag, wind, ideal attitude"
+    description = "Quadrotor rigid-body plant of Section 2.1 (NED), optional rotors, drag, wind, ideal attitude, ground"
     default_step = 0.001
     list_ports = True  # the model steps and publishes floats
 
@@ -39,6 +40,11 @@ class QuadrotorPlant(FmuShell):
         self.add_parameter("rotor_speed_min", 0.0, "rotor speed limit [rad/s]", unit="rad/s", min=0.0)
         self.add_parameter("rotor_speed_max", 0.0, "rotor speed limit [rad/s]; 0 = no limit", unit="rad/s", min=0.0)
         self.add_parameter("ideal_attitude", False, "the attitude follows eta_cmd exactly (outer-loop model)")
+        self.add_parameter("ground_contact", False, "a flat ground at z = ground_z: inelastic contact, Coulomb "
+                           "friction, held level while touching (fmus.models.rigid_body); false = no ground")
+        self.add_parameter("ground_z", 0.0, "height of the ground in N, z down [m] (ground_contact)", unit="m")
+        self.add_parameter("ground_friction", 0.5, "Coulomb friction coefficient mu of the ground (ground_contact)",
+                           unit="1", min=0.0)
         self.add_parameter("max_substep", 0.001, "longest RK4 sub-step [s]", unit="s", min=0.0, exclusive_min=True)
         self.add_array_parameter("p0", np.zeros(3), "initial position in N [m]", unit="m")
         self.add_array_parameter("v0", np.zeros(3), "initial velocity in N [m/s]", unit="m/s")
@@ -58,6 +64,11 @@ class QuadrotorPlant(FmuShell):
         self.add_vector_output("omega", 3, "body rates [rad/s]", unit="rad/s")
         self.add_vector_output("eta_dot", 3, "Euler-angle rates [rad/s] (2.8)", unit="rad/s")
         self.add_vector_output("rotor_speed", 4, "rotor speeds [rad/s] (when simulated)", unit="rad/s")
+        self.landed = False
+        self._outputs["landed"] = ()
+        self.register_variable(Boolean("landed", causality=Fmi2Causality.output,
+                                       variability=Fmi2Variability.discrete, initial=Fmi2Initial.calculated,
+                                       description="at rest on the ground: touching it, v = 0 (ground_contact)"))
         self.hidden_state = ("model",)
         self.model = None
 
@@ -65,7 +76,9 @@ class QuadrotorPlant(FmuShell):
         if 0.0 < self.rotor_speed_max <= self.rotor_speed_min:
             raise ParameterError("rotor_speed_max", self.rotor_speed_max,
                                  f"must be > rotor_speed_min = {self.rotor_speed_min!r} (or 0: no limit)")
-        body = RigidBody(self.mass, tuple(self.J), self.g, self.max_substep, self.p0, self.v0, self.eta0, self.omega0)
+        ground = Ground(self.ground_z, self.ground_friction) if self.ground_contact else None
+        body = RigidBody(self.mass, tuple(self.J), self.g, self.max_substep, self.p0, self.v0, self.eta0, self.omega0,
+                         ground)
         speed_max = self.rotor_speed_max if self.rotor_speed_max > 0 else math.inf
         rotors = Rotors(self.arm_length, self.thrust_coefficient, self.torque_ratio, self.rotor_inertia,
                         self.motor_time_constant, self.rotor_speed_min, speed_max)
@@ -91,3 +104,4 @@ class QuadrotorPlant(FmuShell):
         m = self.model
         self.p[:], self.v[:], self.eta[:], self.omega[:], self.eta_dot[:] = m.outputs()  # floats into the lists
         self.rotor_speed[:] = m.rotors._speeds if m.uses_rotors else (0.0, 0.0, 0.0, 0.0)
+        self.landed = m.body.landed

@@ -6,6 +6,14 @@ x-configuration mixer (2.7). Options, each off by default: rotor-inertia torques
 kappa, first-order motor lag with rotor-speed limits, wind (air velocity for the drag, and the angular-rate
 disturbance Section 3.4 adds), an external force, and the ideal-attitude mode in which the attitude equals the
 commanded [phi_d, theta_d, psi_d] exactly: the outer-loop model the theorems of Chapters 3-5 are proved on.
+
+Ground contact (off by default and in every thesis scenario; the body's ``ground``, fmus.models.rigid_body,
+"Ground contact", says what it models: inelastic contact, the normal force until the net vertical force points up,
+Coulomb friction, level-out): a vehicle rests on the ground, stays there at idle thrust below its weight, lifts
+off when the thrust exceeds it, lands, and falls to the ground and stays when its thrust is cut in flight. A
+vehicle that starts on the ground starts with its rotors stopped (at their lowest speed), not at hover speed. On
+the ground the gyro reads the body's zero rates: the wind's rate disturbance (Section 3.4) turns a flying vehicle,
+not one held by the ground. Not with the ideal-attitude mode, whose attitude is the command whatever touches it.
 """
 from __future__ import annotations
 
@@ -39,6 +47,9 @@ class QuadrotorPlantModel:
             raise ValueError(f"input_mode {input_mode!r} is not one of {', '.join(INPUT_MODES)}")
         if drag < 0:
             raise ValueError(f"drag_coefficient must be >= 0, got {drag}")
+        if ideal_attitude and body.ground is not None:
+            raise ValueError("ground_contact needs ideal_attitude = false: the ideal attitude is the command, the "
+                             "ground could not level it")
         self.body, self.rotors = body, rotors
         self.input_mode = input_mode
         self.rotor_torques = rotor_torques
@@ -54,8 +65,10 @@ class QuadrotorPlantModel:
         self._rate_disturbance = [0.0, 0.0, 0.0]
         self._eta_dot_ideal = [0.0, 0.0, 0.0]
         if self.uses_rotors:
-            # the vehicle starts hovering (Section 3.4: "initially hovering"), its rotors at hover speed
-            self.rotors.speeds = self.rotors.hold_speeds(body.m * body.g)
+            # the vehicle starts hovering (Section 3.4: "initially hovering"), its rotors at hover speed; set down
+            # on the ground, it starts with them stopped
+            self.rotors.speeds = self.rotors.clipped([0.0] * 4) if body.contact else \
+                self.rotors.hold_speeds(body.m * body.g)
             self.rotors.mean_speeds = self.rotors.speeds.copy()
 
     @property
@@ -105,6 +118,8 @@ class QuadrotorPlantModel:
         eta = body.euler()
         if self.ideal_attitude:
             return x[0:3], x[3:6], eta, self._omega_ideal(eta), list(self._eta_dot_ideal)
+        if body.contact:  # held by the ground: nothing turns it
+            return x[0:3], x[3:6], eta, x[10:13], [0.0, 0.0, 0.0]
         d = self._rate_disturbance
         omega = [x[10] + d[0], x[11] + d[1], x[12] + d[2]]
         return x[0:3], x[3:6], eta, omega, euler_rates(eta[0], eta[1], omega)  # (2.8)

@@ -5,6 +5,22 @@ rates omega^b. The attitude is integrated as a quaternion, which has no singular
 angles eta = [phi, theta, psi] (the thesis' convention, R = Rz(psi) Ry(theta) Rx(phi)). Integration is fixed-step
 RK4 with the inputs held over the communication step, so results do not depend on the communication step
 beyond that hold.
+
+Ground contact (optional, :class:`Ground`; off in every thesis scenario, which fly without a ground): a flat,
+rigid ground at z = ground.z in N, touched by the vehicle's centre of mass (landing gear of no height). It models
+  * inelastic contact: a sub-step that ends below the ground ends on it instead, with the downward velocity
+    taken out (restitution 0: the vehicle lands, it does not bounce), so the vehicle is never below the ground at
+    the end of any RK4 sub-step, whatever the sub-step length;
+  * the ground's normal force N = m g + (R F^b + F_ext)_3 >= 0 while the net vertical force without the ground
+    points down or is zero: the vehicle stays on the ground until that force points up (thrust, or an external
+    force, exceeding the weight), then lifts off and flies on the free dynamics (2.2), (2.6);
+  * Coulomb friction mu N against the horizontal velocity while touching, applied per sub-step as an impulse of
+    at most mu N dt: a slide decelerates at mu N / m and stops (it is never reversed), and a vehicle at rest stays
+    at rest while the horizontal force is at most mu N (stiction);
+  * level-out: while touching, the landing gear holds the vehicle level at its heading (roll = pitch = 0, yaw
+    kept) with the body rates at zero: the ground's reaction torques are taken as large enough. Tipping over, a
+    tilted touch-down on one leg and yaw slip under a yaw torque are not modelled.
+At rest on the ground (touching with v = 0) the vehicle is *landed*.
 """
 from __future__ import annotations
 
@@ -14,6 +30,19 @@ import numpy as np
 
 from .portable_linalg import inv
 
+
+class Ground:
+    """A flat ground at height ``z`` in N (z down: the vehicle flies at z < ground z) with Coulomb friction
+    coefficient ``friction`` (mu >= 0; 0.5 is rubber feet on a hard floor, dry grass about 0.35)."""
+
+    __slots__ = ("z", "friction")
+
+    def __init__(self, z: float = 0.0, friction: float = 0.5):
+        if not math.isfinite(z):
+            raise ValueError(f"ground_z must be a finite height in N [m], got {z}")
+        if not (friction >= 0 and math.isfinite(friction)):
+            raise ValueError(f"ground_friction must be a finite coefficient >= 0, got {friction}")
+        self.z, self.friction = float(z), float(friction)
 
 
 def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
@@ -61,7 +90,8 @@ class RigidBody:
     """Translational (2.2) and rotational (2.6) dynamics with thrust T along -b3 (2.3) and body torque tau^b."""
 
     def __init__(self, mass: float = 1.6, inertia=(0.03, 0.03, 0.05), g: float = 9.8, max_substep: float = 1e-3,
-                 p0=(0.0, 0.0, 0.0), v0=(0.0, 0.0, 0.0), eta0=(0.0, 0.0, 0.0), omega0=(0.0, 0.0, 0.0)):
+                 p0=(0.0, 0.0, 0.0), v0=(0.0, 0.0, 0.0), eta0=(0.0, 0.0, 0.0), omega0=(0.0, 0.0, 0.0),
+                 ground: Ground | None = None):
         if mass <= 0:
             raise ValueError(f"mass must be positive, got {mass}")
         self.m = float(mass)
@@ -81,6 +111,30 @@ class RigidBody:
         # arithmetic); the properties below give callers numpy copies
         self.x = [float(a) for a in p0] + [float(a) for a in v0] + quaternion_from_euler(*eta0).tolist() + \
             [float(a) for a in omega0]
+        self.ground = ground
+        #: touching the ground (module docstring, "Ground contact"); never without a ground
+        self.contact = False
+        if ground is not None:
+            self._start_over(ground)
+
+    def _start_over(self, ground: Ground) -> None:
+        """Contact at the initial state: none above the ground; on it, level and still (as a vehicle set down)."""
+        x = self.x
+        if x[2] > ground.z:
+            raise ValueError(f"p0[3] = {x[2]!r} is below the ground (ground_z = {ground.z!r}; z points down): start "
+                             "on the ground or above it")
+        if x[2] == ground.z and x[5] >= 0.0:  # on the ground, not moving up
+            phi, theta, _ = self.euler()
+            if phi or theta or any(x[10:13]) or x[5]:
+                raise ValueError(f"a vehicle that starts on the ground (p0[3] = ground_z = {ground.z!r}) starts level "
+                                 f"and still: eta0[1], eta0[2], omega0 and v0[3] must be 0, got roll {phi!r}, pitch "
+                                 f"{theta!r} rad, omega0 {x[10:13]}, v0[3] {x[5]!r}")
+            self.contact = True
+
+    @property
+    def landed(self) -> bool:
+        """At rest on the ground: touching, with v = 0 (touching means level and omega = 0 already)."""
+        return self.contact and self.x[3] == 0.0 and self.x[4] == 0.0
 
     # state: p 0:3, v 3:6, q 6:10, omega 10:13
     @property
@@ -207,17 +261,70 @@ class RigidBody:
         half, sixth = 0.5 * dt, dt / 6.0
         x = self.x
         f = self.derivative
-        for _ in range(n):
-            # classical RK4; the stages and their sum are written out over the 13 states (_rk4_stage, _rk4_sum:
-            # half the time of zip comprehensions, the same operations in the same order)
-            k1 = f(x, *args)
-            k2 = f(_rk4_stage(x, half, k1), *args)
-            k3 = f(_rk4_stage(x, half, k2), *args)
-            k4 = f(_rk4_stage(x, dt, k3), *args)
-            x = _rk4_sum(x, sixth, k1, k2, k3, k4)
-            norm = math.sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
-            x[6], x[7], x[8], x[9] = x[6] / norm, x[7] / norm, x[8] / norm, x[9] / norm  # keep |q| = 1
+        if self.ground is None:
+            for _ in range(n):
+                x = _rk4_step(f, x, args, dt, half, sixth)
+        else:
+            for _ in range(n):
+                x = self._step_over_ground(f, x, args, dt, half, sixth)
         self.x = x
+
+    def _step_over_ground(self, f, x: list, args: tuple, dt: float, half: float, sixth: float) -> list:
+        """One sub-step with the ground (module docstring, "Ground contact"): in the air the RK4 step of the free
+        body, ended on the ground if it ends below; on the ground the contact step, until the net vertical force
+        points up."""
+        ground = self.ground
+        if self.contact:
+            rates = f(x, *args)
+            if rates[5] >= 0.0:  # (2.2b) without the ground points down (or is zero): the ground carries it
+                return _on_the_ground(x, rates, dt, ground)
+            self.contact = False  # lift-off: the net force points up
+        x = _rk4_step(f, x, args, dt, half, sixth)
+        if x[2] > ground.z:
+            self.contact = True
+            return _touch_down(x, ground.z)
+        return x
+
+
+def _rk4_step(f, x: list, args: tuple, dt: float, half: float, sixth: float) -> list:
+    """One classical RK4 step of length dt of x' = f(x, *args), |q| kept at 1. The stages and their sum are written
+    out over the 13 states (_rk4_stage, _rk4_sum: half the time of zip comprehensions, the same operations in the
+    same order)."""
+    k1 = f(x, *args)
+    k2 = f(_rk4_stage(x, half, k1), *args)
+    k3 = f(_rk4_stage(x, half, k2), *args)
+    k4 = f(_rk4_stage(x, dt, k3), *args)
+    x = _rk4_sum(x, sixth, k1, k2, k3, k4)
+    norm = math.sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
+    x[6], x[7], x[8], x[9] = x[6] / norm, x[7] / norm, x[8] / norm, x[9] / norm
+    return x
+
+
+def _touch_down(x: list, ground_z: float) -> list:
+    """Inelastic contact: on the ground, the downward velocity gone, level at the heading, body rates zero."""
+    q0, q1, q2, q3 = x[6:10]
+    psi = math.atan2(2 * (q1 * q2 + q0 * q3), 1 - 2 * (q2 * q2 + q3 * q3))  # yaw of R (Section 2.1.2)
+    return [x[0], x[1], ground_z, x[3], x[4], 0.0, math.cos(0.5 * psi), 0.0, 0.0, math.sin(0.5 * psi),
+            0.0, 0.0, 0.0]
+
+
+def _on_the_ground(x: list, rates: list, dt: float, ground: Ground) -> list:
+    """A sub-step on the ground: vertical and rotational motion held by the ground, the horizontal velocity
+    changed by the horizontal force (rates[3:5], (2.2b)) and by Coulomb friction mu N, N / m = rates[5]. The
+    friction impulse over dt is at most mu N dt: when that is enough to stop the vehicle it stops (stiction
+    included: at rest it stays at rest while |F_horizontal| <= mu N), otherwise it takes that much speed off
+    against the direction of motion. The position moves with the mean of the velocities at both ends."""
+    vx, vy = x[3], x[4]
+    wx, wy = vx + dt * rates[3], vy + dt * rates[4]
+    brake = ground.friction * rates[5] * dt
+    speed = math.sqrt(wx * wx + wy * wy)
+    if speed <= brake:
+        ux = uy = 0.0
+    else:
+        keep = 1.0 - brake / speed
+        ux, uy = wx * keep, wy * keep
+    return [x[0] + 0.5 * dt * (vx + ux), x[1] + 0.5 * dt * (vy + uy), ground.z, ux, uy, 0.0,
+            x[6], x[7], x[8], x[9], 0.0, 0.0, 0.0]
 
 
 def _rk4_stage(x: list, a: float, k: list) -> list:

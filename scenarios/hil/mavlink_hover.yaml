@@ -36,6 +36,7 @@ components:
       rotor_inertia_torques: true
       motor_time_constant: 0.03
       p0: [-1.0, -1.0, -0.8]
+      ground_contact: true               # the floor at z = 0: an autopilot that disarms lands it
   bridge:
     fmu: MavlinkBridge
     parameters:
