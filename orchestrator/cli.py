@@ -19,8 +19,9 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def positive_number(what: str):
-    """An argparse type: a positive finite number, with ``what`` it is in the message ("seconds", ...)."""
+def positive_number(what: str, *, or_zero: bool = False, largest: float = float("inf")):
+    """An argparse type: a positive finite number (``or_zero``: or 0; at most ``largest``), with ``what`` it is in
+    the message ("seconds", ...)."""
     import math
 
     def parse(text: str) -> float:
@@ -28,8 +29,10 @@ def positive_number(what: str):
             value = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
-        if not (value > 0 and math.isfinite(value)):
-            raise argparse.ArgumentTypeError(f"expected a positive finite number ({what}), got {text!r}")
+        if not ((value > 0 or (or_zero and value == 0)) and value <= largest and math.isfinite(value)):
+            kind = "a finite number >= 0" if or_zero else "a positive finite number"
+            bound = f" up to {largest:g}" if math.isfinite(largest) else ""
+            raise argparse.ArgumentTypeError(f"expected {kind}{bound} ({what}), got {text!r}")
         return value
 
     return parse
@@ -60,6 +63,13 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--realtime", type=_factor, nargs="?", const=1.0, metavar="FACTOR",
                    help="pace the communication points to the wall clock (FACTOR 1 = real time, the default; 2 = "
                         "twice as fast); summary.json reports the lateness per step")
+    r.add_argument("--realtime-overrun-budget", metavar="FRACTION",
+                   type=positive_number("a fraction of the steps", or_zero=True, largest=1.0),
+                   help="with --realtime: the run fails (exit 1, results kept) once more than this fraction of its "
+                        "steps started more than one step late")
+    r.add_argument("--realtime-max-catch-up", type=positive_number("seconds", or_zero=True), metavar="SECONDS",
+                   help="with --realtime: never run more than this far behind the wall clock; after a stall the rest "
+                        "of the backlog is dropped, not caught up in a burst (summary.json counts it)")
 
     b = sub.add_parser("build", help="build every component FMU into the cache (only what changed)")
     b.add_argument("--force", action="store_true", help="rebuild even when the cache is current")
@@ -142,13 +152,21 @@ def _verdict_text(summary: dict) -> str:
 
 def _run(args) -> int:
     from .api import run
+    from .observers import RealTimeSettings
 
+    strict = {"--realtime-overrun-budget": args.realtime_overrun_budget,
+              "--realtime-max-catch-up": args.realtime_max_catch_up}
+    given = [name for name, value in strict.items() if value is not None]
+    if given and args.realtime is None:
+        raise UserError(f"{' and '.join(given)} paces nothing without --realtime: add --realtime [FACTOR]")
+    realtime = None if args.realtime is None else RealTimeSettings(args.realtime, args.realtime_overrun_budget,
+                                                                   args.realtime_max_catch_up)
     result = run(args.scenario, set=args.overrides, out=args.out or Path("results") / args.scenario.stem,
-                 force=args.force, progress=args.progress, isolate=True, timeout=args.timeout,
-                 realtime=args.realtime)
+                 force=args.force, progress=args.progress, isolate=True, timeout=args.timeout, realtime=realtime)
     o = result.outcome
     s = result.summary
-    rtf = s["real_time_factor"]
+    # a paced run: what the pacing achieved, from the end of the first step (set-up and first step excluded)
+    rtf = s["realtime"]["real_time_factor"] if "realtime" in s else s["real_time_factor"]
     print(f"{s['scenario']['name']}: {o.status} at t = {o.time:.6g} s after {o.steps} steps, "
           f"wall {o.wall_time:.3f} s" + (f", real-time factor {rtf:.1f}" if rtf else "") + _verdict_text(s))
     print(f"results: {result.out_dir}")

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -298,72 +299,161 @@ class ProgressBar:
             self.bar.close()
 
 
-class RealTimePacer:
-    """Paces the communication points to the wall clock: step k is started no earlier than (k h) / factor after
-    the first one (factor 1 = real time, 2 = twice as fast). Each deadline is absolute, from one monotonic clock
-    reading at the start, so sleeping late never adds up into drift; the master is asked to stop at every base
-    step, which costs a few microseconds per step, nothing next to a real-time step.
+@dataclass(frozen=True)
+class RealTimeSettings:
+    """``--realtime [FACTOR]`` with its strict options (RealTimePacer says what they do)."""
 
-    Lateness (how long after its deadline a step started) is kept in a histogram of log-spaced bins, so memory
-    does not grow with the run; ``report()`` gives the overruns (steps more than one paced step late), the
-    maximum, mean and 99th percentile. The first time the run falls more than 10 paced steps behind, it says so
-    on stderr: the machine cannot keep up.
+    factor: float = 1.0
+    #: the largest fraction of the paced steps that may start more than one paced step late; beyond it the run fails
+    overrun_budget: float | None = None
+    #: wall seconds the pacer may be behind at most; a larger backlog is dropped
+    max_catch_up: float | None = None
+
+
+class RealTimePacer:
+    """Paces the communication points to the wall clock: communication point k is passed no earlier than
+    (k - k1) h / factor after k1, the end of the run's first step (factor 1 = real time, 2 = twice as fast). The
+    clock starts there, not before the first step: that step does the FMUs' first-call work (a bridge waits for
+    its peer in it) and would otherwise start the run late and make it race to catch up; set-up and the first step
+    are not in the paced wall time. Each deadline is absolute, from that one clock reading, so sleeping late never
+    adds up into drift; the master is asked to stop at every base step, which costs a few microseconds per step,
+    nothing next to a real-time step.
+
+    Lateness (how long after its deadline a communication point was passed) is measured at each of the
+    ``paced_steps`` points after k1 and kept in a histogram of log-spaced bins, so memory does not grow with the
+    run; ``report()`` gives the overruns (points more than one paced step late), the maximum, the mean and the 99th
+    percentile (the upper edge of its bin, at most the maximum: an upper bound within 12 % of the exact value, or
+    the maximum itself). The first time the run falls more than 10 paced steps behind, it says so on stderr.
+
+    Strict options: with ``overrun_budget`` the run fails (status failed, rows kept) once more than that fraction
+    of its paced steps have overrun: as soon as the count exceeds the fraction of the steps to stop_time, or at the
+    end of a run that ended early. With ``max_catch_up`` the pacer is never more than that many wall seconds
+    behind: after a stall it drops the backlog beyond it and restarts its clock there (the steps after a stall
+    then run flat out for at most max_catch_up), counting the restarts and the time dropped (``dropped_s``: how
+    much further behind the wall clock the simulation ends than the pacing alone would put it). ``clock`` and
+    ``sleep`` stand in for time.monotonic and time.sleep (tests).
     """
 
     #: bin edges of the lateness histogram [s]: 0, then 1 us .. 100 s, 20 bins per decade
     EDGES = np.concatenate([[0.0], np.logspace(-6, 2, 161)])
 
-    def __init__(self, factor: float, base_step: float, stream=None):
+    def __init__(self, factor: float, base_step: float, stream=None, *, n_steps: int | None = None,
+                 overrun_budget: float | None = None, max_catch_up: float | None = None, clock=None, sleep=None):
         if not (factor > 0 and math.isfinite(factor)):
             raise ValueError(f"real-time factor must be a positive number, got {factor!r}")
+        if overrun_budget is not None and not 0.0 <= overrun_budget <= 1.0:
+            raise ValueError(f"the overrun budget is a fraction of the steps, 0 to 1, got {overrun_budget!r}")
+        if max_catch_up is not None and not (max_catch_up >= 0 and math.isfinite(max_catch_up)):
+            raise ValueError(f"the largest catch-up is a number of seconds >= 0, got {max_catch_up!r}")
         self.factor = factor
+        self.base_step = base_step
         self.period = base_step / factor  # wall seconds per base step
         self.stream = stream if stream is not None else sys.stderr
+        self.n_steps = n_steps
+        self.overrun_budget = overrun_budget
+        self.max_catch_up = max_catch_up
+        self.clock = clock or time.monotonic
+        self.sleep = sleep or time.sleep
         self.counts = np.zeros(len(self.EDGES), dtype=np.int64)
-        self.steps = self.overruns = 0
-        self.max = self.total = 0.0
-        self.warned = False
-        self.t0 = None
+        self.steps = self.overruns = self.restarts = 0
+        self.max = self.total = self.dropped = 0.0
+        self.max_at = None
+        self.warned = self.failed = False
+        self.t0 = self.k0 = self.k1 = self.k_last = None
+        self.first_step_wall = self.clock_start = None
         self.paced_wall = 0.0
 
+    @classmethod
+    def of(cls, realtime: "float | RealTimeSettings", base_step: float, n_steps: int | None = None,
+           stream=None) -> "RealTimePacer":
+        """The pacer of ``run(realtime=...)``: a factor, or RealTimeSettings with the strict options."""
+        settings = realtime if isinstance(realtime, RealTimeSettings) else RealTimeSettings(realtime)
+        return cls(settings.factor, base_step, stream, n_steps=n_steps, overrun_budget=settings.overrun_budget,
+                   max_catch_up=settings.max_catch_up)
+
     def start(self, master: "Master") -> None:
-        self.t0 = time.monotonic()
         self.k0 = master.k
+        self._started = self.clock()
 
     def next_step(self, k: int) -> int | None:
         return k + 1
 
     def observe(self, master: "Master", k: int) -> None:
-        deadline = self.t0 + (k - self.k0) * self.period
-        now = time.monotonic()
+        if k == self.k0:  # the initial state: no step taken yet
+            return
+        now = self.clock()
+        if self.t0 is None:  # the end of the first step starts the clock
+            self.t0, self.k1, self.clock_start = now, k, master.time(k)
+            self.first_step_wall = now - self._started
+            self.k_last = k
+            return
+        deadline = self.t0 + (k - self.k1) * self.period
         if now < deadline:
-            time.sleep(deadline - now)
-            now = time.monotonic()
+            self.sleep(deadline - now)
+            now = self.clock()
         late = max(0.0, now - deadline)
         self.counts[np.searchsorted(self.EDGES, late, side="right") - 1] += 1
         self.steps += 1
         self.total += late
         if late > self.max:
-            self.max = late
+            self.max, self.max_at = late, master.time(k)
+        self.k_last = k
+        if self.max_catch_up is not None and late > self.max_catch_up:
+            drop = late - self.max_catch_up
+            self.t0 += drop  # the clock restarts max_catch_up behind: the rest of the backlog is not caught up
+            self.dropped += drop
+            self.restarts += 1
+        self.paced_wall = now - self.t0 + self.dropped
         if late > self.period:
             self.overruns += 1
             if not self.warned and late > 10 * self.period:
                 self.warned = True
                 print(f"warning: --realtime {self.factor:g}: the simulation is {late:.3g} s behind the wall clock at "
                       f"t = {master.time(k):.6g} s; this machine cannot keep up", file=self.stream)
-        self.paced_wall = now - self.t0
+            if self.overrun_budget is not None and self.n_steps is not None and \
+                    self.overruns > self.overrun_budget * self._planned():
+                self.failed = True
+                raise StopRun("failed", self._over_budget(self._planned()), None, master.time(k))
+
+    def _planned(self) -> int:
+        """The paced steps of the whole run: every communication point after the end of the first step."""
+        return self.n_steps - self.k1
+
+    def _over_budget(self, paced: int) -> str:
+        return (f"--realtime-overrun-budget {self.overrun_budget:g} exceeded: {self.overruns} of the run's {paced} "
+                f"paced steps started more than one step ({self.period:.3g} s of wall time at --realtime "
+                f"{self.factor:g}) late, more than {self.overrun_budget:g} of them "
+                f"({math.floor(self.overrun_budget * paced)}); the worst was {self.max:.3g} s late, at t = "
+                f"{self.max_at:.6g} s: this machine could not keep up")
+
+    def p99(self) -> float | None:
+        """The 99th percentile of the lateness (nearest rank): its bin's upper edge, at most the maximum."""
+        if not self.steps:
+            return None
+        rank = int(math.ceil(0.99 * self.steps))
+        index = int(np.searchsorted(np.cumsum(self.counts), rank))
+        upper = self.EDGES[index + 1] if index + 1 < len(self.EDGES) else math.inf
+        return float(min(upper, self.max))
 
     def report(self) -> dict:
-        p99 = None
-        if self.steps:
-            rank = int(math.ceil(0.99 * self.steps))
-            index = int(np.searchsorted(np.cumsum(self.counts), rank))
-            p99 = float(self.EDGES[min(index + 1, len(self.EDGES) - 1)])  # the bin's upper edge
-        return {"factor": self.factor, "paced_wall_time_s": self.paced_wall, "steps": self.steps,
+        sim = (self.k_last - self.k1) * self.base_step if self.k1 is not None else 0.0
+        return {"factor": self.factor, "paced_wall_time_s": self.paced_wall, "paced_steps": self.steps,
+                "clock_start_s": self.clock_start,
+                "first_step_wall_s": self.first_step_wall,
+                # simulated over wall seconds from the clock's start: what the pacing achieved, set-up excluded
+                "real_time_factor": sim / self.paced_wall if self.paced_wall > 0 else None,
                 "overruns": self.overruns, "overrun_threshold_s": self.period, "max_lateness_s": self.max,
-                "mean_lateness_s": self.total / self.steps if self.steps else None, "p99_lateness_s": p99}
+                "mean_lateness_s": self.total / self.steps if self.steps else None, "p99_lateness_s": self.p99(),
+                "overrun_budget": self.overrun_budget, "max_catch_up_s": self.max_catch_up,
+                "clock_restarts": self.restarts, "dropped_s": self.dropped}
 
     def finish(self, master: "Master", outcome: Outcome) -> None:
-        if self.steps and self.overruns > 0.01 * self.steps:
+        budget = self.overrun_budget
+        if budget is not None and self.steps and self.overruns > budget * self.steps and \
+                outcome.status in ("completed", "stopped", "terminated"):
+            # a run that ended before its stop_time, over its budget of the steps it ran
+            self.failed = True
+            outcome.status, outcome.reason, outcome.component = "failed", self._over_budget(self.steps), None
+        if not self.failed and self.steps and self.overruns > 0.01 * self.steps:
             print(f"warning: --realtime {self.factor:g}: {self.overruns} of {self.steps} steps started more than one "
                   f"step late (max {self.max:.3g} s): this machine could not keep up", file=self.stream)

@@ -22,7 +22,7 @@ from .events import EVENTS_FILE, EventRunner
 from .files import memory_bytes
 from .fmu import extraction_root, step_kernel_implementation, step_kernel_note
 from .master import Master, Outcome
-from .observers import DivergenceGuard, FlightVerdict, ProgressBar, RealTimePacer, Recorder
+from .observers import DivergenceGuard, FlightVerdict, ProgressBar, RealTimePacer, RealTimeSettings, Recorder
 from .results import (MARKER_FILE, SERIES_FILE, SUMMARY_FILE, CsvSink, environment, failed_for, prepare_output_dir,
                       read_series, reserve_summary_space, summary_write_problem, write_final_summary,
                       write_parquet_copy, write_summary)
@@ -62,7 +62,8 @@ class RunResult:
 def simulate(system: System, progress: bool | None = False, observers: list | None = None, *, sink=None,
              shared_progress: np.ndarray | None = None, record_buffer: np.ndarray | None = None,
              stop: isolation.StopHandlers | None = None,
-             realtime: float | None = None, events_log: Path | None = None) -> tuple[Master, Recorder, Outcome]:
+             realtime: float | RealTimeSettings | None = None,
+             events_log: Path | None = None) -> tuple[Master, Recorder, Outcome]:
     """Run a resolved system. ``observers`` are added after the divergence guard and the progress bar; they
     find the recording as ``master.recorder`` (a campaign's stability monitor ends diverging runs early).
     With ``sink`` the recording is handed to it in blocks instead of being kept in memory (in
@@ -82,7 +83,7 @@ def simulate(system: System, progress: bool | None = False, observers: list | No
         observers.append(EventRunner(system.events, events_log))
     observers.extend(extra)
     if realtime is not None:  # last: it waits, after the others have looked at the step
-        observers.append(RealTimePacer(realtime, system.base_step))
+        observers.append(RealTimePacer.of(realtime, system.base_step, system.n_steps))
     master = Master(system, observers, recorder)
     master.progress = shared_progress
     if stop is not None:
@@ -184,11 +185,12 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
                  overrides: list[str] | None = None, progress: bool | None = None,
                  fmu_cache: Path | None = None, write: bool = True, observers: list | None = None,
                  isolate: bool = False, timeout: float | None = None, grace: float = 5.0,
-                 realtime: float | None = None) -> RunResult:
+                 realtime: float | RealTimeSettings | None = None) -> RunResult:
     """Load, resolve and run a scenario. ``write``: stream the results into a folder (``out``, default
     results/<file name>); otherwise keep them in memory. ``isolate``: run the simulation in a watched child
     process (needs ``write``); ``timeout``: a wall-clock limit in seconds (status ``timeout``); ``realtime``: pace
-    the communication points to the wall clock at this factor (1 = real time)."""
+    the communication points to the wall clock at this factor (1 = real time), or as RealTimeSettings say (with
+    the strict options: an overrun budget, a largest catch-up)."""
     loaded: LoadedScenario = path if isinstance(path, LoadedScenario) else load_scenario(path, overrides)
     system = resolve(loaded, fmu_cache)
     out_dir = Path(out) if out is not None else Path("results") / loaded.path.stem

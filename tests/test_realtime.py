@@ -20,21 +20,22 @@ def test_a_5_s_hover_at_1_khz_takes_5_s_of_wall_time(tmp_path, capsys):
     assert main(["run", str(HOVER), "--out", str(out), "--set", "stop_time=5", "--realtime"]) == 0
     took = time.monotonic() - t0
     rt = json.loads((out / "summary.json").read_text())["realtime"]
-    assert rt["factor"] == 1.0 and rt["steps"] == 5001  # every communication point, t = 0 .. 5 s at 1 ms
+    # every communication point after the first step (which starts the clock), t = 0.002 .. 5 s at 1 ms
+    assert rt["factor"] == 1.0 and rt["paced_steps"] == 4999 and rt["clock_start_s"] == 0.001
     # never ahead of the wall clock; behind it only by the lateness it reports (a busy machine cannot keep up)
-    assert 5.0 - 1e-9 <= rt["paced_wall_time_s"] <= 5.0 + rt["max_lateness_s"] + 1e-9
+    assert 4.999 - 1e-9 <= rt["paced_wall_time_s"] <= 4.999 + rt["max_lateness_s"] + 1e-9
     assert took >= 5.0  # the whole command, with the FMUs' start-up
     for key in ("overruns", "max_lateness_s", "mean_lateness_s", "p99_lateness_s"):
         assert rt[key] is not None and rt[key] >= 0
-    assert rt["p99_lateness_s"] <= rt["max_lateness_s"] * 1.13 + 1e-6  # the bin edge above the 99th percentile
+    assert rt["p99_lateness_s"] <= rt["max_lateness_s"]
 
 
 def test_a_factor_runs_faster_than_real_time(tmp_path):
     out = tmp_path / "out"
     assert main(["run", str(HOVER), "--out", str(out), "--set", "stop_time=2", "--realtime", "4"]) == 0
     rt = json.loads((out / "summary.json").read_text())["realtime"]
-    assert rt["factor"] == 4.0 and rt["steps"] == 2001
-    assert 0.5 - 1e-9 <= rt["paced_wall_time_s"] <= 0.5 + rt["max_lateness_s"] + 1e-9
+    assert rt["factor"] == 4.0 and rt["paced_steps"] == 1999
+    assert 1.999 / 4 - 1e-9 <= rt["paced_wall_time_s"] <= 1.999 / 4 + rt["max_lateness_s"] + 1e-9
 
 
 class _Clock:
@@ -58,7 +59,7 @@ class _Master:
         return k * 0.001
 
 
-@pytest.mark.parametrize("cost, overruns", [(0.0005, 0), (0.003, 99)])
+@pytest.mark.parametrize("cost, overruns", [(0.0005, 0), (0.003, 98)])
 def test_deadlines_are_absolute_and_overruns_are_counted(monkeypatch, cost, overruns):
     from orchestrator import observers
 
@@ -73,13 +74,14 @@ def test_deadlines_are_absolute_and_overruns_are_counted(monkeypatch, cost, over
         pacer.observe(_Master(), k)
         clock.now += cost  # the step itself
     report = pacer.report()
-    assert report["steps"] == 100 and report["overruns"] == overruns
-    if overruns:  # 3 ms per 1 ms step: step k starts 2 k ms late
-        assert report["max_lateness_s"] == pytest.approx(0.198)
+    # k = 2 .. 99: the first step starts the clock
+    assert report["paced_steps"] == 98 and report["overruns"] == overruns
+    if overruns:  # 3 ms per 1 ms step: step k starts 2 (k - 1) ms late
+        assert report["max_lateness_s"] == pytest.approx(0.196)
         assert any("cannot keep up" in m for m in messages)
     else:  # faster than real time: every step starts on its deadline, no drift after 100 steps
         assert report["max_lateness_s"] == pytest.approx(0.0, abs=1e-12)
-        assert clock.now == pytest.approx(100.0 + 0.099 + cost)
+        assert clock.now == pytest.approx(100.0 + cost + 0.098 + cost)
 
 
 def test_campaigns_refuse_realtime(capsys):
