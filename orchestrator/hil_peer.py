@@ -75,7 +75,8 @@ class Chapter3Autopilot:
         self.last_time = t
         tau = self.inner.torque(eta, omega, eta_d, eta_d_dot, eta_d_ddot)
         speeds = self.rotors.speeds_for_floats(out.T, *tau)  # inverse mixer (2.7)
-        return [throttle_for_thrust(self.c_f * s * s, self.c_f, self.speed_max) for s in speeds]
+        # a motor output is within [0, 1], as PX4's mixer saturates it (the bridge refuses others)
+        return [min(max(throttle_for_thrust(self.c_f * s * s, self.c_f, self.speed_max), 0.0), 1.0) for s in speeds]
 
 
 def serve(link: MavlinkLink, autopilot: Chapter3Autopilot, idle_timeout: float) -> int:

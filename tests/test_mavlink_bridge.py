@@ -120,7 +120,7 @@ def body(eta, vector):
 # ---------------------------------------------------------------------------------------------- message fields
 def test_at_rest_level_the_sensors_read_gravity_zero_rates_the_field_and_home_pressure(bridge_fmu):
     rest = [0.0, 0.0, -1.2] + [0.0] * 9
-    peer, outputs = run_steps(bridge_fmu, {"odometry_rate": 1000.0}, [rest] * 4,
+    peer, outputs = run_steps(bridge_fmu, {"odometry_rate": 1000.0, "bad_commands": "clamp"}, [rest] * 4,
                               reply=lambda m: [([0.25, 0.5, 1.0, 1.5], 128, m.time_usec)])
     sensors = peer.of_type("HIL_SENSOR")
     assert [m.time_usec for m in sensors] == [1000, 2000, 3000]  # the end of each step, in microseconds
@@ -171,7 +171,8 @@ def test_hil_gps_comes_at_its_rate_in_dege7_mm_and_cm_per_s(bridge_fmu):
     gps = peer.of_type("HIL_GPS")
     assert len(peer.of_type("HIL_SENSOR")) == steps  # one per step: 1 kHz
     # the first exchange, then every 20 ms of simulated time
-    assert [m.time_usec for m in gps] == [1000, 20000, 40000, 60000, 80000, 100000]
+    utc = 1767225600 * 10**6  # HIL_GPS.time_usec is UTC: utc_start (2026-01-01) + t
+    assert [m.time_usec - utc for m in gps] == [1000, 20000, 40000, 60000, 80000, 100000]
     lat0 = 53.5232
     m = gps[0]
     assert m.fix_type == 3 and m.satellites_visible >= 6
@@ -225,7 +226,7 @@ def test_lockstep_waits_for_the_answer_and_skips_answers_to_older_sensor_message
                 ([0.36] * 4, 128, msg.time_usec)]
 
     start = time.monotonic()
-    _, outputs = run_steps(bridge_fmu, {}, [[0.0] * 12] * 3, reply=reply)
+    _, outputs = run_steps(bridge_fmu, {"boot_wait": 1.0}, [[0.0] * 12] * 3, reply=reply)
     assert time.monotonic() - start >= 0.4
     assert [o["rotor_speed_cmd[1]"] for o in outputs] == pytest.approx([600.0, 600.0])
 
@@ -312,7 +313,7 @@ def test_a_bad_connection_string_fails_initialization_with_one_line(bridge_fmu):
         inst.exit_initialization_mode()
     errors = [line for line in inst.log if line.startswith("[error]")]
     assert errors == ["[error] MavlinkBridge: parameter connection = 'tcpin:127.0.0.1': connection "
-                      "'tcpin:127.0.0.1' is not KIND:HOST:PORT with KIND one of tcp, tcpin, udpout, udpin "
+                      "'tcpin:127.0.0.1' is not KIND:HOST:PORT with KIND one of tcp, tcpin, udpout, udpin, serial "
                       "(e.g. tcpin:127.0.0.1:4560)"]
     inst.close()
 
@@ -407,7 +408,8 @@ def test_a_silent_peer_ends_the_run_after_the_timeout(tmp_path):
     peer = Peer(f"udpin:127.0.0.1:{port}", answers=200)  # answers 200 sensor messages, then stays silent
     peer.start()  # bound in Peer(): the bridge's first datagram finds it (else ICMP port unreachable: "gone")
     result = orchestrator.run(str(SCENARIO), set={"bridge.connection": f"udpout:127.0.0.1:{port}",
-                                                  "bridge.timeout": 0.5}, out=tmp_path / "run")
+                                                  "bridge.timeout": 0.5, "bridge.max_missed": 1},
+                              out=tmp_path / "run")
     silent_for = time.monotonic() - peer.last_answer_at
     outcome = result.outcome
     assert outcome.status == "failed" and outcome.component == "bridge"

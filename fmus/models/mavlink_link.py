@@ -9,7 +9,12 @@ Connection strings (as pymavlink's mavutil spells them):
 * ``udpout:HOST:PORT``: send datagrams to HOST:PORT and take replies from there only;
 * ``udpin:HOST:PORT``: bind HOST:PORT; the peer is whoever sends the first datagram (its HEARTBEAT), and the
   socket is then connected to it: datagrams from anyone else on that port (an injected HIL_ACTUATOR_CONTROLS)
-  are dropped. No SO_REUSEADDR on UDP, so a second run cannot bind the same port and split the traffic.
+  are dropped. No SO_REUSEADDR on UDP, so a second run cannot bind the same port and split the traffic;
+* ``serial:DEVICE:BAUD``: a serial device (a flight controller's USB or telemetry port, or one end of a pty
+  pair), raw 8N1 at BAUD.
+
+Which side a message names as missing is ``peer_name`` ("the autopilot" for the bridge, "the bridge" for the
+peer autopilot), so a user reading it knows which program to look at.
 
 :meth:`MavlinkLink.bind` listens or binds ahead of :meth:`MavlinkLink.open` (which does it otherwise), for a caller
 that must be reachable before it starts waiting.
@@ -23,7 +28,9 @@ import select
 import socket
 import time
 
-KINDS = ("tcp", "tcpin", "udpout", "udpin")
+KINDS = ("tcp", "tcpin", "udpout", "udpin", "serial")
+BAUD_RATES = (9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 921600, 1000000, 1500000, 2000000,
+              3000000)
 _RETRY_S = 0.05
 WAIT_MAX_S = 1e6  # the longest wait a deadline may be (11.6 days): select() overflows far beyond it
 
@@ -50,6 +57,15 @@ def parse_connection(text: str) -> tuple[str, str, int]:
     expected = "KIND:HOST:PORT with KIND one of " + ", ".join(KINDS) + " (e.g. tcpin:127.0.0.1:4560)"
     if len(parts) != 3 or parts[0] not in KINDS or not parts[1]:
         raise ValueError(f"connection {text!r} is not {expected}")
+    if parts[0] == "serial":
+        try:
+            baud = int(parts[2])
+        except ValueError:
+            raise ValueError(f"connection {text!r}: baud rate {parts[2]!r} is not a number") from None
+        if baud not in BAUD_RATES:
+            raise ValueError(f"connection {text!r}: baud rate {baud} is not one of "
+                             + ", ".join(map(str, BAUD_RATES)))
+        return parts[0], parts[1], baud
     try:
         port = int(parts[2])
     except ValueError:
@@ -73,8 +89,9 @@ class MavlinkLink:
     """One MAVLink connection: ``mav`` encodes and sends (``link.mav.hil_sensor_send(...)``), :meth:`receive`
     returns the messages that arrive before a deadline."""
 
-    def __init__(self, connection: str, system_id: int, component_id: int):
+    def __init__(self, connection: str, system_id: int, component_id: int, peer_name: str = "the autopilot"):
         self.connection = connection
+        self.peer_name = peer_name
         self.kind, self.host, self.port = parse_connection(connection)
         dialect = load_dialect()
         self.dialect = dialect
@@ -130,6 +147,8 @@ class MavlinkLink:
         elif self.kind == "udpout":
             self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
             self.sock.connect((self.host, self.port))
+        elif self.kind == "serial":
+            self.sock = _SerialPort(self.host, self.port)
         else:
             self._wait_for_udp_peer(deadline)
         if self.kind.startswith("tcp"):
@@ -141,7 +160,7 @@ class MavlinkLink:
                 return socket.create_connection((self.host, self.port), timeout=max(deadline - time.monotonic(), 0.01))
             except (ConnectionRefusedError, socket.timeout) as exc:
                 if time.monotonic() + _RETRY_S >= deadline:  # the peer may start after us: retry until the deadline
-                    raise LinkError(f"tcp:{self.host}:{self.port}: no autopilot accepted the connection within the "
+                    raise LinkError(f"tcp:{self.host}:{self.port}: {self.peer_name} did not accept the connection within the "
                                     f"connect timeout ({self._open_timeout:g} s; {exc.strerror or exc})") from None
                 time.sleep(_RETRY_S)
 
@@ -149,7 +168,7 @@ class MavlinkLink:
         listener = self._listener
         ready, _, _ = select.select([listener], [], [], max(deadline - time.monotonic(), 0.0))
         if not ready:
-            raise LinkError(f"tcpin:{self.host}:{self.port}: no autopilot connected within the connect timeout "
+            raise LinkError(f"tcpin:{self.host}:{self.port}: {self.peer_name} did not connect within the connect timeout "
                             f"({self._open_timeout:g} s)")
         sock, _ = listener.accept()
         listener.close()
@@ -159,17 +178,17 @@ class MavlinkLink:
     def _wait_for_udp_peer(self, deadline: float) -> None:
         ready, _, _ = select.select([self.sock], [], [], max(deadline - time.monotonic(), 0.0))
         if not ready:
-            raise LinkError(f"udpin:{self.host}:{self.port}: no datagram from an autopilot within the connect timeout "
-                            f"({self._open_timeout:g} s) "
-                            "(with udpin the autopilot must send first, e.g. its HEARTBEAT)")
+            raise LinkError(f"udpin:{self.host}:{self.port}: no datagram from {self.peer_name} within the connect "
+                            f"timeout ({self._open_timeout:g} s) "
+                            f"(with udpin {self.peer_name} must send first, e.g. its HEARTBEAT)")
         data, self._peer = self.sock.recvfrom(65536)
         self.sock.connect(self._peer)  # from now on the kernel takes datagrams from this peer only
-        self._pending = [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
+        self._pending = self._parse(data)
 
     # ------------------------------------------------------------------ traffic
     def write(self, buf: bytes) -> None:
         try:
-            if self.kind.startswith("udp"):
+            if self.kind.startswith("udp") or self.kind == "serial":
                 self.sock.send(buf)
             else:
                 self.sock.sendall(buf)
@@ -180,8 +199,8 @@ class MavlinkLink:
         """The error of a send or receive that failed: a TCP peer's FIN, RST or a broken pipe is the autopilot
         closing the connection (it exited or was killed); on connected UDP, ECONNREFUSED is ICMP port unreachable."""
         if isinstance(exc, (BrokenPipeError, ConnectionResetError)):
-            return LinkError(f"{self.connection}: the autopilot closed the connection ({exc.strerror})")
-        return LinkError(f"{self.connection}: the autopilot is gone ({exc.strerror or exc})")
+            return LinkError(f"{self.connection}: {self.peer_name} closed the connection ({exc.strerror})")
+        return LinkError(f"{self.connection}: {self.peer_name} is gone ({exc.strerror or exc})")
 
     def receive(self, deadline: float) -> list:
         """The messages that arrive until some do or ``deadline`` (time.monotonic) passes (then [])."""
@@ -202,13 +221,89 @@ class MavlinkLink:
             if self._peer is not None and sender != self._peer:
                 continue  # udpin: queued from someone else before the socket was connected to the peer
             if not data and self.kind.startswith("tcp"):
-                raise LinkError(f"{self.connection}: the autopilot closed the connection")
-            messages = [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
+                raise LinkError(f"{self.connection}: {self.peer_name} closed the connection")
+            messages = self._parse(data)
             if messages:
                 return messages
+
+    def drain(self) -> list:
+        """Every message that has arrived, without waiting."""
+        messages, self._pending = self._pending, []
+        while select.select([self.sock], [], [], 0.0)[0]:
+            try:
+                data, sender = self.sock.recvfrom(65536)
+            except OSError as exc:
+                raise self._gone(exc) from None
+            if self._peer is not None and sender != self._peer:
+                continue
+            if not data:
+                if self.kind.startswith("tcp"):
+                    raise LinkError(f"{self.connection}: {self.peer_name} closed the connection")
+                break
+            messages += self._parse(data)
+        return messages
+
+    def _parse(self, data: bytes) -> list:
+        return [m for m in (self.mav.parse_buffer(data) or ()) if m.get_type() != "BAD_DATA"]
 
     def close(self) -> None:
         for s in (self.sock, self._listener):
             if s is not None:
                 s.close()
         self.sock = self._listener = None
+
+
+class _SerialPort:
+    """A serial device in raw 8N1 mode at a baud rate, with the socket calls MavlinkLink uses (send, recvfrom,
+    fileno for select, close)."""
+
+    def __init__(self, device: str, baud: int):
+        import os
+        import termios
+        import tty
+
+        self.fd = os.open(device, os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
+        try:
+            tty.setraw(self.fd)
+            attributes = termios.tcgetattr(self.fd)
+            speed = getattr(termios, f"B{baud}", None)
+            if speed is not None:  # a pty takes any speed and ignores it
+                attributes[4] = attributes[5] = speed
+            attributes[2] &= ~(termios.PARENB | termios.CSTOPB | termios.CRTSCTS)  # 8N1, no flow control
+            termios.tcsetattr(self.fd, termios.TCSANOW, attributes)
+        except (OSError, termios.error) as exc:
+            os.close(self.fd)
+            raise OSError(getattr(exc, "errno", None), f"{device} is not a serial device ({exc})") from None
+
+    def fileno(self) -> int:
+        return self.fd
+
+    def send(self, buf: bytes) -> None:
+        import os
+
+        view = memoryview(buf)
+        while view:
+            try:
+                view = view[os.write(self.fd, view):]
+            except BlockingIOError:
+                select.select([], [self.fd], [], 1.0)
+
+    def recvfrom(self, size: int):
+        import os
+
+        try:
+            data = os.read(self.fd, size)
+        except BlockingIOError:
+            return b"", None
+        except OSError as exc:
+            if exc.errno == 5:  # EIO: the other end of a pty was closed
+                raise BrokenPipeError(32, "the device was closed") from None
+            raise
+        if not data:
+            raise BrokenPipeError(32, "the device was closed")
+        return data, None
+
+    def close(self) -> None:
+        import os
+
+        os.close(self.fd)
