@@ -16,8 +16,10 @@ on controls[i-1], PX4's quad-x numbering). Each sensor message first advances th
 the time since the last one, then computes the outputs from the new state, as the OuterLoop and
 AttitudeController FMUs do on their steps.
 
-It exits 0 when the bridge closes the connection (the run ended), 1 when nothing arrives for ``--idle-timeout``
-seconds or the connection fails, 2 on bad arguments.
+It sends a HEARTBEAT every second until the bridge's first message arrives (a UDP bridge that is not bound yet
+loses the first ones; PX4's simulator_mavlink likewise retries its connection), for at most
+``--connect-timeout`` seconds. It exits 0 when the bridge closes the connection (the run ended), 1 when nothing
+arrives for ``--idle-timeout`` seconds or the connection fails, 2 on bad arguments.
 """
 from __future__ import annotations
 
@@ -79,13 +81,44 @@ class Chapter3Autopilot:
         return [min(max(throttle_for_thrust(self.c_f * s * s, self.c_f, self.speed_max), 0.0), 1.0) for s in speeds]
 
 
-def serve(link: MavlinkLink, autopilot: Chapter3Autopilot, idle_timeout: float) -> int:
-    """Answer HIL_SENSOR messages until the bridge closes the link (0) or stays silent for idle_timeout (1)."""
-    mav = link.mav
-    pose = None
+HEARTBEAT_PERIOD_S = 1.0
+
+
+def greet(link: MavlinkLink, connect_timeout: float) -> list:
+    """Send HEARTBEATs every second until the bridge's first messages arrive (returned); a LinkError naming the
+    bridge after ``connect_timeout`` seconds."""
+    d = link.dialect
+    deadline = time.monotonic() + connect_timeout
     while True:
         try:
-            messages = link.receive(time.monotonic() + idle_timeout)
+            link.mav.heartbeat_send(d.MAV_TYPE_QUADROTOR, d.MAV_AUTOPILOT_GENERIC, ARMED | HIL_ENABLED, 0,
+                                    d.MAV_STATE_ACTIVE)
+            messages = link.receive(min(deadline, time.monotonic() + HEARTBEAT_PERIOD_S))
+        except LinkError as exc:
+            if link.kind.startswith("tcp"):
+                raise
+            # connected UDP: ICMP port unreachable, the bridge has not bound its port yet; try again
+            time.sleep(min(HEARTBEAT_PERIOD_S, max(deadline - time.monotonic(), 0.0)))
+            messages, last = [], exc
+        else:
+            last = None
+        if messages:
+            return messages
+        if time.monotonic() >= deadline:
+            why = f" ({last})" if last is not None else ""
+            raise LinkError(f"{link.connection}: no message from the bridge within {connect_timeout:g} s of "
+                            f"heartbeats{why}: is the run started, with a connection that is the peer of ours?")
+
+
+def serve(link: MavlinkLink, autopilot: Chapter3Autopilot, idle_timeout: float, first=()) -> int:
+    """Answer HIL_SENSOR messages (``first``: those already received) until the bridge closes the link (0) or
+    stays silent for idle_timeout (1)."""
+    mav = link.mav
+    pose = None
+    pending = list(first)
+    while True:
+        try:
+            messages, pending = (pending, []) if pending else (link.receive(time.monotonic() + idle_timeout), [])
         except LinkError as exc:
             if "closed the connection" in str(exc):
                 return 0
@@ -137,7 +170,7 @@ def main(argv=None) -> int:
     parser.add_argument("--idle-timeout", type=_seconds, default=60.0, help="exit 1 after this long without a message")
     args = parser.parse_args(argv)
     try:
-        link = MavlinkLink(args.connect, 1, 1)  # the autopilot's usual MAVLink address
+        link = MavlinkLink(args.connect, 1, 1, peer_name="the bridge")  # the autopilot's usual MAVLink address
     except (ValueError, LinkError) as exc:
         parser.error(str(exc))
     autopilot = Chapter3Autopilot(point=args.point, yaw=math.radians(args.yaw), mass=args.mass,
@@ -146,14 +179,13 @@ def main(argv=None) -> int:
     try:
         link.open(args.connect_timeout)
         # the first datagram tells a udpin bridge where we are; a TCP bridge just sees an autopilot's heartbeat
-        d = link.dialect
-        link.mav.heartbeat_send(d.MAV_TYPE_QUADROTOR, d.MAV_AUTOPILOT_GENERIC, ARMED | HIL_ENABLED, 0,
-                                d.MAV_STATE_ACTIVE)
+        first = greet(link, args.connect_timeout)
     except LinkError as exc:
         print(f"hil_peer: {exc}", file=sys.stderr)
+        link.close()
         return 1
     try:
-        return serve(link, autopilot, args.idle_timeout)
+        return serve(link, autopilot, args.idle_timeout, first)
     finally:
         link.close()
 

@@ -20,6 +20,7 @@ from . import isolation
 from .errors import UserError
 from .events import EVENTS_FILE, EventRunner
 from .files import memory_bytes
+from .hil_report import HilReport
 from .fmu import extraction_root, step_kernel_implementation, step_kernel_note
 from .master import Master, Outcome
 from .observers import DivergenceGuard, FlightVerdict, ProgressBar, RealTimePacer, Recorder
@@ -76,6 +77,8 @@ def simulate(system: System, progress: bool | None = False, observers: list | No
     observers = [DivergenceGuard(system.scenario.spec.divergence_limit, recorder)]
     if system.vehicle is not None:
         observers.append(FlightVerdict(system))
+    if HilReport(system).bridges:
+        observers.append(HilReport(system))
     if progress is not False:
         observers.append(ProgressBar(system.n_steps, progress))
     if system.events:  # who changes the run, before those who only watch it are last
@@ -101,10 +104,12 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
               if hasattr(inst, "round_trip_stats")}
     verdict = next((o for o in (master.observers if master is not None else []) if isinstance(o, FlightVerdict)),
                    None)
+    hil = next((o for o in (master.observers if master is not None else []) if isinstance(o, HilReport)), None)
     return {
         **({"realtime": pacer.report()} if pacer is not None else {}),
         **({"verdict": verdict.report()} if verdict is not None else {}),
         **({"remote": remote} if remote else {}),
+        **({"hil": hil.report()} if hil is not None else {}),
         "scenario": {"name": system.scenario.name, "file": str(system.scenario.path),
                      "sha256": system.scenario.hash(), "overrides": system.scenario.overrides,
                      "thesis": system.scenario.spec.thesis},
