@@ -28,7 +28,8 @@ Per exchange at simulated time t (time_usec = t in microseconds, integer, so rat
 Answers, HIL_ACTUATOR_CONTROLS, are taken in one of two modes (MODES):
 
 * ``lockstep`` (SITL, as Gazebo's mavlink_interface does it, MavlinkInterface::pollForMAVLinkMessages): until the
-  first answer the bridge does not wait (the autopilot boots on the sensor time it is sent); from then on each
+  first answer the bridge waits at most ``boot_wait`` per exchange (Gazebo not at all: the autopilot boots on the
+  sensor time it is sent); from then on each
   exchange waits up to ``timeout`` seconds of wall time for an answer stamped no older than its HIL_SENSOR (PX4
   stamps it with its lockstep clock, the last HIL_SENSOR's time: SimulatorMavlink::actuator_controls_from_outputs);
   older ones are stale and dropped;
