@@ -1,7 +1,10 @@
 """How the answers of a MAVLink autopilot went, for summary.json's "hil" entry: the MavlinkBridge components'
 statistics outputs (fmus/components/mavlink_bridge_fmu.py, STATISTICS) read when the run ends, failed or not,
-before the instances are closed."""
+before the instances are closed, and the warnings the bridges logged (a nearly full serial link at the first
+step, clamped commands), printed as they are seen, after the first step and at the end."""
 from __future__ import annotations
+
+import sys
 
 from typing import TYPE_CHECKING
 
@@ -23,20 +26,31 @@ _COUNTS = {"commands_applied", "answers_missed", "longest_hold", "answers_stale"
 class HilReport:
     """An observer that looks only at the end: per bridge, mode and the statistics (None when unreadable)."""
 
-    def __init__(self, system):
+    def __init__(self, system, stream=None):
         self.bridges = {name: c for name, c in system.components.items() if c.model.model_identifier == BRIDGE}
         self.reports: dict = {}
+        self.warnings: dict[str, list[str]] = {name: [] for name in self.bridges}
+        self.stream = stream
 
     def start(self, master: "Master") -> None:
         pass
 
     def next_step(self, k: int) -> int | None:
-        return None
+        return 1 if k < 1 else None  # the first step connects and checks the link
 
     def observe(self, master: "Master", k: int) -> None:
-        pass
+        self._print_new_warnings(master)
+
+    def _print_new_warnings(self, master: "Master") -> None:
+        for name, seen in self.warnings.items():
+            inst = master.instances.get(name)
+            lines = [line for line in getattr(inst, "log", []) if line.startswith("[warning]")]
+            for line in lines[len(seen):]:
+                print(f"warning: {name}: {line[len('[warning] '):]}", file=self.stream or sys.stderr)
+                seen.append(line[len("[warning] "):])
 
     def finish(self, master: "Master", outcome: Outcome) -> None:
+        self._print_new_warnings(master)
         for name, component in self.bridges.items():
             inst = master.instances.get(name)
             report = {"mode": component.values.get("mode", "lockstep")}
@@ -46,6 +60,7 @@ class HilReport:
                 values = [None] * len(STATISTICS)
             for (output, key), value in zip(STATISTICS.items(), values):
                 report[key] = int(value) if value is not None and output in _COUNTS else value
+            report["warnings"] = self.warnings[name]
             self.reports[name] = report
 
     def report(self) -> dict:

@@ -336,3 +336,23 @@ def test_the_peer_autopilot_names_the_bridge_when_there_is_none(tmp_path):
     link = MavlinkLink(f"udpin:127.0.0.1:{port}", 1, 51, peer_name="the bridge")
     with pytest.raises(Exception, match="no datagram from the bridge within the connect timeout"):
         link.open(0.2)
+
+
+def test_the_bridge_warnings_are_printed_and_kept_in_the_summary(capsys):
+    import orchestrator
+
+    port = free_port()
+    peer = Peer(f"udpin:127.0.0.1:{port}", reply=lambda m: [([0.46, 1.25, 0.46, 0.46], 128, m.time_usec)])
+    peer.start()
+    result = orchestrator.run(str(SCENARIO), set={"bridge.connection": f"udpout:127.0.0.1:{port}",
+                                                  "bridge.baud": 921600, "bridge.odometry_rate": 0.0,
+                                                  "bridge.bad_commands": "clamp", "stop_time": 0.05})
+    assert result.outcome.status == "completed", result.outcome.reason
+    hil = result.summary["hil"]["bridge"]
+    assert hil["commands_clamped"] == 50 and hil["commands_applied"] == 50 and hil["mode"] == "lockstep"
+    assert [w.split(":")[0] for w in hil["warnings"]] == ["MavlinkBridge", "MavlinkBridge"]
+    assert "% of the 921600-baud link (8N1): little room is left" in hil["warnings"][0]
+    assert "HIL_ACTUATOR_CONTROLS at t = 0.001 s: controls[1] = 1.25 is outside [0, 1] (control_range unit): " \
+           "clamped" in hil["warnings"][1]
+    err = capsys.readouterr().err
+    assert err.count("warning: bridge: MavlinkBridge: ") == 2
