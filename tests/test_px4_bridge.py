@@ -110,7 +110,8 @@ def test_an_autopilot_clock_ahead_of_the_run_is_named_a_leftover_of_an_earlier_r
         run_steps(bridge_fmu, {}, [REST] * 3, reply=lambda m: [([0.5] * 4, 128, m.time_usec + 30_000_000)])
     (error,) = errors_of(failed)
     assert "answered with time_usec = 30001000, ahead of the simulation's HIL_SENSOR of time_usec = 1000" in error
-    assert "restart it for each run" in error
+    assert "A PX4 SITL left running from an earlier run? Its lockstep clock cannot go back: restart it for each " \
+           "run. A board on its own clock (HITL)? Use mode: free_running with --realtime" in error
 
 
 def test_free_running_applies_the_newest_answer_drops_older_and_counts_stale_ones(bridge_fmu):

@@ -461,9 +461,10 @@ class HilBridge:
     def _apply(self, msg, time_usec: int) -> None:
         if self.mode == "lockstep" and self.answered == 0 and msg.time_usec > time_usec:
             raise LinkError(f"the autopilot at {self.connection} answered with time_usec = {msg.time_usec}, ahead "
-                            f"of the simulation's HIL_SENSOR of time_usec = {time_usec}: its clock did not start "
-                            "from this run's (was it left running from an earlier run? PX4's lockstep clock "
-                            "cannot go back: restart it for each run)")
+                            f"of the simulation's HIL_SENSOR of time_usec = {time_usec}: its clock is not this "
+                            "run's. A PX4 SITL left running from an earlier run? Its lockstep clock cannot go back: "
+                            "restart it for each run. A board on its own clock (HITL)? Use mode: free_running "
+                            "with --realtime")
         controls = list(msg.controls[:4])
         if msg.mode & ARMED:
             reason = bad_control(controls, self.control_range)

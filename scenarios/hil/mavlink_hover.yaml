@@ -8,12 +8,8 @@
 # With the peer autopilot (two shells; the bridge listens, the peer connects):
 #   orchestrator run scenarios/hil/mavlink_hover.yaml
 #   python -m orchestrator.hil_peer --connect tcp:127.0.0.1:4560
-# With PX4 SITL (PX4's simulator_mavlink connects to TCP 4560; the plant has no ground, so the rotors hold
-# idle_throttle, the hover value, until PX4 arms; for 250 Hz sensors add `step: 0.004` under bridge; README,
-# "MAVLink hardware-in-the-loop", lists the PX4 parameters):
-#   orchestrator run scenarios/hil/mavlink_hover.yaml --set bridge.connection=tcpin:0.0.0.0:4560 \
-#       --set bridge.odometry_rate=0 --set bridge.connect_timeout=120 --set stop_time=120
-#   make px4_sitl none_iris     # in PX4-Autopilot, after the run has started (newer PX4: make px4_sitl none)
+# With PX4: scenarios/hil/px4_sitl_takeoff.yaml (SITL, lockstep) and px4_hitl_takeoff.yaml (a board, free-running)
+# write the PX4 side out step by step; docs/how-to/px4-in-the-loop.md explains both.
 name: mavlink-hil-hover
 thesis: Section 3.4 plant and controller (Tables 3.1, 3.3) behind a MAVLink HIL link
 stop_time: 10.0
