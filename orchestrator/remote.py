@@ -11,6 +11,24 @@ changed) and the server answers with the status and the outputs; everything else
 Integer and Boolean ports) is one request per FMI call. The Python step kernel calls ``_set_real``, ``_do_step``
 and ``_get_real`` as it calls an FMU's C functions: inputs are kept until the step's message, outputs come with
 its reply.
+
+Where the format's table leaves room (the answers a board's implementation needs):
+
+* the item count n: HELLO 0 (the version is in bytes 2-3), its reply the bytes of modelDescription.xml;
+  INSTANTIATE the bytes of its body (the server reads the whole frame); SETUP_EXPERIMENT, ENTER/EXIT and FREE 0
+  (SETUP_EXPERIMENT's two float64 are not items); SET_REAL/INTEGER/BOOLEAN the values (one value reference
+  each); SET_STRING the strings; GET_* the value references asked, their reply the values; SET_OUTPUTS the value
+  references; DO_STEP the changed inputs (t and h are not items), its reply the SET_OUTPUTS values; an ERROR
+  reply 0, its text running to the end of the frame. A reply's log follows its n items, to the end of the frame.
+* the GUID in INSTANTIATE runs from after the NUL to the end of the frame, not NUL-terminated (a NUL would be part
+  of it and not match), compared as text with the served FMU's.
+* request identity: there is no request id. A connection has one request outstanding (REQ); its reply is the next
+  frame, whose type byte is the request's | 0x80, or 0xFF.
+* a lost reply cannot be resumed: the master ends the run at its timeout. A DO_STEP resent after its first copy
+  was executed is an ERROR reply (its t is before the end of the last step: no FMU is stepped twice); so are a
+  DO_STEP back in time, a t or h not finite or h <= 0, and a NaN or infinite value in DO_STEP or SET_REAL
+  (orchestrator/remote_server.py). To go on after a lost reply, start over: INSTANTIATE frees the instance and
+  makes a new one, whose time starts again (closing the connection frees it too).
 """
 from __future__ import annotations
 

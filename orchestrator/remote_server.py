@@ -10,6 +10,7 @@ loop is anyway. Replies never block: a client that does not read them is dropped
 from __future__ import annotations
 
 import ipaddress
+import math
 import os
 import sys
 from dataclasses import dataclass, field
@@ -43,6 +44,7 @@ class _Client:
     instance: FmuInstance | None = None
     stream: RealPort | None = None  # the outputs every DO_STEP reply carries (SET_OUTPUTS)
     ports: dict = field(default_factory=dict)  # value-reference lists read before, by bytes
+    step_end: float | None = None  # t + h of the instance's last DO_STEP: the protocol cannot go back in time
 
 
 @dataclass(frozen=True)
@@ -139,6 +141,7 @@ class ModelServer:
     def _free(client: _Client) -> str | None:
         inst, client.instance, client.stream = client.instance, None, None
         client.ports.clear()
+        client.step_end = None
         if inst is None:
             return None
         inst.close()
@@ -274,8 +277,18 @@ class ModelServer:
         self._exact(body, 0, "EXIT_INITIALIZATION_MODE")
         return (*self._fmi(inst.exit_initialization_mode), 0, 0, b"")
 
+    @staticmethod
+    def _finite(values, vrs, what: str) -> None:
+        """ProtocolError naming the first value that is NaN or infinite: no FMU input means that."""
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            i = int(bad[0])
+            raise ProtocolError(f"{what}: the value of value reference {int(vrs[i])} is {float(values[i])!r}, "
+                                "not a finite number")
+
     def _set_real(self, client, inst, n, body):
         values, vrs = self._arrays(body, n, "<f8", "SET_REAL")
+        self._finite(values, vrs, "SET_REAL")
         status = inst.set_real_status(vrs, values) if n else 0
         return (status, 1 if status > 1 else 0, 0, 0, b"")
 
@@ -335,6 +348,15 @@ class ModelServer:
             raise ProtocolError("DO_STEP starts with t and h (two float64)")
         t, h = TIMES.unpack_from(body)
         values, vrs = self._arrays(body, n, "<f8", "DO_STEP", extra=TIMES.size)
+        if not (math.isfinite(t) and math.isfinite(h) and h > 0.0):
+            raise ProtocolError(f"DO_STEP with t = {t!r} s, h = {h!r} s: t must be finite and h positive and finite")
+        end = client.step_end
+        if end is not None and t < end - 1e-9 * max(1.0, abs(end)):
+            # a repeated DO_STEP (a client resending after a lost reply) would step the FMU twice
+            raise ProtocolError(f"DO_STEP at t = {t!r} s is back in time: this instance's last step ended at "
+                                f"t = {end!r} s (the protocol has no state restore; after a lost reply start over "
+                                "with INSTANTIATE)")
+        self._finite(values, vrs, "DO_STEP")
         if n:  # the same inputs change step after step: a port per list, set from its own buffers
             port = self._port(client, body[TIMES.size + 8 * n:], n, "DO_STEP")
             port.values[:] = values
@@ -342,6 +364,7 @@ class ModelServer:
             if status > 1:
                 return (status, function, 0, 0, b"")
         status, function = self._fmi(inst.do_step, t, h)
+        client.step_end = t + h
         if status > 1:
             flags = FLAG_TERMINATED if status == 2 and inst.terminated() else 0
             return (status, function, flags, 0, b"")
