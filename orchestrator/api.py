@@ -27,7 +27,7 @@ import numpy as np
 from .errors import UserError
 from .master import Outcome
 from .results import SERIES_FILE, SUMMARY_FILE, prepare_output_dir, write_series, write_summary
-from .scenario import LoadedScenario, load_scenario, scenario_from_mapping, set_value
+from .scenario import LoadedScenario, load_scenario, merge_bases, scenario_from_mapping, set_value
 
 Overrides = Mapping[str, Any] | Sequence[str] | None
 
@@ -44,15 +44,18 @@ def load(scenario: str | Path | Mapping[str, Any] | LoadedScenario, set: Overrid
     if isinstance(scenario, Mapping):
         raw = copy.deepcopy(dict(scenario))
         where = Path(base_dir or ".").resolve() / "<scenario mapping>"
+        lines, bases = {}, []
+        if "base" in raw:  # (relative to base_dir) merged before the overrides, as for a file
+            raw, lines, bases = merge_bases(raw, {}, where)
         for target, value in values.items():
             set_value(raw, target, value, str(where))
-        loaded = scenario_from_mapping(raw, where, None, strings)
+        loaded = scenario_from_mapping(raw, where, lines, strings, bases)
     else:
         loaded = load_scenario(scenario, strings)
         for target, value in values.items():
             set_value(loaded.raw, target, value, str(loaded.path))
         if values:
-            loaded = scenario_from_mapping(loaded.raw, loaded.path, loaded.lines, None)
+            loaded = scenario_from_mapping(loaded.raw, loaded.path, loaded.lines, None, loaded.bases)
             loaded.overrides = strings
     loaded.overrides = list(loaded.overrides) + [f"{k}={json.dumps(v, default=str)}" for k, v in values.items()]
     return loaded

@@ -508,12 +508,12 @@ def _image_points(d: _Data):
 
 def _desired_image(d: _Data, cam: str) -> np.ndarray | None:
     """Desired image positions: the scenario's ``desired_image`` of the camera, else the FMU's default."""
-    from .scenario import load_yaml_file
+    from .scenario import load_document
 
     try:
         summary = d.summary
-        try:
-            scenario, _ = load_yaml_file(Path(summary["scenario"]["file"]), "scenario")
+        try:  # (with its base chain merged: the camera's parameters may be in a base)
+            scenario, _, _ = load_document(Path(summary["scenario"]["file"]), "scenario")
         except UserError as exc:
             log.info("image_points: no desired image points drawn: %s", exc)
             return None

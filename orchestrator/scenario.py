@@ -3,11 +3,18 @@
 A scenario says *what is connected*: components (an FMU, its parameters, start values and step), connections
 (with their communication delay), how long to run and what to record. How it is stepped is master.py's job.
 See README.md, "Scenario format", for the keys.
+
+A scenario may build on another (``base: other.yaml``, relative to the file): the base is loaded first (with its
+own base, and so on), then the file is merged over it (``merge_over``) and the merged document is validated as
+one scenario. Every key of the merged document remembers the file and line it came from (``SourceLine``), so an
+error names the file of the base chain that holds the bad key.
 """
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
+import os
 import re
 from pathlib import Path
 from typing import Annotated, Any, Callable, Literal, Union
@@ -16,7 +23,7 @@ import yaml
 from pydantic import (BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, field_validator,
                       model_validator)
 
-from .errors import ScenarioError, UserError, did_you_mean
+from .errors import InputFileError, ScenarioError, UserError, did_you_mean
 from .files import check_regular, read_bounded
 
 NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -350,10 +357,15 @@ _MODEL_NAMES = {"ChannelSpec", "TableDelaySpec", "SawtoothDelaySpec"}
 
 
 class LoadedScenario:
-    """A validated scenario with where it came from (for relative paths, errors and the scenario hash)."""
+    """A validated scenario with where it came from (for relative paths, errors and the scenario hash).
 
-    def __init__(self, spec: Scenario, path: Path, lines: dict[tuple, int], raw: dict, overrides: list[str]):
+    ``raw`` is the effective document: the base chain merged, the overrides applied, no ``base:`` key left;
+    ``bases`` the files of the base chain, nearest first (empty for a scenario without a base)."""
+
+    def __init__(self, spec: Scenario, path: Path, lines: dict[tuple, int], raw: dict, overrides: list[str],
+                 bases: list[Path] | None = None):
         self.spec, self.path, self.lines, self.raw, self.overrides = spec, path, lines, raw, overrides
+        self.bases = list(bases or [])
         #: what the last system.resolve put on the grid (delay_rounding: nearest), and its notes
         self.roundings: list[dict] = []
         self.rounding_notes: list[str] = []
@@ -363,12 +375,27 @@ class LoadedScenario:
         return self.spec.name or self.path.stem
 
     def error(self, key: tuple, problem: str) -> ScenarioError:
-        return ScenarioError(str(self.path), _key_text(key), problem, _line_of(self.lines, key))
+        line = _line_of(self.lines, key)
+        return ScenarioError(_file_of(line, str(self.path)), _key_text(key), problem, line)
 
     def hash(self) -> str:
         """sha256 of the effective scenario (file content after --set overrides), canonical JSON."""
         text = json.dumps(self.raw, sort_keys=True, separators=(",", ":"), default=str)
         return hashlib.sha256(text.encode()).hexdigest()
+
+    def resolved_text(self) -> str:
+        """The effective scenario as one self-contained YAML file (what a results folder keeps): no base, the
+        overrides applied, file paths absolute; loading it gives the same validated scenario."""
+        chain = " <- ".join(str(p) for p in [self.path, *self.bases])
+        header = [f"# The scenario as run: {chain}" if self.bases else f"# The scenario as run: {self.path}"]
+        if self.bases:
+            header.append("# (its base chain merged into one file)")
+        if self.overrides:
+            header.append(f"# with --set {' '.join(self.overrides)}")
+        header.append("# (relative file paths made absolute, so that it runs from any folder)")
+        document = copy.deepcopy(self.raw)
+        _rewrite_paths(document, lambda value: str((self.path.parent / value).resolve()))
+        return "\n".join(header) + "\n" + dump_document(document)
 
 
 def load_scenario(path: str | Path, overrides: list[str] | None = None) -> LoadedScenario:
@@ -385,16 +412,20 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Loade
 
 
 def scenario_from_mapping(raw: dict, path: str | Path, lines: dict[tuple, int] | None = None,
-                          overrides: list[str] | None = None) -> LoadedScenario:
+                          overrides: list[str] | None = None, bases: list[Path] | None = None) -> LoadedScenario:
     """A scenario from a mapping already in memory (a campaign's edited copy of a scenario file), validated and
     overridden exactly like ``load_scenario``. ``path`` names the file in errors and anchors relative FMU paths
-    (it need not exist); ``lines`` maps key paths to line numbers for the messages. ``raw`` is modified by the
-    overrides: pass a copy."""
+    and a ``base:`` (it need not exist); ``lines`` maps key paths to line numbers for the messages. ``raw`` is
+    modified by the overrides: pass a copy. A ``base:`` is merged first, the overrides apply to the merged
+    document; ``bases``: the chain already merged into ``raw`` (a loaded scenario edited again)."""
     path = Path(path)
     lines = dict(lines or {})
     if not isinstance(raw, dict):
         raise ScenarioError(str(path), "", f"expected a mapping of scenario keys at the top level, got "
                                            f"{type(raw).__name__}")
+    bases = list(bases or [])
+    if "base" in raw:
+        raw, lines, bases = merge_bases(raw, lines, path)
     overrides = list(overrides or [])
     for item in overrides:
         _apply_override(raw, item, str(path))
@@ -402,7 +433,7 @@ def scenario_from_mapping(raw: dict, path: str | Path, lines: dict[tuple, int] |
         spec = Scenario.model_validate(raw)
     except ValidationError as exc:
         raise format_validation_error(exc, str(path), lines, _allowed_keys) from None
-    return LoadedScenario(spec, path.resolve(), lines, raw, overrides)
+    return LoadedScenario(spec, path.resolve(), lines, raw, overrides, bases)
 
 
 def _apply_override(raw: dict, item: str, file: str) -> None:
@@ -463,6 +494,228 @@ def _set_channel_key(raw: dict, path: str, value: Any, file: str, what: str) -> 
             entry[part] = {}
         entry = entry[part]
     entry[parts[-1]] = value
+
+
+# ---------------------------------------------------------------------- scenario inheritance (base:)
+#: the most files a base chain may have below the scenario itself: a family of variants needs two or three
+MAX_BASE_DEPTH = 16
+
+
+class SourceLine(int):
+    """A line number that knows its file: the keys of a merged scenario come from the files of its base chain."""
+
+    file: str
+
+    def __new__(cls, line: int, file: str):
+        self = super().__new__(cls, line)
+        self.file = file
+        return self
+
+    def __getnewargs__(self):  # so that pickle and deepcopy keep the file
+        return int(self), self.file
+
+
+def _file_of(line: int | None, default: str) -> str:
+    return getattr(line, "file", None) or default
+
+
+def load_document(path: str | Path, what: str = "scenario") -> tuple[dict, dict[tuple, int], list[Path]]:
+    """The document of a scenario file with its base chain merged (not validated): (document, the file and line
+    of every key path, the base files nearest first), for readers that want the keys, not a run."""
+    raw, lines = load_yaml_file(Path(path), what)
+    if not isinstance(raw, dict) or "base" not in raw:
+        return raw, lines, []
+    return merge_bases(raw, lines, Path(path))
+
+
+def merge_bases(raw: dict, lines: dict[tuple, int], path: Path,
+                chain: tuple[Path, ...] = ()) -> tuple[dict, dict[tuple, int], list[Path]]:
+    """``raw``, the document of ``path`` with a ``base:`` key, merged over its base (itself merged over its own
+    base first): (merged document without ``base``, lines with their files, the base files nearest first).
+    A base file is read like the scenario itself (a regular file within the size and YAML limits); a missing
+    one, a cycle or a chain longer than MAX_BASE_DEPTH is a ScenarioError at the ``base:`` that leads there."""
+    path = Path(path)
+    file = str(path)
+    lines = {k: v if isinstance(v, SourceLine) else SourceLine(v, file) for k, v in lines.items()}
+    raw = dict(raw)
+    ref = raw.pop("base")
+    line = lines.get(("base",))
+
+    def problem(text: str) -> ScenarioError:
+        return ScenarioError(_file_of(line, file), "base", text, line)
+
+    if not isinstance(ref, str) or not ref.strip():
+        raise problem(f"expected the path of the scenario this one builds on, relative to this file; got {ref!r}")
+    base_path = Path(ref).expanduser()
+    if not base_path.is_absolute():
+        base_path = path.parent / base_path
+    chain = chain + (path.resolve(),)
+    if base_path.resolve() in chain:
+        loop = " -> ".join(str(p) for p in chain + (base_path.resolve(),))
+        raise problem(f"{ref} leads back to a file of the chain, a base of itself: {loop}")
+    if len(chain) > MAX_BASE_DEPTH:
+        raise problem(f"the chain of bases is longer than {MAX_BASE_DEPTH} files (does it go round through "
+                      f"symbolic links?); merge some of them")
+    try:
+        base_raw, base_lines = load_yaml_file(base_path, "base scenario")
+    except InputFileError as exc:  # (a base that is not YAML or not UTF-8: the message names the base already)
+        raise problem(str(exc)) from None
+    if not isinstance(base_raw, dict):
+        raise ScenarioError(str(base_path), "", f"the base of {file} must be a mapping of scenario keys at the top "
+                                                f"level, got {type(base_raw).__name__}")
+    base_lines = {k: SourceLine(v, str(base_path)) for k, v in base_lines.items()}
+    bases = [base_path.resolve()]
+    if "base" in base_raw:
+        base_raw, base_lines, further = merge_bases(base_raw, base_lines, base_path, chain)
+        bases += further
+    if base_path.resolve().parent != path.resolve().parent:  # the base's own relative paths, seen from here
+        base_dir, here = base_path.resolve().parent, path.resolve().parent
+        _rewrite_paths(base_raw, lambda value: os.path.relpath(base_dir / value, here))
+    merged_lines: dict[tuple, int] = {}
+    merged = merge_over(base_raw, raw, base_lines, lines, merged_lines, file)
+    return merged, merged_lines, bases
+
+
+def merge_over(base: dict, child: dict, base_lines: dict[tuple, int], child_lines: dict[tuple, int],
+               merged_lines: dict[tuple, int], file: str = "") -> dict:
+    """``child`` merged over ``base``: mappings key by key, recursively; a component given as null removed;
+    ``connections`` by their ``to`` end (a child's connection to an input the base connects replaces the base's
+    in its place, ``{to: X, remove: true}`` drops it, others are appended); ``events`` and ``record.variables``
+    appended; any other value (lists included) replaced. ``merged_lines`` receives the line (and file) of every
+    key path of the result, from the document that gave it; ``file`` names the child in errors."""
+    merger = _Merger(base_lines, child_lines, merged_lines, file)
+    return merger.mapping(base, child, ())
+
+
+class _Merger:
+    def __init__(self, base_lines: dict, child_lines: dict, out: dict, file: str):
+        self.base, self.child, self.out, self.file = _LineIndex(base_lines), _LineIndex(child_lines), out, file
+
+    def error(self, key: tuple, text: str) -> ScenarioError:
+        line = _line_of(self.child.lines, key)
+        return ScenarioError(_file_of(line, self.file), _key_text(key), text, line)
+
+    def mark(self, key: tuple) -> None:
+        """The line of a key both documents have: the child's, which says what changes there."""
+        if key in self.child.lines:
+            self.out[key] = self.child.lines[key]
+
+    def mapping(self, base: dict, child: dict, path: tuple) -> dict:
+        merged = dict(base)
+        for key in base:
+            if key not in child:
+                self.base.copy(path + (key,), path + (key,), self.out)
+        for key, value in child.items():
+            here, old = path + (key,), base.get(key)
+            if path == ("components",) and value is None:
+                if key not in base:
+                    raise self.error(here, f"null removes a component of the base, and the base has no component "
+                                           f"{key!r}{did_you_mean(str(key), base)}")
+                del merged[key]
+                continue
+            if key in base and isinstance(old, dict) and isinstance(value, dict):
+                self.mark(here)
+                merged[key] = self.mapping(old, value, here)
+            elif here == ("connections",) and isinstance(old, list) and isinstance(value, list):
+                merged[key] = self.connections(old, value, here)
+            elif here in (("events",), ("record", "variables")) and isinstance(old, list) and isinstance(value, list):
+                # (a variable the base records already is not recorded twice)
+                added = [j for j, v in enumerate(value) if here == ("events",) or v not in old]
+                merged[key] = old + [value[j] for j in added]
+                self.mark(here)
+                self.items([("base", i) for i in range(len(old))] + [("child", j) for j in added], here)
+            else:
+                merged[key] = value
+                self.child.copy(here, here, self.out)
+        return merged
+
+    def connections(self, base: list, child: list, path: tuple) -> list:
+        merged = list(base)
+        origin = [("base", i) for i in range(len(base))]
+        for j, conn in enumerate(child):
+            to = conn.get("to") if isinstance(conn, dict) else None
+            at = next((i for i, c in enumerate(merged) if origin[i][0] == "base" and isinstance(c, dict)
+                       and to is not None and c.get("to") == to), None)
+            if isinstance(conn, dict) and "remove" in conn:
+                extra = sorted(str(k) for k in conn if k not in ("to", "remove"))
+                if conn["remove"] is not True or to is None or extra:
+                    raise self.error(path + (j,), "a removal is {to: COMPONENT.INPUT, remove: true} and nothing "
+                                                  "else" + (f" (it also has {', '.join(extra)})" if extra else ""))
+                if at is None:
+                    targets = [c.get("to") for c in base if isinstance(c, dict) and isinstance(c.get("to"), str)]
+                    raise self.error(path + (j, "to"), f"the base has no connection to {to!r} to remove"
+                                                       f"{did_you_mean(str(to), targets)}")
+                del merged[at], origin[at]
+            elif at is not None:
+                merged[at], origin[at] = conn, ("child", j)
+            else:
+                merged.append(conn)
+                origin.append(("child", j))
+        self.mark(path)
+        self.items(origin, path)
+        return merged
+
+    def items(self, origin: list[tuple[str, int]], path: tuple) -> None:
+        for i, (side, j) in enumerate(origin):
+            (self.base if side == "base" else self.child).copy(path + (j,), path + (i,), self.out)
+
+
+class _LineIndex:
+    """The lines of one document, found by key-path prefix (a merged subtree takes all the lines under it)."""
+
+    def __init__(self, lines: dict[tuple, int]):
+        self.lines = lines
+        self._under: dict[tuple, list[tuple]] | None = None
+
+    def copy(self, source: tuple, target: tuple, out: dict) -> None:
+        if self._under is None:
+            self._under = {}
+            for key in self.lines:
+                for n in range(len(key) + 1):
+                    self._under.setdefault(key[:n], []).append(key)
+        for key in self._under.get(source, ()):
+            out[target + key[len(source):]] = self.lines[key]
+
+
+def _rewrite_paths(document: dict, change: Callable[[str], str]) -> None:
+    """Apply ``change`` to every relative file path of a scenario document (FMU files, input tables, CURVE keys,
+    the events file, jitter histograms), in place; built-in FMU names, absolute and ~ paths stay."""
+    from .build import builtin_components
+
+    builtins = builtin_components()
+
+    def fix(mapping: Any, key: str) -> None:
+        value = mapping.get(key) if isinstance(mapping, dict) else None
+        if isinstance(value, str) and not (key == "fmu" and value in builtins) and not value.startswith("~") \
+                and not Path(value).is_absolute():
+            mapping[key] = change(value)
+
+    def channel(spec: Any) -> None:
+        fix(spec.get("jitter") if isinstance(spec, dict) else None, "file")
+
+    def each(value: Any) -> list:
+        return list(value.values()) if isinstance(value, dict) else value if isinstance(value, list) else []
+
+    for component in each(document.get("components")):
+        for key in ("fmu", "inputs_from"):
+            fix(component, key)
+        for key in ("server_key", "client_key"):
+            fix(component.get("curve") if isinstance(component, dict) else None, key)
+    fix(document, "events_file")
+    for spec in each(document.get("channels")):
+        channel(spec)
+    for connection in each(document.get("connections")):
+        channel(connection.get("channel") if isinstance(connection, dict) else None)
+    for event in each(document.get("events")):
+        link = event.get("link") if isinstance(event, dict) else None
+        for spec in link if isinstance(link, list) else [link]:
+            channel(spec)
+
+
+def dump_document(document: dict) -> str:
+    """A scenario document as YAML text that loads back to the same document (leaf lists and mappings in flow
+    style, keys in their order)."""
+    return yaml.safe_dump(document, sort_keys=False, default_flow_style=None, allow_unicode=True, width=118)
 
 
 # ---------------------------------------------------------------------- YAML with line numbers
@@ -612,11 +865,12 @@ def format_validation_error(exc: ValidationError, file: str, lines: dict,
         else:
             msg = f"{err['msg']}, got {err.get('input')!r}"
         line = _line_of(lines, loc)
-        where = f"{file}:{line}" if line else file
+        where = f"{_file_of(line, file)}:{line}" if line else file
         messages.append(f"{where}: {_key_text(loc)}: {msg}" if loc else f"{where}: {msg}")
     if len(exc.errors()) > 6:
         messages.append(f"... and {len(exc.errors()) - 6} more problems")
-    error = ScenarioError(file, _key_text(first), "", _line_of(lines, first))
+    line = _line_of(lines, first)
+    error = ScenarioError(_file_of(line, file), _key_text(first), "", line)
     error.args = ("\n".join(messages),)
     return error
 

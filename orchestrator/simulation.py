@@ -31,7 +31,10 @@ from .system import System, describe_connection, resolve
 
 #: written by the simulation process's fault handler (a Python traceback on SIGSEGV/SIGABRT); read and removed
 FAULT_FILE = ".faulthandler.log"
-RESULT_FILES = (SERIES_FILE, SUMMARY_FILE, "timeseries.parquet", MARKER_FILE, FAULT_FILE, EVENTS_FILE)
+#: the scenario as it ran, one self-contained file (base chain merged, overrides applied): a run's folder alone
+#: reproduces it (`orchestrator run results/NAME/scenario.yaml`)
+SCENARIO_COPY = "scenario.yaml"
+RESULT_FILES = (SERIES_FILE, SUMMARY_FILE, "timeseries.parquet", MARKER_FILE, FAULT_FILE, EVENTS_FILE, SCENARIO_COPY)
 
 
 @dataclass
@@ -107,7 +110,8 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
         **({"remote": remote} if remote else {}),
         "scenario": {"name": system.scenario.name, "file": str(system.scenario.path),
                      "sha256": system.scenario.hash(), "overrides": system.scenario.overrides,
-                     "thesis": system.scenario.spec.thesis},
+                     "thesis": system.scenario.spec.thesis,
+                     **({"bases": [str(p) for p in system.scenario.bases]} if system.scenario.bases else {})},
         "outcome": {"status": outcome.status, "reason": outcome.reason, "component": outcome.component,
                     "time_s": outcome.time, "signal": outcome.signal, "fmu_log": outcome.fmu_log[-50:],
                     **({"terminated_by": outcome.component} if outcome.status == "terminated" else {}),
@@ -212,11 +216,12 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
 
     started = Outcome(status="running", reason="the simulation is running")
     summary0 = summarize(system, None, started)
-    summary0["files"] = [SERIES_FILE, SUMMARY_FILE]
+    summary0["files"] = [SERIES_FILE, SUMMARY_FILE, SCENARIO_COPY]
     try:
         write_summary(out_dir, summary0)
+        (out_dir / SCENARIO_COPY).write_text(loaded.resolved_text(), encoding="utf-8")
     except OSError as exc:
-        raise UserError(f"cannot write {out_dir / SUMMARY_FILE}: {exc.strerror or exc}") from None
+        raise UserError(f"cannot write into {out_dir}: {exc.strerror or exc}") from None
     reserve_summary_space(out_dir)
     extraction_root()  # made here, so a child that dies cannot leave its own behind: this process removes it
     # the recorder's buffer in memory shared with this process: the rows not yet in the CSV survive a crash
@@ -238,7 +243,7 @@ def run_scenario(path: str | Path | LoadedScenario, *, out: Path | None = None, 
             outcome.status, outcome.reason = failed_for(outcome.status, outcome.reason, "timeseries.parquet "
                                                         f"could not be written: {exc.strerror or exc}")
         summary = summarize(system, master, outcome)
-        summary["files"] = files + [SUMMARY_FILE] + ([EVENTS_FILE] if system.events else [])
+        summary["files"] = files + [SUMMARY_FILE, SCENARIO_COPY] + ([EVENTS_FILE] if system.events else [])
         try:
             shortened = write_final_summary(out_dir, summary)
         except OSError as exc:
@@ -324,7 +329,7 @@ def _after_death(system: System, out_dir: Path, end: isolation.ChildEnd, wall: f
     outcome = Outcome(status=status, reason=reason, component=component, time=t, steps=k, wall_time=wall,
                       signal=end.signal, traceback=end.fault_log)
     summary = summarize(system, None, outcome)
-    summary["files"] = [SERIES_FILE, SUMMARY_FILE]
+    summary["files"] = [SERIES_FILE, SUMMARY_FILE, SCENARIO_COPY]
     try:
         shortened = write_final_summary(out_dir, summary)
         if shortened is not None:

@@ -241,12 +241,13 @@ def test_a_disk_full_at_the_summary_keeps_its_essentials(write_scenario, capsys,
     with monkeypatch.context() as patch:
         measure.install(patch)
         assert main(["run", str(path), "--out", str(tmp_path / "mea")]) == 0  # as long a name as "out"
-    # what the run writes before the final summary: the marker, the first summary (this process) and the whole
-    # CSV (the simulation process, whose writes this one does not see)
+    # what the run writes before the final summary: the marker, the first summary and the scenario copy (this
+    # process) and the whole CSV (the simulation process, whose writes this one does not see)
     first_summary = next(n for name, n in measure.written if name == ".summary.json.partial")
     measured = tmp_path / "mea"
     before_end = first_summary + sum((measured / name).stat().st_size for name in (results.MARKER_FILE,
-                                                                                   results.SERIES_FILE))
+                                                                                   results.SERIES_FILE,
+                                                                                   "scenario.yaml"))
     capsys.readouterr()
     out = tmp_path / "out"
     assert (measured / results.SUMMARY_FILE).stat().st_size > 2048  # the reserve below cannot take it

@@ -18,8 +18,8 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..errors import ScenarioError, UserError, did_you_mean
-from ..scenario import (NAME, Scenario, _key_text, _line_of, _load_yaml, format_validation_error, load_yaml_file,
-                        read_text_file)
+from ..scenario import (NAME, Scenario, _key_text, _line_of, _load_yaml, dump_document, format_validation_error,
+                        load_yaml_file, merge_bases, read_text_file)
 from .search import SearchSpec
 from .stability import Criterion, parse_signal
 
@@ -432,6 +432,9 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
         raise err(("scenario",), str(exc)) from None
     scenario_path = scenario_path.resolve()
     raw, lines = _load_yaml(text, str(scenario_path))
+    if isinstance(raw, dict) and "base" in raw:  # the runs get the merged scenario: its hash covers the bases
+        raw, lines, _ = merge_bases(raw, lines, scenario_path)
+        text = dump_document(raw)
     if not isinstance(raw, dict) or (spec.delay is not None and not isinstance(raw.get("connections"), list)):
         raise err(("scenario",), f"{scenario_path} has no connections list, so there is no delay to vary")
     links = _delay_links(loaded, raw["connections"], scenario_path) if spec.delay is not None else []
