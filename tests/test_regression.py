@@ -54,9 +54,9 @@ def scenarios() -> list[Path]:
 
 
 def stop_time_for(path: Path) -> float:
-    import yaml
+    from orchestrator.scenario import load_document
 
-    raw = yaml.safe_load(path.read_text())
+    raw, _, _ = load_document(path)  # (a variant's base_step may be in its base)
     limit = STOP_TIME_FAST if float(raw["base_step"]) < 0.005 else STOP_TIME_SLOW
     return min(float(raw["stop_time"]), limit)
 

@@ -285,3 +285,14 @@ def test_a_shipped_scenario_resolves_to_the_document_it_was_before_the_rewrite(c
     assert loaded.spec.model_dump(mode="json", by_alias=True) == frozen["validated"]
     assert loaded.hash() == frozen["sha256"]
 
+
+
+def test_the_rewritten_variants_are_short_and_name_their_base():
+    based = [p for p in sorted((ROOT / "scenarios").glob("chapter*/*.yaml")) if "base" in yaml.safe_load(p.read_text())]
+    assert len(based) >= 14
+    for path in based:
+        raw, _, bases = load_document(path)
+        assert bases and "base" not in raw
+        text = path.read_text()
+        assert text.startswith("#"), path  # the header: what the variant changes and why
+        assert len(text.splitlines()) < 60, path

@@ -239,11 +239,11 @@ def test_divergence_needs_a_quadrotor_and_valid_values():
 def test_every_shipped_quadrotor_scenario_has_a_divergence_criterion():
     """Every shipped scenario that flies a QuadrotorPlant after a Reference (read from the file, not resolved:
     resolving loads every FMU) carries all three criteria."""
-    import yaml
+    from orchestrator.scenario import load_document
 
     judged = 0
     for path in sorted((ROOT / "scenarios").glob("chapter*/*.yaml")):
-        raw = yaml.safe_load(path.read_text())
+        raw, _, _ = load_document(path)  # a variant's components are in its base
         kinds = [c.get("fmu") for c in raw["components"].values()]
         if kinds.count("QuadrotorPlant") == 1 and kinds.count("Reference") == 1:
             judged += 1

@@ -1,13 +1,13 @@
 # Section 3.4, simulation of the nested-saturation controller (Figures 3.3-3.5), without the disturbances
-# (wind, measurement noise and sample delays come with the wind/measurement FMUs; see the issue tracker).
+# (wind, measurement noise and sample delays: section_3_4_hover_disturbed.yaml).
 #   plant:  Table 3.1 (m = 1.6 kg, J = diag(0.03, 0.03, 0.05), J_r = 0.0002, l = 0.25), g = 9.8,
 #           rotor-inertia torques tau_g, tau_r on ("Unmodelled dynamics"), rotor speeds from the inverse
 #           mixer (2.7) through a 30 ms first-order motor lag. The thesis gives no motor model; without one the
 #           speeds jump every step and tau_r is an impulse per step that destabilises the yaw loop
-#           (README, "Thesis notes").
+#           (docs/explanation/thesis-notes.md).
 #   outer:  body-frame nested saturation (3.6) with mapping (3.10), smooth saturation (3.18), Table 3.3:
 #           k1 = 0.9, k2 = 0.8, M2 = 3.8163 (= g sin 22.9 deg), L2 = 0.99 M2, M1 = b L2, L1 = 0.99 M1,
-#           b = 0.1613 (the printed 0.1614 violates b < 1/(1 + 3 sqrt 3) = 0.161390; see thesis-errata.md).
+#           b = 0.1613 (the printed 0.1614 violates b < 1/(1 + 3 sqrt 3) = 0.161390; docs/explanation/thesis-notes.md).
 #   inner:  the Section 3.4 PD with feed-forward, k_eta = 4, k_omega = 1.2 (torques per rad, per rad/s).
 #   start:  hovering at p(0) = [-1, -1, -0.8] m, p_d = [0, 0, -1.2] m, psi_d = 17 deg.
 name: section-3.4-hover

@@ -12,7 +12,7 @@
 #            so that the rotors can produce the yaw torques the Section 3.4 inner loop asks for (over 1 N m): with
 #            the typical 0.016 m the yaw authority at hover is 0.25 N m, the mixer clips rotor thrusts (which
 #            raises the total thrust), and the reaction torque with the one-sample rate delay makes the yaw loop
-#            oscillate and the run diverge (README, Thesis notes)
+#            oscillate and the run diverge (docs/explanation/thesis-notes.md)
 # Against the thesis (Figures 3.3-3.5, a region of about 20 cm about p_d): here the vehicle stays within 10.1 cm
 # of p_d after 7 s (largest |p - p_d| over t >= 7 s, 10.1 cm also in the p1-p2 plane; orchestrator run this file,
 # from timeseries.csv; measured with the pivoted-Cholesky wind of the current version, the earlier wind gave

@@ -5,7 +5,7 @@
 #   plant: ideal-attitude plant: the attitude follows (phi_d, theta_d, psi_d) exactly, the model the
 #   analysis of Chapter 4 is proved on.
 #   outer: u = K x in N^psi, x = [p^psi; v^psi] (4.43), K = -[2I, 3I], mapped to (T, phi_d, theta_d) by (4.45)
-#          with the corrected (4.45c) (README, Thesis notes).
+#          with the corrected (4.45c) (docs/explanation/thesis-notes.md).
 #   Vicon: position and velocity reach the predictor over a link with delay D = 0.2 s.
 name: section-4.5.1-known-delay-predictor
 thesis: Section 4.5.1, Figure 4.4, (4.14a), (4.19)

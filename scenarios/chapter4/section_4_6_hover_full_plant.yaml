@@ -4,7 +4,7 @@
 #   (--set pred.enabled=false gives the run without the predictor, Figure 4.9.)
 #   plant: full rigid-body plant (Section 2.1, Table 3.1) with the Section 3.4 PD inner loop.
 #   outer: u = K x in N^psi, x = [p^psi; v^psi] (4.43), K = -[2I, 4I], mapped to (T, phi_d, theta_d) by (4.45)
-#          with the corrected (4.45c) (README, Thesis notes).
+#          with the corrected (4.45c) (docs/explanation/thesis-notes.md).
 #   Vicon: position and velocity reach the predictor over a link with delay D = 0.125 s.
 name: section-4.6-hover-full-plant
 thesis: Section 4.6, (4.48), (4.38)

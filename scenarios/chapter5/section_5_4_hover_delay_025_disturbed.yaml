@@ -14,7 +14,7 @@
 #            so that the rotors can produce the yaw torques the Section 3.4 inner loop asks for (over 1 N m): with
 #            the typical 0.016 m the yaw authority at hover is 0.25 N m, the mixer clips rotor thrusts (which
 #            raises the total thrust), and the reaction torque with the one-sample rate delay makes the yaw loop
-#            oscillate and the run diverge (README, Thesis notes)
+#            oscillate and the run diverge (docs/explanation/thesis-notes.md)
 name: section-5.4-hover-delay-025-disturbed
 thesis: Section 5.4, Figures 5.2-5.6, Table 5.1; Section 3.4 unmodelled effects
 stop_time: 30.0

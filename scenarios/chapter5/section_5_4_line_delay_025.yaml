@@ -48,7 +48,7 @@ components:
       rotor_inertia: 0.0002
       arm_length: 0.25
       rotor_inertia_torques: true
-      motor_time_constant: 0.03   # no motor model in the thesis; 30 ms keeps tau_r physical (README, Thesis notes)
+      motor_time_constant: 0.03   # no motor model in the thesis; 30 ms keeps tau_r physical (docs/explanation/thesis-notes.md)
       p0: [0.5, 0.5, -1.0]
       v0: [0.0, 0.0, 0.0]
     start:

@@ -1,6 +1,6 @@
 # Figure 4.4 (Section 4.5.1, known delay D = 0.2 s, K = -[2I, 3I]): p^n with the predictor (4.14a) (red), without
 # delay (black dots) and with the delay but no predictor (blue dashes; the thesis calls it unstable, here it
-# converges: the exact delay margin of K = -[2I, 3I] is 0.442 s, README "Thesis notes").
+# converges: the exact delay margin of K = -[2I, 3I] is 0.442 s, docs/explanation/thesis-notes.md).
 #   orchestrator plot --compare scenarios/comparisons/figure_4_4.yaml    (results/figure_4_4/)
 name: figure-4.4
 thesis: Section 4.5.1, Figure 4.4
