@@ -881,4 +881,5 @@ def _allowed_keys(loc: tuple) -> list[str]:
     model = _FIELDS.get(pattern)
     if model is None:
         return []
-    return [f.alias or name for name, f in model.model_fields.items()]
+    # (base: is merged away before validation, and allowed at the top level all the same)
+    return [f.alias or name for name, f in model.model_fields.items()] + (["base"] if not loc else [])

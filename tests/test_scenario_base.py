@@ -190,6 +190,8 @@ def test_bad_merge_requests_say_what_was_expected(tmp_path):
     for document, expected in cases:
         top = child(tmp_path, document) if "base" not in document else write(tmp_path, "child.yaml", document)
         assert expected in error_of(top)
+    top = write(tmp_path, "child.yaml", {"bsae": "base.yaml", **BASE})
+    assert "bsae: unknown key (did you mean 'base'?)" in error_of(top)
     write(tmp_path, "list.yaml", "- 1\n- 2\n")
     assert "must be a mapping of scenario keys" in error_of(write(tmp_path, "child.yaml", {"base": "list.yaml"}))
 
