@@ -298,3 +298,17 @@ def test_the_rewritten_variants_are_short_and_name_their_base():
         text = path.read_text()
         assert text.startswith("#"), path  # the header: what the variant changes and why
         assert len(text.splitlines()) < 60, path
+
+
+def test_writing_a_gain_into_a_copy_of_a_based_scenario_gives_a_copy_that_stands_alone(tmp_path):
+    variant = ROOT / "scenarios" / "chapter4" / "section_4_5_1_known_delay_no_predictor.yaml"
+    out = tmp_path / "elsewhere" / "with_gain.yaml"
+    result = run_cli("lmi", "known-delay", "--no-cross-check", "--write-params", str(variant), "--component", "pred",
+                     "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    copied = load_scenario(out)
+    assert copied.bases == [] and "base" not in yaml.safe_load(out.read_text())
+    merged = load_scenario(variant).raw
+    assert copied.raw["components"]["pred"]["parameters"]["enabled"] is False   # from the variant
+    assert copied.raw["components"]["plant"] == merged["components"]["plant"]   # from its base
+    assert copied.raw["components"]["pred"]["parameters"]["Ke"] != merged["components"]["pred"]["parameters"]["Ke"]

@@ -280,12 +280,14 @@ def write_gain_scenario(scenario: Path | None, component: str | None, out: Path 
                    if v is None]
         raise UserError(f"writing a gain needs --write-params SCENARIO, --component NAME and --out NEW_SCENARIO "
                         f"together; missing {', '.join(missing)}")
-    from ..scenario import _load_yaml, read_text_file
+    from ..scenario import _load_yaml, merge_bases, read_text_file
 
     scenario, out = Path(scenario), Path(out)
     try:  # within a scenario file's limits (regular file, size, YAML alias expansion): the copy is dumped whole
         text = read_text_file(scenario, "scenario")
-        data, _ = _load_yaml(text, str(scenario))
+        data, lines = _load_yaml(text, str(scenario))
+        if isinstance(data, dict) and "base" in data:  # the copy stands alone: its base chain merged in
+            data, _, _ = merge_bases(data, lines, scenario)
     except UserError as exc:
         raise UserError(f"--write-params: {exc}") from None
     if out.exists():
