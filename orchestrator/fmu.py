@@ -336,7 +336,7 @@ def _check_binary(path: Path, model_identifier: str) -> None:
                         f"{', '.join(has) or 'no platform'}){sources}")
 
 
-#: The vendor annotation in which our FMUs list what FMI 2.0 cannot say about parameters (fmus/shell.py):
+#: The vendor annotation in which our FMUs list what FMI 2.0 cannot say about parameters (fmus/shell/):
 #: <Tool name="quadrotor-cosim"><ParameterChecks><String variable="form" allowed="a b"/>
 #: <ExclusiveMin variable="arm_length"/> (a base name covers its elements J[1]..J[3])</ParameterChecks></Tool>
 VENDOR_TOOL = "quadrotor-cosim"

@@ -32,7 +32,7 @@ def test_fmu_is_self_contained_with_unique_module_names(name):
     (package,) = packages
     assert package.startswith(f"qcs_{name.lower()}_")
     # the shell base class and every model module the script imports travel inside the FMU
-    assert f"resources/{package}/shell.py" in names
+    assert f"resources/{package}/shell/__init__.py" in names
     for mod in bundled_modules(ALL_SOURCES[name]):
         rel = mod.replace("fmus.", "", 1).replace(".", "/")
         assert f"resources/{package}/{rel}.py" in names or f"resources/{package}/{rel}/__init__.py" in names
@@ -63,7 +63,7 @@ def test_rebuild_only_when_a_bundled_source_changes(tmp_path, monkeypatch):
     assert source_hash(lss) != h_lss
     assert source_hash(gain) == h_gain
     # editing the shell base class changes both
-    shell = tree / "shell.py"
+    shell = tree / "shell" / "slave.py"
     shell.write_text(shell.read_text() + "\n# edited\n")
     assert source_hash(gain) != h_gain
     rebuilt = build_fmu(gain, cache)
