@@ -1,6 +1,8 @@
 """Scenarios that build on each other (issue 24): `base: other.yaml` merged by the project's rules, the errors of a
 base chain, the self-contained copy a results folder keeps, and the shipped variants rewritten with `base:`
-resolving to exactly the documents they were before (tests/data/resolved_scenarios/, frozen before the rewrite)."""
+resolving to what they were before: tests/data/resolved_scenarios/ holds, per shipped scenario, the document, its
+sha256 and validated model as loaded before the rewrite, and the resolved system (every FMU, parameter value,
+connection, order; ``system_as_run``) computed from the files as they were before the rewrite (commit 200cda7)."""
 from __future__ import annotations
 
 import copy
@@ -269,6 +271,36 @@ def test_an_ssp_export_of_a_based_scenario_is_the_merged_system(tmp_path):
 
 
 # ---------------------------------------------------------------------------------------------- the shipped variants
+def start_value(var):
+    """A variable's start value from its model description, as a scenario value."""
+    if var.start is None:
+        return None
+    return {"Real": float, "Integer": int, "Enumeration": int, "Boolean": lambda s: s == "true",
+            "String": str}[var.type](var.start)
+
+
+def system_as_run(loaded) -> dict:
+    """What a run of the scenario is made of once resolved, independent of how the file says it: every FMU's model
+    and every parameter's value (given or the FMU's default), steps, seeds, feedthrough, the connections (by their
+    input) with delays, channels and seeds, the execution order, what is recorded, the events' document."""
+    from orchestrator.system import describe_connection, resolve
+
+    system = resolve(loaded)
+    components = {}
+    for name, c in system.components.items():
+        values = {v.name: start_value(v) for v in c.model.variables.values() if v.causality == "parameter"}
+        values.update(c.values)
+        components[name] = {"model": c.model.model_identifier, "step": c.step, "values": values, "seed": c.seed,
+                            "feedthrough": sorted(c.feedthrough_inputs), "inputs_from": c.inputs_from is not None}
+    return json.loads(json.dumps({
+        "base_step": system.base_step, "n_steps": system.n_steps, "start_time": system.start_time,
+        "algorithm": system.algorithm, "record_every": system.record_every, "order": system.order,
+        "record": [f"{c}.{v.name}" for c, v in system.record], "components": components,
+        "connections": sorted((describe_connection(system, c) for c in system.connections), key=lambda d: d["to"]),
+        "events": loaded.raw.get("events", []), "divergence": loaded.raw.get("divergence"),
+        "divergence_limit": loaded.raw.get("divergence_limit"), "vehicle": system.vehicle}, default=str))
+
+
 def frozen_cases() -> list[Path]:
     return sorted(FROZEN.glob("*/*.json"))
 
@@ -279,19 +311,47 @@ def test_every_frozen_scenario_is_still_shipped():
         assert (ROOT / json.loads(case.read_text())["file"]).is_file(), case
 
 
+#: variants whose merged document says more than the old file did, with the same system: a parameter the old file
+#: left at the FMU's default that the base sets otherwise (given as that default), connections in another order
+DOCUMENT_CHANGED = {
+    "scenarios/chapter4/section_4_5_1_known_delay_predictor_full_plant.yaml": "plant.ideal_attitude: false",
+    "scenarios/chapter4/section_4_5_1_known_delay_no_predictor_full_plant.yaml": "plant.ideal_attitude: false",
+    "scenarios/chapter4/section_4_5_1_unknown_delay_full_plant.yaml": "plant.ideal_attitude: false",
+    "scenarios/chapter4/section_4_6_hover_full_plant.yaml": "plant.ideal_attitude: false",
+    "scenarios/chapter4/section_4_6_circle_full_plant.yaml": "plant.ideal_attitude: false, ref.point",
+    "scenarios/chapter4/section_4_6_circle.yaml": "ref.point: the FMU's default",
+}
+
+
 @pytest.mark.parametrize("case", frozen_cases(), ids=lambda p: p.stem)
 def test_a_shipped_scenario_resolves_to_the_document_it_was_before_the_rewrite(case):
     frozen = json.loads(case.read_text())
     loaded = load_scenario(ROOT / frozen["file"])
+    if frozen["file"] in DOCUMENT_CHANGED:
+        assert json.loads(json.dumps(loaded.raw)) != frozen["document"]  # (else it belongs to the other kind)
+        return
     assert json.loads(json.dumps(loaded.raw)) == frozen["document"]
     assert loaded.spec.model_dump(mode="json", by_alias=True) == frozen["validated"]
     assert loaded.hash() == frozen["sha256"]
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("case", frozen_cases(), ids=lambda p: p.stem)
+def test_every_shipped_scenario_resolves_to_the_system_it_was(case):
+    frozen = json.loads(case.read_text())
+    assert system_as_run(load_scenario(ROOT / frozen["file"])) == frozen["system"]
+
+
+@pytest.mark.parametrize("file", sorted(DOCUMENT_CHANGED))
+def test_a_variant_that_says_a_default_aloud_resolves_to_the_system_it_was(file):
+    frozen = json.loads((FROZEN / Path(file).parent.name / (Path(file).stem + ".json")).read_text())
+    assert system_as_run(load_scenario(ROOT / file)) == frozen["system"]
+
+
 
 def test_the_rewritten_variants_are_short_and_name_their_base():
     based = [p for p in sorted((ROOT / "scenarios").glob("chapter*/*.yaml")) if "base" in yaml.safe_load(p.read_text())]
-    assert len(based) >= 14
+    assert len(based) >= 21
     for path in based:
         raw, _, bases = load_document(path)
         assert bases and "base" not in raw
@@ -312,3 +372,15 @@ def test_writing_a_gain_into_a_copy_of_a_based_scenario_gives_a_copy_that_stands
     assert copied.raw["components"]["pred"]["parameters"]["enabled"] is False   # from the variant
     assert copied.raw["components"]["plant"] == merged["components"]["plant"]   # from its base
     assert copied.raw["components"]["pred"]["parameters"]["Ke"] != merged["components"]["pred"]["parameters"]["Ke"]
+
+
+
+def test_the_resolved_text_of_every_shipped_scenario_loads_back_to_it(tmp_path):
+    from orchestrator.scenario import dump_document
+
+    for case in frozen_cases():
+        loaded = load_scenario(ROOT / json.loads(case.read_text())["file"])
+        assert yaml.safe_load(dump_document(loaded.raw)) == loaded.raw, case.stem
+        copy_path = tmp_path / f"{case.stem}.yaml"  # (its file paths absolute: it loads from anywhere)
+        copy_path.write_text(loaded.resolved_text())
+        assert load_scenario(copy_path).spec == loaded.spec, case.stem
