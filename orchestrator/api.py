@@ -169,11 +169,15 @@ class Result:
                             index=pd.Index(self.time, name="time"))
 
     def save(self, folder: str | Path, force: bool = False) -> Path:
-        """Write the results folder ``orchestrator run`` writes (CSV and summary.json); returns it."""
-        folder = prepare_output_dir(Path(folder), force)
+        """Write the results folder ``orchestrator run`` writes (CSV, summary.json and the scenario as run);
+        returns it."""
+        from .simulation import RESULT_FILES, SCENARIO_COPY
+
+        folder = prepare_output_dir(Path(folder), force, RESULT_FILES)
         summary = dict(self.summary)
-        summary["files"] = write_series(folder, self.labels, self.rows) + [SUMMARY_FILE]
+        summary["files"] = write_series(folder, self.labels, self.rows) + [SUMMARY_FILE, SCENARIO_COPY]
         write_summary(folder, summary)
+        (folder / SCENARIO_COPY).write_text(self._run.system.scenario.resolved_text(), encoding="utf-8")
         return folder
 
     def figures(self, only: Sequence[str] | None = None) -> dict[str, Any]:

@@ -228,6 +228,16 @@ def test_a_results_folder_keeps_the_merged_scenario_and_reruns_from_it_bit_for_b
     assert (tmp_path / "second" / "timeseries.csv").read_bytes() == (tmp_path / "first" / "timeseries.csv").read_bytes()
 
 
+def test_a_result_saved_from_python_keeps_the_scenario_as_run_too(tmp_path):
+    top = child(tmp_path, {"stop_time": 0.5})
+    result = orchestrator.run(top, set={"feedback.K": [[-1.0]]})
+    folder = result.save(tmp_path / "saved")
+    again = load_scenario(folder / "scenario.yaml")
+    assert again.raw == result._run.system.scenario.raw
+    assert again.raw["components"]["feedback"]["parameters"]["K"] == [[-1.0]] and again.spec.stop_time == 0.5
+    assert result.save(tmp_path / "saved", force=True) == folder  # (--force knows the copy as its own)
+
+
 def test_the_copy_makes_relative_file_paths_absolute(tmp_path):
     base = copy.deepcopy(BASE)
     base["channels"]["wire"]["jitter"] = {"distribution": "histogram", "file": "delays.csv"}
