@@ -255,26 +255,146 @@ def _start(text: str | None) -> str:
         return _code(text)
 
 
+# what each FMU is and where in the thesis it comes from (the modelDescription's one-line description says less)
+_FMU_NOTES = {
+    'QuadrotorPlant': (
+        'rigid body in NED (2.2), (2.6), quaternion attitude integrated by RK4 sub-steps (<= 1 ms), reported '
+        'as ZYX Euler angles (2.8) and body rates. Inputs T and tau, or four rotor speeds through the x mixer'
+        ' (2.7) (`input_mode`). Options, each off by default: rotor-inertia torques tau_g, tau_r '
+        '(`rotor_inertia_torques`), body drag (`drag_coefficient`), motor lag and speed limits, wind (air '
+        'velocity, angular-rate disturbance), external force, and `ideal_attitude` (the attitude follows '
+        '`eta_cmd` exactly: the model the theorems are proved on). Defaults: Table 3.1, g = 9.8',
+        'Section 2.1, Table 3.1'),
+    'AttitudeController': (
+        'inner loop: PID on Euler angles (3.15) with the yaw PID (4.41a); `torque_mode` `pd_feedforward` '
+        '(Section 3.4, default gains k_eta = 4, k_omega = 1.2), `simplified` (tau = J tau_bar, Section 3.5) '
+        'or `virtual_control` (the exact inversion of Section 3.3.2); anti-windup, torque limits',
+        'Sections 3.3.2, 3.4, 4.4'),
+    'AttitudeControllerC': (
+        'native C twin of AttitudeController (`fmus/native/attitude_controller`): the same variables, '
+        'parameters, checks and messages; results bit-identical in `pd_feedforward` and `simplified` (the '
+        "same float operations in CPython's order), to rounding (about 1e-15) in `virtual_control`, whose 3x3"
+        ' solve orders its operations otherwise in the Python model; no Python at run time, so it is the '
+        'inner loop to put on a real-time target: `fmu: AttitudeControllerC`',
+        'Sections 3.3.2, 3.4, 4.4'),
+    'OuterLoop': (
+        '`controller`: `body_nested` (3.4)-(3.6) + (3.10), `body_nested_integral` (3.11), `body_tracking` '
+        'Corollary 3.5 (3.13)-(3.14) / Remark 3.6, `npsi_nested` (5.3) (+ optional integral), `npsi_linear` u'
+        ' = Kx in N^psi with (4.45); `saturation` smooth (3.18) or hard; per-axis gains (Remark 3.4). Outputs'
+        ' T, phi_d, theta_d, psi_d and the bounds phi_m, theta_m, T_max',
+        'Sections 3.3.1, 4.4.1, 5.2'),
+    'Wind': (
+        'von Karman turbulence with the filters H_u, H_v, H_w of Section 3.4 (MIL-F-8785C low-altitude scales'
+        ' and intensities from height and W20, height converted to feet for the formulas), Dryden option, '
+        'mean wind and 1-cosine gust; exact discretisation of the stochastic filters (statistics independent '
+        'of the step); outputs the gust velocity in N (for the drag) and the MIL-F-8785C angular rates added '
+        'to the rotational rates; seeded',
+        'Section 3.4, Table 3.2'),
+    'Measurements': (
+        'Vicon position with noise, sample-and-hold at up to 200 Hz; velocity by low-pass numerical '
+        'differentiation; AHRS angles and rates with noise and bias (constant and random walk); psi_dot from '
+        '(2.8); seeded. Sample delays come from connection delays',
+        'Sections 2.2, 3.4'),
+    'Predictor': (
+        'synchronization-based predictor for measurement delay, `form`: `known_delay` (4.14a), '
+        '`known_delay_control` (4.21), `unknown_lambda` (4.23)-(4.25), `unknown_delay` (4.30)-(4.31); '
+        'coordinates (4.43) or (4.44); histories of z and of the reference in the FMU state; `enabled` = '
+        'DLY_PRED_ON. Takes the delayed p, v and outputs the predicted p, v in N (so the OuterLoop consumes '
+        'them as measurements) and the correction for the control forms (into OuterLoop `u_offset`)',
+        'Sections 4.3, 4.4.1'),
+    'Camera': (
+        'downward perspective camera rigidly attached to the vehicle (offset and rotation parameters) '
+        'observing up to 8 ground points: projection (2.10) to normalized and pixel coordinates, '
+        'field-of-view flags and the visible count (features invalid unless all points are seen), virtual '
+        'image plane (2.14), moments (2.16), features q (2.17), orientation alpha, interaction matrix (2.11);'
+        ' frame rate = its step; seeded pixel noise',
+        'Section 2.1.3'),
+    'IbvsController': (
+        'IBVS of Section 4.4.2 on (4.46)-(4.47), u = K(x - x*) with K = [2I, -I], optional unknown-lambda '
+        'predictor (4.23)-(4.25) with the printed K~_e; yaw from alpha; when features are lost: level '
+        'attitude, hover thrust, yaw held (`mode` = 1)',
+        'Sections 4.4.2, 4.5.2'),
+    'Reference': (
+        'hover, line (hold / back and forth), triangle and polylines, circle; sinusoidal height and yaw; p_d,'
+        ' v_d, a_d, psi_d and its derivatives, all analytic',
+        'Sections 3.4, 3.5.2, 4.5.1, 5.4'),
+    'LinearStateSpace': (
+        "x' = Ax + Bu, y = Cx + Du, up to 8 states/inputs/outputs, exact ZOH discretisation",
+        'generic block (Section 4.2.2 validation)'),
+    'GainSum': (
+        'y = Ku + c, up to 8 inputs/outputs',
+        'generic block'),
+    'SignalSource': (
+        'constant, step, ramp, sine, square',
+        'excitation'),
+    'DelayLine': (
+        'native C FMU (`fmus/native/delay_line`): delays u[1..n] (n <= 16) by `delay` seconds, exactly on its'
+        ' step grid: y(t_(k+1)) = u_(k+1-d), d = delay / h, with h taken from the first fmi2DoStep (a delay '
+        'that is not a multiple of h, or a later step of another size, is an error naming both); until the '
+        'first delayed sample the first input (`hold_first_sample`, default) or `initial[i]`; no direct '
+        'feedthrough. `orchestrator export` puts one on each delayed connection',
+        'connection delays outside this master'),
+    'MavlinkBridge': (
+        "connects the simulated vehicle to a MAVLink autopilot as PX4's simulator interface expects: takes "
+        "the QuadrotorPlant's `p`, `v`, `eta`, `omega`, sends HIL_SENSOR, HIL_GPS and ODOMETRY, waits in "
+        "lockstep for the autopilot's HIL_ACTUATOR_CONTROLS and outputs `rotor_speed_cmd[1..4]` for the plant"
+        " (`input_mode: rotor_speeds`); needs pymavlink (`pip install 'quadrotor-cosim[hil]'`)",
+        'hardware-in-the-loop ([PX4 in the loop](../how-to/px4-in-the-loop.md), [wire formats](wire-formats.md#mavlink-hardware-in-the-loop))'),
+}
+
+
+_FMUS_INTRO = """\
+Every built-in FMU (`fmu: NAME` in a scenario, `orchestrator fmus NAME` on the command line) with every variable
+of its modelDescription.xml. Variability `tunable` parameters may be changed between steps (an event's `set`,
+[Scenario events](../explanation/events.md#mode-parameters-switched-in-flight)); `fixed` ones only before the
+run (setting one later answers fmi2Error naming the parameter and the tunable ones). min and max are inclusive
+unless marked exclusive; String parameters list the values they allow.
+
+The model math lives in plain modules under `fmus/models/`; `fmus/components/` holds the thin pythonfmu shells.
+Each FMU bundles the modules it imports under a package name unique to that FMU and source hash, so FMUs never
+see each other's code in a shared interpreter; its GUID is derived from that hash. `DelayLine` and
+`AttitudeControllerC` are plain C (`fmus/native/`), compiled by the build with gcc against the FMI 2.0 headers
+fmpy ships and cached the same way; they carry their C source under `sources/` and need no Python at run time.
+Without a C compiler the pythonfmu FMUs still build, `orchestrator build` leaves the C ones out with a warning,
+and a scenario that uses one stops with a one-line error saying to install gcc (or set `$CC`). Every built FMU
+passes `fmpy validate` and runs under libcosim; how to use them in other tools:
+[Export to libcosim](../how-to/export-libcosim.md#the-fmus-in-other-tools).
+
+What the model descriptions tell another tool: a `unit` on every variable that has one (with
+`UnitDefinitions`), `min`/`max` on bounded parameters (a vendor annotation `<Tool name="quadrotor-cosim">` lists
+the allowed values of String parameters and the bounds that are exclusive), a `DefaultExperiment`, and outputs
+that are valid in Initialization Mode. Predictor and IbvsController take their time grid from the first
+`fmi2DoStep` (`canHandleVariableCommunicationStepSize="false"`; a later change of step size is an error). The
+FMUs declare `needsExecutionTool="false"` and support `fmi2GetFMUstate`/`fmi2SetFMUstate` and their
+serialisation, including the models' hidden state (a versioned format, never a pickle).
+
+Loading rules for any FMU (exit 2, one paragraph naming the file and the limit): at most 10,000 members, 1 GiB
+per member and 4 GiB in all uncompressed, no member outside the FMU's folder and no links, a
+`modelDescription.xml` of at most 16 MiB that passes fmpy's validation (the FMI 2.0 schema,
+causality/variability/initial, start values, the ModelStructure). Undefined units are only a note (the master
+shows units, never converts them).
+"""
+
+
 def fmus_page() -> str:
     from orchestrator.build import builtin_components, builtin_fmu_path
     from orchestrator.fmu import load_model
 
-    out = ["# FMUs", "", GENERATED.strip(), "",
-           "Every built-in FMU (`fmu: NAME` in a scenario, `orchestrator fmus NAME` on the command line) with "
-           "every variable of its modelDescription.xml. Variability `tunable` parameters may be changed between "
-           "steps (scenario events' `set`); `fixed` ones only before the run. min and max are inclusive unless "
-           "marked exclusive; String parameters list the values they allow.", ""]
+    out = ["# FMUs", "", GENERATED.strip(), "", _FMUS_INTRO]
     names = sorted(builtin_components())
-    out += ["| FMU | what |", "|---|---|"]
+    undocumented = sorted(set(names) - set(_FMU_NOTES))
+    if undocumented:  # a new FMU needs its paragraph here
+        raise SystemExit(f"gen_reference.py: say what {', '.join(undocumented)} is in _FMU_NOTES")
+    out += ["| FMU | what | thesis |", "|---|---|---|"]
     models = {}
     for name in names:
         models[name] = load_model(builtin_fmu_path(name))
     for name in names:
-        out.append(f"| [{name}](#{name.lower()}) | {_cell(_description(models[name]))} |")
+        out.append(f"| [{name}](#{name.lower()}) | {_cell(_description(models[name]))} | {_FMU_NOTES[name][1]} |")
     out.append("")
     for name in names:
         model = models[name]
-        out += [f"## {name}", "", _cell(_description(model)), "",
+        out += [f"## {name}", "", f"**{_cell(_description(model))}.** {_FMU_NOTES[name][0][:1].upper()}{_FMU_NOTES[name][0][1:]}.", "",
                 "| variable | causality | variability | type | unit | start | min | max | description |",
                 "|---|---|---|---|---|---|---|---|---|"]
         rank = {"parameter": 0, "input": 1, "output": 2, "local": 3}
