@@ -230,7 +230,7 @@ def _inheritance_supported() -> bool:
     try:
         orchestrator.load(SNIPPETS / "variant_gain.yaml")
     except orchestrator.UserError as exc:
-        if "base" in str(exc):
+        if "base: unknown key" in str(exc):  # this loader's schema has no base: (any other error fails the tests)
             return False
         raise
     return True
