@@ -339,7 +339,8 @@ _FMU_NOTES = {
         "the QuadrotorPlant's `p`, `v`, `eta`, `omega`, sends HIL_SENSOR, HIL_GPS and ODOMETRY, waits in "
         "lockstep for the autopilot's HIL_ACTUATOR_CONTROLS and outputs `rotor_speed_cmd[1..4]` for the plant"
         " (`input_mode: rotor_speeds`); needs pymavlink (`pip install 'quadrotor-cosim[hil]'`)",
-        'hardware-in-the-loop ([PX4 in the loop](../how-to/px4-in-the-loop.md), [wire formats](wire-formats.md#mavlink-hardware-in-the-loop))'),
+        'hardware-in-the-loop ([PX4 in the loop](../how-to/px4-in-the-loop.md), '
+        '[wire formats](wire-formats.md#mavlink-hardware-in-the-loop))'),
 }
 
 
@@ -394,7 +395,8 @@ def fmus_page() -> str:
     out.append("")
     for name in names:
         model = models[name]
-        out += [f"## {name}", "", f"**{_cell(_description(model))}.** {_FMU_NOTES[name][0][:1].upper()}{_FMU_NOTES[name][0][1:]}.", "",
+        what = _FMU_NOTES[name][0]
+        out += [f"## {name}", "", f"**{_cell(_description(model))}.** {what[:1].upper()}{what[1:]}.", "",
                 "| variable | causality | variability | type | unit | start | min | max | description |",
                 "|---|---|---|---|---|---|---|---|---|"]
         rank = {"parameter": 0, "input": 1, "output": 2, "local": 3}
@@ -535,29 +537,35 @@ def _signature(obj) -> str:
     return re.sub(r"'([^']*)'", r"\1", text.replace("\"'Result'\"", "Result"))
 
 
+def _markdown(doc: str | None) -> str:
+    """A reStructuredText docstring's inline markup as Markdown: ``code`` and :role:`name` become `code`."""
+    return re.sub(r":[a-z]+:`([^`]+)`", r"`\1`", re.sub(r"``([^`]+)``", r"`\1`", doc or ""))
+
+
 def python_api_page() -> str:
     import orchestrator
 
     module_doc = inspect.getdoc(orchestrator).split("\n\n")
     example = inspect.cleandoc("\n" + module_doc[-1]) if len(module_doc) > 2 else ""
     out = ["# Python API", "", GENERATED.strip(), "", " ".join(module_doc[0].split()), "",
-           "```python", example, "```", "", " ".join(inspect.getdoc(__import__("orchestrator.api").api)
-                                                   .split("\n\n")[-1].split()), ""]
+           "```python", example, "```", "", _markdown(" ".join(inspect.getdoc(__import__("orchestrator.api").api)
+                                                             .split("\n\n")[-1].split())), ""]
     for name in orchestrator.__all__:
         obj = getattr(orchestrator, name)
         if inspect.isclass(obj):
             bases = "" if issubclass(obj, Exception) is False else f"({obj.__mro__[1].__name__})"
-            out += [f"## `orchestrator.{name}`{bases}", "", inspect.getdoc(obj) or "", ""]
+            out += [f"## `orchestrator.{name}`{bases}", "", _markdown(inspect.getdoc(obj)), ""]
             members = [(n, m) for n, m in vars(obj).items() if not n.startswith("_") or n == "__getitem__"]
             for member_name, member in members:
                 if isinstance(member, property):
-                    out += [f"### `{name}.{member_name}`", "", inspect.getdoc(member) or "", ""]
+                    out += [f"### `{name}.{member_name}`", "", _markdown(inspect.getdoc(member)), ""]
                 elif member_name == "__getitem__":
-                    out += [f"### `result[\"component.variable\"]`", "", inspect.getdoc(member) or "", ""]
+                    out += [f"### `result[\"component.variable\"]`", "", _markdown(inspect.getdoc(member)), ""]
                 elif callable(member):
-                    out += [f"### `{name}.{member_name}{_signature(member)}`", "", inspect.getdoc(member) or "", ""]
+                    out += [f"### `{name}.{member_name}{_signature(member)}`", "", _markdown(inspect.getdoc(member)),
+                            ""]
         else:
-            out += [f"## `orchestrator.{name}{_signature(obj)}`", "", inspect.getdoc(obj) or "", ""]
+            out += [f"## `orchestrator.{name}{_signature(obj)}`", "", _markdown(inspect.getdoc(obj)), ""]
     return "\n".join(out)
 
 
