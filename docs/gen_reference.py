@@ -580,9 +580,18 @@ PAGES: dict[str, Callable[[], str]] = {
 
 
 def generate() -> dict[str, str]:
+    """Every page's text (the environment and import path as they were afterwards: the tests call this)."""
+    columns, path = os.environ.get("COLUMNS"), list(sys.path)
     os.environ["COLUMNS"] = WIDTH
     sys.path.insert(0, str(ROOT))
-    return {name: page().rstrip() + "\n" for name, page in PAGES.items()}
+    try:
+        return {name: page().rstrip() + "\n" for name, page in PAGES.items()}
+    finally:
+        sys.path[:] = path
+        if columns is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = columns
 
 
 def main(argv: list[str] | None = None) -> int:
