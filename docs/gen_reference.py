@@ -516,7 +516,10 @@ def wire_formats_page() -> str:
             "The master's sequence: HELLO when the scenario is resolved (on a connection of its own), then "
             "INSTANTIATE, the parameters (SET_*), SETUP_EXPERIMENT, ENTER_INITIALIZATION_MODE, the initial "
             "inputs, EXIT_INITIALIZATION_MODE, SET_OUTPUTS and GET_REAL of the connected outputs, one DO_STEP "
-            "per step (with Integer/Boolean ports, their SET and GET around it) and FREE.", "",
+            "per step (with Integer/Boolean ports, their SET and GET around it) and FREE. A master checks that a "
+            "reply carries the values it announces (and a GET as many as it asked for) before it reads any. The "
+            "implementation: `orchestrator/remote.py` (the format, the client) and `orchestrator/remote_server.py` "
+            "(the server).", "",
             "## MAVLink hardware-in-the-loop", "",
             "What the `MavlinkBridge` FMU exchanges with an autopilot "
             "([PX4 in the loop](../how-to/px4-in-the-loop.md)), from its implementation:", "",
