@@ -180,6 +180,7 @@ def test_libcosim_snippet_gives_this_masters_jacobi_positions(tmp_path):
 
 # -------------------------------------------------------------------------------------------- campaigns
 
+@pytest.mark.slow
 def test_delay_margin_campaign_brackets_the_exact_margin(tmp_path):
     report = _campaign(SNIPPETS / "delay_margin_campaign.yaml", tmp_path / "margin")
     (row,) = _csv(report / "margins.csv")
