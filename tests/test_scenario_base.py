@@ -298,9 +298,11 @@ def system_as_run(loaded) -> dict:
     system = resolve(loaded)
     components = {}
     for name, c in system.components.items():
-        values = {v.name: start_value(v) for v in c.model.variables.values() if v.causality == "parameter"}
+        defaults = {v.name: start_value(v) for v in c.model.variables.values() if v.causality == "parameter"}
+        values = dict(defaults)
         values.update(c.values)
         components[name] = {"model": c.model.model_identifier, "step": c.step, "values": values, "seed": c.seed,
+                            "defaults": defaults,
                             "feedthrough": sorted(c.feedthrough_inputs), "inputs_from": c.inputs_from is not None}
     return json.loads(json.dumps({
         "base_step": system.base_step, "n_steps": system.n_steps, "start_time": system.start_time,
@@ -311,12 +313,24 @@ def system_as_run(loaded) -> dict:
         "divergence_limit": loaded.raw.get("divergence_limit"), "vehicle": system.vehicle}, default=str))
 
 
+def without_new_defaults(system: dict, frozen: dict) -> dict:
+    """``system`` without the parameters an FMU gained after ``frozen`` was recorded, where they are at the FMU's
+    default (a new feature left off changes nothing the scenario runs)."""
+    for name, component in system["components"].items():
+        before = frozen["components"].get(name, {}).get("values", {})
+        defaults = component.pop("defaults")
+        component["values"] = {k: v for k, v in component["values"].items()
+                               if k in before or v != defaults.get(k)}
+    return system
+
+
 def frozen_cases() -> list[Path]:
     return sorted(FROZEN.glob("*/*.json"))
 
 
 def test_every_frozen_scenario_is_still_shipped():
-    assert len(frozen_cases()) == 40
+    # (the HIL scenario is left out: it is not a variant, and the bridge's own tests pin what it changes)
+    assert len(frozen_cases()) == 39
     for case in frozen_cases():
         assert (ROOT / json.loads(case.read_text())["file"]).is_file(), case
 
@@ -349,13 +363,13 @@ def test_a_shipped_scenario_resolves_to_the_document_it_was_before_the_rewrite(c
 @pytest.mark.parametrize("case", frozen_cases(), ids=lambda p: p.stem)
 def test_every_shipped_scenario_resolves_to_the_system_it_was(case):
     frozen = json.loads(case.read_text())
-    assert system_as_run(load_scenario(ROOT / frozen["file"])) == frozen["system"]
+    assert without_new_defaults(system_as_run(load_scenario(ROOT / frozen["file"])), frozen["system"]) == frozen["system"]
 
 
 @pytest.mark.parametrize("file", sorted(DOCUMENT_CHANGED))
 def test_a_variant_that_says_a_default_aloud_resolves_to_the_system_it_was(file):
     frozen = json.loads((FROZEN / Path(file).parent.name / (Path(file).stem + ".json")).read_text())
-    assert system_as_run(load_scenario(ROOT / file)) == frozen["system"]
+    assert without_new_defaults(system_as_run(load_scenario(ROOT / file)), frozen["system"]) == frozen["system"]
 
 
 
