@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from .cli_help import BAD_INPUT, CTRL_C, SCENARIO_SET_HELP, SIGNALS, command
 from .errors import UserError
 
 EXIT_FAILED_RUN = 1
@@ -39,20 +40,54 @@ _seconds = positive_number("seconds")
 _factor = positive_number("a real-time factor, 1 = real time")
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="orchestrator", description="Co-simulation of the quadrotor FMUs with explicit "
-                                                  "communication delays.")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+HOVER = "scenarios/chapter3/section_3_4_hover.yaml"
+RUN_EXIT_CODES = [(0, "completed (also stopped by an event, or terminated by an FMU that asked to end)"),
+                  (1, "the run failed, diverged, crashed or timed out; what was recorded up to then is written"),
+                  (2, BAD_INPUT), SIGNALS]
 
-    r = sub.add_parser("run", help="run a scenario file and write a results folder")
-    r.add_argument("scenario", type=Path, help="scenario YAML file")
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="orchestrator", **command(
+        "Co-simulation of the quadrotor FMUs of 'Control of Quadrotor UAVs with Saturation and Time Delay' with "
+        "explicit communication delays: run scenarios, campaigns over delays and channels, the thesis' delay "
+        "analysis and figures. 'orchestrator COMMAND --help' describes each command.",
+        [f"orchestrator run {HOVER} --plot", f"orchestrator run {HOVER} --set stop_time=5 --set outer.k1=[1,1,1]",
+         "orchestrator campaign run scenarios/campaigns/chapter4_predictor_margin.yaml",
+         "orchestrator lmi known-delay --epsilon 0.1", "orchestrator fmus QuadrotorPlant"],
+        [(0, "done: a run completed, a campaign finished, a condition holds"),
+         (1, "a run failed, diverged, crashed or timed out; a campaign search stopped by a failed run; an LMI "
+             "infeasible; a design condition violated"),
+         (2, BAD_INPUT), ("130", CTRL_C), ("143 / 129", "run and campaign run: interrupted by SIGTERM / SIGHUP")]))
+    p.add_argument("--version", action="version", version=f"%(prog)s {_version()}",
+                   help="print the version of the installed package and exit")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
+
+    r = sub.add_parser("run", help="run a scenario file (YAML or SSP) and write a results folder", **command(
+        "Run a scenario and write its results folder as the run goes: timeseries.csv, summary.json (status, "
+        "reason, verdict, real-time factor), events.csv. The scenario is a YAML scenario file or an SSP 1.0 "
+        "archive (.ssp, e.g. one written by 'orchestrator export'). The simulation runs in a child process: a "
+        "crash, a hang past --timeout or a signal ends the run with its reason and keeps the rows recorded.",
+        [f"orchestrator run {HOVER} --plot",
+         f"orchestrator run {HOVER} --set stop_time=5 --set outer.k1=[1,1,1] --out results/k1",
+         "orchestrator run scenarios/chapter4/section_4_5_1_known_delay_predictor_jitter_loss.yaml "
+         "--set channels.vicon_radio.loss.rate=0.1",
+         "orchestrator run system.ssp --timeout 60"],
+        RUN_EXIT_CODES))
+    r.add_argument("scenario", type=Path, help="scenario file: YAML (scenarios/...) or an SSP 1.0 archive (.ssp)")
     r.add_argument("--out", type=Path, help="results folder (default: results/<scenario file name>)")
-    r.add_argument("--force", action="store_true", help="replace the contents of an existing results folder")
-    r.add_argument("--set", dest="overrides", action="append", default=[], metavar="COMP.NAME=VALUE",
-                   help="override a parameter or start value (YAML value), repeatable")
+    r.add_argument("--force", action="store_true",
+                   help="replace the contents of an existing results folder (only one this command wrote)")
+    r.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help=SCENARIO_SET_HELP)
     r.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar (default: when stderr is a terminal)")
-    r.add_argument("--no-progress", dest="progress", action="store_false")
+    r.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
     r.add_argument("--plot", action="store_true",
                    help="draw the thesis figures into the results folder after the run (also after a failed run)")
     r.add_argument("--timeout", type=_seconds, metavar="S",
@@ -61,16 +96,34 @@ def _parser() -> argparse.ArgumentParser:
                    help="pace the communication points to the wall clock (FACTOR 1 = real time, the default; 2 = "
                         "twice as fast); summary.json reports the lateness per step")
 
-    b = sub.add_parser("build", help="build every component FMU into the cache (only what changed)")
+    b = sub.add_parser("build", help="build every component FMU into the cache (only what changed)", **command(
+        "Build the built-in component FMUs (fmus/) into the FMU cache ($QCS_FMU_CACHE, default "
+        "~/.cache/quadrotor-cosim/fmus); an FMU is rebuilt only when a source it bundles changed. A run builds what "
+        "it needs by itself; this command is for using the FMUs in other tools.",
+        ["orchestrator build", "orchestrator build --out fmus_for_cosim_cli"],
+        [(0, "every FMU built or current (a native FMU without a C compiler is left out with a warning)"),
+         (2, "a build failed (the message names the FMU and the error), or bad input"), ("130", CTRL_C)]))
     b.add_argument("--force", action="store_true", help="rebuild even when the cache is current")
     b.add_argument("--out", type=Path, help="also copy the built FMUs into this folder")
 
-    f = sub.add_parser("fmus", help="list the built-in FMUs and their variables")
+    f = sub.add_parser("fmus", help="list the built-in FMUs and their variables", **command(
+        "List the built-in FMUs with their parameters, inputs and outputs: type, start value, unit, bounds and "
+        "allowed values, as their modelDescription.xml declares them (vector variables folded: u[1..8]).",
+        ["orchestrator fmus", "orchestrator fmus QuadrotorPlant", "orchestrator fmus --json"],
+        [(0, "listed"), (2, "no built-in FMU of that name (the message lists them), or bad input"),
+         ("130", CTRL_C)]))
     f.add_argument("name", nargs="?", help="show only this FMU")
     f.add_argument("--json", action="store_true", help="machine-readable output")
 
     d = sub.add_parser("design", help="nested-saturation levels from roll/pitch/thrust bounds (Remark 3.2), "
-                                      "with conditions (3.7)-(3.9) and (3.12) checked")
+                                      "with conditions (3.7)-(3.9) and (3.12) checked", **command(
+        "Saturation levels M_i, L_i of the nested-saturation outer loop (3.6) (or its integral form (3.11)) from "
+        "the roll, pitch and thrust bounds, as Remark 3.2 chooses them, with conditions (3.7)-(3.9), k2 > k1/4 "
+        "and (3.12) checked for the gains.",
+        ["orchestrator design --theta-max 22.918 --phi-max 25.011 --thrust-max 21.786 --gains 0.9 0.8",
+         "orchestrator design --theta-max 20 --phi-max 20 --thrust-max 20 --levels 3 --gains 1 1 0.2 --json"],
+        [(0, "every condition holds"), (1, "a condition fails (the report names it)"), (2, BAD_INPUT),
+         ("130", CTRL_C)]))
     d.add_argument("--theta-max", type=float, required=True, metavar="DEG", help="pitch bound theta_m [deg]")
     d.add_argument("--phi-max", type=float, required=True, metavar="DEG", help="roll bound phi_m [deg]")
     d.add_argument("--thrust-max", type=float, required=True, metavar="N", help="thrust bound T_m [N]")
@@ -97,14 +150,22 @@ def _parser() -> argparse.ArgumentParser:
 
     from .plots import FIGURES, OVERLAYS
 
-    pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of results "
-                                     "folders into them, or several runs overlaid in one figure each",
-                        epilog="examples: orchestrator plot results/hover; orchestrator plot results/a results/b "
-                               "--overlay --label 'no predictor' --label predictor --out results/ab; orchestrator "
-                               "plot --compare scenarios/comparisons/figure_4_13.yaml")
+    pl = sub.add_parser("plot", help="draw the thesis figures of results folders into them, or several runs "
+                                     "overlaid in one figure each", **command(
+        "Draw the thesis figures of a results folder into it: " + ", ".join(f"{name}.png" for name in FIGURES)
+        + " (each when its columns were recorded; what is skipped is noted on stderr). With --overlay, several "
+        "runs in one figure per kind they share (" + ", ".join(OVERLAYS) + "); with --compare, the runs of a "
+        "comparison file (scenarios/comparisons/), run first where missing or changed.",
+        ["orchestrator plot results/section_3_4_hover",
+         "orchestrator plot results/section_3_4_hover --only plane_p1p2 thrust",
+         "orchestrator plot results/a results/b --overlay --label 'no predictor' --label predictor --out results/ab",
+         "orchestrator plot --compare scenarios/comparisons/figure_4_13.yaml"],
+        [(0, "figures written (a failed run is drawn with its status in the titles)"),
+         (2, "bad input: not a results folder, nothing to plot, an unknown figure, a file of a figure's name that "
+             "'orchestrator plot' did not write (it is never replaced)"), ("130", CTRL_C)]))
     pl.add_argument("results", type=Path, nargs="*", help="results folders written by 'orchestrator run'")
-    pl.add_argument("--only", nargs="+", action="extend", metavar="NAME",
-                    help=f"draw only these figures: {' '.join(FIGURES)} (overlays: {' '.join(OVERLAYS)})")
+    pl.add_argument("--only", nargs="+", action="extend", metavar="NAME", choices=list(FIGURES),
+                    help=f"draw only these figures, of {', '.join(FIGURES)} (overlays: {', '.join(OVERLAYS)})")
     pl.add_argument("--overlay", action="store_true",
                     help="draw the runs together, one figure per kind they share, with a legend, into --out")
     pl.add_argument("--label", action="append", metavar="TEXT",
@@ -118,17 +179,22 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    args = None
     try:
+        args = _parser().parse_args(argv)
         return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot, "design": _design,
                 "lmi": _lmi, "campaign": _campaign, "report": _campaign,
                 "export": lambda a: a.func(a), "serve": lambda a: a.func(a)}[args.command](args)
     except UserError as exc:
-        print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{_prog(args)}: error: {exc}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:  # before or after the simulation (building FMUs, plotting)
-        print(f"orchestrator {args.command}: interrupted", file=sys.stderr)
+        print(f"{_prog(args)}: interrupted by Ctrl-C", file=sys.stderr)
         return 130
+
+
+def _prog(args) -> str:
+    return "orchestrator" + (f" {args.command}" if args is not None else "")
 
 
 def _verdict_text(summary: dict) -> str:

@@ -456,16 +456,26 @@ def _version() -> str:
 
 def register(subparsers) -> None:
     """Add ``export`` to an argparse subparsers object (orchestrator/cli.py)."""
+    from .cli_help import BAD_INPUT, CTRL_C, SCENARIO_SET_HELP, command
+
     e = subparsers.add_parser("export", help="write a scenario as an SSP 1.0 file or an OSP (libcosim) folder",
-                              description="Export a scenario for other co-simulation hosts (README.md, "
-                                          "'Systems out and in').")
+                              **command("Export a scenario for other co-simulation hosts: an SSP 1.0 archive "
+                                        "(orchestrator run reads it back) or an OSP system structure with its FMUs "
+                                        "for libcosim / cosim-cli; delayed connections go through DelayLine FMUs.",
+                                        ["orchestrator export scenarios/chapter3/section_3_4_hover.yaml hover.ssp "
+                                         "--format ssp",
+                                         "orchestrator export scenarios/chapter3/section_3_4_hover.yaml hover_osp "
+                                         "--format osp --set stop_time=5"],
+                                        [(0, "exported (warnings on stderr name what the other host does "
+                                             "differently)"), (2, BAD_INPUT + "; OUT exists without --force"),
+                                         ("130", CTRL_C)]))
     e.add_argument("scenario", type=Path, help="scenario YAML file")
     e.add_argument("out", type=Path, help="OUT.ssp (--format ssp) or a folder (--format osp)")
     e.add_argument("--format", dest="format", required=True, metavar="ssp|osp",
                    help="ssp: SSP 1.0 archive; osp: OspSystemStructure.xml and the FMUs, for libcosim / cosim-cli")
     e.add_argument("--force", action="store_true", help="replace an earlier export at OUT")
-    e.add_argument("--set", dest="overrides", action="append", default=[], metavar="COMP.NAME=VALUE",
-                   help="override a parameter, start value or top-level key (YAML value), repeatable")
+    e.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help=SCENARIO_SET_HELP)
     e.set_defaults(func=run)
 
 

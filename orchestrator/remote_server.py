@@ -392,14 +392,26 @@ class _AllowedKeys:
 
 # ---------------------------------------------------------------------------------------------- command line
 def register(sub) -> None:
+    from .cli_help import BAD_INPUT, command
+
     s = sub.add_parser("serve", help="serve an FMU to masters over the network (a scenario component says "
-                                     "remote: tcp://HOST:PORT)")
+                                     "remote: tcp://HOST:PORT)", **command(
+        "Serve an FMU to co-simulation masters over ZeroMQ (needs the 'remote' extra): each connection gets its "
+        "own instance, stepped in lockstep by the master; a scenario component names it with remote: "
+        "tcp://HOST:PORT instead of fmu:. Runs until Ctrl-C or SIGTERM.",
+        ["orchestrator serve AttitudeController --bind 127.0.0.1:5555",
+         "orchestrator serve --generate-keys keys",
+         "orchestrator serve AttitudeController --bind 0.0.0.0:5555 --allow-remote --curve-secret-key "
+         "keys/server.key_secret --curve-client-key keys/client.key"],
+        [(0, "stopped by Ctrl-C or SIGTERM (or the keys written, with --generate-keys)"), (2, BAD_INPUT)]))
     s.add_argument("fmu", nargs="?", help="built-in FMU name (see `orchestrator fmus`) or path to an FMI 2.0 CS FMU")
     s.add_argument("--bind", default=DEFAULT_BIND, metavar="HOST:PORT",
                    help=f"address to listen at (default {DEFAULT_BIND}; port 0 picks a free one, printed on "
                         "stdout); a host other than the loopback needs --allow-remote")
     s.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
-                   help="a parameter of every instance (YAML value, e.g. kp=[4,4,4]), repeatable")
+                   help="a parameter of every instance of the served FMU (YAML value, e.g. kp=[4,4,4]), "
+                        "repeatable; parameters only: serve has no scenario, so its top-level keys (stop_time, ...) "
+                        "and channels.NAME keys belong to the master's --set")
     s.add_argument("--allow-remote", action="store_true",
                    help="allow a --bind address other than the loopback: whoever reaches it can run the FMU")
     s.add_argument("--curve-secret-key", type=Path, metavar="FILE",

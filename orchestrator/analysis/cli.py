@@ -27,16 +27,34 @@ import os
 import sys
 from pathlib import Path
 
+from ..cli_help import BAD_INPUT, CTRL_C, command
 from ..errors import UserError, did_you_mean
 
 _SOLVER_CHOICES = ("CLARABEL", "SCS")
+
+
+#: the LMI commands: feasible or not (the solver's status is in the JSON)
+LMI_EXIT_CODES = [(0, "feasible: the bound is in the JSON (and the gain written, with --write-params)"),
+                  (1, "infeasible, or the solver failed (the JSON's status says which)"), (2, BAD_INPUT),
+                  ("130", CTRL_C)]
+#: the commands that compute a number whatever it is
+VALUE_EXIT_CODES = [(0, "computed: the JSON gives the bound or margin (or says none was found)"), (2, BAD_INPUT),
+                    ("130", CTRL_C)]
+SCENARIO = "scenarios/chapter4/section_4_5_1_known_delay_predictor.yaml"
 
 
 def register(subparsers) -> argparse.ArgumentParser:
     """Add the ``lmi`` command (with its sub-commands) to an argparse sub-parser collection."""
     lmi = subparsers.add_parser("lmi", help="delay bounds: LMIs (4.19), (4.29), (4.38), (5.9), the emulation "
                                             "conditions (5.5)-(5.8) and exact frequency-domain delay margins (JSON)",
-                                description="Delay analysis of Chapters 4 and 5; every command prints JSON.")
+                                **command("Delay analysis of Chapters 4 and 5: the largest delay the LMIs (4.19), "
+                                          "(4.29) and (4.38) (as corrected) and (5.9) certify, the emulation "
+                                          "conditions (5.5)-(5.8), and exact frequency-domain delay margins of "
+                                          "linear loops. Every command prints JSON; 'orchestrator lmi COMMAND "
+                                          "--help' describes each.",
+                                          ["orchestrator lmi known-delay --epsilon 0.1",
+                                           "orchestrator lmi margin --npsi 2 3",
+                                           "orchestrator lmi check-thesis-gains"], LMI_EXIT_CODES))
     sub = lmi.add_subparsers(dest="lmi_command", required=True, metavar="COMMAND")
 
     def common(p, eps_default=0.1):
@@ -54,17 +72,27 @@ def register(subparsers) -> argparse.ArgumentParser:
         g.add_argument("--out", type=Path, metavar="NEW_SCENARIO", help="path of the copy (must not exist)")
         p.set_defaults(gain_name=name)
 
-    k = sub.add_parser("known-delay", help="(4.19): the largest D over K_e (predictor (4.14a))")
+    k = sub.add_parser("known-delay", help="(4.19): the largest D over K_e (predictor (4.14a))", **command(
+        "LMI (4.19): the largest known delay D for which a predictor gain K_e of (4.14a) makes the prediction "
+        "error converge, with that gain; --write-params copies a scenario with it as the Predictor's Ke.",
+        ["orchestrator lmi known-delay --epsilon 0.1",
+         f"orchestrator lmi known-delay --coordinates sum --write-params {SCENARIO} --component pred "
+         "--out scenarios/mine/predictor_lmi_gain.yaml"], LMI_EXIT_CODES))
     common(k)
     k.add_argument("--coordinates", choices=("pv", "sum"), default="pv", help="(4.43) x = [p; v] (default) or "
                                                                              "(4.44) x = [p + v; v]")
     write_opts(k, "Ke")
 
     u = sub.add_parser("unknown-lambda", help="(4.29), corrected: the largest D over K~_e, lambda in a range "
-                                              "(visual servoing, Section 4.4.2)")
+                                              "(visual servoing, Section 4.4.2)", **command(
+        "LMI (4.29), corrected: the largest delay D for which a gain K~_e stabilises the visual-servoing "
+        "predictor for every lambda in [--lambda-min, --lambda-max] (Section 4.4.2).",
+        ["orchestrator lmi unknown-lambda", "orchestrator lmi unknown-lambda --lambda-min 0.9 --lambda-max 1.1 "
+                                            "--cross-term vertices"], LMI_EXIT_CODES))
     common(u)
-    u.add_argument("--lambda-min", type=float, default=0.95)
-    u.add_argument("--lambda-max", type=float, default=1.05)
+    u.add_argument("--lambda-min", type=float, default=0.95,
+                   help="smallest lambda (the unknown scale of the image features) (default 0.95)")
+    u.add_argument("--lambda-max", type=float, default=1.05, help="largest lambda (default 1.05)")
     u.add_argument("--lambda-hat", type=float, help="the predictor's estimate (default the midpoint lambda*)")
     u.add_argument("--K", type=float, nargs=2, default=[2.0, -1.0], metavar=("K1", "K2"),
                    help="K = [K1 I, K2 I] in x = [q - v; v] (default 2 -1, Section 4.5.2)")
@@ -73,7 +101,11 @@ def register(subparsers) -> argparse.ArgumentParser:
     write_opts(u, "Ke_tilde")
 
     d = sub.add_parser("unknown-delay", help="(4.38), corrected: feasibility for D in [D0 - dD, D0 + dD], or "
-                                             "the largest dD (coordinates (4.44))")
+                                             "the largest dD (coordinates (4.44))", **command(
+        "LMI (4.38), corrected, in the coordinates (4.44): with --delta-d, whether a gain K~_e stabilises every "
+        "delay in [D0 - dD, D0 + dD]; without it, the largest such dD.",
+        ["orchestrator lmi unknown-delay --d0 0.18", "orchestrator lmi unknown-delay --d0 0.18 --delta-d 0.02 "
+                                                     "--kp 2 --kv 4"], LMI_EXIT_CODES))
     common(d)
     d.add_argument("--d0", type=float, required=True, help="delay estimate D0 [s]")
     d.add_argument("--delta-d", type=float, help="Delta D [s]: check feasibility (omit: the largest Delta D)")
@@ -82,17 +114,31 @@ def register(subparsers) -> argparse.ArgumentParser:
     write_opts(d, "Ke_tilde")
 
     c = sub.add_parser("chapter5", help="(5.9): the largest D of the linear region (solver, closed form, "
-                                        "bisection)")
+                                        "bisection)", **command(
+        "LMI (5.9): the largest delay D in the linear region of the saturated loop of Chapter 5, from the SDP "
+        "solver, the closed form and a bisection, side by side.",
+        ["orchestrator lmi chapter5", "orchestrator lmi chapter5 --epsilon 0 --solver SCS"], LMI_EXIT_CODES))
     common(c)
 
-    e = sub.add_parser("emulation", help="(5.5)-(5.9): the largest D by the binary search of Remark 5.6")
+    e = sub.add_parser("emulation", help="(5.5)-(5.9): the largest D by the binary search of Remark 5.6",
+                       **command("The emulation conditions (5.5)-(5.8) with (5.9): the largest delay D they "
+                                 "admit, by the binary search of Remark 5.6 (choosing M1 when it is not given).",
+                                 ["orchestrator lmi emulation", "orchestrator lmi emulation --m2 5.0 --m1 0.72"],
+                                 VALUE_EXIT_CODES))
     e.add_argument("--epsilon", type=float, default=0.0, help="bound on |psi_dot| [rad/s] (default 0)")
     e.add_argument("--m2", type=float, default=5.0, help="M2 (Table 5.1: 5.0)")
     e.add_argument("--m1", type=float, help="M1 (Table 5.1: 0.72); omitted: choose M1 (Remark 5.6)")
     e.add_argument("--l2", type=float, help="linear range L2 (default M2, Remark 5.6)")
     e.add_argument("--l1", type=float, help="linear range L1 (default M1)")
 
-    m = sub.add_parser("margin", help="exact delay margin of a linear loop (crossing frequencies, Section 4.2.2)")
+    m = sub.add_parser("margin", help="exact delay margin of a linear loop (crossing frequencies, Section 4.2.2)",
+                       **command("The exact delay margin of a linear time-delay loop from its imaginary-axis "
+                                 "crossings (Section 4.2.2): a scalar system, a transfer function, a state-space "
+                                 "pair (A, A_d) or the N^psi outer loop (4.42); state-space margins are checked "
+                                 "by the rightmost root just below and above the margin.",
+                                 ["orchestrator lmi margin", "orchestrator lmi margin --npsi 2 3",
+                                  "orchestrator lmi margin --A '[[0, 1], [0, 0]]' --Ad '[[0, 0], [-2, -3]]'",
+                                  "orchestrator lmi margin --num 1 --den 1 1 0"], VALUE_EXIT_CODES))
     grp = m.add_mutually_exclusive_group()
     grp.add_argument("--scalar", type=float, nargs=2, metavar=("A", "B"),
                      help="x' = A x + B x(t - D) (default: (4.3), A = -1, B = -2)")
@@ -109,8 +155,14 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="state-space method (default pencil)")
 
     t = sub.add_parser("check-thesis-gains", help="the printed K_e / K~_e of Sections 4.5.1, 4.5.2, 4.6 in the "
-                                                  "corrected LMIs")
-    t.add_argument("--epsilon", type=float, default=0.1)
+                                                  "corrected LMIs", **command(
+        "Check the gains K_e and K~_e printed in Sections 4.5.1, 4.5.2 and 4.6 against the corrected LMIs: "
+        "whether each is feasible for the delay the thesis uses it with.",
+        ["orchestrator lmi check-thesis-gains", "orchestrator lmi check-thesis-gains --epsilon 0"],
+        [(0, "every printed gain is feasible"), (1, "a printed gain is infeasible (the JSON says which)"),
+         (2, BAD_INPUT), ("130", CTRL_C)]))
+    t.add_argument("--epsilon", type=float, default=0.1,
+                   help="bound on |psi_dot| (chi of (4.11)) [rad/s] the gains are checked for (default 0.1)")
     return lmi
 
 

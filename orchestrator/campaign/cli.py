@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from ..cli import positive_number
+from ..cli_help import BAD_INPUT, CTRL_C, command
 from ..errors import UserError
 
 
@@ -28,18 +29,47 @@ def _positive_int(text: str) -> int:
 
 
 
+CAMPAIGN = "scenarios/campaigns/chapter4_predictor_margin.yaml"
+CAMPAIGN_EXIT_CODES = [
+    (0, "the campaign finished: every variation searched (the report gives each margin, or that it lies outside "
+        "the range)"),
+    (1, "a variation's search was stopped by a run that failed, or an FMU changed during the campaign; what "
+        "finished is stored and the report written (rerun to resume)"),
+    (2, BAD_INPUT + "; an unreachable scheduler"),
+    ("130 / 143 / 129", "interrupted by SIGINT (Ctrl-C) / SIGTERM / SIGHUP; what finished is stored (rerun the "
+                        "same command to resume)")]
+REPORT_EXIT_CODES = [(0, "report written (its files are printed)"),
+                     (2, "not a campaign results folder, an empty store, or the report cannot be written"),
+                     ("130", CTRL_C)]
+REPORT_DESCRIPTION = ("Write the report of a campaign results folder from its store (campaign.sqlite) into "
+                      "DIR/report: margins.csv, margins.md, runs.csv and the figures; print the table of margins. "
+                      "The store is only read, so an interrupted campaign can be reported before it is resumed.")
+
+
 def register(subparsers) -> None:
     """Add ``campaign`` (with ``run`` and ``report``) and ``report`` to an argparse subparsers object."""
-    c = subparsers.add_parser("campaign", help="delay-margin campaigns: run a campaign file (resumable)",
-                              description="Delay-margin campaigns (README.md, 'Delay-margin campaigns').")
-    csub = c.add_subparsers(dest="campaign_command", required=True, parser_class=type(c))
-    r = csub.add_parser("run", help="run (or resume) a campaign file and write its report")
-    r.add_argument("campaign", type=Path, help="campaign YAML file")
+    c = subparsers.add_parser("campaign", help="delay-margin campaigns: run a campaign file (resumable)", **command(
+        "Delay-margin campaigns: for each variation of a campaign file (a grid or a list of cases over "
+        "parameters, channel keys and seeds) the largest delay a scenario stays stable with, searched on its "
+        "delayed links, with a report (CSV, Markdown, figures). Runs are stored as they finish: rerunning the same "
+        "command resumes.", [f"orchestrator campaign run {CAMPAIGN} --workers 2",
+                              "orchestrator campaign report results/campaigns/chapter4_predictor_margin"],
+        CAMPAIGN_EXIT_CODES))
+    csub = c.add_subparsers(dest="campaign_command", required=True, parser_class=type(c), metavar="COMMAND")
+    r = csub.add_parser("run", help="run (or resume) a campaign file and write its report", **command(
+        "Run (or resume) a campaign file on local worker processes or a Dask cluster (--scheduler) and write its "
+        "store and report into the results folder.",
+        [f"orchestrator campaign run {CAMPAIGN}",
+         f"orchestrator campaign run {CAMPAIGN} --workers 2 --out results/margin --no-progress",
+         f"orchestrator campaign run {CAMPAIGN} --scheduler tcp://scheduler:8786 --workers 16"],
+        CAMPAIGN_EXIT_CODES))
+    r.add_argument("campaign", type=Path, help="campaign YAML file (scenarios/campaigns/...)")
     r.add_argument("--out", type=Path, help="results folder (default: results/campaigns/<campaign file name>)")
     r.add_argument("--workers", type=_positive_int, metavar="N",
                    help="worker processes (default: all cores); with --scheduler, at most N runs in flight")
     r.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run on a Dask distributed cluster (e.g. tcp://host:8786) instead of local processes")
+                   help="run on a Dask distributed cluster (e.g. tcp://host:8786) instead of local processes "
+                        "(needs the 'campaign' extra: pip install 'quadrotor-cosim[campaign]')")
     r.add_argument("--connect-timeout", type=positive_number("seconds"), default=10.0, metavar="SECONDS",
                    help="how long to try reaching the scheduler and its first worker (default 10)")
     r.add_argument("--tls-ca-file", metavar="PEM", help="tls:// scheduler: the cluster's CA certificate")
@@ -50,14 +80,19 @@ def register(subparsers) -> None:
                         "also resumed without this flag)")
     r.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar (default: when stderr is a terminal)")
-    r.add_argument("--no-progress", dest="progress", action="store_false")
+    r.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
     # refused with a reason rather than argparse's "unrecognized arguments": a user may well try it
     r.add_argument("--realtime", nargs="?", const="1", metavar="FACTOR", help=argparse.SUPPRESS)
     r.set_defaults(func=run)
-    cr = csub.add_parser("report", help="same as 'orchestrator report'")
-    cr.add_argument("campaign_dir", type=Path, help="campaign results folder")
+    cr = csub.add_parser("report", help="same as 'orchestrator report'", **command(
+        REPORT_DESCRIPTION, ["orchestrator campaign report results/campaigns/chapter4_predictor_margin"],
+        REPORT_EXIT_CODES))
+    cr.add_argument("campaign_dir", type=Path, help="campaign results folder (holds campaign.sqlite)")
     cr.set_defaults(func=run)
-    p = subparsers.add_parser("report", help="write the report (CSV, Markdown, PNG) of a campaign results folder")
+    p = subparsers.add_parser("report", help="write the report (CSV, Markdown, PNG) of a campaign results folder",
+                              **command(REPORT_DESCRIPTION,
+                                        ["orchestrator report results/campaigns/chapter4_predictor_margin"],
+                                        REPORT_EXIT_CODES))
     p.add_argument("campaign_dir", type=Path, help="campaign results folder (holds campaign.sqlite)")
     p.set_defaults(func=run)
 
