@@ -5,14 +5,35 @@ The Python API (orchestrator/api.py) is imported on first use, so the command li
     import orchestrator
     result = orchestrator.run("scenarios/chapter3/section_3_4_hover.yaml", set={"stop_time": 5})
 """
-__version__ = "0.1.0"
-__all__ = ["load", "run", "Result", "UserError"]
+__all__ = ["load", "run", "Result", "UserError", "__version__"]
+
+
+def _version() -> str:
+    """The installed distribution's version (pyproject.toml is its one source); a checkout that was never
+    installed has none."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("quadrotor-cosim")
+    except PackageNotFoundError:
+        return "0+unknown (not installed: pip install .)"
+
+
+__version__ = _version()
 
 
 def __getattr__(name):
     if name in ("load", "run", "Result"):
-        from . import api
+        try:
+            from . import api
+        except ModuleNotFoundError as exc:  # a checkout whose dependencies were never installed
+            from .extras import MissingDependencyError, install_friendly_hook, missing_module_message
 
+            message = missing_module_message(exc)
+            if message is None:
+                raise
+            install_friendly_hook()
+            raise MissingDependencyError(message) from None
         return getattr(api, name)
     if name == "UserError":
         from .errors import UserError

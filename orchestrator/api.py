@@ -158,10 +158,9 @@ class Result:
 
     def frame(self):
         """The recording as a pandas DataFrame indexed by time (needs pandas)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise UserError("Result.frame() needs pandas: pip install pandas (or use result.columns())") from None
+        from .extras import require
+
+        pd = require("pandas", "Result.frame() (or use result.columns(), which needs nothing more)")
         return pd.DataFrame({label: self.rows[:, 1 + i] for i, label in enumerate(self.labels)},
                             index=pd.Index(self.time, name="time"))
 

@@ -28,6 +28,19 @@ FMUS_ROOT = Path(__file__).resolve().parent.parent / "fmus"
 _IMPORT_LINE = re.compile(r"^(\s*)(from|import)\s+fmus(\.|\s)", re.MULTILINE)
 
 
+_announced = False  # "building FMUs" has been said in this process
+
+
+def _announce_build(cache: Path, force: bool) -> None:
+    """One line on stderr before the first FMU this process builds: the first run on a machine waits tens of
+    seconds for them, and should say why. Nothing when every FMU comes from the cache."""
+    global _announced
+    if not _announced:
+        _announced = True
+        why = "--force" if force else "first use, or their sources changed"
+        print(f"building FMUs ({why}) into {cache} ...", file=sys.stderr, flush=True)
+
+
 def cache_dir() -> Path:
     """Where built FMUs live: $QCS_FMU_CACHE, else $XDG_CACHE_HOME/quadrotor-cosim/fmus (~/.cache by default)."""
     env = os.environ.get("QCS_FMU_CACHE")
@@ -147,6 +160,7 @@ def build_fmu(script: Path, cache: Path | None = None, *, force: bool = False) -
     target = cache / f"{model_id}-{digest[:16]}.fmu"
     if target.exists() and not force:
         return BuildResult(model_id, target, digest, rebuilt=False)
+    _announce_build(cache, force)
     cache.mkdir(parents=True, exist_ok=True)
 
     from pythonfmu import FmuBuilder
@@ -381,6 +395,7 @@ def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = F
         raise NoCompilerError(f"{model_id} is a native C FMU (sources in {folder}) and cannot be built here: "
                               f"{unable}. Install gcc (or set $CC to a C compiler) to use it; the pythonfmu FMUs "
                               f"do not need one.")
+    _announce_build(cache, force)
     cache.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="qcs_native_") as tmp:
         library = Path(tmp) / f"{model_id}.so"

@@ -191,6 +191,14 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:  # before or after the simulation (building FMUs, plotting)
         print(f"{_prog(args)}: interrupted by Ctrl-C", file=sys.stderr)
         return 130
+    except ModuleNotFoundError as exc:  # a core dependency or an extra's module that no require() call named
+        from .extras import missing_module_message
+
+        message = missing_module_message(exc)
+        if message is None:
+            raise
+        print(f"{_prog(args)}: error: {message}", file=sys.stderr)
+        return 2
 
 
 def _prog(args) -> str:

@@ -98,10 +98,11 @@ class RemoteEndpoint:
 def load_key(path: Path, secret: bool) -> tuple[bytes, bytes | None]:
     """(public, secret) of a ZeroMQ certificate file (``orchestrator serve --generate-keys`` writes them), or
     ValueError naming the file and what it lacks."""
-    import zmq.auth
+    from .extras import require
 
+    auth = require("zmq.auth", "reading a CURVE key file")
     try:
-        public, secret_key = zmq.auth.load_certificate(str(path))
+        public, secret_key = auth.load_certificate(str(path))
     except (OSError, ValueError) as exc:
         raise ValueError(f"cannot read the CURVE key file {path}: {getattr(exc, 'strerror', None) or exc}") from None
     if not public:
@@ -129,7 +130,9 @@ class _Link:
               "EVENT_HANDSHAKE_FAILED_NO_DETAIL", "EVENT_HANDSHAKE_FAILED_PROTOCOL", "EVENT_HANDSHAKE_FAILED_AUTH")
 
     def __init__(self, endpoint: RemoteEndpoint):
-        import zmq
+        from .extras import require
+
+        zmq = require("zmq", "a remote component")
 
         self.zmq = zmq
         self.endpoint = endpoint

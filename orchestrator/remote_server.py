@@ -60,7 +60,9 @@ class ModelServer:
 
     def __init__(self, model: FmuModel, xml: bytes, values: dict[str, Any], bind: str,
                  keys: ServerKeys | None = None, out=None):
-        import zmq
+        from .extras import require
+
+        zmq = require("zmq", "orchestrator serve")
 
         self.zmq = zmq
         self.model, self.xml, self.values, self.keys = model, xml, values, keys
@@ -572,7 +574,9 @@ def _server_keys(secret_file: Path | None, client_files: list[Path]) -> ServerKe
 
 
 def _generate_keys(folder: Path) -> int:
-    import zmq.auth
+    from .extras import require
+
+    auth = require("zmq.auth", "orchestrator serve --generate-keys")
 
     names = ["server.key", "server.key_secret", "client.key", "client.key_secret"]
     taken = [n for n in names if (folder / n).exists()]
@@ -583,7 +587,7 @@ def _generate_keys(folder: Path) -> int:
     try:
         folder.mkdir(parents=True, exist_ok=True)
         for who in ("server", "client"):
-            zmq.auth.create_certificates(str(folder), who)
+            auth.create_certificates(str(folder), who)
             (folder / f"{who}.key").chmod(0o644)  # public keys are meant to be handed out
     except OSError as exc:
         raise UserError(f"--generate-keys {folder}: {exc.strerror or exc}") from None

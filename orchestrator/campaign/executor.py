@@ -260,10 +260,9 @@ class DaskExecutor:
 
     def __init__(self, address: str, timeout: float, limit: int | None = None,
                  tls: dict[str, str | None] | None = None):
-        try:
-            from distributed import Client
-        except ImportError:
-            raise UserError("--scheduler needs the Dask distributed package: pip install 'dask[distributed]'") from None
+        from ..extras import require
+
+        Client = require("distributed", "campaign run --scheduler").Client
         import logging
 
         scheme, host, port = _check_address(address, timeout)
