@@ -239,7 +239,10 @@ def _run(args) -> int:
         print(f"note: {o.reason}", file=sys.stderr)
         return 0
     if o.status != "completed":
-        print(f"orchestrator run: {o.status}: {o.reason}", file=sys.stderr)
+        # "interrupted by SIGINT ...", "the wall-clock limit ...": the status as a prefix only where the reason
+        # does not start with it already
+        said = o.reason if o.reason.startswith(o.status) else f"{o.status}: {o.reason}"
+        print(f"orchestrator run: {said}", file=sys.stderr)
         if o.traceback:
             print("the simulation process's last Python frames:\n  " + "\n  ".join(o.traceback[-12:]),
                   file=sys.stderr)
@@ -386,7 +389,7 @@ def _fmus(args) -> int:
             continue
         listing[name] = {"path": str(model.path), "guid": model.guid, "variables": [
             {"name": v.name, "causality": v.causality, "type": v.type, "variability": v.variability,
-             "start": v.start, "unit": v.unit, "min": v.min, "max": v.max,
+             "start": _start_text(v.type, v.start), "unit": v.unit, "min": v.min, "max": v.max,
              **({"exclusive_min": True} if v.exclusive_min else {}),
              **({"allowed": list(v.allowed)} if v.allowed else {}), "description": v.description}
             for v in model.variables.values()]}
@@ -398,50 +401,68 @@ def _fmus(args) -> int:
             print(f"{name}  (not built: {info['not_built']})")
             continue
         print(f"{name}  ({info['path']})")
-        for causality in ("parameter", "input", "output"):
-            vs = [v for v in info["variables"] if v["causality"] == causality]
-            if vs:
+        sections = [(c, _listing_rows([v for v in info["variables"] if v["causality"] == c]))
+                    for c in ("parameter", "input", "output")]
+        every = [row for _, rows in sections for row in rows]
+        # one set of columns per FMU, as wide as its longest entries: long names do not push the rest out of line
+        widths = [max((len(row[i]) for row in every), default=0) for i in range(3)]
+        for causality, rows in sections:
+            if rows:
                 print(f"  {causality}s:")
-                for v in _compress(vs):
-                    print(f"    {v}")
+                for row in rows:
+                    print("    " + "  ".join(cell.ljust(w) for cell, w in zip(row[:3], widths)) + "  " + row[3])
     return 0
 
 
-def _compress(variables: list[dict]) -> list[str]:
-    """One line per variable, vectors folded: 'u[1..8]  Real  input vector'."""
+def _number_text(value: float) -> str:
+    """The shortest text that reads back as the same float64 (FMI 2.0's fmi2Real is a C double): 9.8, not the
+    9.800000000000001 that pythonfmu writes into modelDescription.xml (16 significant digits, the same double)."""
+    text = repr(float(value))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _start_text(type_name: str, start: str | None) -> str | None:
+    if start is None or type_name != "Real":
+        return start
+    try:
+        return _number_text(float(start))
+    except ValueError:  # not a number: shown as the model description has it
+        return start
+
+
+def _listing_rows(variables: list[dict]) -> list[tuple[str, str, str, str]]:
+    """(name, type, '= start', description and declared unit/bounds) per variable, vectors folded into one row:
+    'u[1..8]', with no start (each element has its own)."""
     import re
 
-    out: list[str] = []
+    rows: list[tuple[str, str, str, str]] = []
     groups: dict[str, list[dict]] = {}
-    order: list[str] = []
     for v in variables:
         m = re.match(r"^(.+)\[([\d,]+)\]$", v["name"])
-        base = m.group(1) if m else v["name"]
-        if base not in groups:
-            order.append(base)
-        groups.setdefault(base, []).append(v)
-    for base in order:
-        vs = groups[base]
+        groups.setdefault(m.group(1) if m else v["name"], []).append(v)
+    for base, vs in groups.items():
         first = vs[0]
         if len(vs) == 1 and first["name"] == base:
-            start = f" = {first['start']}" if first["start"] is not None else ""
-            out.append(f"{base:<14} {first['type']:<8}{start:<10} {first['description']}{_declared(first)}")
+            shown = base
+            start = "" if first["start"] is None else "= " + (first["start"] or '""')  # '""': an empty String
         else:
-            out.append(f"{base}[{vs[0]['name'][len(base) + 1:-1]}..{vs[-1]['name'][len(base) + 1:-1]}]".ljust(15)
-                       + f"{first['type']:<8}{'':<10} {first['description']}{_declared(first)}")
-    return out
+            shown, start = f"{base}[{vs[0]['name'][len(base) + 1:-1]}..{vs[-1]['name'][len(base) + 1:-1]}]", ""
+        rows.append((shown, first["type"], start, f"{first['description']}{_declared(first)}"))
+    return rows
 
 
 def _declared(v: dict) -> str:
     """' [m, >= 0]': the unit and bounds a variable declares, for the listing."""
     parts = [v["unit"]] if v.get("unit") else []
     lo, hi = v.get("min"), v.get("max")
+    lo_text = None if lo is None else _number_text(lo)
+    hi_text = None if hi is None else _number_text(hi)
     if lo is not None and hi is not None:
-        parts.append(f"{lo:g}{' <' if v.get('exclusive_min') else ' <='} x <= {hi:g}")
+        parts.append(f"{lo_text}{' <' if v.get('exclusive_min') else ' <='} x <= {hi_text}")
     elif lo is not None:
-        parts.append(f"{'>' if v.get('exclusive_min') else '>='} {lo:g}")
+        parts.append(f"{'>' if v.get('exclusive_min') else '>='} {lo_text}")
     elif hi is not None:
-        parts.append(f"<= {hi:g}")
+        parts.append(f"<= {hi_text}")
     if v.get("allowed"):
         parts.append(" | ".join(v["allowed"]))
     return f"  [{', '.join(parts)}]" if parts else ""

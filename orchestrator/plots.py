@@ -45,11 +45,13 @@ DESIRED = {"color": "tab:blue", "linestyle": "-.", "linewidth": 1.4}
 ACTUAL = {"color": "tab:red", "linestyle": "-", "linewidth": 1.4}
 BOUND = {"color": "0.35", "linestyle": "--", "linewidth": 1.0}
 EVENT = {"color": "tab:green", "linestyle": ":", "linewidth": 1.0}
-EVENT_ROW_PT = 9  # points between rows of event labels
+EVENT_ROW_GAP_PT = 1.5  # between rows of event labels
+EVENT_LABEL_BOX = {"boxstyle": "square,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.85}
 CIRCLE = {"color": "0.15", "linestyle": "--", "linewidth": 1.4}
 ZOOM_BELOW = 0.15  # circles that reach less than this share of the plotted span get an inset
 ZOOM_BOX = (0.6, 0.04, 0.38, 0.38)  # axes fraction: lower right
 ZOOM_LABEL = "deviation zoom"
+ZOOM_TICKS = 3  # at most this many tick intervals per inset axis
 HOVER_THRUST = {"color": "0.35", "linestyle": ":", "linewidth": 1.0}
 START = {"marker": "o", "color": "k", "markerfacecolor": "none", "markersize": 8, "linestyle": "none"}
 HOVER_POINT = {"marker": "+", "color": "tab:blue", "markersize": 14, "markeredgewidth": 2, "linestyle": "none"}
@@ -94,28 +96,39 @@ class _Data:
     def mark_events(self, axes) -> None:
         """A dotted vertical line at each event, labelled inside the top plot (scenario events, events.csv).
 
-        Labels go in rows from the top: each takes the first row where it clears the labels already there (text
-        extents measured after layout), so events close in time do not print over each other."""
+        A label starts at the top of the plot, right of its line (left of it where it would run past the right
+        edge), and moves down a row until it clears the labels placed before it and the legend: text extents
+        measured after layout, so events close in time do not print over each other. Its white backing keeps the
+        curves and the other events' lines from running through the text."""
         if not self.events:
             return
         for t, _ in self.events:
             for ax in axes:
                 ax.axvline(t, **EVENT)
-        fig = axes[0].figure
+        top = axes[0]
+        fig = top.figure
         fig.canvas.draw()  # the layout fixes where the labels go; their extents are measured from it
         renderer = fig.canvas.get_renderer()
-        rows: list[list] = []  # per row, the display extents of the labels placed in it
+        right = top.get_window_extent(renderer).x1
+        legend = top.get_legend()
+        taken = [legend.get_window_extent(renderer)] if legend is not None else []
         for t, label in sorted(self.events, key=lambda e: e[0]):
-            text = axes[0].annotate(label, xy=(t, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -2),
-                                    textcoords="offset points", fontsize="x-small", color=EVENT["color"], va="top")
-            for row in range(len(rows) + 1):
-                text.set_position((2, -2 - EVENT_ROW_PT * row))
-                box = text.get_window_extent(renderer)
-                if row == len(rows):
-                    rows.append([])
-                if not any(box.overlaps(other) for other in rows[row]):
-                    rows[row].append(box)
+            text = top.annotate(label, xy=(t, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -2),
+                                textcoords="offset points", fontsize="x-small", color=EVENT["color"], va="top",
+                                bbox=EVENT_LABEL_BOX)
+            dx = 2
+            if text.get_window_extent(renderer).x1 > right:
+                text.set_horizontalalignment("right")
+                dx = -2
+            row_pt = text.get_window_extent(renderer).height * 72 / fig.dpi + EVENT_ROW_GAP_PT
+            row = 0
+            while True:
+                text.set_position((dx, -2 - row_pt * row))
+                box = text.get_window_extent(renderer).padded(1.0)
+                if not any(box.overlaps(other) for other in taken):
                     break
+                row += 1
+            taken.append(box)
 
     def _name(self, kind: str) -> str:
         if kind not in self.components:
@@ -373,6 +386,10 @@ def _zoom_on_circles(ax, circles: Sequence[tuple[np.ndarray, float, Mapping]],
     inset.set_xlim(cx - half, cx + half)
     inset.set_ylim(cy - half, cy + half)
     inset.set_aspect("equal", adjustable="box")
+    from matplotlib.ticker import MaxNLocator
+
+    for axis in (inset.xaxis, inset.yaxis):  # a small box: matplotlib's default 5+ ticks print into each other
+        axis.set_major_locator(MaxNLocator(ZOOM_TICKS))
     inset.tick_params(labelsize="x-small")
     inset.set_title(f"zoom: ±{half:.2g} m about the hover point", fontsize="x-small")
     inset.set_label(ZOOM_LABEL)

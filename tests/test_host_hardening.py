@@ -429,7 +429,7 @@ def test_orchestrator_run_started_with_sigint_ignored_keeps_ignoring_it(tmp_path
     _, _, stderr = signal_when(proc, lambda: (out / "timeseries.csv").is_file() and children_of(proc.pid),
                                "simulation process", signal.SIGINT, signal.SIGTERM)
     assert proc.returncode == 143, stderr
-    assert "interrupted: interrupted by SIGTERM" in stderr
+    assert "orchestrator run: interrupted by SIGTERM" in stderr
 
 
 # ------------------------------------------------------------------------------------------ a foreign machine

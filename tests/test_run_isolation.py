@@ -144,7 +144,7 @@ def test_signal_stops_the_run_cleanly(write_scenario, misbehaving_fmu, tmp_path,
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
-    assert f"interrupted: interrupted by {signal.Signals(sig).name}" in err
+    assert f"orchestrator run: interrupted by {signal.Signals(sig).name}" in err
     assert "Traceback" not in err
     summary = json.loads(summary_file.read_text())
     assert summary["outcome"]["status"] == "interrupted"
