@@ -191,6 +191,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:  # before or after the simulation (building FMUs, plotting)
         print(f"{_prog(args)}: interrupted by Ctrl-C", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `orchestrator fmus | head`: the reader has what it wanted
+        _silence_stdout()
+        return 128 + 13  # as a process ended by SIGPIPE
     except ModuleNotFoundError as exc:  # a core dependency or an extra's module that no require() call named
         from .extras import missing_module_message
 
@@ -199,6 +202,16 @@ def main(argv: list[str] | None = None) -> int:
             raise
         print(f"{_prog(args)}: error: {message}", file=sys.stderr)
         return 2
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so that the interpreter's flush at exit does not fail again on the closed pipe
+    (and print a traceback)."""
+    import os
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
 
 
 def _prog(args) -> str:

@@ -188,3 +188,22 @@ def _size(path: Path) -> int:
         return path.stat().st_size
     except FileNotFoundError:
         return 0
+
+
+# ------------------------------------------------------------------------------------------ a closed pipe
+def test_output_into_a_pipe_closed_early_ends_quietly():
+    """`orchestrator fmus --json | head -1`: the listing (hundreds of kB, more than a pipe holds) meets a closed
+    pipe; the command ends as a process killed by SIGPIPE would (141), without a traceback."""
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "fmus", "--json"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=os.environ.copy())
+    try:
+        assert proc.stdout.readline().strip() == "{"
+        proc.stdout.close()
+        err = proc.stderr.read()
+        proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 141, err
+    assert err == ""
