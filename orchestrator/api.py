@@ -160,7 +160,7 @@ class Result:
         """The recording as a pandas DataFrame indexed by time (needs pandas)."""
         from .extras import require
 
-        pd = require("pandas", "Result.frame() (or use result.columns(), which needs nothing more)")
+        pd = require("pandas", "Result.frame()", instead="result.columns() gives the same columns as numpy arrays")
         return pd.DataFrame({label: self.rows[:, 1 + i] for i, label in enumerate(self.labels)},
                             index=pd.Index(self.time, name="time"))
 

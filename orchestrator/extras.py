@@ -47,11 +47,11 @@ class MissingDependencyError(UserError, ImportError):
     """A core dependency is not installed (the package was used from a checkout without ``pip install``)."""
 
 
-def extra_message(module: str, feature: str) -> str:
+def extra_message(module: str, feature: str, instead: str | None = None) -> str:
     extra, dist = EXTRAS[module.split(".")[0]]
     return (f"{feature} needs {dist}, which this Python ({sys.executable}) cannot import; it comes with the "
             f"'{extra}' extra: pip install '{DISTRIBUTION}[{extra}]' (in a checkout: pip install '.[{extra}]'), "
-            f"or every extra at once with [all]")
+            f"or every extra at once with [all]" + (f"; without it, {instead}" if instead else ""))
 
 
 def core_message(module: str) -> str:
@@ -71,16 +71,16 @@ def missing_module_message(exc: ImportError) -> str | None:
     return None
 
 
-def require(module: str, feature: str):
+def require(module: str, feature: str, instead: str | None = None):
     """Import ``module`` (of an extra) for ``feature`` ("Result.frame()", "--scheduler"); MissingExtraError
-    naming the extra when it is not installed."""
+    naming the extra (and what to do ``instead``, if anything) when it is not installed."""
     try:
         return importlib.import_module(module)
     except ModuleNotFoundError as exc:
         if (exc.name or "").split(".")[0] != module.split(".")[0]:
             raise  # the extra is there and something it needs is not: its own message says what
         install_friendly_hook()
-        raise MissingExtraError(extra_message(module, feature)) from None
+        raise MissingExtraError(extra_message(module, feature, instead)) from None
 
 
 def install_friendly_hook() -> None:

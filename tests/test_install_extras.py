@@ -11,6 +11,7 @@ import sys
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import orchestrator
@@ -58,7 +59,9 @@ def test_result_frame_without_pandas_names_the_frame_extra(monkeypatch):
     with pytest.raises(orchestrator.UserError) as exc:
         result.frame()
     assert isinstance(exc.value, ImportError)
+    assert str(exc.value).startswith("Result.frame() needs pandas, ")
     assert "'frame' extra" in str(exc.value) and "pip install 'quadrotor-cosim[frame]'" in str(exc.value)
+    assert str(exc.value).endswith("; without it, result.columns() gives the same columns as numpy arrays")
 
 
 def test_result_frame_with_pandas():
@@ -164,3 +167,24 @@ def test_building_fmus_says_so_once_and_not_when_the_cache_is_warm(tmp_path, mon
     monkeypatch.setattr(build, "_announced", False)  # a new process, with the cache filled
     assert not build.build_fmu(PROBE_SOURCE, cache).rebuilt
     assert capsys.readouterr().err == ""
+
+
+def test_a_local_campaign_needs_no_extra(tmp_path):
+    """Only --scheduler needs the 'campaign' extra: local worker processes are the standard library's."""
+    campaign = tmp_path / "margin.yaml"
+    campaign.write_text(f"""
+scenario: {ROOT / 'scenarios' / 'validation' / 'scalar_delay_stable.yaml'}
+set: {{stop_time: 20.0}}
+delay: {{links: [1], range: [0.0, 2.0], tolerance: 0.1}}
+stability: {{signals: ["plant.x[1]"], diverge_above: 10.0, window: 5.0, bound: 1.0, growth: 1.0}}
+""")
+    code = (f"import sys; sys.modules.update(dict.fromkeys(['dask', 'distributed'])); "
+            f"from orchestrator.cli import main; sys.exit(main(['campaign', 'run', {str(campaign)!r}, '--workers', "
+            f"'2', '--no-progress', '--out', 'c']))")
+    r = _python(code, tmp_path)
+    assert r.returncode == 0, r.stderr
+    import re
+
+    margin = float(re.search(r"found, margin ([\d.]+) s", r.stdout).group(1))
+    assert abs(margin - 2 * np.pi / (3 * np.sqrt(3))) <= 0.1  # (4.3)'s exact margin, within the tolerance
+    assert (tmp_path / "c" / "report" / "margins.csv").is_file()
