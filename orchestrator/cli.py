@@ -1,5 +1,6 @@
 """The `orchestrator` command line. Bad input exits 2 with one paragraph and no traceback; a failed run
-exits 1 after writing what it recorded."""
+exits 1 after writing what it recorded. Each command's description, examples and exit codes are in its parser
+(``command()`` of orchestrator/cli_help.py), the source of --help and of docs/reference/cli.md."""
 from __future__ import annotations
 
 import argparse

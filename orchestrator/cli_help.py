@@ -27,6 +27,11 @@ SCENARIO_SET_HELP = (
 WIDTH = 96  # the descriptions and epilogs are laid out here, not by argparse (it would join the example lines)
 
 
+def paragraph(text: str) -> str:
+    """A description laid out for the raw formatter the commands use."""
+    return textwrap.fill(text, WIDTH)
+
+
 def command(description: str, examples: list[str], exit_codes: list[tuple[int | str, str]]) -> dict:
     """The keyword arguments of ``add_parser`` for a command: its description, and an epilog with the examples
     (one command line each, never wrapped: they are for copying) and the exit codes."""
@@ -35,5 +40,5 @@ def command(description: str, examples: list[str], exit_codes: list[tuple[int | 
     for code, meaning in exit_codes:
         lines.append(textwrap.fill(meaning, WIDTH, initial_indent=f"  {str(code):<{width}}  ",
                                    subsequent_indent=" " * (width + 4)))
-    return {"description": textwrap.fill(description, WIDTH), "epilog": "\n".join(lines),
+    return {"description": paragraph(description), "epilog": "\n".join(lines),
             "formatter_class": argparse.RawDescriptionHelpFormatter}

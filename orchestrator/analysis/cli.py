@@ -1,22 +1,9 @@
 """``orchestrator lmi ...``: the delay analysis of Chapters 4 and 5 on the command line; every command prints JSON.
 
-    orchestrator lmi known-delay   [--epsilon 0.1] [--solver SCS] [--coordinates pv|sum]      (4.19)
-    orchestrator lmi unknown-lambda [--lambda-min 0.95 --lambda-max 1.05] [--lambda-hat L] [--K 2 -1]
-                                   [--cross-term symmetric|vertices]                           (4.29)
-    orchestrator lmi unknown-delay --d0 0.18 [--delta-d 0.02] [--kp 2 --kv 3]                  (4.38)
-                                   (with --delta-d: feasibility; without: the largest Delta D)
-    orchestrator lmi chapter5      [--epsilon 0.1]                                             (5.9)
-    orchestrator lmi emulation     [--m2 5.0] [--m1 0.72] [--epsilon 0]                        (5.5)-(5.9)
-    orchestrator lmi margin        [--scalar A B | --num .. --den .. | --A M --Ad M | --npsi KP KV]
-    orchestrator lmi check-thesis-gains [--epsilon 0.1]
-
-known-delay, unknown-lambda and unknown-delay take ``--write-params SCENARIO --component NAME --out NEW``: the
-scenario is copied to NEW (refused if NEW exists; the original is not touched) with the gain written as the
-matrix parameter ``Ke`` (n x n, predictor (4.14a)) or ``Ke_tilde`` (m x n, forms (4.21)/(4.23)/(4.30)) of the
-component, as a list of lists.
-
-Exit codes: 0 done (feasible), 1 infeasible or the solver failed (the JSON says which), 2 bad input
-(:class:`orchestrator.errors.UserError`, raised to the caller's handler).
+The commands, their options, examples and exit codes are in the parsers ``register`` builds (``orchestrator lmi
+COMMAND --help``, docs/reference/cli.md), the one place they are written. The gain --write-params writes is the
+matrix parameter ``Ke`` (n x n, predictor (4.14a)) or ``Ke_tilde`` (m x n, forms (4.21)/(4.23)/(4.30)). Bad input
+raises :class:`orchestrator.errors.UserError` to the caller's handler.
 """
 from __future__ import annotations
 
@@ -27,7 +14,7 @@ import os
 import sys
 from pathlib import Path
 
-from ..cli_help import BAD_INPUT, CTRL_C, command
+from ..cli_help import BAD_INPUT, CTRL_C, command, paragraph
 from ..errors import UserError, did_you_mean
 
 _SOLVER_CHOICES = ("CLARABEL", "SCS")
@@ -66,7 +53,9 @@ def register(subparsers) -> argparse.ArgumentParser:
                        help="skip the exact frequency-domain margins of the LMI's linear error systems")
 
     def write_opts(p, name):
-        g = p.add_argument_group("writing the gain into a scenario copy")
+        g = p.add_argument_group("writing the gain into a scenario copy", paragraph(
+            f"The three together copy SCENARIO to NEW_SCENARIO (refused if it exists; the original is not "
+            f"touched) with the gain as the matrix parameter {name} of component NAME, a list of lists."))
         g.add_argument("--write-params", type=Path, metavar="SCENARIO", help="scenario YAML to copy")
         g.add_argument("--component", metavar="NAME", help="the component that receives the gain")
         g.add_argument("--out", type=Path, metavar="NEW_SCENARIO", help="path of the copy (must not exist)")

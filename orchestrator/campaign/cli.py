@@ -1,10 +1,8 @@
 """Command line of the campaigns: ``orchestrator campaign run CAMPAIGN.yaml`` and ``orchestrator report DIR``.
 
 ``register(subparsers)`` adds both to the ``orchestrator`` parser (orchestrator/cli.py) and ``run(args)`` executes
-them; ``python -m orchestrator.campaign.cli ...`` runs the same commands standalone. Exit codes: 0 every margin
-found, 1 a variation's search was stopped by a run that failed (all results and the report are written),
-2 bad input (campaign or scenario file, flag, results folder, unreachable scheduler), 130 / 143 / 129
-interrupted by SIGINT / SIGTERM / SIGHUP (rerun the same command to resume).
+them; ``python -m orchestrator.campaign.cli ...`` runs the same commands standalone. Their exit codes are in
+the parsers' epilogs (CAMPAIGN_EXIT_CODES, REPORT_EXIT_CODES), shown by --help.
 """
 from __future__ import annotations
 
