@@ -4,7 +4,7 @@
 
     result = orchestrator.run("scenarios/chapter3/section_3_4_hover.yaml", set={"stop_time": 5})
     result.outcome.status, result.time, result["plant.p[3]"]     # numpy arrays
-    result.frame()                                                  # a pandas DataFrame (when pandas is installed)
+    result.frame()                                                  # a pandas DataFrame (the frame extra)
     result.figures()                                                # the thesis figures (matplotlib)
     result.save("results/hover")                                    # the folder `orchestrator run` writes
 
@@ -157,7 +157,7 @@ class Result:
         return {"time": self.time, **{label: self.rows[:, 1 + i] for i, label in enumerate(self.labels)}}
 
     def frame(self):
-        """The recording as a pandas DataFrame indexed by time (needs pandas)."""
+        """The recording as a pandas DataFrame indexed by time (needs pandas: pip install 'quadrotor-cosim[frame]')."""
         from .extras import require
 
         pd = require("pandas", "Result.frame()", instead="result.columns() gives the same columns as numpy arrays")
