@@ -39,6 +39,10 @@ CORE = {
 }
 
 
+#: built-in FMUs whose Python model imports an extra's module when the FMU starts, in the master's interpreter
+FMU_EXTRAS = {"MavlinkBridge": "pymavlink"}
+
+
 class MissingExtraError(UserError, ImportError):
     """A feature needs an optional dependency that is not installed; the message names the extra to install."""
 
@@ -81,6 +85,14 @@ def require(module: str, feature: str, instead: str | None = None):
             raise  # the extra is there and something it needs is not: its own message says what
         install_friendly_hook()
         raise MissingExtraError(extra_message(module, feature, instead)) from None
+
+
+def require_for_fmu(model_identifier: str) -> None:
+    """Before a run: MissingExtraError when an FMU of ``model_identifier`` needs an extra that is not installed
+    (without this check its initialization fails mid-run with the same advice in its log)."""
+    module = FMU_EXTRAS.get(model_identifier)
+    if module is not None:
+        require(module, f"the {model_identifier} FMU")
 
 
 def install_friendly_hook() -> None:

@@ -21,6 +21,7 @@ from .fmu import FmuModel, Variable, coerce_value, load_model
 from .channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Loss, channel_seed, read_histogram
 from .events import Event, resolve_events
 from .input_table import InputTable, read_input_table
+from .extras import MissingExtraError, require_for_fmu
 from .remote import DEFAULT_TIMEOUT, CurveKeys, RemoteEndpoint, fetch_model, load_key
 from .scenario import LoadedScenario
 
@@ -102,6 +103,11 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         endpoint = _remote_endpoint(loaded, name, cspec) if cspec.remote is not None else None
         model = _resolve_fmu(loaded, name, cspec.fmu, fmu_cache) if endpoint is None else \
             _fetch_remote(loaded, name, endpoint)
+        if endpoint is None:
+            try:
+                require_for_fmu(model.model_identifier)
+            except MissingExtraError as exc:
+                raise err(("components", name, "fmu"), str(exc)) from None
         step = cspec.step if cspec.step is not None else base
         ratio = _multiple(step, base)
         if ratio is None or ratio < 1:

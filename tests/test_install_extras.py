@@ -188,3 +188,22 @@ stability: {{signals: ["plant.x[1]"], diverge_above: 10.0, window: 5.0, bound: 1
     margin = float(re.search(r"found, margin ([\d.]+) s", r.stdout).group(1))
     assert abs(margin - 2 * np.pi / (3 * np.sqrt(3))) <= 0.1  # (4.3)'s exact margin, within the tolerance
     assert (tmp_path / "c" / "report" / "margins.csv").is_file()
+
+
+def test_the_mavlink_bridge_without_pymavlink_is_refused_before_the_run(monkeypatch, tmp_path, capsys):
+    """Without the check, the bridge's initialization failed the run (exit 1) with the advice in its FMU log."""
+    _block(monkeypatch, "pymavlink", "pymavlink.dialects", "pymavlink.dialects.v20")
+    scenario = ROOT / "scenarios" / "hil" / "mavlink_hover.yaml"
+    assert main(["run", str(scenario), "--out", str(tmp_path / "out"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "components.bridge.fmu: the MavlinkBridge FMU needs pymavlink" in err
+    assert "pip install 'quadrotor-cosim[hil]'" in err
+    assert not (tmp_path / "out").exists()  # refused before anything was written
+
+
+def test_the_hil_peer_without_pymavlink_names_the_hil_extra(tmp_path):
+    r = _python("import sys; sys.modules.update(dict.fromkeys(['pymavlink', 'pymavlink.dialects', "
+                "'pymavlink.dialects.v20'])); from orchestrator.hil_peer import main; "
+                "sys.exit(main(['--connect', 'tcp:127.0.0.1:4560']))", tmp_path)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "pip install 'quadrotor-cosim[hil]'" in r.stderr
