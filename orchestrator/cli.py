@@ -1,5 +1,6 @@
 """The `orchestrator` command line. Bad input exits 2 with one paragraph and no traceback; a failed run
-exits 1 after writing what it recorded."""
+exits 1 after writing what it recorded. Each command's description, examples and exit codes are in its parser
+(``command()`` of orchestrator/cli_help.py), the source of --help and of docs/reference/cli.md."""
 from __future__ import annotations
 
 import argparse
@@ -7,6 +8,7 @@ import json
 import sys
 from pathlib import Path
 
+from .cli_help import BAD_INPUT, CTRL_C, SCENARIO_SET_HELP, SIGNALS, command
 from .errors import UserError
 
 EXIT_FAILED_RUN = 1
@@ -42,20 +44,54 @@ _seconds = positive_number("seconds")
 _factor = positive_number("a real-time factor, 1 = real time")
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="orchestrator", description="Co-simulation of the quadrotor FMUs with explicit "
-                                                  "communication delays.")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+HOVER = "scenarios/chapter3/section_3_4_hover.yaml"
+RUN_EXIT_CODES = [(0, "completed (also stopped by an event, or terminated by an FMU that asked to end)"),
+                  (1, "the run failed, diverged, crashed or timed out; what was recorded up to then is written"),
+                  (2, BAD_INPUT), SIGNALS]
 
-    r = sub.add_parser("run", help="run a scenario file and write a results folder")
-    r.add_argument("scenario", type=Path, help="scenario YAML file")
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="orchestrator", **command(
+        "Co-simulation of the quadrotor FMUs of 'Control of Quadrotor UAVs with Saturation and Time Delay' with "
+        "explicit communication delays: run scenarios, campaigns over delays and channels, the thesis' delay "
+        "analysis and figures. 'orchestrator COMMAND --help' describes each command.",
+        [f"orchestrator run {HOVER} --plot", f"orchestrator run {HOVER} --set stop_time=5 --set outer.k1=[1,1,1]",
+         "orchestrator campaign run scenarios/campaigns/chapter4_predictor_margin.yaml",
+         "orchestrator lmi known-delay --epsilon 0.1", "orchestrator fmus QuadrotorPlant"],
+        [(0, "done: a run completed, a campaign finished, a condition holds"),
+         (1, "a run failed, diverged, crashed or timed out; a campaign search stopped by a failed run; an LMI "
+             "infeasible; a design condition violated"),
+         (2, BAD_INPUT), ("130", CTRL_C), ("143 / 129", "run and campaign run: interrupted by SIGTERM / SIGHUP")]))
+    p.add_argument("--version", action="version", version=f"%(prog)s {_version()}",
+                   help="print the version of the installed package and exit")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
+
+    r = sub.add_parser("run", help="run a scenario file (YAML or SSP) and write a results folder", **command(
+        "Run a scenario and write its results folder as the run goes: timeseries.csv, summary.json (status, "
+        "reason, verdict, real-time factor), events.csv. The scenario is a YAML scenario file or an SSP 1.0 "
+        "archive (.ssp, e.g. one written by 'orchestrator export'). The simulation runs in a child process: a "
+        "crash, a hang past --timeout or a signal ends the run with its reason and keeps the rows recorded.",
+        [f"orchestrator run {HOVER} --plot",
+         f"orchestrator run {HOVER} --set stop_time=5 --set outer.k1=[1,1,1] --out results/k1",
+         "orchestrator run scenarios/chapter4/section_4_5_1_known_delay_predictor_jitter_loss.yaml "
+         "--set channels.vicon_radio.loss.rate=0.1",
+         "orchestrator run system.ssp --timeout 60"],
+        RUN_EXIT_CODES))
+    r.add_argument("scenario", type=Path, help="scenario file: YAML (scenarios/...) or an SSP 1.0 archive (.ssp)")
     r.add_argument("--out", type=Path, help="results folder (default: results/<scenario file name>)")
-    r.add_argument("--force", action="store_true", help="replace the contents of an existing results folder")
-    r.add_argument("--set", dest="overrides", action="append", default=[], metavar="COMP.NAME=VALUE",
-                   help="override a parameter or start value (YAML value), repeatable")
+    r.add_argument("--force", action="store_true",
+                   help="replace the contents of an existing results folder (only one this command wrote)")
+    r.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help=SCENARIO_SET_HELP)
     r.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar (default: when stderr is a terminal)")
-    r.add_argument("--no-progress", dest="progress", action="store_false")
+    r.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
     r.add_argument("--plot", action="store_true",
                    help="draw the thesis figures into the results folder after the run (also after a failed run)")
     r.add_argument("--timeout", type=_seconds, metavar="S",
@@ -71,16 +107,34 @@ def _parser() -> argparse.ArgumentParser:
                    help="with --realtime: never run more than this far behind the wall clock; after a stall the rest "
                         "of the backlog is dropped, not caught up in a burst (summary.json counts it)")
 
-    b = sub.add_parser("build", help="build every component FMU into the cache (only what changed)")
+    b = sub.add_parser("build", help="build every component FMU into the cache (only what changed)", **command(
+        "Build the built-in component FMUs (fmus/) into the FMU cache ($QCS_FMU_CACHE, default "
+        "~/.cache/quadrotor-cosim/fmus); an FMU is rebuilt only when a source it bundles changed. A run builds what "
+        "it needs by itself; this command is for using the FMUs in other tools.",
+        ["orchestrator build", "orchestrator build --out fmus_for_cosim_cli"],
+        [(0, "every FMU built or current (a native FMU without a C compiler is left out with a warning)"),
+         (2, "a build failed (the message names the FMU and the error), or bad input"), ("130", CTRL_C)]))
     b.add_argument("--force", action="store_true", help="rebuild even when the cache is current")
     b.add_argument("--out", type=Path, help="also copy the built FMUs into this folder")
 
-    f = sub.add_parser("fmus", help="list the built-in FMUs and their variables")
+    f = sub.add_parser("fmus", help="list the built-in FMUs and their variables", **command(
+        "List the built-in FMUs with their parameters, inputs and outputs: type, start value, unit, bounds and "
+        "allowed values, as their modelDescription.xml declares them (vector variables folded: u[1..8]).",
+        ["orchestrator fmus", "orchestrator fmus QuadrotorPlant", "orchestrator fmus --json"],
+        [(0, "listed"), (2, "no built-in FMU of that name (the message lists them), or bad input"),
+         ("130", CTRL_C)]))
     f.add_argument("name", nargs="?", help="show only this FMU")
     f.add_argument("--json", action="store_true", help="machine-readable output")
 
     d = sub.add_parser("design", help="nested-saturation levels from roll/pitch/thrust bounds (Remark 3.2), "
-                                      "with conditions (3.7)-(3.9) and (3.12) checked")
+                                      "with conditions (3.7)-(3.9) and (3.12) checked", **command(
+        "Saturation levels M_i, L_i of the nested-saturation outer loop (3.6) (or its integral form (3.11)) from "
+        "the roll, pitch and thrust bounds, as Remark 3.2 chooses them, with conditions (3.7)-(3.9), k2 > k1/4 "
+        "and (3.12) checked for the gains.",
+        ["orchestrator design --theta-max 22.918 --phi-max 25.011 --thrust-max 21.786 --gains 0.9 0.8",
+         "orchestrator design --theta-max 20 --phi-max 20 --thrust-max 20 --levels 3 --gains 1 1 0.2 --json"],
+        [(0, "every condition holds"), (1, "a condition fails (the report names it)"), (2, BAD_INPUT),
+         ("130", CTRL_C)]))
     d.add_argument("--theta-max", type=float, required=True, metavar="DEG", help="pitch bound theta_m [deg]")
     d.add_argument("--phi-max", type=float, required=True, metavar="DEG", help="roll bound phi_m [deg]")
     d.add_argument("--thrust-max", type=float, required=True, metavar="N", help="thrust bound T_m [N]")
@@ -107,14 +161,22 @@ def _parser() -> argparse.ArgumentParser:
 
     from .plots import FIGURES, OVERLAYS
 
-    pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of results "
-                                     "folders into them, or several runs overlaid in one figure each",
-                        epilog="examples: orchestrator plot results/hover; orchestrator plot results/a results/b "
-                               "--overlay --label 'no predictor' --label predictor --out results/ab; orchestrator "
-                               "plot --compare scenarios/comparisons/figure_4_13.yaml")
+    pl = sub.add_parser("plot", help="draw the thesis figures of results folders into them, or several runs "
+                                     "overlaid in one figure each", **command(
+        "Draw the thesis figures of a results folder into it: " + ", ".join(f"{name}.png" for name in FIGURES)
+        + " (each when its columns were recorded; what is skipped is noted on stderr). With --overlay, several "
+        "runs in one figure per kind they share (" + ", ".join(OVERLAYS) + "); with --compare, the runs of a "
+        "comparison file (scenarios/comparisons/), run first where missing or changed.",
+        ["orchestrator plot results/section_3_4_hover",
+         "orchestrator plot results/section_3_4_hover --only plane_p1p2 thrust",
+         "orchestrator plot results/a results/b --overlay --label 'no predictor' --label predictor --out results/ab",
+         "orchestrator plot --compare scenarios/comparisons/figure_4_13.yaml"],
+        [(0, "figures written (a failed run is drawn with its status in the titles)"),
+         (2, "bad input: not a results folder, nothing to plot, an unknown figure, a file of a figure's name that "
+             "'orchestrator plot' did not write (it is never replaced)"), ("130", CTRL_C)]))
     pl.add_argument("results", type=Path, nargs="*", help="results folders written by 'orchestrator run'")
-    pl.add_argument("--only", nargs="+", action="extend", metavar="NAME",
-                    help=f"draw only these figures: {' '.join(FIGURES)} (overlays: {' '.join(OVERLAYS)})")
+    pl.add_argument("--only", nargs="+", action="extend", metavar="NAME", choices=list(FIGURES),
+                    help=f"draw only these figures, of {', '.join(FIGURES)} (overlays: {', '.join(OVERLAYS)})")
     pl.add_argument("--overlay", action="store_true",
                     help="draw the runs together, one figure per kind they share, with a legend, into --out")
     pl.add_argument("--label", action="append", metavar="TEXT",
@@ -128,17 +190,43 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    args = None
     try:
+        args = _parser().parse_args(argv)
         return {"run": _run, "build": _build, "fmus": _fmus, "plot": _plot, "design": _design,
                 "lmi": _lmi, "campaign": _campaign, "report": _campaign,
                 "export": lambda a: a.func(a), "serve": lambda a: a.func(a)}[args.command](args)
     except UserError as exc:
-        print(f"orchestrator {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{_prog(args)}: error: {exc}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:  # before or after the simulation (building FMUs, plotting)
-        print(f"orchestrator {args.command}: interrupted", file=sys.stderr)
+        print(f"{_prog(args)}: interrupted by Ctrl-C", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `orchestrator fmus | head`: the reader has what it wanted
+        _silence_stdout()
+        return 128 + 13  # as a process ended by SIGPIPE
+    except ModuleNotFoundError as exc:  # a core dependency or an extra's module that no require() call named
+        from .extras import missing_module_message
+
+        message = missing_module_message(exc)
+        if message is None:
+            raise
+        print(f"{_prog(args)}: error: {message}", file=sys.stderr)
+        return 2
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so that the interpreter's flush at exit does not fail again on the closed pipe
+    (and print a traceback)."""
+    import os
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
+
+
+def _prog(args) -> str:
+    return "orchestrator" + (f" {args.command}" if args is not None else "")
 
 
 def _verdict_text(summary: dict) -> str:
@@ -183,7 +271,10 @@ def _run(args) -> int:
         print(f"note: {o.reason}", file=sys.stderr)
         return 0
     if o.status != "completed":
-        print(f"orchestrator run: {o.status}: {o.reason}", file=sys.stderr)
+        # "interrupted by SIGINT ...", "the wall-clock limit ...": the status as a prefix only where the reason
+        # does not start with it already
+        said = o.reason if o.reason.startswith(o.status) else f"{o.status}: {o.reason}"
+        print(f"orchestrator run: {said}", file=sys.stderr)
         if o.traceback:
             print("the simulation process's last Python frames:\n  " + "\n  ".join(o.traceback[-12:]),
                   file=sys.stderr)
@@ -330,7 +421,7 @@ def _fmus(args) -> int:
             continue
         listing[name] = {"path": str(model.path), "guid": model.guid, "variables": [
             {"name": v.name, "causality": v.causality, "type": v.type, "variability": v.variability,
-             "start": v.start, "unit": v.unit, "min": v.min, "max": v.max,
+             "start": _start_text(v.type, v.start), "unit": v.unit, "min": v.min, "max": v.max,
              **({"exclusive_min": True} if v.exclusive_min else {}),
              **({"allowed": list(v.allowed)} if v.allowed else {}), "description": v.description}
             for v in model.variables.values()]}
@@ -342,50 +433,68 @@ def _fmus(args) -> int:
             print(f"{name}  (not built: {info['not_built']})")
             continue
         print(f"{name}  ({info['path']})")
-        for causality in ("parameter", "input", "output"):
-            vs = [v for v in info["variables"] if v["causality"] == causality]
-            if vs:
+        sections = [(c, _listing_rows([v for v in info["variables"] if v["causality"] == c]))
+                    for c in ("parameter", "input", "output")]
+        every = [row for _, rows in sections for row in rows]
+        # one set of columns per FMU, as wide as its longest entries: long names do not push the rest out of line
+        widths = [max((len(row[i]) for row in every), default=0) for i in range(3)]
+        for causality, rows in sections:
+            if rows:
                 print(f"  {causality}s:")
-                for v in _compress(vs):
-                    print(f"    {v}")
+                for row in rows:
+                    print("    " + "  ".join(cell.ljust(w) for cell, w in zip(row[:3], widths)) + "  " + row[3])
     return 0
 
 
-def _compress(variables: list[dict]) -> list[str]:
-    """One line per variable, vectors folded: 'u[1..8]  Real  input vector'."""
+def _number_text(value: float) -> str:
+    """The shortest text that reads back as the same float64 (FMI 2.0's fmi2Real is a C double): 9.8, not the
+    9.800000000000001 that pythonfmu writes into modelDescription.xml (16 significant digits, the same double)."""
+    text = repr(float(value))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _start_text(type_name: str, start: str | None) -> str | None:
+    if start is None or type_name != "Real":
+        return start
+    try:
+        return _number_text(float(start))
+    except ValueError:  # not a number: shown as the model description has it
+        return start
+
+
+def _listing_rows(variables: list[dict]) -> list[tuple[str, str, str, str]]:
+    """(name, type, '= start', description and declared unit/bounds) per variable, vectors folded into one row:
+    'u[1..8]', with no start (each element has its own)."""
     import re
 
-    out: list[str] = []
+    rows: list[tuple[str, str, str, str]] = []
     groups: dict[str, list[dict]] = {}
-    order: list[str] = []
     for v in variables:
         m = re.match(r"^(.+)\[([\d,]+)\]$", v["name"])
-        base = m.group(1) if m else v["name"]
-        if base not in groups:
-            order.append(base)
-        groups.setdefault(base, []).append(v)
-    for base in order:
-        vs = groups[base]
+        groups.setdefault(m.group(1) if m else v["name"], []).append(v)
+    for base, vs in groups.items():
         first = vs[0]
         if len(vs) == 1 and first["name"] == base:
-            start = f" = {first['start']}" if first["start"] is not None else ""
-            out.append(f"{base:<14} {first['type']:<8}{start:<10} {first['description']}{_declared(first)}")
+            shown = base
+            start = "" if first["start"] is None else "= " + (first["start"] or '""')  # '""': an empty String
         else:
-            out.append(f"{base}[{vs[0]['name'][len(base) + 1:-1]}..{vs[-1]['name'][len(base) + 1:-1]}]".ljust(15)
-                       + f"{first['type']:<8}{'':<10} {first['description']}{_declared(first)}")
-    return out
+            shown, start = f"{base}[{vs[0]['name'][len(base) + 1:-1]}..{vs[-1]['name'][len(base) + 1:-1]}]", ""
+        rows.append((shown, first["type"], start, f"{first['description']}{_declared(first)}"))
+    return rows
 
 
 def _declared(v: dict) -> str:
     """' [m, >= 0]': the unit and bounds a variable declares, for the listing."""
     parts = [v["unit"]] if v.get("unit") else []
     lo, hi = v.get("min"), v.get("max")
+    lo_text = None if lo is None else _number_text(lo)
+    hi_text = None if hi is None else _number_text(hi)
     if lo is not None and hi is not None:
-        parts.append(f"{lo:g}{' <' if v.get('exclusive_min') else ' <='} x <= {hi:g}")
+        parts.append(f"{lo_text}{' <' if v.get('exclusive_min') else ' <='} x <= {hi_text}")
     elif lo is not None:
-        parts.append(f"{'>' if v.get('exclusive_min') else '>='} {lo:g}")
+        parts.append(f"{'>' if v.get('exclusive_min') else '>='} {lo_text}")
     elif hi is not None:
-        parts.append(f"<= {hi:g}")
+        parts.append(f"<= {hi_text}")
     if v.get("allowed"):
         parts.append(" | ".join(v["allowed"]))
     return f"  [{', '.join(parts)}]" if parts else ""
