@@ -1,9 +1,16 @@
 """The README is the front door: short, every link leads somewhere, every command it shows can be run as shown."""
+import os
 import re
 import shlex
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
+import pytest
 import yaml
+
+from tests.test_examples import K1, K2, _linear_delay_margin, _needs_inheritance
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
@@ -103,3 +110,73 @@ def test_the_python_session_names_files_that_exist():
     compile(session, "README.md", "exec")
     named = re.findall(r"\"([^\"]+\.ya?ml)\"", session)
     assert len(named) == 3 and all((ROOT / name).is_file() for name in named), named
+
+
+def _quickstart_steps() -> list[tuple[str, list[str]]]:
+    """The quickstart's shell commands in order, each with the lines of the output block shown after it."""
+    steps: list[tuple[str, list[str]]] = []
+    for language, body in re.findall(r"^```(\w+)\n(.*?)^```", _section("Quickstart"), flags=re.S | re.M):
+        if language == "sh":
+            steps += [(line, []) for line in body.splitlines() if line.strip()]
+        elif language == "text":
+            steps[-1][1].extend(line for line in body.splitlines() if line.strip() != "...")
+    return steps
+
+
+def _stable(line: str) -> str:
+    """A printed line without what depends on the machine: wall times, rates, the worker count."""
+    line = re.sub(r"wall [0-9.]+ s", "wall _ s", line)
+    line = re.sub(r"real-time factor [0-9.]+", "real-time factor _", line)
+    return re.sub(r"on \d+ worker\(s\)", "on _ worker(s)", line)
+
+
+def _copy_of_the_checkout(tmp_path: Path) -> Path:
+    for folder in ("scenarios", "examples"):
+        shutil.copytree(ROOT / folder, tmp_path / folder, ignore=shutil.ignore_patterns("results", "__pycache__"))
+    return tmp_path
+
+
+def _shell(command: str, cwd: Path) -> str:
+    env = {**os.environ, "MPLBACKEND": "Agg", "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    done = subprocess.run(command, shell=True, cwd=cwd, env=env, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, f"{command!r} exited {done.returncode}:\n{done.stdout}\n{done.stderr}"
+    return done.stdout
+
+
+def _run_steps(steps, cwd: Path) -> None:
+    for command, shown in steps:
+        printed = [_stable(line) for line in _shell(command, cwd).splitlines()]
+        for line in shown:
+            assert _stable(line) in printed, f"{command!r} no longer prints {line!r}; it printed {printed}"
+
+
+@pytest.mark.slow
+def test_the_quickstart_commands_on_the_shipped_hover_print_what_the_readme_shows(tmp_path):
+    steps = [step for step in _quickstart_steps() if "examples/" not in step[0]]
+    assert len(steps) == 3  # the hover, the changed gain, the overlay
+    _run_steps(steps, _copy_of_the_checkout(tmp_path))
+    assert (tmp_path / "results" / "overlay" / "positions.png").is_file()
+
+
+@pytest.mark.slow
+def test_the_quickstart_commands_on_the_examples_print_what_the_readme_shows(tmp_path):
+    _needs_inheritance()
+    steps = [step for step in _quickstart_steps() if "examples/" in step[0]]
+    assert len(steps) == 2  # the lossy Vicon hover, its margin
+    _run_steps(steps, _copy_of_the_checkout(tmp_path))
+    margins = (tmp_path / "results" / "campaigns" / "hover_lossy_vicon_margin" / "report" / "margins.csv")
+    assert margins.is_file()
+
+
+@pytest.mark.slow
+def test_the_python_session_prints_what_its_comments_say(tmp_path):
+    _needs_inheritance()
+    (session,) = _blocks(_section("Quickstart"), "python")
+    cwd = _copy_of_the_checkout(tmp_path)
+    (cwd / "session.py").write_text(session, encoding="utf-8")
+    printed = _shell(f"{shlex.quote(sys.executable)} session.py", cwd)
+    loss_rate = float(re.search(r"^([0-9.]+)$", printed, re.M).group(1))
+    margin = float(re.search(r"delay margin ([0-9.]+) s", printed).group(1))
+    said = re.findall(r"# ([0-9.]+)(?: s)?[:,]", session)
+    assert said == [f"{loss_rate:.3f}", f"{margin:g}"]
+    assert 0.5 * _linear_delay_margin(K1, K2) < margin < _linear_delay_margin(K1, K2)
