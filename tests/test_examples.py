@@ -79,6 +79,12 @@ def test_every_script_has_a_test():
     assert sorted(p.name for p in EXAMPLES.glob("*.py")) == SCRIPTS
 
 
+def test_the_examples_index_links_every_example_file():
+    linked = re.findall(r"\]\(([^)]+)\)", (EXAMPLES / "README.md").read_text(encoding="utf-8"))
+    shipped = sorted(p.name for p in EXAMPLES.iterdir() if p.suffix in (".py", ".ipynb", ".yaml"))
+    assert sorted(linked) == shipped
+
+
 def test_01_runs_the_hover_into_a_results_folder(hover_folder):
     folder, output = hover_folder
     assert {"summary.json", "timeseries.csv"} <= {p.name for p in folder.iterdir()}
