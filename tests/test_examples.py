@@ -32,6 +32,11 @@ def _linear_delay_margin(k1: float, k2: float) -> float:
     return math.atan2(a * w, b) / w
 
 
+def test_the_linear_margin_is_the_one_chapter_5_gives_for_k1_k2_1():
+    # scenarios/campaigns/chapter5_hover_margin.yaml: s^2 + (2 s + 1) e^(-sD) = 0 crosses at D = 0.6474 s
+    assert _linear_delay_margin(1.0, 1.0) == pytest.approx(0.6474, abs=5e-5)
+
+
 def _needs_inheritance():
     """The lossy Vicon example builds on the hover with ``base:`` (scenario inheritance, its own branch): where
     the loader does not know the key yet, what depends on it cannot run."""
