@@ -29,5 +29,5 @@ for k1 in (0.9, 0.5):  # the thesis' Table 3.3 gain, and a softer one
     labels.append(f"k1 = {k1}")
 
 # overlays need the runs' folders, not the in-memory results: they read what `orchestrator run` wrote
-figures = plot_overlays(folders, out / "overlay", labels=labels)
+figures = plot_overlays(folders, out / "overlay", labels=labels, only=["positions", "tracking_error"])
 print("overlay figures:", ", ".join(str(f) for f in figures))

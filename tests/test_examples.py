@@ -105,8 +105,8 @@ def test_01_runs_the_hover_into_a_results_folder(hover_folder):
 def test_02_compares_two_gains_in_overlay_figures(tmp_path):
     _run("02_compare_gains.py", "cmp", cwd=tmp_path)
     overlay = tmp_path / "cmp" / "overlay"
-    for name in ("positions.png", "tracking_error.png", "thrust.png"):
-        assert _png(overlay / name), name
+    assert sorted(p.name for p in overlay.iterdir()) == ["positions.png", "tracking_error.png"]
+    assert all(_png(p) for p in overlay.iterdir())
     stiff, soft = _series(tmp_path / "cmp" / "k1_0.9"), _series(tmp_path / "cmp" / "k1_0.5")
     # in the linear region the poles of (3.6) are -k1 and -k2: the slowest is 0.8 with k1 = 0.9 and 0.5 with
     # k1 = 0.5, so the softer loop is farther from the hover point mid-flight and its error decays more slowly
