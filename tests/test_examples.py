@@ -48,13 +48,17 @@ def _needs_inheritance():
         raise
 
 
-def _run(script: str, *args: str, cwd: Path, stop_time: float | None = STOP_TIME) -> str:
+def _launch(script: str, *args: str, cwd: Path, stop_time: float | None = STOP_TIME) -> subprocess.CompletedProcess:
     env = {**os.environ, "MPLBACKEND": "Agg"}
     env.pop("QCS_EXAMPLE_STOP_TIME", None)
     if stop_time is not None:
         env["QCS_EXAMPLE_STOP_TIME"] = str(stop_time)
-    done = subprocess.run([sys.executable, str(EXAMPLES / script), *args], cwd=cwd, env=env, capture_output=True,
+    return subprocess.run([sys.executable, str(EXAMPLES / script), *args], cwd=cwd, env=env, capture_output=True,
                           text=True, timeout=600)
+
+
+def _run(script: str, *args: str, cwd: Path, stop_time: float | None = STOP_TIME) -> str:
+    done = _launch(script, *args, cwd=cwd, stop_time=stop_time)
     assert done.returncode == 0, f"{script} exited {done.returncode}:\n{done.stdout}\n{done.stderr}"
     return done.stdout
 
@@ -100,6 +104,16 @@ def test_01_runs_the_hover_into_a_results_folder(hover_folder):
     printed = float(re.search(r"final error (\S+) m", output).group(1))
     assert printed == pytest.approx(end_error, rel=1e-2)
     assert "status completed" in output
+
+
+def test_01_leaves_a_folder_of_the_users_alone(tmp_path):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("my notes")
+    done = _launch("01_run_scenario.py", "mine", cwd=tmp_path)
+    assert done.returncode == 2
+    assert done.stderr.startswith("error: ") and "mine" in done.stderr and "Traceback" not in done.stderr
+    assert [p.name for p in (tmp_path / "mine").iterdir()] == ["notes.txt"]
+    assert (tmp_path / "mine" / "notes.txt").read_text() == "my notes"
 
 
 def test_02_compares_two_gains_in_overlay_figures(tmp_path):
