@@ -2,7 +2,7 @@
 
     python examples/03_delay_margin.py [FOLDER]     (default: results/examples/03_delay_margin)
 
-Seven 20 s flights, about 15 s on 2 cores. Running it again with the same folder resumes: nothing stored runs again.
+Seven 20 s flights, 11 to 14 s on 2 cores. Running it again with the same folder resumes: nothing stored runs again.
 """
 import sys
 from pathlib import Path

@@ -1,6 +1,6 @@
 # How late the lossy Vicon radio of hover_lossy_vicon.yaml may deliver before the Section 3.4 hover is lost: the
 # search sets the radio's base delay (both links, one channel) and keeps its packet loss. Measured: margin
-# 0.531 s (bracket 0.531 .. 0.538 s), 7 runs, 14 s on 2 cores. Beyond it the hover does not diverge: the
+# 0.531 s (bracket 0.531 .. 0.538 s), 7 runs, 11 to 14 s on 2 cores. Beyond it the hover does not diverge: the
 # saturations hold it in a lasting oscillation (0.42 m at 0.538 s, 1.4 m at 0.75 s), which the criterion rejects.
 # The loop's linear-region margin, without the inner loop, motor lag or loss, is 0.762 s (tests/test_examples.py).
 name: hover-lossy-vicon-margin
