@@ -1,5 +1,5 @@
-"""The Python API (import orchestrator): the same runs as the CLI, in memory unless asked, and the README's
-example as written."""
+"""The Python API (import orchestrator): the same runs as the CLI, in memory unless asked, and the
+tutorial's example as written."""
 import json
 import re
 from pathlib import Path
@@ -91,13 +91,13 @@ def test_frame_and_figures(tmp_path):
     assert [f.name for f in files] == ["positions.png"] and files[0].stat().st_size > 1000
 
 
-def test_the_readme_example_runs_as_written(tmp_path, monkeypatch):
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    section = readme[readme.index("## Python API"):]
+def test_the_tutorials_python_example_runs_as_written(tmp_path, monkeypatch):
+    page = (ROOT / "docs" / "tutorial" / "first-flight.md").read_text(encoding="utf-8")
+    section = page[page.index("## The same from Python"):]
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     monkeypatch.chdir(ROOT)
     namespace: dict = {}
-    exec(compile(code, "README.md (Python API)", "exec"), namespace)
+    exec(compile(code, "docs/tutorial/first-flight.md (The same from Python)", "exec"), namespace)
     result = namespace["result"]
     assert result.ok and result.time[-1] == 5.0
     assert namespace["distance"][-1] < namespace["distance"][0]  # the hover converges towards p_d

@@ -226,22 +226,6 @@ def test_monte_carlo_campaign_counts_seeds_and_fractions(tmp_path):
 
 # -------------------------------------------------------------------------------------------- variants (base:)
 
-def _inheritance_supported() -> bool:
-    """Whether the scenario loader knows `base:` (scenario inheritance, a feature being merged separately)."""
-    try:
-        orchestrator.load(SNIPPETS / "variant_gain.yaml")
-    except orchestrator.UserError as exc:
-        if "base: unknown key" in str(exc):  # this loader's schema has no base: (any other error fails the tests)
-            return False
-        raise
-    return True
-
-
-needs_base = pytest.mark.skipif(not _inheritance_supported(), reason="scenario inheritance (base:) is not in "
-                                "this version's loader yet")
-
-
-@needs_base
 def test_variant_changes_one_gain_and_keeps_the_rest():
     base = orchestrator.load(ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml").raw
     variant = orchestrator.load(SNIPPETS / "variant_gain.yaml").raw
@@ -252,7 +236,6 @@ def test_variant_changes_one_gain_and_keeps_the_rest():
     assert variant["connections"] == base["connections"]
 
 
-@needs_base
 def test_lossy_variant_replaces_the_vicon_links_and_loses_packets():
     base = orchestrator.load(ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml").raw
     variant = orchestrator.load(SNIPPETS / "variant_lossy_hover.yaml").raw
@@ -262,7 +245,6 @@ def test_lossy_variant_replaces_the_vicon_links_and_loses_packets():
     assert link["channel"] == "vicon_radio" and link["packets_lost"] > 0
 
 
-@needs_base
 def test_chained_variant_appends_events_and_recorded_variables():
     chained = orchestrator.load(SNIPPETS / "variant_chain.yaml").raw
     assert "vicon_radio" in chained["channels"]  # from the middle file

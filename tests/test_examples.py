@@ -37,17 +37,6 @@ def test_the_linear_margin_is_the_one_chapter_5_gives_for_k1_k2_1():
     assert _linear_delay_margin(1.0, 1.0) == pytest.approx(0.6474, abs=5e-5)
 
 
-def _needs_inheritance():
-    """The lossy Vicon example builds on the hover with ``base:`` (scenario inheritance, its own branch): where
-    the loader does not know the key yet, what depends on it cannot run."""
-    try:
-        orchestrator.load(EXAMPLES / "hover_lossy_vicon.yaml")
-    except orchestrator.UserError as exc:
-        if "base: unknown key" in str(exc):
-            pytest.skip("scenario inheritance (base:) is not in this checkout")
-        raise
-
-
 def _launch(script: str, *args: str, cwd: Path, stop_time: float | None = STOP_TIME) -> subprocess.CompletedProcess:
     env = {**os.environ, "MPLBACKEND": "Agg"}
     env.pop("QCS_EXAMPLE_STOP_TIME", None)
@@ -135,7 +124,6 @@ def test_02_compares_two_gains_in_overlay_figures(tmp_path):
 
 @pytest.mark.slow
 def test_03_finds_the_delay_margin_of_the_lossy_vicon_hover(tmp_path):
-    _needs_inheritance()
     output = _run("03_delay_margin.py", "margin", cwd=tmp_path, stop_time=None)
     found = re.search(r"status found, margin (\S+) s, bracket (\S+) \.\. (\S+) s", output)
     assert found, output
@@ -176,7 +164,6 @@ def test_the_notebook_is_committed_without_outputs():
 
 @pytest.mark.slow
 def test_the_notebook_runs_the_quickstart(tmp_path, monkeypatch):
-    _needs_inheritance()
     # the notebook runs from examples/ with the scenarios beside it, as in the repository
     shutil.copytree(EXAMPLES, tmp_path / "examples", ignore=shutil.ignore_patterns("results", "__pycache__"))
     shutil.copytree(ROOT / "scenarios", tmp_path / "scenarios")

@@ -10,25 +10,13 @@ from pathlib import Path
 import pytest
 import yaml
 
-from tests.test_examples import K1, K2, _linear_delay_margin, _needs_inheritance
+from tests.test_examples import K1, K2, _linear_delay_margin
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
 MAX_README_BYTES = 10_000
 MAX_FIGURE_BYTES = 150_000
 
-# The docs site's pages as the project agreed them: until the site itself is in the tree (mkdocs.yml), the README
-# may link to these and only these; once it is, every link must reach a file.
-AGREED_DOCS_PAGES = {
-    "docs/index.md", "docs/tutorial/first-flight.md", "docs/benchmarks.md",
-    *(f"docs/how-to/{n}.md" for n in ("lossy-vicon-link", "slow-vicon-link", "wind-gust", "sensor-fault",
-                                       "delay-margin-campaign", "monte-carlo-campaign", "export-libcosim",
-                                       "remote-component", "px4-in-the-loop", "scenario-variants")),
-    *(f"docs/explanation/{n}.md" for n in ("stepping", "channels", "events", "stability-criteria", "thesis-notes",
-                                           "reproducibility", "architecture")),
-    *(f"docs/reference/{n}.md" for n in ("cli", "scenario-schema", "campaign-schema", "fmus", "wire-formats",
-                                         "python-api")),
-}
 
 
 def _text() -> str:
@@ -59,10 +47,10 @@ def test_readme_is_at_most_10_kb():
 def test_every_relative_link_points_at_an_existing_file():
     links = _relative_links(_text())
     assert len(links) >= 20, links  # the figure, the examples and the docs tree
-    site_present = (ROOT / "mkdocs.yml").is_file()
-    missing = [link for link in links if not (ROOT / link).exists()
-               and (site_present or link not in AGREED_DOCS_PAGES)]
+    missing = [link for link in links if not (ROOT / link).exists()]
     assert not missing, f"README links to files that do not exist: {missing}"
+    for part in ("docs/tutorial/", "docs/how-to/", "docs/explanation/", "docs/reference/", "docs/benchmarks.md"):
+        assert any(link.startswith(part) for link in links), f"the README links into no page of {part}"
 
 
 def test_the_figure_is_a_small_png_of_a_hover_run():
@@ -160,7 +148,6 @@ def test_the_quickstart_commands_on_the_shipped_hover_print_what_the_readme_show
 
 @pytest.mark.slow
 def test_the_quickstart_commands_on_the_examples_print_what_the_readme_shows(tmp_path):
-    _needs_inheritance()
     steps = [step for step in _quickstart_steps() if "examples/" in step[0]]
     assert len(steps) == 2  # the lossy Vicon hover, its margin
     _run_steps(steps, _copy_of_the_checkout(tmp_path))
@@ -170,7 +157,6 @@ def test_the_quickstart_commands_on_the_examples_print_what_the_readme_shows(tmp
 
 @pytest.mark.slow
 def test_the_python_session_prints_what_its_comments_say(tmp_path):
-    _needs_inheritance()
     (session,) = _blocks(_section("Quickstart"), "python")
     cwd = _copy_of_the_checkout(tmp_path)
     (cwd / "session.py").write_text(session, encoding="utf-8")

@@ -5,7 +5,7 @@ loopback. Real processes, free ports picked by the server (--bind 127.0.0.1:0, t
 - killing the server mid-run ends the run (exit 1) at once, naming the component and the time, rows kept;
 - nothing listening: exit 2 at resolve time; a step whose reply comes later than `timeout`: exit 1;
 - a non-local --bind needs --allow-remote; CURVE lets the right keys in and nobody else;
-- the wire format of README.md, "Remote components", spoken by a small client written from it (raw frames, struct);
+- the wire format of docs/reference/wire-formats.md, "Remote components", spoken by a small client written from it (raw frames, struct);
 - bad serve arguments and scenario keys: exit 2, one paragraph.
 """
 import json
@@ -483,11 +483,11 @@ def raw_client(address: str):
     return ctx, sock
 
 
-def test_an_independent_client_written_from_the_readme_steps_a_served_fmu(serve, misbehaving_fmu):
-    """Raw ZeroMQ frames and struct, as README.md, "Remote components", describes them; nothing from
-    orchestrator.remote."""
-    readme = (ROOT / "README.md").read_text()
-    assert "## Remote components" in readme and "DO_STEP" in readme
+def test_an_independent_client_written_from_the_wire_format_page_steps_a_served_fmu(serve, misbehaving_fmu):
+    """Raw ZeroMQ frames and struct, as docs/reference/wire-formats.md, "Remote components", describes them;
+    nothing from orchestrator.remote."""
+    page = (ROOT / "docs" / "reference" / "wire-formats.md").read_text()
+    assert "## Remote components" in page and "DO_STEP" in page
     server = serve(misbehaving_fmu)
     ctx, sock = raw_client(server.address)
 
