@@ -36,7 +36,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
 from benchmarks.report import check_step_kernel, emit  # noqa: E402
-from orchestrator.build import builtin_fmu_path  # noqa: E402
+from orchestrator.fmi.build import builtin_fmu_path  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "chapter5" / "section_5_4_hover_delay_025.yaml"
 #: the commit before "Channel models on connections" (2b33324)
@@ -47,7 +47,10 @@ import json, sys
 import numpy as np
 sys.path.insert(0, sys.argv[1])
 import orchestrator
-from orchestrator import fmu
+try:
+    from orchestrator.fmi import fmu
+except ImportError:  # a baseline from before the subpackages (orchestrator/fmu.py)
+    from orchestrator import fmu
 r = orchestrator.run(sys.argv[2])
 assert r.outcome.status == "completed", r.outcome.reason
 np.save(sys.argv[3], r.rows)
@@ -74,13 +77,16 @@ def scenario_files(tmp: Path, stop: float) -> tuple[Path, Path]:
 def baseline_tree(rev: str, tmp: Path) -> Path:
     tree = tmp / "baseline"
     subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(tree), rev], check=True)
-    same_kernel = subprocess.run(["git", "-C", str(ROOT), "diff", "--quiet", rev, "HEAD", "--",
-                                  "orchestrator/_fmi_step.c"]).returncode == 0
-    built = sorted((ROOT / "orchestrator").glob("_fmi_step*.so"))
+    kernel = ROOT / "orchestrator" / "fmi" / "_fmi_step.c"
+    # the baseline's kernel source where its layout keeps it (before the subpackages: orchestrator/_fmi_step.c)
+    theirs = next((p for p in (tree / kernel.relative_to(ROOT), tree / "orchestrator" / kernel.name) if p.is_file()),
+                  None)
+    same_kernel = theirs is not None and theirs.read_bytes() == kernel.read_bytes()
+    built = sorted(kernel.parent.glob("_fmi_step*.so"))
     if not same_kernel or not built:
         raise SystemExit(f"bench_channels: the baseline {rev} has another _fmi_step.c (or this checkout has no "
                          "compiled kernel): build it there by hand and pass that tree's commit")
-    shutil.copy(built[0], tree / "orchestrator" / built[0].name)
+    shutil.copy(built[0], theirs.parent / built[0].name)
     return tree
 
 

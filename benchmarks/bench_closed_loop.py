@@ -32,10 +32,10 @@ sys.path.insert(0, str(HERE.parent))
 from benchmarks.closed_loop_baseline import section_3_4_hover  # noqa: E402
 from benchmarks.plain_float_baseline import section_3_4_hover_plain  # noqa: E402
 from benchmarks.report import check_step_kernel, emit  # noqa: E402
-from orchestrator.master import Master  # noqa: E402
-from orchestrator.observers import DivergenceGuard, Recorder  # noqa: E402
-from orchestrator.scenario import load_scenario  # noqa: E402
-from orchestrator.system import resolve  # noqa: E402
+from orchestrator.engine.master import Master  # noqa: E402
+from orchestrator.engine.observers import DivergenceGuard, Recorder  # noqa: E402
+from orchestrator.scenario.schema import load_scenario  # noqa: E402
+from orchestrator.scenario.system import resolve  # noqa: E402
 
 SCENARIO = HERE.parent / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
 DISTURBED = HERE.parent / "scenarios" / "chapter3" / "section_3_4_hover_disturbed.yaml"

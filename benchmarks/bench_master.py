@@ -7,8 +7,8 @@ process and run, interleaved, best of several repeats:
 * bare:  set 12 + doStep + get 12 through pre-built ctypes arrays, calling FMPy's loaded C functions directly
   (the issue's baseline);
 * naive: FMPy's setReal/getReal with Python lists, and doStep;
-* master: orchestrator.master.Master (delay lines, scheduling, changed-only setting, recording, divergence
-  guard, all included), per macro step, with the compiled step kernel (orchestrator/_fmi_step.c) that makes
+* master: orchestrator.engine.master.Master (delay lines, scheduling, changed-only setting, recording, divergence
+  guard, all included), per macro step, with the compiled step kernel (orchestrator/fmi/_fmi_step.c) that makes
   the three FMI calls from C: it is cheaper than the bare ctypes loop, because ctypes' own argument
   conversion costs more than all of the master's bookkeeping;
 * master_python_kernel: the same master with the kernel's Python implementation (QCS_STEP_KERNEL=python),
@@ -50,8 +50,8 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from benchmarks.report import check_step_kernel, emit, seconds_per_step  # noqa: E402
-from orchestrator.build import build_fmu, cache_dir, replace_linux_binary  # noqa: E402
-from orchestrator.fmu import FmuInstance, RealPort, StepKernel, _fmi_step, load_model  # noqa: E402
+from orchestrator.fmi.build import build_fmu, cache_dir, replace_linux_binary  # noqa: E402
+from orchestrator.fmi.fmu import FmuInstance, RealPort, StepKernel, _fmi_step, load_model  # noqa: E402
 
 N = 12
 H = 0.001
@@ -162,10 +162,10 @@ def build_null_fmu(folder: Path) -> Path:
 
 def bench_master(scenario: Path, steps: int, implementation: str = "c") -> float:
     """Per-step cost of the master's stepping loop (instantiation and initialization are per run: not timed)."""
-    from orchestrator.master import Master
-    from orchestrator.observers import DivergenceGuard, Recorder
-    from orchestrator.scenario import load_scenario
-    from orchestrator.system import resolve
+    from orchestrator.engine.master import Master
+    from orchestrator.engine.observers import DivergenceGuard, Recorder
+    from orchestrator.scenario.schema import load_scenario
+    from orchestrator.scenario.system import resolve
 
     previous = os.environ.get("QCS_STEP_KERNEL")
     os.environ["QCS_STEP_KERNEL"] = implementation

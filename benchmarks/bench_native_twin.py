@@ -31,12 +31,12 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from benchmarks.report import check_step_kernel, emit, seconds_per_step  # noqa: E402
-from orchestrator.build import builtin_fmu_path  # noqa: E402
-from orchestrator.fmu import FmuInstance, RealPort, StepKernel, load_model  # noqa: E402
-from orchestrator.master import Master  # noqa: E402
-from orchestrator.observers import DivergenceGuard, Recorder  # noqa: E402
-from orchestrator.scenario import load_scenario  # noqa: E402
-from orchestrator.system import resolve  # noqa: E402
+from orchestrator.fmi.build import builtin_fmu_path  # noqa: E402
+from orchestrator.fmi.fmu import FmuInstance, RealPort, StepKernel, load_model  # noqa: E402
+from orchestrator.engine.master import Master  # noqa: E402
+from orchestrator.engine.observers import DivergenceGuard, Recorder  # noqa: E402
+from orchestrator.scenario.schema import load_scenario  # noqa: E402
+from orchestrator.scenario.system import resolve  # noqa: E402
 
 SCENARIO = HERE.parent / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
 INNER_LOOPS = ("AttitudeController", "AttitudeControllerC")

@@ -33,12 +33,12 @@ sys.path.insert(0, str(HERE.parent))
 
 from benchmarks.bench_native_twin import H, INPUTS, input_rows  # noqa: E402
 from benchmarks.report import check_step_kernel, emit, seconds_per_step  # noqa: E402
-from orchestrator.build import builtin_fmu_path  # noqa: E402
-from orchestrator.fmu import FmuInstance, RealPort, StepKernel, load_model  # noqa: E402
-from orchestrator.remote import RemoteEndpoint, RemoteInstance, RoundTripStats, fetch_model  # noqa: E402
-from orchestrator.scenario import load_scenario  # noqa: E402
-from orchestrator.simulation import simulate  # noqa: E402
-from orchestrator.system import resolve  # noqa: E402
+from orchestrator.fmi.build import builtin_fmu_path  # noqa: E402
+from orchestrator.fmi.fmu import FmuInstance, RealPort, StepKernel, load_model  # noqa: E402
+from orchestrator.fmi.remote import RemoteEndpoint, RemoteInstance, RoundTripStats, fetch_model  # noqa: E402
+from orchestrator.scenario.schema import load_scenario  # noqa: E402
+from orchestrator.engine.simulation import simulate  # noqa: E402
+from orchestrator.scenario.system import resolve  # noqa: E402
 
 SCENARIO = HERE.parent / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
 

@@ -3,7 +3,7 @@ that the FMU steps a benchmark times run through the compiled step kernel.
 
 Every benchmark puts the checkout first on ``sys.path`` (so that it measures the sources next to it), which
 also means that after a plain ``pip install .`` it imports ``orchestrator`` from the source tree, where the
-compiled kernel ``orchestrator._fmi_step`` only exists if it was built in place: the steps would silently run
+compiled kernel ``orchestrator.fmi._fmi_step`` only exists if it was built in place: the steps would silently run
 through the Python fallback. ``check_step_kernel`` refuses that (exit 2) unless the fallback is asked for
 with ``QCS_STEP_KERNEL=python``, and ``emit`` writes which kernel was importable into every report.
 """
@@ -16,9 +16,9 @@ from pathlib import Path
 
 
 def step_kernel_info() -> dict:
-    """Which step kernel ``orchestrator.fmu.StepKernel`` uses in this process, and where it comes from."""
+    """Which step kernel ``orchestrator.fmi.fmu.StepKernel`` uses in this process, and where it comes from."""
     import orchestrator
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
 
     package = Path(orchestrator.__file__).resolve().parent
     info = {"implementation": fmu.step_kernel_implementation(),
@@ -37,7 +37,7 @@ def _compiled_kernels_elsewhere(package: Path) -> list[Path]:
     for entry in sys.path:
         candidate = Path(entry or ".").resolve() / "orchestrator"
         if candidate != package and candidate.is_dir():
-            found.extend(sorted(candidate.glob("_fmi_step*.so")) + sorted(candidate.glob("_fmi_step*.pyd")))
+            found.extend(sorted(candidate.glob("fmi/_fmi_step*.so")) + sorted(candidate.glob("fmi/_fmi_step*.pyd")))
     return found
 
 
@@ -50,7 +50,7 @@ def check_step_kernel(program: str, *, needs_kernel: bool = True) -> dict:
     shadowed = info["shadowed_compiled_kernels"]
     where = (f"; the installed copy {shadowed[0]} has it, but the checkout comes first on sys.path and shadows it"
              if shadowed else "")
-    print(f"{program}: refusing to run: the compiled step kernel orchestrator._fmi_step is not importable, so "
+    print(f"{program}: refusing to run: the compiled step kernel orchestrator.fmi._fmi_step is not importable, so "
           f"every FMU step would run through its Python fallback and the timings would not be those of the "
           f"compiled master. orchestrator is imported from {info['orchestrator']} (the benchmarks import the "
           f"source tree next to them){where}. Build the kernel into the checkout (pip install -e . with a C "
@@ -80,7 +80,7 @@ def emit(report: dict, json_path: Path | None) -> int:
         report = {**report, "step_kernel": step_kernel_info()}
     kernel = report["step_kernel"]
     if isinstance(kernel, dict) and kernel.get("implementation") == "python" and "chosen_by" not in kernel:
-        print("WARNING: these timings ran the Python fallback of the step kernel (orchestrator._fmi_step is not "
+        print("WARNING: these timings ran the Python fallback of the step kernel (orchestrator.fmi._fmi_step is not "
               f"importable from {kernel.get('orchestrator')}); they are not those of the compiled master.",
               file=sys.stderr)
     text = json.dumps(report, indent=2)

@@ -11,11 +11,11 @@ __all__ = ["load", "run", "Result", "UserError"]
 
 def __getattr__(name):
     if name in ("load", "run", "Result"):
-        from . import api
+        from orchestrator import api
 
         return getattr(api, name)
     if name == "UserError":
-        from .errors import UserError
+        from orchestrator.errors import UserError
 
         return UserError
     raise AttributeError(f"module 'orchestrator' has no attribute {name!r}")

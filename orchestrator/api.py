@@ -24,10 +24,10 @@ from typing import Any
 
 import numpy as np
 
-from .errors import UserError
-from .master import Outcome
-from .results import SERIES_FILE, SUMMARY_FILE, prepare_output_dir, write_series, write_summary
-from .scenario import LoadedScenario, load_scenario, scenario_from_mapping, set_value
+from orchestrator.errors import UserError
+from orchestrator.engine.master import Outcome
+from orchestrator.engine.results import SERIES_FILE, SUMMARY_FILE, prepare_output_dir, write_series, write_summary
+from orchestrator.scenario.schema import LoadedScenario, load_scenario, scenario_from_mapping, set_value
 
 Overrides = Mapping[str, Any] | Sequence[str] | None
 
@@ -77,7 +77,7 @@ def run(scenario: str | Path | Mapping[str, Any] | LoadedScenario, *, set: Overr
     process, so a crashing FMU is reported instead of taking this process down; ``timeout`` is a wall-clock limit
     in seconds (status ``timeout``); ``realtime`` paces the run to the wall clock at that factor (1 = real time),
     as ``orchestrator run --realtime`` does (summary["realtime"] reports the lateness per step)."""
-    from .simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
 
     loaded = load(scenario, set)
     isolate = (out is not None) if isolate is None else isolate
@@ -94,7 +94,7 @@ def compare(comparison: str | Path, *, out: str | Path | None = None, rerun: boo
     not finish, or holds another scenario than the file now gives (the scenario hash after overrides differs);
     ``rerun`` runs them all again. A failed or diverged run is drawn with its status in its label. Returns the
     figure files written."""
-    from .plots import load_comparison, plot_overlays
+    from orchestrator.analysis.plots import load_comparison, plot_overlays
 
     spec = load_comparison(comparison)
     out = Path(out) if out is not None else Path("results") / spec.path.stem
@@ -111,7 +111,7 @@ def compare(comparison: str | Path, *, out: str | Path | None = None, rerun: boo
 
 def _has_run(folder: Path, scenario_hash: str) -> bool:
     """Whether the folder holds a finished run of the scenario with this hash."""
-    from .plots import read_summary
+    from orchestrator.analysis.plots import read_summary
 
     if not ((folder / SUMMARY_FILE).is_file() and (folder / SERIES_FILE).is_file()):
         return False
@@ -148,7 +148,7 @@ class Result:
         if label == "time":
             return self.time
         if label not in self.labels:
-            from .errors import did_you_mean
+            from orchestrator.errors import did_you_mean
 
             raise KeyError(f"{label!r} was not recorded{did_you_mean(label, self.labels)}")
         return self.rows[:, 1 + self.labels.index(label)]
@@ -175,7 +175,7 @@ class Result:
 
     def figures(self, only: Sequence[str] | None = None) -> dict[str, Any]:
         """The thesis figures the recording allows (matplotlib Figures, by name), without leaving files."""
-        from .plots import make_figures
+        from orchestrator.analysis.plots import make_figures
 
         if self.out_dir is not None and (self.out_dir / SERIES_FILE).exists():
             return make_figures(self.out_dir, only=only)
@@ -184,7 +184,7 @@ class Result:
 
     def plot(self, folder: str | Path | None = None, only: Sequence[str] | None = None) -> list[Path]:
         """Draw the figures as PNG files into the results folder (``folder``, or the run's own ``out``)."""
-        from .plots import plot_results
+        from orchestrator.analysis.plots import plot_results
 
         target = Path(folder) if folder is not None else self.out_dir
         if target is None:

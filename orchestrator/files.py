@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputFileError
+from orchestrator.errors import InputFileError
 
 #: CSV tables of numbers (inputs_from tables, jitter histograms, recorded time series): tens of MB is far more
 #: than a measured trace needs, and still parses in seconds into a few hundred MB at most

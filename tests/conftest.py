@@ -25,7 +25,7 @@ def fmu_cache(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def probe_fmu(fmu_cache):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     return build_fmu(PROBE_SOURCE).path
 

@@ -16,7 +16,7 @@ def campaign_cli(*args, timeout=300):
     """Run the campaign CLI in a subprocess."""
     import subprocess
 
-    return subprocess.run([sys.executable, "-m", "orchestrator.campaign.cli", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "orchestrator.cli.campaign", *map(str, args)], capture_output=True,
                           text=True, env=os.environ.copy(), timeout=timeout)
 
 
@@ -52,7 +52,7 @@ def lines_in(path: Path) -> int:
 
 def fmu_in_initialization(path, name, values=None, stop_time=10.0, start_time=0.0):
     """(model, instance) of an FMU file, parameters set, in initialization mode (call exit_initialization_mode)."""
-    from orchestrator.fmu import FmuInstance, load_model
+    from orchestrator.fmi.fmu import FmuInstance, load_model
 
     model = load_model(path)
     inst = FmuInstance(model, name)
@@ -64,7 +64,7 @@ def fmu_in_initialization(path, name, values=None, stop_time=10.0, start_time=0.
 
 def real_port(model, names):
     """A RealPort of the named variables of a model."""
-    from orchestrator.fmu import RealPort
+    from orchestrator.fmi.fmu import RealPort
 
     return RealPort([model.variables[n].vr for n in names])
 
@@ -109,7 +109,7 @@ def kill9_campaign_after(campaign, out: Path, stored_target: int, workers: int =
     def stored() -> int:
         return stored_runs(out)
 
-    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.campaign.cli", "campaign", "run", str(campaign),
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli.campaign", "campaign", "run", str(campaign),
                              "--out", str(out), "--workers", str(workers), "--no-progress"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=os.environ.copy())
     deadline = time.monotonic() + timeout

@@ -9,7 +9,7 @@ import pytest
 
 import orchestrator
 from orchestrator.cli import main
-from orchestrator.results import read_series
+from orchestrator.engine.results import read_series
 
 ROOT = Path(__file__).resolve().parent.parent
 HOVER = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"

@@ -135,7 +135,7 @@ def test_vector_and_matrix_names_are_explained_not_suggested(write_scenario, cap
 
 
 def test_fmu_without_a_binary_for_this_platform(write_scenario, capsys, tmp_path, fmu_cache):
-    from orchestrator.build import builtin_fmu_path
+    from orchestrator.fmi.build import builtin_fmu_path
 
     src = builtin_fmu_path("GainSum")
     foreign = tmp_path / "windows_only.fmu"
@@ -188,7 +188,7 @@ def test_force_never_follows_symlinks_nor_clears_foreign_folders(write_scenario,
 def test_disk_full_during_a_run_is_a_clean_failure(write_scenario, capsys, tmp_path, monkeypatch):
     """A full disk while the CSV streams: exit 1 with "No space left on device"; the disk took half of the last
     block, which is cut back, so the CSV keeps whole rows."""
-    from orchestrator import results
+    from orchestrator.engine import results
 
     budget = {"left": 60_000}
 

@@ -23,19 +23,19 @@ def test_with_the_compiled_kernel_the_check_passes_and_says_so(monkeypatch):
 
 
 def test_without_it_the_check_refuses_naming_the_shadowed_installed_kernel(monkeypatch, tmp_path, capsys):
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
 
-    installed = tmp_path / "site-packages" / "orchestrator"
+    installed = tmp_path / "site-packages" / "orchestrator" / "fmi"
     installed.mkdir(parents=True)
     (installed / "_fmi_step.cpython-311-x86_64-linux-gnu.so").write_bytes(b"")
     monkeypatch.setattr(fmu, "_fmi_step", None)
-    monkeypatch.setattr(sys, "path", sys.path + [str(installed.parent)])
+    monkeypatch.setattr(sys, "path", sys.path + [str(installed.parent.parent)])
     monkeypatch.delenv("QCS_STEP_KERNEL", raising=False)
     with pytest.raises(SystemExit) as exit_:
         report.check_step_kernel("bench_x.py")
     assert exit_.value.code == 2
     message = capsys.readouterr().err
-    assert message.startswith("bench_x.py: refusing to run: the compiled step kernel orchestrator._fmi_step is "
+    assert message.startswith("bench_x.py: refusing to run: the compiled step kernel orchestrator.fmi._fmi_step is "
                               "not importable") and message.count("\n") == 1
     assert f"the installed copy {installed / '_fmi_step.cpython-311-x86_64-linux-gnu.so'} has it" in message
     assert "QCS_STEP_KERNEL=python" in message
@@ -49,7 +49,7 @@ def test_without_it_the_check_refuses_naming_the_shadowed_installed_kernel(monke
 
 
 def test_every_report_carries_the_kernel_and_a_fallback_is_said_loudly(monkeypatch, tmp_path, capsys):
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
 
     monkeypatch.delenv("QCS_STEP_KERNEL", raising=False)
     report.emit({"x": 1}, tmp_path / "r.json")
@@ -67,7 +67,7 @@ def test_every_report_carries_the_kernel_and_a_fallback_is_said_loudly(monkeypat
 @pytest.mark.parametrize("script", ["bench_master.py", "bench_campaign.py", "bench_native_twin.py",
                                     "bench_closed_loop.py"])
 def test_the_benchmarks_refuse_before_timing_anything(script):
-    code = ("import runpy, sys; import orchestrator.fmu as fmu; fmu._fmi_step = None; "
+    code = ("import runpy, sys; import orchestrator.fmi.fmu as fmu; fmu._fmi_step = None; "
             f"sys.argv = [{script!r}]; runpy.run_path({str(ROOT / 'benchmarks' / script)!r}, run_name='__main__')")
     env = {k: v for k, v in os.environ.items() if k != "QCS_STEP_KERNEL"}
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT,

@@ -5,9 +5,9 @@ import zipfile
 
 import pytest
 
-from orchestrator import build
-from orchestrator.build import build_fmu, builtin_components, bundled_modules, source_hash, validate
-from orchestrator.fmu import load_model
+from orchestrator.fmi import build
+from orchestrator.fmi.build import build_fmu, builtin_components, bundled_modules, source_hash, validate
+from orchestrator.fmi.fmu import load_model
 from tests.conftest import PROBE_SOURCE
 
 ALL_SOURCES = {**builtin_components(), "QcsTestProbe": PROBE_SOURCE}
@@ -147,9 +147,9 @@ def test_quadrotor_loop_runs_under_libcosim():
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 
-    from orchestrator.simulation import run_scenario
-    from orchestrator.scenario import load_scenario
-    from orchestrator.system import resolve
+    from orchestrator.engine.simulation import run_scenario
+    from orchestrator.scenario.schema import load_scenario
+    from orchestrator.scenario.system import resolve
     from tests.conftest import ROOT
 
     scenario = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"

@@ -19,8 +19,8 @@ from pathlib import Path
 import fmpy
 import pytest
 
-from orchestrator.build import builtin_fmu_path
-from orchestrator.fmu import load_model
+from orchestrator.fmi.build import builtin_fmu_path
+from orchestrator.fmi.fmu import load_model
 
 HERE = Path(__file__).resolve().parent
 FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"
@@ -216,7 +216,7 @@ def test_python_hosts_get_the_same_bits_as_with_pythonfmus_binary(fmu, model, tm
 def test_without_a_compiler_the_build_keeps_pythonfmus_binary_and_says_so(tmp_path, monkeypatch):
     import pythonfmu
 
-    from orchestrator.build import build_fmu, builtin_components, validate
+    from orchestrator.fmi.build import build_fmu, builtin_components, validate
 
     monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
     with pytest.warns(RuntimeWarning, match="keeping pythonfmu's own linux64 binary.*aborts at exit"):

@@ -156,7 +156,7 @@ def test_pixel_noise_is_seeded():
 
 
 def test_camera_fmu_builds_validates_and_matches_the_model():
-    from orchestrator.build import build_fmu, validate
+    from orchestrator.fmi.build import build_fmu, validate
 
     path = build_fmu(Path("fmus/components/camera_fmu.py")).path
     assert validate(path) == []

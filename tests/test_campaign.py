@@ -30,7 +30,7 @@ TOLERANCE = 0.001
 
 
 def campaign_cli(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "orchestrator.campaign.cli", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "orchestrator.cli.campaign", *map(str, args)], capture_output=True,
                           text=True, env=os.environ.copy(), timeout=timeout)
 
 
@@ -130,7 +130,7 @@ def test_a_worker_killed_from_outside_costs_nothing(reference, tmp_path):
 
     ref_out, _ = reference
     out = tmp_path / "crash"
-    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.campaign.cli", "campaign", "run", str(CAMPAIGN),
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli.campaign", "campaign", "run", str(CAMPAIGN),
                              "--out", str(out), "--workers", "2", "--no-progress"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env=os.environ.copy())
     deadline = time.monotonic() + 120
@@ -220,7 +220,7 @@ stability: {{signals: ["plant.x[1]"], diverge_above: 10.0, window: 5.0, bound: 1
     ("- just\n- a list\n", r"bad\.yaml: expected a mapping of campaign keys"),
 ])
 def test_bad_campaign_file_exits_2_with_file_line_and_key(tmp_path, capsys, text, expected):
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
 
     path = tmp_path / "bad.yaml"
     path.write_text(text)
@@ -234,7 +234,7 @@ def test_bad_campaign_file_exits_2_with_file_line_and_key(tmp_path, capsys, text
 
 @pytest.mark.slow
 def test_results_folder_is_never_silently_overwritten(reference, tmp_path, capsys):
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
 
     ref_out, _ = reference
     user = tmp_path / "mine"
@@ -351,8 +351,8 @@ def test_search_replay_does_not_depend_on_arrival_order():
 def test_classification_and_early_stop():
     import numpy as np
 
-    from orchestrator.campaign.stability import Criterion, StabilityMonitor, classify
-    from orchestrator.master import StopRun
+    from orchestrator.engine.stability import Criterion, StabilityMonitor, classify
+    from orchestrator.engine.master import StopRun
 
     c = Criterion(("a.x",), diverge_above=10.0, window=5.0, bound=1.0, growth=1.0, growth_factor=1.5,
                   growth_windows=2, growth_window=2.0)

@@ -263,7 +263,7 @@ SHORT_STABILITY = 'stability: {signals: ["plant.x[1]"], diverge_above: 10.0, win
      r"repetitions: variation base: channel 'radio' has a seed of its own"),
 ])
 def test_bad_channel_campaigns_exit_2(radio, tmp_path, capsys, body, expected):
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
 
     if "SAWTOOTH" in body:  # the scenario's channel has a time-varying delay
         body = body.replace(", SAWTOOTH", "")
@@ -314,7 +314,7 @@ def test_a_channel_delay_is_on_the_base_step_not_the_receivers(radio, tmp_path):
 
 
 def test_repetitions_refuse_a_component_seed_set_by_hand(tmp_path, capsys):
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
 
     scenario = write(tmp_path, "noisy.yaml", """
 stop_time: 5.0

@@ -28,7 +28,7 @@ RUN_TIMEOUT = 20.0
 
 
 def campaign_cli(*args, timeout=300, env=None):
-    return subprocess.run([sys.executable, "-m", "orchestrator.campaign.cli", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "orchestrator.cli.campaign", *map(str, args)], capture_output=True,
                           text=True, env=env or os.environ.copy(), timeout=timeout)
 
 
@@ -60,7 +60,7 @@ def one_paragraph_error(stderr: str, prefix: str = "orchestrator campaign run: e
 
 @pytest.fixture(scope="session")
 def misbehaving_fmu(fmu_cache):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     return build_fmu(MISBEHAVING_SOURCE).path
 
@@ -162,7 +162,7 @@ def test_on_error_unstable_counts_a_timeout_as_unstable():
 
 
 def test_run_timeout_is_validated_and_defaults_from_the_scenario(loop_scenario, tmp_path, capsys):
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
     from orchestrator.campaign.spec import default_run_timeout, load_campaign, prepare
 
     for bad, expected in (("0", "greater than 0"), ("-5", "greater than 0"), (".inf", "finite number"),
@@ -314,7 +314,7 @@ def test_losing_the_scheduler_is_one_line_exit_2(loop_scenario, tmp_path):
         worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
                                    "--no-nanny", "--no-dashboard"], stdout=subprocess.DEVNULL,
                                   stderr=subprocess.DEVNULL, env=env)
-        proc = subprocess.Popen([sys.executable, "-m", "orchestrator.campaign.cli", "campaign", "run", str(campaign),
+        proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli.campaign", "campaign", "run", str(campaign),
                                  "--out", str(tmp_path / "out"), "--scheduler", address, "--connect-timeout", "15",
                                  "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
         line = proc.stdout.readline()  # "hardening: 1 variation(s) on 1 worker(s) (Dask); ..."
@@ -437,7 +437,7 @@ def test_a_full_disk_stops_the_campaign_cleanly_and_it_resumes(healthy_reference
     limit on the store's connection: a one-paragraph 'no space left on device', exit 2; the store passes
     SQLite's integrity check and the rerun completes it with the uninterrupted report."""
     from orchestrator.campaign import store as store_module
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
 
     campaign, reference = healthy_reference
     out = tmp_path / "out"
@@ -477,7 +477,7 @@ def test_a_real_full_disk(healthy_reference, tmp_path):
     campaign, reference = healthy_reference
     mnt, kept = tmp_path / "mnt", tmp_path / "kept"
     mnt.mkdir()
-    script = (f"mount -t tmpfs -o size=160k tmpfs {mnt} && {sys.executable} -m orchestrator.campaign.cli campaign "
+    script = (f"mount -t tmpfs -o size=160k tmpfs {mnt} && {sys.executable} -m orchestrator.cli.campaign campaign "
               f"run {campaign} --out {mnt}/out --workers 1 --no-progress; code=$?; cp -a {mnt}/out {kept}; "
               f"exit $code")
     res = subprocess.run(["unshare", "-rm", "sh", "-c", script], capture_output=True, text=True,
@@ -499,7 +499,7 @@ def test_a_full_disk_while_writing_the_report(healthy_reference, tmp_path, monke
     half-written is left; with space again the same command writes the same report."""
     import errno
 
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
 
     _, reference = healthy_reference
     folder = tmp_path / "copy"

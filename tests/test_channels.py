@@ -1,4 +1,4 @@
-"""Channel models on connections (orchestrator/channel_models.py): time-varying delay, jitter, loss, rate
+"""Channel models on connections (orchestrator/engine/channel_models.py): time-varying delay, jitter, loss, rate
 reduction, ordering, shared realisations, and what summary.json reports about them.
 
 The source is a ramp y = t on a 10 ms grid, so the value a receiver holds names the sample it came from
@@ -14,7 +14,7 @@ import pytest
 
 import orchestrator
 from orchestrator.errors import UserError
-from orchestrator.scenario import load_yaml_file
+from orchestrator.scenario.schema import load_yaml_file
 
 H = 0.01
 ROOT = Path(__file__).resolve().parents[1]
@@ -158,7 +158,7 @@ def test_normal_jitter_is_truncated_to_the_declared_bounds():
 
 
 def test_normal_jitter_is_a_truncated_normal():
-    from orchestrator.channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Realisation
+    from orchestrator.engine.channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Realisation
     jitter = Jitter("normal", sigma=0.01)
     channel = Channel("c", ChannelModel(DelaySchedule("constant", value=0.02), jitter), 0.05, seed=3, shared=False)
     realisation = Realisation(channel)
@@ -204,7 +204,7 @@ def test_histogram_jitter_draws_the_empirical_values(tmp_path):
     k, j = samples(result)
     fresh = np.r_[False, np.diff(j) != 0]
     assert set(np.unique((k - j)[fresh])) == {2, 7}
-    from orchestrator.channel_models import Channel, ChannelModel, Jitter, Realisation
+    from orchestrator.engine.channel_models import Channel, ChannelModel, Jitter, Realisation
     channel = Channel("c", ChannelModel(jitter=Jitter("histogram", values=(0.0, 0.05), weights=(3, 1))), 0.05, 1,
                       False)
     realisation = Realisation(channel)

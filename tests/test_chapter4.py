@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import yaml
 
-from orchestrator.simulation import run_scenario
+from orchestrator.engine.simulation import run_scenario
 from tests.conftest import ROOT
 
 CH4 = ROOT / "scenarios" / "chapter4"

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from orchestrator.build import builtin_components
+from orchestrator.fmi.build import builtin_components
 from orchestrator.cli import main
 
 

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from orchestrator.simulation import run_scenario
+from orchestrator.engine.simulation import run_scenario
 from tests.conftest import ROOT
 
 CH3 = ROOT / "scenarios" / "chapter3"

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.results import read_series
-from orchestrator.simulation import run_scenario
+from orchestrator.engine.results import read_series
+from orchestrator.engine.simulation import run_scenario
 from tests.helpers import run_cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -17,7 +17,7 @@ PROBE = ROOT / "tests" / "fmu_sources" / "discrete_probe_fmu.py"
 
 @pytest.fixture(scope="module")
 def discrete_fmu(fmu_cache):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     return build_fmu(PROBE).path
 
@@ -121,7 +121,7 @@ COUNTER = ROOT / "tests" / "fmu_sources" / "counter"
 
 @pytest.fixture(scope="module")
 def counter_fmu(fmu_cache):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     return build_fmu(COUNTER).path
 

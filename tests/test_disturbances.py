@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from orchestrator.simulation import run_scenario
+from orchestrator.engine.simulation import run_scenario
 from tests.conftest import ROOT
 
 FULL = ROOT / "scenarios" / "chapter3" / "section_3_4_hover_disturbed.yaml"

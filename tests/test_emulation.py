@@ -74,7 +74,7 @@ def test_cli_emulation_json(capsys):
     import argparse
     import json
 
-    from orchestrator.analysis.cli import register, run
+    from orchestrator.cli.lmi import register, run
 
     parser = argparse.ArgumentParser(prog="orchestrator")
     register(parser.add_subparsers(dest="command", required=True))

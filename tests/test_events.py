@@ -1,4 +1,4 @@
-"""Scenario events (orchestrator/events.py): when they fire, what each action does, what is recorded."""
+"""Scenario events (orchestrator/scenario/events.py): when they fire, what each action does, what is recorded."""
 from __future__ import annotations
 
 import copy
@@ -14,7 +14,7 @@ import yaml
 
 import orchestrator
 from orchestrator.errors import UserError
-from orchestrator.scenario import load_yaml_file
+from orchestrator.scenario.schema import load_yaml_file
 from tests.test_channels import H, ramp_scenario, samples
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -297,7 +297,7 @@ def test_one_libcosim_scenario_file_drives_libcosim_and_this_master_alike(tmp_pa
 
 
 def test_the_time_plots_mark_the_events(tmp_path):
-    from orchestrator.plots import EVENT, make_figures
+    from orchestrator.analysis.plots import EVENT, make_figures
 
     out = tmp_path / "freeze"
     result = orchestrator.run(ROOT / "scenarios/chapter3/section_3_4_hover_vicon_freeze.yaml", set={"stop_time": 8.5},
@@ -348,7 +348,7 @@ def test_stuck_on_a_slow_receiver_keeps_the_value_it_last_read():
 
 
 def test_integer_and_boolean_signals_in_conditions_and_faults(write_scenario, tmp_path):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     probe = build_fmu(ROOT / "tests" / "fmu_sources" / "discrete_probe_fmu.py").path
     base = f"""

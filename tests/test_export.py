@@ -17,7 +17,7 @@ import pytest
 from lxml import etree
 
 import orchestrator
-from orchestrator.build import builtin_fmu_path
+from orchestrator.fmi.build import builtin_fmu_path
 from orchestrator.cli import main as cli
 from tests.conftest import ROOT
 
@@ -46,7 +46,7 @@ def _export(tmp_path: Path, scenario: Path, overrides: list[str], fmt: str) -> P
 
 def _master_jacobi(scenario: Path, overrides: list[str]) -> tuple[list[str], np.ndarray]:
     """What `orchestrator run --set algorithm=jacobi` records (in memory)."""
-    from orchestrator.simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
 
     # the hover falls under Jacobi (its divergence criterion ends it at 0.86 s): compare the whole fall
     result = run_scenario(scenario, overrides=overrides + ["algorithm=jacobi", "divergence=null"], write=False)

@@ -4,7 +4,7 @@ import json
 import numpy as np
 
 from orchestrator.cli import main
-from orchestrator.results import read_series
+from orchestrator.engine.results import read_series
 from tests.helpers import run_cli
 
 

@@ -266,7 +266,7 @@ H = 0.01
 @pytest.fixture(scope="module")
 def gain_sum_fmus(tmp_path_factory):
     """GainSum built as usual (our binary) and without a C compiler (pythonfmu's binary kept)."""
-    from orchestrator.build import build_fmu, builtin_components
+    from orchestrator.fmi.build import build_fmu, builtin_components
 
     ours = build_fmu(builtin_components()["GainSum"]).path
     stock = _build_without_compiler(builtin_components()["GainSum"], tmp_path_factory.mktemp("stock"))
@@ -275,14 +275,14 @@ def gain_sum_fmus(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def discrete_probe_fmus(tmp_path_factory):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     source = TEST_SOURCES / "discrete_probe_fmu.py"
     return build_fmu(source).path, _build_without_compiler(source, tmp_path_factory.mktemp("stock_discrete"))
 
 
 def _build_without_compiler(source: Path, cache: Path) -> Path:
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     mp = pytest.MonkeyPatch()
     mp.setenv("CC", str(cache / "no-such-compiler"))
@@ -411,7 +411,7 @@ def outer_loop_trace(path: str) -> list:
 
 
 def test_list_ports_through_both_binaries(tmp_path_factory):
-    from orchestrator.build import build_fmu, builtin_components
+    from orchestrator.fmi.build import build_fmu, builtin_components
 
     source = builtin_components()["OuterLoop"]
     ours = build_fmu(source).path

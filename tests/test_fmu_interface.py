@@ -17,7 +17,7 @@ FREE_TEXT = {("MavlinkBridge", "connection")}  # String parameters that take any
 
 @pytest.fixture(scope="module")
 def built(fmu_cache):
-    from orchestrator.build import builtin_fmu_path
+    from orchestrator.fmi.build import builtin_fmu_path
 
     return {name: builtin_fmu_path(name) for name in COMPONENTS}
 
@@ -93,7 +93,7 @@ def test_every_fmu_declares_its_strings_and_defaults_within_bounds(built, name):
      "QuadrotorPlant: parameter rotor_speed_max = 800: must be > rotor_speed_min = 900.0 (or 0: no limit)"),
 ])
 def test_a_bad_parameter_fails_initialization_with_one_line(built, fmu, values, message):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     _, inst = fmu_in_initialization(built[fmu], "bad", values)
     with pytest.raises(FmuCallError):
@@ -106,7 +106,7 @@ def test_a_bad_parameter_fails_initialization_with_one_line(built, fmu, values, 
 
 
 def test_an_unexpected_exception_keeps_its_traceback(probe_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     _, inst = fmu_in_initialization(probe_fmu, "tb", {"fail_in_init": True})
     with pytest.raises(FmuCallError):
@@ -201,7 +201,7 @@ def test_outer_loop_thrust_is_not_stale_in_initialization_mode(built):
 
 
 def test_initialization_messages_are_logged_once(built):
-    from orchestrator.fmu import RealPort
+    from orchestrator.fmi.fmu import RealPort
 
     model, inst = fmu_in_initialization(built["Wind"], "wind", {})
     port = RealPort([model.variables["gust_velocity[1]"].vr])
@@ -222,7 +222,7 @@ def _ibvs(built, values, name):
 
 
 def test_step_grid_comes_from_the_first_do_step(built):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     for fmu in ("Predictor", "IbvsController"):
         root = _description(built[fmu])

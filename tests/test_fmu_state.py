@@ -31,7 +31,7 @@ PARAMETERS = {  # make the hidden state non-trivial: random generators in use, i
 
 @pytest.fixture(scope="module")
 def built(fmu_cache):
-    from orchestrator.build import builtin_fmu_path
+    from orchestrator.fmi.build import builtin_fmu_path
 
     return {name: builtin_fmu_path(name) for name in SHELL_FMUS}
 

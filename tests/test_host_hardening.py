@@ -1,7 +1,7 @@
 """FMU loading limits, fmpy's validation on load, signals to campaigns, an orphaned simulation process and the
 Python FMUs' binary on a foreign machine (issue 19).
 
-Archives are built in tmp_path: the size limits are module constants (orchestrator.fmu) lowered here, or the zip
+Archives are built in tmp_path: the size limits are module constants (orchestrator.fmi.fmu) lowered here, or the zip
 directory is made to lie, so nothing large is ever written to disk.
 """
 import io
@@ -50,7 +50,7 @@ def lie_about_size(fmu: Path, member: str, declared: int) -> None:
 
 def load_error(path: Path) -> str:
     from orchestrator.errors import UserError
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.fmu import load_model
 
     with pytest.raises(UserError) as info:
         load_model(path).extract()
@@ -64,7 +64,7 @@ def no_extractions_left(monkeypatch, tmp_path):
     """A fresh extraction folder of this process, under tmp_path: what a refused FMU left there can be seen."""
     import tempfile
 
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
 
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "tmp"))
     (tmp_path / "tmp").mkdir()
@@ -80,7 +80,7 @@ def extracted_bytes(folder: Path) -> int:
 def test_a_zip_bomb_member_is_refused_by_the_zip_directory(probe_fmu, tmp_path, monkeypatch, no_extractions_left):
     """A member of 2 MiB + 1 of zeros (a few kB in the FMU) under a per-member limit of 2 MiB: refused on load,
     nothing extracted; at the limit itself it loads."""
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
 
     monkeypatch.setattr(fmu, "MAX_MEMBER_BYTES", 2 << 20)
     bomb = fmu_with(probe_fmu, tmp_path / "bomb.fmu", {"resources/zeros.bin": bytes((2 << 20) + 1)})
@@ -93,12 +93,12 @@ def test_a_zip_bomb_member_is_refused_by_the_zip_directory(probe_fmu, tmp_path, 
 
 
 def test_the_total_size_and_the_number_of_members_are_capped(probe_fmu, tmp_path, monkeypatch):
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
 
     monkeypatch.setattr(fmu, "MAX_ARCHIVE_BYTES", 1 << 20)
     members = len(zipfile.ZipFile(probe_fmu).infolist())
     total = fmu_with(probe_fmu, tmp_path / "total.fmu", {f"resources/part{i}.bin": bytes(300 << 10) for i in range(4)})
-    assert "more than the limit of 1 MiB (orchestrator.fmu.MAX_ARCHIVE_BYTES)" in load_error(total)
+    assert "more than the limit of 1 MiB (orchestrator.fmi.fmu.MAX_ARCHIVE_BYTES)" in load_error(total)
     monkeypatch.setattr(fmu, "MAX_ARCHIVE_BYTES", 4 << 30)
     monkeypatch.setattr(fmu, "MAX_ARCHIVE_MEMBERS", members + 5)
     many = fmu_with(probe_fmu, tmp_path / "many.fmu", {f"resources/{i}.txt": b"x" for i in range(6)})
@@ -116,7 +116,7 @@ def test_a_size_that_the_zip_directory_hides_is_caught_while_extracting(probe_fm
 
 
 def test_a_huge_model_description_is_refused_before_it_is_read(probe_fmu, tmp_path, monkeypatch):
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
 
     xml = zipfile.ZipFile(probe_fmu).read("modelDescription.xml")
     monkeypatch.setattr(fmu, "MAX_MODEL_DESCRIPTION_BYTES", len(xml) + 100)
@@ -150,7 +150,7 @@ def test_traversal_and_links_are_refused(probe_fmu, tmp_path, no_extractions_lef
 
 
 def test_the_cli_refuses_a_zip_bomb_in_one_paragraph_exit_2(probe_fmu, tmp_path, monkeypatch, capsys):
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
     from orchestrator.cli import main
 
     monkeypatch.setattr(fmu, "MAX_MEMBER_BYTES", 1 << 20)
@@ -164,9 +164,9 @@ def test_the_cli_refuses_a_zip_bomb_in_one_paragraph_exit_2(probe_fmu, tmp_path,
 
 
 def test_ssp_archives_share_the_limits(tmp_path, monkeypatch):
-    from orchestrator import fmu
+    from orchestrator.fmi import fmu
     from orchestrator.errors import UserError
-    from orchestrator.ssp_import import ssp_scenario
+    from orchestrator.exchange.ssp_import import ssp_scenario
 
     monkeypatch.setattr(fmu, "MAX_MEMBER_BYTES", 1 << 20)
     ssp = tmp_path / "bomb.ssp"
@@ -213,7 +213,7 @@ def hand_made_fmu(path: Path, variability: str = "discrete", units: str = UNITS)
 def test_an_fmu_fmpy_refuses_is_refused_with_fmpys_problems(tmp_path):
     from fmpy.validation import validate_fmu
 
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.fmu import load_model
 
     good = load_model(hand_made_fmu(tmp_path / "good.fmu"))
     assert good.notes == [] and good.variables["count"].variability == "discrete"
@@ -227,7 +227,7 @@ def test_an_fmu_fmpy_refuses_is_refused_with_fmpys_problems(tmp_path):
 def test_a_harmless_problem_is_a_note_and_the_run_shows_it(tmp_path):
     from fmpy.validation import validate_fmu
 
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.fmu import load_model
 
     undefined_unit = hand_made_fmu(tmp_path / "unit.fmu", units="")
     problems = validate_fmu(str(undefined_unit))
@@ -338,7 +338,7 @@ def test_after_kill_9_of_run_the_simulation_ends_quietly_and_keeps_its_results(t
 def hanging_campaign(fmu_cache, tmp_path_factory):
     """A healthy variation that stores runs one after the other, beside one whose run hangs (until run_timeout,
     600 s): the campaign is still running whenever a test signals it."""
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
     from tests.helpers import scalar_loop_with
     from tests.test_campaign_hardening import MISBEHAVING_SOURCE, write_campaign
 
@@ -470,8 +470,8 @@ def test_a_python_fmu_that_cannot_start_says_why_with_logging_off(tmp_path):
 
     import fmpy
 
-    from orchestrator.build import builtin_fmu_path
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.build import builtin_fmu_path
+    from orchestrator.fmi.fmu import load_model
 
     gcc = shutil.which("gcc")
     libdir = sysconfig.get_config_var("LIBDIR")
@@ -541,7 +541,7 @@ def test_run_timeout_counts_from_the_first_step_not_the_fmus_start_up(tmp_path):
     """Under load a fresh simulation process loads, extracts and initializes its FMUs slowly; that time is not the
     run's: an initialization of 6 s under run_timeout 5 s is a stable run (it was a timeout, which is how healthy
     runs timed out on a busy machine right after a hanging run's process was replaced)."""
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
     from orchestrator.campaign.spec import load_campaign, prepare
     from orchestrator.campaign.worker import execute
     from tests.helpers import scalar_loop_with

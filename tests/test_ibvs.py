@@ -93,7 +93,7 @@ def test_closed_loop_recovers_after_a_loss():
 
 
 def test_ibvs_fmu_builds_validates_and_matches_the_model():
-    from orchestrator.build import build_fmu, validate
+    from orchestrator.fmi.build import build_fmu, validate
 
     path = build_fmu(Path("fmus/components/ibvs_controller_fmu.py")).path
     assert validate(path) == []

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import yaml
 
-from orchestrator import results
+from orchestrator.engine import results
 from orchestrator.cli import main
 from orchestrator.files import MAX_TABLE_BYTES, read_bounded, read_csv_table
 from orchestrator.errors import InputFileError
@@ -103,7 +103,7 @@ def test_a_large_histogram_is_parsed_into_arrays_and_drawn_from_in_proportion(tm
     """1.8 M rows (18 MB) took 740 MB and 95 s: a list of rows of strings, and the whole distribution rebuilt for
     every block of packets. Now numpy parses it, and a draw costs a binary search (the same draws as
     rng.choice(p=...), checked against it)."""
-    from orchestrator.channel_models import Jitter, read_histogram
+    from orchestrator.engine.channel_models import Jitter, read_histogram
 
     rng = np.random.default_rng(3)
     values, weights = rng.random(200_000) * 0.05, rng.integers(0, 5, 200_000).astype(float)
@@ -311,8 +311,8 @@ def test_non_finite_values_in_a_scenario_file_and_in_events(write_scenario, caps
 
 
 def test_an_infinity_passes_where_the_fmu_declares_it_as_a_bound():
-    from orchestrator.fmu import Variable
-    from orchestrator.system import check_finite
+    from orchestrator.fmi.fmu import Variable
+    from orchestrator.scenario.system import check_finite
 
     open_ended = Variable("limit", 0, "Real", "parameter", "fixed", "exact", "1", "no limit: inf", min=0.0,
                           max=math.inf)
@@ -405,7 +405,7 @@ def _sparse(path: Path, size: int) -> Path:
 def test_plot_refuses_a_results_folder_whose_files_are_not_regular_or_too_large(tmp_path, case):
     """Before: /dev/zero was 'no results folder', a FIFO summary.json or timeseries.csv 'has no ...', a 100 MB
     summary.json was read whole, a JSON list gave an AttributeError traceback."""
-    from orchestrator.plots import MAX_SUMMARY_BYTES
+    from orchestrator.analysis.plots import MAX_SUMMARY_BYTES
 
     folder = _plottable(tmp_path)
     summary, series = folder / "summary.json", folder / "timeseries.csv"
@@ -464,7 +464,7 @@ components:
 
 
 def _data_naming(scenario_file: Path):
-    from orchestrator import plots
+    from orchestrator.analysis import plots
 
     t = np.zeros(1)
     return plots._Data(scenario_file.parent, t, {"time": t}, {}, {}, "s", "",
@@ -472,7 +472,7 @@ def _data_naming(scenario_file: Path):
 
 
 def test_the_desired_image_points_come_from_the_scenario_file_named_in_the_summary(tmp_path):
-    from orchestrator.plots import _desired_image
+    from orchestrator.analysis.plots import _desired_image
 
     scenario = tmp_path / "camera.yaml"
     scenario.write_text(CAMERA_SCENARIO)
@@ -483,8 +483,8 @@ def test_the_desired_image_points_come_from_the_scenario_file_named_in_the_summa
 def test_a_scenario_file_in_the_summary_that_cannot_be_read_leaves_out_the_desired_points(tmp_path, caplog, case):
     """Before: read without a limit or a check (a FIFO blocked the plot, /dev/zero filled the memory), any failure
     silently dropped the desired points; now within the scenario files' limits, and the note says why."""
-    from orchestrator.plots import _desired_image
-    from orchestrator.scenario import MAX_FILE_BYTES
+    from orchestrator.analysis.plots import _desired_image
+    from orchestrator.scenario.schema import MAX_FILE_BYTES
 
     scenario = tmp_path / "camera.yaml"
     if case == "directory":
@@ -493,7 +493,7 @@ def test_a_scenario_file_in_the_summary_that_cannot_be_read_leaves_out_the_desir
     else:
         _sparse(scenario, MAX_FILE_BYTES + 1)
         expected = f"{scenario}: {MAX_FILE_BYTES + 1} bytes is too large for a scenario file"
-    with caplog.at_level("INFO", logger="orchestrator.plots"):
+    with caplog.at_level("INFO", logger="orchestrator.analysis.plots"):
         assert _desired_image(_data_naming(scenario), "cam") is None
     assert f"image_points: no desired image points drawn: {expected}" in caplog.text
 
@@ -502,7 +502,7 @@ def test_a_scenario_file_in_the_summary_that_cannot_be_read_leaves_out_the_desir
 def test_write_params_reads_its_scenario_within_the_scenario_limits(tmp_path, kind):
     """Before: /dev/zero, a FIFO and a folder 'did not exist', a large file was read whole and an alias bomb
     was expanded by yaml.safe_dump into the copy."""
-    from orchestrator.scenario import MAX_FILE_BYTES
+    from orchestrator.scenario.schema import MAX_FILE_BYTES
     from tests.test_bad_input import BOMB
 
     if kind == "too large":

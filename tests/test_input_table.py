@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.input_table import read_input_table
-from orchestrator.simulation import run_scenario
+from orchestrator.scenario.input_table import read_input_table
+from orchestrator.engine.simulation import run_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 DISCRETE = ROOT / "tests" / "fmu_sources" / "discrete_probe_fmu.py"
@@ -59,7 +59,7 @@ def test_probe_sees_the_table_at_the_start_of_each_step(write_scenario, probe_fm
 
 
 def test_integer_and_boolean_columns_are_held(write_scenario, tmp_path):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     fmu = build_fmu(DISCRETE).path
     path = write_scenario(f"""
@@ -107,7 +107,7 @@ connections:
 
 
 def test_read_input_table_unit(tmp_path, probe_fmu):
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.fmu import load_model
 
     model = load_model(probe_fmu)
     csv = tmp_path / "t.csv"

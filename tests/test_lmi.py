@@ -10,7 +10,7 @@ import yaml
 
 from orchestrator.analysis import frequency as fq
 from orchestrator.analysis import lmi
-from orchestrator.analysis.cli import register, run
+from orchestrator.cli.lmi import register, run
 from orchestrator.errors import UserError
 
 SOLVERS = ("CLARABEL", "SCS")

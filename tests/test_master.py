@@ -3,7 +3,7 @@ and inputs set only when they change."""
 import numpy as np
 import pytest
 
-from orchestrator.simulation import run_scenario
+from orchestrator.engine.simulation import run_scenario
 from tests.helpers import fmu_in_initialization, real_port
 
 STEP_AT = 0.5
@@ -176,7 +176,7 @@ def test_same_inputs_same_bits(write_scenario):
 
 def test_fmu_state_restores_hidden_model_state():
     """getFMUstate/setFMUstate bring back the state-space block's integrator state, not only its variables."""
-    from orchestrator.build import build_fmu, builtin_components
+    from orchestrator.fmi.build import build_fmu, builtin_components
 
     model, inst = fmu_in_initialization(build_fmu(builtin_components()["LinearStateSpace"]).path, "lss",
                                         {"A[1,1]": -1.0, "B[1,1]": 1.0, "C[1,1]": 1.0, "x0[1]": 2.0})

@@ -1,6 +1,6 @@
 """The MavlinkBridge FMU over real loopback sockets: the fields, units, frames and rates of what it sends for known
 plant states (decoded by a MAVLink peer and checked against independent formulas), lockstep, the closed loop
-with the peer autopilot (orchestrator.hil_peer) hovering on the shipped scenario, and a dead peer ending the run
+with the peer autopilot (orchestrator.hil.peer) hovering on the shipped scenario, and a dead peer ending the run
 cleanly."""
 import math
 import socket
@@ -69,7 +69,7 @@ class Peer(threading.Thread):
 
 @pytest.fixture(scope="module")
 def bridge_fmu(fmu_cache):
-    from orchestrator.build import builtin_fmu_path
+    from orchestrator.fmi.build import builtin_fmu_path
 
     return builtin_fmu_path("MavlinkBridge")
 
@@ -199,7 +199,7 @@ def test_speeds_beyond_what_hil_gps_carries_are_sent_saturated_to_its_integer_fi
                                                        ("p", 3, -math.inf, "-inf is not finite"),
                                                        ("omega", 1, 1e39, "1e+39 is beyond the float32 range")])
 def test_a_plant_state_no_message_can_carry_fails_the_step_naming_the_input(bridge_fmu, name, index, value, what):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     state = [[0.0, 0.0, -1.0] + [0.0] * 9 for _ in range(3)]
     state[2][("p", "v", "eta", "omega").index(name) * 3 + index - 1] = value
@@ -279,7 +279,7 @@ def test_udpin_takes_datagrams_from_its_first_peer_only_and_its_port_is_not_shar
 
 
 def test_the_peer_autopilot_refuses_a_bad_connection_with_exit_2():
-    done = subprocess.run([sys.executable, "-m", "orchestrator.hil_peer", "--connect", "tcp:localhost"], cwd=ROOT,
+    done = subprocess.run([sys.executable, "-m", "orchestrator.hil.peer", "--connect", "tcp:localhost"], cwd=ROOT,
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2
     assert "connection 'tcp:localhost' is not KIND:HOST:PORT" in done.stderr and "Traceback" not in done.stderr
@@ -297,7 +297,7 @@ def test_a_wait_longer_than_select_takes_is_refused_before_the_run_with_exit_2(c
 
 @pytest.mark.parametrize("option", ["--connect-timeout", "--idle-timeout"])
 def test_the_peer_autopilot_refuses_a_wait_select_cannot_take_with_exit_2(option):
-    done = subprocess.run([sys.executable, "-m", "orchestrator.hil_peer", "--connect", "tcp:127.0.0.1:4560",
+    done = subprocess.run([sys.executable, "-m", "orchestrator.hil.peer", "--connect", "tcp:127.0.0.1:4560",
                            option, "1e300"], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert done.returncode == 2
     assert f"argument {option}: expected seconds in (0, 1e+06], got '1e300'" in done.stderr
@@ -305,7 +305,7 @@ def test_the_peer_autopilot_refuses_a_wait_select_cannot_take_with_exit_2(option
 
 
 def test_a_bad_connection_string_fails_initialization_with_one_line(bridge_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     _, inst = fmu_in_initialization(bridge_fmu, "bad", {"connection": "tcpin:127.0.0.1"})
     with pytest.raises(FmuCallError):
@@ -318,7 +318,7 @@ def test_a_bad_connection_string_fails_initialization_with_one_line(bridge_fmu):
 
 
 def test_without_pymavlink_the_fmu_says_what_to_install(bridge_fmu, monkeypatch):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     for name in [n for n in sys.modules if n == "pymavlink" or n.startswith("pymavlink.")]:
         monkeypatch.setitem(sys.modules, name, None)  # as if it were not installed in the host's interpreter
@@ -334,7 +334,7 @@ def test_without_pymavlink_the_fmu_says_what_to_install(bridge_fmu, monkeypatch)
 
 # ---------------------------------------------------------------------------------------------- closed loop
 def start_peer_autopilot(port):
-    return subprocess.Popen([sys.executable, "-m", "orchestrator.hil_peer", "--connect", f"tcp:127.0.0.1:{port}",
+    return subprocess.Popen([sys.executable, "-m", "orchestrator.hil.peer", "--connect", f"tcp:127.0.0.1:{port}",
                              "--idle-timeout", "30"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
 

@@ -218,7 +218,7 @@ def test_bad_parameters_are_named():
 # ---------------------------------------------------------------------------------------------- the FMU
 @pytest.fixture(scope="module")
 def measurements_fmu():
-    from orchestrator.build import build_fmu, validate
+    from orchestrator.fmi.build import build_fmu, validate
 
     r = build_fmu(SCRIPT)
     assert validate(r.path) == []
@@ -226,7 +226,7 @@ def measurements_fmu():
 
 
 def test_fmu_builds_validates_and_declares_its_dependencies(measurements_fmu):
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.fmu import load_model
 
     model = load_model(measurements_fmu)
     names = set(model.variables)
@@ -291,7 +291,7 @@ def test_fmu_logs_an_off_grid_step(measurements_fmu):
 
 
 def test_scenario_free_fall_measured_without_lag_and_with_a_connection_delay(measurements_fmu, write_scenario):
-    from orchestrator.simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
 
     path = write_scenario(f"""
 stop_time: 1.0

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
-from orchestrator.build import build_fmu, builtin_components, builtin_fmu_path
+from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
 from tests.helpers import fmu_in_initialization
 
@@ -128,7 +128,7 @@ class Slave:
         self.tau = [self.vr[f"tau[{i}]"] for i in (1, 2, 3)]
 
     def _callbacks(self):
-        from orchestrator.fmu import callback_functions
+        from orchestrator.fmi.fmu import callback_functions
 
         def logger(env, instance, status, category, message):
             if status == 3:  # fmi2Error
@@ -252,7 +252,7 @@ def test_fmu_state_and_its_serialization_restore_the_integral(paths, tmp_path):
     {"kp[2]": -1234.5678, "J[1]": 0.0},  # the first in declaration order is the one reported
 ])
 def test_bad_parameters_are_refused_with_the_python_ones_message(paths, values):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     messages = {}
     for name in (PYTHON, NATIVE):

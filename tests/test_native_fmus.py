@@ -8,8 +8,8 @@ import zipfile
 import numpy as np
 import pytest
 
-from orchestrator import build
-from orchestrator.build import build_fmu, builtin_components, source_hash, validate
+from orchestrator.fmi import build
+from orchestrator.fmi.build import build_fmu, builtin_components, source_hash, validate
 from orchestrator.errors import UserError
 from tests.conftest import ROOT
 
@@ -24,7 +24,7 @@ class Slave:
     def __init__(self, extracted, md, name):
         from fmpy.fmi2 import FMU2Slave
 
-        from orchestrator.fmu import callback_functions
+        from orchestrator.fmi.fmu import callback_functions
 
         self.md = md
         self.log = []
@@ -390,7 +390,7 @@ def test_delay_line_in_fmpys_simulate_fmu():
 
 
 def test_delay_line_in_a_scenario(write_scenario):
-    from orchestrator.simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
 
     path = write_scenario("""
 stop_time: 0.5

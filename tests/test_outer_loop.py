@@ -411,7 +411,7 @@ def test_make_controller_rejects_unknown_names():
 # ------------------------------------------------------------------------------------------------ FMU
 @pytest.fixture(scope="module")
 def outer_loop_fmu():
-    from orchestrator.build import build_fmu, validate
+    from orchestrator.fmi.build import build_fmu, validate
 
     r = build_fmu(ROOT / "fmus" / "components" / "outer_loop_fmu.py")
     assert validate(r.path) == []
@@ -456,7 +456,7 @@ def test_fmu_outputs_bounds_and_state_restore(outer_loop_fmu):
 
 
 def test_fmu_rejects_unknown_controller(outer_loop_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     _, inst = _instance(outer_loop_fmu, "bad", {"controller": "lqr"})
     with pytest.raises(FmuCallError):
@@ -466,7 +466,7 @@ def test_fmu_rejects_unknown_controller(outer_loop_fmu):
 
 
 def test_fmu_declares_feedthrough_and_state_outputs(outer_loop_fmu):
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.fmu import load_model
 
     model = load_model(outer_loop_fmu)
     ft = model.feedthrough_inputs()

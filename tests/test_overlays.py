@@ -10,11 +10,11 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from orchestrator import plots  # noqa: E402
+from orchestrator.analysis import plots  # noqa: E402
 from orchestrator.api import compare  # noqa: E402
 from orchestrator.cli import main  # noqa: E402
 from orchestrator.errors import UserError  # noqa: E402
-from orchestrator.results import read_series  # noqa: E402
+from orchestrator.engine.results import read_series  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 NO_DELAY = ROOT / "scenarios" / "chapter4" / "section_4_5_1_no_delay.yaml"

@@ -7,14 +7,14 @@ from pathlib import Path
 
 import pytest
 
-from orchestrator.build import build_fmu, builtin_components, source_hash, validate
-from orchestrator.fmu import load_model
+from orchestrator.fmi.build import build_fmu, builtin_components, source_hash, validate
+from orchestrator.fmi.fmu import load_model
 from tests.conftest import ROOT
 
 BUILD_ON_GO = """
 import sys
 from pathlib import Path
-from orchestrator.build import build_fmu
+from orchestrator.fmi.build import build_fmu
 print("ready", flush=True)
 sys.stdin.readline()  # every builder is started before any of them builds
 result = build_fmu(Path(sys.argv[1]), Path(sys.argv[2]))

@@ -13,7 +13,7 @@ import pytest  # noqa: E402
 
 from orchestrator.cli import main  # noqa: E402
 from orchestrator.errors import UserError  # noqa: E402
-from orchestrator.plots import DPI, FIGSIZE, deviation_radius, make_figures, plot_results  # noqa: E402
+from orchestrator.analysis.plots import DPI, FIGSIZE, deviation_radius, make_figures, plot_results  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 ALL = ["trajectory_3d", "plane_p1p2", "positions", "tracking_error", "euler_angles", "thrust"]
@@ -77,7 +77,7 @@ def test_all_figures_written_as_png(tmp_path, kind):
 
 def test_missing_components_are_skipped_and_logged(tmp_path, caplog):
     folder, _, _ = write_results(tmp_path / "r", components={"uav": "LinearStateSpace", "plant": "QuadrotorPlant"})
-    with caplog.at_level(logging.INFO, logger="orchestrator.plots"):
+    with caplog.at_level(logging.INFO, logger="orchestrator.analysis.plots"):
         files = plot_results(folder)
     assert [f.name for f in files] == ["trajectory_3d.png", "plane_p1p2.png", "positions.png", "euler_angles.png"]
     assert "tracking_error: skipped, no Reference component" in caplog.text
@@ -87,7 +87,7 @@ def test_missing_components_are_skipped_and_logged(tmp_path, caplog):
 
 def test_unrecorded_columns_are_skipped(tmp_path, caplog):
     folder, _, _ = write_results(tmp_path / "r", drop=("plant.eta", "outer.T_max"))
-    with caplog.at_level(logging.INFO, logger="orchestrator.plots"):
+    with caplog.at_level(logging.INFO, logger="orchestrator.analysis.plots"):
         files = plot_results(folder, only=["euler_angles", "thrust.png"])
     assert [f.name for f in files] == ["thrust.png"]
     assert "euler_angles: skipped, plant.eta[1..3] not recorded" in caplog.text
@@ -116,7 +116,7 @@ def test_failed_run_is_plotted_with_its_status(tmp_path):
 def test_several_plants_use_the_first_or_the_override(tmp_path, caplog):
     comps = {"plant": "QuadrotorPlant", "outer": "OuterLoop", "att": "QuadrotorPlant"}
     folder, _, _ = write_results(tmp_path / "r", components=comps)
-    with caplog.at_level(logging.INFO, logger="orchestrator.plots"):
+    with caplog.at_level(logging.INFO, logger="orchestrator.analysis.plots"):
         assert len(make_figures(folder, only=["positions"])) == 1
     assert "2 QuadrotorPlant components (plant, att); plotting the first, 'plant'" in caplog.text
     with pytest.raises(UserError, match=r"att\.p\[1\.\.3\] not recorded"):  # the override is used
@@ -145,7 +145,7 @@ def test_deviation_radius(tmp_path, caplog):
     expected = np.max(np.hypot(cols["plant.p[1]"] - cols["ref.p_d[1]"], cols["plant.p[2]"] - cols["ref.p_d[2]"])[final])
     p = np.column_stack([cols["plant.p[1]"], cols["plant.p[2]"]])
     assert deviation_radius(t, p, np.column_stack([cols["ref.p_d[1]"], cols["ref.p_d[2]"]])) == pytest.approx(expected)
-    with caplog.at_level(logging.INFO, logger="orchestrator.plots"):
+    with caplog.at_level(logging.INFO, logger="orchestrator.analysis.plots"):
         (fig,) = make_figures(folder, only=["plane_p1p2"]).values()
     legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert f"max deviation, final half: r = {expected:.3g} m" in legend

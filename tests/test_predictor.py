@@ -342,7 +342,7 @@ def test_applied_control_goes_through_the_4_45_mapping():
 # ------------------------------------------------------------------------------------------------ FMU
 @pytest.fixture(scope="module")
 def predictor_fmu():
-    from orchestrator.build import build_fmu, validate
+    from orchestrator.fmi.build import build_fmu, validate
 
     r = build_fmu(ROOT / "fmus" / "components" / "predictor_fmu.py")
     assert validate(r.path) == []
@@ -383,7 +383,7 @@ def _input_sequence(n):
 
 
 def test_fmu_declares_its_interface(predictor_fmu):
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.fmu import load_model
 
     model = load_model(predictor_fmu)
     ft = model.feedthrough_inputs()
@@ -429,7 +429,7 @@ def test_fmu_off_is_a_pass_through(predictor_fmu):
 
 
 def test_fmu_rejects_off_grid_delay_and_wrong_step(predictor_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     _, inst = _instance(predictor_fmu, {"delay": 0.125}, "off_grid")
     inst.exit_initialization_mode()  # the grid is not known before the first step
@@ -508,7 +508,7 @@ def test_cosimulated_loop_with_the_predictor_matches_the_model_loop(predictor_fm
     """The Gauss-Seidel master with a 0.2 s link, ideal-attitude plant, OuterLoop npsi_linear and the Predictor:
     the same trajectory as the model-level loop (the wiring and timing of the FMU are those of the model), the
     prediction exact; switched off, the OuterLoop gets p_D."""
-    from orchestrator.simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
 
     path = write_scenario(LOOP.replace("PREDICTOR", str(predictor_fmu)))
     _, err_model, _, traj_model = closed_loop(hover, 0.2, 20.0, MotionControlPredictor(form="known_delay",

@@ -124,7 +124,7 @@ def test_bad_options():
 
 
 def test_plant_fmu_hovers_and_restores_state():
-    from orchestrator.build import build_fmu, builtin_components
+    from orchestrator.fmi.build import build_fmu, builtin_components
 
     model, inst = fmu_in_initialization(build_fmu(builtin_components()["QuadrotorPlant"]).path, "plant",
                                         {"p0[3]": -1.2, "rotor_inertia_torques": True})

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.observers import RealTimePacer
+from orchestrator.engine.observers import RealTimePacer
 
 ROOT = Path(__file__).resolve().parent.parent
 HOVER = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
@@ -60,7 +60,7 @@ class _Master:
 
 @pytest.mark.parametrize("cost, overruns", [(0.0005, 0), (0.003, 99)])
 def test_deadlines_are_absolute_and_overruns_are_counted(monkeypatch, cost, overruns):
-    from orchestrator import observers
+    from orchestrator.engine import observers
 
     clock = _Clock(cost)
     monkeypatch.setattr(observers.time, "monotonic", clock.monotonic)

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.observers import Recorder
-from orchestrator.results import read_series
-from orchestrator.simulation import run_scenario
+from orchestrator.engine.observers import Recorder
+from orchestrator.engine.results import read_series
+from orchestrator.engine.simulation import run_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 HOVER = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"

@@ -156,8 +156,8 @@ def test_shell_rejects_unknown_strings_in_initialize():
 # ---------------------------------------------------------------------- the FMU
 @pytest.fixture(scope="module")
 def reference_model():
-    from orchestrator.build import build_fmu, validate
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.build import build_fmu, validate
+    from orchestrator.fmi.fmu import load_model
 
     result = build_fmu(ROOT / "fmus" / "components" / "reference_fmu.py")
     assert validate(result.path) == []
@@ -182,7 +182,7 @@ def flat(s):
      PolylinePath(TRIANGLE + [[0.5, -0.5, -1.0]], 2.0, "back_and_forth")),
 ])
 def test_fmu_outputs_equal_the_model_at_step_end(reference_model, fmu_values, model):
-    from orchestrator.fmu import FmuInstance, RealPort
+    from orchestrator.fmi.fmu import FmuInstance, RealPort
 
     inst = FmuInstance(reference_model, "ref")
     try:

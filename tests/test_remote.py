@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator.results import read_series
+from orchestrator.engine.results import read_series
 from tests.conftest import ROOT
 from tests.helpers import lines_in, run_cli, wait_until
 
@@ -86,7 +86,7 @@ class Server:
 
 PATCHED_SERVER = """
 import re, struct, sys
-from orchestrator import remote_server as rs
+from orchestrator.fmi import remote_server as rs
 from orchestrator.cli import main
 {patch}
 sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
@@ -96,7 +96,7 @@ sys.exit(main(["serve", "GainSum", "--bind", "127.0.0.1:0"]))
 @pytest.fixture
 def serve(tmp_path):
     """serve(*args): a server of `orchestrator serve args`; serve.patched(code): one serving GainSum after ``code``
-    (which may replace parts of orchestrator.remote_server, imported as rs) ran."""
+    (which may replace parts of orchestrator.fmi.remote_server, imported as rs) ran."""
     servers = []
 
     def start(*args):
@@ -118,7 +118,7 @@ def serve(tmp_path):
 
 @pytest.fixture(scope="module")
 def misbehaving_fmu(fmu_cache):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     return build_fmu(MISBEHAVING).path
 
@@ -173,17 +173,17 @@ def test_hover_with_served_inner_loop_is_bit_identical(serve, tmp_path):
 
 
 def test_a_run_without_steps_says_so():
-    from orchestrator.remote import RoundTripStats, describe_round_trips
+    from orchestrator.fmi.remote import RoundTripStats, describe_round_trips
 
     summary = {"remote": {"inner": {"address": "tcp://127.0.0.1:5555", **RoundTripStats().report()}}}
     assert describe_round_trips(summary) == ["remote inner (tcp://127.0.0.1:5555): no steps"]
 
 
 def test_remote_steps_through_the_python_kernel_and_local_ones_keep_theirs(serve, tmp_path):
-    from orchestrator import fmu as fmu_module
-    from orchestrator.scenario import load_scenario
-    from orchestrator.simulation import simulate
-    from orchestrator.system import resolve
+    from orchestrator.fmi import fmu as fmu_module
+    from orchestrator.scenario.schema import load_scenario
+    from orchestrator.engine.simulation import simulate
+    from orchestrator.scenario.system import resolve
 
     server = serve("AttitudeController")
     path = tmp_path / "hover_remote.yaml"
@@ -200,8 +200,8 @@ def test_remote_steps_through_the_python_kernel_and_local_ones_keep_theirs(serve
 def test_integer_and_boolean_ports_and_two_instances_of_one_server(serve, tmp_path):
     """Two components served by one server (an instance per connection, each with its own parameters), Integer and
     Boolean start values, parameters, connections through a delay and recording: as in-process, value for value."""
-    from orchestrator.build import build_fmu
-    from orchestrator.simulation import run_scenario
+    from orchestrator.fmi.build import build_fmu
+    from orchestrator.engine.simulation import run_scenario
 
     probe = build_fmu(ROOT / "tests" / "fmu_sources" / "discrete_probe_fmu.py").path
     server = serve(probe)
@@ -261,9 +261,9 @@ def test_killing_the_server_mid_run_ends_the_run_naming_the_component(serve, tmp
 
 
 def test_a_server_gone_between_resolve_and_run_fails_at_once(serve, tmp_path):
-    from orchestrator.scenario import load_scenario
-    from orchestrator.simulation import simulate
-    from orchestrator.system import resolve
+    from orchestrator.scenario.schema import load_scenario
+    from orchestrator.engine.simulation import simulate
+    from orchestrator.scenario.system import resolve
 
     server = serve("GainSum")
     path = tmp_path / "scalar_remote.yaml"
@@ -485,7 +485,7 @@ def raw_client(address: str):
 
 def test_an_independent_client_written_from_the_readme_steps_a_served_fmu(serve, misbehaving_fmu):
     """Raw ZeroMQ frames and struct, as README.md, "Remote components", describes them; nothing from
-    orchestrator.remote."""
+    orchestrator.fmi.remote."""
     readme = (ROOT / "README.md").read_text()
     assert "## Remote components" in readme and "DO_STEP" in readme
     server = serve(misbehaving_fmu)

@@ -141,7 +141,7 @@ def test_export_warns_where_libcosim_steps_a_slow_feedthrough_component_differen
     import numpy as np
 
     from orchestrator.cli import main as cli
-    from orchestrator.simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
     from tests.test_export import POSITIONS, _libcosim_positions
 
     out = tmp_path / "ibvs_osp"

@@ -1,6 +1,6 @@
 """`orchestrator run` survives what its FMUs and its user do to it: crashes, hangs, signals, timeouts.
 
-The simulation runs in a forked child (orchestrator/isolation.py); these tests run the real CLI in a subprocess
+The simulation runs in a forked child (orchestrator/fmi/isolation.py); these tests run the real CLI in a subprocess
 and check the exit code, the message, summary.json and that the CSV keeps the rows up to the end.
 """
 import json
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator.results import read_series
+from orchestrator.engine.results import read_series
 from tests.helpers import lines_in, run_cli, wait_until
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -23,7 +23,7 @@ MISBEHAVING = ROOT / "tests" / "fmu_sources" / "misbehaving_fmu.py"
 
 @pytest.fixture(scope="module")
 def misbehaving_fmu(fmu_cache):
-    from orchestrator.build import build_fmu
+    from orchestrator.fmi.build import build_fmu
 
     return build_fmu(MISBEHAVING).path
 
@@ -213,7 +213,7 @@ def _processes_running(scenario: Path) -> bool:
 
 
 def test_stale_extraction_folders_of_dead_processes_are_swept(tmp_path):
-    from orchestrator.fmu import sweep_stale_extractions
+    from orchestrator.fmi.fmu import sweep_stale_extractions
 
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
@@ -233,7 +233,7 @@ def test_stale_extraction_folders_of_dead_processes_are_swept(tmp_path):
 
 def test_in_process_fallback_stops_on_timeout(write_scenario, misbehaving_fmu, tmp_path, monkeypatch):
     """Without fork (Windows) the run happens in this process, with the same clean stop."""
-    from orchestrator.simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
 
     monkeypatch.delattr(os, "fork")
     path = _scenario(write_scenario, misbehaving_fmu, "none", at=-1.0, stop=1e5)

@@ -115,7 +115,7 @@ def test_bad_set_override(write_scenario, capsys):
 
 
 def test_set_override_applies(write_scenario, tmp_path):
-    from orchestrator.simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
 
     path = write_scenario(GOOD)
     base = run_scenario(path, write=False)

@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator.fmu import FmuCallError, RealPort, StepKernel, _fmi_step
-from orchestrator.simulation import run_scenario
+from orchestrator.fmi.fmu import FmuCallError, RealPort, StepKernel, _fmi_step
+from orchestrator.engine.simulation import run_scenario
 from tests.helpers import fmu_in_initialization, real_port
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -17,7 +17,7 @@ IMPLEMENTATIONS = ["c", "python"]
 def test_the_compiled_kernel_is_installed():
     # pip install builds it wherever there is a C compiler (the project's machines have one); without it the
     # package still works, at about 1.5 times the time per FMU step, and this test says why
-    assert _fmi_step is not None, "orchestrator._fmi_step was not built: no C compiler when pip installed it?"
+    assert _fmi_step is not None, "orchestrator.fmi._fmi_step was not built: no C compiler when pip installed it?"
 
 
 def _probe_kernel(probe_fmu, implementation, values=None, in_cols=(0, 1, 2), out_cols=(3, 4, 5, 6, 7, 8)):
@@ -182,15 +182,15 @@ record:
 
 
 def test_without_the_compiled_kernel_the_run_says_so_and_matches(monkeypatch, capsys):
-    import orchestrator.fmu
+    import orchestrator.fmi.fmu
 
     monkeypatch.delenv("QCS_STEP_KERNEL", raising=False)  # the default choice, whatever the caller's shell says
     path = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
     compiled = run_scenario(path, overrides=["stop_time=0.5"], write=False, progress=False)
     assert "step kernel" not in capsys.readouterr().err
-    monkeypatch.setattr(orchestrator.fmu, "_fmi_step", None)  # as installed without a C compiler
+    monkeypatch.setattr(orchestrator.fmi.fmu, "_fmi_step", None)  # as installed without a C compiler
     fallback = run_scenario(path, overrides=["stop_time=0.5"], write=False, progress=False)
     err = capsys.readouterr().err
-    assert "the compiled step kernel (orchestrator._fmi_step) is not installed" in err
+    assert "the compiled step kernel (orchestrator.fmi._fmi_step) is not installed" in err
     assert fallback.summary["step_kernel"] == "python" and compiled.summary["step_kernel"] == "c"
     assert fallback.rows.tobytes() == compiled.rows.tobytes()

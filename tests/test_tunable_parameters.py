@@ -1,14 +1,14 @@
 """Mode parameters switched in flight (issue 14 §2): tunable parameters set in Step Mode through FMI, between two
 steps, take effect at the next step; fixed ones are refused with fmi2Error and a one-line message naming them.
 
-The instances are driven through orchestrator.fmu.FmuInstance (fmpy's FMU2Slave and this project's FMI binary),
+The instances are driven through orchestrator.fmi.fmu.FmuInstance (fmpy's FMU2Slave and this project's FMI binary),
 as the master's scenario events will drive them."""
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from orchestrator.fmu import FmuCallError, load_model
+from orchestrator.fmi.fmu import FmuCallError, load_model
 from tests import test_predictor
 from tests.helpers import fmu_in_initialization, real_port
 
@@ -21,7 +21,7 @@ RNG_SEED = 14
 def built():
     """``built(script)``: the FMU of fmus/components/<script>.py, built once and validated (tunable variables
     keep the model description valid)."""
-    from orchestrator.build import build_fmu, validate
+    from orchestrator.fmi.build import build_fmu, validate
 
     paths = {}
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import scipy.optimize
 
-from orchestrator.results import read_series
+from orchestrator.engine.results import read_series
 from tests.conftest import ROOT
 from tests.helpers import run_cli
 

@@ -212,7 +212,7 @@ def test_channel_delay_share_and_plausibility_warnings(delay, stop_time, warned)
     """A channel delay of at least 25 % of the run (10 s of 40 s) or above 5 s warns; 4 s of 40 s does not."""
     raw = _scalar(channel={"delay": {"table": [[0.0, 1.0], [2.0, delay]]}}, stop_time=stop_time)
     system = orchestrator.load(raw)
-    from orchestrator.system import resolve
+    from orchestrator.scenario.system import resolve
     warnings = resolve(system).warnings
     assert bool(warnings) == warned
     if warned:

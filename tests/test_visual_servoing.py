@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import yaml
 
-from orchestrator.plots import plot_results
-from orchestrator.simulation import run_scenario
+from orchestrator.analysis.plots import plot_results
+from orchestrator.engine.simulation import run_scenario
 from tests.conftest import ROOT
 
 SCENARIO = ROOT / "scenarios" / "chapter4" / "section_4_5_2_visual_servoing.yaml"

@@ -265,7 +265,7 @@ def test_correlation_time_and_short_run_warning():
 # ------------------------------------------------------------------------------------------ the FMU
 @pytest.fixture(scope="module")
 def wind_fmu(fmu_cache):
-    from orchestrator.build import build_fmu, validate
+    from orchestrator.fmi.build import build_fmu, validate
 
     r = build_fmu(ROOT / "fmus" / "components" / "wind_fmu.py")
     assert validate(r.path) == []

@@ -33,8 +33,8 @@ import json
 import math
 from dataclasses import dataclass, field
 
-from ..errors import UserError
-from .lmi import chapter5_closed_form
+from orchestrator.errors import UserError
+from orchestrator.analysis.lmi import chapter5_closed_form
 
 SQRT3 = math.sqrt(3.0)
 

@@ -60,7 +60,7 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
-from ..errors import UserError
+from orchestrator.errors import UserError
 
 TWO_PI = 2.0 * math.pi
 _I3, _Z3 = np.eye(3), np.zeros((3, 3))

@@ -104,8 +104,8 @@ import cvxpy as cp
 import numpy as np
 import scipy.optimize
 
-from ..errors import UserError
-from . import frequency
+from orchestrator.errors import UserError
+from orchestrator.analysis import frequency
 
 _I3, _Z3 = np.eye(3), np.zeros((3, 3))
 A0_BAR = frequency.A0_BAR

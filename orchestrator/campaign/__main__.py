@@ -1,7 +1,7 @@
 """``python -m orchestrator.campaign run CAMPAIGN.yaml`` == ``orchestrator campaign run CAMPAIGN.yaml``."""
 import sys
 
-from .cli import main
+from orchestrator.cli.campaign import main
 
 if __name__ == "__main__":
     argv = sys.argv[1:]

@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from ..errors import UserError
-from .search import SearchState, as_search, plan, value_verdicts
-from .spec import PreparedCampaign, load_campaign, prepare
-from .store import STORE_FILE, Store, disk_full
+from orchestrator.errors import UserError
+from orchestrator.campaign.search import SearchState, as_search, plan, value_verdicts
+from orchestrator.campaign.spec import PreparedCampaign, load_campaign, prepare
+from orchestrator.campaign.store import STORE_FILE, Store, disk_full
 
 LOCK_FILE = "campaign.lock"
 COPY_FILE = "campaign.yaml"
@@ -97,10 +97,10 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
                  scheduler: str | None = None, resume: bool = False, progress: bool | None = None,
                  connect_timeout: float = 10.0, echo: Callable[[str], None] | None = None,
                  tls: dict[str, str | None] | None = None) -> CampaignOutcome:
-    """Run or resume a campaign. SIGINT, SIGTERM and SIGHUP stop it cleanly (orchestrator.isolation.Interrupted:
+    """Run or resume a campaign. SIGINT, SIGTERM and SIGHUP stop it cleanly (orchestrator.fmi.isolation.Interrupted:
     the workers are ended, what finished is stored, the report written; outside the main loop the exception
     propagates); a signal inherited as ignored stays ignored."""
-    from ..isolation import RaiseOnStopSignals
+    from orchestrator.fmi.isolation import RaiseOnStopSignals
 
     with RaiseOnStopSignals():
         return _run_campaign(campaign, out=out, workers=workers, scheduler=scheduler, resume=resume,
@@ -109,9 +109,9 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
 
 def _run_campaign(campaign, *, out, workers, scheduler, resume, progress, connect_timeout, echo,
                   tls) -> CampaignOutcome:
-    from ..isolation import signal_name
-    from .executor import make_executor
-    from .report import describe_margin, report_write_error, summarize, write_report
+    from orchestrator.fmi.isolation import signal_name
+    from orchestrator.campaign.executor import make_executor
+    from orchestrator.campaign.report import describe_margin, report_write_error, summarize, write_report
 
     say = echo or (lambda text: print(text, flush=True))
     wall0 = time.perf_counter()

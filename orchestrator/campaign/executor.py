@@ -18,8 +18,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..errors import UserError
-from .worker import execute
+from orchestrator.errors import UserError
+from orchestrator.campaign.worker import execute
 
 Key = tuple[int, ...]  # (variation, grid index, repetition)
 

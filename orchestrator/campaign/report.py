@@ -20,9 +20,9 @@ import re
 from pathlib import Path
 from typing import Any
 
-from .search import SearchSpec, SearchState, as_search, plan, value_verdicts
-from .report_fractions import fraction_plot, fractions_csv, fractions_md, repetitions_text
-from .store import Store
+from orchestrator.campaign.search import SearchSpec, SearchState, as_search, plan, value_verdicts
+from orchestrator.campaign.report_fractions import fraction_plot, fractions_csv, fractions_md, repetitions_text
+from orchestrator.campaign.store import Store
 
 REPORT_DIR = "report"
 _TMP = re.compile(r"/tmp/qcs_fmus_\w+")
@@ -45,7 +45,7 @@ def _num(x: Any, digits: int = 10) -> str:
 
 
 def _shown(value: Any) -> str:
-    from .spec import display
+    from orchestrator.campaign.spec import display
 
     return display(value)
 
@@ -191,8 +191,8 @@ def margin_text(row: dict) -> str:
 
 def report_write_error(folder: Path, exc: OSError):
     """The one-paragraph error for a report that could not be written (the store is not affected)."""
-    from ..errors import UserError
-    from .store import disk_full
+    from orchestrator.errors import UserError
+    from orchestrator.campaign.store import disk_full
 
     what = "no space left on device" if disk_full(exc) else "error"
     return UserError(f"cannot write the report in {Path(folder) / REPORT_DIR}: {what} ({exc}). Every run is stored; "

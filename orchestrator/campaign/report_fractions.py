@@ -12,7 +12,7 @@ import io
 
 
 def _num(x, digits: int = 10) -> str:
-    from .report import _num as num
+    from orchestrator.campaign.report import _num as num
 
     return num(x, digits)
 
@@ -27,7 +27,7 @@ def repetitions_text(rows) -> str:
 
 
 def fractions_csv(meta, rows, dims) -> bytes:
-    from .report import _shown, value_columns
+    from orchestrator.campaign.report import _shown, value_columns
 
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")

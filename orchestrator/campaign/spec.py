@@ -2,7 +2,7 @@
 
 A campaign names a base scenario, the connection delays to vary, the search range and tolerance, the variations
 of other parameters and the stability criterion; README.md, "Delay-margin campaigns", documents the keys.
-Errors name the campaign file, the line and the key path, like scenario errors (orchestrator/scenario.py).
+Errors name the campaign file, the line and the key path, like scenario errors (orchestrator/scenario/schema.py).
 """
 from __future__ import annotations
 
@@ -17,11 +17,11 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from ..errors import ScenarioError, UserError, did_you_mean
-from ..scenario import (NAME, Scenario, _key_text, _line_of, _load_yaml, format_validation_error, load_yaml_file,
+from orchestrator.errors import ScenarioError, UserError, did_you_mean
+from orchestrator.scenario.schema import (NAME, Scenario, _key_text, _line_of, _load_yaml, format_validation_error, load_yaml_file,
                         read_text_file)
-from .search import SearchSpec
-from .stability import Criterion, parse_signal
+from orchestrator.campaign.search import SearchSpec
+from orchestrator.engine.stability import Criterion, parse_signal
 
 GRID_TOL = 1e-9
 
@@ -418,8 +418,8 @@ class PreparedCampaign:
 def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCampaign:
     """Expand the variations and check each against its scenario (resolving it, FMUs included), so that a bad
     campaign fails before the first run: every problem here is a UserError (exit 2)."""
-    from ..system import resolve
-    from .worker import build_scenario
+    from orchestrator.scenario.system import resolve
+    from orchestrator.campaign.worker import build_scenario
 
     spec = loaded.spec
     err = loaded.error
@@ -617,7 +617,7 @@ def _check_channel_delays(loaded: LoadedCampaign, var: Variation, sspec: Scenari
 
 def _check_seeds(loaded: LoadedCampaign, var: Variation, system, scenario_seed: int) -> None:
     """Repetitions differ by the scenario's seed: a channel with a seed of its own would repeat one realisation."""
-    from ..channel_models import channel_seed
+    from orchestrator.engine.channel_models import channel_seed
 
     fixed = [c for c in system.channels.values() if c.seed != channel_seed(scenario_seed, c.name)]
     if fixed:
@@ -689,7 +689,7 @@ def loop_info(system, links: list[tuple[int, float]], resolution: float) -> dict
     fastest way back (fewest seconds of delay + lag), fixed delays on that way back, and the hold."""
     import heapq
 
-    from ..system import connection_lag
+    from orchestrator.scenario.system import connection_lag
 
     h = system.base_step
     varied = {i for i, _ in links}

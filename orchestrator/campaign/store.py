@@ -26,7 +26,7 @@ import sqlite3
 from pathlib import Path
 from typing import Any
 
-from ..errors import UserError
+from orchestrator.errors import UserError
 
 STORE_FILE = "campaign.sqlite"
 SCHEMA_VERSION = 2

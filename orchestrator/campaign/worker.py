@@ -48,8 +48,8 @@ def build_scenario(base: dict[str, Any], value: float | None, lines: dict | None
     with a channel, into the channel's (constant) delay: its own channel's, or the named channel's
     (``channels.NAME.delay``, after the variation's overrides, like the searched parameter of a parameter
     search). ``seed``: the scenario's seed for this repetition (None: the scenario's own)."""
-    from ..scenario import _load_yaml, scenario_from_mapping
-    from .spec import yaml_value
+    from orchestrator.scenario.schema import _load_yaml, scenario_from_mapping
+    from orchestrator.campaign.spec import yaml_value
 
     text, path = base["scenario_text"], base["scenario_path"]
     key = (hashlib.sha256(text.encode()).hexdigest(), path)
@@ -211,8 +211,9 @@ def child_main(fd: int, parent: int) -> None:
     _die_with(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the coordinator's to handle
     conn = Connection(fd)
-    from .. import run, system  # noqa: F401  (import before "ready": start-up is not part of a run's time)
-    from . import stability  # noqa: F401
+    from orchestrator import run
+    from orchestrator.scenario import system  # noqa: F401  (import before "ready": start-up is not part of a run's time)
+    from orchestrator.engine import stability  # noqa: F401
 
     conn.send("ready")
     while True:
@@ -268,9 +269,9 @@ def _die_with(parent: int) -> None:
 
 
 def _execute(job: dict[str, Any], conn: Connection | None = None) -> dict[str, Any]:
-    from ..simulation import simulate
-    from ..system import resolve
-    from .stability import Criterion, StabilityMonitor, classify
+    from orchestrator.engine.simulation import simulate
+    from orchestrator.scenario.system import resolve
+    from orchestrator.engine.stability import Criterion, StabilityMonitor, classify
 
     wall0 = time.perf_counter()
     result = _base_result(job)

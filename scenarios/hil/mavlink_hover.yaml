@@ -7,7 +7,7 @@
 #
 # With the peer autopilot (two shells; the bridge listens, the peer connects):
 #   orchestrator run scenarios/hil/mavlink_hover.yaml
-#   python -m orchestrator.hil_peer --connect tcp:127.0.0.1:4560
+#   python -m orchestrator.hil.peer --connect tcp:127.0.0.1:4560
 # With PX4 SITL (PX4's simulator_mavlink connects to TCP 4560; the plant has no ground, so the rotors hold
 # idle_throttle, the hover value, until PX4 arms; for 250 Hz sensors add `step: 0.004` under bridge; README,
 # "MAVLink hardware-in-the-loop", lists the PX4 parameters):

@@ -29,12 +29,12 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from .fmu import DISCRETE_TYPES, FmuCallError, FmuInstance, RealPort, StepKernel, TypedPort, step_kernel_implementation
-from .channel_models import Link, Realisation
-from .events import OutputChange, OutputManipulator
-from .remote import RemoteInstance
-from .signal_history import SignalHistory
-from .system import VEHICLE_OUTPUTS, Component, System, describe_connection
+from orchestrator.fmi.fmu import DISCRETE_TYPES, FmuCallError, FmuInstance, RealPort, StepKernel, TypedPort, step_kernel_implementation
+from orchestrator.engine.channel_models import Link, Realisation
+from orchestrator.scenario.events import OutputChange, OutputManipulator
+from orchestrator.fmi.remote import RemoteInstance
+from orchestrator.engine.signal_history import SignalHistory
+from orchestrator.scenario.system import VEHICLE_OUTPUTS, Component, System, describe_connection
 
 
 class Observer(Protocol):
@@ -94,7 +94,7 @@ class Master:
         self.step_kernel = step_kernel_implementation()
         #: None, or an int64 array [k, component index, phase, ...] the master and the step kernel keep current
         #: (phase 0 initialization, 1 stepping): it lives in memory shared with a watching process, which can
-        #: then tell where a crashed simulation was (orchestrator/isolation.py)
+        #: then tell where a crashed simulation was (orchestrator/fmi/isolation.py)
         self.progress: np.ndarray | None = None
         self._stop_request: tuple[str, str] | None = None
         self.links: list[Link] = []  # the runners of connections with a channel model
@@ -142,7 +142,7 @@ class Master:
                 cols.append(channel_of[key])
                 self.inputs[name].append((channel_of[key], 0, _TableFeed(key[0], var)))
             self.tables.append((name, comp.inputs_from, np.array(cols, dtype=np.intp)))
-        #: links (orchestrator/channel_models.py), by scenario connection: [(source channel, link column, connection)]
+        #: links (orchestrator/engine/channel_models.py), by scenario connection: [(source channel, link column, connection)]
         self._link_parts: dict[int, list[tuple[int, int, Any]]] = {}
         for c in sys_.connections:
             if c.channel is not None:  # the receiver reads the link's own column, which the link writes each row

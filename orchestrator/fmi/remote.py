@@ -1,4 +1,4 @@
-"""Remote components: an FMU served by ``orchestrator serve`` (orchestrator/remote_server.py) in another process or
+"""Remote components: an FMU served by ``orchestrator serve`` (orchestrator/fmi/remote_server.py) in another process or
 on another host, stepped by the master in lockstep over ZeroMQ.
 
 This module holds the wire format both sides share, the handshake that fetches a served FMU's model description
@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import UserError
-from .fmu import FmuCallError, FmuModel, RealPort, StepKernel, TypedPort, model_from_xml, values_by_type
+from orchestrator.errors import UserError
+from orchestrator.fmi.fmu import FmuCallError, FmuModel, RealPort, StepKernel, TypedPort, model_from_xml, values_by_type
 
 PROTOCOL = 1
 #: request: message type, 0, protocol version (HELLO) or 0, item count; then the body

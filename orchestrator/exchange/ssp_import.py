@@ -27,7 +27,7 @@ from pathlib import Path, PurePosixPath
 from typing import Any
 from urllib.parse import unquote, urlparse
 
-from .errors import ScenarioError, UserError
+from orchestrator.errors import ScenarioError, UserError
 
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -99,8 +99,8 @@ def _schema_problems(root, schema: str) -> list[str]:
 
 def _extract(path: Path) -> Path:
     """The archive's files in this process's extraction folder (removed at exit), within the archive limits of
-    orchestrator/fmu.py (member count and sizes, names, links)."""
-    from .fmu import check_archive, extract_archive, extraction_root
+    orchestrator/fmi/fmu.py (member count and sizes, names, links)."""
+    from orchestrator.fmi.fmu import check_archive, extract_archive, extraction_root
 
     try:
         if not path.is_file():
@@ -266,7 +266,7 @@ def _number(r: _Reader, e, attr: str, file: str = SSD_NAME) -> float:
 
 
 def _model(r: _Reader, fmu: Path, line: int):
-    from .fmu import load_model
+    from orchestrator.fmi.fmu import load_model
 
     try:
         return load_model(fmu)

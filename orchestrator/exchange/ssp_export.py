@@ -1,6 +1,6 @@
 """``orchestrator export SCENARIO --format ssp OUT.ssp | --format osp OUTDIR``: a resolved system for other hosts.
 
-The export reads the resolved System (orchestrator/system.py) only: its components with their FMU files, steps
+The export reads the resolved System (orchestrator/scenario/system.py) only: its components with their FMU files, steps
 and values (parameters, start values and the derived seeds), its element-wise connections with their delays on the
 grid, the base step and the time span. Two formats:
 
@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .errors import UserError
+from orchestrator.errors import UserError
 
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -96,7 +96,7 @@ def slow_feedthrough_warning(name: str, step: float, ratio: int, base_step: floa
 def plan(system) -> ExportSystem:
     """The components and connections an export writes: the System's, with a DelayLine per delayed scenario
     connection (split in groups of 16 elements, the DelayLine's width)."""
-    from .build import builtin_fmu_path
+    from orchestrator.fmi.build import builtin_fmu_path
 
     spec = system.scenario.spec
     for name, comp in system.components.items():
@@ -394,8 +394,8 @@ def write_osp(export: ExportSystem, out: Path) -> None:
 def export(scenario: str | Path, fmt: str, out: str | Path, *, overrides: list[str] | None = None,
            force: bool = False) -> ExportSystem:
     """Export a scenario (file, with --set overrides) as SSP (``out`` a .ssp file) or OSP (``out`` a folder)."""
-    from .scenario import load_scenario
-    from .system import resolve
+    from orchestrator.scenario.schema import load_scenario
+    from orchestrator.scenario.system import resolve
 
     if fmt not in FORMATS:
         raise UserError(f"--format {fmt!r}: expected one of {', '.join(FORMATS)}")
@@ -431,9 +431,9 @@ def _check_out(out: Path, fmt: str, force: bool) -> None:
 def _is_our_ssp(path: Path) -> bool:
     from lxml import etree
 
-    from .files import check_regular
-    from .fmu import MAX_ARCHIVE_BYTES
-    from .ssp_import import MAX_XML_BYTES
+    from orchestrator.files import check_regular
+    from orchestrator.fmi.fmu import MAX_ARCHIVE_BYTES
+    from orchestrator.exchange.ssp_import import MAX_XML_BYTES
 
     try:
         check_regular(path, MAX_ARCHIVE_BYTES, "SSP archive")  # a FIFO would block the open, /dev/zero never end

@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from .errors import UserError
+from orchestrator.errors import UserError
 
 EXIT_FAILED_RUN = 1
 
@@ -84,18 +84,18 @@ def _parser() -> argparse.ArgumentParser:
                                                           "min u_m (Section 3.4 uses equal levels)")
     d.add_argument("--json", action="store_true", help="machine-readable output")
 
-    from .analysis.cli import register as register_lmi
-    from .campaign.cli import register as register_campaign
-    from .export import register as register_export
+    from orchestrator.cli.lmi import register as register_lmi
+    from orchestrator.cli.campaign import register as register_campaign
+    from orchestrator.exchange.ssp_export import register as register_export
 
     register_lmi(sub)
     register_campaign(sub)
     register_export(sub)
-    from .remote_server import register as register_serve
+    from orchestrator.fmi.remote_server import register as register_serve
 
     register_serve(sub)
 
-    from .plots import FIGURES, OVERLAYS
+    from orchestrator.analysis.plots import FIGURES, OVERLAYS
 
     pl = sub.add_parser("plot", help="draw the thesis figures (trajectory, positions, angles, thrust) of results "
                                      "folders into them, or several runs overlaid in one figure each",
@@ -141,7 +141,7 @@ def _verdict_text(summary: dict) -> str:
 
 
 def _run(args) -> int:
-    from .api import run
+    from orchestrator.api import run
 
     result = run(args.scenario, set=args.overrides, out=args.out or Path("results") / args.scenario.stem,
                  force=args.force, progress=args.progress, isolate=True, timeout=args.timeout,
@@ -152,7 +152,7 @@ def _run(args) -> int:
     print(f"{s['scenario']['name']}: {o.status} at t = {o.time:.6g} s after {o.steps} steps, "
           f"wall {o.wall_time:.3f} s" + (f", real-time factor {rtf:.1f}" if rtf else "") + _verdict_text(s))
     print(f"results: {result.out_dir}")
-    from .remote import describe_round_trips
+    from orchestrator.fmi.remote import describe_round_trips
 
     for line in describe_round_trips(s):
         print(line)
@@ -212,13 +212,13 @@ def _design(args) -> int:
 
 
 def _campaign(args) -> int:
-    from .campaign.cli import run
+    from orchestrator.cli.campaign import run
 
     return run(args)
 
 
 def _lmi(args) -> int:
-    from .analysis.cli import run
+    from orchestrator.cli.lmi import run
 
     return run(args)
 
@@ -228,7 +228,7 @@ def _plot(args) -> int:
         if args.results or args.overlay or args.label or args.only:
             raise UserError("plot --compare takes the runs, labels and figures from its file: give no results "
                             "folders, --overlay, --label or --only with it")
-        from .api import compare
+        from orchestrator.api import compare
 
         return _with_notes(lambda: compare(args.compare, out=args.out, rerun=args.rerun, progress=None))
     if args.rerun:
@@ -236,7 +236,7 @@ def _plot(args) -> int:
     if not args.results:
         raise UserError("plot: give a results folder (or several with --overlay), or --compare FILE")
     if args.overlay:
-        from .plots import plot_overlays
+        from orchestrator.analysis.plots import plot_overlays
 
         out = args.out if args.out is not None else Path("results") / "overlay"
         return _with_notes(lambda: plot_overlays(args.results, out, labels=args.label, only=args.only))
@@ -251,7 +251,7 @@ def _with_notes(draw) -> int:
     """Run ``draw`` (which returns the files written) with the plotter's notes on stderr; print the files."""
     import logging
 
-    log = logging.getLogger("orchestrator.plots")
+    log = logging.getLogger("orchestrator.analysis.plots")
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("note: %(message)s"))
     level = log.level
@@ -269,7 +269,7 @@ def _with_notes(draw) -> int:
 
 def _plot_folder(folder: Path, only: list[str] | None = None) -> None:
     """Plot a results folder, print the files written; what was skipped goes to stderr as notes."""
-    from .plots import plot_results
+    from orchestrator.analysis.plots import plot_results
 
     _with_notes(lambda: plot_results(folder, only=only))
 
@@ -277,7 +277,7 @@ def _plot_folder(folder: Path, only: list[str] | None = None) -> None:
 def _build(args) -> int:
     import shutil
 
-    from .build import build_all
+    from orchestrator.fmi.build import build_all
 
     for r in build_all(force=args.force):
         print(f"{r.model_identifier:<20} {'built ' if r.rebuilt else 'cached'} {r.path}")
@@ -289,17 +289,17 @@ def _build(args) -> int:
 
 
 def _fmus(args) -> int:
-    from .build import builtin_components, builtin_fmu_path
-    from .fmu import load_model
+    from orchestrator.fmi.build import builtin_components, builtin_fmu_path
+    from orchestrator.fmi.fmu import load_model
 
     names = list(builtin_components())
     if args.name:
         if args.name not in names:
-            from .errors import did_you_mean
+            from orchestrator.errors import did_you_mean
             raise UserError(f"no built-in FMU {args.name!r}{did_you_mean(args.name, names)}; built-in FMUs: "
                             f"{', '.join(names)}")
         names = [args.name]
-    from .build import NoCompilerError
+    from orchestrator.fmi.build import NoCompilerError
 
     listing = {}
     for name in names:
@@ -372,6 +372,3 @@ def _declared(v: dict) -> str:
         parts.append(" | ".join(v["allowed"]))
     return f"  [{', '.join(parts)}]" if parts else ""
 
-
-if __name__ == "__main__":
-    sys.exit(main())

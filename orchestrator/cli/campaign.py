@@ -1,7 +1,7 @@
 """Command line of the campaigns: ``orchestrator campaign run CAMPAIGN.yaml`` and ``orchestrator report DIR``.
 
 ``register(subparsers)`` adds both to the ``orchestrator`` parser (orchestrator/cli.py) and ``run(args)`` executes
-them; ``python -m orchestrator.campaign.cli ...`` runs the same commands standalone. Exit codes: 0 every margin
+them; ``python -m orchestrator.cli.campaign ...`` runs the same commands standalone. Exit codes: 0 every margin
 found, 1 a variation's search was stopped by a run that failed (all results and the report are written),
 2 bad input (campaign or scenario file, flag, results folder, unreachable scheduler), 130 / 143 / 129
 interrupted by SIGINT / SIGTERM / SIGHUP (rerun the same command to resume).
@@ -12,8 +12,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..cli import positive_number
-from ..errors import UserError
+from orchestrator.cli import positive_number
+from orchestrator.errors import UserError
 
 
 def _positive_int(text: str) -> int:
@@ -72,7 +72,7 @@ def run(args) -> int:
         print(f"orchestrator {command}: error: {exc}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt as exc:  # before or after the campaign loop (preparing it, writing the report)
-        from ..isolation import signal_name
+        from orchestrator.fmi.isolation import signal_name
 
         sig = getattr(exc, "signal", 2)
         print(f"orchestrator {command}: interrupted by {signal_name(sig)}", file=sys.stderr)
@@ -80,8 +80,8 @@ def run(args) -> int:
 
 
 def _report(args) -> int:
-    from .report import report_write_error, summarize, write_report
-    from .store import Store
+    from orchestrator.campaign.report import report_write_error, summarize, write_report
+    from orchestrator.campaign.store import Store
 
     folder = args.campaign_dir
     if not folder.is_dir():
@@ -107,7 +107,7 @@ def _run(args) -> int:
     if getattr(args, "realtime", None) is not None:
         raise UserError("--realtime: campaigns run as fast as the machine allows (many runs, several at a time); "
                         "pace a single run to the wall clock with orchestrator run SCENARIO --realtime")
-    from .engine import run_campaign
+    from orchestrator.campaign.engine import run_campaign
 
     tls = {"ca_file": args.tls_ca_file, "cert": args.tls_cert, "key": args.tls_key}
     try:
@@ -128,7 +128,7 @@ def _run(args) -> int:
 
 
 def _print_table(rows) -> None:
-    from .report import margin_text
+    from orchestrator.campaign.report import margin_text
 
     for r in rows:
         text = f"  {r['label']}: {r['status']}, {margin_text(r)}, {r['runs']} runs"
@@ -146,7 +146,7 @@ def _print_table(rows) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from ..cli import _Parser
+    from orchestrator.cli import _Parser
 
     parser = _Parser(prog="orchestrator", description="Delay-margin campaigns of the quadrotor co-simulation.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)

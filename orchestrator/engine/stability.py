@@ -23,10 +23,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..master import StopRun
+from orchestrator.engine.master import StopRun
 
 if TYPE_CHECKING:
-    from ..master import Master, Outcome
+    from orchestrator.engine.master import Master, Outcome
 
 _REF = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*\.[^\s\-]+$")
 _ELEM = re.compile(r"^(?P<base>.+)\[(?P<i>\d+)\]$")

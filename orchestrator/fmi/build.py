@@ -21,10 +21,10 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import UserError
+from orchestrator.errors import UserError
 
 BUNDLE_FORMAT = 3  # 2: our own linux64 FMI binary and resources/qcs_python.txt; 3: it uses the shell's access functions
-FMUS_ROOT = Path(__file__).resolve().parent.parent / "fmus"
+FMUS_ROOT = Path(__file__).resolve().parents[2] / "fmus"
 _IMPORT_LINE = re.compile(r"^(\s*)(from|import)\s+fmus(\.|\s)", re.MULTILINE)
 
 

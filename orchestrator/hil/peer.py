@@ -1,5 +1,5 @@
 """A MAVLink autopilot that flies the thesis' Chapter 3 controller, for the MavlinkBridge FMU (tests, and users
-without PX4): ``python -m orchestrator.hil_peer --connect tcp:127.0.0.1:4560``.
+without PX4): ``python -m orchestrator.hil.peer --connect tcp:127.0.0.1:4560``.
 
 It connects to the bridge (``--connect``, pymavlink connection syntax: the bridge's ``tcpin:...`` is our
 ``tcp:...``, its ``udpout:H:P`` our ``udpin:H:P``) and answers every HIL_SENSOR with one HIL_ACTUATOR_CONTROLS
@@ -123,7 +123,7 @@ def _seconds(text: str) -> float:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m orchestrator.hil_peer", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m orchestrator.hil.peer", description=__doc__.split("\n\n")[0])
     parser.add_argument("--connect", required=True, help="tcp:HOST:PORT | udpin:HOST:PORT | ... (the bridge's peer)")
     parser.add_argument("--point", type=_triple, default=(0.0, 0.0, -1.2), help="hover point p_d in NED [m]")
     parser.add_argument("--yaw", type=float, default=17.0, help="psi_d [deg]")

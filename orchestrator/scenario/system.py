@@ -14,15 +14,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .build import builtin_components, build_fmu
-from .errors import UserError, did_you_mean
-from .files import check_regular, file_kind
-from .fmu import FmuModel, Variable, coerce_value, load_model
-from .channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Loss, channel_seed, read_histogram
-from .events import Event, resolve_events
-from .input_table import InputTable, read_input_table
-from .remote import DEFAULT_TIMEOUT, CurveKeys, RemoteEndpoint, fetch_model, load_key
-from .scenario import LoadedScenario
+from orchestrator.fmi.build import builtin_components, build_fmu
+from orchestrator.errors import UserError, did_you_mean
+from orchestrator.files import check_regular, file_kind
+from orchestrator.fmi.fmu import FmuModel, Variable, coerce_value, load_model
+from orchestrator.engine.channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Loss, channel_seed, read_histogram
+from orchestrator.scenario.events import Event, resolve_events
+from orchestrator.scenario.input_table import InputTable, read_input_table
+from orchestrator.fmi.remote import DEFAULT_TIMEOUT, CurveKeys, RemoteEndpoint, fetch_model, load_key
+from orchestrator.scenario.schema import LoadedScenario
 
 _INDEX = re.compile(r"^(?P<base>[^\[\]]+)\[(?P<index>[\d,]+)\]$")
 GRID_TOL = 1e-9
@@ -37,8 +37,8 @@ class Component:
     values: dict[str, Any]  # parameters and start values set before initialization, by variable name
     feedthrough_inputs: set[str]
     seed: int | None = None
-    inputs_from: InputTable | None = None  # input values from a CSV table (orchestrator/input_table.py)
-    #: a served FMU (scenario ``remote:``): its address, reply timeout and CURVE keys (orchestrator/remote.py)
+    inputs_from: InputTable | None = None  # input values from a CSV table (orchestrator/scenario/input_table.py)
+    #: a served FMU (scenario ``remote:``): its address, reply timeout and CURVE keys (orchestrator/fmi/remote.py)
     remote: RemoteEndpoint | None = None
 
 
@@ -54,7 +54,7 @@ class Connection:
     initial: float | None
     feedthrough: bool  # the target input feeds directly through to an output
     index: int  # position of the scenario connection this came from
-    #: a channel model (orchestrator/channel_models.py): then delay and delay_steps are its smallest delay, and
+    #: a channel model (orchestrator/engine/channel_models.py): then delay and delay_steps are its smallest delay, and
     #: the master steps a link for this scenario connection instead of reading a fixed row back
     channel: Channel | None = None
 
@@ -77,7 +77,7 @@ class System:
     order: list[str]  # execution (and initialization) order
     notes: list[str] = field(default_factory=list)  # reported roundings and choices
     channels: dict[str, Channel] = field(default_factory=dict)  # by name, every channel a connection uses
-    events: list[Event] = field(default_factory=list)  # scenario events (orchestrator/events.py)
+    events: list[Event] = field(default_factory=list)  # scenario events (orchestrator/scenario/events.py)
     #: delays and channel times put on the grid by delay_rounding: nearest ({key, requested_s, used_s, rounding_s})
     roundings: list[dict[str, Any]] = field(default_factory=list)
     #: the (QuadrotorPlant, Reference) components whose flight gets a verdict (observers.FlightVerdict), or None

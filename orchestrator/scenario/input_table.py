@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import did_you_mean
-from .files import read_csv_table
-from .fmu import Variable, coerce_value
+from orchestrator.errors import did_you_mean
+from orchestrator.files import read_csv_table
+from orchestrator.fmi.fmu import Variable, coerce_value
 
 
 @dataclass
@@ -47,7 +47,7 @@ class InputTable:
 
 def read_input_table(path: Path, inputs: dict[str, Variable]) -> InputTable:
     """Parse and check a table for a component with these inputs; raise ValueError saying what is wrong."""
-    from .system import check_finite  # (system.py reads these tables)
+    from orchestrator.scenario.system import check_finite  # (system.py reads these tables)
 
     names, rows = read_csv_table(path, "inputs_from table")
     if names[0] != "time":

@@ -27,7 +27,7 @@ import os
 import sys
 from pathlib import Path
 
-from ..errors import UserError, did_you_mean
+from orchestrator.errors import UserError, did_you_mean
 
 _SOLVER_CHOICES = ("CLARABEL", "SCS")
 
@@ -167,7 +167,7 @@ def _short(params: dict) -> dict:
 
 
 def _known_delay(args) -> int:
-    from .lmi import known_delay_lmi, motion_model
+    from orchestrator.analysis.lmi import known_delay_lmi, motion_model
 
     return _finish(known_delay_lmi(args.epsilon, motion_model(args.coordinates), args.solver), args, "known-delay")
 
@@ -175,7 +175,7 @@ def _known_delay(args) -> int:
 def _unknown_lambda(args) -> int:
     import numpy as np
 
-    from .lmi import unknown_lambda_lmi
+    from orchestrator.analysis.lmi import unknown_lambda_lmi
 
     K = np.hstack([args.K[0] * np.eye(3), args.K[1] * np.eye(3)])
     r = unknown_lambda_lmi(args.epsilon, args.lambda_min, args.lambda_max, K, args.lambda_hat,
@@ -184,7 +184,7 @@ def _unknown_lambda(args) -> int:
 
 
 def _unknown_delay(args) -> int:
-    from .lmi import pv_gain_to_sum, unknown_delay_lmi
+    from orchestrator.analysis.lmi import pv_gain_to_sum, unknown_delay_lmi
 
     r = unknown_delay_lmi(args.d0, args.delta_d, args.epsilon, pv_gain_to_sum(args.kp, args.kv),
                           solver=args.solver)
@@ -192,7 +192,7 @@ def _unknown_delay(args) -> int:
 
 
 def _chapter5(args) -> int:
-    from .lmi import chapter5_bisection, chapter5_closed_form, chapter5_lmi
+    from orchestrator.analysis.lmi import chapter5_bisection, chapter5_closed_form, chapter5_lmi
 
     r = chapter5_lmi(args.epsilon, args.solver)
     out = r.to_dict()
@@ -205,7 +205,7 @@ def _chapter5(args) -> int:
 
 
 def _emulation(args) -> int:
-    from .emulation import emulation_bound
+    from orchestrator.analysis.emulation import emulation_bound
 
     _emit(emulation_bound(args.epsilon, args.m2, args.m1, args.l2, args.l1).to_dict())
     return 0
@@ -225,7 +225,7 @@ def _matrix(text: str, flag: str):
 
 
 def _margin(args) -> int:
-    from . import frequency
+    from orchestrator.analysis import frequency
 
     if args.num is not None or args.den is not None:
         if args.num is None or args.den is None:
@@ -257,7 +257,7 @@ def _margin(args) -> int:
 
 
 def _check_gains(args) -> int:
-    from .lmi import check_thesis_gains
+    from orchestrator.analysis.lmi import check_thesis_gains
 
     rows = check_thesis_gains(args.epsilon)
     _emit({"epsilon": args.epsilon, "gains": rows, "all_feasible": all(r["feasible"] for r in rows)})
@@ -280,7 +280,7 @@ def write_gain_scenario(scenario: Path | None, component: str | None, out: Path 
                    if v is None]
         raise UserError(f"writing a gain needs --write-params SCENARIO, --component NAME and --out NEW_SCENARIO "
                         f"together; missing {', '.join(missing)}")
-    from ..scenario import _load_yaml, read_text_file
+    from orchestrator.scenario.schema import _load_yaml, read_text_file
 
     scenario, out = Path(scenario), Path(out)
     try:  # within a scenario file's limits (regular file, size, YAML alias expansion): the copy is dumped whole
@@ -350,7 +350,7 @@ def _clean(x: float) -> float:
     return 0.0 if v == 0 else v
 
 
-if __name__ == "__main__":  # python -m orchestrator.analysis.cli ...: the same commands without the main CLI
+if __name__ == "__main__":  # python -m orchestrator.cli.lmi ...: the same commands without the main CLI
     parser = argparse.ArgumentParser(prog="orchestrator")
     sp = parser.add_subparsers(dest="command", required=True)
     register(sp)

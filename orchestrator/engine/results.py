@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputFileError, UserError
-from .files import MAX_TABLE_BYTES, check_regular, memory_bytes, read_bounded
+from orchestrator.errors import InputFileError, UserError
+from orchestrator.files import MAX_TABLE_BYTES, check_regular, memory_bytes, read_bounded
 
 SERIES_FILE = "timeseries.csv"
 SUMMARY_FILE = "summary.json"
@@ -56,8 +56,8 @@ def prepare_output_dir(path: Path, force: bool, files: list[str] | tuple[str, ..
 MAX_MARKER_BYTES = 1 << 20
 MAX_FIGURE_BYTES = 64 << 20
 
-#: the mark `orchestrator plot` puts in the metadata of every figure it writes (orchestrator/plots.py)
-PLOT_MARK = "orchestrator.plots"
+#: the mark `orchestrator plot` puts in the metadata of every figure it writes (orchestrator/analysis/plots.py)
+PLOT_MARK = "orchestrator.analysis.plots"
 
 
 def written_by_plot(path: Path) -> bool:

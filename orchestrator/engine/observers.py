@@ -12,10 +12,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .master import Outcome, StopRun
+from orchestrator.engine.master import Outcome, StopRun
 
 if TYPE_CHECKING:
-    from .master import Master
+    from orchestrator.engine.master import Master
 
 
 def _next_multiple(k: int, every: int) -> int:
@@ -200,7 +200,7 @@ class FlightVerdict:
         self.max_distance_at = self.max_tilt_at = self.min_height_at = self.final_at = None
 
     def start(self, master: "Master") -> None:
-        from .system import VEHICLE_OUTPUTS
+        from orchestrator.scenario.system import VEHICLE_OUTPUTS
         names = [(self.plant, v) for v in VEHICLE_OUTPUTS["plant"]] + \
                 [(self.reference, v) for v in VEHICLE_OUTPUTS["reference"]]
         self.cols = np.array([master.channel_of(c, v) for c, v in names], dtype=np.intp)

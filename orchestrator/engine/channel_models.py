@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from .files import read_csv_table
+from orchestrator.files import read_csv_table
 
 GRID_TOL = 1e-9
 BLOCK = 1024  # packets drawn at once

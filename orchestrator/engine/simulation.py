@@ -1,7 +1,7 @@
 """One simulation run: scenario file -> system -> master with observers -> results folder.
 
 ``run_scenario`` is what ``orchestrator run`` does. With ``isolate=True`` (the CLI) the simulation runs in a
-child process watched by this one (orchestrator/isolation.py), so that a crashing or hanging FMU, a signal or a
+child process watched by this one (orchestrator/fmi/isolation.py), so that a crashing or hanging FMU, a signal or a
 timeout ends the run with a reason and the rows recorded so far. The results folder is written as the run goes:
 ``summary.json`` first with status ``running``, the CSV in blocks, then the final summary.
 """
@@ -16,18 +16,18 @@ from pathlib import Path
 
 import numpy as np
 
-from . import isolation
-from .errors import UserError
-from .events import EVENTS_FILE, EventRunner
-from .files import memory_bytes
-from .fmu import extraction_root, step_kernel_implementation, step_kernel_note
-from .master import Master, Outcome
-from .observers import DivergenceGuard, FlightVerdict, ProgressBar, RealTimePacer, Recorder
-from .results import (MARKER_FILE, SERIES_FILE, SUMMARY_FILE, CsvSink, environment, failed_for, prepare_output_dir,
+from orchestrator.fmi import isolation
+from orchestrator.errors import UserError
+from orchestrator.scenario.events import EVENTS_FILE, EventRunner
+from orchestrator.files import memory_bytes
+from orchestrator.fmi.fmu import extraction_root, step_kernel_implementation, step_kernel_note
+from orchestrator.engine.master import Master, Outcome
+from orchestrator.engine.observers import DivergenceGuard, FlightVerdict, ProgressBar, RealTimePacer, Recorder
+from orchestrator.engine.results import (MARKER_FILE, SERIES_FILE, SUMMARY_FILE, CsvSink, environment, failed_for, prepare_output_dir,
                       read_series, reserve_summary_space, summary_write_problem, write_final_summary,
                       write_parquet_copy, write_summary)
-from .scenario import LoadedScenario, load_scenario
-from .system import System, describe_connection, resolve
+from orchestrator.scenario.schema import LoadedScenario, load_scenario
+from orchestrator.scenario.system import System, describe_connection, resolve
 
 #: written by the simulation process's fault handler (a Python traceback on SIGSEGV/SIGABRT); read and removed
 FAULT_FILE = ".faulthandler.log"
@@ -96,7 +96,7 @@ def simulate(system: System, progress: bool | None = False, observers: list | No
 def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
     sim_time = outcome.steps * system.base_step
     pacer = next((o for o in (master.observers if master is not None else []) if isinstance(o, RealTimePacer)), None)
-    # remote components measure the round trip of every step (orchestrator/remote.py)
+    # remote components measure the round trip of every step (orchestrator/fmi/remote.py)
     remote = {name: inst.round_trip_stats() for name, inst in (master.instances if master is not None else {}).items()
               if hasattr(inst, "round_trip_stats")}
     verdict = next((o for o in (master.observers if master is not None else []) if isinstance(o, FlightVerdict)),
@@ -130,7 +130,7 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
         "connections": [describe_connection(system, c) for c in system.connections],
         **({"events": next((o.fired for o in master.observers if isinstance(o, EventRunner)), [])}
            if master is not None and system.events else {}),
-        # what the channel models realised, per connection with a channel (orchestrator/channel_models.py)
+        # what the channel models realised, per connection with a channel (orchestrator/engine/channel_models.py)
         **({"links": [link.report() for link in master.links]} if master is not None and master.links else {}),
         **({"delay_rounding": {"mode": system.scenario.spec.delay_rounding,
                                "largest_s": max(abs(r["rounding_s"]) for r in system.roundings),

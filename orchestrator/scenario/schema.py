@@ -16,8 +16,8 @@ import yaml
 from pydantic import (BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, field_validator,
                       model_validator)
 
-from .errors import ScenarioError, UserError, did_you_mean
-from .files import check_regular, read_bounded
+from orchestrator.errors import ScenarioError, UserError, did_you_mean
+from orchestrator.files import check_regular, read_bounded
 
 NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -55,7 +55,7 @@ class ComponentSpec(_Strict):
     @field_validator("remote")
     @classmethod
     def _address(cls, value: str | None) -> str | None:
-        from .remote import check_address
+        from orchestrator.fmi.remote import check_address
 
         return value if value is None else check_address(value)
 
@@ -318,7 +318,7 @@ class Scenario(_Strict):
                                              "realisation each, shared by the connections that name it)")
     record: RecordSpec = Field(default_factory=RecordSpec)
     events: list[EventSpec] = Field(default_factory=list, description="what happens during the run "
-                                                                      "(orchestrator/events.py)")
+                                                                      "(orchestrator/scenario/events.py)")
     events_file: str | None = Field(None, description="a libcosim scenario file (JSON or YAML: time-based "
                                                       "override / bias / reset of variables), relative to this file")
 
@@ -373,9 +373,9 @@ class LoadedScenario:
 
 def load_scenario(path: str | Path, overrides: list[str] | None = None) -> LoadedScenario:
     path = Path(path)
-    if path.suffix.lower() == ".ssp":  # an SSP 1.0 archive (orchestrator/ssp_import.py)
-        from .fmu import MAX_ARCHIVE_BYTES
-        from .ssp_import import ssp_scenario
+    if path.suffix.lower() == ".ssp":  # an SSP 1.0 archive (orchestrator/exchange/ssp_import.py)
+        from orchestrator.fmi.fmu import MAX_ARCHIVE_BYTES
+        from orchestrator.exchange.ssp_import import ssp_scenario
 
         check_regular(path, MAX_ARCHIVE_BYTES, "SSP archive")
         raw, lines, _ = ssp_scenario(path)

@@ -28,11 +28,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .channel_models import GRID_TOL, Channel, ChannelModel, DelaySchedule, Fault
-from .errors import InputFileError, UserError, did_you_mean
+from orchestrator.engine.channel_models import GRID_TOL, Channel, ChannelModel, DelaySchedule, Fault
+from orchestrator.errors import InputFileError, UserError, did_you_mean
 
 if TYPE_CHECKING:
-    from .master import Master
+    from orchestrator.engine.master import Master
 
 EVENTS_FILE = "events.csv"
 _CONDITION = re.compile(r"^\s*(?P<signal>.+?)\s*(?P<op><=|>=|<|>)\s*"
@@ -125,7 +125,7 @@ class Stop:
     text: str
 
     def apply(self, master: "Master", k: int, runner: "EventRunner") -> None:
-        from .master import StopRun
+        from orchestrator.engine.master import StopRun
 
         raise StopRun("stopped", self.reason, time=master.time(k))
 
@@ -261,7 +261,7 @@ def _make_link(loaded, index: int, connections: list, channels: dict[str, Channe
     elements = [c for c in connections if c.index == index]
     ch = elements[0].channel
     if ch is None:
-        from .channel_models import channel_seed
+        from orchestrator.engine.channel_models import channel_seed
 
         name = f"connection {index}"
         ch = Channel(name, ChannelModel(DelaySchedule("constant", value=elements[0].delay)), elements[0].delay,
@@ -273,8 +273,8 @@ def _make_link(loaded, index: int, connections: list, channels: dict[str, Channe
 
 
 def _set_action(loaded, key, components, driven, table_driven, name, value, endpoint) -> SetValues:
-    from .fmu import coerce_value
-    from .system import _expand_value, check_finite
+    from orchestrator.fmi.fmu import coerce_value
+    from orchestrator.scenario.system import _expand_value, check_finite
 
     k = key + ("set", name)
     comp, _ = endpoint(loaded, k, name, components, None)
@@ -305,7 +305,7 @@ def _set_action(loaded, key, components, driven, table_driven, name, value, endp
 
 def _value_action(loaded, key, components, connections, driven, table_driven, name, mode, value, endpoint,
                   channels):
-    from .fmu import coerce_value
+    from orchestrator.fmi.fmu import coerce_value
 
     comp, members = endpoint(loaded, key, name, components, None)
     text = f"{mode} {name}" + ("" if mode == "reset" else f" {'=' if mode == 'override' else '+='} {json.dumps(value)}")
@@ -314,7 +314,7 @@ def _value_action(loaded, key, components, connections, driven, table_driven, na
         values = value if isinstance(value, list) else [value] * len(members)
         if len(values) != len(members):
             raise loaded.error(key, f"{len(values)} values for {len(members)} element(s) of {name}")
-        from .system import check_finite
+        from orchestrator.scenario.system import check_finite
 
         for m, v in zip(members, values):
             if not isinstance(v, (int, float)):
@@ -355,8 +355,8 @@ def _value_action(loaded, key, components, connections, driven, table_driven, na
 
 
 def _channel_change(loaded, key, change, connections, channels) -> ChannelChange:
-    from .system import resolve_channel
-    from .scenario import ChannelSpec
+    from orchestrator.scenario.system import resolve_channel
+    from orchestrator.scenario.schema import ChannelSpec
 
     if change.max_delay is not None or change.seed is not None:
         raise loaded.error(key, "max_delay and seed belong to the channel itself, not to a change of it")
@@ -383,7 +383,7 @@ def _channel_change(loaded, key, change, connections, channels) -> ChannelChange
 
 
 def _spec_of(loaded, ch: Channel):
-    from .scenario import ChannelSpec
+    from orchestrator.scenario.schema import ChannelSpec
 
     if ch.shared:
         return loaded.spec.channels[ch.name]
@@ -394,13 +394,13 @@ def _spec_of(loaded, ch: Channel):
 
 
 def _declared(loaded, ch: Channel) -> bool:
-    from .scenario import ChannelSpec
+    from orchestrator.scenario.schema import ChannelSpec
 
     return ch.index is not None and isinstance(loaded.spec.connections[ch.index].channel, ChannelSpec)
 
 
 def _condition(err, text: str, components, endpoint, loaded, key) -> Condition:
-    from .campaign.stability import parse_signal
+    from orchestrator.engine.stability import parse_signal
 
     m = _CONDITION.match(text)
     if m is None or any(c in m.group("signal") for c in "<>="):
@@ -423,7 +423,7 @@ def _libcosim_events(loaded) -> list[tuple[tuple, Any]]:
     model, variable, action, value}], end}, as events of ours. Its 'model' is our component name."""
     from pydantic import ValidationError
 
-    from .scenario import EventSpec, format_validation_error, load_yaml_file
+    from orchestrator.scenario.schema import EventSpec, format_validation_error, load_yaml_file
 
     path = Path(loaded.spec.events_file).expanduser()
     if not path.is_absolute():

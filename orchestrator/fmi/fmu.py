@@ -22,10 +22,10 @@ from typing import Any
 
 import numpy as np
 
-from .errors import UserError
+from orchestrator.errors import UserError
 
 try:
-    from . import _fmi_step  # the compiled step kernel (orchestrator/_fmi_step.c)
+    from orchestrator.fmi import _fmi_step  # the compiled step kernel (orchestrator/fmi/_fmi_step.c)
 except ImportError:  # installed without a C compiler: StepKernel runs its Python implementation instead
     _fmi_step = None
 
@@ -168,7 +168,7 @@ def check_archive(zf: zipfile.ZipFile, path: Path, what: str) -> list[zipfile.Zi
     members = zf.infolist()
     if len(members) > MAX_ARCHIVE_MEMBERS:
         raise UserError(f"{path}: the {what} holds {len(members)} files, more than the {MAX_ARCHIVE_MEMBERS} this "
-                        f"master extracts (orchestrator.fmu.MAX_ARCHIVE_MEMBERS); is it an {what} at all?")
+                        f"master extracts (orchestrator.fmi.fmu.MAX_ARCHIVE_MEMBERS); is it an {what} at all?")
     total = 0
     for m in members:
         problem = _member_problem(m)
@@ -177,11 +177,11 @@ def check_archive(zf: zipfile.ZipFile, path: Path, what: str) -> list[zipfile.Zi
         if m.file_size > MAX_MEMBER_BYTES:
             raise UserError(f"{path}: the {what} member {m.filename!r} is {size_text(m.file_size)} uncompressed, "
                             f"more than the limit of {size_text(MAX_MEMBER_BYTES)} per file "
-                            f"(orchestrator.fmu.MAX_MEMBER_BYTES); a zip bomb?")
+                            f"(orchestrator.fmi.fmu.MAX_MEMBER_BYTES); a zip bomb?")
         total += m.file_size
     if total > MAX_ARCHIVE_BYTES:
         raise UserError(f"{path}: the {what} is {size_text(total)} uncompressed, more than the limit of "
-                        f"{size_text(MAX_ARCHIVE_BYTES)} (orchestrator.fmu.MAX_ARCHIVE_BYTES); a zip bomb?")
+                        f"{size_text(MAX_ARCHIVE_BYTES)} (orchestrator.fmi.fmu.MAX_ARCHIVE_BYTES); a zip bomb?")
     return members
 
 
@@ -238,7 +238,7 @@ def extract_archive(path: Path, target: Path, what: str) -> None:
 
 def model_from_xml(xml: bytes, where: str) -> FmuModel:
     """An FmuModel from the text of a modelDescription.xml (an FMU's, or one a remote component's server sent:
-    orchestrator/remote.py), without a file behind it (``path`` None); ``where`` names its origin in errors.
+    orchestrator/fmi/remote.py), without a file behind it (``path`` None); ``where`` names its origin in errors.
     UserError if it is not an FMI 2.0 co-simulation model description."""
     import io
 
@@ -482,7 +482,7 @@ def coerce_value(var: Variable, value: Any) -> Any:
         if not isinstance(value, str):
             raise ValueError(f"expected a string for String variable {var.name!r}, got {value!r}")
         if var.allowed is not None and value not in var.allowed:
-            from .errors import did_you_mean
+            from orchestrator.errors import did_you_mean
             raise ValueError(f"{var.name} = {value!r} is not one of {', '.join(var.allowed)}"
                              f"{did_you_mean(value, var.allowed)}")
         return value
@@ -736,7 +736,7 @@ def step_kernel_implementation() -> str:
 def step_kernel_note() -> str | None:
     """What to tell a user whose installation lacks the compiled kernel (None when it is there or not wanted)."""
     if _fmi_step is None and os.environ.get("QCS_STEP_KERNEL", "").lower() != "python":
-        return ("the compiled step kernel (orchestrator._fmi_step) is not installed, so the FMU steps run through "
+        return ("the compiled step kernel (orchestrator.fmi._fmi_step) is not installed, so the FMU steps run through "
                 "its Python implementation: same results, about 1.5 times the time per FMU step; reinstall with a C "
                 "compiler (pip install .) to get it")
     return None
@@ -748,7 +748,7 @@ NEVER_SET_BITS = np.uint64(0x7FF4_0000_DEAD_BEEF)
 
 
 class _StepState(ctypes.Structure):
-    """The C kernel's StepState (orchestrator/_fmi_step.c), field for field."""
+    """The C kernel's StepState (orchestrator/fmi/_fmi_step.c), field for field."""
 
     _fields_ = [("set_real", ctypes.c_void_p), ("get_real", ctypes.c_void_p), ("do_step", ctypes.c_void_p),
                 ("component", ctypes.c_void_p), ("h", ctypes.c_double),
@@ -828,7 +828,7 @@ class StepKernel:
         if not getattr(inst, "NATIVE_CALLS", True):  # no C function table to hand the compiled kernel
             self.implementation = "python"
         if self.implementation == "c" and _fmi_step is None:
-            raise RuntimeError("the compiled step kernel orchestrator._fmi_step is not installed")
+            raise RuntimeError("the compiled step kernel orchestrator.fmi._fmi_step is not installed")
         self.inst = inst
         self.n_in, self.n_out = in_port.n, out_port.n
         self._keep = (in_port, out_port, ring, in_offsets, in_cols, out_cols, progress)  # the kernel holds their addresses
@@ -851,7 +851,7 @@ class StepKernel:
                 out_port.n, ctypes.cast(out_port.vr_array, vp), None if out_cols is None else out_cols.ctypes.data,
                 ctypes.cast(out_port.buffer, vp), None if progress is None else progress.ctypes.data, ident)
             if _fmi_step.state_layout() != _state_layout():
-                raise RuntimeError("orchestrator._fmi_step was built from another version of _fmi_step.c (its "
+                raise RuntimeError("orchestrator.fmi._fmi_step was built from another version of _fmi_step.c (its "
                                    "StepState layout differs); reinstall the package (pip install .)")
             self.state = ctypes.addressof(self._struct)
             self.call = _fmi_step.step

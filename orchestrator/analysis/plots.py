@@ -2,11 +2,11 @@
 
 The components are found by the model identifier of their FMU in summary.json (QuadrotorPlant, Reference,
 OuterLoop), whatever the scenario named them. Each figure is drawn only when its columns were recorded; what is
-skipped is logged (logger ``orchestrator.plots``). As in the thesis, desired values are dash-dot blue and actual
+skipped is logged (logger ``orchestrator.analysis.plots``). As in the thesis, desired values are dash-dot blue and actual
 values solid red. Heights: p is in NED, so the 3D view plots -p3 upward.
 
 The figures have fixed names inside the results folder, which this module owns: every file it writes carries
-the marker ``orchestrator.plots`` in its metadata, and a file of the same name without it (one the user made)
+the marker ``orchestrator.analysis.plots`` in its metadata, and a file of the same name without it (one the user made)
 is never replaced. Output is deterministic: fixed style, size and dpi, no timestamps in the files.
 """
 from __future__ import annotations
@@ -22,9 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputFileError, UserError, did_you_mean
-from .files import MAX_TABLE_BYTES, file_kind, read_bounded
-from .results import PLOT_MARK, SERIES_FILE, SUMMARY_FILE, read_series, written_by_plot
+from orchestrator.errors import InputFileError, UserError, did_you_mean
+from orchestrator.files import MAX_TABLE_BYTES, file_kind, read_bounded
+from orchestrator.engine.results import PLOT_MARK, SERIES_FILE, SUMMARY_FILE, read_series, written_by_plot
 
 log = logging.getLogger(__name__)
 
@@ -145,8 +145,8 @@ class _Data:
         """A parameter of the component of this kind as the run had it: the scenario file with the run's
         overrides, else the FMU's start value. None (logged) when the file is gone or no longer the one that ran
         (its hash differs from summary.json's)."""
-        from .fmu import load_model
-        from .scenario import load_scenario
+        from orchestrator.fmi.fmu import load_model
+        from orchestrator.scenario.schema import load_scenario
 
         comp = self._name(kind)
         info = self.summary.get("scenario") or {}
@@ -508,7 +508,7 @@ def _image_points(d: _Data):
 
 def _desired_image(d: _Data, cam: str) -> np.ndarray | None:
     """Desired image positions: the scenario's ``desired_image`` of the camera, else the FMU's default."""
-    from .scenario import load_yaml_file
+    from orchestrator.scenario.schema import load_yaml_file
 
     try:
         summary = d.summary
@@ -521,7 +521,7 @@ def _desired_image(d: _Data, cam: str) -> np.ndarray | None:
         if "desired_image" in params:
             desired = np.asarray(params["desired_image"], dtype=float)
         else:
-            from .fmu import load_model
+            from orchestrator.fmi.fmu import load_model
 
             variables = load_model(Path(summary["components"][cam]["fmu"])).variables
             n = int(params.get("n_points", variables["n_points"].start))
@@ -891,7 +891,7 @@ def load_comparison(path: str | Path) -> Comparison:
     key."""
     import re
 
-    from .scenario import load_yaml_file
+    from orchestrator.scenario.schema import load_yaml_file
 
     path = Path(path)
     raw, lines = load_yaml_file(path, "comparison")

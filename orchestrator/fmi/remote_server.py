@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import UserError, did_you_mean
-from .fmu import FmuCallError, FmuInstance, FmuModel, RealPort, TypedPort, coerce_value, load_model
-from .remote import (ENTER_INITIALIZATION_MODE, ERROR, EXIT_INITIALIZATION_MODE, FLAG_TERMINATED, FREE,
+from orchestrator.errors import UserError, did_you_mean
+from orchestrator.fmi.fmu import FmuCallError, FmuInstance, FmuModel, RealPort, TypedPort, coerce_value, load_model
+from orchestrator.fmi.remote import (ENTER_INITIALIZATION_MODE, ERROR, EXIT_INITIALIZATION_MODE, FLAG_TERMINATED, FREE,
                      FUNCTION_CODES, GET_BOOLEAN, GET_INTEGER, GET_REAL, HELLO, INSTANTIATE, MAX_MESSAGE_BYTES,
                      MESSAGE_NAMES, PROTOCOL, REPLY, REPLY_BIT, REQUEST, SET_BOOLEAN, SET_INTEGER, SET_OUTPUTS,
                      SET_REAL, SET_STRING, SETUP_EXPERIMENT, DO_STEP, TIMES, load_key)
@@ -453,7 +453,7 @@ def run(args) -> int:
 def _load(ref: str) -> tuple[FmuModel, bytes, Path]:
     import zipfile
 
-    from .build import build_fmu, builtin_components
+    from orchestrator.fmi.build import build_fmu, builtin_components
 
     builtins = builtin_components()
     if ref in builtins:
@@ -481,8 +481,8 @@ class _SetKey:
 
 
 def _parameters(model: FmuModel, overrides: list[str]) -> dict[str, Any]:
-    from .scenario import parse_yaml_value
-    from .system import _expand_value, _lookup
+    from orchestrator.scenario.schema import parse_yaml_value
+    from orchestrator.scenario.system import _expand_value, _lookup
 
     values: dict[str, Any] = {}
     for item in overrides:
@@ -538,8 +538,8 @@ def _server_keys(secret_file: Path | None, client_files: list[Path]) -> ServerKe
     if not client_files:
         raise UserError("--curve-secret-key needs at least one --curve-client-key: the public keys of the masters "
                         "to let in")
-    from .files import check_regular
-    from .system import MAX_KEY_FILE_BYTES
+    from orchestrator.files import check_regular
+    from orchestrator.scenario.system import MAX_KEY_FILE_BYTES
 
     def key(path: Path, secret: bool) -> tuple[bytes, bytes | None]:
         check_regular(path, MAX_KEY_FILE_BYTES, "CURVE key file")  # zmq reads /dev/zero or a FIFO forever

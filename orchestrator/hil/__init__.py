@@ -1,0 +1,1 @@
+"""Hardware in the loop: :mod:`.peer` is the MAVLink peer autopilot (``python -m orchestrator.hil.peer``)."""
