@@ -49,8 +49,8 @@ sys.path.insert(0, sys.argv[1])
 import orchestrator
 try:
     from orchestrator.fmi import fmu
-except ImportError:  # a baseline from before the subpackages (orchestrator/fmu.py)
-    from orchestrator import fmu
+except ImportError:
+    from orchestrator import fmu  # a baseline from before the subpackages (orchestrator/fmu.py)
 r = orchestrator.run(sys.argv[2])
 assert r.outcome.status == "completed", r.outcome.reason
 np.save(sys.argv[3], r.rows)

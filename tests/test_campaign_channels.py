@@ -291,7 +291,7 @@ def prepared_campaign(folder: Path, scenario_text: str, delay: str = DELAY):
 
 
 def test_the_delay_search_sets_an_inline_channels_delay(tmp_path):
-    from orchestrator.campaign.worker import build_scenario
+    from orchestrator.campaign.spec import build_scenario
 
     text = SCALAR.read_text().replace("    delay: 1.0\n", "    channel: {delay: 1.0, loss: {model: bernoulli, "
                                                            "rate: 0.3}}\n")

@@ -158,7 +158,8 @@ def test_normal_jitter_is_truncated_to_the_declared_bounds():
 
 
 def test_normal_jitter_is_a_truncated_normal():
-    from orchestrator.engine.channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Realisation
+    from orchestrator.scenario.channels import Channel, ChannelModel, DelaySchedule, Jitter
+    from orchestrator.engine.channel_models import Realisation
     jitter = Jitter("normal", sigma=0.01)
     channel = Channel("c", ChannelModel(DelaySchedule("constant", value=0.02), jitter), 0.05, seed=3, shared=False)
     realisation = Realisation(channel)
@@ -204,7 +205,8 @@ def test_histogram_jitter_draws_the_empirical_values(tmp_path):
     k, j = samples(result)
     fresh = np.r_[False, np.diff(j) != 0]
     assert set(np.unique((k - j)[fresh])) == {2, 7}
-    from orchestrator.engine.channel_models import Channel, ChannelModel, Jitter, Realisation
+    from orchestrator.scenario.channels import Channel, ChannelModel, Jitter
+    from orchestrator.engine.channel_models import Realisation
     channel = Channel("c", ChannelModel(jitter=Jitter("histogram", values=(0.0, 0.05), weights=(3, 1))), 0.05, 1,
                       False)
     realisation = Realisation(channel)

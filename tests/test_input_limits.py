@@ -103,7 +103,7 @@ def test_a_large_histogram_is_parsed_into_arrays_and_drawn_from_in_proportion(tm
     """1.8 M rows (18 MB) took 740 MB and 95 s: a list of rows of strings, and the whole distribution rebuilt for
     every block of packets. Now numpy parses it, and a draw costs a binary search (the same draws as
     rng.choice(p=...), checked against it)."""
-    from orchestrator.engine.channel_models import Jitter, read_histogram
+    from orchestrator.scenario.channels import Jitter, read_histogram
 
     rng = np.random.default_rng(3)
     values, weights = rng.random(200_000) * 0.05, rng.integers(0, 5, 200_000).astype(float)
@@ -312,7 +312,7 @@ def test_non_finite_values_in_a_scenario_file_and_in_events(write_scenario, caps
 
 def test_an_infinity_passes_where_the_fmu_declares_it_as_a_bound():
     from orchestrator.fmi.fmu import Variable
-    from orchestrator.scenario.system import check_finite
+    from orchestrator.scenario.values import check_finite
 
     open_ended = Variable("limit", 0, "Real", "parameter", "fixed", "exact", "1", "no limit: inf", min=0.0,
                           max=math.inf)

@@ -21,33 +21,12 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.campaign.search import SearchSpec, SearchState, as_search, plan, value_verdicts
+from orchestrator.campaign.report_cells import _num, _shown, value_columns
 from orchestrator.campaign.report_fractions import fraction_plot, fractions_csv, fractions_md, repetitions_text
 from orchestrator.campaign.store import Store
 
 REPORT_DIR = "report"
 _TMP = re.compile(r"/tmp/qcs_fmus_\w+")
-
-
-def _num(x: Any, digits: int = 10) -> str:
-    if x is None:
-        return ""
-    if isinstance(x, bool):
-        return "true" if x else "false"
-    if isinstance(x, int):
-        return str(x)
-    if isinstance(x, float):
-        if math.isnan(x):
-            return "nan"
-        if math.isinf(x):
-            return "inf" if x > 0 else "-inf"
-        return f"{x:.{digits}g}"
-    return str(x)
-
-
-def _shown(value: Any) -> str:
-    from orchestrator.campaign.spec import display
-
-    return display(value)
 
 
 def _clean(text: str | None) -> str:
@@ -290,12 +269,6 @@ def _runs_csv(meta, rows) -> bytes:
                        + [x["verdict"], x["status"]]
                        + [_num(x["metrics"].get(k)) for k in keys] + [_clean(x["reason"]), x["note"]])
     return buf.getvalue().encode()
-
-
-def value_columns(meta) -> list[str]:
-    """The names of the two columns that say which value a run tried: its index on the search grid (value =
-    grid_index x resolution) and the value itself, named after what it is (delay_s, or the searched parameter)."""
-    return ["grid_index", meta["search"]["parameter"] if meta.get("search") else "delay_s"]
 
 
 def _searched_text(meta) -> str:

@@ -10,11 +10,7 @@ from __future__ import annotations
 import csv
 import io
 
-
-def _num(x, digits: int = 10) -> str:
-    from orchestrator.campaign.report import _num as num
-
-    return num(x, digits)
+from orchestrator.campaign.report_cells import _num, _shown, value_columns
 
 
 def repetitions_text(rows) -> str:
@@ -27,8 +23,6 @@ def repetitions_text(rows) -> str:
 
 
 def fractions_csv(meta, rows, dims) -> bytes:
-    from orchestrator.campaign.report import _shown, value_columns
-
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["variation", "label"] + dims + value_columns(meta) + ["runs", "n_stable", "fraction_stable",

@@ -21,7 +21,8 @@ from orchestrator.errors import ScenarioError, UserError, did_you_mean
 from orchestrator.scenario.schema import (NAME, Scenario, _key_text, _line_of, _load_yaml, format_validation_error, load_yaml_file,
                         read_text_file)
 from orchestrator.campaign.search import SearchSpec
-from orchestrator.engine.stability import Criterion, parse_signal
+from orchestrator.engine.stability import Criterion
+from orchestrator.scenario.values import parse_signal
 
 GRID_TOL = 1e-9
 
@@ -275,6 +276,52 @@ def yaml_value(value: Any) -> str:
     return text
 
 
+#: the parsed base scenario of a campaign, by (text hash, path): every run of a process parses it once
+_parsed: dict[tuple[str, str], tuple[dict, dict]] = {}
+
+
+def build_scenario(base: dict[str, Any], value: float | None, lines: dict | None = None, seed: int | None = None):
+    """The variation's LoadedScenario with the searched number at ``value`` (None: as the scenario and the
+    variation have it), the campaign's extra connections and the recording the criterion needs.
+
+    The delay search puts ``value`` x each link's scale into the connection's ``delay``, or, for a connection
+    with a channel, into the channel's (constant) delay: its own channel's, or the named channel's
+    (``channels.NAME.delay``, after the variation's overrides, like the searched parameter of a parameter
+    search). ``seed``: the scenario's seed for this repetition (None: the scenario's own)."""
+    from orchestrator.scenario.schema import scenario_from_mapping
+
+    text, path = base["scenario_text"], base["scenario_path"]
+    key = (hashlib.sha256(text.encode()).hexdigest(), path)
+    if key not in _parsed:
+        _parsed[key] = _load_yaml(text, path)
+    raw0, lines0 = _parsed[key]
+    raw = copy.deepcopy(raw0)
+    conns = raw["connections"] if base["links"] else raw.get("connections")
+    last: list[str] = []  # applied after the variation's overrides
+    for index, scale in base["links"] if value is not None else ():
+        delay = float(f"{scale * value:.12g}")
+        channel = conns[index].get("channel")
+        if isinstance(channel, str):
+            last.append(f"channels.{channel}.delay={yaml_value(delay)}")
+        elif isinstance(channel, dict):
+            channel["delay"] = delay
+        else:
+            conns[index]["delay"] = delay
+    if base.get("parameter") and value is not None:
+        last.append(f"{base['parameter']}={yaml_value(value)}")
+    if seed is not None:
+        last.append(f"seed={seed}")
+    if base["add_connections"]:
+        raw.setdefault("connections", []).extend(copy.deepcopy(base["add_connections"]))
+    record = raw.get("record") if isinstance(raw.get("record"), dict) else {}
+    interval = base["record"]["interval"] or record.get("interval")
+    raw["record"] = {"variables": list(base["record"]["variables"])}
+    if interval is not None:
+        raw["record"]["interval"] = interval
+    return scenario_from_mapping(raw, path, lines if lines is not None else lines0,
+                                 base["overrides"] + sorted(set(last), key=last.index))
+
+
 def display(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -419,7 +466,6 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
     """Expand the variations and check each against its scenario (resolving it, FMUs included), so that a bad
     campaign fails before the first run: every problem here is a UserError (exit 2)."""
     from orchestrator.scenario.system import resolve
-    from orchestrator.campaign.worker import build_scenario
 
     spec = loaded.spec
     err = loaded.error
@@ -617,7 +663,7 @@ def _check_channel_delays(loaded: LoadedCampaign, var: Variation, sspec: Scenari
 
 def _check_seeds(loaded: LoadedCampaign, var: Variation, system, scenario_seed: int) -> None:
     """Repetitions differ by the scenario's seed: a channel with a seed of its own would repeat one realisation."""
-    from orchestrator.engine.channel_models import channel_seed
+    from orchestrator.scenario.channels import channel_seed
 
     fixed = [c for c in system.channels.values() if c.seed != channel_seed(scenario_seed, c.name)]
     if fixed:

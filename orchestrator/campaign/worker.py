@@ -16,8 +16,6 @@ counted in the timeout).
 from __future__ import annotations
 
 import concurrent.futures as cf
-import copy
-import hashlib
 import os
 import signal
 import socket
@@ -30,7 +28,6 @@ from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
 
-_parsed: dict[tuple[str, str], tuple[dict, dict]] = {}
 #: pythonfmu FMUs share one interpreter and its GIL: one simulation per process at a time (a Dask worker with
 #: several threads still runs them one after the other; use more worker processes instead).
 _lock = threading.Lock()
@@ -38,49 +35,6 @@ _lock = threading.Lock()
 #: longer than run_timeout a run may take to load and initialize its FMUs before its first step
 STARTUP_TIMEOUT_S = 120.0
 _PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])
-
-
-def build_scenario(base: dict[str, Any], value: float | None, lines: dict | None = None, seed: int | None = None):
-    """The variation's LoadedScenario with the searched number at ``value`` (None: as the scenario and the
-    variation have it), the campaign's extra connections and the recording the criterion needs.
-
-    The delay search puts ``value`` x each link's scale into the connection's ``delay``, or, for a connection
-    with a channel, into the channel's (constant) delay: its own channel's, or the named channel's
-    (``channels.NAME.delay``, after the variation's overrides, like the searched parameter of a parameter
-    search). ``seed``: the scenario's seed for this repetition (None: the scenario's own)."""
-    from orchestrator.scenario.schema import _load_yaml, scenario_from_mapping
-    from orchestrator.campaign.spec import yaml_value
-
-    text, path = base["scenario_text"], base["scenario_path"]
-    key = (hashlib.sha256(text.encode()).hexdigest(), path)
-    if key not in _parsed:
-        _parsed[key] = _load_yaml(text, path)
-    raw0, lines0 = _parsed[key]
-    raw = copy.deepcopy(raw0)
-    conns = raw["connections"] if base["links"] else raw.get("connections")
-    last: list[str] = []  # applied after the variation's overrides
-    for index, scale in base["links"] if value is not None else ():
-        delay = float(f"{scale * value:.12g}")
-        channel = conns[index].get("channel")
-        if isinstance(channel, str):
-            last.append(f"channels.{channel}.delay={yaml_value(delay)}")
-        elif isinstance(channel, dict):
-            channel["delay"] = delay
-        else:
-            conns[index]["delay"] = delay
-    if base.get("parameter") and value is not None:
-        last.append(f"{base['parameter']}={yaml_value(value)}")
-    if seed is not None:
-        last.append(f"seed={seed}")
-    if base["add_connections"]:
-        raw.setdefault("connections", []).extend(copy.deepcopy(base["add_connections"]))
-    record = raw.get("record") if isinstance(raw.get("record"), dict) else {}
-    interval = base["record"]["interval"] or record.get("interval")
-    raw["record"] = {"variables": list(base["record"]["variables"])}
-    if interval is not None:
-        raw["record"]["interval"] = interval
-    return scenario_from_mapping(raw, path, lines if lines is not None else lines0,
-                                 base["overrides"] + sorted(set(last), key=last.index))
 
 
 def execute(job: dict[str, Any]) -> dict[str, Any]:
@@ -211,9 +165,10 @@ def child_main(fd: int, parent: int) -> None:
     _die_with(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the coordinator's to handle
     conn = Connection(fd)
-    from orchestrator import run
-    from orchestrator.scenario import system  # noqa: F401  (import before "ready": start-up is not part of a run's time)
-    from orchestrator.engine import stability  # noqa: F401
+    # imported before "ready": start-up is not part of a run's time
+    from orchestrator.campaign import spec  # noqa: F401
+    from orchestrator.engine import simulation, stability  # noqa: F401
+    from orchestrator.scenario import system  # noqa: F401
 
     conn.send("ready")
     while True:
@@ -269,6 +224,7 @@ def _die_with(parent: int) -> None:
 
 
 def _execute(job: dict[str, Any], conn: Connection | None = None) -> dict[str, Any]:
+    from orchestrator.campaign.spec import build_scenario
     from orchestrator.engine.simulation import simulate
     from orchestrator.scenario.system import resolve
     from orchestrator.engine.stability import Criterion, StabilityMonitor, classify

@@ -7,32 +7,10 @@ import json
 import sys
 from pathlib import Path
 
+from orchestrator.cli.parsing import _Parser, positive_number
 from orchestrator.errors import UserError
 
 EXIT_FAILED_RUN = 1
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # argparse's own usage errors: exit 2 with a one-line hint, as ours
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(2)
-
-
-def positive_number(what: str):
-    """An argparse type: a positive finite number, with ``what`` it is in the message ("seconds", ...)."""
-    import math
-
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
-        if not (value > 0 and math.isfinite(value)):
-            raise argparse.ArgumentTypeError(f"expected a positive finite number ({what}), got {text!r}")
-        return value
-
-    return parse
 
 
 _seconds = positive_number("seconds")
@@ -86,12 +64,12 @@ def _parser() -> argparse.ArgumentParser:
 
     from orchestrator.cli.lmi import register as register_lmi
     from orchestrator.cli.campaign import register as register_campaign
-    from orchestrator.exchange.ssp_export import register as register_export
+    from orchestrator.cli.export import register as register_export
 
     register_lmi(sub)
     register_campaign(sub)
     register_export(sub)
-    from orchestrator.fmi.remote_server import register as register_serve
+    from orchestrator.cli.serve import register as register_serve
 
     register_serve(sub)
 

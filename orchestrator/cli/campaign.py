@@ -1,7 +1,7 @@
 """Command line of the campaigns: ``orchestrator campaign run CAMPAIGN.yaml`` and ``orchestrator report DIR``.
 
-``register(subparsers)`` adds both to the ``orchestrator`` parser (orchestrator/cli.py) and ``run(args)`` executes
-them; ``python -m orchestrator.cli.campaign ...`` runs the same commands standalone. Exit codes: 0 every margin
+``register(subparsers)`` adds both to the ``orchestrator`` parser (orchestrator/cli/__init__.py) and ``run(args)``
+executes them; ``python -m orchestrator.cli.campaign ...`` runs the same commands standalone. Exit codes: 0 every margin
 found, 1 a variation's search was stopped by a run that failed (all results and the report are written),
 2 bad input (campaign or scenario file, flag, results folder, unreachable scheduler), 130 / 143 / 129
 interrupted by SIGINT / SIGTERM / SIGHUP (rerun the same command to resume).
@@ -12,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from orchestrator.cli import positive_number
+from orchestrator.cli.parsing import positive_number
 from orchestrator.errors import UserError
 
 
@@ -146,7 +146,7 @@ def _print_table(rows) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from orchestrator.cli import _Parser
+    from orchestrator.cli.parsing import _Parser
 
     parser = _Parser(prog="orchestrator", description="Delay-margin campaigns of the quadrotor co-simulation.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)

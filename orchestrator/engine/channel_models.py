@@ -20,124 +20,21 @@ the receiving component, which writes the value the receiver holds into a column
   channel's name: connections naming the same channel share one realisation (one radio), and jitter and loss
   have separate streams, so changing one leaves the other's draws alone.
 
-Faults (sensor faults and overrides from scenario events) act on the value a link delivers.
+Faults (sensor faults and overrides from scenario events) act on the value a link delivers. What a channel is
+(its delay schedule, jitter, loss, the resolved Channel) is orchestrator/scenario/channels.py; this module steps it.
 """
 from __future__ import annotations
 
-import bisect
-import hashlib
 import math
 from dataclasses import dataclass
-from functools import cached_property
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from orchestrator.files import read_csv_table
+from orchestrator.scenario.channels import Channel, ChannelModel, Fault, Jitter, Loss
+from orchestrator.scenario.values import GRID_TOL
 
-GRID_TOL = 1e-9
 BLOCK = 1024  # packets drawn at once
-
-
-# ---------------------------------------------------------------------- delay schedules d(t)
-@dataclass(frozen=True)
-class DelaySchedule:
-    """d(t) in seconds: constant, a table (hold or linear interpolation between its points, held beyond its
-    ends), or a periodic sawtooth rising from ``low`` to ``high`` over each period."""
-
-    kind: str = "constant"  # constant | table | sawtooth
-    value: float = 0.0
-    times: tuple[float, ...] = ()
-    delays: tuple[float, ...] = ()
-    interpolation: str = "hold"
-    low: float = 0.0
-    high: float = 0.0
-    period: float = 0.0
-    phase: float = 0.0
-
-    def at(self, t: float) -> float:
-        if self.kind == "constant":
-            return self.value
-        if self.kind == "sawtooth":
-            x = (t - self.phase) / self.period
-            frac = max(0.0, x - math.floor(x + GRID_TOL))  # a grid time at a period's start is its start
-            return self.low + (self.high - self.low) * frac
-        i = bisect.bisect_right(self.times, t) - 1
-        if i < 0:
-            return self.delays[0]
-        if i >= len(self.times) - 1 or self.interpolation == "hold":
-            return self.delays[i]
-        t0, t1 = self.times[i], self.times[i + 1]
-        return self.delays[i] + (self.delays[i + 1] - self.delays[i]) * (t - t0) / (t1 - t0)
-
-    @property
-    def bounds(self) -> tuple[float, float]:
-        if self.kind == "constant":
-            return self.value, self.value
-        if self.kind == "sawtooth":
-            return self.low, self.high
-        return min(self.delays), max(self.delays)
-
-
-# ---------------------------------------------------------------------- jitter and loss
-@dataclass(frozen=True)
-class Jitter:
-    """An extra delay per packet [s]: uniform on [-spread, spread], normal(0, sigma) truncated so that the
-    packet's whole delay stays within [0, max_delay] (redrawn, not clipped), or drawn from an empirical
-    histogram (values and weights)."""
-
-    distribution: str  # uniform | normal | histogram
-    spread: float = 0.0
-    sigma: float = 0.0
-    values: tuple[float, ...] = ()
-    weights: tuple[float, ...] = ()
-
-    @cached_property
-    def bounds(self) -> tuple[float, float]:
-        if self.distribution == "uniform":
-            return -self.spread, self.spread
-        if self.distribution == "normal":
-            return -math.inf, math.inf
-        return min(self.values), max(self.values)
-
-    @cached_property
-    def _histogram(self) -> tuple[np.ndarray, np.ndarray]:
-        """(values, cumulative distribution) once: a measured histogram can have millions of rows, and each
-        block of packets would otherwise rebuild both."""
-        p = np.asarray(self.weights, dtype=float)
-        cdf = np.cumsum(p / p.sum())
-        return np.asarray(self.values, dtype=float), cdf / cdf[-1]
-
-    def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
-        if self.distribution == "uniform":
-            return rng.uniform(-self.spread, self.spread, n)
-        if self.distribution == "normal":
-            return rng.normal(0.0, self.sigma, n)
-        values, cdf = self._histogram
-        # what rng.choice(len(p), n, p=p) does (the same draws), without its per-call O(len(p)) checks
-        return values[cdf.searchsorted(rng.random(n), side="right")]
-
-
-@dataclass(frozen=True)
-class Loss:
-    """Packet loss. Bernoulli: each packet lost with probability ``rate``. Gilbert-Elliott: a good and a bad
-    state, P(good -> bad) = p and P(bad -> good) = r per packet, loss probability loss_good / loss_bad in each;
-    the chain starts in its stationary distribution. Its mean loss rate is (p loss_bad + r loss_good) / (p + r)
-    and the mean stay in the bad state 1 / r packets."""
-
-    model: str  # bernoulli | gilbert_elliott
-    rate: float = 0.0
-    p: float = 0.0
-    r: float = 1.0
-    loss_good: float = 0.0
-    loss_bad: float = 1.0
-
-    @property
-    def mean_rate(self) -> float:
-        if self.model == "bernoulli":
-            return self.rate
-        return (self.p * self.loss_bad + self.r * self.loss_good) / (self.p + self.r)
 
 
 class _LossStream:
@@ -169,88 +66,6 @@ class _LossStream:
             after[i] = bad
         self.bad = bad
         return out, after
-
-
-@dataclass(frozen=True)
-class ChannelModel:
-    """What a channel does to the packets sent from now on (events may swap it during a run)."""
-
-    delay: DelaySchedule = DelaySchedule()
-    jitter: Jitter | None = None
-    loss: Loss | None = None
-    every: int = 1
-    order: str = "in_order"  # in_order | reorder
-
-    def delay_bounds(self) -> tuple[float, float]:
-        """The smallest and largest delay a packet can have [s] (before max_delay, which bounds it anyway)."""
-        lo, hi = self.delay.bounds
-        if self.jitter is not None:
-            jlo, jhi = self.jitter.bounds
-            lo, hi = max(0.0, lo + jlo), hi + jhi
-        return lo, hi
-
-    @property
-    def is_plain(self) -> bool:
-        return self.delay.kind == "constant" and self.jitter is None and self.loss is None and self.every == 1
-
-
-@dataclass
-class Channel:
-    """A resolved channel: its model, the bound that sizes its delay line, and its seed."""
-
-    name: str
-    model: ChannelModel
-    max_delay: float
-    seed: int
-    shared: bool  # declared under channels: and named by connections (one realisation for all of them)
-    index: int | None = None  # the scenario connection of an inline channel
-
-
-    def describe(self) -> dict[str, Any]:
-        """The channel as summary.json states it (only the fields its model uses)."""
-        m = self.model
-        d = m.delay
-        delay = {"kind": d.kind, **({"value_s": d.value} if d.kind == "constant" else {}),
-                 **({"table": [list(r) for r in zip(d.times, d.delays)], "interpolation": d.interpolation}
-                    if d.kind == "table" else {}),
-                 **({"low_s": d.low, "high_s": d.high, "period_s": d.period, "phase_s": d.phase}
-                    if d.kind == "sawtooth" else {})}
-        jitter = None if m.jitter is None else {
-            "distribution": m.jitter.distribution,
-            **({"spread_s": m.jitter.spread} if m.jitter.distribution == "uniform" else {}),
-            **({"sigma_s": m.jitter.sigma} if m.jitter.distribution == "normal" else {}),
-            **({"values": len(m.jitter.values)} if m.jitter.distribution == "histogram" else {})}
-        loss = None if m.loss is None else (
-            {"model": "bernoulli", "rate": m.loss.rate} if m.loss.model == "bernoulli" else
-            {"model": "gilbert_elliott", "p": m.loss.p, "r": m.loss.r, "loss_good": m.loss.loss_good,
-             "loss_bad": m.loss.loss_bad, "mean_rate": m.loss.mean_rate, "mean_burst": 1.0 / m.loss.r})
-        return {"name": self.name, "shared": self.shared, "delay": delay, "jitter": jitter, "loss": loss,
-                "every": m.every, "order": m.order, "max_delay_s": self.max_delay, "seed": self.seed}
-
-
-def channel_seed(scenario_seed: int, name: str) -> int:
-    digest = hashlib.sha256(f"{scenario_seed}:channel:{name}".encode()).digest()
-    return int.from_bytes(digest[:8], "little")
-
-
-def read_histogram(path: Path) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """An empirical delay histogram: a CSV with a header and one column of observed values [s], or two columns
-    (value [s], weight >= 0). Raises ValueError saying what is wrong."""
-    names, rows = read_csv_table(path, "histogram file")
-    if len(names) not in (1, 2):
-        raise ValueError(f"{path}: expected one column (observed values) or two (value, weight), "
-                         f"the header has {len(names)}")
-    if not len(rows):
-        raise ValueError(f"{path}: expected a header line and at least one row of values")
-    finite = np.isfinite(rows).all(axis=1)
-    if not finite.all():
-        i = int(np.flatnonzero(~finite)[0])
-        raise ValueError(f"{path}: data row {i + 1} is {rows[i].tolist()}; expected {len(names)} finite number(s)")
-    values = rows[:, 0]
-    weights = rows[:, 1] if len(names) == 2 else np.ones(len(rows))
-    if weights.min() < 0 or not weights.sum() > 0 or not math.isfinite(weights.sum()):
-        raise ValueError(f"{path}: weights must be >= 0 with a positive finite sum")
-    return tuple(values.tolist()), tuple(weights.tolist())
 
 
 # ---------------------------------------------------------------------- one realisation per channel
@@ -356,20 +171,6 @@ class LinkStats:
                         "min": self.delay_min * h if acc else None, "max": self.delay_max * h if acc else None},
             "mean_age_s": self.age_sum * h / self.rows if self.rows else None,
         }
-
-
-@dataclass
-class Fault:
-    """A change of the delivered value over rows [start, end): stuck (the value at onset), bias (added), noise
-    (normal, seeded per fault), dropout (no packet accepted: the receiver holds), override (a fixed value)."""
-
-    kind: str
-    start: int
-    end: float  # row; math.inf for no end
-    value: np.ndarray | None = None  # bias, override value, or noise sigma per element
-    rng: np.random.Generator | None = None
-    frozen: np.ndarray | None = None
-    mask: np.ndarray | None = None  # override: the elements it replaces (None: all)
 
 
 class Link:

@@ -31,7 +31,8 @@ import numpy as np
 
 from orchestrator.fmi.fmu import DISCRETE_TYPES, FmuCallError, FmuInstance, RealPort, StepKernel, TypedPort, step_kernel_implementation
 from orchestrator.engine.channel_models import Link, Realisation
-from orchestrator.scenario.events import OutputChange, OutputManipulator
+from orchestrator.engine.manipulators import OutputManipulator
+from orchestrator.scenario.events import OutputChange
 from orchestrator.fmi.remote import RemoteInstance
 from orchestrator.engine.signal_history import SignalHistory
 from orchestrator.scenario.system import VEHICLE_OUTPUTS, Component, System, describe_connection

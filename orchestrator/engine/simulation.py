@@ -18,7 +18,7 @@ import numpy as np
 
 from orchestrator.fmi import isolation
 from orchestrator.errors import UserError
-from orchestrator.scenario.events import EVENTS_FILE, EventRunner
+from orchestrator.engine.events import EVENTS_FILE, EventRunner
 from orchestrator.files import memory_bytes
 from orchestrator.fmi.fmu import extraction_root, step_kernel_implementation, step_kernel_note
 from orchestrator.engine.master import Master, Outcome

@@ -24,22 +24,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from orchestrator.engine.master import StopRun
+from orchestrator.scenario.values import parse_signal
 
 if TYPE_CHECKING:
     from orchestrator.engine.master import Master, Outcome
 
-_REF = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*\.[^\s\-]+$")
 _ELEM = re.compile(r"^(?P<base>.+)\[(?P<i>\d+)\]$")
 TIME_TOL = 1e-9
-
-
-def parse_signal(text: str) -> tuple[str, str | None]:
-    """'plant.x[1]' -> ('plant.x[1]', None); 'plant.p - ref.p_d' -> ('plant.p', 'ref.p_d')."""
-    parts = [p.strip() for p in str(text).split(" - ")] if " - " in str(text) else [str(text).strip()]
-    if len(parts) > 2 or not all(_REF.match(p) for p in parts):
-        raise ValueError(f"signal {text!r}: expected COMPONENT.VARIABLE or 'COMPONENT.A - COMPONENT.B' (with "
-                         f"spaces around the minus)")
-    return parts[0], (parts[1] if len(parts) == 2 else None)
 
 
 def _expand(name: str, labels: list[str]) -> list[int]:

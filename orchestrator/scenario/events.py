@@ -7,37 +7,36 @@ condition on a signal holds (``when``), once unless it repeats, and then does it
   fmi2Set* between two steps; the FMU applies them from its next step;
 * ``override`` / ``bias`` / ``reset`` (libcosim's actions): an output's value replaced or shifted where the rest of
   the system (and the recording) reads it, or a connected input's value where its connection delivers it (the
-  connection becomes a link, channel_models.py); ``reset`` ends them;
+  connection becomes a link, orchestrator/engine/channel_models.py); ``reset`` ends them;
 * ``link``: a channel's model changed for the packets sent from then on (delay, jitter, loss, rate, order);
 * ``fault``: a sensor fault on a connection: stuck value, bias step, dropout window, noise burst;
 * ``stop``: the run ends there, status ``stopped`` (a normal end).
 
 Every firing is a row of ``events.csv`` (written as it happens, so a crash keeps it) and of summary.json.
 README.md, "Scenario events", documents the keys.
+
+This module holds the events as the scenario resolves them (system.resolve calls resolve_events) and the actions
+they take. Their apply(master, k, runner) is called with the master and the event runner that fire them
+(orchestrator/engine/master.py and orchestrator/engine/events.py, which import this module, not the other way).
 """
 from __future__ import annotations
 
-import csv
 import hashlib
 import json
 import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from orchestrator.engine.channel_models import GRID_TOL, Channel, ChannelModel, DelaySchedule, Fault
+from orchestrator.scenario.channels import Channel, ChannelModel, DelaySchedule, Fault
 from orchestrator.errors import InputFileError, UserError, did_you_mean
+from orchestrator.scenario.values import GRID_TOL
 
-if TYPE_CHECKING:
-    from orchestrator.engine.master import Master
-
-EVENTS_FILE = "events.csv"
 _CONDITION = re.compile(r"^\s*(?P<signal>.+?)\s*(?P<op><=|>=|<|>)\s*"
                         r"(?P<value>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*$")
-_OPS = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal}
 
 
 # ---------------------------------------------------------------------- resolved actions
@@ -47,7 +46,7 @@ class SetValues:
     values: dict[str, Any]
     text: str
 
-    def apply(self, master: "Master", k: int, runner: "EventRunner") -> None:
+    def apply(self, master, k: int, runner) -> None:
         master.instances[self.component].set_values(self.values)
 
 
@@ -61,7 +60,7 @@ class OutputChange:
     values: np.ndarray | None
     text: str
 
-    def apply(self, master: "Master", k: int, runner: "EventRunner") -> None:
+    def apply(self, master, k: int, runner) -> None:
         master.manipulators[self.component].change(self.variables, self.mode, self.values)
 
 
@@ -76,7 +75,7 @@ class LinkValueChange:
     values: np.ndarray | None
     text: str
 
-    def apply(self, master: "Master", k: int, runner: "EventRunner") -> None:
+    def apply(self, master, k: int, runner) -> None:
         link = master.link_of[self.connection]
         start = link.m_done + 1
         # an override or bias replaces an earlier one on the same elements; reset just ends it
@@ -95,7 +94,7 @@ class ConnectionFault:
     seed: int
     text: str
 
-    def apply(self, master: "Master", k: int, runner: "EventRunner") -> None:
+    def apply(self, master, k: int, runner) -> None:
         link = master.link_of[self.connection]
         start = link.m_done + 1  # the first row its receiver reads from this communication point on
         rng = np.random.Generator(np.random.PCG64(self.seed)) if self.kind == "noise" else None
@@ -112,7 +111,7 @@ class ChannelChange:
     model: ChannelModel
     text: str
 
-    def apply(self, master: "Master", k: int, runner: "EventRunner") -> None:
+    def apply(self, master, k: int, runner) -> None:
         links = [link for link in master.links if link.channel.name == self.channel]
         links[0].realisation.set_model(self.model)
         for link in links:
@@ -124,10 +123,8 @@ class Stop:
     reason: str
     text: str
 
-    def apply(self, master: "Master", k: int, runner: "EventRunner") -> None:
-        from orchestrator.engine.master import StopRun
-
-        raise StopRun("stopped", self.reason, time=master.time(k))
+    def apply(self, master, k: int, runner) -> None:
+        runner.stop(self.reason, master.time(k))
 
 
 @dataclass
@@ -261,7 +258,7 @@ def _make_link(loaded, index: int, connections: list, channels: dict[str, Channe
     elements = [c for c in connections if c.index == index]
     ch = elements[0].channel
     if ch is None:
-        from orchestrator.engine.channel_models import channel_seed
+        from orchestrator.scenario.channels import channel_seed
 
         name = f"connection {index}"
         ch = Channel(name, ChannelModel(DelaySchedule("constant", value=elements[0].delay)), elements[0].delay,
@@ -274,7 +271,7 @@ def _make_link(loaded, index: int, connections: list, channels: dict[str, Channe
 
 def _set_action(loaded, key, components, driven, table_driven, name, value, endpoint) -> SetValues:
     from orchestrator.fmi.fmu import coerce_value
-    from orchestrator.scenario.system import _expand_value, check_finite
+    from orchestrator.scenario.values import _expand_value, check_finite
 
     k = key + ("set", name)
     comp, _ = endpoint(loaded, k, name, components, None)
@@ -314,7 +311,7 @@ def _value_action(loaded, key, components, connections, driven, table_driven, na
         values = value if isinstance(value, list) else [value] * len(members)
         if len(values) != len(members):
             raise loaded.error(key, f"{len(values)} values for {len(members)} element(s) of {name}")
-        from orchestrator.scenario.system import check_finite
+        from orchestrator.scenario.values import check_finite
 
         for m, v in zip(members, values):
             if not isinstance(v, (int, float)):
@@ -355,7 +352,7 @@ def _value_action(loaded, key, components, connections, driven, table_driven, na
 
 
 def _channel_change(loaded, key, change, connections, channels) -> ChannelChange:
-    from orchestrator.scenario.system import resolve_channel
+    from orchestrator.scenario.channels import resolve_channel
     from orchestrator.scenario.schema import ChannelSpec
 
     if change.max_delay is not None or change.seed is not None:
@@ -400,7 +397,7 @@ def _declared(loaded, ch: Channel) -> bool:
 
 
 def _condition(err, text: str, components, endpoint, loaded, key) -> Condition:
-    from orchestrator.engine.stability import parse_signal
+    from orchestrator.scenario.values import parse_signal
 
     m = _CONDITION.match(text)
     if m is None or any(c in m.group("signal") for c in "<>="):
@@ -454,116 +451,3 @@ def _libcosim_events(loaded) -> list[tuple[tuple, Any]]:
         except ValidationError as exc:
             raise format_validation_error(exc, f"{path} events[{i}]", {}, lambda loc: []) from None
     return out
-
-
-# ---------------------------------------------------------------------- the observer that fires them
-class EventRunner:
-    """Fires the events at their communication points (an observer of the master, see master.Observer)."""
-
-    def __init__(self, events: list[Event], log_path: Path | None = None):
-        self.events = events
-        self.log_path = log_path
-        self.fired: list[dict[str, Any]] = []
-        self._next = {e.index: e.at_step for e in events}
-        self._armed = {e.index: True for e in events}
-        self._fired = {e.index: 0 for e in events}  # firings of a repeating timed event so far
-        self._readers: dict[int, list] = {}
-
-    def start(self, master: "Master") -> None:
-        for e in self.events:
-            if e.condition is not None:
-                self._readers[e.index] = [_reader(master, comp, var) for comp, var in e.condition.signals]
-        if self.log_path is not None:
-            with open(self.log_path, "w", newline="") as f:
-                csv.writer(f).writerow(["time", "step", "event", "description", "actions"])
-
-    def next_step(self, k: int) -> int | None:
-        steps = [s for s in self._next.values() if s is not None and s > k]
-        if any(e.condition is not None and (self._armed[e.index] or e.repeat) for e in self.events):
-            steps.append(k + 1)
-        return min(steps) if steps else None
-
-    def observe(self, master: "Master", k: int) -> None:
-        for e in self.events:
-            if e.condition is None:
-                if self._next[e.index] != k:
-                    continue
-                self._next[e.index] = None
-                if e.period:
-                    self._fired[e.index] += 1
-                    sys_ = master.system
-                    nxt = _first_step_at(e.at + self._fired[e.index] * e.period, sys_.start_time, sys_.base_step)
-                    self._next[e.index] = max(nxt, k + 1) if nxt <= sys_.n_steps else None
-            else:
-                values = [read(k) for read in self._readers[e.index]]
-                value = values[0] - values[1] if len(values) == 2 else values[0]
-                holds = bool(_OPS[e.condition.op](value, e.condition.value))
-                if not holds:
-                    if e.repeat:
-                        self._armed[e.index] = True
-                    continue
-                if not self._armed[e.index]:
-                    continue
-                self._armed[e.index] = False
-            self._fire(master, e, k)
-
-    def _fire(self, master: "Master", e: Event, k: int) -> None:
-        row = {"time": master.time(k), "step": k, "event": e.index, "description": e.description,
-               "actions": "; ".join(a.text for a in e.actions)}
-        self.fired.append(row)
-        if self.log_path is not None:
-            with open(self.log_path, "a", newline="") as f:
-                csv.writer(f).writerow([repr(row["time"]), k, e.index, e.description, row["actions"]])
-        for action in e.actions:
-            action.apply(master, k, self)
-
-    def finish(self, master: "Master", outcome) -> None:
-        pass
-
-
-def _reader(master: "Master", comp: str, var: str):
-    ch = master.channel_of(comp, var)  # the master gives every output a condition reads a channel
-    return lambda k: float(master.history.row(k)[ch])
-
-
-# ---------------------------------------------------------------------- output manipulation in the step order
-class OutputManipulator:
-    """Stepped by the master right after its component, with a component's call signature: rewrites the
-    component's manipulated outputs in the row it just published (override / bias), so that every reader and
-    the recording see the manipulated value. Rows the component did not publish (a slow component's held
-    value) are rewritten from the raw value it last published, so a bias is never applied twice."""
-
-    __slots__ = ("name", "ratio", "publish_later", "inst", "call", "state", "ring", "mask", "cols", "position",
-                 "mode", "values", "raw", "every", "phase", "touched")
-
-    def __init__(self, component: str, variables: list[str], cols: np.ndarray, ring: np.ndarray, mask: int,
-                 every: int, phase: int):
-        self.name = f"{component} (manipulated outputs)"
-        self.ratio, self.publish_later, self.inst = 1, False, None
-        self.call, self.state = _manipulate, self
-        self.ring, self.mask, self.cols = ring, mask, cols
-        self.position = {v: i for i, v in enumerate(variables)}
-        self.mode = np.zeros(len(variables), dtype=np.int8)  # 0 none, 1 override, 2 bias
-        self.values = np.zeros(len(variables))
-        self.raw = ring[0, cols].copy()
-        self.every, self.phase = every, phase
-        self.touched = False
-
-    def change(self, variables: list[str], mode: str, values: np.ndarray | None) -> None:
-        idx = [self.position[v] for v in variables]
-        self.mode[idx] = {"reset": 0, "override": 1, "bias": 2}[mode]
-        if values is not None:
-            self.values[idx] = values
-        self.touched = True
-
-
-def _manipulate(s: OutputManipulator, k: int, t: float) -> int:
-    row = (k + 1) & s.mask
-    if (k + 1 - s.phase) % s.every == 0:  # the component published this row
-        s.raw = s.ring[row, s.cols].copy()
-    if s.touched:
-        out = s.raw.copy()
-        out[s.mode == 1] = s.values[s.mode == 1]
-        out[s.mode == 2] += s.values[s.mode == 2]
-        s.ring[row, s.cols] = out
-    return 0

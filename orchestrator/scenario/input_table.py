@@ -21,6 +21,7 @@ import numpy as np
 from orchestrator.errors import did_you_mean
 from orchestrator.files import read_csv_table
 from orchestrator.fmi.fmu import Variable, coerce_value
+from orchestrator.scenario.values import check_finite
 
 
 @dataclass
@@ -47,8 +48,6 @@ class InputTable:
 
 def read_input_table(path: Path, inputs: dict[str, Variable]) -> InputTable:
     """Parse and check a table for a component with these inputs; raise ValueError saying what is wrong."""
-    from orchestrator.scenario.system import check_finite  # (system.py reads these tables)
-
     names, rows = read_csv_table(path, "inputs_from table")
     if names[0] != "time":
         raise ValueError(f"{path}: the first column must be 'time', got {names[0]!r}")

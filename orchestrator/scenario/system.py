@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import hashlib
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,14 +17,13 @@ from orchestrator.fmi.build import builtin_components, build_fmu
 from orchestrator.errors import UserError, did_you_mean
 from orchestrator.files import check_regular, file_kind
 from orchestrator.fmi.fmu import FmuModel, Variable, coerce_value, load_model
-from orchestrator.engine.channel_models import Channel, ChannelModel, DelaySchedule, Jitter, Loss, channel_seed, read_histogram
+from orchestrator.scenario.channels import Channel, record_rounding, resolve_channel
 from orchestrator.scenario.events import Event, resolve_events
 from orchestrator.scenario.input_table import InputTable, read_input_table
 from orchestrator.fmi.remote import DEFAULT_TIMEOUT, CurveKeys, RemoteEndpoint, fetch_model, load_key
 from orchestrator.scenario.schema import LoadedScenario
+from orchestrator.scenario.values import GRID_TOL, _base_name, _expand_value, _lookup, _multiple, check_finite
 
-_INDEX = re.compile(r"^(?P<base>[^\[\]]+)\[(?P<index>[\d,]+)\]$")
-GRID_TOL = 1e-9
 
 
 @dataclass
@@ -280,24 +278,6 @@ def _vehicle(loaded: LoadedScenario, components: dict[str, Component]) -> tuple[
     return vehicle
 
 
-def check_finite(var: Variable, value: Any) -> None:
-    """Refuse NaN, an infinity or a number beyond the doubles for a Real variable (ValueError saying which): the
-    FMU's own arithmetic would take it as it is and fail, or fly, far from the cause. An infinity passes only
-    where the FMU declares it as the variable's bound (min="-INF" or max="INF": the variable documents it)."""
-    if var.type != "Real" or isinstance(value, bool) or not isinstance(value, (int, float)):
-        return  # not a number: coerce_value says what was expected
-    try:
-        x = float(value)
-    except OverflowError:
-        raise ValueError(f"{var.name}: expected a finite number, got an integer of {value.bit_length()} bits, "
-                         f"beyond the largest double (1.8e308)") from None
-    if math.isnan(x):
-        raise ValueError(f"{var.name} = nan: expected a finite number")
-    if math.isinf(x) and (var.max if x > 0 else var.min) != x:
-        raise ValueError(f"{var.name} = {x}: expected a finite number (the FMU declares no infinite "
-                         f"{'maximum' if x > 0 else 'minimum'} for it)")
-
-
 def _check_channel_grid(loaded, key, channel: Channel, source: Component, connections: list[Connection],
                         components: dict[str, Component], base: float) -> None:
     """Connections sharing a channel share its packets, so packet n must mean the same send instant to all."""
@@ -317,113 +297,6 @@ def _check_channel_grid(loaded, key, channel: Channel, source: Component, connec
                                    "connections sharing a channel share its packets, so their sources must send "
                                    "on the same grid (give this connection a channel of its own)")
             return
-
-
-def resolve_channel(loaded: LoadedScenario, key: tuple, name: str, cspec, index: int | None) -> Channel:
-    """A channel mapping of the scenario as the model channel_models.py steps, checked against what it can do."""
-    err = loaded.error
-    d = cspec.delay
-
-    def on_grid(value: float, *where) -> float:
-        return _channel_time_on_grid(loaded, key + ("delay",) + where, value)
-
-    if isinstance(d, float):
-        schedule = DelaySchedule("constant", value=_channel_time_on_grid(loaded, key + ("delay",), d))
-    elif hasattr(d, "table"):
-        times = tuple(on_grid(r[0], "table", i, 0) for i, r in enumerate(d.table))
-        for i in range(1, len(times)):
-            if times[i] <= times[i - 1]:
-                raise err(key + ("delay", "table", i), f"times {d.table[i - 1][0]:g} s and {d.table[i][0]:g} s "
-                                                       f"are the same point {times[i]:g} s of the base grid; "
-                                                       "give rows at least one base step apart")
-        schedule = DelaySchedule("table", times=times,
-                                 delays=tuple(on_grid(r[1], "table", i, 1) for i, r in enumerate(d.table)),
-                                 interpolation=d.interpolation)
-    else:
-        st = d.sawtooth
-        low, high = on_grid(st.low, "sawtooth", "low"), on_grid(st.high, "sawtooth", "high")
-        period = on_grid(st.period, "sawtooth", "period") if st.period is not None else high - low
-        if high <= low or period <= 0:
-            raise err(key + ("delay", "sawtooth"), f"on the base grid the sawtooth is low {low:g} s, high {high:g} s, "
-                                                   f"period {period:g} s; choose values further apart")
-        schedule = DelaySchedule("sawtooth", low=low, high=high, period=period,
-                                 phase=on_grid(st.phase, "sawtooth", "phase"))
-    jitter = None
-    if cspec.jitter is not None:
-        j = cspec.jitter
-        if j.distribution == "histogram":
-            path = Path(j.file).expanduser()
-            if not path.is_absolute():
-                path = loaded.path.parent / path
-            try:
-                values, weights = read_histogram(path)
-            except ValueError as exc:
-                raise err(key + ("jitter", "file"), str(exc)) from None
-            jitter = Jitter("histogram", values=values, weights=weights)
-        else:
-            jitter = Jitter(j.distribution, spread=j.spread or 0.0, sigma=j.sigma or 0.0)
-        low = schedule.bounds[0] + jitter.bounds[0]
-        if j.distribution != "normal" and low < -GRID_TOL:
-            raise err(key + ("jitter",), f"the jitter reaches {jitter.bounds[0]:g} s and the delay can be as small "
-                                         f"as {schedule.bounds[0]:g} s: a packet would arrive before it was sent "
-                                         "(make the base delay at least the jitter's reach)")
-    loss = None
-    if cspec.loss is not None:
-        ls = cspec.loss
-        if ls.model == "bernoulli":
-            loss = Loss("bernoulli", rate=ls.rate)
-        elif ls.rate is not None:  # rate and mean burst length: the simple Gilbert model (loss_bad 1, loss_good 0)
-            if ls.loss_good != 0.0 or ls.loss_bad != 1.0:
-                raise err(key + ("loss",), "rate and burst define the chain with loss_good 0 and loss_bad 1; "
-                                           "give p and r to set loss_good or loss_bad")
-            r = 1.0 / ls.burst
-            p = ls.rate * r / (1.0 - ls.rate)
-            if p > 1.0:
-                raise err(key + ("loss",), f"rate {ls.rate:g} with bursts of {ls.burst:g} packets needs "
-                                           f"P(good -> bad) = {p:.3g} > 1; use longer bursts or a lower rate")
-            loss = Loss("gilbert_elliott", p=p, r=r)
-        else:
-            loss = Loss("gilbert_elliott", p=ls.p, r=ls.r, loss_good=ls.loss_good, loss_bad=ls.loss_bad)
-    model = ChannelModel(schedule, jitter, loss, cspec.every, cspec.order)
-    hi = model.delay_bounds()[1]
-    if cspec.max_delay is None:
-        if not math.isfinite(hi):
-            raise err(key + ("max_delay",), "normal jitter has no largest delay: declare max_delay [s], which "
-                                            "sizes the delay line and truncates the distribution")
-        max_delay = hi
-    else:
-        max_delay = cspec.max_delay
-        if math.isfinite(hi) and hi > max_delay * (1 + GRID_TOL):
-            raise err(key + ("max_delay",), f"max_delay {max_delay:g} s is below the largest delay the channel "
-                                            f"gives, {hi:g} s")
-        if max_delay < schedule.bounds[1]:
-            raise err(key + ("max_delay",), f"max_delay {max_delay:g} s is below the delay {schedule.bounds[1]:g} s")
-    seed = cspec.seed if cspec.seed is not None else channel_seed(loaded.spec.seed, name)
-    return Channel(name, model, max_delay, seed, shared=index is None, index=index)
-
-
-def _channel_time_on_grid(loaded: LoadedScenario, key: tuple, value: float) -> float:
-    """A time of a channel's delay schedule (a delay, a table time, a sawtooth's low, high, period or phase) on the
-    base grid: links deliver on that grid, so an off-grid value would act rounded up, or alternate between two
-    holds. The rule of plain delays: an error unless delay_rounding is nearest, which rounds and reports it."""
-    base = loaded.spec.base_step
-    n = _multiple(value, base)
-    if n is not None:
-        return value
-    if loaded.spec.delay_rounding == "error":
-        raise loaded.error(key, f"{value:g} s is not a multiple of base_step {base:g} s (a channel delivers on the "
-                                f"base grid); change it or set delay_rounding: nearest")
-    used = round(value / base) * base
-    record_rounding(loaded, key, value, used, f"multiple of base_step {base:g} s")
-    return used
-
-
-def record_rounding(loaded: LoadedScenario, key: tuple, requested: float, used: float, grid: str) -> None:
-    """Report a time put on the grid by delay_rounding: nearest (a note, and summary.json's delay_rounding)."""
-    where = ".".join(str(k) for k in key)
-    loaded.roundings.append({"key": where, "requested_s": requested, "used_s": used,
-                             "rounding_s": used - requested})
-    loaded.rounding_notes.append(f"{where}: {requested:g} s rounded to {used:g} s ({grid})")
 
 
 #: the types a connection carries (an Enumeration as the Integer it is)
@@ -477,12 +350,6 @@ def _check_delay_lines(loaded: LoadedScenario, connections: list[Connection]) ->
                            f"(limit {MAX_DELAY_LINE_BYTES / 2 ** 30:g} GiB); is the delay in seconds?")
 
 
-def _multiple(value: float, unit: float) -> int | None:
-    ratio = value / unit
-    n = round(ratio)
-    return n if abs(ratio - n) <= GRID_TOL * max(1.0, abs(ratio)) else None
-
-
 def _resolve_fmu(loaded: LoadedScenario, name: str, ref: str, cache: Path | None) -> FmuModel:
     key = ("components", name, "fmu")
     builtins = builtin_components()
@@ -533,81 +400,6 @@ def _fetch_remote(loaded: LoadedScenario, name: str, endpoint: RemoteEndpoint) -
         return fetch_model(endpoint)
     except UserError as exc:
         raise loaded.error(("components", name, "remote"), f"remote component {name!r}: {exc}") from None
-
-
-def _expand_value(loaded, key, name: str, value: Any) -> list[tuple[str, Any]]:
-    """A list value sets a vector name[i]; a list of lists a matrix name[i,j] (1-based)."""
-    if isinstance(value, list) and _INDEX.match(name) is None:
-        if value and all(isinstance(r, list) for r in value):
-            return [(f"{name}[{i + 1},{j + 1}]", x) for i, row in enumerate(value) for j, x in enumerate(row)]
-        if any(isinstance(x, (list, dict)) for x in value):
-            raise loaded.error(key, "expected a number, a list of numbers (vector) or a list of lists (matrix)")
-        return [(f"{name}[{i + 1}]", x) for i, x in enumerate(value)]
-    if isinstance(value, dict):
-        raise loaded.error(key, f"expected a value, got a mapping {value!r}")
-    return [(name, value)]
-
-
-def _lookup(loaded, key, model: FmuModel, var_name: str, causalities: tuple[str, ...], comp: str) -> Variable:
-    var = model.variables.get(var_name)
-    if var is None and not _INDEX.match(var_name):
-        members = _members(model, var_name, causalities)
-        if members:  # a vector or matrix given a single value
-            raise loaded.error(key, f"{comp}.{var_name} is {_shape_text(members)} ({members[0].name} .. "
-                                    f"{members[-1].name}); set it as {_shape_hint(var_name, members)}")
-    if var is None and _INDEX.match(var_name):
-        members = _members(model, _base_name(var_name), causalities)
-        if members:
-            raise loaded.error(key, f"{comp}.{_base_name(var_name)} is {_shape_text(members)}: {var_name} is out of "
-                                    f"range ({members[0].name} .. {members[-1].name})")
-    if var is None:
-        candidates = sorted({_base_name(v.name) for v in model.variables.values() if v.causality in causalities}
-                            | {v.name for v in model.variables.values() if v.causality in causalities})
-        bases = sorted({_base_name(c) for c in candidates})
-        hint = (did_you_mean(_base_name(var_name), bases) if _INDEX.match(var_name) else "") or did_you_mean(
-            var_name, candidates)
-        raise loaded.error(key, f"{comp} ({model.model_identifier}) has no variable {var_name!r}{hint}")
-    if var.causality not in causalities:
-        raise loaded.error(key, f"{comp}.{var_name} is a {var.causality} variable; expected "
-                                f"{' or '.join(causalities)}")
-    if causalities == ("input", "local", "output") and var.causality != "input" and var.initial not in ("exact", "approx"):
-        raise loaded.error(key, f"{comp}.{var_name} has no settable start value (initial={var.initial})")
-    return var
-
-
-def _members(model: FmuModel, base: str, causalities: tuple[str, ...]) -> list[Variable]:
-    """The elements base[i] or base[i,j] of a structured name, in index order."""
-    found = []
-    for v in model.variables.values():
-        m = _INDEX.match(v.name)
-        if m and m.group("base") == base and v.causality in causalities:
-            found.append((tuple(int(i) for i in m.group("index").split(",")), v))
-    return [v for _, v in sorted(found, key=lambda p: p[0])]
-
-
-def _dims(members: list[Variable]) -> tuple[int, ...]:
-    index = [tuple(int(i) for i in _INDEX.match(v.name).group("index").split(",")) for v in members]
-    return tuple(max(ix[d] for ix in index) for d in range(len(index[0])))
-
-
-def _shape_text(members: list[Variable]) -> str:
-    dims = _dims(members)
-    if len(dims) == 1:
-        return f"a vector {members[0].causality} of {dims[0]} elements"
-    return f"a matrix {members[0].causality}, {' x '.join(map(str, dims))}"
-
-
-def _shape_hint(base: str, members: list[Variable]) -> str:
-    dims = _dims(members)
-    if len(dims) == 1:
-        return f"a list of {dims[0]} numbers ({base}: [...]) or element by element ({members[0].name}: ...)"
-    return (f"a list of {dims[0]} rows of {dims[1]} numbers ({base}: [[...], ...]) or element by element "
-            f"({members[0].name}: ...)")
-
-
-def _base_name(name: str) -> str:
-    m = _INDEX.match(name)
-    return m.group("base") if m else name
 
 
 def _endpoint(loaded, key, ref: str, components: dict[str, Component], causality: str | None):
