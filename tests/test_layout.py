@@ -76,7 +76,10 @@ def import_graph(root: Path) -> tuple[dict[str, set[str]], list[str]]:
                     module = ".".join(base + ([node.module] if node.module else []))
                 else:
                     module = node.module or ""
-                targets = [f"{module}.{a.name}" if f"{module}.{a.name}" in modules else module for a in node.names]
+                # the package's own metadata (from orchestrator import __version__) is read by running its
+                # __init__, which every import of a submodule runs anyway: no edge, unlike its facade (run, load)
+                targets = [f"{module}.{a.name}" if f"{module}.{a.name}" in modules else module for a in node.names
+                           if not (module == PACKAGE and a.name.startswith("__"))]
             for t in targets:
                 if t == PACKAGE or t.startswith(PACKAGE + "."):
                     hit = _target(t, modules)
@@ -227,6 +230,16 @@ def test_an_upward_import_added_on_purpose_fails(tmp_path):
     assert any("orchestrator.fmi.fmu" in c and "orchestrator.scenario.system" in c for c in circles(graph))
     fmu_py = root / PACKAGE / "fmi" / "fmu.py"
     assert relative == [f"{fmu_py.relative_to(root)}:{len(fmu_py.read_text().splitlines())}"]
+
+
+def test_the_package_metadata_is_no_edge_its_facade_is(tmp_path):
+    root = _copy_package(tmp_path)
+    _append(root / PACKAGE / "cli" / "parsing.py", "def _version():\n    from orchestrator import __version__\n\n"
+            "    return __version__")
+    assert upward_imports(import_graph(root)[0]) == []
+    _append(root / PACKAGE / "cli" / "parsing.py", "def _run():\n    from orchestrator import run\n\n    return run")
+    assert upward_imports(import_graph(root)[0]) == [
+        "orchestrator.cli.parsing (layer orchestrator.cli) imports orchestrator (layer orchestrator, higher)"]
 
 
 def test_circle_finder_on_a_synthetic_graph():
