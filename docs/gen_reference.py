@@ -104,7 +104,7 @@ def _command_section(path: list[str], helptext: str, parser: argparse.ArgumentPa
 
 def _peer_help() -> str:
     """The HIL peer autopilot's --help (its parser is built inside its main())."""
-    from orchestrator import hil_peer
+    from orchestrator.hil import peer as hil_peer
 
     buffer = io.StringIO()
     with contextlib.redirect_stdout(buffer), contextlib.suppress(SystemExit):
@@ -126,7 +126,7 @@ def cli_page() -> str:
         out += [parser.description, ""]
     for name, helptext, sub in _subparsers(parser):
         out += _command_section(["orchestrator", name], helptext, sub, 2)
-    out += ["## `python -m orchestrator.hil_peer`", "",
+    out += ["## `python -m orchestrator.hil.peer`", "",
             "The stand-in autopilot of [PX4 in the loop](../how-to/px4-in-the-loop.md).", "",
             "```text", _peer_help(), "```", ""]
     return "\n".join(out)
@@ -220,7 +220,7 @@ def _schema_page(title: str, intro: str, root: type) -> str:
 
 
 def scenario_schema_page() -> str:
-    from orchestrator.scenario import Scenario
+    from orchestrator.scenario.schema import Scenario
 
     return _schema_page("Scenario schema", "The keys of a scenario file (YAML), from the models the loader "
                         "validates it with (`orchestrator.load`). Unknown keys are an error naming the closest "
@@ -378,8 +378,8 @@ shows units, never converts them).
 
 
 def fmus_page() -> str:
-    from orchestrator.build import builtin_components, builtin_fmu_path
-    from orchestrator.fmu import load_model
+    from orchestrator.fmi.build import builtin_components, builtin_fmu_path
+    from orchestrator.fmi.fmu import load_model
 
     out = ["# FMUs", "", GENERATED.strip(), "", _FMUS_INTRO]
     names = sorted(builtin_components())
@@ -473,7 +473,7 @@ def _struct_fields(layout: struct.Struct) -> str:
 
 def wire_formats_page() -> str:
     from fmus.models import mavlink_hil, mavlink_link
-    from orchestrator import remote
+    from orchestrator.fmi import remote
 
     names = remote.MESSAGE_NAMES
     missing = set(names.values()) - set(_REMOTE_BODIES)
@@ -518,7 +518,7 @@ def wire_formats_page() -> str:
             "inputs, EXIT_INITIALIZATION_MODE, SET_OUTPUTS and GET_REAL of the connected outputs, one DO_STEP "
             "per step (with Integer/Boolean ports, their SET and GET around it) and FREE. A master checks that a "
             "reply carries the values it announces (and a GET as many as it asked for) before it reads any. The "
-            "implementation: `orchestrator/remote.py` (the format, the client) and `orchestrator/remote_server.py` "
+            "implementation: `orchestrator/fmi/remote.py` (the format, the client) and `orchestrator/fmi/remote_server.py` "
             "(the server).", "",
             "## MAVLink hardware-in-the-loop", "",
             "What the `MavlinkBridge` FMU exchanges with an autopilot "

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 import orchestrator
-from orchestrator.plots import plot_overlays
+from orchestrator.analysis.plots import plot_overlays
 
 HOVER = Path(__file__).resolve().parent.parent / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("results/examples/02_compare_gains")

@@ -25,9 +25,9 @@ __version__ = _version()
 def __getattr__(name):
     if name in ("load", "run", "Result"):
         try:
-            from . import api
+            from orchestrator import api
         except ModuleNotFoundError as exc:  # a checkout whose dependencies were never installed
-            from .extras import MissingDependencyError, install_friendly_hook, missing_module_message
+            from orchestrator.extras import MissingDependencyError, install_friendly_hook, missing_module_message
 
             message = missing_module_message(exc)
             if message is None:
@@ -36,7 +36,7 @@ def __getattr__(name):
             raise MissingDependencyError(message) from None
         return getattr(api, name)
     if name == "UserError":
-        from .errors import UserError
+        from orchestrator.errors import UserError
 
         return UserError
     raise AttributeError(f"module 'orchestrator' has no attribute {name!r}")

@@ -11,7 +11,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-from .errors import UserError
+from orchestrator.errors import UserError
 
 DISTRIBUTION = "quadrotor-cosim"
 

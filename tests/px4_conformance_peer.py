@@ -28,7 +28,7 @@ every second and starts once sensors arrive.
 The flight, as a user would fly it in PX4 (commander arm, takeoff, land; the land detector disarms): arm
 ``arm_after`` s after boot once the estimate is valid, climb at ``climb_speed`` to ``altitude`` above the arming
 point, hover, descend at ``descend_speed`` to the arming height, disarm after ``landed_for`` s still there. The
-controller is the project's Chapter 3 autopilot (orchestrator.hil_peer) on a vision + gyro estimate; the motor
+controller is the project's Chapter 3 autopilot (orchestrator.hil.peer) on a vision + gyro estimate; the motor
 output is thrust / (c_f Omega_max^2) (PX4's THR_MDL_FAC = 0: thrust linear in the output), quad-x order.
 """
 from __future__ import annotations
@@ -45,7 +45,7 @@ import numpy as np
 from pymavlink.dialects.v20 import common as mavlink
 
 from fmus.models.references import PolylinePath
-from orchestrator.hil_peer import Chapter3Autopilot
+from orchestrator.hil.peer import Chapter3Autopilot
 
 ARMED, CUSTOM_MODE, HIL_ENABLED = 128, 1, 32
 VISION_ESTIMATORS = (0, 1, 2, 3)  # UNKNOWN, NAIVE, VISION, VIO: vehicle_visual_odometry

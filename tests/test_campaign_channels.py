@@ -263,7 +263,7 @@ SHORT_STABILITY = 'stability: {signals: ["plant.x[1]"], diverge_above: 10.0, win
      r"repetitions: variation base: channel 'radio' has a seed of its own"),
 ])
 def test_bad_channel_campaigns_exit_2(radio, tmp_path, capsys, body, expected):
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
 
     if "SAWTOOTH" in body:  # the scenario's channel has a time-varying delay
         body = body.replace(", SAWTOOTH", "")
@@ -291,7 +291,7 @@ def prepared_campaign(folder: Path, scenario_text: str, delay: str = DELAY):
 
 
 def test_the_delay_search_sets_an_inline_channels_delay(tmp_path):
-    from orchestrator.campaign.worker import build_scenario
+    from orchestrator.campaign.spec import build_scenario
 
     text = SCALAR.read_text().replace("    delay: 1.0\n", "    channel: {delay: 1.0, loss: {model: bernoulli, "
                                                            "rate: 0.3}}\n")
@@ -314,7 +314,7 @@ def test_a_channel_delay_is_on_the_base_step_not_the_receivers(radio, tmp_path):
 
 
 def test_repetitions_refuse_a_component_seed_set_by_hand(tmp_path, capsys):
-    from orchestrator.campaign.cli import main
+    from orchestrator.cli.campaign import main
 
     scenario = write(tmp_path, "noisy.yaml", """
 stop_time: 5.0

@@ -12,7 +12,7 @@ import sys
 
 import pytest
 
-from orchestrator import plots
+from orchestrator.analysis import plots
 from orchestrator.cli import _parser, main
 
 

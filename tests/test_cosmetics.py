@@ -17,8 +17,8 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from orchestrator import plots  # noqa: E402
-from orchestrator.build import builtin_components, builtin_fmu_path  # noqa: E402
+from orchestrator.analysis import plots  # noqa: E402
+from orchestrator.fmi.build import builtin_components, builtin_fmu_path  # noqa: E402
 from orchestrator.cli import main  # noqa: E402
 from tests.helpers import wait_until  # noqa: E402
 

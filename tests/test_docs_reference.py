@@ -31,9 +31,9 @@ def test_committed_page_is_what_the_code_gives(generated, page):
 
 def test_pages_name_what_the_code_has(generated):
     # independent of the generator's formatting: every sub-command, schema key and FMU the code defines appears
-    from orchestrator.build import builtin_components
+    from orchestrator.fmi.build import builtin_components
     from orchestrator.cli import _parser
-    from orchestrator.scenario import Scenario
+    from orchestrator.scenario.schema import Scenario
 
     commands = next(a for a in _parser()._actions if hasattr(a, "choices") and a.choices and "run" in a.choices)
     for name in commands.choices:

@@ -36,7 +36,7 @@ def _link(result, connection: str) -> dict:
 
 
 def _campaign(campaign: Path, out: Path, workers: int = 1) -> Path:
-    res = subprocess.run([sys.executable, "-m", "orchestrator.campaign.cli", "campaign", "run", str(campaign),
+    res = subprocess.run([sys.executable, "-m", "orchestrator.cli.campaign", "campaign", "run", str(campaign),
                           "--out", str(out), "--workers", str(workers), "--no-progress"],
                          capture_output=True, text=True, env=os.environ.copy(), timeout=900)
     assert res.returncode == 0, res.stdout + res.stderr

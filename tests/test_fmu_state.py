@@ -31,7 +31,7 @@ PARAMETERS = {  # make the hidden state non-trivial: random generators in use, i
 
 @pytest.fixture(scope="module")
 def built(fmu_cache):
-    from orchestrator.build import builtin_fmu_path
+    from orchestrator.fmi.build import builtin_fmu_path
 
     return {name: builtin_fmu_path(name) for name in SHELL_FMUS}
 
@@ -44,8 +44,9 @@ def _started(path, name, values, instance="a"):
 
 def _run(model, inst, inputs, k0):
     """Step with the given input rows from step k0; the outputs after each step."""
-    names_in = [v.name for v in model.by_causality("input")]
-    names_out = [v.name for v in model.by_causality("output")]
+    # (the Real ports: a Boolean output such as the plant's landed is read through another port type)
+    names_in = [v.name for v in model.by_causality("input") if v.type == "Real"]
+    names_out = [v.name for v in model.by_causality("output") if v.type == "Real"]
     port_in, port_out = real_port(model, names_in), real_port(model, names_out)
     rows = []
     for k, row in enumerate(inputs, start=k0):

@@ -266,7 +266,7 @@ def test_a_closed_loop_flight_into_the_ground_lands_and_stays():
 
 
 def test_the_fmu_keeps_its_contact_in_a_saved_state():
-    from orchestrator.build import build_fmu, builtin_components
+    from orchestrator.fmi.build import build_fmu, builtin_components
 
     model, inst = fmu_in_initialization(build_fmu(builtin_components()["QuadrotorPlant"]).path, "plant",
                                         {"ground_contact": True, "ground_z": -0.3})
@@ -277,7 +277,7 @@ def test_the_fmu_keeps_its_contact_in_a_saved_state():
     model, inst = fmu_in_initialization(build_fmu(builtin_components()["QuadrotorPlant"]).path, "plant",
                                         {"ground_contact": True, "ground_z": -0.3, "p0[3]": -0.3})
     inst.exit_initialization_mode()
-    from orchestrator.fmu import TypedPort
+    from orchestrator.fmi.fmu import TypedPort
 
     port = TypedPort([model.variables["landed"].vr], "Boolean")
     thrust, p = real_port(model, ["T"]), real_port(model, ["p[3]"])

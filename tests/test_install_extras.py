@@ -155,7 +155,7 @@ def test_a_run_needs_no_extra(tmp_path):
 
 
 def test_building_fmus_says_so_once_and_not_when_the_cache_is_warm(tmp_path, monkeypatch, capsys):
-    from orchestrator import build
+    from orchestrator.fmi import build
 
     monkeypatch.setattr(build, "_announced", False)
     cache = tmp_path / "cache"
@@ -203,7 +203,7 @@ def test_the_mavlink_bridge_without_pymavlink_is_refused_before_the_run(monkeypa
 
 def test_the_hil_peer_without_pymavlink_names_the_hil_extra(tmp_path):
     r = _python("import sys; sys.modules.update(dict.fromkeys(['pymavlink', 'pymavlink.dialects', "
-                "'pymavlink.dialects.v20'])); from orchestrator.hil_peer import main; "
+                "'pymavlink.dialects.v20'])); from orchestrator.hil.peer import main; "
                 "sys.exit(main(['--connect', 'tcp:127.0.0.1:4560']))", tmp_path)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "pip install 'quadrotor-cosim[hil]'" in r.stderr

@@ -30,7 +30,7 @@ def errors_of(failed) -> list:
                                              ([0.5, 0.5, math.inf, 0.5], "controls[2] = inf is not finite"),
                                              ([1.5, 0.5, 0.5, 0.5], "controls[0] = 1.5 is outside [0, 1]")])
 def test_a_bad_control_fails_the_step_naming_the_message_and_the_field(bridge_fmu, controls, field):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     with pytest.raises(FmuCallError) as failed:
         run_steps(bridge_fmu, {}, [REST] * 3, reply=lambda m: [(controls, 128, m.time_usec)])
@@ -64,7 +64,7 @@ def test_a_bad_control_ends_a_run_failed_with_its_rows_kept(tmp_path):
 
 # ---------------------------------------------------------------------------------------------- missed, stale
 def test_lockstep_holds_the_last_command_over_missed_answers_up_to_max_missed(bridge_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     def reply(msg):  # answers the first two, then only every third sensor message, then never again
         k = msg.time_usec // 1000
@@ -90,7 +90,7 @@ def test_lockstep_holds_the_last_command_over_missed_answers_up_to_max_missed(br
 
 
 def test_stale_answers_are_named_as_such_in_the_failure(bridge_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     def reply(msg):  # from the third on, every answer is stamped a step older than the sensor it answers
         return [([0.5] * 4, 128, msg.time_usec - (1000 if msg.time_usec > 2000 else 0))]
@@ -104,7 +104,7 @@ def test_stale_answers_are_named_as_such_in_the_failure(bridge_fmu):
 
 
 def test_an_autopilot_clock_ahead_of_the_run_is_named_a_leftover_of_an_earlier_run(bridge_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     with pytest.raises(FmuCallError) as failed:
         run_steps(bridge_fmu, {}, [REST] * 3, reply=lambda m: [([0.5] * 4, 128, m.time_usec + 30_000_000)])
@@ -223,7 +223,7 @@ def packed_length(build) -> int:
 
 
 def test_the_bandwidth_of_a_serial_link_is_checked_before_anything_is_sent(bridge_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     sensor = packed_length(lambda m: m.hil_sensor_encode(1, *[1.0] * 13, 1, 1))
     odometry = packed_length(lambda m: m.odometry_encode(1, 1, 1, *[1.0] * 3, [1.0] * 4, *[1.0] * 6, [1.0] * 21,
@@ -291,7 +291,7 @@ def test_the_port_is_bound_when_the_fmu_is_initialized_before_any_step(bridge_fm
 
 
 def test_a_port_in_use_fails_initialization_naming_the_connection(bridge_fmu):
-    from orchestrator.fmu import FmuCallError
+    from orchestrator.fmi.fmu import FmuCallError
 
     holder = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     holder.bind(("127.0.0.1", 0))
@@ -312,7 +312,7 @@ def test_the_peer_autopilot_started_first_retries_until_the_run_binds(tmp_path):
     import orchestrator
 
     port = free_port()
-    peer = subprocess.Popen([sys.executable, "-m", "orchestrator.hil_peer", "--connect", f"udpout:127.0.0.1:{port}",
+    peer = subprocess.Popen([sys.executable, "-m", "orchestrator.hil.peer", "--connect", f"udpout:127.0.0.1:{port}",
                              "--connect-timeout", "120", "--idle-timeout", "60"], cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -329,7 +329,7 @@ def test_the_peer_autopilot_started_first_retries_until_the_run_binds(tmp_path):
 
 def test_the_peer_autopilot_names_the_bridge_when_there_is_none(tmp_path):
     port = free_port()
-    done = subprocess.run([sys.executable, "-m", "orchestrator.hil_peer", "--connect", f"tcp:127.0.0.1:{port}",
+    done = subprocess.run([sys.executable, "-m", "orchestrator.hil.peer", "--connect", f"tcp:127.0.0.1:{port}",
                            "--connect-timeout", "0.5"], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert done.returncode == 1
     assert f"hil_peer: tcp:127.0.0.1:{port}: the bridge did not accept the connection within the connect " \

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.master import Outcome, StopRun
-from orchestrator.observers import RealTimePacer
+from orchestrator.engine.master import Outcome, StopRun
+from orchestrator.engine.observers import RealTimePacer
 from tests.helpers import read_csv
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -54,7 +54,7 @@ def scenarios() -> list[Path]:
 
 
 def stop_time_for(path: Path) -> float:
-    from orchestrator.scenario import load_document
+    from orchestrator.scenario.schema import load_document
 
     raw, _, _ = load_document(path)  # (a variant's base_step may be in its base)
     limit = STOP_TIME_FAST if float(raw["base_step"]) < 0.005 else STOP_TIME_SLOW

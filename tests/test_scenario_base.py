@@ -16,7 +16,7 @@ import yaml
 
 import orchestrator
 from orchestrator.errors import ScenarioError, UserError
-from orchestrator.scenario import MAX_BASE_DEPTH, MAX_FILE_BYTES, load_document, load_scenario
+from orchestrator.scenario.schema import MAX_BASE_DEPTH, MAX_FILE_BYTES, load_document, load_scenario
 from tests.conftest import ROOT
 from tests.helpers import run_cli
 
@@ -208,7 +208,7 @@ def test_the_command_line_gives_one_paragraph_and_exit_2(tmp_path):
 
 # ---------------------------------------------------------------------------------------------- the copy a run keeps
 def test_a_results_folder_keeps_the_merged_scenario_and_reruns_from_it_bit_for_bit(tmp_path):
-    from orchestrator.simulation import run_scenario
+    from orchestrator.engine.simulation import run_scenario
 
     top = child(tmp_path, {"components": {"feedback": {"parameters": {"K": [[-1.0]]}}}})
     first = run_scenario(top, out=tmp_path / "first", overrides=["stop_time=2"])
@@ -266,7 +266,7 @@ def test_a_campaign_runs_a_based_scenario_merged_and_its_hash_follows_the_base(t
 
 
 def test_an_ssp_export_of_a_based_scenario_is_the_merged_system(tmp_path):
-    from orchestrator.export import export
+    from orchestrator.cli.export import export
 
     # (SSP has no channel models: the variant takes the lossy wire and its event out)
     top = child(tmp_path, {"components": {"feedback": {"parameters": {"K": [[-1.25]]}}},
@@ -293,7 +293,7 @@ def system_as_run(loaded) -> dict:
     """What a run of the scenario is made of once resolved, independent of how the file says it: every FMU's model
     and every parameter's value (given or the FMU's default), steps, seeds, feedthrough, the connections (by their
     input) with delays, channels and seeds, the execution order, what is recorded, the events' document."""
-    from orchestrator.system import describe_connection, resolve
+    from orchestrator.scenario.system import describe_connection, resolve
 
     system = resolve(loaded)
     components = {}
@@ -400,7 +400,7 @@ def test_writing_a_gain_into_a_copy_of_a_based_scenario_gives_a_copy_that_stands
 
 
 def test_the_resolved_text_of_every_shipped_scenario_loads_back_to_it(tmp_path):
-    from orchestrator.scenario import dump_document
+    from orchestrator.scenario.schema import dump_document
 
     for case in frozen_cases():
         loaded = load_scenario(ROOT / json.loads(case.read_text())["file"])

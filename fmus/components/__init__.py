@@ -1,1 +1,1 @@
-"""pythonfmu shells, one script per component FMU (bundled by orchestrator.build, not imported as a package)."""
+"""pythonfmu shells, one script per component FMU (bundled by orchestrator.fmi.build, not imported as a package)."""

@@ -1,6 +1,6 @@
 """A MAVLink 2 link over TCP or UDP (pymavlink's common dialect for encoding and parsing; the sockets are our own,
 so nothing global of pymavlink.mavutil is touched in the host's interpreter), used by the MavlinkBridge FMU and
-by the peer autopilot ``orchestrator.hil_peer``.
+by the peer autopilot ``orchestrator.hil.peer``.
 
 Connection strings (as pymavlink's mavutil spells them):
 

@@ -18,8 +18,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..errors import UserError
-from .worker import execute
+from orchestrator.errors import UserError
+from orchestrator.campaign.worker import execute
 
 Key = tuple[int, ...]  # (variation, grid index, repetition)
 
@@ -260,7 +260,7 @@ class DaskExecutor:
 
     def __init__(self, address: str, timeout: float, limit: int | None = None,
                  tls: dict[str, str | None] | None = None):
-        from ..extras import require
+        from orchestrator.extras import require
 
         Client = require("distributed", "campaign run --scheduler").Client
         import logging

@@ -7,7 +7,7 @@
 #
 # With the peer autopilot (two shells; the bridge listens, the peer connects):
 #   orchestrator run scenarios/hil/mavlink_hover.yaml
-#   python -m orchestrator.hil_peer --connect tcp:127.0.0.1:4560
+#   python -m orchestrator.hil.peer --connect tcp:127.0.0.1:4560
 # With PX4: scenarios/hil/px4_sitl_takeoff.yaml (SITL, lockstep) and px4_hitl_takeoff.yaml (a board, free-running)
 # write the PX4 side out step by step; docs/how-to/px4-in-the-loop.md explains both.
 name: mavlink-hil-hover
