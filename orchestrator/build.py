@@ -63,6 +63,19 @@ def builtin_components() -> dict[str, Path]:
     return dict(COMPONENTS)
 
 
+def implementation_of(source: Path) -> str:
+    """"native" for a built-in FMU built from a C source folder, "python" for one built from a pythonfmu script."""
+    return "native" if Path(source).is_dir() else "python"
+
+
+def native_twins(components: dict[str, Path] | None = None) -> dict[str, str]:
+    """Each pythonfmu FMU that has a native C twin -> the twin's name: the twin of ``X`` is ``XC``."""
+    components = builtin_components() if components is None else components
+    return {name: f"{name}C" for name, source in components.items()
+            if implementation_of(source) == "python" and f"{name}C" in components
+            and implementation_of(components[f"{name}C"]) == "native"}
+
+
 def _module_file(dotted: str) -> Path:
     parts = dotted.split(".")
     assert parts[0] == "fmus"

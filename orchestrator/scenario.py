@@ -58,6 +58,10 @@ class ComponentSpec(_Strict):
         None, description="CSV table of input values in the FMI cross-check layout (_in.csv: a time column and "
                           "one column per input, named as the variable), relative to the scenario file")
     description: str | None = None
+    implementation: Literal["python", "native"] | None = Field(
+        None, description="a built-in FMU's implementation: python (the pythonfmu FMU, the reference) or native "
+                          "(its C twin, `orchestrator fmus` lists them); default: the scenario's implementation, "
+                          "else the FMU as named")
 
     @field_validator("remote")
     @classmethod
@@ -79,6 +83,9 @@ class ComponentSpec(_Strict):
             raise ValueError(f"{' and '.join(extra)} appl{'ies' if len(extra) == 1 else 'y'} to a remote: component, "
                              f"and this one has fmu: "
                              f"{self.fmu}")
+        if self.remote is not None and self.implementation is not None:
+            raise ValueError("implementation applies to a built-in fmu:, and this component is remote: (the "
+                             "server chose its FMU)")
         return self
 
 
@@ -313,6 +320,9 @@ class Scenario(_Strict):
     algorithm: Literal["gauss-seidel", "jacobi"] = "gauss-seidel"
     delay_rounding: Literal["error", "nearest"] = "error"
     seed: int = 0
+    implementation: Literal["python", "native"] | None = Field(
+        None, description="the implementation of every built-in FMU: python (the pythonfmu FMUs) or native (their "
+                          "C twins; an FMU without a twin stays python); a component's own implementation wins")
     divergence_limit: float | None = Field(
         None, gt=0, description="end the run as diverged when a connected or recorded signal exceeds this "
                                 "magnitude")
@@ -470,6 +480,9 @@ def set_value(raw: dict, target: str, value: Any, file: str, what: str | None = 
         raw["divergence"][name] = value
         return
     components = raw.get("components") or {}
+    if comp == "components":  # components.NAME.KEY: a key of the component itself (implementation, fmu, step)
+        _set_component_key(raw, name, value, file, what)
+        return
     if comp not in components:
         raise UserError(f"{what}: {file} has no component {comp!r}{did_you_mean(comp, components)}")
     entry = components[comp] if isinstance(components[comp], dict) else {}
@@ -478,6 +491,24 @@ def set_value(raw: dict, target: str, value: Any, file: str, what: str | None = 
     if entry[section] is None:
         entry[section] = {}
     entry[section][name] = value
+
+
+#: the keys of a component that components.NAME.KEY sets (its parameters and start values are NAME.PARAMETER)
+COMPONENT_KEYS = tuple(k for k in ComponentSpec.model_fields if k not in ("parameters", "start", "curve"))
+
+
+def _set_component_key(raw: dict, path: str, value: Any, file: str, what: str) -> None:
+    components = raw.get("components") or {}
+    name, _, key = path.partition(".")
+    if name not in components:
+        raise UserError(f"{what}: {file} has no component {name!r}{did_you_mean(name, components)}")
+    if key not in COMPONENT_KEYS:
+        raise UserError(f"{what}: components.{name}.KEY sets a key of the component itself, one of "
+                        f"{', '.join(COMPONENT_KEYS)}{did_you_mean(key, COMPONENT_KEYS)}; a parameter is "
+                        f"{name}.PARAMETER=VALUE")
+    if not isinstance(components[name], dict):
+        components[name] = {}
+    components[name][key] = value
 
 
 def _set_channel_key(raw: dict, path: str, value: Any, file: str, what: str) -> None:

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .build import builtin_components, build_fmu
+from .build import builtin_components, build_fmu, implementation_of, native_twins
 from .errors import UserError, did_you_mean
 from .files import check_regular, file_kind
 from .fmu import FmuModel, Variable, coerce_value, load_model
@@ -41,6 +41,8 @@ class Component:
     inputs_from: InputTable | None = None  # input values from a CSV table (orchestrator/input_table.py)
     #: a served FMU (scenario ``remote:``): its address, reply timeout and CURVE keys (orchestrator/remote.py)
     remote: RemoteEndpoint | None = None
+    #: "python" or "native" for a built-in FMU (scenario implementation:), "file" for an FMU file, "remote"
+    implementation: str | None = None
 
 
 @dataclass
@@ -99,9 +101,12 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
     loaded.roundings, loaded.rounding_notes = [], notes  # delays put on the grid (delay_rounding: nearest)
 
     components: dict[str, Component] = {}
+    implementations = {name: _implementation(loaded, name, cspec) for name, cspec in spec.components.items()}
+    if spec.implementation is not None or any(c.implementation for c in spec.components.values()):
+        notes.append(_implementation_note(implementations))
     for name, cspec in spec.components.items():
         endpoint = _remote_endpoint(loaded, name, cspec) if cspec.remote is not None else None
-        model = _resolve_fmu(loaded, name, cspec.fmu, fmu_cache) if endpoint is None else \
+        model = _resolve_fmu(loaded, name, implementations[name][0], fmu_cache) if endpoint is None else \
             _fetch_remote(loaded, name, endpoint)
         if endpoint is None:
             try:
@@ -144,7 +149,8 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
                 table = read_input_table(table_path, {v.name: v for v in model.by_causality("input")})
             except ValueError as exc:
                 raise err(("components", name, "inputs_from"), str(exc)) from None
-        components[name] = Component(name, model, ratio * base, ratio, values, ft, seed, table, endpoint)
+        components[name] = Component(name, model, ratio * base, ratio, values, ft, seed, table, endpoint,
+                                     implementations[name][1])
 
     channels = {name: resolve_channel(loaded, ("channels", name), name, cspec, None)
                 for name, cspec in spec.channels.items()}
@@ -487,6 +493,43 @@ def _multiple(value: float, unit: float) -> int | None:
     ratio = value / unit
     n = round(ratio)
     return n if abs(ratio - n) <= GRID_TOL * max(1.0, abs(ratio)) else None
+
+
+def _implementation(loaded: LoadedScenario, name: str, cspec) -> tuple[str | None, str, str]:
+    """The FMU a component runs (its fmu:, or the other implementation of that model: the twin of ``X`` is
+    ``XC``), the implementation it is ("python", "native", "file" or "remote") and, when the scenario's
+    implementation could not be followed, why."""
+    if cspec.remote is not None:
+        return None, "remote", ""
+    builtins = builtin_components()
+    ref, wanted = cspec.fmu, cspec.implementation or loaded.spec.implementation
+    if ref not in builtins:
+        if cspec.implementation is not None:
+            raise loaded.error(("components", name, "implementation"), f"implementation chooses between the "
+                               f"Python and the native C build of a built-in FMU, and fmu: {ref} is an FMU file; "
+                               f"remove implementation: or name a built-in FMU")
+        return ref, "file", ""
+    own = implementation_of(builtins[ref])
+    if wanted is None or wanted == own:
+        return ref, own, ""
+    twins = native_twins(builtins)
+    other = twins.get(ref) if wanted == "native" else {c: p for p, c in twins.items()}.get(ref)
+    if other is not None:
+        return other, wanted, ""
+    why = "no native twin" if wanted == "native" else "native only, no Python FMU"
+    if cspec.implementation is not None:
+        pairs = ", ".join(f"{p} (native: {c})" for p, c in twins.items()) or "none yet"
+        what = f"{ref} has {why}" if wanted == "native" else f"{ref} is {why}"
+        raise loaded.error(("components", name, "implementation"), f"{what}; the built-in FMUs with both "
+                           f"implementations are {pairs}; remove implementation: {wanted} or use one of those")
+    return ref, own, why
+
+
+def _implementation_note(implementations: dict[str, tuple[str | None, str, str]]) -> str:
+    """One line: which implementation each component runs, and why where it is not the scenario's."""
+    parts = [f"{name} {used}" + (f" ({ref}{f': {why}' if why else ''})" if used in ("python", "native") else "")
+             for name, (ref, used, why) in implementations.items()]
+    return "implementations: " + "; ".join(parts)
 
 
 def _resolve_fmu(loaded: LoadedScenario, name: str, ref: str, cache: Path | None) -> FmuModel:

@@ -18,7 +18,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..errors import ScenarioError, UserError, did_you_mean
-from ..scenario import (NAME, Scenario, _key_text, _line_of, _load_yaml, dump_document, format_validation_error,
+from ..scenario import (COMPONENT_KEYS, NAME, Scenario, _key_text, _line_of, _load_yaml, dump_document, format_validation_error,
                         load_yaml_file, merge_bases, read_text_file)
 from .search import SearchSpec
 from .stability import Criterion, parse_signal
@@ -286,10 +286,13 @@ def display(value: Any) -> str:
 
 
 def is_target(name: str) -> bool:
-    """COMPONENT.PARAMETER, a top-level scenario key, or channels.NAME.KEY[.KEY...] (a key of a named channel)."""
+    """COMPONENT.PARAMETER, a top-level scenario key, channels.NAME.KEY[.KEY...] (a key of a named channel) or
+    components.NAME.KEY (a key of a component: its implementation)."""
     parts = name.split(".")
     if name in TOP_LEVEL_TARGETS or (len(parts) == 2 and all(NAME.match(p) for p in parts)):
         return True
+    if len(parts) == 3 and parts[0] == "components":  # components.NAME.KEY: a key of the component itself
+        return NAME.match(parts[1]) is not None and parts[2] in COMPONENT_KEYS
     return len(parts) >= 3 and parts[0] == "channels" and all(NAME.match(p) for p in parts)
 
 
@@ -380,7 +383,7 @@ def expand_variations(loaded: LoadedCampaign) -> list[Variation]:
 def _target_problem(name: str) -> str:
     return (f"{name!r} is neither COMPONENT.PARAMETER nor a top-level scenario key"
             f"{did_you_mean(name, TOP_LEVEL_TARGETS)} ({', '.join(TOP_LEVEL_TARGETS)}), nor channels.NAME.KEY "
-            f"(a key of a named channel)")
+            f"(a key of a named channel), nor components.NAME.KEY ({', '.join(COMPONENT_KEYS)})")
 
 
 def _is_number(x) -> bool:
