@@ -224,8 +224,10 @@ NATIVE_EXPORT_SOURCE = FMUS_ROOT / "native" / "pythonfmu_export" / "qcs_fmi2_pyt
 PYTHON_CONFIG_FILE = "qcs_python.txt"
 
 
-# The flags of every C library the build compiles; they are part of the native FMUs' cache key.
-C_FLAGS = ("-O2", "-shared", "-fPIC", "-fvisibility=hidden", "-std=gnu11")
+# The flags of every C library the build compiles; they are part of the native FMUs' cache key. No -ffast-math,
+# and no contraction of a * b + c into a fused multiply-add (gnu11's default, where the target has FMA): the
+# native twins compute what the Python models compute, operation by operation.
+C_FLAGS = ("-O2", "-shared", "-fPIC", "-fvisibility=hidden", "-std=gnu11", "-ffp-contract=off")
 
 
 class NoCompilerError(UserError):
@@ -338,6 +340,16 @@ def replace_linux_binary(fmu: Path, model_id: str, cache: Path) -> None:
 # under sources/ (listed in the model description's SourceFiles) so that other platforms can compile it.
 NATIVE_DESCRIPTION = "modelDescription.xml"
 NATIVE_LIBRARIES = ("-lm",)
+#: this build links libm, so the sources need not find it themselves (fmus/native/common/qcs_libm.h)
+NATIVE_DEFINES = ("-DQCS_LIBM_LINKED",)
+#: what a foreign build is told in sources/buildDescription.xml: the C dialect, the flags equal results need
+#: (no FMA contraction; see C_FLAGS), the definitions that give strict ISO C the POSIX/GNU names the sources
+#: use (M_PI: glibc's _DEFAULT_SOURCE, MSVC's _USE_MATH_DEFINES), and the library
+BUILD_LANGUAGE, BUILD_OPTIONS, BUILD_LIBRARY = "C11", "-ffp-contract=off", "m"
+BUILD_DEFINITIONS = (("_DEFAULT_SOURCE", "glibc: M_PI and the other POSIX/GNU names in strict ISO C"),
+                     ("_USE_MATH_DEFINES", "MSVC: M_PI"))
+BUILD_DESCRIPTION = "buildDescription.xml"
+NATIVE_FORMAT = 2  # 2: sources/buildDescription.xml (build_description: bump when its text changes)
 
 
 #: headers every native FMU may include (qcs_fmi2_common.h: the FMI functions they share); bundled into each one
@@ -355,7 +367,9 @@ def _native_sources(folder: Path) -> list[Path]:
 def native_source_hash(folder: Path) -> str:
     """The cache key of a native FMU: its model description, its C sources, the compiler flags, BUNDLE_FORMAT."""
     h = hashlib.sha256()
-    h.update(f"bundle-format={BUNDLE_FORMAT};native;flags={' '.join(C_FLAGS + NATIVE_LIBRARIES)}\n".encode())
+    h.update(f"bundle-format={BUNDLE_FORMAT};native={NATIVE_FORMAT};"
+             f"flags={' '.join(C_FLAGS + NATIVE_DEFINES + NATIVE_LIBRARIES)};"
+             f"described={(BUILD_LANGUAGE, BUILD_OPTIONS, BUILD_LIBRARY, BUILD_DEFINITIONS)!r}\n".encode())
     description = folder / NATIVE_DESCRIPTION
     h.update(b"description\0" + (description.read_bytes() if description.is_file() else b"-"))
     for path in _native_sources(folder):
@@ -412,8 +426,8 @@ def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = F
     cache.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="qcs_native_") as tmp:
         library = Path(tmp) / f"{model_id}.so"
-        problem = _compile_shared_library([p for p in sources if p.suffix == ".c"], library, NATIVE_LIBRARIES,
-                                          include=(NATIVE_COMMON,))
+        problem = _compile_shared_library([p for p in sources if p.suffix == ".c"], library,
+                                          NATIVE_DEFINES + NATIVE_LIBRARIES, include=(NATIVE_COMMON,))
         if problem:
             raise UserError(f"compiling the native FMU {model_id} from {folder} failed: {problem}")
         partial = cache / f".{model_id}-{digest[:16]}.{os.getpid()}.partial.fmu"
@@ -422,8 +436,35 @@ def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = F
             z.write(library, f"binaries/linux64/{model_id}.so")
             for path in sources:
                 z.write(path, f"sources/{path.name}")
+            z.writestr(f"sources/{BUILD_DESCRIPTION}", build_description(model_id, sources))
     _publish(partial, target, model_id, folder)
     return BuildResult(model_id, target, digest, rebuilt=True)
+
+
+def build_description(model_id: str, sources: list[Path]) -> str:
+    """sources/buildDescription.xml of a native FMU: how to compile it, in the FMI 3.0 format
+    (fmi3BuildDescription.xsd), which a source FMU of FMI 2.0 carries beside its SourceFiles as the Reference-FMUs
+    do. It is the one standard place that declares a library: libm, which glibc needs linked (-lm). An importer
+    that does not read it (fmpy's builder reads SourceFiles only, for FMI 2.0) still gets an FMU that loads:
+    qcs_libm.h finds libm itself."""
+    from xml.sax.saxutils import quoteattr
+
+    files = "\n".join([*(f"      <SourceFile name={quoteattr(p.name)}/>" for p in sources if p.suffix == ".c"),
+                       *(f"      <PreprocessorDefinition name={quoteattr(name)} description={quoteattr(why)}/>"
+                         for name, why in BUILD_DEFINITIONS)])
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<!-- How to compile {model_id} from these sources (written by quadrotor-cosim's FMU build). The FMI headers
+     (fmi2Functions.h, ...) are the importer's; the headers here are found in this folder. -->
+<fmiBuildDescription fmiVersion="3.0">
+  <BuildConfiguration modelIdentifier={quoteattr(model_id)}>
+    <SourceFileSet language="{BUILD_LANGUAGE}" compilerOptions="{BUILD_OPTIONS}">
+{files}
+    </SourceFileSet>
+    <Library name="{BUILD_LIBRARY}" external="true" description="the C math library: link with -l{BUILD_LIBRARY} on \
+Linux/glibc (without it the sources resolve libm.so.6 when the FMU is loaded); part of the C library elsewhere"/>
+  </BuildConfiguration>
+</fmiBuildDescription>
+"""
 
 
 def _publish(partial: Path, target: Path, model_id: str, source: Path) -> None:

@@ -96,13 +96,13 @@ def test_native_fmus_validate_clean_and_carry_their_sources(source, model_id, tm
     assert validate(result.path) == []
     c_files = sorted(p.name for p in source.glob("*.c"))
     common = sorted(p.name for p in (ROOT / "fmus" / "native" / "common").glob("*.h"))
-    assert common == ["qcs_fmi2_common.h"]
+    assert common == ["qcs_fmi2_common.h", "qcs_libm.h"]
     with zipfile.ZipFile(result.path) as z:
         names = set(z.namelist())
         assert z.read("modelDescription.xml") == (source / "modelDescription.xml").read_bytes()
         z.extractall(tmp_path)
     assert names == {"modelDescription.xml", f"binaries/linux64/{model_id}.so",
-                     *(f"sources/{n}" for n in c_files + common)}
+                     *(f"sources/{n}" for n in c_files + common), "sources/buildDescription.xml"}
     # the sources compile on their own, against the FMI headers only, as another platform's build would
     import fmpy
 

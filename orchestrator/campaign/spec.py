@@ -18,8 +18,8 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..errors import ScenarioError, UserError, did_you_mean
-from ..scenario import (COMPONENT_KEYS, NAME, Scenario, _key_text, _line_of, _load_yaml, dump_document, format_validation_error,
-                        load_yaml_file, merge_bases, read_text_file)
+from ..scenario import (COMPONENT_KEYS, NAME, Scenario, _key_text, _line_of, _load_yaml, dump_document,
+                        format_validation_error, load_yaml_file, merge_bases, read_text_file)
 from .search import SearchSpec
 from .stability import Criterion, parse_signal
 

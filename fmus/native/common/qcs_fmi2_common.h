@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "qcs_libm.h"
 
 #ifndef MODEL
 #error "define MODEL (the FMU's name, a string) before including qcs_fmi2_common.h"
@@ -68,10 +69,13 @@ __attribute__((unused)) static int qcs_phase_allowed(const fmi2CallbackFunctions
 #define phase_allowed(inst, function, mask)                                                                      \
     qcs_phase_allowed(&(inst)->callbacks, (inst)->instance_name, (inst)->logging_on, (inst)->v.phase, function, mask)
 
-/* fmi2GetTypesPlatform, fmi2GetVersion, fmi2Instantiate (Co-Simulation only, the GUID checked, the instance name
- * copied, then INIT(inst) sets the FMU's own fields: a function or macro of an Instance *), fmi2FreeInstance
- * (RELEASE(inst) first) and fmi2SetDebugLogging. */
+/* fmi2GetTypesPlatform, fmi2GetVersion, fmi2Instantiate (Co-Simulation only, the math library found, the GUID
+ * checked, the instance name copied, then INIT(inst) sets the FMU's own fields: a function or macro of an
+ * Instance *), fmi2FreeInstance (RELEASE(inst) first) and fmi2SetDebugLogging; and the math functions of an FMU
+ * built without libm (qcs_libm.h). */
 #define QCS_FMI2_INSTANCE_FUNCTIONS(GUID, INIT, RELEASE)                                                          \
+    QCS_LIBM_FUNCTIONS                                                                                            \
+                                                                                                                  \
     const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }                                          \
                                                                                                                   \
     const char *fmi2GetVersion(void) { return fmi2Version; }                                                      \
@@ -86,6 +90,12 @@ __attribute__((unused)) static int qcs_phase_allowed(const fmi2CallbackFunctions
         if (fmuType != fmi2CoSimulation) {                                                                        \
             qcs_log(functions, shown, loggingOn, fmi2Error, "logStatusError",                                     \
                     MODEL ": only Co-Simulation is implemented (fmuType = %d)", (int)fmuType);                    \
+            return NULL;                                                                                          \
+        }                                                                                                         \
+        if (qcs_libm_unresolved()) {                                                                              \
+            qcs_log(functions, shown, loggingOn, fmi2Error, "logStatusError",                                     \
+                    MODEL ": the math function %s is neither in libm.so.6 nor in the process: link the FMU with "  \
+                    "-lm (sources/buildDescription.xml, Library m)", qcs_libm_unresolved());                      \
             return NULL;                                                                                          \
         }                                                                                                         \
         if (!fmuGUID || strcmp(fmuGUID, GUID) != 0) {                                                             \
