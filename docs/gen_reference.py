@@ -354,8 +354,16 @@ unless marked exclusive; String parameters list the values they allow.
 The model math lives in plain modules under `fmus/models/`; `fmus/components/` holds the thin pythonfmu shells.
 Each FMU bundles the modules it imports under a package name unique to that FMU and source hash, so FMUs never
 see each other's code in a shared interpreter; its GUID is derived from that hash. `DelayLine` and
-`AttitudeControllerC` are plain C (`fmus/native/`), compiled by the build with gcc against the FMI 2.0 headers
-fmpy ships and cached the same way; they carry their C source under `sources/` and need no Python at run time.
+the native C twins of the Python FMUs (the twin of `X` is `XC`: `AttitudeControllerC`) are plain C
+(`fmus/native/`), compiled by the build with gcc against the FMI 2.0 headers fmpy ships and cached the same
+way; they need no Python at run time. A scenario runs the twins with `implementation: native`, for every
+component at the top level (an FMU without a twin stays Python, and the run says so) or per component
+([scenario schema](scenario-schema.md)); Python stays the default. The native FMUs are source FMUs: `sources/`
+holds their C files (the FMI 2.0 `SourceFiles`) and `sources/buildDescription.xml` (the FMI 3.0 build
+description: C11, the compiler options and definitions, and libm); compiled without libm, as fmpy's builder
+does, they find it themselves when loaded (`fmus/native/common/qcs_libm.h`). A pythonfmu FMU needs, in a
+tool other than this project, the minor version of Python that built it (3.x in the table), with numpy: the
+interpreter its `resources/qcs_python.txt` names, or one that PYTHONHOME and PYTHONPATH point to.
 Without a C compiler the pythonfmu FMUs still build, `orchestrator build` leaves the C ones out with a warning,
 and a scenario that uses one stops with a one-line error saying to install gcc (or set `$CC`). Every built FMU
 passes `fmpy validate` and runs under libcosim; how to use them in other tools:
@@ -377,8 +385,12 @@ shows units, never converts them).
 """
 
 
+def _fmu_link(name: str | None) -> str:
+    return f"[{name}](#{name.lower()})" if name else "-"
+
+
 def fmus_page() -> str:
-    from orchestrator.build import builtin_components, builtin_fmu_path
+    from orchestrator.build import builtin_components, builtin_fmu_path, implementations
     from orchestrator.fmu import load_model
 
     out = ["# FMUs", "", GENERATED.strip(), "", _FMUS_INTRO]
@@ -386,12 +398,16 @@ def fmus_page() -> str:
     undocumented = sorted(set(names) - set(_FMU_NOTES))
     if undocumented:  # a new FMU needs its paragraph here
         raise SystemExit(f"gen_reference.py: say what {', '.join(undocumented)} is in _FMU_NOTES")
-    out += ["| FMU | what | thesis |", "|---|---|---|"]
+    out += ["| FMU | what | thesis | Python | native | source FMU | what a foreign host needs |",
+            "|---|---|---|---|---|---|---|"]
     models = {}
     for name in names:
         models[name] = load_model(builtin_fmu_path(name))
     for name in names:
-        out.append(f"| [{name}](#{name.lower()}) | {_cell(_description(models[name]))} | {_FMU_NOTES[name][1]} |")
+        kind = implementations(name, python_version="3.x")
+        out.append(f"| [{name}](#{name.lower()}) | {_cell(_description(models[name]))} | {_FMU_NOTES[name][1]} | "
+                   f"{_fmu_link(kind.python)} | {_fmu_link(kind.native)} | {'yes' if kind.source_fmu else 'no'} | "
+                   f"{_cell(kind.host_needs)} |")
     out.append("")
     for name in names:
         model = models[name]
@@ -567,8 +583,11 @@ def python_api_page() -> str:
                 elif callable(member):
                     out += [f"### `{name}.{member_name}{_signature(member)}`", "", _markdown(inspect.getdoc(member)),
                             ""]
-        else:
+        elif callable(obj):
             out += [f"## `orchestrator.{name}{_signature(obj)}`", "", _markdown(inspect.getdoc(obj)), ""]
+        else:  # __version__: a string whose value is the installation's, not the page's
+            out += [f"## `orchestrator.{name}`", "", f"A {type(obj).__name__}: "
+                    + _markdown(inspect.getdoc(getattr(orchestrator, f"_{name.strip('_')}", None))), ""]
     return "\n".join(out)
 
 

@@ -76,6 +76,35 @@ def native_twins(components: dict[str, Path] | None = None) -> dict[str, str]:
             and implementation_of(components[f"{name}C"]) == "native"}
 
 
+@dataclass(frozen=True)
+class Implementations:
+    """What a built-in FMU is, for the FMU tables (`orchestrator fmus`, docs/reference/fmus.md)."""
+    name: str
+    implementation: str  # python | native
+    python: str | None  # the pythonfmu FMU of this model: this one, or the twin's original; None: native only
+    native: str | None  # the native C FMU of this model: this one, or its twin; None: Python only
+    source_fmu: bool  # it carries C sources and a build description that another platform compiles
+    host_needs: str  # what a tool other than this project needs to run it
+
+
+def implementations(name: str, python_version: str | None = None) -> Implementations:
+    """The implementations of built-in FMU ``name``; ``python_version`` (default: this interpreter's) is the
+    Python a pythonfmu FMU built here embeds (its resources/qcs_python.txt names it; elsewhere PYTHONHOME and
+    PYTHONPATH say where one is)."""
+    from .extras import FMU_EXTRAS
+
+    components = builtin_components()
+    twins = native_twins(components)
+    originals = {twin: python for python, twin in twins.items()}
+    if implementation_of(components[name]) == "native":
+        return Implementations(name, "native", originals.get(name), name, True,
+                               "nothing (the linux64 binary needs only glibc); elsewhere a C compiler")
+    version = python_version or f"{sys.version_info.major}.{sys.version_info.minor}"
+    extra = f" + {FMU_EXTRAS[name]}" if name in FMU_EXTRAS else ""
+    return Implementations(name, "python", name, twins.get(name), False,
+                           f"Python {version} + numpy{extra}")
+
+
 def _module_file(dotted: str) -> Path:
     parts = dotted.split(".")
     assert parts[0] == "fmus"

@@ -408,18 +408,21 @@ def _fmus(args) -> int:
             raise UserError(f"no built-in FMU {args.name!r}{did_you_mean(args.name, names)}; built-in FMUs: "
                             f"{', '.join(names)}")
         names = [args.name]
-    from .build import NoCompilerError
+    from .build import NoCompilerError, implementations
 
     listing = {}
     for name in names:
+        kind = implementations(name)
+        about = {"implementation": kind.implementation, "python": kind.python, "native": kind.native,
+                 "source_fmu": kind.source_fmu, "host_needs": kind.host_needs}
         try:
             model = load_model(builtin_fmu_path(name))
         except NoCompilerError as exc:
             if args.name:
                 raise
-            listing[name] = {"path": None, "not_built": str(exc), "variables": []}
+            listing[name] = {"path": None, "not_built": str(exc), **about, "variables": []}
             continue
-        listing[name] = {"path": str(model.path), "guid": model.guid, "variables": [
+        listing[name] = {"path": str(model.path), "guid": model.guid, **about, "variables": [
             {"name": v.name, "causality": v.causality, "type": v.type, "variability": v.variability,
              "start": _start_text(v.type, v.start), "unit": v.unit, "min": v.min, "max": v.max,
              **({"exclusive_min": True} if v.exclusive_min else {}),
@@ -433,6 +436,8 @@ def _fmus(args) -> int:
             print(f"{name}  (not built: {info['not_built']})")
             continue
         print(f"{name}  ({info['path']})")
+        print(f"  {info['implementation']}; Python: {info['python'] or '-'}; native: {info['native'] or '-'}; "
+              f"source FMU: {'yes' if info['source_fmu'] else 'no'}; a foreign host needs: {info['host_needs']}")
         sections = [(c, _listing_rows([v for v in info["variables"] if v["causality"] == c]))
                     for c in ("parameter", "input", "output")]
         every = [row for _, rows in sections for row in rows]

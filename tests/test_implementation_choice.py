@@ -226,3 +226,33 @@ def test_a_campaign_runs_native_and_gets_the_python_results(tmp_path, set_line):
     assert results[1]["verdict"] not in ("stale", "error"), results[1]
     assert (results[1]["verdict"], results[1]["metrics"], results[1]["steps"]) == \
         (results[0]["verdict"], results[0]["metrics"], results[0]["steps"])
+
+
+# ---------------------------------------------------------------------------------------------- the FMU table
+def test_orchestrator_fmus_says_each_fmu_s_implementations_and_what_a_foreign_host_needs(capsys):
+    import sys
+    import zipfile
+
+    from orchestrator.cli import main
+
+    assert main(["fmus", "--json"]) == 0
+    listing = json.loads(capsys.readouterr().out)
+    assert set(listing) == set(builtin_components())
+    python_needs = f"Python {sys.version_info.major}.{sys.version_info.minor} + numpy"
+    for name, info in listing.items():
+        with zipfile.ZipFile(info["path"]) as z:  # what the FMU carries, against what the table says
+            names = z.namelist()
+        carries_sources = "sources/buildDescription.xml" in names and any(
+            n.startswith("sources/") and n.endswith(".c") for n in names)
+        assert info["source_fmu"] is carries_sources, name
+        if info["implementation"] == "python":
+            assert info["python"] == name and info["host_needs"].startswith(python_needs), name
+        else:
+            assert info["native"] == name and "C compiler" in info["host_needs"], name
+    assert (listing["AttitudeController"]["native"], listing["AttitudeControllerC"]["python"]) == \
+        ("AttitudeControllerC", "AttitudeController")
+    assert listing["DelayLine"]["python"] is None and listing["GainSum"]["native"] in (None, "GainSumC")
+    assert listing["MavlinkBridge"]["host_needs"] == f"{python_needs} + pymavlink"
+    assert main(["fmus", "AttitudeControllerC"]) == 0
+    second = capsys.readouterr().out.splitlines()[1]
+    assert second.startswith("  native; Python: AttitudeController; native: AttitudeControllerC; source FMU: yes")
