@@ -45,15 +45,18 @@ def test_python_stays_the_default_and_nothing_is_said():
 
 
 def test_top_level_native_takes_every_twin_and_keeps_the_others_python():
-    found, system = _implementations(orchestrator.load(HOVER, set={**SHORT, "implementation": "native"}))
+    loaded = orchestrator.load(HOVER, set={**SHORT, "implementation": "native"})
+    found, system = _implementations(loaded)
     assert found["inner"] == ("AttitudeControllerC", "native")
-    for name in ("ref", "outer", "plant"):  # no twin on this branch: they stay Python, and the note says why
-        identifier = found[name][0]
-        if identifier not in native_twins():
-            assert found[name] == (identifier, "python")
+    twins = native_twins()
     [note] = [n for n in system.notes if n.startswith("implementations:")]
     assert "inner native (AttitudeControllerC)" in note
-    assert "outer python (OuterLoop: no native twin)" in note or "outer native (OuterLoopC)" in note
+    for name, component in loaded.spec.components.items():  # those without a twin stay Python, and it is said
+        named = component.fmu
+        if named in twins:
+            assert found[name] == (twins[named], "native") and f"{name} native ({twins[named]})" in note
+        else:
+            assert found[name] == (named, "python") and f"{name} python ({named}: no native twin)" in note
 
 
 def test_a_component_s_implementation_wins_over_the_top_level():
@@ -74,9 +77,9 @@ def test_python_on_a_twin_named_in_the_file_runs_its_python_original(write_scena
     assert found["inner"] == ("AttitudeController", "python")
 
 
-def test_the_native_hover_equals_the_python_hover_bit_for_bit():
+def test_the_hover_with_the_native_inner_loop_equals_the_python_hover_bit_for_bit():
     python = orchestrator.run(HOVER, set={"stop_time": 2.0})
-    native = orchestrator.run(HOVER, set={"stop_time": 2.0, "implementation": "native"})
+    native = orchestrator.run(HOVER, set={"stop_time": 2.0, "components.inner.implementation": "native"})
     assert native.summary["components"]["inner"]["implementation"] == "native"
     assert native.summary["components"]["inner"]["model_identifier"] == "AttitudeControllerC"
     assert python.summary["components"]["inner"]["implementation"] == "python"
@@ -108,19 +111,21 @@ def _cli_error(path, *sets):
 
 
 def test_native_for_an_fmu_without_a_twin_is_an_error_naming_file_key_and_the_twins(write_scenario):
-    path = write_scenario("""
+    twins = native_twins()
+    alone = [n for n, source in builtin_components().items() if source.suffix == ".py" and n not in twins]
+    if not alone:
+        pytest.skip("every pythonfmu FMU has its native twin: no FMU is left for this error")
+    path = write_scenario(f"""
 stop_time: 0.1
 base_step: 0.01
 components:
   gain:
-    fmu: GainSum
+    fmu: {alone[0]}
     implementation: native
 """)
-    if "GainSum" in native_twins():
-        pytest.skip("GainSum has its twin on this branch: the case needs an FMU without one")
     message = _cli_error(path)
     assert str(path) in message and "components.gain.implementation" in message
-    assert "GainSum has no native twin" in message
+    assert f"{alone[0]} has no native twin" in message
     assert "AttitudeController (native: AttitudeControllerC)" in message
     assert len(message.strip().splitlines()) == 1
 
@@ -224,8 +229,13 @@ def test_a_campaign_runs_native_and_gets_the_python_results(tmp_path, set_line):
                "criterion": prepared.criterion.as_dict(), "fmus": prepared.fmus}
         results.append(execute(job))
     assert results[1]["verdict"] not in ("stale", "error"), results[1]
-    assert (results[1]["verdict"], results[1]["metrics"], results[1]["steps"]) == \
-        (results[0]["verdict"], results[0]["metrics"], results[0]["steps"])
+    assert (results[1]["verdict"], results[1]["steps"]) == (results[0]["verdict"], results[0]["steps"])
+    if set_line.strip().startswith("components.inner"):  # AttitudeControllerC alone: bit-identical
+        assert results[1]["metrics"] == results[0]["metrics"]
+    else:  # every twin there is: equal to 1e-12, as the twins are (bit-identical where they compute alike)
+        assert results[1]["metrics"].keys() == results[0]["metrics"].keys()
+        for key, value in results[0]["metrics"].items():
+            assert results[1]["metrics"][key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
 
 
 # ---------------------------------------------------------------------------------------------- the FMU table

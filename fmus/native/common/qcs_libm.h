@@ -24,6 +24,10 @@
 
 #if defined(__linux__) && !defined(QCS_LIBM_LINKED)
 #include <dlfcn.h>
+#include <string.h>
+
+/* a function pointer as the table keeps it; ISO C converts it to any other function pointer type and back */
+typedef void (*qcs_libm_function)(void);
 
 /* the double functions of C99's <math.h> that glibc keeps in libm (frexp, ldexp, modf, scalbn are in libc) */
 #define QCS_LIBM_D_D(X)                                                                                          \
@@ -65,7 +69,7 @@ enum { QCS_LIBM_D_D(QCS_LIBM_SLOT) QCS_LIBM_D_DD(QCS_LIBM_SLOT) QCS_LIBM_L_D(QCS
 /* The definitions, the table they call through, and its filling when the FMU is loaded (libm.so.6, else the
  * process's global scope); the first name not found, or NULL. */
 #define QCS_LIBM_FUNCTIONS                                                                                       \
-    static void *qcs_libm_functions[QCS_LIBM_COUNT];                                                             \
+    static qcs_libm_function qcs_libm_functions[QCS_LIBM_COUNT];                                                             \
     static void *qcs_libm_handle;                                                                                \
     static const char *qcs_libm_missing;                                                                         \
                                                                                                                  \
@@ -75,7 +79,7 @@ enum { QCS_LIBM_D_D(QCS_LIBM_SLOT) QCS_LIBM_D_DD(QCS_LIBM_SLOT) QCS_LIBM_L_D(QCS
         for (size_t i = 0; i < QCS_LIBM_COUNT; i++) {                                                            \
             void *f = qcs_libm_handle ? dlsym(qcs_libm_handle, qcs_libm_names[i]) : NULL;                        \
             if (!f && global) f = dlsym(global, qcs_libm_names[i]);                                              \
-            qcs_libm_functions[i] = f;                                                                           \
+            memcpy(&qcs_libm_functions[i], &f, sizeof f); /* POSIX: dlsym's object pointer is the function's */ \
             if (!f && !qcs_libm_missing) qcs_libm_missing = qcs_libm_names[i];                                   \
         }                                                                                                        \
         if (global) dlclose(global);                                                                             \
