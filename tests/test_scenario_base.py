@@ -324,6 +324,14 @@ def without_new_defaults(system: dict, frozen: dict) -> dict:
     return system
 
 
+def without_new_keys(validated, frozen):
+    """The validated scenario without the schema keys added after ``frozen`` was recorded, where they hold their
+    default None (a new option left unset changes nothing the scenario runs)."""
+    if isinstance(validated, dict) and isinstance(frozen, dict):
+        return {k: without_new_keys(v, frozen.get(k)) for k, v in validated.items() if k in frozen or v is not None}
+    return validated
+
+
 def frozen_cases() -> list[Path]:
     return sorted(FROZEN.glob("*/*.json"))
 
@@ -355,7 +363,8 @@ def test_a_shipped_scenario_resolves_to_the_document_it_was_before_the_rewrite(c
         assert json.loads(json.dumps(loaded.raw)) != frozen["document"]  # (else it belongs to the other kind)
         return
     assert json.loads(json.dumps(loaded.raw)) == frozen["document"]
-    assert loaded.spec.model_dump(mode="json", by_alias=True) == frozen["validated"]
+    assert without_new_keys(loaded.spec.model_dump(mode="json", by_alias=True), frozen["validated"]) == \
+        frozen["validated"]
     assert loaded.hash() == frozen["sha256"]
 
 
