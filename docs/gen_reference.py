@@ -321,11 +321,24 @@ _FMU_NOTES = {
     'LinearStateSpace': (
         "x' = Ax + Bu, y = Cx + Du, up to 8 states/inputs/outputs, exact ZOH discretisation",
         'generic block (Section 4.2.2 validation)'),
+    'LinearStateSpaceC': (
+        'native C twin of LinearStateSpace (`fmus/native/linear_state_space`): the same variables, checks and'
+        ' messages, and the same states and outputs bit for bit (its matrix exponential and solve in the '
+        "Python model's operation order); no Python at run time: `fmu: LinearStateSpaceC`",
+        'generic block (Section 4.2.2 validation)'),
     'GainSum': (
         'y = Ku + c, up to 8 inputs/outputs',
         'generic block'),
+    'GainSumC': (
+        'native C twin of GainSum (`fmus/native/gain_sum`): the same variables, checks and messages, outputs '
+        'bit for bit; no Python at run time: `fmu: GainSumC`',
+        'generic block'),
     'SignalSource': (
         'constant, step, ramp, sine, square',
+        'excitation'),
+    'SignalSourceC': (
+        'native C twin of SignalSource (`fmus/native/signal_source`): the same variables, checks and messages,'
+        ' values bit for bit; no Python at run time: `fmu: SignalSourceC`',
         'excitation'),
     'DelayLine': (
         'native C FMU (`fmus/native/delay_line`): delays u[1..n] (n <= 16) by `delay` seconds, exactly on its'

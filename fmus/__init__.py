@@ -10,8 +10,11 @@ ROOT = Path(__file__).resolve().parent
 
 COMPONENTS: dict[str, Path] = {
     "LinearStateSpace": ROOT / "components" / "linear_state_space_fmu.py",
+    "LinearStateSpaceC": ROOT / "native" / "linear_state_space",
     "GainSum": ROOT / "components" / "gain_sum_fmu.py",
+    "GainSumC": ROOT / "native" / "gain_sum",
     "SignalSource": ROOT / "components" / "signal_source_fmu.py",
+    "SignalSourceC": ROOT / "native" / "signal_source",
     "QuadrotorPlant": ROOT / "components" / "quadrotor_plant_fmu.py",
     "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
     "Reference": ROOT / "components" / "reference_fmu.py",

@@ -172,7 +172,8 @@ def test_outputs_read_in_initialization_mode_equal_those_after_exit(built, name)
     try:
         outputs = s.refs("output")
         s.slave.setupExperiment(startTime=0.0, stopTime=1.0)
-        s.set(PARAMETERS.get(name, {}))
+        python = name.removesuffix("C") if name.endswith("C") and name[:-1] in COMPONENTS else name  # a twin
+        s.set(PARAMETERS.get(python, {}))
         s.slave.enterInitializationMode()
         s.set(_input_values(s, 1))
         first = np.array(s.slave.getReal(outputs))
@@ -182,7 +183,7 @@ def test_outputs_read_in_initialization_mode_equal_those_after_exit(built, name)
         after = np.array(s.slave.getReal(outputs))
         assert during.tobytes() == after.tobytes()  # bit for bit
         assert np.any(after != 0.0)
-        if name in ("OuterLoop", "GainSum", "LinearStateSpace", "Predictor", "Measurements", "AttitudeController"):
+        if python in ("OuterLoop", "GainSum", "LinearStateSpace", "Predictor", "Measurements", "AttitudeController"):
             assert np.any(first != during)  # feedthrough outputs followed the second set of inputs
     finally:
         s.close()

@@ -1,0 +1,463 @@
+"""GainSumC, LinearStateSpaceC and SignalSourceC (fmus/native/{gain_sum,linear_state_space,signal_source}), the native
+C twins of the pythonfmu GainSum, LinearStateSpace and SignalSource: the same model descriptions, the same results
+bit for bit (every operation is the Python model's, in its order: the twins compute on the same IEEE doubles, the
+products and the matrix exponential of LinearStateSpace's zero-order hold included), the same parameter refusals,
+and FMU states that restore the run."""
+import math
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from orchestrator.build import build_fmu, builtin_components, builtin_fmu_path, validate
+from tests.conftest import ROOT
+from tests.helpers import fmu_in_initialization
+
+NATIVE = ROOT / "fmus" / "native"
+TWINS = {"GainSum": ("GainSumC", "gain_sum"), "LinearStateSpace": ("LinearStateSpaceC", "linear_state_space"),
+         "SignalSource": ("SignalSourceC", "signal_source")}
+VALIDATION = sorted((ROOT / "scenarios" / "validation").glob("*.yaml"))
+
+
+@pytest.fixture(scope="module")
+def paths(fmu_cache):
+    return {name: builtin_fmu_path(name) for pair in TWINS.items() for name in (pair[0], pair[1][0])}
+
+
+def _description(path):
+    with zipfile.ZipFile(path) as z:
+        return ET.fromstring(z.read("modelDescription.xml"))
+
+
+# ---------------------------------------------------------------------------------------------- the FMUs
+@pytest.mark.parametrize("python", TWINS)
+def test_the_twin_is_a_builtin_next_to_its_python_fmu_and_carries_its_sources(python, paths):
+    native, folder = TWINS[python]
+    components = list(builtin_components())
+    assert builtin_components()[native] == NATIVE / folder
+    assert components.index(native) == components.index(python) + 1
+    result = build_fmu(NATIVE / folder)
+    assert result.model_identifier == native and result.path == paths[native]
+    assert validate(result.path) == []
+    with zipfile.ZipFile(result.path) as z:
+        names = set(z.namelist())
+    # one model source (the equations, no FMI) and a thin FMI 2 wrapper over it
+    assert {f"sources/{folder}_model.c", f"sources/{folder}_model.h", f"sources/fmi2_{folder}.c",
+            "sources/qcs_fmi2_common.h", f"binaries/linux64/{native}.so"} <= names
+    model_source = (NATIVE / folder / f"{folder}_model.c").read_text()
+    assert "fmi2" not in model_source
+
+
+@pytest.mark.parametrize("python", TWINS)
+def test_its_sources_compile_from_the_fmu_alone_without_warnings(python, paths, tmp_path):
+    import subprocess
+
+    import fmpy
+
+    native = TWINS[python][0]
+    with zipfile.ZipFile(paths[native]) as z:
+        z.extractall(tmp_path)
+    sources = tmp_path / "sources"
+    listed = [f.get("name") for f in _description(paths[native]).findall("CoSimulation/SourceFiles/File")]
+    proc = subprocess.run(["gcc", "-shared", "-fPIC", "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-I",
+                           str(Path(fmpy.__file__).parent / "c-code"), "-I", str(sources),
+                           *[str(sources / n) for n in listed], "-o", str(tmp_path / "again.so"), "-lm"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+
+
+@pytest.mark.parametrize("python", TWINS)
+def test_its_variables_are_those_of_the_python_fmu(python, paths):
+    native = TWINS[python][0]
+    py, c = _description(paths[python]), _description(paths[native])
+
+    def variables(root):
+        return [(dict(v.attrib), v[0].tag, dict(v[0].attrib)) for v in root.find("ModelVariables")]
+
+    assert variables(c) == variables(py)  # names, value references, causality, variability, start, unit, min, max
+    assert len(variables(c)) == {"GainSum": 90, "LinearStateSpace": 291, "SignalSource": 7}[python]
+
+    def structure(root):
+        return [(part.tag, [dict(u.attrib) for u in part]) for part in root.find("ModelStructure")]
+
+    assert structure(c) == structure(py)
+    for element in ("UnitDefinitions", "VendorAnnotations"):
+        mine, theirs = c.find(element), py.find(element)
+        assert (mine is None) == (theirs is None)
+        if mine is not None:
+            assert ET.tostring(mine).split() == ET.tostring(theirs).split()
+    assert c.find("DefaultExperiment").get("stepSize") == py.find("DefaultExperiment").get("stepSize")
+    for flag in ("canGetAndSetFMUstate", "canSerializeFMUstate", "canHandleVariableCommunicationStepSize"):
+        assert c.find("CoSimulation").get(flag) == py.find("CoSimulation").get(flag) == "true"
+
+
+# ---------------------------------------------------------------------------------------------- scenarios, swapped
+def _run(raw, swap: dict[str, str], settings=None):
+    import orchestrator
+
+    raw = yaml.safe_load(yaml.safe_dump(raw))
+    for component, fmu in swap.items():
+        raw["components"][component]["fmu"] = fmu
+    result = orchestrator.run(raw, set=settings or {})
+    assert result.outcome.status == "completed", result.outcome.reason
+    return result
+
+
+def _bitwise(raw, swap, settings=None):
+    """Run with the Python FMUs and with the twins swapped in: every recorded signal has the same bits."""
+    python = _run(raw, {}, settings)
+    native = _run(raw, swap, settings)
+    assert python.labels == native.labels
+    a, b = np.asarray(python.rows, dtype=float), np.asarray(native.rows, dtype=float)
+    assert a.shape == b.shape and a.shape[0] > 100
+    assert a.tobytes() == b.tobytes(), np.abs(a - b).max()
+    return python
+
+
+@pytest.mark.parametrize("scenario", VALIDATION, ids=[p.stem for p in VALIDATION])
+def test_the_validation_scenarios_with_the_twins_are_bit_identical(scenario):
+    """Section 4.2.2's x' = -x - 2 x(t - D), 40 s, both blocks native: the same bits in every sample."""
+    raw = yaml.safe_load(scenario.read_text())
+    python = _bitwise(raw, {"plant": "LinearStateSpaceC", "feedback": "GainSumC"})
+    x = np.asarray(python["plant.x[1]"])
+    assert python.rows[-1][0] == 40.0
+    early, late = np.abs(x[:1000]).max(), np.abs(x[-1000:]).max()  # the first and the last 10 s
+    assert (late < 0.5 * early) if "unstable" not in scenario.stem else (late > 2.0 * early)  # the thesis' verdict
+
+
+# A third-order plant with two inputs, feedthrough and a lightly damped mode, driven by every signal shape
+# through a gain-and-bias block; the plant at 0.02 s and the sources at 0.01 s (its own ZOH grid), the gain at
+# the base step: the discretisation, the products and each shape's arithmetic all show in the record.
+MIXED = {
+    "name": "native-small-twins", "stop_time": 6.0, "base_step": 0.01, "algorithm": "gauss-seidel",
+    "components": {
+        "sine": {"fmu": "SignalSource", "parameters": {"shape": "sine", "amplitude": 0.7, "offset": 0.1,
+                                                        "start_time": 0.25, "frequency": 1.3, "phase": 0.4}},
+        "square": {"fmu": "SignalSource", "parameters": {"shape": "square", "amplitude": 2.0, "offset": -0.5,
+                                                          "start_time": 1.0, "frequency": 0.9}},
+        "ramp": {"fmu": "SignalSource", "parameters": {"shape": "ramp", "amplitude": -0.3, "start_time": 0.5}},
+        "step": {"fmu": "SignalSource", "parameters": {"shape": "step", "amplitude": 1.5, "offset": 0.2,
+                                                        "start_time": 0.3}},
+        "constant": {"fmu": "SignalSource", "parameters": {"shape": "constant", "amplitude": 0.25,
+                                                            "offset": 0.5}},
+        "mix": {"fmu": "GainSum", "parameters": {
+            "nu": 5, "ny": 2, "K": [[1.0, 0.5, -1.0, 0.0, 0.3], [0.2, -0.7, 0.0, 1.1, 1.0 / 3.0]],
+            "c": [0.125, -0.0625]}},
+        "plant": {"fmu": "LinearStateSpace", "step": 0.02, "parameters": {
+            "nx": 3, "nu": 2, "ny": 2,
+            "A": [[0.0, 1.0, 0.0], [-40.0, -0.9, 2.0], [0.3, 0.0, -25.0]],
+            "B": [[0.0, 0.1], [1.0, 0.0], [0.5, -2.0]],
+            "C": [[1.0, 0.0, 0.5], [0.0, 0.1, -1.0]],
+            "D": [[0.0, 0.01], [0.2, 0.0]],
+            "x0": [0.3, -0.1, 0.05]}},
+    },
+    "connections": [
+        {"from": "sine.y", "to": "mix.u[1]"}, {"from": "square.y", "to": "mix.u[2]"},
+        {"from": "ramp.y", "to": "mix.u[3]"}, {"from": "step.y", "to": "mix.u[4]"},
+        {"from": "constant.y", "to": "mix.u[5]"},
+        {"from": "mix.y[1]", "to": "plant.u[1]"}, {"from": "mix.y[2]", "to": "plant.u[2]"},
+    ],
+    "record": {"interval": 0.01, "variables": ["sine.y", "square.y", "ramp.y", "step.y", "constant.y", "mix.y",
+                                               "plant.x", "plant.y"]},
+}
+ALL_NATIVE = {name: TWINS[spec["fmu"]][0] for name, spec in MIXED["components"].items()}
+
+
+def test_every_shape_through_a_gain_into_a_third_order_plant_is_bit_identical():
+    python = _bitwise(MIXED, ALL_NATIVE)
+    square = np.asarray(python["square.y"])
+    assert set(np.unique(square)) == {-0.5, 1.5, -2.5}  # before the start, then both halves of the period
+    assert np.ptp(np.asarray(python["plant.x[3]"])) > 0.01  # the third state moves: its row of the products ran
+
+
+def test_the_twins_mix_with_the_python_fmus_in_one_run():
+    """Each twin alone in the otherwise Python run: its outputs feed Python inputs and back, same bits."""
+    for component in ("mix", "plant", "square"):
+        _bitwise(MIXED, {component: ALL_NATIVE[component]}, {"stop_time": 2.0})
+
+
+# ---------------------------------------------------------------------------------------------- fmpy, random
+class Slave:
+    """fmpy's FMU2Slave on an extracted FMU, with its error log and the value references by name."""
+
+    def __init__(self, path, tmp, name):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        from orchestrator.fmu import callback_functions
+
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path), str(tmp / name))
+        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.log = []
+
+        def logger(env, instance, status, category, message):
+            if status == 3:  # fmi2Error
+                self.log.append(message.decode().replace("%%", "%"))
+
+        self._callbacks = callback_functions(logger)
+        self.slave.instantiate(loggingOn=False, callbacks=self._callbacks)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+
+    def refs(self, prefix, n):
+        return [self.vr[f"{prefix}[{i}]"] for i in range(1, n + 1)]
+
+    def set_parameters(self, values):
+        for name, value in values.items():
+            if isinstance(value, str):
+                self.slave.setString([self.vr[name]], [value])
+            elif isinstance(value, int):
+                self.slave.setInteger([self.vr[name]], [value])
+            elif np.ndim(value) == 0:
+                self.slave.setReal([self.vr[name]], [float(value)])
+            else:
+                array = np.asarray(value, dtype=float)
+                names = [f"{name}[{','.join(str(i + 1) for i in index)}]" for index in np.ndindex(*array.shape)]
+                self.slave.setReal([self.vr[n] for n in names], array.ravel().tolist())
+
+    def close(self):
+        self.slave.freeInstance()
+
+
+def _random_system(rng, nx, nu, ny):
+    a = rng.normal(0.0, 3.0, (nx, nx)) - 2.0 * np.eye(nx)
+    a[0, :] *= 20.0  # a large norm, so that expm scales and squares (s > 0) for the longer steps
+    a[0, 0] -= 40.0
+    return {"nx": nx, "nu": nu, "ny": ny, "A": a, "B": rng.normal(0.0, 1.0, (nx, nu)),
+            "C": rng.normal(0.0, 1.0, (ny, nx)), "D": rng.normal(0.0, 0.5, (ny, nu)),
+            "x0": rng.normal(0.0, 1.0, nx)}
+
+
+@pytest.mark.parametrize("nx, nu, ny, seed", [(1, 1, 1, 1), (3, 2, 4, 2), (8, 8, 8, 3), (5, 1, 2, 4)])
+def test_linear_state_space_on_random_systems_and_step_sizes(paths, tmp_path, nx, nu, ny, seed):
+    """Both FMUs side by side in fmpy on a random system, random inputs and step sizes that change (each change
+    discretises again, some with scaling and squaring): x and y after every step have the same bits."""
+    from fmus.models.portable_linalg import norm1
+
+    rng = np.random.default_rng(seed)
+    system = _random_system(rng, nx, nu, ny)
+    slaves = [Slave(paths[name], tmp_path, f"{name}_{seed}") for name in ("LinearStateSpace", "LinearStateSpaceC")]
+    outputs = [[], []]
+    for s in slaves:
+        s.slave.setupExperiment(startTime=0.0)
+        s.set_parameters(system)
+        s.slave.enterInitializationMode()
+    first = rng.normal(0.0, 1.0, nu).tolist()
+    for s, out in zip(slaves, outputs):
+        s.slave.setReal(s.refs("u", nu), first)
+        out.append(s.slave.getReal(s.refs("y", 8) + s.refs("x", 8)))  # valid in Initialization Mode
+        s.slave.exitInitializationMode()
+    t, steps = 0.0, [0.001, 0.01, 0.01, 0.05, 0.2, 0.01]
+    for k in range(60):
+        h, u = steps[k % len(steps)], rng.normal(0.0, 1.0, nu).tolist()
+        for s, out in zip(slaves, outputs):
+            s.slave.setReal(s.refs("u", nu), u)
+            s.slave.doStep(t, h)
+            out.append(s.slave.getReal(s.refs("y", 8) + s.refs("x", 8)))
+        t += h
+    python, native = np.array(outputs[0]), np.array(outputs[1])
+    assert python.tobytes() == native.tobytes()
+    assert np.all(np.isfinite(python)) and np.all(python[:, ny:8] == 0.0) and np.all(python[:, 8 + nx:] == 0.0)
+    block = np.zeros((nx + nu, nx + nu))
+    block[:nx, :nx], block[:nx, nx:] = system["A"] * 0.2, system["B"] * 0.2
+    assert norm1(block) > 5.371920351148152  # the 0.2 s step scaled and squared
+    for s in slaves:
+        assert s.log == []
+        s.close()
+
+
+@pytest.mark.parametrize("shape", ["constant", "step", "ramp", "sine", "square"])
+def test_signal_source_at_random_communication_points(paths, tmp_path, shape):
+    """Irregular steps that land just before, on and after the start time (the 1e-12 tolerance), and through
+    many periods: y has the same bits."""
+    rng = np.random.default_rng(len(shape))
+    parameters = {"shape": shape, "amplitude": float(rng.normal()), "offset": float(rng.normal()),
+                  "start_time": 0.3, "frequency": 2.7, "phase": float(rng.uniform(-4.0, 4.0))}
+    slaves = [Slave(paths[name], tmp_path, f"{name}_{shape}") for name in ("SignalSource", "SignalSourceC")]
+    outputs = [[], []]
+    for s, out in zip(slaves, outputs):
+        s.slave.setupExperiment(startTime=0.0)
+        s.set_parameters(parameters)
+        s.slave.enterInitializationMode()
+        out.append(s.slave.getReal([s.vr["y"]]))
+        s.slave.exitInitializationMode()
+    points = np.concatenate([[0.1, 0.3 - 2e-13, 0.3 - 1e-11, 0.3, 0.3 + 1e-13],
+                             np.cumsum(rng.uniform(0.0005, 0.05, 400)) + 0.3])
+    t = 0.0
+    for target in points:
+        for s, out in zip(slaves, outputs):
+            s.slave.doStep(t, float(target - t))
+            out.append(s.slave.getReal([s.vr["y"]]))
+        t = float(target)
+    python, native = np.array(outputs[0]), np.array(outputs[1])
+    assert python.tobytes() == native.tobytes()
+    assert len(np.unique(python)) > {"constant": 0, "step": 1, "square": 2}.get(shape, 100)
+    for s in slaves:
+        assert s.log == []
+        s.close()
+
+
+def test_gain_sum_on_random_gains(paths, tmp_path):
+    rng = np.random.default_rng(5)
+    k = np.zeros((8, 8))
+    k[:6, :7] = rng.normal(0.0, 2.0, (6, 7))
+    k[2, 3] = -0.0  # a signed zero stays as numpy leaves it
+    c = np.zeros(8)
+    c[:6] = rng.normal(0.0, 1.0, 6)
+    slaves = [Slave(paths[name], tmp_path, f"{name}_k") for name in ("GainSum", "GainSumC")]
+    outputs = [[], []]
+    for s in slaves:
+        s.slave.setupExperiment(startTime=0.0)
+        s.set_parameters({"nu": 7, "ny": 6, "K": k, "c": c})
+        s.slave.enterInitializationMode()
+        s.slave.exitInitializationMode()
+    for step in range(200):
+        u = (rng.normal(0.0, 1.0, 8) * 10.0 ** rng.integers(-8, 8, 8)).tolist()
+        for s, out in zip(slaves, outputs):
+            s.slave.setReal(s.refs("u", 8), u)
+            s.slave.doStep(step * 0.01, 0.01)
+            out.append(s.slave.getReal(s.refs("y", 8)))
+    python, native = np.array(outputs[0]), np.array(outputs[1])
+    assert python.tobytes() == native.tobytes()
+    assert np.all(python[:, 6:] == 0.0) and np.all(python[:, :6] != 0.0)
+    for s in slaves:
+        s.close()
+
+
+# ---------------------------------------------------------------------------------------------- FMU state
+STATEFUL = {
+    "LinearStateSpaceC": ({"nx": 2, "nu": 1, "ny": 1, "A": [[0.0, 1.0], [-4.0, -0.4]], "B": [[0.0], [1.0]],
+                           "C": [[1.0, 0.0]], "D": [[0.5]], "x0": [1.0, 0.0]}, "u", 1, ["y[1]", "x[1]", "x[2]"]),
+    "GainSumC": ({"nu": 2, "ny": 1, "K": [[1.0, -2.0]], "c": [0.5]}, "u", 2, ["y[1]"]),
+    "SignalSourceC": ({"shape": "sine", "frequency": 0.7, "amplitude": 2.0}, None, 0, ["y"]),
+}
+
+
+def _padded(parameters):
+    """Matrices to the FMU's 8x8 and vectors to 8, so that every entry is set."""
+    out = {}
+    for name, value in parameters.items():
+        if isinstance(value, list):
+            array = np.asarray(value, dtype=float)
+            full = np.zeros((8, 8) if array.ndim == 2 else 8)
+            full[tuple(slice(0, n) for n in array.shape)] = array
+            value = full
+        out[name] = value
+    return out
+
+
+@pytest.mark.parametrize("native", STATEFUL)
+def test_fmu_state_and_its_serialization_restore_the_run(paths, tmp_path, native):
+    parameters, port, n_inputs, read = STATEFUL[native]
+    s = Slave(paths[native], tmp_path, "state")
+    rng = np.random.default_rng(11)
+    s.slave.setupExperiment(startTime=0.0)
+    s.set_parameters(_padded(parameters))
+    s.slave.enterInitializationMode()
+    s.slave.exitInitializationMode()
+    inputs = rng.uniform(-1.0, 1.0, (60, max(n_inputs, 1)))
+    outputs = [s.vr[n] for n in read]
+
+    def run(first, last):
+        out = []
+        for k in range(first, last):
+            if port:
+                s.slave.setReal(s.refs(port, n_inputs), inputs[k].tolist())
+            s.slave.doStep(k * 0.01, 0.01 if k % 7 else 0.02)  # step sizes that change (LSS discretises again)
+            out.append(s.slave.getReal(outputs))
+        return np.array(out)
+
+    run(0, 20)
+    state = s.slave.getFMUstate()
+    serialized = s.slave.serializeFMUstate(state)
+    reference = run(20, 60)
+    s.slave.setFMUstate(state)
+    assert run(20, 60).tobytes() == reference.tobytes()
+    s.slave.freeFMUstate(state)
+    fresh = Slave(paths[native], tmp_path, "restored")
+    restored = fresh.slave.deSerializeFMUstate(serialized)
+    fresh.slave.setFMUstate(restored)
+    fresh.slave.freeFMUstate(restored)
+    s.close()
+    s = fresh
+    assert run(20, 60).tobytes() == reference.tobytes()
+    assert len(np.unique(reference[:, 0])) > 30  # the state moved along
+    with pytest.raises(Exception):
+        s.slave.deSerializeFMUstate(serialized[:-8])
+    assert s.log and "are not a state of this binary" in s.log[-1]
+    s.close()
+
+
+# ---------------------------------------------------------------------------------------------- bad parameters
+BAD = [
+    ("GainSum", {"nu": 0}),
+    ("GainSum", {"ny": 9}),
+    ("GainSum", {"nu": 2, "ny": -3}),
+    ("GainSum", {"K[1,2]": 1.0}),
+    ("GainSum", {"nu": 2, "K[2,1]": float("nan")}),
+    ("GainSum", {"c[3]": -0.5, "ny": 2}),
+    ("LinearStateSpace", {"nx": 0}),
+    ("LinearStateSpace", {"nu": 12, "nx": -1}),  # the first in declaration order is the one reported
+    ("LinearStateSpace", {"ny": 100}),
+    ("LinearStateSpace", {"A[1,2]": 1.0}),
+    ("LinearStateSpace", {"nx": 2, "B[2,2]": 3.0}),
+    ("LinearStateSpace", {"nx": 3, "ny": 2, "C[3,1]": 1e-300}),
+    ("LinearStateSpace", {"nu": 2, "ny": 2, "D[2,3]": float("nan"), "B[1,3]": 1.0}),
+    ("SignalSource", {"shape": "triangle"}),
+    ("SignalSource", {"shape": "it's"}),
+    ("SignalSource", {"frequency": -1.0}),
+    ("SignalSource", {"frequency": -2.5e-7}),
+    ("SignalSource", {"frequency": float("nan"), "shape": "ramp"}),
+    ("SignalSource", {"shape": "sine", "frequency": 0.0}),
+    ("SignalSource", {"shape": "square", "frequency": -0.0}),
+]
+
+
+@pytest.mark.parametrize("python, values", BAD, ids=[f"{p}-{'-'.join(v)}" for p, v in BAD])
+def test_bad_parameters_are_refused_with_the_python_ones_message(paths, python, values):
+    from orchestrator.fmu import FmuCallError
+
+    native = TWINS[python][0]
+    messages = {}
+    for name in (python, native):
+        _, inst = fmu_in_initialization(paths[name], f"bad_{name}", values)
+        with pytest.raises(FmuCallError):
+            inst.exit_initialization_mode()
+        messages[name] = [line for line in inst.log if line.startswith("[error]")]
+        inst.close()
+    assert len(messages[native]) == 1 and messages[native][0].startswith(f"[error] {native}: ")
+    assert messages[native] == [m.replace(f"{python}: ", f"{native}: ") for m in messages[python]]
+
+
+def test_a_refused_initialization_leaves_the_instance_usable(paths, tmp_path):
+    s = Slave(paths["SignalSourceC"], tmp_path, "retry")
+    s.slave.setupExperiment(startTime=0.0)
+    s.set_parameters({"shape": "sine", "frequency": 0.0})
+    s.slave.enterInitializationMode()
+    with pytest.raises(Exception):
+        s.slave.getReal([s.vr["y"]])  # a read in Initialization Mode initializes, and is refused the same way
+    assert s.log == ["SignalSourceC: frequency must be positive for shape 'sine', got 0.0"]
+    s.set_parameters({"frequency": 0.25, "phase": math.pi / 2})
+    s.slave.exitInitializationMode()
+    assert s.slave.getReal([s.vr["y"]]) == [math.sin(math.pi / 2)]
+    with pytest.raises(Exception):
+        s.set_parameters({"amplitude": 2.0})  # fixed parameters stay fixed in Step Mode
+    assert s.log[-1] == "SignalSourceC: parameter amplitude is fixed after initialization"
+    s.close()
+
+
+def test_a_singular_discretisation_fails_the_step_with_its_reason(paths, tmp_path):
+    s = Slave(paths["LinearStateSpaceC"], tmp_path, "inf")
+    s.slave.setupExperiment(startTime=0.0)
+    s.set_parameters({"A[1,1]": -1.0, "B[1,1]": 1.0, "C[1,1]": 1.0})
+    s.slave.enterInitializationMode()
+    s.slave.exitInitializationMode()
+    s.slave.doStep(0.0, 0.01)
+    with pytest.raises(Exception):
+        s.slave.doStep(0.01, math.inf)  # A h is not finite
+    assert s.log == ["LinearStateSpaceC: do_step at t=0.01 failed: the matrix exponential needs a finite matrix"]
+    s.close()
