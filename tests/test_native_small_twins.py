@@ -461,3 +461,49 @@ def test_a_singular_discretisation_fails_the_step_with_its_reason(paths, tmp_pat
         s.slave.doStep(0.01, math.inf)  # A h is not finite
     assert s.log == ["LinearStateSpaceC: do_step at t=0.01 failed: the matrix exponential needs a finite matrix"]
     s.close()
+
+
+# ---------------------------------------------------------------------------------------------- libcosim
+def test_libcosim_runs_the_scalar_delay_loop_of_twins_and_gets_the_python_models_state(paths):
+    """libcosim (C++) steps LinearStateSpaceC and GainSumC in the loop x' = -x + u, u = -2 x (no delay: stable,
+    x(t) ~ e^{-3t}) at 10 ms; x after 1 s equals the Python models' stepping of the same loop as libcosim
+    exchanges it (Jacobi), bit for bit."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    from fmus.models.gain_sum import GainSum
+    from fmus.models.linear_state_space import LinearStateSpace
+
+    log_output_level(CosimLogLevel.ERROR)
+    h, steps = 0.01, 100
+    ex = CosimExecution.from_step_size(int(round(h * 1e9)))
+    plant = ex.add_local_slave(CosimLocalSlave(fmu_path=str(paths["LinearStateSpaceC"]), instance_name="plant"))
+    gain = ex.add_local_slave(CosimLocalSlave(fmu_path=str(paths["GainSumC"]), instance_name="feedback"))
+
+    def refs(index):
+        return {(v.name.decode() if isinstance(v.name, bytes) else v.name): v.reference
+                for v in ex.slave_variables(index)}
+
+    p, g = refs(plant), refs(gain)
+    for name, value in (("A[1,1]", -1.0), ("B[1,1]", 1.0), ("C[1,1]", 1.0), ("x0[1]", 1.0)):
+        ex.real_initial_value(plant, p[name], value)
+    ex.real_initial_value(gain, g["K[1,1]"], -2.0)
+    ex.connect_real_variables(plant, p["y[1]"], gain, g["u[1]"])
+    ex.connect_real_variables(gain, g["y[1]"], plant, p["u[1]"])
+    observer = CosimObserver.create_last_value()
+    ex.add_observer(observer)
+    assert ex.step(steps)
+    (x,) = observer.last_real_values(plant, [p["x[1]"]])
+
+    lss, fb = LinearStateSpace([[-1.0]], [[1.0]], [[1.0]], [[0.0]], [1.0]), GainSum([[-2.0]], [0.0])
+    u = fb.output(lss.output(np.zeros(1)))  # the initial outputs libcosim exchanges before the first step
+    for k in range(steps):  # libcosim's exchange: every slave steps on the others' outputs of the step's start
+        y = lss.output(u)
+        # libcosim's step: the difference of its nanosecond clock in seconds, so it varies in the last bits
+        # and the plant discretises again whenever it does
+        lss.advance(u, (k + 1) * 10**7 / 1e9 - k * 10**7 / 1e9)
+        u = fb.output(y)
+    assert np.float64(x).tobytes() == lss.x[0].tobytes()
+    assert abs(x - math.exp(-3.0)) < 0.02  # the loop it is: sampled with one step of exchange lag
