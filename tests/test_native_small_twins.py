@@ -507,3 +507,18 @@ def test_libcosim_runs_the_scalar_delay_loop_of_twins_and_gets_the_python_models
         u = fb.output(y)
     assert np.float64(x).tobytes() == lss.x[0].tobytes()
     assert abs(x - math.exp(-3.0)) < 0.02  # the loop it is: sampled with one step of exchange lag
+
+
+# ---------------------------------------------------------------------------------------------- a bare C host
+def test_the_bare_c_host_runs_linear_state_space_c_with_an_empty_environment(paths, tmp_path):
+    """tests/c_host/fmi2_host.c (no Python in the process, nothing in the environment) runs LinearStateSpaceC
+    twice in one process, exits 0, and reads what fmpy reads from the Python LinearStateSpace, bit for bit."""
+    from orchestrator.fmu import load_model
+    from tests.test_c_host import FMI_HEADERS, _compile, _extract, _fmpy_run, assert_two_clean_rounds, run_fmi2_host
+
+    host = _compile("fmi2_host.c", tmp_path / "fmi2_host", "-I", str(FMI_HEADERS), "-ldl")
+    python = paths["LinearStateSpace"]
+    rows = _fmpy_run(python, load_model(python), _extract(python, tmp_path / "python"))
+    native = paths["LinearStateSpaceC"]
+    proc = run_fmi2_host(host, load_model(native), _extract(native, tmp_path / "native"), env={})
+    assert_two_clean_rounds(proc, rows)
