@@ -15,6 +15,7 @@ COMPONENTS: dict[str, Path] = {
     "QuadrotorPlant": ROOT / "components" / "quadrotor_plant_fmu.py",
     "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
     "Reference": ROOT / "components" / "reference_fmu.py",
+    "ReferenceC": ROOT / "native" / "reference",
     "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
     "Measurements": ROOT / "components" / "measurements_fmu.py",
     "Wind": ROOT / "components" / "wind_fmu.py",

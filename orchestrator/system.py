@@ -268,8 +268,8 @@ VEHICLE_OUTPUTS = {"plant": ("p[1]", "p[2]", "p[3]", "eta[1]", "eta[2]"), "refer
 
 def _vehicle(loaded: LoadedScenario, components: dict[str, Component]) -> tuple[str, str] | None:
     """The quadrotor whose flight gets a verdict: the system's one QuadrotorPlant and one Reference."""
-    def named(identifier: str) -> list[str]:
-        return [n for n, c in components.items() if c.model.model_identifier == identifier]
+    def named(identifier: str) -> list[str]:  # the FMU or its native twin (identifier + "C", issue 21)
+        return [n for n, c in components.items() if c.model.model_identifier in (identifier, identifier + "C")]
 
     plants, references = named("QuadrotorPlant"), named("Reference")
     vehicle = None

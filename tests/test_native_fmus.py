@@ -96,7 +96,7 @@ def test_native_fmus_validate_clean_and_carry_their_sources(source, model_id, tm
     assert validate(result.path) == []
     c_files = sorted(p.name for p in source.glob("*.c"))
     common = sorted(p.name for p in (ROOT / "fmus" / "native" / "common").glob("*.h"))
-    assert common == ["qcs_fmi2_common.h"]
+    assert "qcs_fmi2_common.h" in common  # and the headers of the twins (qcs_fmi2_twin.h, qcs_python_text.h)
     with zipfile.ZipFile(result.path) as z:
         names = set(z.namelist())
         assert z.read("modelDescription.xml") == (source / "modelDescription.xml").read_bytes()

@@ -28,6 +28,7 @@
 #define ATTITUDE_GUID "{3b8f6d52-9c1e-4a7b-b0d4-6e2a91c5f873}"
 #define MODEL "AttitudeControllerC"
 #include "qcs_fmi2_common.h"
+#include "qcs_python_text.h" /* Python's float %, min, max and repr */
 
 /* Value references, as in modelDescription.xml (those of the Python AttitudeController). */
 #define VR_TORQUE_MODE 0
@@ -93,101 +94,11 @@ static void set_defaults(Values *v) {
     v->phase = INSTANTIATED;
 }
 
-/* ------------------------------------------------------------------------- Python's arithmetic */
-/* CPython's float % (float_rem): the result has the sign of the divisor. */
-static double py_mod(double vx, double wx) {
-    double mod = fmod(vx, wx);
-    if (mod != 0.0) {
-        if ((wx < 0) != (mod < 0)) mod += wx;
-    } else {
-        mod = copysign(0.0, wx);
-    }
-    return mod;
-}
-
-/* Python's max(a, b) and min(a, b): the first argument unless the second is strictly greater / smaller. */
-static double py_max(double a, double b) { return b > a ? b : a; }
-static double py_min(double a, double b) { return b < a ? b : a; }
-
 static double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
 static double wrap(double a, double b) {
     const double pi = M_PI, two_pi = 2.0 * M_PI;
     return py_mod(a - b + pi, two_pi) - pi;
-}
-
-/* ------------------------------------------------------------------------- Python's repr */
-/* repr(float) of CPython: the shortest digits that read back, fixed notation for exponents -4..15. */
-static void py_float_repr(double x, char *out, size_t size) {
-    if (isnan(x)) { snprintf(out, size, "nan"); return; }
-    if (isinf(x)) { snprintf(out, size, x > 0 ? "inf" : "-inf"); return; }
-    char buffer[64];
-    for (int precision = 1; precision <= 17; precision++) {
-        snprintf(buffer, sizeof buffer, "%.*e", precision - 1, x);
-        if (strtod(buffer, NULL) == x) break;
-    }
-    /* buffer: [-]d[.ddd]e(+|-)XX */
-    const char *p = buffer;
-    int negative = *p == '-';
-    if (negative) p++;
-    char digits[32];
-    size_t n = 0;
-    for (; *p && *p != 'e'; p++)
-        if (*p != '.') digits[n++] = *p;
-    while (n > 1 && digits[n - 1] == '0') n--;
-    digits[n] = '\0';
-    int exponent = atoi(p + 1);
-    char text[96];
-    size_t j = 0;
-    if (negative) text[j++] = '-';
-    if (exponent < -4 || exponent >= 16) {
-        text[j++] = digits[0];
-        if (n > 1) {
-            text[j++] = '.';
-            for (size_t i = 1; i < n; i++) text[j++] = digits[i];
-        }
-        j += (size_t)snprintf(text + j, sizeof text - j, "e%c%02d", exponent < 0 ? '-' : '+', abs(exponent));
-    } else if (exponent < 0) {
-        text[j++] = '0';
-        text[j++] = '.';
-        for (int i = 0; i < -exponent - 1; i++) text[j++] = '0';
-        for (size_t i = 0; i < n; i++) text[j++] = digits[i];
-    } else {
-        for (int i = 0; i <= exponent; i++) text[j++] = (size_t)i < n ? digits[i] : '0';
-        text[j++] = '.';
-        if ((size_t)exponent + 1 < n)
-            for (size_t i = (size_t)exponent + 1; i < n; i++) text[j++] = digits[i];
-        else
-            text[j++] = '0';
-    }
-    text[j] = '\0';
-    snprintf(out, size, "%s", text);
-}
-
-/* fmus.shell._format_value of a float: an integer value below 1e15 as an int, else repr. */
-static void format_value(double x, char *out, size_t size) {
-    if (isfinite(x) && x == nearbyint(x) && fabs(x) < 1e15)
-        snprintf(out, size, "%.0f", x == 0.0 ? 0.0 : x);
-    else
-        py_float_repr(x, out, size);
-}
-
-/* repr(str) of CPython for the printable ASCII and UTF-8 a parameter holds; other control bytes as \xNN. */
-static void py_str_repr(const char *s, char *out, size_t size) {
-    const int quote = strchr(s, '\'') && !strchr(s, '"') ? '"' : '\'';
-    size_t j = 0;
-    if (size < 8) { if (size) out[0] = '\0'; return; }
-    out[j++] = (char)quote;
-    for (const unsigned char *p = (const unsigned char *)s; *p && j + 6 < size; p++) {
-        if (*p == '\\' || *p == quote) { out[j++] = '\\'; out[j++] = (char)*p; }
-        else if (*p == '\n') { out[j++] = '\\'; out[j++] = 'n'; }
-        else if (*p == '\r') { out[j++] = '\\'; out[j++] = 'r'; }
-        else if (*p == '\t') { out[j++] = '\\'; out[j++] = 't'; }
-        else if (*p < 0x20 || *p == 0x7f) j += (size_t)snprintf(out + j, size - j, "\\x%02x", *p);
-        else out[j++] = (char)*p;
-    }
-    out[j++] = (char)quote;
-    out[j] = '\0';
 }
 
 /* ------------------------------------------------------------------------- parameters */
@@ -216,7 +127,7 @@ static int check_parameters(Instance *inst) {
             else if (!(x >= 0.0)) requirement = "must be >= 0";
             if (requirement) {
                 char text[64];
-                format_value(x, text, sizeof text);
+                py_format_value(x, text, sizeof text);
                 log_error(inst, MODEL ": parameter %s[%d] = %s: %s", ARRAYS[a].name, i + 1, text, requirement);
                 return 0;
             }

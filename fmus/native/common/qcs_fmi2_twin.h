@@ -1,0 +1,417 @@
+/* The FMI 2.0 side of a native twin of a pythonfmu component (fmus/shell): the variables from a table, and the
+ * shell's rules on them, with its messages (prefixed with the twin's MODEL name):
+ *   - parameters are checked in declaration order before initializing (allowed strings, min/max, exclusive min,
+ *     a NaN "must be a number"), then the model is built (its own refusal is one line);
+ *   - outputs are valid in Initialization Mode: a read after a set builds the model afresh on the current values;
+ *   - in Step Mode a fixed parameter is refused, a tunable one is checked and given to the model's retune, and a
+ *     refusal puts the previous values back;
+ *   - the FMU state is the Values struct (plain values), serialized with a header.
+ * The python repr of numbers and strings in the messages is Python's (CPython's float repr and str repr).
+ *
+ * Use: #define MODEL (the twin's name), TWIN_GUID, N_VR (value references 0..N_VR-1), TWIN_STATE_MAGIC; include
+ * this header; define Values (plain values: `TwinValues t`, the variables by value reference; `Phase phase` and
+ * `fmi2Real time` as qcs_fmi2_common.h wants them; then the model's own state); #define TWIN_DEFINE_FUNCTIONS and include this header again: it defines
+ * Instance and the FMI functions, which call what the FMU defines then:
+ *   twin_variables(&count)   the TwinVariable table, in the Python FMU's declaration order
+ *   twin_defaults(t)         the start values of the model description
+ *   twin_initialize(inst, error, size)   build the model from the (checked) parameters, compute the outputs
+ *   twin_retune(inst, changed, error, size)   tunable parameters changed in Step Mode (bit i: table entry i)
+ *   twin_step(inst, t, h)    one fmi2DoStep
+ *   twin_log_warnings(inst)  the warnings of the model that stands (after initialization and retune)
+ *   twin_state_valid(v)      deserialized Values are of this model
+ * (initialize and retune return 1, or 0 with the one-line reason in error).
+ */
+#ifndef QCS_FMI2_TWIN_H
+#define QCS_FMI2_TWIN_H
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "qcs_fmi2_common.h"
+#include "qcs_python_text.h"
+
+#define TWIN_MAX_STRING 63
+
+typedef enum { TWIN_REAL, TWIN_INTEGER, TWIN_BOOLEAN, TWIN_STRING } TwinType;
+typedef enum { TWIN_PARAMETER, TWIN_INPUT, TWIN_OUTPUT } TwinCausality;
+static const char *const TWIN_TYPE_NAMES[] = {"Real", "Integer", "Boolean", "String"};
+
+/* One declared variable: a scalar (rows = cols = 0), a vector name[1..rows] (cols = 0) or a matrix
+ * name[1..rows, 1..cols], with consecutive value references from vr. */
+typedef struct {
+    const char *name;
+    int vr, rows, cols;
+    TwinType type;
+    TwinCausality causality;
+    int tunable;
+    int has_min, has_max, exclusive_min;
+    double min, max;
+    const char *const *allowed; /* NULL-terminated, for a String parameter */
+} TwinVariable;
+
+#define TWIN_ELEMENTS(var) ((var)->rows == 0 ? 1 : (var)->rows * ((var)->cols == 0 ? 1 : (var)->cols))
+
+typedef struct {
+    fmi2Real reals[N_VR];
+    fmi2Integer ints[N_VR];
+    fmi2Boolean bools[N_VR];
+    char strings[N_VR][TWIN_MAX_STRING + 1];
+    int outputs_stale; /* in Initialization Mode: something was set since the outputs were computed */
+} TwinValues;
+
+/* ------------------------------------------------------------------------- the table */
+/* The FMU's variables in declaration order (defined by the FMU). */
+static const TwinVariable *twin_variables(size_t *count);
+
+/* The table entry of a value reference (NULL: none) and, in *element, its 0-based element index. */
+static const TwinVariable *twin_variable(fmi2ValueReference vr, int *element) {
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    for (size_t i = 0; i < count; i++) {
+        const TwinVariable *var = &table[i];
+        if (vr >= (fmi2ValueReference)var->vr && vr < (fmi2ValueReference)(var->vr + TWIN_ELEMENTS(var))) {
+            if (element) *element = (int)(vr - (fmi2ValueReference)var->vr);
+            return var;
+        }
+    }
+    return NULL;
+}
+
+/* The structured name of element `element` of var: name, name[i] or name[i,j] (1-based). */
+static const char *twin_element_name(const TwinVariable *var, int element, char *out, size_t size) {
+    if (var->rows == 0) snprintf(out, size, "%s", var->name);
+    else if (var->cols == 0) snprintf(out, size, "%s[%d]", var->name, element + 1);
+    else snprintf(out, size, "%s[%d,%d]", var->name, element / var->cols + 1, element % var->cols + 1);
+    return out;
+}
+
+/* "allowed values are a, b, c" */
+static void twin_allowed_text(const TwinVariable *var, char *out, size_t size) {
+    size_t j = (size_t)snprintf(out, size, "allowed values are ");
+    for (const char *const *a = var->allowed; *a && j < size; a++)
+        j += (size_t)snprintf(out + j, size - j, "%s%s", a == var->allowed ? "" : ", ", *a);
+}
+
+/* FmuShell._check_parameter of one parameter: 1, or 0 with the message in error. */
+static int twin_check_parameter(const TwinValues *t, const TwinVariable *var, char *error, size_t size) {
+    char name[64], text[2 * TWIN_MAX_STRING + 16], bound[64];
+    if (var->type == TWIN_STRING) {
+        if (!var->allowed) return 1;
+        for (const char *const *a = var->allowed; *a; a++)
+            if (strcmp(t->strings[var->vr], *a) == 0) return 1;
+        char allowed[512];
+        twin_allowed_text(var, allowed, sizeof allowed);
+        py_str_repr(t->strings[var->vr], text, sizeof text);
+        snprintf(error, size, "parameter %s = %s: %s", var->name, text, allowed);
+        return 0;
+    }
+    if (!var->has_min && !var->has_max) return 1;
+    for (int e = 0; e < TWIN_ELEMENTS(var); e++) {
+        const int vr = var->vr + e;
+        const double x = var->type == TWIN_REAL ? t->reals[vr] : (double)t->ints[vr];
+        const char *requirement = NULL;
+        char requirement_text[96];
+        if (var->type == TWIN_REAL && isnan(x)) requirement = "must be a number";
+        else if (var->has_min && var->exclusive_min && !(x > var->min)) {
+            py_format_value(var->min, bound, sizeof bound);
+            snprintf(requirement_text, sizeof requirement_text, "must be > %s", bound);
+            requirement = requirement_text;
+        } else if (var->has_min && !(x >= var->min)) {
+            py_format_value(var->min, bound, sizeof bound);
+            snprintf(requirement_text, sizeof requirement_text, "must be >= %s", bound);
+            requirement = requirement_text;
+        } else if (var->has_max && !(x <= var->max)) {
+            py_format_value(var->max, bound, sizeof bound);
+            snprintf(requirement_text, sizeof requirement_text, "must be <= %s", bound);
+            requirement = requirement_text;
+        }
+        if (requirement) {
+            if (var->type == TWIN_REAL) py_format_value(x, text, sizeof text);
+            else snprintf(text, sizeof text, "%d", (int)t->ints[vr]);
+            snprintf(error, size, "parameter %s = %s: %s", twin_element_name(var, e, name, sizeof name), text,
+                     requirement);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+#endif /* QCS_FMI2_TWIN_H */
+
+/* ------------------------------------------------------------------------- the instance and the FMI functions */
+#if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_FUNCTIONS)
+#define QCS_FMI2_TWIN_FUNCTIONS
+
+typedef struct {
+    Values v;
+    fmi2CallbackFunctions callbacks;
+    char *instance_name;
+    fmi2Boolean logging_on;
+} Instance;
+
+static void twin_defaults(TwinValues *t); /* the start values of the model description */
+static int twin_initialize(Instance *inst, char *error, size_t size);
+static int twin_retune(Instance *inst, uint64_t changed, char *error, size_t size);
+static void twin_step(Instance *inst, double current_time, double step_size);
+static void twin_log_warnings(Instance *inst);
+static int twin_state_valid(const Values *v); /* the model part of deserialized bytes is one this binary wrote */
+
+/* FmuShell._initialize_outputs: the parameters checked in declaration order, then the model built. */
+static int twin_initialize_outputs(Instance *inst, TwinValues *t) {
+    char error[768];
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    for (size_t i = 0; i < count; i++)
+        if (table[i].causality == TWIN_PARAMETER && !twin_check_parameter(t, &table[i], error, sizeof error)) {
+            log_error(inst, MODEL ": %s", error);
+            return 0;
+        }
+    if (!twin_initialize(inst, error, sizeof error)) {
+        log_error(inst, MODEL ": %s", error);
+        return 0;
+    }
+    t->outputs_stale = 0;
+    return 1;
+}
+
+/* The access of an FMI get or set call: 1 when every value reference names a variable of `type` that the call
+ * may touch, else 0 and the refusal logged (nothing is changed). */
+static int twin_check_access(Instance *inst, const char *function, TwinType type,
+                             const fmi2ValueReference vr[], size_t nvr, int setting, uint64_t *changed) {
+    char name[64];
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    for (size_t j = 0; j < nvr; j++) {
+        int element = 0;
+        const TwinVariable *var = twin_variable(vr[j], &element);
+        if (!var) {
+            log_error(inst, MODEL ": %s: value reference %u is not a variable of this FMU (value references are "
+                      "0..%d)", function, vr[j], N_VR - 1);
+            return 0;
+        }
+        twin_element_name(var, element, name, sizeof name);
+        if (var->type != type) {
+            log_error(inst, MODEL ": %s: %s (value reference %u) is not of type %s", function, name, vr[j],
+                      TWIN_TYPE_NAMES[type]);
+            return 0;
+        }
+        if (!setting) continue;
+        if (var->causality == TWIN_OUTPUT) {
+            log_error(inst, MODEL ": %s: %s (value reference %u) cannot be set (an output or a constant)", function,
+                      name, vr[j]);
+            return 0;
+        }
+        if (var->causality == TWIN_PARAMETER && inst->v.phase >= STEPPING) {
+            if (!var->tunable) {
+                /* the tunable parameters, sorted by name, as the shell lists them */
+                const char *names[64];
+                size_t n = 0;
+                for (size_t i = 0; i < count && n < 64; i++)
+                    if (table[i].tunable) {
+                        size_t k = n++;
+                        while (k > 0 && strcmp(names[k - 1], table[i].name) > 0) {
+                            names[k] = names[k - 1];
+                            k--;
+                        }
+                        names[k] = table[i].name;
+                    }
+                char list[512];
+                size_t used = 0;
+                list[0] = '\0';
+                for (size_t i = 0; i < n && used < sizeof list; i++)
+                    used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", names[i]);
+                log_error(inst, MODEL ": %s: %s (value reference %u) is a fixed parameter: it can only be set before "
+                          "fmi2ExitInitializationMode (tunable parameters of this FMU: %s)", function, name, vr[j],
+                          n ? list : "none");
+                return 0;
+            }
+            *changed |= (uint64_t)1 << (var - table);
+        }
+    }
+    return 1;
+}
+
+/* After a set in Step Mode that changed tunable parameters: check them (by name), retune; a refusal restores
+ * the Values `before` the set. */
+static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t changed, const char *function) {
+    const TwinValues *t = &inst->v.t;
+    char error[768];
+    int ok = 1;
+    /* the shell checks the changed parameters sorted by name */
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    uint64_t left = changed;
+    while (ok && left) {
+        size_t first = 64;
+        for (size_t i = 0; i < count; i++)
+            if ((left >> i) & 1u && (first == 64 || strcmp(table[i].name, table[first].name) < 0)) first = i;
+        left &= ~((uint64_t)1 << first);
+        ok = twin_check_parameter(t, &table[first], error, sizeof error);
+    }
+    if (ok) ok = twin_retune(inst, changed, error, sizeof error);
+    if (!ok) {
+        inst->v = *before;
+        log_error(inst, MODEL ": %s (%s in Step Mode; the previous value is kept)", error, function);
+        return 0;
+    }
+    twin_log_warnings(inst);
+    return 1;
+}
+
+/* The get and set functions of one type, on the TwinValues array `field` (a set in Step Mode of a tunable
+ * parameter copies the whole Values first, to restore them on a refusal). */
+#define QCS_TWIN_GET_SET(TYPE, CODE, ASSIGN_GET, ASSIGN_SET)                                                   \
+    fmi2Status fmi2Get##TYPE(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2##TYPE value[]) { \
+        Instance *inst = c;                                                                                  \
+        if (!inst || !phase_allowed(inst, "fmi2Get" #TYPE, ANY_PHASE)) return fmi2Error;                     \
+        TwinValues *t = &inst->v.t;                                                                          \
+        if (!twin_check_access(inst, "fmi2Get" #TYPE, CODE, vr, nvr, 0, NULL)) return fmi2Error;          \
+        if (inst->v.phase == INITIALIZATION && t->outputs_stale && !twin_initialize_outputs(inst, t)) return fmi2Error; \
+        for (size_t j = 0; j < nvr; j++) ASSIGN_GET;                                                        \
+        return fmi2OK;                                                                                       \
+    }                                                                                                        \
+                                                                                                             \
+    fmi2Status fmi2Set##TYPE(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,                     \
+                             const fmi2##TYPE value[]) {                                                     \
+        Instance *inst = c;                                                                                  \
+        if (!inst || !phase_allowed(inst, "fmi2Set" #TYPE, BEFORE_STEPPING | IN(STEPPING))) return fmi2Error; \
+        TwinValues *t = &inst->v.t;                                                                          \
+        uint64_t changed = 0;                                                                                \
+        if (!twin_check_access(inst, "fmi2Set" #TYPE, CODE, vr, nvr, 1, &changed)) return fmi2Error;      \
+        if (CODE == TWIN_STRING)                                                                             \
+            for (size_t j = 0; j < nvr; j++)                                                                 \
+                if (!value[j] || strlen((const char *)(uintptr_t)value[j]) > TWIN_MAX_STRING) {              \
+                    log_error(inst, MODEL ": fmi2SetString: value reference %u: %s", vr[j],                 \
+                              value[j] ? "a string of more than 63 bytes" : "a null pointer");               \
+                    return fmi2Error;                                                                        \
+                }                                                                                            \
+        Values *before = NULL;                                                                               \
+        if (changed) {                                                                                       \
+            before = inst->callbacks.allocateMemory(1, sizeof(Values));                                      \
+            if (!before) return fmi2Error;                                                                   \
+            *before = inst->v;                                                                               \
+        }                                                                                                    \
+        for (size_t j = 0; j < nvr; j++) ASSIGN_SET;                                                        \
+        t->outputs_stale = 1;                                                                                \
+        fmi2Status status = fmi2OK;                                                                          \
+        if (changed) {                                                                                       \
+            if (!twin_retune_or_restore(inst, before, changed, "fmi2Set" #TYPE)) status = fmi2Error;          \
+            inst->callbacks.freeMemory(before);                                                              \
+        }                                                                                                    \
+        return status;                                                                                       \
+    }
+
+#define QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()                                                                             \
+    static void twin_init_instance(Instance *inst) {                                                         \
+        memset(&inst->v, 0, sizeof inst->v);                                                                 \
+        twin_defaults(&inst->v.t);                                                                           \
+        inst->v.t.outputs_stale = 1;                                                                         \
+        inst->v.phase = INSTANTIATED;                                                                        \
+    }                                                                                                        \
+                                                                                                             \
+    QCS_FMI2_INSTANCE_FUNCTIONS(TWIN_GUID, twin_init_instance, QCS_NOTHING)                                  \
+                                                                                                             \
+    QCS_FMI2_SETUP_AND_TERMINATE()                                                                           \
+                                                                                                             \
+    fmi2Status fmi2EnterInitializationMode(fmi2Component c) {                                                \
+        Instance *inst = c;                                                                                  \
+        if (!inst || !phase_allowed(inst, "fmi2EnterInitializationMode", IN(INSTANTIATED))) return fmi2Error; \
+        inst->v.phase = INITIALIZATION;                                                                    \
+        inst->v.t.outputs_stale = 1;                                                                         \
+        return fmi2OK;                                                                                       \
+    }                                                                                                        \
+                                                                                                             \
+    fmi2Status fmi2ExitInitializationMode(fmi2Component c) {                                                 \
+        Instance *inst = c;                                                                                  \
+        if (!inst || !phase_allowed(inst, "fmi2ExitInitializationMode", IN(INITIALIZATION))) return fmi2Error; \
+        if (inst->v.t.outputs_stale && !twin_initialize_outputs(inst, &inst->v.t)) return fmi2Error;         \
+        twin_log_warnings(inst);                                                                             \
+        inst->v.phase = STEPPING;                                                                          \
+        return fmi2OK;                                                                                       \
+    }                                                                                                        \
+                                                                                                             \
+    fmi2Status fmi2Reset(fmi2Component c) {                                                                  \
+        Instance *inst = c;                                                                                  \
+        if (!inst) return fmi2Error;                                                                         \
+        twin_init_instance(inst);                                                                            \
+        return fmi2OK;                                                                                       \
+    }                                                                                                        \
+                                                                                                             \
+    QCS_TWIN_GET_SET(Real, TWIN_REAL, value[j] = t->reals[vr[j]], t->reals[vr[j]] = value[j])               \
+    QCS_TWIN_GET_SET(Integer, TWIN_INTEGER, value[j] = t->ints[vr[j]], t->ints[vr[j]] = value[j])           \
+    QCS_TWIN_GET_SET(Boolean, TWIN_BOOLEAN, value[j] = t->bools[vr[j]], t->bools[vr[j]] = value[j] != fmi2False) \
+    QCS_TWIN_GET_SET(String, TWIN_STRING, value[j] = t->strings[vr[j]], strcpy(t->strings[vr[j]], value[j]))  \
+                                                                                                             \
+    fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize, \
+                          fmi2Boolean noSetFMUStatePriorToCurrentPoint) {                                    \
+        (void)noSetFMUStatePriorToCurrentPoint;                                                              \
+        Instance *inst = c;                                                                                  \
+        if (!inst || !phase_allowed(inst, "fmi2DoStep", IN(STEPPING))) return fmi2Error;                     \
+        twin_step(inst, currentCommunicationPoint, communicationStepSize);                                  \
+        inst->v.time = currentCommunicationPoint + communicationStepSize;                                  \
+        return fmi2OK;                                                                                       \
+    }                                                                                                        \
+                                                                                                             \
+    QCS_FMI2_NO_DERIVATIVES()                                                                                \
+    QCS_TWIN_STATUS_AND_STATE()
+
+/* The status functions and the FMU state (the Values struct; serialized behind a header). */
+#define QCS_TWIN_STATUS_AND_STATE()                                                                           \
+    QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* a twin never asks to stop */                                      \
+    QCS_FMI2_VALUES_STATE()                                                                                   \
+    typedef struct { uint32_t magic, values_size; } TwinStateHeader;                                         \
+    fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {             \
+        if (!c || !FMUstate || !size) return fmi2Error;                                                       \
+        *size = sizeof(TwinStateHeader) + sizeof(Values);                                                     \
+        return fmi2OK;                                                                                        \
+    }                                                                                                         \
+    fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],      \
+                                     size_t size) {                                                           \
+        Instance *inst = c;                                                                                   \
+        if (!inst || !FMUstate) return fmi2Error;                                                             \
+        const size_t needed = sizeof(TwinStateHeader) + sizeof(Values);                                      \
+        if (size < needed) {                                                                                  \
+            log_error(inst, MODEL ": fmi2SerializeFMUstate: %zu bytes given, the state needs %zu", size, needed); \
+            return fmi2Error;                                                                                 \
+        }                                                                                                     \
+        const TwinStateHeader header = {TWIN_STATE_MAGIC, (uint32_t)sizeof(Values)};                          \
+        memcpy(serializedState, &header, sizeof header);                                                      \
+        memcpy(serializedState + sizeof header, FMUstate, sizeof(Values));                                    \
+        return fmi2OK;                                                                                        \
+    }                                                                                                         \
+    fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,        \
+                                       fmi2FMUstate *FMUstate) {                                              \
+        Instance *inst = c;                                                                                   \
+        if (!inst || !FMUstate) return fmi2Error;                                                             \
+        TwinStateHeader header;                                                                               \
+        Values *v = NULL;                                                                                     \
+        int valid = size == sizeof header + sizeof(Values);                                                   \
+        if (valid) {                                                                                          \
+            memcpy(&header, serializedState, sizeof header);                                                  \
+            v = inst->callbacks.allocateMemory(1, sizeof(Values));                                            \
+            if (!v) return fmi2Error;                                                                         \
+            memcpy(v, serializedState + sizeof header, sizeof(Values));                                       \
+            valid = header.magic == TWIN_STATE_MAGIC && header.values_size == sizeof(Values) &&               \
+                    (unsigned)v->phase <= TERMINATED && twin_state_valid(v);                                 \
+            for (int i = 0; valid && i < N_VR; i++)                                                           \
+                valid = memchr(v->t.strings[i], '\0', sizeof v->t.strings[i]) != NULL;                        \
+        }                                                                                                     \
+        if (!valid) {                                                                                         \
+            if (v) inst->callbacks.freeMemory(v);                                                             \
+            log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary (it writes " \
+                      "%zu)", size, sizeof(TwinStateHeader) + sizeof(Values));                                 \
+            return fmi2Error;                                                                                 \
+        }                                                                                                     \
+        if (*FMUstate) {                                                                                      \
+            *(Values *)*FMUstate = *v;                                                                        \
+            inst->callbacks.freeMemory(v);                                                                    \
+        } else {                                                                                              \
+            *FMUstate = v;                                                                                    \
+        }                                                                                                     \
+        return fmi2OK;                                                                                        \
+    }
+
+QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()
+
+#endif /* TWIN_DEFINE_FUNCTIONS */
