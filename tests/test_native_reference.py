@@ -272,6 +272,9 @@ def test_a_refused_change_in_step_mode_says_the_same_and_keeps_the_trajectory(pa
     {"yaw": float("nan")},
     {"start_time": float("inf")},
     {"height_omega": float("-inf")},
+    {"point[2]": float("nan")},  # numpy's repr of the array in the message
+    {"trajectory": "circle", "center": [0.25, float("-inf"), -1.0]},
+    {"trajectory": "line", "end_point[3]": float("inf")},
 ])
 def test_bad_parameters_are_refused_with_the_python_message(paths, tmp_path, values):
     from fmpy.fmi1 import FMICallException
@@ -283,18 +286,6 @@ def test_bad_parameters_are_refused_with_the_python_message(paths, tmp_path, val
             t.slave.exitInitializationMode()
         messages.append(t.messages(3))
     assert len(messages[0]) == 1 and messages[1] == messages[0], messages
-
-
-def test_a_point_that_is_not_finite_is_refused_naming_it(paths, tmp_path):
-    """The Python message shows numpy's repr of the array; the twin writes the same sentence with a list."""
-    from fmpy.fmi1 import FMICallException
-
-    twin = Twin(paths[NATIVE], tmp_path, "nan_point")
-    twin.set({"point[2]": float("nan")})
-    twin.slave.enterInitializationMode()
-    with pytest.raises(FMICallException):
-        twin.slave.exitInitializationMode()
-    assert twin.messages(3) == ["hover point must be 3 finite numbers [m] (NED), got array([0.0, nan, -1.2])"]
 
 
 # ---------------------------------------------------------------------------------------------- FMU state

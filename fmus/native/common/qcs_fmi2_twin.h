@@ -24,6 +24,7 @@
 #ifndef QCS_FMI2_TWIN_H
 #define QCS_FMI2_TWIN_H
 
+#include <ctype.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -157,6 +158,21 @@ static void twin_step(Instance *inst, double current_time, double step_size);
 static void twin_log_warnings(Instance *inst);
 static int twin_state_valid(const Values *v); /* the model part of deserialized bytes is one this binary wrote */
 
+/* FmuShell._short_message: a refusal is one line, every run of white space one space. */
+static const char *twin_one_line(char *text) {
+    size_t j = 0;
+    for (const char *p = text; *p;) {
+        if (isspace((unsigned char)*p)) {
+            while (isspace((unsigned char)*p)) p++;
+            if (j > 0 && *p) text[j++] = ' ';
+        } else {
+            text[j++] = *p++;
+        }
+    }
+    text[j] = '\0';
+    return text;
+}
+
 /* FmuShell._initialize_outputs: the parameters checked in declaration order, then the model built. */
 static int twin_initialize_outputs(Instance *inst, TwinValues *t) {
     char error[768];
@@ -164,11 +180,11 @@ static int twin_initialize_outputs(Instance *inst, TwinValues *t) {
     const TwinVariable *table = twin_variables(&count);
     for (size_t i = 0; i < count; i++)
         if (table[i].causality == TWIN_PARAMETER && !twin_check_parameter(t, &table[i], error, sizeof error)) {
-            log_error(inst, MODEL ": %s", error);
+            log_error(inst, MODEL ": %s", twin_one_line(error));
             return 0;
         }
     if (!twin_initialize(inst, error, sizeof error)) {
-        log_error(inst, MODEL ": %s", error);
+        log_error(inst, MODEL ": %s", twin_one_line(error));
         return 0;
     }
     t->outputs_stale = 0;
@@ -252,7 +268,7 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
     if (ok) ok = twin_retune(inst, changed, error, sizeof error);
     if (!ok) {
         inst->v = *before;
-        log_error(inst, MODEL ": %s (%s in Step Mode; the previous value is kept)", error, function);
+        log_error(inst, MODEL ": %s (%s in Step Mode; the previous value is kept)", twin_one_line(error), function);
         return 0;
     }
     twin_log_warnings(inst);

@@ -96,4 +96,130 @@ __attribute__((unused)) static inline double py_mod(double vx, double wx) {
     return mod;
 }
 
+/* The shortest digits of x that read back (repr's), as a digit string and a decimal exponent: x = 0.d1d2.. * 10^e10
+ * with d1 != 0 (for x != 0). */
+static int py_shortest_digits(double x, char digits[32], int *e10) {
+    char buffer[64];
+    for (int precision = 1; precision <= 17; precision++) {
+        snprintf(buffer, sizeof buffer, "%.*e", precision - 1, fabs(x));
+        if (strtod(buffer, NULL) == fabs(x)) break;
+    }
+    int n = 0;
+    const char *p = buffer;
+    for (; *p && *p != 'e'; p++)
+        if (*p != '.') digits[n++] = *p;
+    while (n > 1 && digits[n - 1] == '0') n--;
+    digits[n] = '\0';
+    *e10 = atoi(p + 1) + 1;
+    return n;
+}
+
+/* numpy's dragon4 of |x| with unique digits cut at 8 decimals: positional ("0.5", "12.", "0.10566434") or
+ * scientific ("1.5e-05", "1.e+08"), without sign or padding. */
+static void py_numpy_digits(double x, int scientific, char *out, size_t size) {
+    char digits[32];
+    int e10, n = py_shortest_digits(x, digits, &e10);
+    if (scientific) {
+        if (n - 1 > 8) { /* cut at 8 digits after the first, rounded on the exact value */
+            char buffer[64];
+            snprintf(buffer, sizeof buffer, "%.8e", fabs(x));
+            n = 0;
+            const char *p = buffer;
+            for (; *p && *p != 'e'; p++)
+                if (*p != '.') digits[n++] = *p;
+            while (n > 1 && digits[n - 1] == '0') n--;
+            digits[n] = '\0';
+            e10 = atoi(p + 1) + 1;
+        }
+        const int exponent = x == 0.0 ? 0 : e10 - 1;
+        snprintf(out, size, "%c.%se%c%02d", digits[0], digits + 1, exponent < 0 ? '-' : '+', abs(exponent));
+        return;
+    }
+    char text[400];
+    if (x == 0.0) {
+        snprintf(text, sizeof text, "0.");
+    } else if (n - e10 > 8) { /* more than 8 decimals: rounded to 8 on the exact value, zeros trimmed */
+        snprintf(text, sizeof text, "%.8f", fabs(x));
+        size_t len = strlen(text);
+        while (text[len - 1] == '0') text[--len] = '\0';
+    } else {
+        size_t j = 0;
+        if (e10 <= 0) {
+            text[j++] = '0', text[j++] = '.';
+            for (int i = 0; i < -e10; i++) text[j++] = '0';
+            for (int i = 0; i < n; i++) text[j++] = digits[i];
+        } else {
+            for (int i = 0; i < e10; i++) text[j++] = i < n ? digits[i] : '0';
+            text[j++] = '.';
+            for (int i = e10; i < n; i++) text[j++] = digits[i];
+        }
+        text[j] = '\0';
+    }
+    snprintf(out, size, "%s", text);
+}
+
+/* A 1-D float64 numpy array of n <= 8 elements as numpy's default print options write it, its elements joined by
+ * `separator`: " " for str() ("[0.5 0.6 0.7]", "[ 0.5 -1.   3.25]", "[1.e-05 5.e-01 1.e+00]", "[inf 0.9 0.9]"),
+ * ", " inside repr()'s "array(...)". */
+static void py_numpy_items(const double *x, int n, const char *separator, char *out, size_t size) {
+    char item[8][64];
+    int finite = 0, scientific = 0, negative_inf = 0;
+    double largest = 0.0, smallest = INFINITY;
+    for (int i = 0; i < n; i++) {
+        if (!isfinite(x[i])) {
+            negative_inf |= isinf(x[i]) && x[i] < 0;
+            continue;
+        }
+        finite++;
+        if (x[i] != 0.0) largest = fmax(largest, fabs(x[i])), smallest = fmin(smallest, fabs(x[i]));
+    }
+    if (largest > 0.0 && (largest >= 1e8 || smallest < 1e-4 || largest / smallest > 1000.0)) scientific = 1;
+    int pad_left = 0, pad_right = 0, exp_digits = 0; /* pad_right: the decimals of the longest fraction */
+    for (int i = 0; i < n; i++) {
+        if (!isfinite(x[i])) continue;
+        py_numpy_digits(x[i], scientific, item[i], sizeof item[i]);
+        const char *point = strchr(item[i], '.');
+        const char *end = scientific ? strchr(item[i], 'e') : item[i] + strlen(item[i]);
+        const int left = (int)(point - item[i]) + (signbit(x[i]) ? 1 : 0), right = (int)(end - point - 1);
+        pad_left = left > pad_left ? left : pad_left;
+        pad_right = right > pad_right ? right : pad_right;
+        if (scientific && (int)strlen(end + 2) > exp_digits) exp_digits = (int)strlen(end + 2);
+    }
+    const int width_right = scientific ? exp_digits + 2 + pad_right : pad_right; /* numpy's pad_right */
+    if (finite < n) { /* room for nan and inf */
+        const int offset = width_right + 1, nan_len = 3, inf_len = 3 + negative_inf;
+        if (nan_len - offset > pad_left) pad_left = nan_len - offset;
+        if (inf_len - offset > pad_left) pad_left = inf_len - offset;
+    }
+    size_t j = (size_t)snprintf(out, size, "[");
+    for (int i = 0; i < n && j < size; i++) {
+        char text[96];
+        const char *sign = signbit(x[i]) ? "-" : "";
+        if (!isfinite(x[i])) {
+            snprintf(text, sizeof text, "%*s", pad_left + width_right + 1, isnan(x[i]) ? "nan" : x[i] > 0 ? "inf" : "-inf");
+        } else if (scientific) { /* every mantissa with the same number of decimals, zeros added */
+            const char *point = strchr(item[i], '.'), *e = strchr(item[i], 'e');
+            const int left = (int)(point - item[i]) + (int)strlen(sign), decimals = (int)(e - point - 1);
+            snprintf(text, sizeof text, "%*s%s%.*s%.*s%s", pad_left - left, "", sign, (int)(e - item[i]), item[i],
+                     pad_right - decimals, "00000000000000000000", e);
+        } else {
+            const char *point = strchr(item[i], '.');
+            const int left = (int)(point - item[i]) + (int)strlen(sign), right = (int)strlen(point + 1);
+            snprintf(text, sizeof text, "%*s%s%s%*s", pad_left - left, "", sign, item[i], pad_right - right, "");
+        }
+        j += (size_t)snprintf(out + j, size - j, "%s%s", i ? separator : "", text);
+    }
+    if (j < size) snprintf(out + j, size - j, "]");
+}
+
+__attribute__((unused)) static void py_numpy_str(const double *x, int n, char *out, size_t size) {
+    py_numpy_items(x, n, " ", out, size);
+}
+
+__attribute__((unused)) static void py_numpy_repr(const double *x, int n, char *out, size_t size) {
+    char items[512];
+    py_numpy_items(x, n, ", ", items, sizeof items);
+    snprintf(out, size, "array(%s)", items);
+}
+
 #endif

@@ -42,9 +42,9 @@ static void list_text(const double x[3], char *out, size_t size) {
 
 static int vector3_or_error(const char *name, const double x[3], char *error, size_t size) {
     if (isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])) return 1;
-    char text[128];
-    list_text(x, text, sizeof text);
-    snprintf(error, size, "%s must be 3 finite numbers [m] (NED), got array(%s)", name, text);
+    char text[160];
+    py_numpy_repr(x, 3, text, sizeof text);
+    snprintf(error, size, "%s must be 3 finite numbers [m] (NED), got %s", name, text);
     return 0;
 }
 
