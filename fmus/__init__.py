@@ -17,6 +17,7 @@ COMPONENTS: dict[str, Path] = {
     "Reference": ROOT / "components" / "reference_fmu.py",
     "ReferenceC": ROOT / "native" / "reference",
     "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
+    "OuterLoopC": ROOT / "native" / "outer_loop",
     "Measurements": ROOT / "components" / "measurements_fmu.py",
     "Wind": ROOT / "components" / "wind_fmu.py",
     "Predictor": ROOT / "components" / "predictor_fmu.py",

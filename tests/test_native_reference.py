@@ -289,55 +289,71 @@ def test_bad_parameters_are_refused_with_the_python_message(paths, tmp_path, val
 
 
 # ---------------------------------------------------------------------------------------------- FMU state
-def test_fmu_state_and_its_serialization_restore_the_trajectory_and_its_switch(paths, tmp_path):
-    twin = Twin(paths[NATIVE], tmp_path, "state")
-    twin.slave.setupExperiment(startTime=0.0)
-    twin.set({"trajectory": "hover", "speed": 0.6})
-    twin.slave.enterInitializationMode()
-    twin.slave.exitInitializationMode()
+def assert_state_restores(path, tmp, parameters, step, split, end):
+    """An FMU state taken after `split` steps (step(twin, k) takes step k and returns its outputs) restores the
+    run from there: set again in the same instance, and deserialized into a new one; bytes cut short are
+    refused. Returns that run and the one of an instance that was not restored, for contrast."""
+    def opened(name):
+        twin = Twin(path, tmp, name)
+        twin.slave.setupExperiment(startTime=0.0)
+        twin.set(parameters)
+        twin.slave.enterInitializationMode()
+        twin.slave.exitInitializationMode()
+        return twin
 
-    def run(first, last):
-        out = []
-        for k in range(first, last):
-            if k == 30:
-                twin.set({"trajectory": "triangle"})  # the origin of the switch is part of the state
-            twin.slave.doStep(k * 0.01, 0.01)
-            out.append(twin.reals(OUTPUTS))
-        return np.array(out)
+    def run(twin, first, last):
+        return np.array([step(twin, k) for k in range(first, last)])
 
-    run(0, 40)
+    twin = opened("state")
+    run(twin, 0, split)
     state = twin.slave.getFMUstate()
     serialized = twin.slave.serializeFMUstate(state)
-    reference = run(40, 400)
+    reference = run(twin, split, end)
     twin.slave.setFMUstate(state)
-    assert run(40, 400).tobytes() == reference.tobytes()
+    assert run(twin, split, end).tobytes() == reference.tobytes()
     twin.slave.freeFMUstate(state)
-    fresh = Twin(paths[NATIVE], tmp_path, "restored")
-    restored = fresh.slave.deSerializeFMUstate(serialized)
-    fresh.slave.setFMUstate(restored)
-    fresh.slave.freeFMUstate(restored)
-    twin.close()
-    twin = fresh
-    assert run(40, 400).tobytes() == reference.tobytes()
+    restored = opened("restored")
+    copy = restored.slave.deSerializeFMUstate(serialized)
+    restored.slave.setFMUstate(copy)
+    restored.slave.freeFMUstate(copy)
+    assert run(restored, split, end).tobytes() == reference.tobytes()
     with pytest.raises(Exception):
-        twin.slave.deSerializeFMUstate(serialized[:-8])
-    assert "are not a state of this binary" in twin.messages(3)[-1]
-    twin.close()
+        restored.slave.deSerializeFMUstate(serialized[:-8])
+    assert "are not a state of this binary" in restored.messages(3)[-1]
+    unrestored = opened("unrestored")
+    other = run(unrestored, split, end)
+    for t in (twin, restored, unrestored):
+        t.close()
+    return reference, other
+
+
+def test_fmu_state_and_its_serialization_restore_the_trajectory_and_its_switch(paths, tmp_path):
+    def step(twin, k):
+        if k == 30:
+            twin.set({"trajectory": "triangle"})  # the origin of the switch is part of the state
+        twin.slave.doStep(k * 0.01, 0.01)
+        return twin.reals(OUTPUTS)
+
+    reference, unrestored = assert_state_restores(paths[NATIVE], tmp_path, {"trajectory": "hover", "speed": 0.6},
+                                                  step, 40, 400)
+    assert reference.tobytes() != unrestored.tobytes()
 
 
 # ---------------------------------------------------------------------------------------------- shipped scenarios
-def run_swapped(scenario, python, native, stop_time, settings=None):
-    """The scenario as shipped and with every component of FMU `python` replaced by `native`: their results."""
+def run_swapped(scenario, swaps, stop_time):
+    """The scenario as shipped and with every component of each FMU in `swaps` replaced by its twin (python
+    name -> native name): the recorded rows of both runs."""
     import orchestrator
 
     results = []
-    for fmu in (python, native):
+    for swap in (False, True):
         raw = orchestrator.load(scenario).raw
-        swapped = [name for name, c in raw["components"].items() if c and c.get("fmu") == python]
-        assert swapped, f"{scenario} has no {python}"
-        for name in swapped:
-            raw["components"][name]["fmu"] = fmu
-        result = orchestrator.run(raw, set={"stop_time": stop_time, **(settings or {})})
+        for python, native in swaps.items():
+            names = [name for name, c in raw["components"].items() if c and c.get("fmu") == python]
+            assert names, f"{scenario} has no {python}"
+            for name in names:
+                raw["components"][name]["fmu"] = native if swap else python
+        result = orchestrator.run(raw, set={"stop_time": stop_time})
         assert result.outcome.status == "completed", result.outcome.reason
         results.append(result)
     assert results[0].labels == results[1].labels
@@ -347,10 +363,10 @@ def run_swapped(scenario, python, native, stop_time, settings=None):
 @pytest.mark.parametrize("scenario, stop_time", [
     ("chapter3/section_3_5_2_triangle.yaml", 14.0),  # past the first corner (12.5 s)
     ("chapter4/section_4_6_circle.yaml", 3.0),
-    ("chapter4/section_4_5_1_known_delay_predictor.yaml", 3.0),
+    pytest.param("chapter4/section_4_5_1_known_delay_predictor.yaml", 3.0, marks=pytest.mark.slow),
     ("chapter5/section_5_4_line_delay_125.yaml", 6.0),
 ])
 def test_shipped_scenarios_with_the_native_reference_equal_the_python_ones_bit_for_bit(scenario, stop_time):
-    python, native = run_swapped(ROOT / "scenarios" / scenario, PYTHON, NATIVE, stop_time)
+    python, native = run_swapped(ROOT / "scenarios" / scenario, {PYTHON: NATIVE}, stop_time)
     assert python.shape == native.shape and python.shape[0] > 100
     assert python.tobytes() == native.tobytes()
