@@ -283,6 +283,12 @@ _FMU_NOTES = {
         ' = Kx in N^psi with (4.45); `saturation` smooth (3.18) or hard; per-axis gains (Remark 3.4). Outputs'
         ' T, phi_d, theta_d, psi_d and the bounds phi_m, theta_m, T_max',
         'Sections 3.3.1, 4.4.1, 5.2'),
+    'OuterLoopC': (
+        'native C twin of OuterLoop (`fmus/native/outer_loop`): every controller, both saturations and the '
+        'integrator, with the same variables, checks, messages, design warnings and tunables; results '
+        "bit-identical (the same float operations in the Python model's order); no Python at run time: "
+        '`fmu: OuterLoopC`',
+        'Sections 3.3.1, 4.4.1, 5.2'),
     'Wind': (
         'von Karman turbulence with the filters H_u, H_v, H_w of Section 3.4 (MIL-F-8785C low-altitude scales'
         ' and intensities from height and W20, height converted to feet for the formulas), Dryden option, '
@@ -317,6 +323,10 @@ _FMU_NOTES = {
     'Reference': (
         'hover, line (hold / back and forth), triangle and polylines, circle; sinusoidal height and yaw; p_d,'
         ' v_d, a_d, psi_d and its derivatives, all analytic',
+        'Sections 3.4, 3.5.2, 4.5.1, 5.4'),
+    'ReferenceC': (
+        'native C twin of Reference (`fmus/native/reference`): every trajectory with the same variables, '
+        'checks, messages and tunables; samples bit-identical; no Python at run time: `fmu: ReferenceC`',
         'Sections 3.4, 3.5.2, 4.5.1, 5.4'),
     'LinearStateSpace': (
         "x' = Ax + Bu, y = Cx + Du, up to 8 states/inputs/outputs, exact ZOH discretisation",
