@@ -237,3 +237,30 @@ def test_shipped_scenarios_with_the_native_outer_loop_equal_the_python_ones_bit_
 def test_both_twins_together_fly_the_tracking_scenarios_bit_for_bit(scenario):
     python, native = run_swapped(ROOT / "scenarios" / scenario, {PYTHON: NATIVE, "Reference": "ReferenceC"}, 14.0)
     assert python.tobytes() == native.tobytes()
+
+
+# ---------------------------------------------------------------------------------------------- libcosim
+def test_libcosim_runs_both_twins_connected_as_it_runs_the_python_fmus(paths):
+    """libcosim (C++, its own FMI host) steps ReferenceC -> OuterLoopC (the triangle, body_tracking with the
+    integral) and, apart, Reference -> OuterLoop: the outputs after 3 s are the same bits."""
+    from tests.test_build import _libcosim_run
+
+    connect = [(("ref", f"{n}[{i}]"), ("outer", f"{n}[{i}]")) for n in ("p_d", "v_d", "a_d") for i in (1, 2, 3)]
+    measured = {"p[1]": 0.45, "p[2]": 0.52, "p[3]": -1.1, "v[1]": 0.02, "eta[3]": 0.1, "omega[3]": 0.3}
+
+    def setup(ex, idx, refs):
+        ex.string_initial_value(idx["ref"], refs["ref"]["trajectory"], "triangle")
+        ex.real_initial_value(idx["ref"], refs["ref"]["speed"], 0.5)
+        ex.string_initial_value(idx["outer"], refs["outer"]["controller"], "body_tracking")
+        ex.boolean_initial_value(idx["outer"], refs["outer"]["integral"], True)
+        for name, value in {**measured, **{f"{n}[{i}]": v for n, values in TABLE_3_4.items()
+                                           for i, v in enumerate(values, 1)}}.items():
+            ex.real_initial_value(idx["outer"], refs["outer"][name], value)
+
+    values = []
+    for outer, ref in ((PYTHON, "Reference"), (NATIVE, "ReferenceC")):
+        value = _libcosim_run({"ref": builtin_fmu_path(ref), "outer": builtin_fmu_path(outer)}, setup, connect,
+                              300)
+        values.append([value("outer", name) for name in OUTPUTS])
+    assert np.array(values[0]).tobytes() == np.array(values[1]).tobytes()
+    assert values[0][0] > 10.0 and values[0][7] != 0.0  # a thrust near the weight, a horizontal command
