@@ -222,7 +222,8 @@ def _load(folder: Path, components: Mapping[str, str] | None) -> _Data:
     comps = summary.get("components") or {}
     found: dict[str, str] = {}
     for kind in KINDS:
-        names = [n for n, c in comps.items() if isinstance(c, dict) and c.get("model_identifier") == kind]
+        names = [n for n, c in comps.items()  # the FMU or its native twin (kind + "C", issue 21)
+                 if isinstance(c, dict) and c.get("model_identifier") in (kind, kind + "C")]
         if len(names) > 1 and kind not in (components or {}):
             log.info("%d %s components (%s); plotting the first, %r (choose another with components=)",
                      len(names), kind, ", ".join(names), names[0])

@@ -183,7 +183,7 @@ def test_bad_parameters_are_refused_with_the_python_message(paths, tmp_path, val
 
 @pytest.mark.parametrize("values", [
     {},  # Table 3.3: every condition holds
-    {"M1": [0.3, 0.3, 0.25], "L1": [0.24] * 3},  # b, property 5 and (3.8) fail
+    {"M1": [0.3, 0.3, 0.25], "L1": [0.24] * 3},  # property 5 fails: unequal ratios M_1j / L_2j
     {"controller": "body_nested_integral", **TABLE_3_4},
     {"controller": "body_nested_integral", "k3": [0.01] * 3, "M2": [0.9, 0.8, 0.7], "L2": [0.6] * 3},  # (3.12), [2,3]
     {"controller": "npsi_nested", "k1": [1.0] * 3, "k2": [0.2] * 3, "L2": [3.0, 3.5, 3.7]},  # k2 > k1/4
@@ -264,3 +264,19 @@ def test_libcosim_runs_both_twins_connected_as_it_runs_the_python_fmus(paths):
         values.append([value("outer", name) for name in OUTPUTS])
     assert np.array(values[0]).tobytes() == np.array(values[1]).tobytes()
     assert values[0][0] > 10.0 and values[0][7] != 0.0  # a thrust near the weight, a horizontal command
+
+
+def test_the_plots_of_a_run_with_the_twins_are_those_of_the_python_run(tmp_path):
+    """orchestrator plot finds the reference, outer and inner loop also when they are native twins."""
+    import orchestrator
+    from orchestrator.plots import make_figures
+
+    raw = orchestrator.load(ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml").raw
+    figures = {}
+    for tag, fmus in (("python", {}), ("native", {"ref": "ReferenceC", "outer": NATIVE,
+                                                   "inner": "AttitudeControllerC"})):
+        for name, fmu in fmus.items():
+            raw["components"][name]["fmu"] = fmu
+        orchestrator.run(raw, set={"stop_time": 1.0}, out=tmp_path / tag)
+        figures[tag] = sorted(make_figures(tmp_path / tag))
+    assert figures["native"] == figures["python"] and "thrust" in figures["python"]

@@ -281,7 +281,8 @@ void outer_loop_references(const OuterLoopModel *m, const OuterLoopInputs *x, do
         double un[3];
         nested(m, ep, ev, un);
         for (int j = 0; j < 3; j++) u[j] = un[j] + ra[j] + x->u_offset[j];
-    } else { /* u = K x (4.43) + R_psi^T a_d + the (4.21) offset; Python's sum(): 0 + each term, first to last */
+    } else { /* u = K x (4.43) + R_psi^T a_d + the (4.21) offset; sum() of CPython 3.11: 0 + each term, first to
+              * last (3.12 compensates its float sums: a Python FMU built there would differ in the last bits) */
         const double e[6] = {ep[0], ep[1], ep[2], ev[0], ev[1], ev[2]};
         for (int i = 0; i < 3; i++) {
             double total = 0.0;
