@@ -13,6 +13,7 @@ COMPONENTS: dict[str, Path] = {
     "GainSum": ROOT / "components" / "gain_sum_fmu.py",
     "SignalSource": ROOT / "components" / "signal_source_fmu.py",
     "QuadrotorPlant": ROOT / "components" / "quadrotor_plant_fmu.py",
+    "QuadrotorPlantC": ROOT / "native" / "quadrotor_plant",
     "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
     "Reference": ROOT / "components" / "reference_fmu.py",
     "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
