@@ -382,3 +382,33 @@ def test_shipped_scenarios_with_the_native_plant_equal_the_python_ones_bit_for_b
 
 def test_the_whole_section_3_4_hover_with_the_native_plant_equals_the_python_one_bit_for_bit():
     _compare("chapter3/section_3_4_hover.yaml", 20.0)
+
+
+# ---------------------------------------------------------------------------------------------- libcosim
+def _libcosim_flight(path, steps, h):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    log_output_level(CosimLogLevel.ERROR)
+    ex = CosimExecution.from_step_size(int(round(h * 1e9)))
+    idx = ex.add_local_slave(CosimLocalSlave(fmu_path=str(path), instance_name="plant"))
+    refs = {(v.name.decode() if isinstance(v.name, bytes) else v.name): v.reference for v in ex.slave_variables(idx)}
+    inputs = {"T": 16.0, "tau[1]": 0.002, "tau[2]": -0.001, "tau[3]": 0.0005, "wind_rate[2]": 0.01,
+              "motor_time_constant": 0.03, "p0[3]": -1.0, "eta0[3]": 0.3}
+    for name, value in inputs.items():
+        ex.real_initial_value(idx, refs[name], value)
+    ex.boolean_initial_value(idx, refs["rotor_inertia_torques"], True)
+    observer = CosimObserver.create_last_value()
+    ex.add_observer(observer)
+    assert ex.step(steps)
+    return np.array(observer.last_real_values(idx, [refs[name] for name in OUTPUTS]))
+
+
+def test_libcosim_flies_it_as_it_flies_the_python_plant(paths):
+    """libcosim (C++) steps each plant with constant inputs and the Section 3.4 options (its step sizes are
+    differences of its nanosecond clock's doubles, not all exactly 1 ms): the same state, bit for bit."""
+    python, native = (_libcosim_flight(paths[name], 300, 0.001) for name in (PYTHON, NATIVE))
+    assert native.tobytes() == python.tobytes()
+    assert native[2] != -1.0 and native[15] != native[17]  # it moved, the rotors differ
