@@ -234,6 +234,54 @@ def test_falling_onto_a_raised_ground_with_sideways_speed_equals_the_python_plan
     assert python[-1, 3] == 0.0 and python[-1, 4] == 0.0 and python[-1, -1] == 1.0
 
 
+# ---------------------------------------------------------------------------------------------- diverging flights
+@pytest.mark.parametrize("parameters, inputs", [
+    ({"rotor_inertia_torques": True, "motor_time_constant": 0.03},
+     {"T": 1e5, "tau[1]": 1e4, "tau[2]": -3e3, "tau[3]": 5e3}),
+    ({"input_mode": "rotor_speeds"}, {"rotor_speed_cmd[1]": 1e150, "rotor_speed_cmd[2]": 3.0}),
+    ({"ground_contact": True}, {"T": 1e300, "force[1]": 1e300, "tau[1]": 1e300}),
+    ({"ideal_attitude": True}, {"T": 1e200, "eta_cmd[1]": 1e300, "eta_cmd[2]": 0.3}),
+], ids=["spin_up", "one_rotor_runaway", "ground_overflow", "ideal_overflow"])
+def test_diverging_flights_overflow_the_same_way(paths, parameters, inputs):
+    """A flight driven far beyond the doubles: the same values at every step, infinities and NaNs in the same
+    places (the master's divergence_limit ends such a run long before). Only a NaN's sign may differ: x86 keeps
+    the first operand's NaN when both are NaN, and the compiler may commute a sum or product of two NaNs."""
+    plants = [Plant(paths[kind], f"{kind}_diverging", parameters) for kind in (PYTHON, NATIVE)]
+    trajectories = [[], []]
+    for p in plants:
+        p.inst.exit_initialization_mode()
+    for k in range(300):
+        for p, out in zip(plants, trajectories):
+            p.inst.set_values(inputs)
+            p.inst.do_step(k * 0.001, 0.001)
+            out.append(p.outputs())
+    python, native = np.array(trajectories[0]), np.array(trajectories[1])
+    assert np.array_equal(python, native, equal_nan=True)
+    assert not np.all(np.isfinite(python)) or parameters.get("ideal_attitude")
+    assert np.all(np.isinf(python) == np.isinf(native)) and np.all(np.signbit(python) | np.isnan(python)
+                                                                    == np.signbit(native) | np.isnan(native))
+    for p in plants:
+        assert p.errors() == []
+        p.inst.close()
+
+
+def test_a_step_the_model_cannot_take_is_an_error_and_says_why(paths):
+    from orchestrator.fmu import FmuCallError
+
+    logs = {}
+    for kind in (PYTHON, NATIVE):
+        plant = Plant(paths[kind], f"{kind}_refused_step", {"ideal_attitude": True})
+        plant.inst.exit_initialization_mode()
+        plant.inst.set_values({"eta_cmd[2]": float("inf")})  # math.cos refuses it
+        with pytest.raises(FmuCallError):
+            plant.inst.do_step(0.0, 0.001)
+        logs[kind] = plant.errors()
+        plant.inst.close()
+    assert logs[NATIVE] == [f"[error] {NATIVE}: do_step at t=0 failed: math domain error (eta_cmd is infinite)"]
+    assert len(logs[PYTHON]) == 1 and logs[PYTHON][0].startswith(f"[error] {PYTHON}: do_step at t=0 failed:")
+    assert logs[PYTHON][0].rstrip().endswith("ValueError: math domain error")
+
+
 # ---------------------------------------------------------------------------------------------- the FMU state
 def test_fmu_state_and_its_serialization_restore_the_flight(paths):
     rng = np.random.default_rng(12)
