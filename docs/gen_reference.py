@@ -265,6 +265,12 @@ _FMU_NOTES = {
         'velocity, angular-rate disturbance), external force, and `ideal_attitude` (the attitude follows '
         '`eta_cmd` exactly: the model the theorems are proved on). Defaults: Table 3.1, g = 9.8',
         'Section 2.1, Table 3.1'),
+    'QuadrotorPlantC': (
+        'native C twin of QuadrotorPlant (`fmus/native/quadrotor_plant`: the equations in '
+        '`quadrotor_plant_model.c`, a thin FMI 2 wrapper): the same variables, parameters, checks and messages,'
+        ' every input mode and option including the ground contact; results bit-identical (the same float '
+        "operations in CPython's order); no Python at run time: `fmu: QuadrotorPlantC`",
+        'Section 2.1, Table 3.1'),
     'AttitudeController': (
         'inner loop: PID on Euler angles (3.15) with the yaw PID (4.41a); `torque_mode` `pd_feedforward` '
         '(Section 3.4, default gains k_eta = 4, k_omega = 1.2), `simplified` (tau = J tau_bar, Section 3.5) '
