@@ -402,7 +402,7 @@ def _run(scenario, fmu, stop_time):
     # the divergence criteria find the vehicle by the model identifier QuadrotorPlant (orchestrator/system.py):
     # both runs go without them, on divergence_limit alone
     raw.pop("divergence", None)
-    result = orchestrator.run(raw, set={"stop_time": stop_time})
+    result = orchestrator.run(raw, set=None if stop_time is None else {"stop_time": stop_time})
     assert result.outcome.status == "completed", result.outcome.reason
     assert result.summary["components"]["plant"]["model_identifier"] == fmu
     return result
@@ -430,6 +430,22 @@ def test_shipped_scenarios_with_the_native_plant_equal_the_python_ones_bit_for_b
 
 def test_the_whole_section_3_4_hover_with_the_native_plant_equals_the_python_one_bit_for_bit():
     _compare("chapter3/section_3_4_hover.yaml", 20.0)
+
+
+def _shipped_with_the_plant():
+    out = []
+    for path in sorted((ROOT / "scenarios").glob("chapter*/*.yaml")):
+        text = path.read_text()
+        if "fmu: QuadrotorPlant" in text or "base:" in text:
+            out.append(str(path.relative_to(ROOT / "scenarios")))
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario", _shipped_with_the_plant())
+def test_every_shipped_thesis_scenario_whole_with_the_native_plant_equals_the_python_one(scenario):
+    """Each scenario of Chapters 3-5 (bases merged) over its whole stop_time, every recorded signal bit for bit."""
+    _compare(scenario, None)
 
 
 # ---------------------------------------------------------------------------------------------- libcosim
