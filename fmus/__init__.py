@@ -16,6 +16,7 @@ COMPONENTS: dict[str, Path] = {
     "SignalSource": ROOT / "components" / "signal_source_fmu.py",
     "SignalSourceC": ROOT / "native" / "signal_source",
     "QuadrotorPlant": ROOT / "components" / "quadrotor_plant_fmu.py",
+    "QuadrotorPlantC": ROOT / "native" / "quadrotor_plant",
     "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
     "Reference": ROOT / "components" / "reference_fmu.py",
     "ReferenceC": ROOT / "native" / "reference",
