@@ -18,6 +18,7 @@ COMPONENTS: dict[str, Path] = {
     "QuadrotorPlant": ROOT / "components" / "quadrotor_plant_fmu.py",
     "QuadrotorPlantC": ROOT / "native" / "quadrotor_plant",
     "AttitudeController": ROOT / "components" / "attitude_controller_fmu.py",
+    "AttitudeControllerC": ROOT / "native" / "attitude_controller",
     "Reference": ROOT / "components" / "reference_fmu.py",
     "ReferenceC": ROOT / "native" / "reference",
     "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
@@ -28,6 +29,5 @@ COMPONENTS: dict[str, Path] = {
     "Camera": ROOT / "components" / "camera_fmu.py",
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
     "DelayLine": ROOT / "native" / "delay_line",
-    "AttitudeControllerC": ROOT / "native" / "attitude_controller",
     "MavlinkBridge": ROOT / "components" / "mavlink_bridge_fmu.py",
 }

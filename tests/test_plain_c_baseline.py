@@ -18,7 +18,8 @@ HOVER = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
 def executable(tmp_path_factory):
     target = tmp_path_factory.mktemp("plain_c") / "plain_c_baseline"
     command = compile_baseline(target)
-    assert [f for f in build.C_FLAGS if f in command] == ["-O2", "-std=gnu11"]  # the project's, less -shared etc.
+    shared_only = {"-shared", "-fPIC", "-fvisibility=hidden"}
+    assert [f for f in build.C_FLAGS if f in command] == [f for f in build.C_FLAGS if f not in shared_only]
     assert not any("fast-math" in a or "fma" in a or a.startswith("-march") for a in command)
     return target
 

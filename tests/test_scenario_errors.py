@@ -47,7 +47,7 @@ def test_good_scenario_runs(write_scenario, capsys):
     ("{K: [[-2.0]]}", "{K: [[abc]]}", "expected a number for Real variable 'K[1,1]', got 'abc'"),
     ("base_step: 0.01", "base_step: fast", "base_step: Input should be a valid number"),
     ("stop_time: 1.0\n", "", "stop_time: required key is missing"),
-    ("fmu: GainSum", "fmu: GainSun", "'GainSun' is neither a built-in FMU (did you mean 'GainSum'?)"),
+    ("fmu: GainSum", "fmu: GainSun", "'GainSun' is neither a built-in FMU (did you mean 'GainSum' or 'GainSumC'?)"),
     ("fmu: GainSum", "fmu: missing/controller.fmu", "nor an existing file"),
     ("    delay: 0.1", "    delay: 0.105", "delay 0.105 s is not a multiple of the receiving component 'ctrl"),
     ("    delay: 0.1", "    delay: -0.1", "delay: Input should be greater than or equal to 0"),

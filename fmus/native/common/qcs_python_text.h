@@ -219,7 +219,8 @@ __attribute__((unused)) static void py_numpy_str(const double *x, int n, char *o
 __attribute__((unused)) static void py_numpy_repr(const double *x, int n, char *out, size_t size) {
     char items[512];
     py_numpy_items(x, n, ", ", items, sizeof items);
-    snprintf(out, size, "array(%s)", items);
+    /* a message only: a repr longer than `out` is cut (the check keeps gcc's -Wformat-truncation quiet) */
+    if (snprintf(out, size, "array(%s)", items) >= (int)size && size > 0) out[size - 1] = '\0';
 }
 
 #endif
