@@ -15,10 +15,6 @@ from tests.px4_conformance_peer import FlightPlan, Px4Peer
 SITL = ROOT / "scenarios" / "hil" / "px4_sitl_takeoff.yaml"
 HITL = ROOT / "scenarios" / "hil" / "px4_hitl_takeoff.yaml"
 PLAN = FlightPlan()
-HOVER_THROTTLE = 0.4611764705882353  # the scenarios' idle_throttle: m g / (4 c_f Omega_max^2)
-#: the plant's ground contact comes with issue 20's other half; with it the flights rest on the ground when
-#: disarmed, without it the rotors hold the hover throttle (idle_throttle) at the landing height
-GROUND = "ground_contact" in (ROOT / "fmus" / "components" / "quadrotor_plant_fmu.py").read_text()
 
 pytestmark = pytest.mark.slow
 
@@ -29,9 +25,6 @@ def scenario(path, *, sensor_rate=None, **bridge):
         spec["base_step"] = 0.00025  # a grid for 800 and 400 Hz exchanges; the plant keeps its 1 ms step
         spec["components"]["plant"]["step"] = 0.001
         spec["components"]["bridge"]["step"] = 1.0 / sensor_rate
-    if GROUND:
-        spec["components"]["plant"]["parameters"]["ground_contact"] = True
-        bridge.setdefault("idle_throttle", 0.0)
     spec["components"]["bridge"]["parameters"].update(bridge)
     spec["stop_time"] = 13.0
     return spec
@@ -63,8 +56,7 @@ def heights(result):
 def disarmed_at(result) -> float:
     """Simulated time from which the rotors hold the disarmed value to the end."""
     throttle = np.asarray(result["bridge.throttle[1]"])
-    idle = 0.0 if GROUND else HOVER_THROTTLE
-    flying = np.nonzero(throttle != idle)[0]
+    flying = np.nonzero(throttle != 0.0)[0]  # (the scenarios' idle_throttle: rotors stopped when disarmed)
     return result.time[flying[-1] + 1]
 
 
@@ -76,10 +68,11 @@ def assert_flew_and_landed(result, peer):
     landed = disarmed_at(result)
     k = int(np.searchsorted(result.time, landed))
     assert abs(h[k]) < 0.02  # on the ground (the arming height) when disarmed
-    if GROUND:  # and resting there, still
-        assert abs(h[-1]) < 0.005 and np.abs(np.asarray(result["plant.v[3]"])[k:]).max() < 0.05
-    else:  # holding the hover throttle: it drifts at the speed it had when disarmed (below 3 cm/s)
-        assert abs(h[-1]) < 0.03 * (result.time[-1] - landed) + 0.02
+    # then down on the ground, never through it, and at rest half a second later (the plant's ground contact: the
+    # motors are cut at the land detector's height, a centimetre or two up)
+    v = np.asarray(result["plant.v[3]"])
+    resting = np.asarray(result.time) >= landed + 0.5
+    assert h[k:].min() >= 0.0 and np.all(h[resting] == 0.0) and np.all(v[resting] == 0.0)
     return landed
 
 

@@ -37,6 +37,7 @@ components:
       input_mode: rotor_speeds
       motor_time_constant: 0.03
       p0: [0.0, 0.0, 0.0]
+      ground_contact: true               # the floor at z = 0: at rest until PX4 lifts it, landed after
   bridge:
     fmu: MavlinkBridge
     step: 0.002                          # 500 Hz HIL_SENSOR
@@ -48,7 +49,7 @@ components:
       odometry_rate: 100.0               # external vision (estimator VISION: EKF2 fuses it)
       gps_rate: 10.0
       rotor_speed_max: 1000.0            # rad/s at a command of 1 (f = u c_f Omega_max^2)
-      idle_throttle: 0.4611764705882353  # hover: m g / (4 c_f Omega_max^2)
+      idle_throttle: 0.0                 # rotors stopped while disarmed (the vehicle rests on the ground)
 
 connections:
   - {from: plant.p, to: bridge.p}

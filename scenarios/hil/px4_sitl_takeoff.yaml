@@ -2,8 +2,8 @@
 # which PX4's simulator_mavlink connects to on TCP 4560. PX4 boots on the sensor time it is sent (the bridge
 # waits at most boot_wait per exchange until the first answer), then each 4 ms exchange (250 Hz HIL_SENSOR, the
 # IMU rate of Gazebo's iris, so that PX4's rate loop answers every one) waits for its HIL_ACTUATOR_CONTROLS.
-# Arm, take off to 1 m, hover, land: the vehicle starts at p = 0 (the ground; the rotors hold idle_throttle, the
-# hover value, while PX4 is disarmed, until the plant has ground contact).
+# Arm, take off to 1 m, hover, land: the vehicle starts at rest on the ground at p = 0 (the plant's ground contact);
+# the rotors stand still while PX4 is disarmed (idle_throttle 0), and a disarm in flight drops it to the ground.
 #
 # The PX4 side, step by step (docs/how-to/px4-in-the-loop.md explains each parameter):
 #   1. orchestrator run scenarios/hil/px4_sitl_takeoff.yaml --set bridge.connection=tcpin:0.0.0.0:4560
@@ -40,6 +40,7 @@ components:
       input_mode: rotor_speeds
       motor_time_constant: 0.03
       p0: [0.0, 0.0, 0.0]
+      ground_contact: true               # the floor at z = 0: at rest until PX4 lifts it, landed after
   bridge:
     fmu: MavlinkBridge
     step: 0.004                          # 250 Hz HIL_SENSOR
@@ -53,7 +54,7 @@ components:
       odometry_rate: 100.0               # external vision (estimator VISION: EKF2 fuses it)
       gps_rate: 10.0
       rotor_speed_max: 1000.0            # rad/s at a command of 1 (f = u c_f Omega_max^2)
-      idle_throttle: 0.4611764705882353  # hover: m g / (4 c_f Omega_max^2)
+      idle_throttle: 0.0                 # rotors stopped while disarmed (the vehicle rests on the ground)
 
 connections:
   - {from: plant.p, to: bridge.p}
