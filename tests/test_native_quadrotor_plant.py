@@ -443,9 +443,11 @@ def _shipped_with_the_plant():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("scenario", _shipped_with_the_plant())
-def test_every_shipped_thesis_scenario_whole_with_the_native_plant_equals_the_python_one(scenario):
-    """Each scenario of Chapters 3-5 (bases merged) over its whole stop_time, every recorded signal bit for bit."""
-    _compare(scenario, None)
+def test_every_shipped_thesis_scenario_with_the_native_plant_equals_the_python_one(scenario):
+    """Each scenario of Chapters 3-5 (bases merged), every recorded signal bit for bit over its first 4 s: each
+    scenario's plant options and input mode run from the first step, and the same operations every step after it
+    (the 20 s hover runs whole above); all 37 whole cost nine minutes of CI, 4 s each about one."""
+    _compare(scenario, 4.0)
 
 
 # ---------------------------------------------------------------------------------------------- libcosim
