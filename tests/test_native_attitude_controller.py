@@ -3,9 +3,6 @@ the same model description, the same results (bit for bit where the Python model
 virtual_control, whose 3x3 solve orders its operations otherwise there), the same parameter refusals, and it runs alone in
 fmpy, in libcosim and in a scenario where it replaces `inner.fmu` in one line."""
 import math
-import xml.etree.ElementTree as ET
-import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +11,7 @@ import yaml
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
 from tests.helpers import fmu_in_initialization
+from tests.native_twins import assert_same_runs, assert_state_round_trip, compare_descriptions, run_completed
 
 SOURCE = ROOT / "fmus" / "native" / "attitude_controller"
 CHAPTER3 = ROOT / "scenarios" / "chapter3"
@@ -26,11 +24,6 @@ def paths(fmu_cache):
     return {name: builtin_fmu_path(name) for name in (PYTHON, NATIVE)}
 
 
-def _description(path):
-    with zipfile.ZipFile(path) as z:
-        return ET.fromstring(z.read("modelDescription.xml"))
-
-
 # ---------------------------------------------------------------------------------------------- the FMU itself
 def test_it_is_a_builtin(paths):
     # that it validates clean and carries sources that compile on their own: tests/test_native_fmus.py
@@ -40,47 +33,15 @@ def test_it_is_a_builtin(paths):
 
 
 def test_its_variables_are_those_of_the_python_inner_loop(paths):
-    python, native = _description(paths[PYTHON]), _description(paths[NATIVE])
-
-    def variables(root):
-        out = []
-        for v in root.find("ModelVariables"):
-            typed = v[0]
-            out.append((dict(v.attrib), typed.tag, dict(typed.attrib)))
-        return out
-
-    assert variables(native) == variables(python)  # names, value references, causality, start, unit, min, max
-    assert len(variables(native)) == 37
-
-    def structure(root):
-        return [(part.tag, [dict(u.attrib) for u in part]) for part in root.find("ModelStructure")]
-
-    assert structure(native) == structure(python)
-    for element in ("UnitDefinitions", "VendorAnnotations"):
-        assert ET.tostring(native.find(element)).split() == ET.tostring(python.find(element)).split()
-    assert native.find("DefaultExperiment").get("stepSize") == python.find("DefaultExperiment").get("stepSize")
-    assert native.find("CoSimulation").get("canHandleVariableCommunicationStepSize") == "true"
+    assert compare_descriptions(paths[PYTHON], paths[NATIVE]) == 37
 
 
 # ---------------------------------------------------------------------------------------------- the hover, swapped
-def _run(scenario: Path, fmu: str, settings: dict):
-    import orchestrator
-
-    raw = yaml.safe_load(scenario.read_text())
-    raw["components"]["inner"]["fmu"] = fmu  # the one line a user changes
-    result = orchestrator.run(raw, set={"stop_time": 3.0, **settings})
-    assert result.outcome.status == "completed", result.outcome.reason
-    return result
-
-
 def _compare(scenario, settings, bitwise):
-    python, native = _run(scenario, PYTHON, settings), _run(scenario, NATIVE, settings)
-    assert python.labels == native.labels
-    a, b = np.asarray(python.rows, dtype=float), np.asarray(native.rows, dtype=float)
-    assert a.shape == b.shape and a.shape[0] == 301  # every 10 ms over 3 s
-    assert np.all(np.abs(a - b) <= 1e-12 * np.maximum(1.0, np.abs(a))), np.abs(a - b).max()
-    if bitwise:
-        assert a.tobytes() == b.tobytes()
+    raw = yaml.safe_load(scenario.read_text())
+    python, native = (run_completed(raw, {"inner": fmu}, {"stop_time": 3.0, **settings})  # the one line a user changes
+                      for fmu in (PYTHON, NATIVE))
+    assert_same_runs(python, native, rows=301, bitwise=bitwise)  # every 10 ms over 3 s
     return python
 
 
@@ -210,7 +171,7 @@ def test_fmu_state_and_its_serialization_restore_the_integral(paths, tmp_path):
     s.slave.exitInitializationMode()
     inputs = rng.uniform(-0.4, 0.4, (60, 15))
 
-    def run(first, last):
+    def run(s, first, last):
         out = []
         for k in range(first, last):
             s.slave.setReal(s.inputs, inputs[k].tolist())
@@ -218,24 +179,9 @@ def test_fmu_state_and_its_serialization_restore_the_integral(paths, tmp_path):
             out.append(s.slave.getReal(s.tau))
         return np.array(out)
 
-    run(0, 20)
-    state = s.slave.getFMUstate()
-    serialized = s.slave.serializeFMUstate(state)
-    reference = run(20, 60)
-    s.slave.setFMUstate(state)
-    assert run(20, 60).tobytes() == reference.tobytes()
-    s.slave.freeFMUstate(state)
-    fresh = Slave(paths[NATIVE], tmp_path, "restored")
-    restored = fresh.slave.deSerializeFMUstate(serialized)
-    fresh.slave.setFMUstate(restored)
-    fresh.slave.freeFMUstate(restored)
+    _, fresh = assert_state_round_trip(s, lambda: Slave(paths[NATIVE], tmp_path, "restored"), run, 20, 60)
     s.close()
-    s = fresh
-    assert run(20, 60).tobytes() == reference.tobytes()
-    with pytest.raises(Exception):
-        s.slave.deSerializeFMUstate(serialized[:-8])
-    assert s.log and "are not a state of this binary" in s.log[-1]
-    s.close()
+    fresh.close()
 
 
 # ---------------------------------------------------------------------------------------------- bad parameters

@@ -10,8 +10,7 @@ import pytest
 
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
-from tests.test_native_reference import (assert_state_restores, compare_descriptions, compile_sources_alone, pair,
-                                         run_swapped)
+from tests.native_twins import assert_state_restores, compare_descriptions, compile_sources_alone, pair, run_swapped
 
 SOURCE = ROOT / "fmus" / "native" / "outer_loop"
 PYTHON, NATIVE = "OuterLoop", "OuterLoopC"

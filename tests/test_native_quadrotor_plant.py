@@ -4,7 +4,6 @@ order, so every comparison here is bitwise: none needs the 1e-12 allowance), in 
 the rotors, motor lag, limits, drag, wind, external force, ideal attitude, RK4 sub-steps and the ground contact;
 the same parameter refusals and warning; FMU state save/restore; shipped scenarios with the plant swapped."""
 import math
-import xml.etree.ElementTree as ET
 import zipfile
 
 import numpy as np
@@ -14,6 +13,7 @@ import yaml
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
 from tests.helpers import fmu_in_initialization
+from tests.native_twins import assert_same_runs, assert_state_round_trip, compare_descriptions, run_completed
 
 SOURCE = ROOT / "fmus" / "native" / "quadrotor_plant"
 PYTHON, NATIVE = "QuadrotorPlant", "QuadrotorPlantC"
@@ -38,11 +38,6 @@ def paths(fmu_cache):
     return {name: builtin_fmu_path(name) for name in (PYTHON, NATIVE)}
 
 
-def _description(path):
-    with zipfile.ZipFile(path) as z:
-        return ET.fromstring(z.read("modelDescription.xml"))
-
-
 # ---------------------------------------------------------------------------------------------- the FMU itself
 def test_it_is_a_builtin_registered_after_its_python_twin(paths):
     components = builtin_components()
@@ -57,23 +52,7 @@ def test_it_is_a_builtin_registered_after_its_python_twin(paths):
 
 
 def test_its_variables_are_those_of_the_python_plant(paths):
-    python, native = _description(paths[PYTHON]), _description(paths[NATIVE])
-
-    def variables(root):
-        return [(dict(v.attrib), v[0].tag, dict(v[0].attrib)) for v in root.find("ModelVariables")]
-
-    assert variables(native) == variables(python)  # names, value references, causality, start, unit, min, max
-    assert len(variables(native)) == 72
-
-    def structure(root):
-        return [(part.tag, [dict(u.attrib) for u in part]) for part in root.find("ModelStructure")]
-
-    assert structure(native) == structure(python)
-    for element in ("UnitDefinitions", "VendorAnnotations"):
-        assert ET.tostring(native.find(element)).split() == ET.tostring(python.find(element)).split()
-    assert native.find("DefaultExperiment").get("stepSize") == python.find("DefaultExperiment").get("stepSize")
-    assert native.find("CoSimulation").get("canHandleVariableCommunicationStepSize") == "true"
-    assert native.find("CoSimulation").get("canSerializeFMUstate") == "true"
+    assert compare_descriptions(paths[PYTHON], paths[NATIVE]) == 72
 
 
 # ---------------------------------------------------------------------------------------------- the plant alone
@@ -302,24 +281,15 @@ def test_fmu_state_and_its_serialization_restore_the_flight(paths):
             out.append(p.outputs())
         return np.array(out)
 
-    run(plant, 0, 250)  # in the air, rotors lagging, contact left behind
-    slave = plant.inst._slave
-    state = slave.getFMUstate()
-    serialized = slave.serializeFMUstate(state)
-    reference = run(plant, 250, 600)
+    def reopened():
+        fresh = Plant(paths[NATIVE], "restored", {})
+        fresh.inst.exit_initialization_mode()
+        return fresh
+
+    # the state is taken at step 250: in the air, rotors lagging, contact left behind
+    reference, fresh = assert_state_round_trip(plant, reopened, run, 250, 600, slave=lambda p: p.inst._slave,
+                                               errors=lambda p: p.inst.log)
     assert reference[0, 2] < 0.0 and reference[-1, -1] == 1.0  # from the air back to landed
-    slave.setFMUstate(state)
-    assert run(plant, 250, 600).tobytes() == reference.tobytes()
-    slave.freeFMUstate(state)
-    fresh = Plant(paths[NATIVE], "restored", {})
-    fresh.inst.exit_initialization_mode()
-    restored = fresh.inst._slave.deSerializeFMUstate(serialized)
-    fresh.inst._slave.setFMUstate(restored)
-    fresh.inst._slave.freeFMUstate(restored)
-    assert run(fresh, 250, 600).tobytes() == reference.tobytes()
-    with pytest.raises(Exception):
-        fresh.inst._slave.deSerializeFMUstate(serialized[:-8])
-    assert "are not a state of this binary" in fresh.inst.log[-1]
     plant.inst.close()
     fresh.inst.close()
 
@@ -391,19 +361,17 @@ def test_a_refused_initialization_leaves_the_instance_usable_and_parameters_stay
 
 # ---------------------------------------------------------------------------------------------- shipped scenarios
 def _run(scenario, fmu, stop_time):
-    import orchestrator
     from orchestrator.scenario.schema import merge_bases
 
     raw = yaml.safe_load(scenario.read_text())
     if "base" in raw:
         raw = merge_bases(raw, {}, scenario)[0]
     assert raw["components"]["plant"]["fmu"] == PYTHON
-    raw["components"]["plant"]["fmu"] = fmu  # the one line a user changes
     # the divergence criteria find the vehicle by the model identifier QuadrotorPlant (orchestrator/scenario/system.py):
     # both runs go without them, on divergence_limit alone
     raw.pop("divergence", None)
-    result = orchestrator.run(raw, set=None if stop_time is None else {"stop_time": stop_time})
-    assert result.outcome.status == "completed", result.outcome.reason
+    result = run_completed(raw, {"plant": fmu},  # the one line a user changes
+                           None if stop_time is None else {"stop_time": stop_time})
     assert result.summary["components"]["plant"]["model_identifier"] == fmu
     return result
 
@@ -417,10 +385,8 @@ SCENARIOS = ["chapter3/section_3_4_hover.yaml", "chapter3/section_3_4_hover_dist
 def _compare(scenario, stop_time):
     python, native = _run(ROOT / "scenarios" / scenario, PYTHON, stop_time), \
         _run(ROOT / "scenarios" / scenario, NATIVE, stop_time)
-    assert python.labels == native.labels and any(label.startswith("plant.") for label in python.labels)
-    a, b = np.asarray(python.rows, dtype=float), np.asarray(native.rows, dtype=float)
-    assert a.shape == b.shape and a.shape[0] > 100
-    assert a.tobytes() == b.tobytes(), np.abs(a - b).max()  # every recorded signal, bit for bit
+    assert any(label.startswith("plant.") for label in python.labels)
+    assert_same_runs(python, native)
 
 
 @pytest.mark.parametrize("scenario", SCENARIOS, ids=[s.split("/")[1][:-5] for s in SCENARIOS])

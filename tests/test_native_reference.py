@@ -1,19 +1,15 @@
 """ReferenceC (fmus/native/reference), the native C twin of the pythonfmu Reference: the same model description,
 the same samples bit for bit for every trajectory (its arithmetic is the Python model's, operation for
 operation), the same refusals with the same messages, the same tunables in Step Mode, an FMU state that
-restores, and the shipped scenarios of Chapters 3, 4 and 5 unchanged, bit for bit, with it in place of Reference.
-
-`Twin` and `compare_descriptions` serve tests/test_native_outer_loop.py too."""
+restores, and the shipped scenarios of Chapters 3, 4 and 5 unchanged, bit for bit, with it in place of Reference."""
 import math
-import xml.etree.ElementTree as ET
-import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
+from tests.native_twins import assert_state_restores, compare_descriptions, compile_sources_alone, pair, run_swapped
 
 SOURCE = ROOT / "fmus" / "native" / "reference"
 PYTHON, NATIVE = "Reference", "ReferenceC"
@@ -25,126 +21,11 @@ def paths(fmu_cache):
     return {name: builtin_fmu_path(name) for name in (PYTHON, NATIVE)}
 
 
-def _description(path):
-    with zipfile.ZipFile(path) as z:
-        return ET.fromstring(z.read("modelDescription.xml"))
-
-
-def compare_descriptions(python_path, native_path):
-    """The two model descriptions declare the same variables, structure, units, checks and step."""
-    python, native = _description(python_path), _description(native_path)
-
-    def variables(root):
-        return [(dict(v.attrib), v[0].tag, dict(v[0].attrib)) for v in root.find("ModelVariables")]
-
-    assert variables(native) == variables(python)  # names, value references, causality, start, unit, min, max
-
-    def structure(root):
-        return [(part.tag, [dict(u.attrib) for u in part]) for part in root.find("ModelStructure")]
-
-    assert structure(native) == structure(python)
-    for element in ("UnitDefinitions", "VendorAnnotations"):
-        assert ET.tostring(native.find(element)).split() == ET.tostring(python.find(element)).split()
-    assert native.find("DefaultExperiment").get("stepSize") == python.find("DefaultExperiment").get("stepSize")
-    assert native.find("CoSimulation").get("canHandleVariableCommunicationStepSize") == "true"
-    return len(variables(native))
-
-
-class Twin:
-    """fmpy's FMU2Slave on an extracted FMU: values by name (an array parameter by its base name), its log."""
-
-    def __init__(self, path, tmp, name):
-        from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
-
-        from orchestrator.fmi.fmu import callback_functions
-
-        self.md = read_model_description(str(path))
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=extract(str(path), str(tmp / name)),
-                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.log = []
-
-        def logger(env, instance, status, category, message):
-            self.log.append((status, message.decode().replace("%%", "%")))
-
-        self._callbacks = callback_functions(logger)
-        self.slave.instantiate(loggingOn=True, callbacks=self._callbacks)  # pythonfmu logs nothing without
-        self.vars = {v.name: v for v in self.md.modelVariables}
-        self.prefix = self.md.coSimulation.modelIdentifier + ": "
-
-    def names(self, name):
-        if name in self.vars:
-            return [name]
-        return [n for n in self.vars if n.startswith(name + "[")]  # in declaration order: row by row
-
-    def set(self, values):
-        for name, value in values.items():
-            names = self.names(name)
-            flat = np.ravel(np.asarray(value, dtype=object)).tolist() if len(names) > 1 else [value]
-            assert len(flat) == len(names), name
-            for n, x in zip(names, flat):
-                v = self.vars[n]
-                if v.type == "Real":
-                    self.slave.setReal([v.valueReference], [float(x)])
-                elif v.type == "Integer":
-                    self.slave.setInteger([v.valueReference], [int(x)])
-                elif v.type == "Boolean":
-                    self.slave.setBoolean([v.valueReference], [bool(x)])
-                else:
-                    self.slave.setString([v.valueReference], [x])
-
-    def reals(self, names):
-        return self.slave.getReal([self.vars[n].valueReference for n in names])
-
-    def messages(self, status):
-        """The messages of that status (3 error, 1 warning), without the FMU's name."""
-        return [m[len(self.prefix):] if m.startswith(self.prefix) else m for s, m in self.log if s == status]
-
-    def close(self):
-        self.slave.freeInstance()
-
-
-def pair(paths, tmp, tag, parameters, start_time=0.0):
-    """The Python FMU and its twin, both with `parameters`, in Initialization Mode."""
-    twins = [Twin(paths[name], tmp, f"{name}_{tag}") for name in paths]
-    for t in twins:
-        t.slave.setupExperiment(startTime=start_time)
-        t.set(parameters)
-        t.slave.enterInitializationMode()
-    return twins
-
-
 # ---------------------------------------------------------------------------------------------- the FMU itself
 def test_it_is_a_builtin_with_the_variables_of_the_python_reference(paths):
     assert builtin_components()[NATIVE] == SOURCE
     assert build_fmu(SOURCE).path == paths[NATIVE]
     assert compare_descriptions(paths[PYTHON], paths[NATIVE]) == 58
-
-
-def compile_sources_alone(fmu, tmp):
-    """The FMU validates clean, and its sources/ (listed in SourceFiles, with the headers beside them) compile
-    on their own with every warning an error, against the FMI headers only, into a library that exports FMI."""
-    import subprocess
-
-    import fmpy
-    from fmpy import read_model_description
-
-    from orchestrator.fmi.build import validate
-
-    assert validate(fmu) == []
-    with zipfile.ZipFile(fmu) as z:
-        z.extractall(tmp)
-    listed = [name for config in read_model_description(str(fmu)).buildConfigurations
-              for files in config.sourceFileSets for name in files.sourceFiles]
-    assert listed and all(name.endswith(".c") for name in listed)
-    library = tmp / "again.so"
-    proc = subprocess.run(["gcc", "-shared", "-fPIC", "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-I",
-                           str(Path(fmpy.__file__).parent / "c-code"), "-I", str(tmp / "sources"),
-                           *[str(tmp / "sources" / n) for n in listed], "-o", str(library), "-lm"],
-                          capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    symbols = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True, text=True).stdout
-    assert "fmi2DoStep" in symbols and "fmi2DeSerializeFMUstate" in symbols
 
 
 def test_its_sources_compile_on_their_own(paths, tmp_path):
@@ -289,44 +170,6 @@ def test_bad_parameters_are_refused_with_the_python_message(paths, tmp_path, val
 
 
 # ---------------------------------------------------------------------------------------------- FMU state
-def assert_state_restores(path, tmp, parameters, step, split, end):
-    """An FMU state taken after `split` steps (step(twin, k) takes step k and returns its outputs) restores the
-    run from there: set again in the same instance, and deserialized into a new one; bytes cut short are
-    refused. Returns that run and the one of an instance that was not restored, for contrast."""
-    def opened(name):
-        twin = Twin(path, tmp, name)
-        twin.slave.setupExperiment(startTime=0.0)
-        twin.set(parameters)
-        twin.slave.enterInitializationMode()
-        twin.slave.exitInitializationMode()
-        return twin
-
-    def run(twin, first, last):
-        return np.array([step(twin, k) for k in range(first, last)])
-
-    twin = opened("state")
-    run(twin, 0, split)
-    state = twin.slave.getFMUstate()
-    serialized = twin.slave.serializeFMUstate(state)
-    reference = run(twin, split, end)
-    twin.slave.setFMUstate(state)
-    assert run(twin, split, end).tobytes() == reference.tobytes()
-    twin.slave.freeFMUstate(state)
-    restored = opened("restored")
-    copy = restored.slave.deSerializeFMUstate(serialized)
-    restored.slave.setFMUstate(copy)
-    restored.slave.freeFMUstate(copy)
-    assert run(restored, split, end).tobytes() == reference.tobytes()
-    with pytest.raises(Exception):
-        restored.slave.deSerializeFMUstate(serialized[:-8])
-    assert "are not a state of this binary" in restored.messages(3)[-1]
-    unrestored = opened("unrestored")
-    other = run(unrestored, split, end)
-    for t in (twin, restored, unrestored):
-        t.close()
-    return reference, other
-
-
 def test_fmu_state_and_its_serialization_restore_the_trajectory_and_its_switch(paths, tmp_path):
     def step(twin, k):
         if k == 30:
@@ -340,26 +183,6 @@ def test_fmu_state_and_its_serialization_restore_the_trajectory_and_its_switch(p
 
 
 # ---------------------------------------------------------------------------------------------- shipped scenarios
-def run_swapped(scenario, swaps, stop_time):
-    """The scenario as shipped and with every component of each FMU in `swaps` replaced by its twin (python
-    name -> native name): the recorded rows of both runs."""
-    import orchestrator
-
-    results = []
-    for swap in (False, True):
-        raw = orchestrator.load(scenario).raw
-        for python, native in swaps.items():
-            names = [name for name, c in raw["components"].items() if c and c.get("fmu") == python]
-            assert names, f"{scenario} has no {python}"
-            for name in names:
-                raw["components"][name]["fmu"] = native if swap else python
-        result = orchestrator.run(raw, set={"stop_time": stop_time})
-        assert result.outcome.status == "completed", result.outcome.reason
-        results.append(result)
-    assert results[0].labels == results[1].labels
-    return [np.asarray(r.rows, dtype=float) for r in results]
-
-
 @pytest.mark.parametrize("scenario, stop_time", [
     ("chapter3/section_3_5_2_triangle.yaml", 14.0),  # past the first corner (12.5 s)
     ("chapter4/section_4_6_circle.yaml", 3.0),

@@ -4,9 +4,7 @@ bit for bit (every operation is the Python model's, in its order: the twins comp
 products and the matrix exponential of LinearStateSpace's zero-order hold included), the same parameter refusals,
 and FMU states that restore the run."""
 import math
-import xml.etree.ElementTree as ET
 import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +13,8 @@ import yaml
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path, validate
 from tests.conftest import ROOT
 from tests.helpers import fmu_in_initialization
+from tests.native_twins import (assert_same_runs, assert_state_round_trip, compare_descriptions, compile_sources_alone,
+                                 description, run_completed)
 
 NATIVE = ROOT / "fmus" / "native"
 TWINS = {"GainSum": ("GainSumC", "gain_sum"), "LinearStateSpace": ("LinearStateSpaceC", "linear_state_space"),
@@ -25,11 +25,6 @@ VALIDATION = sorted((ROOT / "scenarios" / "validation").glob("*.yaml"))
 @pytest.fixture(scope="module")
 def paths(fmu_cache):
     return {name: builtin_fmu_path(name) for pair in TWINS.items() for name in (pair[0], pair[1][0])}
-
-
-def _description(path):
-    with zipfile.ZipFile(path) as z:
-        return ET.fromstring(z.read("modelDescription.xml"))
 
 
 # ---------------------------------------------------------------------------------------------- the FMUs
@@ -53,67 +48,24 @@ def test_the_twin_is_a_builtin_next_to_its_python_fmu_and_carries_its_sources(py
 
 @pytest.mark.parametrize("python", TWINS)
 def test_its_sources_compile_from_the_fmu_alone_without_warnings(python, paths, tmp_path):
-    import subprocess
-
-    import fmpy
-
-    native = TWINS[python][0]
-    with zipfile.ZipFile(paths[native]) as z:
-        z.extractall(tmp_path)
-    sources = tmp_path / "sources"
-    listed = [f.get("name") for f in _description(paths[native]).findall("CoSimulation/SourceFiles/File")]
-    proc = subprocess.run(["gcc", "-shared", "-fPIC", "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-I",
-                           str(Path(fmpy.__file__).parent / "c-code"), "-I", str(sources),
-                           *[str(sources / n) for n in listed], "-o", str(tmp_path / "again.so"), "-lm"],
-                          capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
+    compile_sources_alone(paths[TWINS[python][0]], tmp_path)
 
 
 @pytest.mark.parametrize("python", TWINS)
 def test_its_variables_are_those_of_the_python_fmu(python, paths):
     native = TWINS[python][0]
-    py, c = _description(paths[python]), _description(paths[native])
-
-    def variables(root):
-        return [(dict(v.attrib), v[0].tag, dict(v[0].attrib)) for v in root.find("ModelVariables")]
-
-    assert variables(c) == variables(py)  # names, value references, causality, variability, start, unit, min, max
-    assert len(variables(c)) == {"GainSum": 90, "LinearStateSpace": 291, "SignalSource": 7}[python]
-
-    def structure(root):
-        return [(part.tag, [dict(u.attrib) for u in part]) for part in root.find("ModelStructure")]
-
-    assert structure(c) == structure(py)
-    for element in ("UnitDefinitions", "VendorAnnotations"):
-        mine, theirs = c.find(element), py.find(element)
-        assert (mine is None) == (theirs is None)
-        if mine is not None:
-            assert ET.tostring(mine).split() == ET.tostring(theirs).split()
-    assert c.find("DefaultExperiment").get("stepSize") == py.find("DefaultExperiment").get("stepSize")
-    for flag in ("canGetAndSetFMUstate", "canSerializeFMUstate", "canHandleVariableCommunicationStepSize"):
+    assert compare_descriptions(paths[python], paths[native]) == {"GainSum": 90, "LinearStateSpace": 291,
+                                                                  "SignalSource": 7}[python]
+    py, c = description(paths[python]), description(paths[native])
+    for flag in ("canGetAndSetFMUstate", "canSerializeFMUstate"):
         assert c.find("CoSimulation").get(flag) == py.find("CoSimulation").get(flag) == "true"
 
 
 # ---------------------------------------------------------------------------------------------- scenarios, swapped
-def _run(raw, swap: dict[str, str], settings=None):
-    import orchestrator
-
-    raw = yaml.safe_load(yaml.safe_dump(raw))
-    for component, fmu in swap.items():
-        raw["components"][component]["fmu"] = fmu
-    result = orchestrator.run(raw, set=settings or {})
-    assert result.outcome.status == "completed", result.outcome.reason
-    return result
-
-
 def _bitwise(raw, swap, settings=None):
     """Run with the Python FMUs and with the twins swapped in: every recorded signal has the same bits."""
-    python = _run(raw, {}, settings)
-    native = _run(raw, swap, settings)
-    assert python.labels == native.labels
-    a, b = np.asarray(python.rows, dtype=float), np.asarray(native.rows, dtype=float)
-    assert a.shape == b.shape and a.shape[0] > 100
-    assert a.tobytes() == b.tobytes(), np.abs(a - b).max()
+    python = run_completed(raw, {}, settings)
+    assert_same_runs(python, run_completed(raw, swap, settings))
     return python
 
 
@@ -362,7 +314,7 @@ def test_fmu_state_and_its_serialization_restore_the_run(paths, tmp_path, native
     inputs = rng.uniform(-1.0, 1.0, (60, max(n_inputs, 1)))
     outputs = [s.vr[n] for n in read]
 
-    def run(first, last):
+    def run(s, first, last):
         out = []
         for k in range(first, last):
             if port:
@@ -371,25 +323,10 @@ def test_fmu_state_and_its_serialization_restore_the_run(paths, tmp_path, native
             out.append(s.slave.getReal(outputs))
         return np.array(out)
 
-    run(0, 20)
-    state = s.slave.getFMUstate()
-    serialized = s.slave.serializeFMUstate(state)
-    reference = run(20, 60)
-    s.slave.setFMUstate(state)
-    assert run(20, 60).tobytes() == reference.tobytes()
-    s.slave.freeFMUstate(state)
-    fresh = Slave(paths[native], tmp_path, "restored")
-    restored = fresh.slave.deSerializeFMUstate(serialized)
-    fresh.slave.setFMUstate(restored)
-    fresh.slave.freeFMUstate(restored)
-    s.close()
-    s = fresh
-    assert run(20, 60).tobytes() == reference.tobytes()
+    reference, fresh = assert_state_round_trip(s, lambda: Slave(paths[native], tmp_path, "restored"), run, 20, 60)
     assert len(np.unique(reference[:, 0])) > 30  # the state moved along
-    with pytest.raises(Exception):
-        s.slave.deSerializeFMUstate(serialized[:-8])
-    assert s.log and "are not a state of this binary" in s.log[-1]
     s.close()
+    fresh.close()
 
 
 # ---------------------------------------------------------------------------------------------- bad parameters
