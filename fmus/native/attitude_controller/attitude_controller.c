@@ -67,19 +67,9 @@ typedef struct {
     fmi2Real time;
 } Values;
 
-typedef struct {
-    Values v;
-    fmi2CallbackFunctions callbacks;
-    char *instance_name;
-    fmi2Boolean logging_on;
-} Instance;
+QCS_FMI2_INSTANCE_TYPE()
 
 #define STATE_MAGIC 0x43544151u /* "QATC" */
-typedef struct {
-    uint32_t magic;
-    uint32_t values_size;
-} StateHeader;
-
 
 static void set_defaults(Values *v) {
     memset(v, 0, sizeof *v);
@@ -274,41 +264,10 @@ static int initialize_outputs(Instance *inst) {
     return 1;
 }
 
-/* A read in Initialization Mode sees the outputs of the current parameters and inputs. */
-static int outputs_ready(Instance *inst) {
-    if (inst->v.phase == INITIALIZATION && inst->v.outputs_stale) return initialize_outputs(inst);
-    return 1;
-}
+QCS_FMI2_OUTPUTS_READY()
 
 /* ------------------------------------------------------------------------- instance */
-static void init_instance(Instance *inst) { set_defaults(&inst->v); }
-
-QCS_FMI2_INSTANCE_FUNCTIONS(ATTITUDE_GUID, init_instance, QCS_NOTHING)
-
-QCS_FMI2_SETUP_AND_TERMINATE()
-
-fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2EnterInitializationMode", IN(INSTANTIATED))) return fmi2Error;
-    inst->v.phase = INITIALIZATION;
-    inst->v.outputs_stale = 1;
-    return fmi2OK;
-}
-
-fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2ExitInitializationMode", IN(INITIALIZATION))) return fmi2Error;
-    if (inst->v.outputs_stale && !initialize_outputs(inst)) return fmi2Error; /* stays in Initialization Mode */
-    inst->v.phase = STEPPING;
-    return fmi2OK;
-}
-
-fmi2Status fmi2Reset(fmi2Component c) {
-    Instance *inst = c;
-    if (!inst) return fmi2Error;
-    set_defaults(&inst->v);
-    return fmi2OK;
-}
+QCS_FMI2_INITIALIZATION_MODE(ATTITUDE_GUID, QCS_NOTHING)
 
 /* ------------------------------------------------------------------------- values */
 static const char *real_name(fmi2ValueReference vr, char *out, size_t size) {
@@ -411,54 +370,10 @@ QCS_FMI2_NO_DERIVATIVES()
 QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* the inner loop never asks to stop */
 
 /* ------------------------------------------------------------------------- FMU state */
-QCS_FMI2_VALUES_STATE()
-
-/* The serialized form: a header, then the Values. Read back only by this same binary. */
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
-    if (!c || !FMUstate || !size) return fmi2Error;
-    *size = sizeof(StateHeader) + sizeof(Values);
-    return fmi2OK;
+/* A state this binary wrote: its phase and torque mode known, its torque_mode text terminated. */
+static int plausible(const Values *v) {
+    return (unsigned)v->phase <= TERMINATED && (unsigned)v->mode < N_MODES &&
+           memchr(v->torque_mode, '\0', sizeof v->torque_mode) != NULL;
 }
 
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
-                                 size_t size) {
-    Instance *inst = c;
-    if (!inst || !FMUstate) return fmi2Error;
-    const size_t needed = sizeof(StateHeader) + sizeof(Values);
-    if (size < needed) {
-        log_error(inst, MODEL ": fmi2SerializeFMUstate: %zu bytes given, the state needs %zu", size, needed);
-        return fmi2Error;
-    }
-    const StateHeader header = {STATE_MAGIC, (uint32_t)sizeof(Values)};
-    memcpy(serializedState, &header, sizeof header);
-    memcpy(serializedState + sizeof header, FMUstate, sizeof(Values));
-    return fmi2OK;
-}
-
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
-                                   fmi2FMUstate *FMUstate) {
-    Instance *inst = c;
-    if (!inst || !FMUstate) return fmi2Error;
-    StateHeader header;
-    if (size != sizeof header + sizeof(Values)) {
-        log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary (it writes %zu)",
-                  size, sizeof header + sizeof(Values));
-        return fmi2Error;
-    }
-    memcpy(&header, serializedState, sizeof header);
-    Values v;
-    memcpy(&v, serializedState + sizeof header, sizeof v);
-    if (header.magic != STATE_MAGIC || header.values_size != sizeof(Values) || (unsigned)v.phase > TERMINATED ||
-        (unsigned)v.mode >= N_MODES || memchr(v.torque_mode, '\0', sizeof v.torque_mode) == NULL) {
-        log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary", size);
-        return fmi2Error;
-    }
-    Values *state = *FMUstate ? *FMUstate : inst->callbacks.allocateMemory(1, sizeof(Values));
-    if (!state) {
-        log_error(inst, MODEL ": cannot allocate an FMU state");
-        return fmi2Error;
-    }
-    *state = v;
-    *FMUstate = state;
-    return fmi2OK;
-}
+QCS_FMI2_SERIALIZED_VALUES(STATE_MAGIC, plausible)
