@@ -13,6 +13,7 @@
 #define SIGNAL_SOURCE_GUID "{4debb9c9-d849-4a2d-a5db-edee91e5ee68}"
 #define MODEL "SignalSourceC"
 #include "qcs_fmi2_common.h"
+#include "qcs_python_text.h"
 
 /* Value references, as in modelDescription.xml (those of the Python SignalSource). */
 #define VR_SHAPE 0
@@ -68,7 +69,7 @@ static int initialize_outputs(Instance *inst) {
     }
     const double frequency = r[VR_FREQUENCY];
     if (isnan(frequency) || !(frequency >= 0.0)) {
-        py_format_float(frequency, value, sizeof value);
+        py_format_value(frequency, value, sizeof value);
         log_error(inst, MODEL ": parameter frequency = %s: must be %s", value, isnan(frequency) ? "a number" : ">= 0");
         return 0;
     }

@@ -1,6 +1,6 @@
 /* SignalSource's equations (fmus/models/signal_source.py), without FMI: the model source that
- * fmi2_signal_source.c (and any later FMI 3 wrapper) wraps; with the CPython arithmetic and repr it needs to give
- * the Python model's values and messages. */
+ * fmi2_signal_source.c (and any later FMI 3 wrapper) wraps; with the CPython arithmetic and repr of
+ * qcs_python_text.h it gives the Python model's values and messages. */
 #ifndef SIGNAL_SOURCE_MODEL_H
 #define SIGNAL_SOURCE_MODEL_H
 
@@ -22,11 +22,5 @@ int signal_source_init(SignalSourceModel *m, Shape shape, double amplitude, doub
 
 /* SignalSource.value: y(t) = offset + amplitude f(t - start_time) */
 double signal_source_value(const SignalSourceModel *m, double t);
-
-/* CPython's repr(float), and fmus.shell's _format_value of a float (an integral value below 1e15 as an int) and
- * of a str (its repr) */
-void py_float_repr(double x, char *out, size_t size);
-void py_format_float(double x, char *out, size_t size);
-void py_str_repr(const char *s, char *out, size_t size);
 
 #endif
