@@ -15,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "qcs_python_text.h" /* Python's min, max, float % and repr */
+
 const char *const QP_INPUT_MODE_NAMES[QP_N_INPUT_MODES] = {"thrust_torque", "rotor_speeds"};
 
 void qp_default_parameters(QpParameters *p) {
@@ -32,98 +34,10 @@ void qp_default_parameters(QpParameters *p) {
 }
 
 /* ------------------------------------------------------------------------- Python's arithmetic */
-/* max(a, b) and min(a, b) of Python: the first argument unless the second is strictly greater / smaller (so a
- * NaN second argument loses, a NaN first one wins). */
-static double py_max(double a, double b) { return b > a ? b : a; }
-static double py_min(double a, double b) { return b < a ? b : a; }
-
-/* CPython's float % (float_rem): the result has the sign of the divisor. */
-static double py_mod(double vx, double wx) {
-    double mod = fmod(vx, wx);
-    if (mod != 0.0) {
-        if ((wx < 0) != (mod < 0)) mod += wx;
-    } else {
-        mod = copysign(0.0, wx);
-    }
-    return mod;
-}
-
 /* math.atan2 of CPython: its own NaN, libm's atan2 otherwise (the other special cases agree with C99's). */
 static double py_atan2(double y, double x) {
     if (isnan(x) || isnan(y)) return NAN;
     return atan2(y, x);
-}
-
-/* ------------------------------------------------------------------------- Python's repr */
-/* repr(float) of CPython: the shortest digits that read back, fixed notation for exponents -4..15. */
-static void py_float_repr(double x, char *out, size_t size) {
-    if (isnan(x)) { snprintf(out, size, "nan"); return; }
-    if (isinf(x)) { snprintf(out, size, x > 0 ? "inf" : "-inf"); return; }
-    char buffer[64];
-    for (int precision = 1; precision <= 17; precision++) {
-        snprintf(buffer, sizeof buffer, "%.*e", precision - 1, x);
-        if (strtod(buffer, NULL) == x) break;
-    }
-    const char *p = buffer; /* [-]d[.ddd]e(+|-)XX */
-    const int negative = *p == '-';
-    if (negative) p++;
-    char digits[32];
-    size_t n = 0;
-    for (; *p && *p != 'e'; p++)
-        if (*p != '.') digits[n++] = *p;
-    while (n > 1 && digits[n - 1] == '0') n--;
-    const int exponent = atoi(p + 1);
-    char text[96];
-    size_t j = 0;
-    if (negative) text[j++] = '-';
-    if (exponent < -4 || exponent >= 16) {
-        text[j++] = digits[0];
-        if (n > 1) {
-            text[j++] = '.';
-            for (size_t i = 1; i < n; i++) text[j++] = digits[i];
-        }
-        j += (size_t)snprintf(text + j, sizeof text - j, "e%c%02d", exponent < 0 ? '-' : '+', abs(exponent));
-    } else if (exponent < 0) {
-        text[j++] = '0';
-        text[j++] = '.';
-        for (int i = 0; i < -exponent - 1; i++) text[j++] = '0';
-        for (size_t i = 0; i < n; i++) text[j++] = digits[i];
-    } else {
-        for (int i = 0; i <= exponent; i++) text[j++] = (size_t)i < n ? digits[i] : '0';
-        text[j++] = '.';
-        if ((size_t)exponent + 1 < n)
-            for (size_t i = (size_t)exponent + 1; i < n; i++) text[j++] = digits[i];
-        else
-            text[j++] = '0';
-    }
-    text[j] = '\0';
-    snprintf(out, size, "%s", text);
-}
-
-/* fmus.shell._format_value of a float: an integer value below 1e15 as an int, else repr. */
-static void format_value(double x, char *out, size_t size) {
-    if (isfinite(x) && x == nearbyint(x) && fabs(x) < 1e15)
-        snprintf(out, size, "%.0f", x == 0.0 ? 0.0 : x);
-    else
-        py_float_repr(x, out, size);
-}
-
-/* repr(str) of CPython for the printable ASCII and UTF-8 a parameter holds; other control bytes as \xNN. */
-static void py_str_repr(const char *s, char *out, size_t size) {
-    const int quote = strchr(s, '\'') && !strchr(s, '"') ? '"' : '\'';
-    size_t j = 0;
-    if (size < 8) { if (size) out[0] = '\0'; return; }
-    out[j++] = (char)quote;
-    for (const unsigned char *p = (const unsigned char *)s; *p && j + 6 < size; p++) {
-        if (*p == '\\' || *p == quote) { out[j++] = '\\'; out[j++] = (char)*p; }
-        else if (*p == '\n') { out[j++] = '\\'; out[j++] = 'n'; }
-        else if (*p == '\r') { out[j++] = '\\'; out[j++] = 'r'; }
-        else if (*p == '\t') { out[j++] = '\\'; out[j++] = 't'; }
-        else if (*p < 0x20 || *p == 0x7f) j += (size_t)snprintf(out + j, size - j, "\\x%02x", *p);
-        else out[j++] = (char)*p;
-    }
-    out[j++] = (char)quote;
-    out[j] = '\0';
 }
 
 /* ------------------------------------------------------------------------- portable_linalg.solve */
@@ -412,7 +326,7 @@ static int check_bound(const char *name, double value, int exclusive, char *mess
     else if (!(value >= 0.0)) requirement = "must be >= 0";
     if (!requirement) return 1;
     char text[64];
-    format_value(value, text, sizeof text);
+    py_format_value(value, text, sizeof text);
     snprintf(message, size, "parameter %s = %s: %s", name, text, requirement);
     return 0;
 }
@@ -491,7 +405,7 @@ int qp_initialize(QpModel *model, const QpParameters *p, char *message, size_t s
     if (!check_declared(p, message, size)) return 0;
     if (0.0 < p->rotor_speed_max && p->rotor_speed_max <= p->rotor_speed_min) {
         char value[64], minimum[40];
-        format_value(p->rotor_speed_max, value, sizeof value);
+        py_format_value(p->rotor_speed_max, value, sizeof value);
         py_float_repr(p->rotor_speed_min, minimum, sizeof minimum);
         snprintf(message, size, "parameter rotor_speed_max = %s: must be > rotor_speed_min = %s (or 0: no limit)",
                  value, minimum);
