@@ -346,6 +346,45 @@ __attribute__((unused)) static int qcs_phase_allowed(const fmi2CallbackFunctions
         return fmi2OK;                                                                                            \
     }
 
+/* fmi2GetReal and fmi2SetReal of an FMU whose Real variables are v.reals[vr], vr in FIRST..LAST: the parameters
+ * below FIRST_INPUT (fixed in Step Mode; NAME(vr, out, size) gives the name of one), the inputs, then the outputs
+ * from FIRST_OUTPUT on (OUTPUTS, their names in the refusal of a set: "y[1..8]"). A refused call changes nothing;
+ * a get in Initialization Mode sees the outputs of what was set (outputs_ready). */
+#define QCS_FMI2_REALS_BY_VR(FIRST, FIRST_INPUT, FIRST_OUTPUT, LAST, OUTPUTS, NAME)                               \
+    fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {        \
+        Instance *inst = c;                                                                                       \
+        if (!inst || !phase_allowed(inst, "fmi2GetReal", ANY_PHASE)) return fmi2Error;                           \
+        for (size_t j = 0; j < nvr; j++)                                                                          \
+            if (vr[j] < FIRST || vr[j] > LAST) {                                                                  \
+                log_error(inst, MODEL ": fmi2GetReal: no Real variable has value reference %u", vr[j]);          \
+                return fmi2Error;                                                                                 \
+            }                                                                                                     \
+        if (!outputs_ready(inst)) return fmi2Error;                                                               \
+        for (size_t j = 0; j < nvr; j++) value[j] = inst->v.reals[vr[j]];                                         \
+        return fmi2OK;                                                                                            \
+    }                                                                                                             \
+                                                                                                                  \
+    fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {  \
+        Instance *inst = c;                                                                                       \
+        if (!inst || !phase_allowed(inst, "fmi2SetReal", BEFORE_STEPPING | IN(STEPPING))) return fmi2Error;      \
+        for (size_t j = 0; j < nvr; j++) {                                                                        \
+            char name[32];                                                                                        \
+            if (vr[j] < FIRST || vr[j] >= FIRST_OUTPUT) {                                                         \
+                log_error(inst, MODEL ": fmi2SetReal: %s", vr[j] >= FIRST_OUTPUT && vr[j] <= LAST                 \
+                          ? "the outputs " OUTPUTS " cannot be set"                                               \
+                          : "no Real input or parameter has this value reference");                               \
+                return fmi2Error;                                                                                 \
+            }                                                                                                     \
+            if (vr[j] < FIRST_INPUT && inst->v.phase == STEPPING) {                                               \
+                log_error(inst, MODEL ": parameter %s is fixed after initialization", NAME(vr[j], name, sizeof name)); \
+                return fmi2Error;                                                                                 \
+            }                                                                                                     \
+        }                                                                                                         \
+        for (size_t j = 0; j < nvr; j++) inst->v.reals[vr[j]] = value[j];                                         \
+        inst->v.outputs_stale = 1;                                                                                \
+        return fmi2OK;                                                                                            \
+    }
+
 /* The FMU state of QCS_FMI2_VALUES_STATE and its serialized form: a header (MAGIC, the size of Values), then the
  * Values, read back only by this same binary: bytes of another size, header or with PLAUSIBLE(const Values *)
  * false (a phase or a model this binary cannot have written) are refused. */
