@@ -283,39 +283,7 @@ static const char *real_name(fmi2ValueReference vr, char *out, size_t size) {
     return "?";
 }
 
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2GetReal", ANY_PHASE)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++)
-        if (vr[j] < VR_J || vr[j] > VR_LAST) {
-            log_error(inst, MODEL ": fmi2GetReal: no Real variable has value reference %u", vr[j]);
-            return fmi2Error;
-        }
-    if (!outputs_ready(inst)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++) value[j] = inst->v.reals[vr[j]];
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2SetReal", BEFORE_STEPPING | IN(STEPPING))) return fmi2Error;
-    /* Check everything first: a refused call changes nothing. */
-    for (size_t j = 0; j < nvr; j++) {
-        char name[32];
-        if (vr[j] < VR_J || vr[j] >= VR_TAU) {
-            log_error(inst, MODEL ": fmi2SetReal: %s", vr[j] >= VR_TAU && vr[j] <= VR_LAST
-                      ? "the outputs tau[1..3] cannot be set" : "no Real input or parameter has this value reference");
-            return fmi2Error;
-        }
-        if (vr[j] < VR_ETA && inst->v.phase == STEPPING) {
-            log_error(inst, MODEL ": parameter %s is fixed after initialization", real_name(vr[j], name, sizeof name));
-            return fmi2Error;
-        }
-    }
-    for (size_t j = 0; j < nvr; j++) inst->v.reals[vr[j]] = value[j];
-    inst->v.outputs_stale = 1;
-    return fmi2OK;
-}
+QCS_FMI2_REALS_BY_VR(VR_J, VR_ETA, VR_TAU, VR_LAST, "tau[1..3]", real_name)
 
 QCS_FMI2_NO_VARIABLES(Integer)
 
