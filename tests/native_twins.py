@@ -140,6 +140,36 @@ class Twin:
         self.slave.freeInstance()
 
 
+class Slave:
+    """fmpy's FMU2Slave on an extracted FMU, with its error log and the value references by name."""
+
+    def __init__(self, path, tmp, name):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        from orchestrator.fmi.fmu import callback_functions
+
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path), str(tmp / name))
+        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.log = []
+
+        def logger(env, instance, status, category, message):
+            if status == 3:  # fmi2Error
+                self.log.append(message.decode().replace("%%", "%"))
+
+        self._callbacks = callback_functions(logger)
+        self.slave.instantiate(loggingOn=False, callbacks=self._callbacks)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+
+    def refs(self, prefix, n):
+        return [self.vr[f"{prefix}[{i}]"] for i in range(1, n + 1)]
+
+    def close(self):
+        self.slave.freeInstance()
+
+
 def pair(paths, tmp, tag, parameters, start_time=0.0):
     """The Python FMU and its twin, both with `parameters`, in Initialization Mode."""
     twins = [Twin(paths[name], tmp, f"{name}_{tag}") for name in paths]
@@ -223,3 +253,21 @@ def assert_state_restores(path, tmp, parameters, step, split, end):
     for t in (twin, restored, unrestored):
         t.close()
     return reference, other
+
+
+# ---------------------------------------------------------------------------------------------- refusals
+def assert_refused_as_python(paths, python, native, values, begins=""):
+    """With the parameters `values`, both FMUs refuse fmi2ExitInitializationMode; the twin logs one error, which
+    begins with "<native>: <begins>" and is the Python FMU's with the twin's name."""
+    from orchestrator.fmi.fmu import FmuCallError
+    from tests.helpers import fmu_in_initialization
+
+    messages = {}
+    for name in (python, native):
+        _, inst = fmu_in_initialization(paths[name], f"bad_{name}", values)
+        with pytest.raises(FmuCallError):
+            inst.exit_initialization_mode()
+        messages[name] = [line for line in inst.log if line.startswith("[error]")]
+        inst.close()
+    assert len(messages[native]) == 1 and messages[native][0].startswith(f"[error] {native}: {begins}")
+    assert messages[native] == [m.replace(f"{python}: ", f"{native}: ") for m in messages[python]]

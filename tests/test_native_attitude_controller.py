@@ -10,8 +10,9 @@ import yaml
 
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
-from tests.helpers import fmu_in_initialization
-from tests.native_twins import assert_same_runs, assert_state_round_trip, compare_descriptions, run_completed
+from tests import native_twins
+from tests.native_twins import (assert_refused_as_python, assert_same_runs, assert_state_round_trip,
+                                 compare_descriptions, run_completed)
 
 SOURCE = ROOT / "fmus" / "native" / "attitude_controller"
 CHAPTER3 = ROOT / "scenarios" / "chapter3"
@@ -71,31 +72,13 @@ def test_the_hover_in_virtual_control_agrees_to_1e_12():
 
 
 # ---------------------------------------------------------------------------------------------- fmpy, random inputs
-class Slave:
-    """fmpy's FMU2Slave on an extracted FMU, with its error log and the value references by name."""
+class Slave(native_twins.Slave):
+    """The twin or the Python inner loop, its inputs and torques by value reference, its parameters by name."""
 
     def __init__(self, path, tmp, name):
-        from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
-
-        self.md = read_model_description(str(path))
-        self.dir = extract(str(path), str(tmp / name))
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.log = []
-        self.slave.instantiate(loggingOn=False, callbacks=self._callbacks())
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        super().__init__(path, tmp, name)
         self.inputs = [self.vr[f"{n}[{i}]"] for n in INPUTS for i in (1, 2, 3)]
-        self.tau = [self.vr[f"tau[{i}]"] for i in (1, 2, 3)]
-
-    def _callbacks(self):
-        from orchestrator.fmi.fmu import callback_functions
-
-        def logger(env, instance, status, category, message):
-            if status == 3:  # fmi2Error
-                self.log.append(message.decode().replace("%%", "%"))
-
-        return callback_functions(logger)
+        self.tau = self.refs("tau", 3)
 
     def set_parameters(self, parameters):
         for name, value in parameters.items():
@@ -103,9 +86,6 @@ class Slave:
                 self.slave.setString([self.vr[name]], [value])
             else:
                 self.slave.setReal([self.vr[f"{name}[{i + 1}]"] for i in range(3)], list(map(float, value)))
-
-    def close(self):
-        self.slave.freeInstance()
 
 
 def _random_parameters(rng, mode):
@@ -198,17 +178,7 @@ def test_fmu_state_and_its_serialization_restore_the_integral(paths, tmp_path):
     {"kp[2]": -1234.5678, "J[1]": 0.0},  # the first in declaration order is the one reported
 ])
 def test_bad_parameters_are_refused_with_the_python_ones_message(paths, values):
-    from orchestrator.fmi.fmu import FmuCallError
-
-    messages = {}
-    for name in (PYTHON, NATIVE):
-        _, inst = fmu_in_initialization(paths[name], f"bad_{name}", values)
-        with pytest.raises(FmuCallError):
-            inst.exit_initialization_mode()
-        messages[name] = [line for line in inst.log if line.startswith("[error]")]
-        inst.close()
-    assert len(messages[NATIVE]) == 1 and messages[NATIVE][0].startswith(f"[error] {NATIVE}: parameter ")
-    assert messages[NATIVE] == [m.replace(f"{PYTHON}: ", f"{NATIVE}: ") for m in messages[PYTHON]]
+    assert_refused_as_python(paths, PYTHON, NATIVE, values, begins="parameter ")
 
 
 def test_a_refused_initialization_leaves_the_instance_usable(paths, tmp_path):

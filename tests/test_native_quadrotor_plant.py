@@ -13,7 +13,8 @@ import yaml
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
 from tests.helpers import fmu_in_initialization
-from tests.native_twins import assert_same_runs, assert_state_round_trip, compare_descriptions, run_completed
+from tests.native_twins import (assert_refused_as_python, assert_same_runs, assert_state_round_trip,
+                                 compare_descriptions, run_completed)
 
 SOURCE = ROOT / "fmus" / "native" / "quadrotor_plant"
 PYTHON, NATIVE = "QuadrotorPlant", "QuadrotorPlantC"
@@ -319,17 +320,7 @@ def test_fmu_state_and_its_serialization_restore_the_flight(paths):
     {"thrust_coefficient": -1.0, "mass": -1.0},  # the first in declaration order is the one reported
 ])
 def test_bad_parameters_are_refused_with_the_python_ones_message(paths, values):
-    from orchestrator.fmi.fmu import FmuCallError
-
-    messages = {}
-    for name in (PYTHON, NATIVE):
-        _, inst = fmu_in_initialization(paths[name], f"bad_{name}", values)
-        with pytest.raises(FmuCallError):
-            inst.exit_initialization_mode()
-        messages[name] = [line for line in inst.log if line.startswith("[error]")]
-        inst.close()
-    assert len(messages[NATIVE]) == 1 and messages[NATIVE][0].startswith(f"[error] {NATIVE}: ")
-    assert messages[NATIVE] == [m.replace(f"{PYTHON}: ", f"{NATIVE}: ") for m in messages[PYTHON]]
+    assert_refused_as_python(paths, PYTHON, NATIVE, values)
 
 
 def test_a_refused_initialization_leaves_the_instance_usable_and_parameters_stay_fixed(paths):

@@ -12,9 +12,9 @@ import yaml
 
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path, validate
 from tests.conftest import ROOT
-from tests.helpers import fmu_in_initialization
-from tests.native_twins import (assert_same_runs, assert_state_round_trip, compare_descriptions, compile_sources_alone,
-                                 description, run_completed)
+from tests import native_twins
+from tests.native_twins import (assert_refused_as_python, assert_same_runs, assert_state_round_trip,
+                                 compare_descriptions, compile_sources_alone, description, run_completed)
 
 NATIVE = ROOT / "fmus" / "native"
 TWINS = {"GainSum": ("GainSumC", "gain_sum"), "LinearStateSpace": ("LinearStateSpaceC", "linear_state_space"),
@@ -132,31 +132,8 @@ def test_the_twins_mix_with_the_python_fmus_in_one_run():
 
 
 # ---------------------------------------------------------------------------------------------- fmpy, random
-class Slave:
-    """fmpy's FMU2Slave on an extracted FMU, with its error log and the value references by name."""
-
-    def __init__(self, path, tmp, name):
-        from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
-
-        from orchestrator.fmi.fmu import callback_functions
-
-        self.md = read_model_description(str(path))
-        self.dir = extract(str(path), str(tmp / name))
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.log = []
-
-        def logger(env, instance, status, category, message):
-            if status == 3:  # fmi2Error
-                self.log.append(message.decode().replace("%%", "%"))
-
-        self._callbacks = callback_functions(logger)
-        self.slave.instantiate(loggingOn=False, callbacks=self._callbacks)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-
-    def refs(self, prefix, n):
-        return [self.vr[f"{prefix}[{i}]"] for i in range(1, n + 1)]
+class Slave(native_twins.Slave):
+    """With parameters set by name: a scalar, a string, an integer or an array of Reals (row by row)."""
 
     def set_parameters(self, values):
         for name, value in values.items():
@@ -170,9 +147,6 @@ class Slave:
                 array = np.asarray(value, dtype=float)
                 names = [f"{name}[{','.join(str(i + 1) for i in index)}]" for index in np.ndindex(*array.shape)]
                 self.slave.setReal([self.vr[n] for n in names], array.ravel().tolist())
-
-    def close(self):
-        self.slave.freeInstance()
 
 
 def _random_system(rng, nx, nu, ny):
@@ -356,18 +330,7 @@ BAD = [
 
 @pytest.mark.parametrize("python, values", BAD, ids=[f"{p}-{'-'.join(v)}" for p, v in BAD])
 def test_bad_parameters_are_refused_with_the_python_ones_message(paths, python, values):
-    from orchestrator.fmi.fmu import FmuCallError
-
-    native = TWINS[python][0]
-    messages = {}
-    for name in (python, native):
-        _, inst = fmu_in_initialization(paths[name], f"bad_{name}", values)
-        with pytest.raises(FmuCallError):
-            inst.exit_initialization_mode()
-        messages[name] = [line for line in inst.log if line.startswith("[error]")]
-        inst.close()
-    assert len(messages[native]) == 1 and messages[native][0].startswith(f"[error] {native}: ")
-    assert messages[native] == [m.replace(f"{python}: ", f"{native}: ") for m in messages[python]]
+    assert_refused_as_python(paths, python, TWINS[python][0], values)
 
 
 def test_a_refused_initialization_leaves_the_instance_usable(paths, tmp_path):
