@@ -144,12 +144,7 @@ static int twin_check_parameter(const TwinValues *t, const TwinVariable *var, ch
 #if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_FUNCTIONS)
 #define QCS_FMI2_TWIN_FUNCTIONS
 
-typedef struct {
-    Values v;
-    fmi2CallbackFunctions callbacks;
-    char *instance_name;
-    fmi2Boolean logging_on;
-} Instance;
+QCS_FMI2_INSTANCE_TYPE()
 
 static void twin_defaults(TwinValues *t); /* the start values of the model description */
 static int twin_initialize(Instance *inst, char *error, size_t size);
