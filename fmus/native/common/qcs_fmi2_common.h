@@ -385,6 +385,48 @@ __attribute__((unused)) static int qcs_phase_allowed(const fmi2CallbackFunctions
         return fmi2OK;                                                                                            \
     }
 
+/* fmi2GetString and fmi2SetString of an FMU whose one String variable is the parameter NAME (a string literal) at
+ * value reference VR, held in v.FIELD (MAX bytes at most), fixed after initialization. Its allowed values are
+ * NAMES[0..COUNT-1]: a set refuses only a null pointer or a longer string (initialize_outputs checks the value). */
+#define QCS_FMI2_ONE_STRING_PARAMETER(VR, FIELD, NAME, MAX, NAMES, COUNT)                                         \
+    fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {    \
+        Instance *inst = c;                                                                                       \
+        if (!inst || !phase_allowed(inst, "fmi2GetString", ANY_PHASE)) return fmi2Error;                         \
+        for (size_t j = 0; j < nvr; j++)                                                                          \
+            if (vr[j] != VR) {                                                                                    \
+                log_error(inst, MODEL ": fmi2GetString: no String variable has value reference %u", vr[j]);      \
+                return fmi2Error;                                                                                 \
+            }                                                                                                     \
+        if (!outputs_ready(inst)) return fmi2Error;                                                               \
+        for (size_t j = 0; j < nvr; j++) value[j] = inst->v.FIELD;                                                \
+        return fmi2OK;                                                                                            \
+    }                                                                                                             \
+                                                                                                                  \
+    fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,                          \
+                             const fmi2String value[]) {                                                          \
+        Instance *inst = c;                                                                                       \
+        if (!inst || !phase_allowed(inst, "fmi2SetString (parameter " NAME ")", BEFORE_STEPPING)) return fmi2Error; \
+        for (size_t j = 0; j < nvr; j++) {                                                                        \
+            if (vr[j] != VR) {                                                                                    \
+                log_error(inst, MODEL ": fmi2SetString: no String parameter has value reference %u", vr[j]);     \
+                return fmi2Error;                                                                                 \
+            }                                                                                                     \
+            if (!value[j] || strlen(value[j]) > MAX) {                                                            \
+                char allowed[256];                                                                                \
+                size_t used = 0;                                                                                  \
+                allowed[0] = '\0';                                                                                \
+                for (int i = 0; i < (COUNT) && used < sizeof allowed; i++)                                        \
+                    used += (size_t)snprintf(allowed + used, sizeof allowed - used, "%s%s", i ? ", " : "", NAMES[i]); \
+                log_error(inst, MODEL ": parameter " NAME ": allowed values are %s (got %s)", allowed,             \
+                          value[j] ? "a longer string" : "a null pointer");                                       \
+                return fmi2Error;                                                                                 \
+            }                                                                                                     \
+        }                                                                                                         \
+        for (size_t j = 0; j < nvr; j++) strcpy(inst->v.FIELD, value[j]);                                         \
+        inst->v.outputs_stale = 1;                                                                                \
+        return fmi2OK;                                                                                            \
+    }
+
 /* The FMU state of QCS_FMI2_VALUES_STATE and its serialized form: a header (MAGIC, the size of Values), then the
  * Values, read back only by this same binary: bytes of another size, header or with PLAUSIBLE(const Values *)
  * false (a phase or a model this binary cannot have written) are refused. */

@@ -126,38 +126,7 @@ QCS_FMI2_NO_VARIABLES(Integer)
 
 QCS_FMI2_NO_VARIABLES(Boolean)
 
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2GetString", ANY_PHASE)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++)
-        if (vr[j] != VR_SHAPE) {
-            log_error(inst, MODEL ": fmi2GetString: no String variable has value reference %u", vr[j]);
-            return fmi2Error;
-        }
-    if (!outputs_ready(inst)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++) value[j] = inst->v.shape;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2SetString (parameter shape)", BEFORE_STEPPING)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++) {
-        if (vr[j] != VR_SHAPE) {
-            log_error(inst, MODEL ": fmi2SetString: no String parameter has value reference %u", vr[j]);
-            return fmi2Error;
-        }
-        if (!value[j] || strlen(value[j]) > MAX_SHAPE_LENGTH) {
-            log_error(inst, MODEL ": parameter shape: allowed values are %s, %s, %s, %s, %s (got %s)", SHAPE_NAMES[0],
-                      SHAPE_NAMES[1], SHAPE_NAMES[2], SHAPE_NAMES[3], SHAPE_NAMES[4],
-                      value[j] ? "a longer string" : "a null pointer");
-            return fmi2Error;
-        }
-    }
-    for (size_t j = 0; j < nvr; j++) strcpy(inst->v.shape, value[j]);
-    inst->v.outputs_stale = 1;
-    return fmi2OK;
-}
+QCS_FMI2_ONE_STRING_PARAMETER(VR_SHAPE, shape, "shape", MAX_SHAPE_LENGTH, SHAPE_NAMES, N_SHAPES)
 
 /* ------------------------------------------------------------------------- stepping */
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
