@@ -289,37 +289,7 @@ QCS_FMI2_NO_VARIABLES(Integer)
 
 QCS_FMI2_NO_VARIABLES(Boolean)
 
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2GetString", ANY_PHASE)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++)
-        if (vr[j] != VR_TORQUE_MODE) {
-            log_error(inst, MODEL ": fmi2GetString: no String variable has value reference %u", vr[j]);
-            return fmi2Error;
-        }
-    if (!outputs_ready(inst)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++) value[j] = inst->v.torque_mode;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2SetString (parameter torque_mode)", BEFORE_STEPPING)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++) {
-        if (vr[j] != VR_TORQUE_MODE) {
-            log_error(inst, MODEL ": fmi2SetString: no String parameter has value reference %u", vr[j]);
-            return fmi2Error;
-        }
-        if (!value[j] || strlen(value[j]) > MAX_MODE_LENGTH) {
-            log_error(inst, MODEL ": parameter torque_mode: allowed values are %s, %s, %s (got %s)", MODE_NAMES[0],
-                      MODE_NAMES[1], MODE_NAMES[2], value[j] ? "a longer string" : "a null pointer");
-            return fmi2Error;
-        }
-    }
-    for (size_t j = 0; j < nvr; j++) strcpy(inst->v.torque_mode, value[j]);
-    inst->v.outputs_stale = 1;
-    return fmi2OK;
-}
+QCS_FMI2_ONE_STRING_PARAMETER(VR_TORQUE_MODE, torque_mode, "torque_mode", MAX_MODE_LENGTH, MODE_NAMES, N_MODES)
 
 /* ------------------------------------------------------------------------- stepping */
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
