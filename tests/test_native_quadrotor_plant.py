@@ -398,6 +398,7 @@ def _shipped_with_the_plant():
     return out
 
 
+@pytest.mark.exhaustive
 @pytest.mark.slow
 @pytest.mark.parametrize("scenario", _shipped_with_the_plant())
 def test_every_shipped_thesis_scenario_with_the_native_plant_equals_the_python_one(scenario):

@@ -109,6 +109,7 @@ def test_shipped_scenarios_give_the_same_bits_under_other_kernels():
     assert_same_bits(QUICK_STOP, QUICK_SCENARIOS)
 
 
+@pytest.mark.exhaustive
 @pytest.mark.slow
 def test_every_shipped_scenario_gives_the_same_bits_under_other_kernels():
     assert_same_bits(0.6, all_scenarios())

@@ -368,6 +368,7 @@ def test_a_shipped_scenario_resolves_to_the_document_it_was_before_the_rewrite(c
     assert loaded.hash() == frozen["sha256"]
 
 
+@pytest.mark.exhaustive
 @pytest.mark.slow
 @pytest.mark.parametrize("case", frozen_cases(), ids=lambda p: p.stem)
 def test_every_shipped_scenario_resolves_to_the_system_it_was(case):
