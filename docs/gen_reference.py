@@ -307,6 +307,13 @@ _FMU_NOTES = {
         'differentiation; AHRS angles and rates with noise and bias (constant and random walk); psi_dot from '
         '(2.8); seeded. Sample delays come from connection delays',
         'Sections 2.2, 3.4'),
+    'MeasurementsC': (
+        'native C twin of Measurements (`fmus/native/measurements`): the same variables, checks, messages and '
+        "warnings, and the same samples bit for bit, noise included: it draws numpy's random numbers "
+        '(`fmus/native/common/qcs_numpy_random.h`: default_rng(seed).spawn(2), PCG64, the ziggurat normals) in'
+        " the Python model's order; the FMU state holds the streams; no Python at run time: "
+        '`fmu: MeasurementsC`',
+        'Sections 2.2, 3.4'),
     'Predictor': (
         'synchronization-based predictor for measurement delay, `form`: `known_delay` (4.14a), '
         '`known_delay_control` (4.21), `unknown_lambda` (4.23)-(4.25), `unknown_delay` (4.30)-(4.31); '

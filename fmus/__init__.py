@@ -24,6 +24,7 @@ COMPONENTS: dict[str, Path] = {
     "OuterLoop": ROOT / "components" / "outer_loop_fmu.py",
     "OuterLoopC": ROOT / "native" / "outer_loop",
     "Measurements": ROOT / "components" / "measurements_fmu.py",
+    "MeasurementsC": ROOT / "native" / "measurements",
     "Wind": ROOT / "components" / "wind_fmu.py",
     "Predictor": ROOT / "components" / "predictor_fmu.py",
     "Camera": ROOT / "components" / "camera_fmu.py",
