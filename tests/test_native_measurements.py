@@ -153,10 +153,10 @@ def test_fmu_state_and_its_serialization_restore_the_random_streams(paths, tmp_p
 
 
 # ---------------------------------------------------------------------------------------------- shipped scenarios
-DISTURBED = ["chapter3/section_3_4_initial_velocity_disturbed.yaml", "chapter3/section_3_5_1_hover_integral_disturbed.yaml",
-             "chapter3/section_3_5_2_triangle_disturbed.yaml", "chapter5/section_5_4_hover_delay_025_disturbed.yaml",
-             "chapter5/section_5_4_hover_delay_125_disturbed.yaml", "chapter5/section_5_4_hover_delay_225_disturbed.yaml",
-             "chapter5/section_5_4_line_delay_025_disturbed.yaml", "chapter5/section_5_4_line_delay_225_disturbed.yaml"]
+DISTURBED = [f"chapter3/section_3_{s}_disturbed.yaml" for s in ("4_initial_velocity", "5_1_hover_integral",
+                                                                  "5_2_triangle")]
+DISTURBED += [f"chapter5/section_5_4_{s}_disturbed.yaml"
+              for s in ("hover_delay_025", "hover_delay_125", "hover_delay_225", "line_delay_025", "line_delay_225")]
 
 
 @pytest.mark.parametrize("scenario, stop_time", [

@@ -259,5 +259,6 @@ int measurements_valid(const MeasurementsModel *m) {
     const MeasurementsClock *clocks[2] = {&m->vicon_clock, &m->ahrs_clock};
     for (int i = 0; i < 2; i++)
         if ((unsigned)clocks[i]->sensor > MEASUREMENTS_AHRS) return 0;
-    return m->vicon_rng.spawn_depth <= QCS_RANDOM_MAX_SPAWN_DEPTH && m->ahrs_rng.spawn_depth <= QCS_RANDOM_MAX_SPAWN_DEPTH;
+    return m->vicon_rng.spawn_depth <= QCS_RANDOM_MAX_SPAWN_DEPTH &&
+           m->ahrs_rng.spawn_depth <= QCS_RANDOM_MAX_SPAWN_DEPTH;
 }
