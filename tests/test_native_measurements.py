@@ -12,8 +12,8 @@ import pytest
 
 from orchestrator.fmi.build import build_fmu, builtin_components, builtin_fmu_path
 from tests.conftest import ROOT
-from tests.native_twins import (assert_refused_as_python, assert_state_restores, compare_descriptions,
-                                compile_sources_alone, pair, run_swapped)
+from tests.native_twins import (assert_refused_as_python, assert_same_runs, assert_state_restores,
+                                compare_descriptions, compile_sources_alone, pair, run_completed, run_swapped)
 
 SOURCE = ROOT / "fmus" / "native" / "measurements"
 PYTHON, NATIVE = "Measurements", "MeasurementsC"
@@ -159,8 +159,23 @@ DISTURBED += [f"chapter5/section_5_4_{s}_disturbed.yaml"
               for s in ("hover_delay_025", "hover_delay_125", "hover_delay_225", "line_delay_025", "line_delay_225")]
 
 
+def test_the_disturbed_hover_with_implementation_native_sensors_equals_the_python_one_bit_for_bit():
+    """The representative quick case, through the scenario's choice: `components.sensors.implementation: native`
+    finds the twin (the top-level `implementation: native` is tested for every twin in
+    tests/test_implementation_choice.py)."""
+    import orchestrator
+
+    raw = orchestrator.load(ROOT / "scenarios" / "chapter3" / "section_3_4_hover_disturbed.yaml").raw
+    python = run_completed(raw, settings={"stop_time": 1.0})
+    native = run_completed(raw, settings={"stop_time": 1.0, "components.sensors.implementation": "native"})
+    assert native.summary["components"]["sensors"]["model_identifier"] == NATIVE
+    assert python.summary["components"]["sensors"]["model_identifier"] == PYTHON
+    a, _ = assert_same_runs(python, native)  # every recorded signal, bit for bit
+    measured, true = (a[:, 1 + python.labels.index(f"{n}[1]")] for n in ("sensors.p_meas", "plant.p"))  # 0: time
+    assert 1e-4 < np.std(measured - true) < 1e-2  # the Vicon noise (1 mm) is in it
+
+
 @pytest.mark.parametrize("scenario, stop_time", [
-    ("chapter3/section_3_4_hover_disturbed.yaml", 1.0),
     pytest.param("chapter5/section_5_4_line_delay_125_disturbed.yaml", 8.0, marks=pytest.mark.slow),
     *(pytest.param(s, 3.0, marks=[pytest.mark.slow, pytest.mark.exhaustive]) for s in DISTURBED),
 ])
