@@ -27,6 +27,7 @@ COMPONENTS: dict[str, Path] = {
     "Wind": ROOT / "components" / "wind_fmu.py",
     "Predictor": ROOT / "components" / "predictor_fmu.py",
     "Camera": ROOT / "components" / "camera_fmu.py",
+    "CameraC": ROOT / "native" / "camera",
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
     "DelayLine": ROOT / "native" / "delay_line",
     "MavlinkBridge": ROOT / "components" / "mavlink_bridge_fmu.py",
