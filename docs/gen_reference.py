@@ -321,10 +321,21 @@ _FMU_NOTES = {
         'image plane (2.14), moments (2.16), features q (2.17), orientation alpha, interaction matrix (2.11);'
         ' frame rate = its step; seeded pixel noise',
         'Section 2.1.3'),
+    'CameraC': (
+        'native C twin of Camera (`fmus/native/camera`): the same variables, checks and messages; frames '
+        "bit-identical (the same float operations in numpy's order), the pixel noise numpy's stream "
+        '(default_rng(seed), ported to C); no Python at run time: `fmu: CameraC`',
+        'Section 2.1.3'),
     'IbvsController': (
         'IBVS of Section 4.4.2 on (4.46)-(4.47), u = K(x - x*) with K = [2I, -I], optional unknown-lambda '
         'predictor (4.23)-(4.25) with the printed K~_e; yaw from alpha; when features are lost: level '
         'attitude, hover thrust, yaw held (`mode` = 1)',
+        'Sections 4.4.2, 4.5.2'),
+    'IbvsControllerC': (
+        'native C twin of IbvsController (`fmus/native/ibvs_controller`): the same variables, checks, '
+        "messages and tunable, the predictor's exact step exponential and its histories (up to 1000 steps of "
+        "delay) in the FMU state; results bit-identical (the same float operations in the Python model's "
+        'order); no Python at run time: `fmu: IbvsControllerC`',
         'Sections 4.4.2, 4.5.2'),
     'Reference': (
         'hover, line (hold / back and forth), triangle and polylines, circle; sinusoidal height and yaw; p_d,'

@@ -29,6 +29,7 @@ COMPONENTS: dict[str, Path] = {
     "Camera": ROOT / "components" / "camera_fmu.py",
     "CameraC": ROOT / "native" / "camera",
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
+    "IbvsControllerC": ROOT / "native" / "ibvs_controller",
     "DelayLine": ROOT / "native" / "delay_line",
     "MavlinkBridge": ROOT / "components" / "mavlink_bridge_fmu.py",
 }

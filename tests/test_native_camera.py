@@ -67,16 +67,24 @@ def _poses(rng, frames):
     return out
 
 
-def _frames(twins, poses):
-    outputs = [[t.reals(CAMERA_OUTPUTS)] for t in twins]
+def _step_both(twins, inputs, outputs, samples, step, changes=None):
+    """The outputs after initialization at samples[0], then after a step to each later sample (the inputs set
+    before it; changes[k], if any, too): one array per FMU."""
+    for t in twins:
+        t.set(dict(zip(inputs, samples[0])))
+    recorded = [[t.reals(outputs)] for t in twins]
     for t in twins:
         t.slave.exitInitializationMode()
-    for k, pose in enumerate(poses):
-        for t, out in zip(twins, outputs):
-            t.set(dict(zip(POSE, pose)))
-            t.slave.doStep(0.02 * k, 0.02)
-            out.append(t.reals(CAMERA_OUTPUTS))
-    return [np.array(out) for out in outputs]
+    for k, sample in enumerate(samples[1:]):
+        for t, out in zip(twins, recorded):
+            t.set({**(changes or {}).get(k, {}), **dict(zip(inputs, sample))})
+            t.slave.doStep(step * k, step)
+            out.append(t.reals(outputs))
+    return [np.array(out) for out in recorded]
+
+
+def _frames(twins, poses):
+    return _step_both(twins, POSE, CAMERA_OUTPUTS, poses, 0.02)
 
 
 @pytest.mark.parametrize("name", sorted(CAMERAS))
@@ -134,9 +142,158 @@ def test_camera_state_restores_the_held_features_and_the_noise_stream(camera_pat
     assert reference.tobytes() != unrestored.tobytes()  # the stream went on from the state
 
 
-# ---------------------------------------------------------------------------------------------- shipped scenario
-def test_visual_servoing_with_the_native_camera_equals_the_python_run_bit_for_bit():
-    """Section 4.5.2 over its first 3 s (the approach, features valid throughout): every recorded signal."""
-    python, native = run_swapped(SCENARIO, {"Camera": "CameraC"}, 3.0)
+# ---------------------------------------------------------------------------------------------- IbvsControllerC
+IBVS_SOURCE = ROOT / "fmus" / "native" / "ibvs_controller"
+IBVS_PAIR = ("IbvsController", "IbvsControllerC")
+IBVS_INPUTS = ([f"q[{i}]" for i in (1, 2, 3)] + ["features_valid", "alpha"] + [f"v[{i}]" for i in (1, 2, 3)]
+               + [f"eta[{i}]" for i in (1, 2, 3)] + ["psi_dot"])
+IBVS_OUTPUTS = (["T", "phi_d", "theta_d", "psi_d_out"] + [f"u[{i}]" for i in (1, 2, 3)] + ["mode"]
+                + [f"z[{i}]" for i in range(1, 7)])
+IBVS_STEP = 0.01
+
+
+@pytest.fixture(scope="module")
+def ibvs_paths(fmu_cache):
+    return {name: builtin_fmu_path(name) for name in IBVS_PAIR}
+
+
+def _with_variable_steps(path, folder):
+    """A copy of the FMU whose model description says canHandleVariableCommunicationStepSize="true" (after
+    checking it says "false"), for compare_descriptions, which wants that of every twin."""
+    import zipfile
+
+    folder.mkdir(parents=True, exist_ok=True)
+    copy = folder / path.name
+    with zipfile.ZipFile(path) as source, zipfile.ZipFile(copy, "w") as target:
+        for item in source.infolist():
+            data = source.read(item)
+            if item.filename == "modelDescription.xml":
+                flag = b'canHandleVariableCommunicationStepSize="false"'
+                assert data.count(flag) == 1, path
+                data = data.replace(flag, b'canHandleVariableCommunicationStepSize="true"')
+            target.writestr(item, data)
+    return copy
+
+
+def test_ibvs_twin_is_a_builtin_with_the_variables_of_the_python_controller(ibvs_paths, tmp_path):
+    """The same variables and structure; both keep their history on the grid of the first step (neither takes
+    variable communication steps)."""
+    assert builtin_components()["IbvsControllerC"] == IBVS_SOURCE
+    assert build_fmu(IBVS_SOURCE).path == ibvs_paths["IbvsControllerC"]
+    python, native = (_with_variable_steps(ibvs_paths[name], tmp_path / name) for name in IBVS_PAIR)
+    assert compare_descriptions(python, native) == 72
+    compile_sources_alone(ibvs_paths["IbvsControllerC"], tmp_path / "sources")
+
+
+def _ibvs_inputs(rng, steps):
+    """Features near and far from q* (u past g: the mapping's clipping), lost for stretches, yaw rates that
+    repeat (the step's exponential cached) and change, a yaw that winds past pi."""
+    out, psi = [], 0.2
+    for k in range(steps):
+        scale = 1.5 if k % 97 < 8 else 0.1
+        valid = 0.0 if 150 <= k % 200 < 170 else 1.0
+        psi_dot = 0.0 if k % 40 < 15 else float(rng.choice([0.3, -0.7, rng.normal(0.0, 1.0)]))
+        psi += psi_dot * IBVS_STEP + 0.05
+        out.append([-0.1 + rng.normal(0.0, scale), rng.normal(0.0, scale), 1.0 + rng.normal(0.0, scale), valid,
+                    rng.uniform(-3.0, 3.0), *rng.normal(0.0, 0.3, 3), *rng.normal(0.0, 0.1, 2), psi, psi_dot])
+    return out
+
+
+def _controls(twins, inputs, changes=None):
+    return _step_both(twins, IBVS_INPUTS, IBVS_OUTPUTS, inputs, IBVS_STEP, changes)
+
+
+CONTROLLERS = {
+    "defaults": {},
+    "predictor_off": {"predictor_enabled": False},
+    "velocity_delayed": {"velocity_delayed": True, "delay": 0.05},
+    "no_delay": {"delay": 0.0},
+    "other_gains": {"K": np.hstack([3.0 * np.eye(3), -1.5 * np.eye(3)]), "lambda_estimate": 0.95, "delay": 0.13,
+                    "q_star": [0.05, -0.02, 1.1], "alpha_star": -0.3, "mass": 1.2, "g": 9.81},
+}
+
+
+@pytest.mark.parametrize("name", sorted(CONTROLLERS))
+def test_every_controller_variant_controls_bit_for_bit_as_the_python_model(ibvs_paths, tmp_path, name):
+    twins = pair(ibvs_paths, tmp_path, name, CONTROLLERS[name])
+    python, native = _controls(twins, _ibvs_inputs(np.random.default_rng(sorted(CONTROLLERS).index(name)), 300))
+    assert python.tobytes() == native.tobytes()
+    mode = python[:, IBVS_OUTPUTS.index("mode")]
+    assert 0.0 < mode.mean() < 0.5  # servoing, features lost and found again
+    for t in twins:
+        assert t.messages(3) == []
+        t.close()
+
+
+def test_switching_the_predictor_in_flight_is_the_python_switch(ibvs_paths, tmp_path):
+    twins = pair(ibvs_paths, tmp_path, "switch", {})
+    changes = {60: {"predictor_enabled": False}, 130: {"predictor_enabled": True}}
+    python, native = _controls(twins, _ibvs_inputs(np.random.default_rng(21), 200), changes)
+    assert python.tobytes() == native.tobytes()
+    for t in twins:
+        assert t.messages(3) == []
+        t.close()
+
+
+@pytest.mark.parametrize("values, begins", [
+    ({"Ke_tilde[2,3]": float("inf")}, "Ke_tilde must be finite: Ke_tilde[2,3] = inf"),
+    ({"delay": float("inf")}, "the predictor step must be positive, got inf"),
+    ({"delay": -0.1}, "parameter delay = -0.1: must be >= 0"),
+    ({"lambda_estimate": 0.0}, "parameter lambda_estimate = 0: must be > 0"),
+    ({"mass": float("nan")}, "parameter mass = nan: must be a number"),
+])
+def test_bad_controller_parameters_are_refused_with_the_python_message(ibvs_paths, values, begins):
+    assert_refused_as_python(ibvs_paths, *IBVS_PAIR, values, begins)
+
+
+@pytest.mark.parametrize("delay, steps", [(0.015, [0.01]), (0.2, [0.01, 0.01, 0.02]), (0.2, [-0.01])])
+def test_steps_off_the_grid_are_refused_with_the_python_message(ibvs_paths, tmp_path, delay, steps):
+    """A delay that is no multiple of the host's first step, and a later step of another size."""
+    from fmpy.fmi1 import FMICallException
+
+    twins = pair(ibvs_paths, tmp_path, f"grid_{delay}_{len(steps)}_{steps[0]}", {"delay": delay})
+    for t in twins:
+        t.slave.exitInitializationMode()
+        for k, h in enumerate(steps):
+            if k < len(steps) - 1:
+                t.slave.doStep(0.01 * k, h)
+            else:
+                with pytest.raises(FMICallException):
+                    t.slave.doStep(0.01 * k, h)
+    python, native = (t.messages(3) for t in twins)
+    assert len(python) == 1 and native == python, (python, native)
+    for t in twins:
+        t.close()
+
+
+def test_controller_state_restores_the_predictor_and_its_histories(ibvs_paths, tmp_path):
+    inputs = _ibvs_inputs(np.random.default_rng(8), 120)
+
+    def step(twin, k):
+        twin.set(dict(zip(IBVS_INPUTS, inputs[k])))
+        twin.slave.doStep(IBVS_STEP * k, IBVS_STEP)
+        return twin.reals(IBVS_OUTPUTS)
+
+    reference, unrestored = assert_state_restores(ibvs_paths["IbvsControllerC"], tmp_path, {"delay": 0.05}, step,
+                                                  40, 120)
+    assert reference.tobytes() != unrestored.tobytes()
+
+
+# ---------------------------------------------------------------------------------------------- the scenario
+def test_visual_servoing_with_both_twins_equals_the_python_run_bit_for_bit():
+    """Section 4.5.2 over its first 2 s (the approach, features valid throughout), Camera and IbvsController both
+    native: every recorded signal (the whole run and each twin alone: the slow test below)."""
+    python, native = run_swapped(SCENARIO, {"Camera": "CameraC", "IbvsController": "IbvsControllerC"}, 2.0)
     assert python.shape == native.shape and python.shape[0] > 100
+    assert python.tobytes() == native.tobytes()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("swap", [{"Camera": "CameraC"}, {"IbvsController": "IbvsControllerC"},
+                                  {"Camera": "CameraC", "IbvsController": "IbvsControllerC"}],
+                         ids=["camera", "ibvs", "both"])
+def test_the_whole_visual_servoing_run_with_the_twins_equals_the_python_run_bit_for_bit(swap):
+    """All 30 s (the features stay valid throughout: the lost-feature mode is the scripted tests' above)."""
+    python, native = run_swapped(SCENARIO, swap, 30.0)
+    assert python.shape == native.shape == (1501, python.shape[1])
     assert python.tobytes() == native.tobytes()
