@@ -121,7 +121,8 @@ static void measure(Values *v) {
     memset(r + VR_L, 0, 2 * CAMERA_MAX_POINTS * 6 * sizeof(double));
     for (int k = 0; k < n; k++) {
         const double depth = depth_estimate <= 0.0 ? frame.depth[k] : depth_estimate;
-        if (frame.visible[k] && depth > 0.0) camera_interaction_rows(frame.y[k], depth, m->c.focal_length, r + VR_L + 12 * k);
+        if (frame.visible[k] && depth > 0.0)
+            camera_interaction_rows(frame.y[k], depth, m->c.focal_length, r + VR_L + 12 * k);
     }
 }
 

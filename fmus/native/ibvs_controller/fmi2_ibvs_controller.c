@@ -204,8 +204,9 @@ static void twin_log_warnings(Instance *inst) { (void)inst; }
 
 static int twin_state_valid(const Values *v) {
     const IbvsModel *m = &v->model;
-    return m->d >= 0 && m->d <= IBVS_MAX_DELAY_STEPS && m->d == m->core.d && m->newest >= 0 && m->newest <= m->d &&
-           m->core.newest >= 0 && m->core.newest <= m->d && (m->mode == IBVS_MODE_SERVOING || m->mode == IBVS_MODE_LOST);
+    return m->d >= 0 && m->d <= IBVS_MAX_DELAY_STEPS && m->d == m->core.d && m->newest >= 0 &&
+           m->newest <= m->d && m->core.newest >= 0 && m->core.newest <= m->d &&
+           (m->mode == IBVS_MODE_SERVOING || m->mode == IBVS_MODE_LOST);
 }
 
 /* fmi2DoStep: the header's, reporting fmi2Error when the step was refused (the time stays at its start) */
