@@ -266,6 +266,38 @@ def test_steps_off_the_grid_are_refused_with_the_python_message(ibvs_paths, tmp_
         t.close()
 
 
+def test_a_fixed_parameter_in_step_mode_is_refused_as_in_python(ibvs_paths, tmp_path):
+    from fmpy.fmi1 import FMICallException
+
+    twins = pair(ibvs_paths, tmp_path, "fixed", {})
+    for t in twins:
+        t.slave.exitInitializationMode()
+        t.slave.doStep(0.0, IBVS_STEP)
+        with pytest.raises(FMICallException):
+            t.set({"delay": 0.1})
+    python, native = (t.messages(3) for t in twins)
+    assert len(python) == 1 and native == python, (python, native)
+    for t in twins:
+        t.close()
+
+
+def test_a_delay_beyond_the_twins_history_is_refused_at_the_first_step(ibvs_paths, tmp_path):
+    """The one limit of the twin (its FMU state is plain values): 1000 steps of delay; the Python FMU has none."""
+    from fmpy.fmi1 import FMICallException
+
+    python, native = pair(ibvs_paths, tmp_path, "long_delay", {"delay": 10.01})
+    for t in (python, native):
+        t.slave.exitInitializationMode()
+    python.slave.doStep(0.0, IBVS_STEP)
+    with pytest.raises(FMICallException):
+        native.slave.doStep(0.0, IBVS_STEP)
+    assert python.messages(3) == []
+    assert native.messages(3) == ["delay = 10.01 s is 1001 steps of 0.01 s: this native twin keeps at most 1000 steps "
+                                  "of history; the step is the host's (first do_step) (do_step at t=0)"]
+    for t in (python, native):
+        t.close()
+
+
 def test_controller_state_restores_the_predictor_and_its_histories(ibvs_paths, tmp_path):
     inputs = _ibvs_inputs(np.random.default_rng(8), 120)
 
