@@ -25,6 +25,7 @@ COMPONENTS: dict[str, Path] = {
     "OuterLoopC": ROOT / "native" / "outer_loop",
     "Measurements": ROOT / "components" / "measurements_fmu.py",
     "Wind": ROOT / "components" / "wind_fmu.py",
+    "WindC": ROOT / "native" / "wind",
     "Predictor": ROOT / "components" / "predictor_fmu.py",
     "Camera": ROOT / "components" / "camera_fmu.py",
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",

@@ -540,5 +540,6 @@ class WindModel:
 
     @property
     def air_velocity(self) -> np.ndarray:
-        """Air velocity in N [m/s]: mean wind plus the gust components along e_u, e_v, e_w."""
-        return self.mean_wind + self.axes @ self.uvw
+        """Air velocity in N [m/s]: mean wind plus the gust components along e_u, e_v, e_w (a portable product:
+        numpy's @ is the BLAS kernel's, whose bits vary with the CPU, and the native twin must match)."""
+        return self.mean_wind + matvec(self.axes, self.uvw)
