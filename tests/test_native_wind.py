@@ -102,6 +102,10 @@ def test_every_model_gives_the_python_wind_bit_for_bit(paths, tmp_path, name):
     assert np.all(np.isfinite(mixed[0]))
     python, native = ([m for s, m in t.log if s in (0, 1)] for t in twins)
     assert native == [m.replace("Wind: ", "WindC: ", 1) for m in python], (python, native)
+    turbulent = name.startswith(("von_karman", "dryden"))
+    short = turbulent and name != "dryden_normalized_all_given"  # there L/V = 0.6 s: 50 s are long enough
+    assert len(python) == turbulent + short  # the scales in use, and a run shorter than 5 L/V
+    assert not turbulent or python[0].startswith(f"Wind: {MODELS[name].get('model', 'von_karman')}, L_u = ")
     for t in twins:
         t.close()
 
@@ -205,6 +209,16 @@ def test_fmu_state_and_its_serialization_restore_the_filters_and_the_random_stre
 
 
 # ---------------------------------------------------------------------------------------------- shipped scenarios
+def test_implementation_native_picks_the_twin_for_the_wind():
+    import orchestrator
+    from orchestrator.scenario.system import resolve
+
+    path = ROOT / "scenarios" / "chapter3" / "section_3_4_hover_disturbed.yaml"
+    system = resolve(orchestrator.load(path, set={"stop_time": 0.3, "components.wind.implementation": "native"}))
+    wind = system.components["wind"]
+    assert (wind.model.model_identifier, wind.implementation) == (NATIVE, "native")
+
+
 @pytest.mark.parametrize("scenario, stop_time", [
     ("chapter3/section_3_4_hover_disturbed.yaml", 1.0),  # the representative quick case: 1000 steps
     pytest.param("chapter3/section_3_4_hover_disturbed.yaml", None, marks=pytest.mark.slow),

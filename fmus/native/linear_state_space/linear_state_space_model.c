@@ -12,9 +12,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#define N_MAX (2 * LSS_MAX) /* the Van Loan block is (nx + nu) square */
+#include "qcs_portable_linalg.h"
 
-typedef double Square[N_MAX][N_MAX];
+/* the Van Loan block is (nx + nu) square: a QcsSquare holds it */
+_Static_assert(2 * LSS_MAX <= QCS_LINALG_MAX, "the Van Loan block fits a QcsSquare");
 
 int lss_init(LssModel *m, int nx, int nu, int ny, const double *a, const double *b, const double *c,
              const double *d, const double *x0, char *why, size_t size) {
@@ -67,129 +68,20 @@ void lss_output(const LssModel *m, const double *u, double *y) {
     for (int i = 0; i < m->ny; i++) y[i] = cx[i] + du[i];
 }
 
-/* ------------------------------------------------------------------------- matrix_exponential.expm */
-/* portable_linalg.matmul of two n x n matrices: out = outer(a[:, 0], b[0]), then += outer(a[:, p], b[p]) */
-static void matmul(const Square a, const Square b, int n, Square out) {
-    Square r;
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) r[i][j] = a[i][0] * b[0][j];
-    for (int p = 1; p < n; p++)
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++) r[i][j] += a[i][p] * b[p][j];
-    memcpy(out, r, sizeof r);
-}
-
-/* portable_linalg.solve(a, b) with a matrix right-hand side: 0 when a is singular (or not finite) */
-static int solve(Square a, Square b, int n, Square x) {
-    for (int k = 0; k < n; k++) {
-        int pivot = k; /* numpy's argmax of |a[k:, k]|: the first largest, a NaN before anything */
-        for (int i = k; i < n; i++) {
-            if (isnan(a[i][k])) {
-                pivot = i;
-                break;
-            }
-            if (fabs(a[i][k]) > fabs(a[pivot][k])) pivot = i;
-        }
-        if (a[pivot][k] == 0.0 || !isfinite(a[pivot][k])) return 0;
-        if (pivot != k)
-            for (int j = 0; j < n; j++) {
-                double t = a[k][j];
-                a[k][j] = a[pivot][j];
-                a[pivot][j] = t;
-                t = b[k][j];
-                b[k][j] = b[pivot][j];
-                b[pivot][j] = t;
-            }
-        for (int i = k + 1; i < n; i++) {
-            const double factor = a[i][k] / a[k][k];
-            if (factor != 0.0) {
-                for (int j = k; j < n; j++) a[i][j] = a[i][j] - factor * a[k][j];
-                for (int j = 0; j < n; j++) b[i][j] = b[i][j] - factor * b[k][j];
-            }
-        }
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        double acc[N_MAX];
-        for (int j = 0; j < n; j++) acc[j] = b[i][j];
-        for (int p = i + 1; p < n; p++)
-            for (int j = 0; j < n; j++) acc[j] = acc[j] - a[i][p] * x[p][j];
-        for (int j = 0; j < n; j++) x[i][j] = acc[j] / a[i][i];
-    }
-    return 1;
-}
-
-/* Pade(13) coefficients of Higham (2005), "The scaling and squaring method for the matrix exponential
- * revisited", as in matrix_exponential._B13 */
-static const double B13[14] = {64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
-                               1187353796428800.0, 129060195264000.0, 10559470521600.0, 670442572800.0,
-                               33522128640.0, 1323241920.0, 40840800.0, 960960.0, 16380.0, 182.0, 1.0};
-static const double THETA13 = 5.371920351148152;
-
-/* out = b0 m0 + b1 m1 + b2 m2, summed left to right, elementwise */
-static void combination(double b0, const Square m0, double b1, const Square m1, double b2, const Square m2, int n,
-                        Square out) {
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) out[i][j] = b0 * m0[i][j] + b1 * m1[i][j] + b2 * m2[i][j];
-}
-
-/* exp(a) of an n x n matrix; 0 and why when a is not finite or the Pade denominator is singular */
-static int expm(const Square a_in, int n, Square out, char *why, size_t size) {
-    Square a, a2, a4, a6, t, w, u, v, p, q;
-    double sums[N_MAX] = {0.0}; /* norm1: the largest column sum of magnitudes, summed row by row */
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) sums[j] = sums[j] + fabs(a_in[i][j]);
-    double norm = 0.0;
-    for (int j = 0; j < n; j++) {
-        if (!isfinite(sums[j])) { /* numpy's max is then NaN or inf: refused */
-            snprintf(why, size, "the matrix exponential needs a finite matrix");
-            return 0;
-        }
-        if (sums[j] > norm) norm = sums[j];
-    }
-    int s = 0; /* the least s with norm / 2^s <= theta_13, counted exactly */
-    while (norm / ldexp(1.0, s) > THETA13) s++;
-    const double scale = ldexp(1.0, s);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) a[i][j] = a_in[i][j] / scale;
-    const double *b = B13;
-    matmul(a, a, n, a2);
-    matmul(a2, a2, n, a4);
-    matmul(a4, a2, n, a6);
-    /* u = a (a6 (b13 a6 + b11 a4 + b9 a2) + b7 a6 + b5 a4 + b3 a2 + b1 I) */
-    combination(b[13], a6, b[11], a4, b[9], a2, n, t);
-    matmul(a6, t, n, w);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            t[i][j] = w[i][j] + b[7] * a6[i][j] + b[5] * a4[i][j] + b[3] * a2[i][j] + b[1] * (i == j ? 1.0 : 0.0);
-    matmul(a, t, n, u);
-    /* v = a6 (b12 a6 + b10 a4 + b8 a2) + b6 a6 + b4 a4 + b2 a2 + b0 I */
-    combination(b[12], a6, b[10], a4, b[8], a2, n, t);
-    matmul(a6, t, n, w);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            v[i][j] = w[i][j] + b[6] * a6[i][j] + b[4] * a4[i][j] + b[2] * a2[i][j] + b[0] * (i == j ? 1.0 : 0.0);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) {
-            p[i][j] = v[i][j] - u[i][j];
-            q[i][j] = v[i][j] + u[i][j];
-        }
-    if (!solve(p, q, n, out)) {
-        snprintf(why, size, "the matrix exponential's Pade denominator is singular");
-        return 0;
-    }
-    for (int k = 0; k < s; k++) matmul(out, out, n, out);
-    return 1;
-}
-
 /* matrix_exponential.zoh_discretize: Phi, Gamma from exp([[A h, B h], [0, 0]]) */
 static int discretise(LssModel *m, double h, char *why, size_t size) {
     const int n = m->nx, k = m->nu, total = n + k;
-    Square block = {{0.0}}, e;
+    QcsSquare block = {{0.0}}, e;
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++) block[i][j] = m->a[i][j] * h;
         for (int j = 0; j < k; j++) block[i][n + j] = m->b[i][j] * h;
     }
-    if (!expm(block, total, e, why, size)) return 0;
+    const int status = qcs_expm(block, total, e);
+    if (status != QCS_EXPM_OK) {
+        snprintf(why, size, status == QCS_EXPM_NOT_FINITE ? "the matrix exponential needs a finite matrix"
+                                                          : "the matrix exponential's Pade denominator is singular");
+        return 0;
+    }
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++) m->phi[i][j] = e[i][j];
         for (int j = 0; j < k; j++) m->gamma[i][j] = e[i][n + j];

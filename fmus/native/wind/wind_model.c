@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "qcs_portable_linalg.h"
 #include "qcs_python_text.h"
 
 const char *const WIND_MODEL_NAMES[] = {"von_karman", "dryden", "discrete_gust", "none", NULL};
@@ -29,11 +30,7 @@ static const double NOISE_INTENSITY = 3.141592653589793; /* two-sided intensity 
 static const double MIN_CORRELATION_TIMES = 5.0;
 #define LOW_ALTITUDE_LIMIT (1000.0 * FOOT) /* m, MIL-F-8785C low-altitude region */
 
-#define G WIND_MAX_GROUP
-#define KRON (G * G)  /* the Kronecker system of a group */
-#define BLOCK (2 * G) /* Van Loan's block of a group */
-
-typedef double Square[BLOCK][BLOCK];
+#define G WIND_MAX_GROUP /* a group's Kronecker system is G^2 square, its Van Loan block 2 G: both fit a QcsSquare */
 
 /* ------------------------------------------------------------------------- scales (Section 3.4, Table 3.2) */
 /* low_altitude_scales: MIL-F-8785C low-altitude L and sigma, height in m (sign ignored), W20 in m/s */
@@ -80,98 +77,11 @@ static int resolve_scales(const WindParameters *p, double out[6], char *why, siz
     return 1;
 }
 
-/* ------------------------------------------------------------------------- portable_linalg */
-/* solve(a, b) of an n x n system, b one column: 0 when a is singular (or not finite) */
-static int solve_vector(double a[KRON][KRON], double b[KRON], int n, double x[KRON]) {
-    for (int k = 0; k < n; k++) {
-        int pivot = k; /* numpy's argmax of |a[k:, k]|: the first largest, a NaN before anything */
-        for (int i = k; i < n; i++) {
-            if (isnan(a[i][k])) {
-                pivot = i;
-                break;
-            }
-            if (fabs(a[i][k]) > fabs(a[pivot][k])) pivot = i;
-        }
-        if (a[pivot][k] == 0.0 || !isfinite(a[pivot][k])) return 0;
-        if (pivot != k) {
-            for (int j = 0; j < n; j++) {
-                const double t = a[k][j];
-                a[k][j] = a[pivot][j];
-                a[pivot][j] = t;
-            }
-            const double t = b[k];
-            b[k] = b[pivot];
-            b[pivot] = t;
-        }
-        for (int i = k + 1; i < n; i++) {
-            const double factor = a[i][k] / a[k][k];
-            if (factor != 0.0) {
-                for (int j = k; j < n; j++) a[i][j] = a[i][j] - factor * a[k][j];
-                b[i] = b[i] - factor * b[k];
-            }
-        }
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        double acc = b[i];
-        for (int j = i + 1; j < n; j++) acc = acc - a[i][j] * x[j];
-        x[i] = acc / a[i][i];
-    }
-    return 1;
-}
-
-/* solve(a, b) with a matrix right-hand side, as in matrix_exponential.expm */
-static int solve_square(Square a, Square b, int n, Square x) {
-    for (int k = 0; k < n; k++) {
-        int pivot = k;
-        for (int i = k; i < n; i++) {
-            if (isnan(a[i][k])) {
-                pivot = i;
-                break;
-            }
-            if (fabs(a[i][k]) > fabs(a[pivot][k])) pivot = i;
-        }
-        if (a[pivot][k] == 0.0 || !isfinite(a[pivot][k])) return 0;
-        if (pivot != k)
-            for (int j = 0; j < n; j++) {
-                double t = a[k][j];
-                a[k][j] = a[pivot][j];
-                a[pivot][j] = t;
-                t = b[k][j];
-                b[k][j] = b[pivot][j];
-                b[pivot][j] = t;
-            }
-        for (int i = k + 1; i < n; i++) {
-            const double factor = a[i][k] / a[k][k];
-            if (factor != 0.0) {
-                for (int j = k; j < n; j++) a[i][j] = a[i][j] - factor * a[k][j];
-                for (int j = 0; j < n; j++) b[i][j] = b[i][j] - factor * b[k][j];
-            }
-        }
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        double acc[BLOCK];
-        for (int j = 0; j < n; j++) acc[j] = b[i][j];
-        for (int p = i + 1; p < n; p++)
-            for (int j = 0; j < n; j++) acc[j] = acc[j] - a[i][p] * x[p][j];
-        for (int j = 0; j < n; j++) x[i][j] = acc[j] / a[i][i];
-    }
-    return 1;
-}
-
-/* matmul of two n x n matrices: out = outer(a[:, 0], b[0]), then += outer(a[:, p], b[p]) */
-static void matmul(const Square a, const Square b, int n, Square out) {
-    Square r;
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) r[i][j] = a[i][0] * b[0][j];
-    for (int p = 1; p < n; p++)
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++) r[i][j] += a[i][p] * b[p][j];
-    memcpy(out, r, sizeof r);
-}
-
+/* ------------------------------------------------------------------------- portable_linalg (the rest of it in
+ * qcs_portable_linalg.h) */
 /* matmul(a, b.T) of two n x n matrices */
-static void matmul_transposed(const Square a, const Square b, int n, Square out) {
-    Square r;
+static void matmul_transposed(const QcsSquare a, const QcsSquare b, int n, QcsSquare out) {
+    QcsSquare r;
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) r[i][j] = a[i][0] * b[j][0];
     for (int p = 1; p < n; p++)
@@ -180,24 +90,11 @@ static void matmul_transposed(const Square a, const Square b, int n, Square out)
     memcpy(out, r, sizeof r);
 }
 
-/* norm1: the largest column sum of magnitudes, summed row by row (NaN when a sum is NaN, as numpy's max) */
-static double norm1(const Square a, int n) {
-    double sums[BLOCK] = {0.0};
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) sums[j] = sums[j] + fabs(a[i][j]);
-    double norm = sums[0];
-    for (int j = 1; j < n; j++) {
-        if (isnan(sums[j]) || isnan(norm)) return NAN;
-        if (sums[j] > norm) norm = sums[j];
-    }
-    return norm;
-}
-
 /* pivoted_cholesky then cholesky_psd: F with F F^T = Q (rows permuted back), Q symmetric positive semi-definite */
-static void cholesky_psd(const Square q, int n, Square f) {
-    Square rows, low = {{0.0}};
-    int perm[BLOCK];
-    double diag[BLOCK];
+static void cholesky_psd(const QcsSquare q, int n, QcsSquare f) {
+    QcsSquare rows, low = {{0.0}};
+    int perm[G];
+    double diag[G];
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) rows[i][j] = 0.5 * (q[i][j] + q[j][i]);
     double largest = 0.0;
@@ -238,59 +135,6 @@ static void cholesky_psd(const Square q, int n, Square f) {
     for (int i = 0; i < n; i++) memcpy(f[perm[i]], low[i], sizeof low[i]);
 }
 
-/* ------------------------------------------------------------------------- matrix_exponential.expm */
-/* Pade(13) coefficients of Higham (2005), "The scaling and squaring method for the matrix exponential
- * revisited", as in matrix_exponential._B13 */
-static const double B13[14] = {64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
-                               1187353796428800.0, 129060195264000.0, 10559470521600.0, 670442572800.0,
-                               33522128640.0, 1323241920.0, 40840800.0, 960960.0, 16380.0, 182.0, 1.0};
-static const double THETA13 = 5.371920351148152;
-
-/* exp(a) of an n x n matrix; 0 and why when a is not finite or the Pade denominator is singular */
-static int expm(const Square a_in, int n, Square out, char *why, size_t size) {
-    Square a, a2, a4, a6, t, w, u, v, p, q;
-    const double norm = norm1(a_in, n);
-    if (!isfinite(norm)) {
-        snprintf(why, size, "the matrix exponential needs a finite matrix");
-        return 0;
-    }
-    int s = 0; /* the least s with norm / 2^s <= theta_13, counted exactly */
-    while (norm / ldexp(1.0, s) > THETA13) s++;
-    const double scale = ldexp(1.0, s);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) a[i][j] = a_in[i][j] / scale;
-    const double *b = B13;
-    matmul(a, a, n, a2);
-    matmul(a2, a2, n, a4);
-    matmul(a4, a2, n, a6);
-    /* u = a (a6 (b13 a6 + b11 a4 + b9 a2) + b7 a6 + b5 a4 + b3 a2 + b1 I) */
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) t[i][j] = b[13] * a6[i][j] + b[11] * a4[i][j] + b[9] * a2[i][j];
-    matmul(a6, t, n, w);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            t[i][j] = w[i][j] + b[7] * a6[i][j] + b[5] * a4[i][j] + b[3] * a2[i][j] + b[1] * (i == j ? 1.0 : 0.0);
-    matmul(a, t, n, u);
-    /* v = a6 (b12 a6 + b10 a4 + b8 a2) + b6 a6 + b4 a4 + b2 a2 + b0 I */
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) t[i][j] = b[12] * a6[i][j] + b[10] * a4[i][j] + b[8] * a2[i][j];
-    matmul(a6, t, n, w);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            v[i][j] = w[i][j] + b[6] * a6[i][j] + b[4] * a4[i][j] + b[2] * a2[i][j] + b[0] * (i == j ? 1.0 : 0.0);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) {
-            p[i][j] = v[i][j] - u[i][j];
-            q[i][j] = v[i][j] + u[i][j];
-        }
-    if (!solve_square(p, q, n, out)) {
-        snprintf(why, size, "singular matrix");
-        return 0;
-    }
-    for (int k = 0; k < s; k++) matmul(out, out, n, out);
-    return 1;
-}
-
 /* ------------------------------------------------------------------------- discretisation */
 /* a group's A (n x n) and B (n x WIND_NOISES), and B B^T = matmul(B, B.T) */
 typedef struct {
@@ -298,7 +142,7 @@ typedef struct {
     double a[G][G], b[G][WIND_NOISES];
 } Group;
 
-static void b_bt(const Group *g, Square out) {
+static void b_bt(const Group *g, QcsSquare out) {
     for (int i = 0; i < g->n; i++)
         for (int j = 0; j < g->n; j++) {
             double total = g->b[i][0] * g->b[j][0];
@@ -309,10 +153,9 @@ static void b_bt(const Group *g, Square out) {
 
 /* stationary_covariance: P with A P + P A^T + B B^T = 0 (A Hurwitz), by Kronecker vectorisation:
  * (I (x) A + A (x) I) vec(P) = -vec(B B^T), vec column-major; then 0.5 (P + P^T). 0 when singular. */
-static int stationary_covariance(const Group *g, Square out) {
+static int stationary_covariance(const Group *g, QcsSquare out) {
     const int n = g->n, nn = n * n;
-    double lhs[KRON][KRON], rhs[KRON], p[KRON];
-    Square bb;
+    QcsSquare lhs, rhs, p, bb;
     b_bt(g, bb);
     for (int i = 0; i < n; i++)
         for (int k = 0; k < n; k++)
@@ -320,15 +163,15 @@ static int stationary_covariance(const Group *g, Square out) {
                 for (int l = 0; l < n; l++)
                     lhs[i * n + k][j * n + l] = (i == j ? 1.0 : 0.0) * g->a[k][l] + g->a[i][j] * (k == l ? 1.0 : 0.0);
     for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) rhs[i + n * j] = -bb[i][j];
-    if (!solve_vector(lhs, rhs, nn, p)) return 0;
+        for (int i = 0; i < n; i++) rhs[i + n * j][0] = -bb[i][j];
+    if (!qcs_solve(lhs, rhs, nn, 1, p)) return 0;
     for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) out[i][j] = 0.5 * (p[i + n * j] + p[j + n * i]);
+        for (int j = 0; j < n; j++) out[i][j] = 0.5 * (p[i + n * j][0] + p[j + n * i][0]);
     return 1;
 }
 
 /* discretize: Ad = e^{A h}, Qd = int_0^h e^{As} B B^T e^{A^T s} ds (Van Loan over h / 2^k, doubled back) */
-static int discretize(const Group *g, double h, Square ad, Square qd, char *why, size_t size) {
+static int discretize(const Group *g, double h, QcsSquare ad, QcsSquare qd, char *why, size_t size) {
     if (!(h > 0.0)) {
         char text[32];
         py_float_repr(h, text, sizeof text);
@@ -336,10 +179,10 @@ static int discretize(const Group *g, double h, Square ad, Square qd, char *why,
         return 0;
     }
     const int n = g->n;
-    Square a = {{0.0}}, m = {{0.0}}, e, bb, e12, t;
+    QcsSquare a = {{0.0}}, m = {{0.0}}, e, bb, e12, t;
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) a[i][j] = g->a[i][j];
-    const double norm = norm1(a, n) * h;
+    const double norm = qcs_norm1(a, n) * h;
     int halvings = 0;
     if (norm > 1.0) {
         const double up = ceil(log2(norm));
@@ -357,19 +200,24 @@ static int discretize(const Group *g, double h, Square ad, Square qd, char *why,
             m[i][n + j] = bb[i][j] * sub;
             m[n + i][n + j] = g->a[j][i] * sub;
         }
-    if (!expm(m, 2 * n, e, why, size)) return 0;
+    const int status = qcs_expm(m, 2 * n, e);
+    if (status != QCS_EXPM_OK) {
+        snprintf(why, size, status == QCS_EXPM_NOT_FINITE ? "the matrix exponential needs a finite matrix"
+                                                          : "singular matrix");
+        return 0;
+    }
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
             ad[i][j] = e[n + j][n + i]; /* e^{A sub} = F22^T */
             e12[i][j] = e[i][n + j];
         }
-    matmul(ad, e12, n, qd); /* Van Loan: Qd = F22^T F12 */
+    qcs_matmul(ad, e12, n, qd); /* Van Loan: Qd = F22^T F12 */
     for (int k = 0; k < halvings; k++) { /* x over 2 sub-steps: Ad^2, Ad Qd Ad^T + Qd */
-        matmul(ad, qd, n, t);
+        qcs_matmul(ad, qd, n, t);
         matmul_transposed(t, ad, n, t);
         for (int i = 0; i < n; i++)
             for (int j = 0; j < n; j++) qd[i][j] = t[i][j] + qd[i][j];
-        matmul(ad, ad, n, ad);
+        qcs_matmul(ad, ad, n, ad);
     }
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) t[i][j] = 0.5 * (qd[i][j] + qd[j][i]);
@@ -392,7 +240,7 @@ static int transition(WindModel *m, double h, char *why, size_t size) {
     double rows[WIND_MAX_STATES][2 * WIND_MAX_STATES] = {{0.0}}; /* the previous transition stays on a refusal */
     for (int g = 0; g < m->n_groups; g++) {
         Group group;
-        Square ad, qd, f;
+        QcsSquare ad, qd, f;
         group_of(m, g, &group);
         if (!discretize(&group, h, ad, qd, why, size)) return 0;
         cholesky_psd(qd, group.n, f);
@@ -434,7 +282,7 @@ static const Form DRYDEN_VW = {2, 3, {1.0, 1.7320508075688772}, {1.0, 2.0, 1.0}}
 /* the stationary variance of filter i (states from start, n of them) driven by its column of B alone */
 static int filter_variance(const WindModel *m, int i, int start, int n, double *var) {
     Group g;
-    Square p;
+    QcsSquare p;
     memset(&g, 0, sizeof g);
     g.n = n;
     for (int r = 0; r < n; r++) {
@@ -562,7 +410,7 @@ static int turbulence_bank(WindModel *m, uint64_t seed, char *why, size_t size) 
     if (!independent_groups(m, why, size)) return 0;
     for (int g = 0; g < m->n_groups; g++) {
         Group group;
-        Square p, f;
+        QcsSquare p, f;
         group_of(m, g, &group);
         if (!stationary_covariance(&group, p)) {
             snprintf(why, size, "singular matrix");
