@@ -302,6 +302,12 @@ _FMU_NOTES = {
         'of the step); outputs the gust velocity in N (for the drag) and the MIL-F-8785C angular rates added '
         'to the rotational rates; seeded',
         'Section 3.4, Table 3.2'),
+    'WindC': (
+        'native C twin of Wind (`fmus/native/wind`): both turbulence models, their discretisation, stationary '
+        "start and Cholesky factor, the gusts and the mean wind, with the same variables, checks, messages, log"
+        " and tunable `enabled`; numpy's random stream for a seed (`qcs_numpy_random.h`), so the outputs are "
+        'bit-identical; no Python at run time: `fmu: WindC`',
+        'Section 3.4, Table 3.2'),
     'Measurements': (
         'Vicon position with noise, sample-and-hold at up to 200 Hz; velocity by low-pass numerical '
         'differentiation; AHRS angles and rates with noise and bias (constant and random walk); psi_dot from '
