@@ -219,18 +219,26 @@ def test_implementation_native_picks_the_twin_for_the_wind():
     assert (wind.model.model_identifier, wind.implementation) == (NATIVE, "native")
 
 
+DISTURBED = (["chapter3/section_3_4_hover_disturbed.yaml", "chapter3/section_3_4_initial_velocity_disturbed.yaml",
+              "chapter3/section_3_5_1_hover_integral_disturbed.yaml", "chapter3/section_3_5_2_triangle_disturbed.yaml"]
+             + [f"chapter5/section_5_4_{path}_delay_{delay}_disturbed.yaml"
+                for path in ("hover", "line") for delay in ("025", "125", "225")])
+
+
+def test_the_sweep_covers_every_shipped_scenario_with_a_wind():
+    from orchestrator.scenario.schema import load_document
+
+    with_wind = []
+    for path in sorted((ROOT / "scenarios").rglob("*.yaml")):
+        raw, _, _ = load_document(path)  # a variant's components are in its base: read through it
+        if any(isinstance(c, dict) and c.get("fmu") == PYTHON for c in (raw.get("components") or {}).values()):
+            with_wind.append(path.relative_to(ROOT / "scenarios").as_posix())
+    assert sorted(with_wind) == sorted(DISTURBED)
+
+
 @pytest.mark.parametrize("scenario, stop_time", [
-    ("chapter3/section_3_4_hover_disturbed.yaml", 1.0),  # the representative quick case: 1000 steps
-    pytest.param("chapter3/section_3_4_hover_disturbed.yaml", None, marks=pytest.mark.slow),
-    pytest.param("chapter3/section_3_4_initial_velocity_disturbed.yaml", None,
-                 marks=[pytest.mark.slow, pytest.mark.exhaustive]),
-    pytest.param("chapter3/section_3_5_1_hover_integral_disturbed.yaml", None,
-                 marks=[pytest.mark.slow, pytest.mark.exhaustive]),
-    pytest.param("chapter3/section_3_5_2_triangle_disturbed.yaml", None,
-                 marks=[pytest.mark.slow, pytest.mark.exhaustive]),
-] + [pytest.param(f"chapter5/section_5_4_{path}_delay_{delay}_disturbed.yaml", None,
-                   marks=[pytest.mark.slow, pytest.mark.exhaustive])
-      for path in ("hover", "line") for delay in ("025", "125", "225")])
+    (DISTURBED[0], 1.0),  # the representative quick case: 1000 steps; each one whole in the exhaustive pass
+] + [pytest.param(path, None, marks=[pytest.mark.slow, pytest.mark.exhaustive]) for path in DISTURBED])
 def test_shipped_disturbed_scenarios_with_the_native_wind_equal_the_python_ones_bit_for_bit(scenario, stop_time):
     """Every recorded signal bit for bit: the twin's arithmetic is the Python model's, its draws numpy's."""
     import orchestrator
