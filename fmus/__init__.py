@@ -26,6 +26,7 @@ COMPONENTS: dict[str, Path] = {
     "Measurements": ROOT / "components" / "measurements_fmu.py",
     "MeasurementsC": ROOT / "native" / "measurements",
     "Wind": ROOT / "components" / "wind_fmu.py",
+    "WindC": ROOT / "native" / "wind",
     "Predictor": ROOT / "components" / "predictor_fmu.py",
     "Camera": ROOT / "components" / "camera_fmu.py",
     "CameraC": ROOT / "native" / "camera",

@@ -1,7 +1,7 @@
 /* The IBVS outer loop of fmus/models/ibvs.py and the unknown-lambda SynchronizationPredictor of
  * fmus/models/predictor.py it runs on, with the same checks and messages and the same operations in the same
  * order: products are portable_linalg's (matvec rows summed from their first product on), the step's exponential
- * is matrix_exponential.zoh_discretize's (Van Loan's block, the expm of qcs_expm.h), the matrices carry numpy's
+ * is matrix_exponential.zoh_discretize's (Van Loan's block, the expm of qcs_portable_linalg.h), the matrices carry numpy's
  * signed zeros (-np.block(...), -np.eye) and the mapping (4.45) is outer_loop.thrust_attitude_npsi /
  * virtual_control_npsi's numpy path. Each double operation is rounded once (no
  * -ffast-math, no FMA contraction) and sin, cos, asin, sqrt come from the same libm as Python's math module, so
@@ -12,11 +12,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "qcs_expm.h"
+#include "qcs_portable_linalg.h"
 #include "qcs_python_text.h"
 
 #define N_BLOCK 12 /* Van Loan's block of z' = M z + w: (n + n) square, n = 6 */
-_Static_assert(N_BLOCK <= QCS_EXPM_MAX, "the Van Loan block fits the matrices of qcs_expm.h");
+_Static_assert(N_BLOCK <= QCS_LINALG_MAX, "the Van Loan block fits a QcsSquare");
 
 /* ------------------------------------------------------------------------- small products */
 /* portable_linalg.matvec_rows: each row summed from its first product on */
@@ -95,7 +95,11 @@ static int predictor_advance(IbvsPredictor *p, double chi, const double u[3], ch
             for (int j = 0; j < 6; j++) block[i][j] = (chi * p->A0[i][j] + p->lam * p->A1[i][j]) * p->step;
             for (int j = 0; j < 6; j++) block[i][6 + j] = (i == j ? 1.0 : 0.0) * p->step;
         }
-        if (!qcs_expm(block, N_BLOCK, e, why, size)) return 0;
+        const int status = qcs_expm(block, N_BLOCK, e);
+        if (status != QCS_EXPM_OK) {
+            snprintf(why, size, "%s", qcs_expm_why(status));
+            return 0;
+        }
         for (int i = 0; i < 6; i++)
             for (int j = 0; j < 6; j++) p->phi[i][j] = e[i][j], p->gamma[i][j] = e[i][6 + j];
         p->cache_key = chi;

@@ -12,12 +12,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "qcs_expm.h"
+#include "qcs_portable_linalg.h"
 
-#define N_MAX (2 * LSS_MAX) /* the Van Loan block is (nx + nu) square */
-
-_Static_assert(N_MAX <= QCS_EXPM_MAX, "the Van Loan block fits the matrices of qcs_expm.h");
-typedef QcsSquare Square;
+/* the Van Loan block is (nx + nu) square: a QcsSquare holds it */
+_Static_assert(2 * LSS_MAX <= QCS_LINALG_MAX, "the Van Loan block fits a QcsSquare");
 
 int lss_init(LssModel *m, int nx, int nu, int ny, const double *a, const double *b, const double *c,
              const double *d, const double *x0, char *why, size_t size) {
@@ -70,16 +68,19 @@ void lss_output(const LssModel *m, const double *u, double *y) {
     for (int i = 0; i < m->ny; i++) y[i] = cx[i] + du[i];
 }
 
-
 /* matrix_exponential.zoh_discretize: Phi, Gamma from exp([[A h, B h], [0, 0]]) */
 static int discretise(LssModel *m, double h, char *why, size_t size) {
     const int n = m->nx, k = m->nu, total = n + k;
-    Square block = {{0.0}}, e;
+    QcsSquare block = {{0.0}}, e;
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++) block[i][j] = m->a[i][j] * h;
         for (int j = 0; j < k; j++) block[i][n + j] = m->b[i][j] * h;
     }
-    if (!qcs_expm(block, total, e, why, size)) return 0;
+    const int status = qcs_expm(block, total, e);
+    if (status != QCS_EXPM_OK) {
+        snprintf(why, size, "%s", qcs_expm_why(status));
+        return 0;
+    }
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++) m->phi[i][j] = e[i][j];
         for (int j = 0; j < k; j++) m->gamma[i][j] = e[i][n + j];
