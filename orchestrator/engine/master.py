@@ -22,19 +22,23 @@ run of steps. Observers are called only at the steps they ask for.
 """
 from __future__ import annotations
 
+import ctypes
 import math
+import os
 import time
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
 
-from orchestrator.fmi.fmu import DISCRETE_TYPES, FmuCallError, FmuInstance, RealPort, StepKernel, TypedPort, step_kernel_implementation
+from orchestrator.fmi import fmu as _fmu
+from orchestrator.fmi.fmu import (DISCRETE_TYPES, BlockPlan, BlockRead, BlockUnit, FmuCallError, FmuInstance, RealPort,
+                                  StepKernel, TypedPort, check_block_layout, step_kernel_implementation)
 from orchestrator.engine.channel_models import Link, Realisation
 from orchestrator.engine.manipulators import OutputManipulator
 from orchestrator.scenario.events import OutputChange
 from orchestrator.fmi.remote import RemoteInstance
-from orchestrator.engine.signal_history import SignalHistory
+from orchestrator.engine.signal_history import BLOCK_ROWS, MIN_ROWS, SignalHistory
 from orchestrator.scenario.system import VEHICLE_OUTPUTS, Component, System, describe_connection
 
 
@@ -81,8 +85,21 @@ class _Runner:
         self.record_port = None
 
 
+STEPPINGS = ("block", "per-step")
+
+
+def stepping_implementation() -> str:
+    """"block" when the compiled kernel is in use (the default), else "per-step"; QCS_STEP_KERNEL=c-step keeps
+    the compiled kernel per FMU step under today's Python loop (the reference the block stepper is tested
+    against) and QCS_STEP_KERNEL=python runs both the loop and the kernel in Python."""
+    if step_kernel_implementation() != "c" or os.environ.get("QCS_STEP_KERNEL", "").lower() == "c-step":
+        return "per-step"
+    return "block"
+
+
 class Master:
-    def __init__(self, system: System, observers: list[Observer] | None = None, recorder=None):
+    def __init__(self, system: System, observers: list[Observer] | None = None, recorder=None,
+                 stepping: str | None = None):
         self.system = system
         self.observers = list(observers or [])
         #: Recording is part of the loop rather than an observer: it may happen every step, and a Python call
@@ -93,6 +110,16 @@ class Master:
         self.k = 0
         #: "c" or "python": which StepKernel implementation steps the FMUs (the results are the same bits)
         self.step_kernel = step_kernel_implementation()
+        #: "block": the compiled kernel runs whole blocks of macro steps (_fmi_step.advance, calling Python back
+        #: only for the Python-side runners); "per-step": the Python loop calls the kernel per FMU step. Same bits.
+        self.stepping = stepping or stepping_implementation()
+        if self.stepping not in STEPPINGS:
+            raise ValueError(f"stepping must be one of {', '.join(STEPPINGS)}, not {self.stepping!r}")
+        if self.stepping == "block":
+            if self.step_kernel != "c":
+                raise ValueError("block stepping needs the compiled step kernel (orchestrator.fmi._fmi_step)")
+            check_block_layout()
+        self._block: tuple | None = None  # (BlockPlan, what it points into), made at the first block
         #: None, or an int64 array [k, component index, phase, ...] the master and the step kernel keep current
         #: (phase 0 initialization, 1 stepping): it lives in memory shared with a watching process, which can
         #: then tell where a crashed simulation was (orchestrator/fmi/isolation.py)
@@ -217,7 +244,9 @@ class Master:
                         for parts in self._link_parts.values()])
         # an applied input of the last recorded row of a block is read up to ratio - 1 - offset rows further back
         reach = max([ratio - 1 - off for _, _, off, ratio, _ in self.record_applied] + [0])
-        self.history = SignalHistory(len(self.channels), lookback + reach)
+        # the block stepper leaves C only between blocks, so it gets a deeper ring and longer blocks
+        self.history = SignalHistory(len(self.channels), lookback + reach,
+                                     BLOCK_ROWS if self.stepping == "block" else MIN_ROWS)
         #: _advance never runs more steps than the ring holds, so recorded rows are still there at its end
         self.chunk = self.history.size - 1 - reach
 
@@ -466,7 +495,86 @@ class Master:
             obs.observe(self, k)
 
     def _advance(self, k0: int, k1: int) -> None:
-        """Macro steps k0 .. k1-1 (k1 - k0 <= chunk). The hot loop of the whole tool: every lookup is local, reads
+        """Macro steps k0 .. k1-1 (k1 - k0 <= chunk)."""
+        if self.stepping == "block":
+            self._advance_block(k0, k1)
+        else:
+            self._advance_per_step(k0, k1)
+
+    def _advance_block(self, k0: int, k1: int) -> None:
+        """_advance_per_step in C: _fmi_step.advance runs the block with the plan made by _plan_blocks."""
+        if self._block is None:
+            self._block = self._plan_blocks()
+        plan = self._block[0]
+        rec = self.recorder
+        if rec is not None:
+            rec.reserve((k1 - k0) // rec.every + 1)
+        if rec is not None and self._rec_only:
+            data = rec.data
+            if data.dtype != np.float64 or not data.flags.c_contiguous or not data.flags.writeable:
+                raise RuntimeError("the block stepper records into a writeable C-contiguous float64 buffer")
+            plan.n_reads, plan.rec_data, plan.rec_cols = len(self._rec_only), data.ctypes.data, data.shape[1]
+            plan.rec_every, plan.rec_row = rec.every, rec.count
+        else:
+            plan.n_reads = 0
+        try:
+            code = _fmu._fmi_step.advance(self._block[1], k0, k1)
+            if code:
+                failed = plan.failed
+                unit = self._step_order[failed] if failed >= 0 else self._rec_only[-1 - failed][0]
+                unit.inst.fail(code)
+        except BaseException:
+            self.k = plan.k  # the failing macro step: its start time is when the run ended
+            self._record_rows(k0, plan.k)  # the rows of the steps that completed
+            raise
+        self._record_rows(k0, k1)
+        self.k = k1
+
+    def _plan_blocks(self) -> tuple:
+        """The BlockPlan of the step order: StepState runners are stepped in C, the others called back."""
+        data, mask = self.history.data, self.history.mask
+        pending = self._pending
+        keep: list = []
+        units = (BlockUnit * max(len(self._step_order), 1))()
+        for unit, r in zip(units, self._step_order):
+            unit.runner = r
+            unit.ratio = r.ratio
+            unit.kernel = r.state if r.call is _fmu._fmi_step.step else None
+            unit.pub_due = -1
+            if r.publish_later:
+                cols = np.ascontiguousarray(r.out_cols, dtype=np.int64)
+                held = np.zeros(r.out_port.n)
+                keep += [cols, held]
+                unit.n_pub, unit.pub_from = r.out_port.n, r.out_port.values.ctypes.data
+                unit.pub_cols, unit.pub_values = cols.ctypes.data, held.ctypes.data
+
+        def apply_pending(k: int) -> None:
+            row_next = (k + 1) & mask
+            for cols, values in pending.pop(k + 1, ()):
+                data[row_next, cols] = values
+
+        reads = (BlockRead * max(len(self._rec_only), 1))()
+        for read, (r, positions) in zip(reads, self._rec_only):
+            port, inst = r.record_port, r.inst
+            if getattr(inst, "NATIVE_CALLS", True):
+                where = np.ascontiguousarray(positions, dtype=np.int64)
+                keep.append(where)
+                read.get_real, read.component = ctypes.cast(inst._get_real, ctypes.c_void_p), inst._component
+                read.vrs, read.n = ctypes.cast(port.vr_array, ctypes.c_void_p), port.n
+                read.values, read.positions = ctypes.cast(port.buffer, ctypes.c_void_p), where.ctypes.data
+            else:
+                def python_read(row: int, inst=inst, port=port, positions=positions) -> None:
+                    self.recorder.data[row][positions] = inst.read(port)
+                read.python_read = python_read
+        plan = BlockPlan(ring=data.ctypes.data, ring_cols=data.shape[1], ring_mask=mask,
+                         t0=self.system.start_time, h=self.system.base_step, carry=int(bool(self._carry)),
+                         n_units=len(self._step_order), units=ctypes.addressof(units), pending=pending,
+                         apply_pending=apply_pending, reads=ctypes.addressof(reads), k=0, failed=0)
+        return plan, ctypes.addressof(plan), units, reads, keep
+
+    def _advance_per_step(self, k0: int, k1: int) -> None:
+        """Macro steps k0 .. k1-1 (k1 - k0 <= chunk), one Python iteration per macro step: the reference of the
+        block stepper, and what runs without the compiled kernel. The hot loop of the whole tool: every lookup is local, reads
         and writes go straight between FMU and history where the columns allow it, and the recorded channels
         are copied out of the history in one block at the end."""
         data = self.history.data

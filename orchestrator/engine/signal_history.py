@@ -13,11 +13,14 @@ import numpy as np
 #: The ring holds at least this many rows, so the master can step this many base steps before it copies the
 #: recorded rows out in one block (a per-step copy would cost as much as a twelfth of a pythonfmu step).
 MIN_ROWS = 64
+#: The ring of the block stepper (Master._advance_block): it returns to Python only between blocks, so a block
+#: may run this many steps when no observer asks to see one earlier.
+BLOCK_ROWS = 1024
 
 
 class SignalHistory:
-    def __init__(self, n_channels: int, max_lookback: int):
-        size = MIN_ROWS
+    def __init__(self, n_channels: int, max_lookback: int, min_rows: int = MIN_ROWS):
+        size = min_rows
         while size < max_lookback + 2:
             size *= 2
         self.size = size

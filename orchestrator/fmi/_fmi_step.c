@@ -53,17 +53,8 @@ typedef struct {
     long long id;
 } StepState;
 
-static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    (void)self;
-    if (nargs != 3) {
-        PyErr_SetString(PyExc_TypeError, "step(state_address, k, t) takes 3 arguments");
-        return NULL;
-    }
-    StepState *s = (StepState *)PyLong_AsVoidPtr(args[0]);
-    long long k = PyLong_AsLongLong(args[1]);
-    double t = PyFloat_AsDouble(args[2]);
-    if (PyErr_Occurred())
-        return NULL;
+/* One step of one FMU: 0, a nonzero code, or -1 with a Python exception set. */
+static long step_once(StepState *s, long long k, double t) {
     int status;
     if (s->progress) {
         s->progress[0] = k;
@@ -84,29 +75,217 @@ static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
             status = n == s->n_in ? s->set_real(s->component, s->in_vrs, n, in)
                                   : s->set_real(s->component, s->changed_vrs, n, s->changed_values);
             if (PyErr_Occurred())
-                return NULL;
+                return -1;
             if (status > 1)
-                return PyLong_FromLong((1 << 4) | status);
+                return (1 << 4) | status;
             memcpy(s->last, in, s->n_in * sizeof(double)); /* given now; the others were equal bits already */
         }
     }
     status = s->do_step(s->component, t, s->h, 1);
     if (PyErr_Occurred())
-        return NULL;
+        return -1;
     if (status > 1)
-        return PyLong_FromLong((2 << 4) | status);
+        return (2 << 4) | status;
     if (s->n_out) {
         status = s->get_real(s->component, s->out_vrs, s->n_out, s->out_values);
         if (PyErr_Occurred())
-            return NULL;
+            return -1;
         if (status > 1)
-            return PyLong_FromLong((3 << 4) | status);
+            return (3 << 4) | status;
         if (s->out_cols) {
             double *row = s->ring + ((k + 1) & s->ring_mask) * (long long)s->ring_cols;
             for (size_t j = 0; j < s->n_out; j++)
                 row[s->out_cols[j]] = s->out_values[j];
         }
     }
+    return 0;
+}
+
+/* 0 with a TypeError set unless the call has three arguments */
+static int three_arguments(Py_ssize_t nargs, const char *usage) {
+    if (nargs == 3)
+        return 1;
+    PyErr_Format(PyExc_TypeError, "%s takes 3 arguments", usage);
+    return 0;
+}
+
+static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (!three_arguments(nargs, "step(state_address, k, t)"))
+        return NULL;
+    StepState *s = (StepState *)PyLong_AsVoidPtr(args[0]);
+    long long k = PyLong_AsLongLong(args[1]);
+    double t = PyFloat_AsDouble(args[2]);
+    if (PyErr_Occurred())
+        return NULL;
+    long code = step_once(s, k, t);
+    return code < 0 ? NULL : PyLong_FromLong(code);
+}
+
+/* ------------------------------------------------------------------------------------------ the block stepper
+ * advance(plan_address, k0, k1) -> code runs macro steps k0 .. k1-1 of the master's plan exactly as
+ * Master._advance_per_step does (orchestrator/engine/master.py), without returning to Python between them:
+ *
+ *   per macro step k: copy row k to row k + 1 when carry is set (components slower than the base step hold
+ *   their outputs); write the outputs of slow components without feedthrough that are due at row k + 1 (each
+ *   unit's own copy, taken when it stepped) and, when the master's dict of Python-side pending writes is not
+ *   empty, let apply_pending(k) write its entries for row k + 1; then every unit whose ratio divides k: a
+ *   StepState unit is stepped here, any other (input tables, channel-model links, output manipulators,
+ *   Integer/Boolean steps, Python kernels of remote FMUs) is called back as runner.call(runner.state, k, t),
+ *   read from the runner at that moment as the Python loop does; then, at a recording row, the recorded-only
+ *   variables are got with fmi2GetReal into row rec_row of rec_data (or by python_read(rec_row)).
+ *
+ * code 0: all done, plan->k = k1. A nonzero code is a StepState code of unit plan->failed (or, when failed is
+ * -1 - i, the fmi2GetReal of read i) in macro step plan->k, which has not completed. A Python exception
+ * (from a callback, an FMU, or a signal handler: Ctrl-C is checked every macro step) is passed on with
+ * plan->k the macro step it interrupted. rec_row is advanced past the rows written. */
+typedef struct {
+    StepState *kernel;        /* NULL: call the runner back */
+    PyObject *runner;
+    long long ratio;
+    size_t n_pub;             /* > 0: a slow component without feedthrough, its outputs published when due */
+    const double *pub_from;   /* its output port's values after the step */
+    const long long *pub_cols;
+    double *pub_values;       /* their copy, until row pub_due */
+    long long pub_due;        /* -1: nothing due */
+} BlockUnit;
+
+typedef struct {
+    get_real_t get_real;
+    void *component;
+    const unsigned int *vrs;
+    size_t n;
+    double *values;
+    const long long *positions; /* columns of the recording row */
+    PyObject *python_read;      /* NULL: read in C, else called with the recording row */
+} BlockRead;
+
+typedef struct {
+    double *ring;
+    size_t ring_cols;
+    long long ring_mask;
+    double t0;
+    double h;
+    long long carry;
+    size_t n_units;
+    BlockUnit *units;
+    PyObject *pending;          /* the master's dict {row: [(columns, values)]} written by Python-side units */
+    PyObject *apply_pending;
+    size_t n_reads;
+    BlockRead *reads;
+    double *rec_data;
+    size_t rec_cols;
+    long long rec_every;
+    long long rec_row;
+    long long k;
+    long long failed;
+} BlockPlan;
+
+static PyObject *str_call, *str_state;
+
+static long call_back(PyObject *runner, long long k, double t) {
+    PyObject *call = PyObject_GetAttr(runner, str_call);
+    if (!call)
+        return -1;
+    PyObject *args[3] = {PyObject_GetAttr(runner, str_state), PyLong_FromLongLong(k), PyFloat_FromDouble(t)};
+    PyObject *result = NULL;
+    if (args[0] && args[1] && args[2])
+        result = PyObject_Vectorcall(call, args, 3, NULL);
+    Py_DECREF(call);
+    for (int i = 0; i < 3; i++)
+        Py_XDECREF(args[i]);
+    if (!result)
+        return -1;
+    long code = PyObject_IsTrue(result) ? PyLong_AsLong(result) : 0;
+    Py_DECREF(result);
+    if (code == -1 && PyErr_Occurred())
+        return -1;
+    return code < 0 ? 0 : code; /* codes are (call << 4) | status, never negative */
+}
+
+static PyObject *call_with(PyObject *fn, long long value) {
+    PyObject *arg = PyLong_FromLongLong(value);
+    if (!arg)
+        return NULL;
+    PyObject *result = PyObject_CallOneArg(fn, arg);
+    Py_DECREF(arg);
+    return result;
+}
+
+static PyObject *advance(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (!three_arguments(nargs, "advance(plan_address, k0, k1)"))
+        return NULL;
+    BlockPlan *p = (BlockPlan *)PyLong_AsVoidPtr(args[0]);
+    long long k0 = PyLong_AsLongLong(args[1]), k1 = PyLong_AsLongLong(args[2]);
+    if (PyErr_Occurred())
+        return NULL;
+    const size_t cols = p->ring_cols;
+    long long rec_next = p->n_reads ? (k0 / p->rec_every + 1) * p->rec_every : -1;
+    for (long long k = k0; k < k1; k++) {
+        p->k = k;
+        if (PyErr_CheckSignals())
+            return NULL;
+        double *row_next = p->ring + ((k + 1) & p->ring_mask) * (long long)cols;
+        if (p->carry)
+            memcpy(row_next, p->ring + (k & p->ring_mask) * (long long)cols, cols * sizeof(double));
+        for (size_t u = 0; u < p->n_units; u++) {
+            BlockUnit *b = &p->units[u];
+            if (b->pub_due == k + 1) {
+                for (size_t j = 0; j < b->n_pub; j++)
+                    row_next[b->pub_cols[j]] = b->pub_values[j];
+                b->pub_due = -1;
+            }
+        }
+        if (PyDict_GET_SIZE(p->pending)) {
+            PyObject *r = call_with(p->apply_pending, k);
+            if (!r)
+                return NULL;
+            Py_DECREF(r);
+        }
+        const double t = p->t0 + (double)k * p->h;
+        for (size_t u = 0; u < p->n_units; u++) {
+            BlockUnit *b = &p->units[u];
+            if (b->ratio != 1 && k % b->ratio)
+                continue;
+            long code = b->kernel ? step_once(b->kernel, k, t) : call_back(b->runner, k, t);
+            if (code < 0)
+                return NULL;
+            if (code) {
+                p->failed = (long long)u;
+                return PyLong_FromLong(code);
+            }
+            if (b->n_pub) {
+                memcpy(b->pub_values, b->pub_from, b->n_pub * sizeof(double));
+                b->pub_due = k + b->ratio;
+            }
+        }
+        if (k + 1 == rec_next) {
+            double *rec = p->rec_data + p->rec_row * (long long)p->rec_cols;
+            for (size_t i = 0; i < p->n_reads; i++) {
+                BlockRead *r = &p->reads[i];
+                if (r->python_read) {
+                    PyObject *done = call_with(r->python_read, p->rec_row);
+                    if (!done)
+                        return NULL;
+                    Py_DECREF(done);
+                    continue;
+                }
+                int status = r->get_real(r->component, r->vrs, r->n, r->values);
+                if (PyErr_Occurred())
+                    return NULL;
+                if (status > 1) {
+                    p->failed = -1 - (long long)i;
+                    return PyLong_FromLong((3 << 4) | status);
+                }
+                for (size_t j = 0; j < r->n; j++)
+                    rec[r->positions[j]] = r->values[j];
+            }
+            p->rec_row++;
+            rec_next += p->rec_every;
+        }
+    }
+    p->k = k1;
     return PyLong_FromLong(0);
 }
 
@@ -124,12 +303,40 @@ static PyObject *state_layout(PyObject *self, PyObject *unused) {
 #undef OFF
 }
 
+/* The same for the block stepper's three structures. */
+static PyObject *block_layout(PyObject *self, PyObject *unused) {
+    (void)self;
+    (void)unused;
+#define OFF(t, f) (Py_ssize_t)offsetof(t, f)
+    return Py_BuildValue(
+        "((nnnnnnnnn)(nnnnnnnn)(nnnnnnnnnnnnnnnnnnn))",
+        (Py_ssize_t)sizeof(BlockUnit), OFF(BlockUnit, kernel), OFF(BlockUnit, runner), OFF(BlockUnit, ratio),
+        OFF(BlockUnit, n_pub), OFF(BlockUnit, pub_from), OFF(BlockUnit, pub_cols), OFF(BlockUnit, pub_values),
+        OFF(BlockUnit, pub_due),
+        (Py_ssize_t)sizeof(BlockRead), OFF(BlockRead, get_real), OFF(BlockRead, component), OFF(BlockRead, vrs),
+        OFF(BlockRead, n), OFF(BlockRead, values), OFF(BlockRead, positions), OFF(BlockRead, python_read),
+        (Py_ssize_t)sizeof(BlockPlan), OFF(BlockPlan, ring), OFF(BlockPlan, ring_cols), OFF(BlockPlan, ring_mask),
+        OFF(BlockPlan, t0), OFF(BlockPlan, h), OFF(BlockPlan, carry), OFF(BlockPlan, n_units), OFF(BlockPlan, units),
+        OFF(BlockPlan, pending), OFF(BlockPlan, apply_pending), OFF(BlockPlan, n_reads), OFF(BlockPlan, reads),
+        OFF(BlockPlan, rec_data), OFF(BlockPlan, rec_cols), OFF(BlockPlan, rec_every), OFF(BlockPlan, rec_row),
+        OFF(BlockPlan, k), OFF(BlockPlan, failed));
+#undef OFF
+}
+
 static PyMethodDef methods[] = {
     {"step", (PyCFunction)(void (*)(void))step, METH_FASTCALL, "One FMU step: set changed inputs, doStep, get."},
     {"state_layout", state_layout, METH_NOARGS, "sizeof(StepState) and its field offsets."},
+    {"advance", (PyCFunction)(void (*)(void))advance, METH_FASTCALL, "Macro steps k0 .. k1-1 of a block plan."},
+    {"block_layout", block_layout, METH_NOARGS, "The sizes and field offsets of BlockUnit, BlockRead, BlockPlan."},
     {NULL, NULL, 0, NULL},
 };
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_fmi_step", NULL, -1, methods, NULL, NULL, NULL, NULL};
 
-PyMODINIT_FUNC PyInit__fmi_step(void) { return PyModule_Create(&module); }
+PyMODINIT_FUNC PyInit__fmi_step(void) {
+    str_call = PyUnicode_InternFromString("call");
+    str_state = PyUnicode_InternFromString("state");
+    if (!str_call || !str_state)
+        return NULL;
+    return PyModule_Create(&module);
+}

@@ -764,6 +764,42 @@ def _state_layout() -> tuple[int, ...]:
     return (ctypes.sizeof(_StepState),) + tuple(getattr(_StepState, name).offset for name, _ in _StepState._fields_)
 
 
+class BlockUnit(ctypes.Structure):
+    """The block stepper's BlockUnit (orchestrator/fmi/_fmi_step.c): one entry of the master's step order."""
+
+    _fields_ = [("kernel", ctypes.c_void_p), ("runner", ctypes.py_object), ("ratio", ctypes.c_longlong),
+                ("n_pub", ctypes.c_size_t), ("pub_from", ctypes.c_void_p), ("pub_cols", ctypes.c_void_p),
+                ("pub_values", ctypes.c_void_p), ("pub_due", ctypes.c_longlong)]
+
+
+class BlockRead(ctypes.Structure):
+    """The block stepper's BlockRead: the recorded-only variables of one component."""
+
+    _fields_ = [("get_real", ctypes.c_void_p), ("component", ctypes.c_void_p), ("vrs", ctypes.c_void_p),
+                ("n", ctypes.c_size_t), ("values", ctypes.c_void_p), ("positions", ctypes.c_void_p),
+                ("python_read", ctypes.py_object)]
+
+
+class BlockPlan(ctypes.Structure):
+    """The block stepper's BlockPlan: what ``_fmi_step.advance`` runs (Master._advance_block fills it)."""
+
+    _fields_ = [("ring", ctypes.c_void_p), ("ring_cols", ctypes.c_size_t), ("ring_mask", ctypes.c_longlong),
+                ("t0", ctypes.c_double), ("h", ctypes.c_double), ("carry", ctypes.c_longlong),
+                ("n_units", ctypes.c_size_t), ("units", ctypes.c_void_p), ("pending", ctypes.py_object),
+                ("apply_pending", ctypes.py_object), ("n_reads", ctypes.c_size_t), ("reads", ctypes.c_void_p),
+                ("rec_data", ctypes.c_void_p), ("rec_cols", ctypes.c_size_t), ("rec_every", ctypes.c_longlong),
+                ("rec_row", ctypes.c_longlong), ("k", ctypes.c_longlong), ("failed", ctypes.c_longlong)]
+
+
+def check_block_layout() -> None:
+    """Refuse a compiled kernel whose block structures are laid out otherwise than the ctypes ones above."""
+    mine = tuple((ctypes.sizeof(t),) + tuple(getattr(t, name).offset for name, _ in t._fields_)
+                 for t in (BlockUnit, BlockRead, BlockPlan))
+    if _fmi_step is None or not hasattr(_fmi_step, "block_layout") or _fmi_step.block_layout() != mine:
+        raise RuntimeError("orchestrator.fmi._fmi_step was built from another version of _fmi_step.c (its block "
+                           "stepper's layout differs); reinstall the package (pip install .)")
+
+
 def _contiguous(cols: np.ndarray) -> bool:
     return len(cols) > 0 and bool(np.all(np.diff(cols) == 1))
 
