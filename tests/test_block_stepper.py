@@ -53,21 +53,16 @@ def assert_same(monkeypatch, scenario, reference="c-step", **kwargs):
     return block, blocks
 
 
-def test_the_hover_and_the_blocks_it_runs(monkeypatch):
-    result, blocks = assert_same(monkeypatch, HOVER, set={"stop_time": 0.3})
-    assert result.outcome.status == "completed"
-    # the observers (divergence guard, flight verdict) see every 50th step: the blocks end there, not sooner
-    assert blocks[0] == (0, 50) and blocks[-1][1] == result.summary["steps"]
-
-
-def test_the_all_native_hover(monkeypatch):
-    result, _ = assert_same(monkeypatch, HOVER, set={"stop_time": 0.5, "implementation": "native"})
+def test_the_all_native_hover_and_the_blocks_it_runs(monkeypatch):
+    result, blocks = assert_same(monkeypatch, HOVER, set={"stop_time": 0.5, "implementation": "native"})
     assert result.outcome.status == "completed"
     assert {c["implementation"] for c in result.summary["components"].values()} == {"native"}
+    # the observers (divergence guard, flight verdict) see every 50th step: the blocks end there, not sooner
+    assert blocks == [(k, k + 50) for k in range(0, 500, 50)]
 
 
-MULTI_RATE = {
-    "stop_time": 0.6, "base_step": 0.01,
+MULTI_RATE = {  # native twins: cheap to instantiate (the pythonfmu FMUs are stepped by the tests further down)
+    "stop_time": 0.6, "base_step": 0.01, "implementation": "native",
     "components": {
         "src": {"fmu": "SignalSource", "parameters": {"shape": "sine", "amplitude": 1.0, "frequency": 1.3}},
         # slow, no feedthrough: its outputs are published when its step ends (the pending writes)
@@ -94,7 +89,7 @@ def test_multi_rate_delays_and_a_recorded_only_output(monkeypatch):
 
 def test_a_channel_model_with_loss_and_jitter(monkeypatch):
     scenario = {
-        "stop_time": 0.8, "base_step": 0.01, "seed": 3,
+        "stop_time": 0.8, "base_step": 0.01, "seed": 3, "implementation": "native",
         "components": {"src": {"fmu": "SignalSource", "parameters": {"shape": "ramp", "amplitude": 1.0}},
                        "rx": {"fmu": "GainSum", "parameters": {"nu": 1, "ny": 1, "K": [[1.0]]}}},
         "connections": [{"from": "src.y", "to": "rx.u[1]",
@@ -121,7 +116,7 @@ def test_events_override_outputs_of_a_slow_component(monkeypatch):
 def test_events_change_a_parameter_and_override_in_the_hover(monkeypatch):
     events = [{"at": 0.1, "set": {"ref.point": [0.3, 0.0, -1.2]}}, {"at": 0.2, "override": {"outer.T": 9.0}},
               {"at": 0.25, "bias": {"outer.phi_d": 0.01}}, {"at": 0.3, "reset": ["outer.T", "outer.phi_d"]}]
-    scenario = yaml.safe_load(HOVER.read_text()) | {"stop_time": 0.4, "events": events}
+    scenario = yaml.safe_load(HOVER.read_text()) | {"stop_time": 0.4, "events": events, "implementation": "native"}
     result, _ = assert_same(monkeypatch, scenario)
     assert 9.0 in result["outer.T"] and result["ref.p_d[1]"][-1] == 0.3
 
@@ -171,6 +166,27 @@ def test_an_fmu_failing_mid_block_keeps_the_rows_before_it(monkeypatch, misbehav
     assert len(result.rows) == 37 and blocks == [(0, 50)]  # the failure came in the middle of the first block
 
 
+def test_an_exception_in_a_python_side_runner_mid_block_keeps_the_rows_before_it(monkeypatch, tmp_path,
+                                                                                 probe_fmu):
+    import orchestrator.engine.master as master_module
+
+    table_step = master_module._table_step
+
+    def interrupted_at_37(s, k, t):
+        if k == 37:
+            raise KeyboardInterrupt
+        return table_step(s, k, t)
+
+    monkeypatch.setattr(master_module, "_table_step", interrupted_at_37)
+    (tmp_path / "probe_in.csv").write_text("time,u[1],u[2]\n0,0,1\n1,10,-1\n")
+    scenario = {"stop_time": 1.0, "base_step": 0.01,
+                "components": {"probe": {"fmu": str(probe_fmu), "inputs_from": str(tmp_path / "probe_in.csv")}},
+                "record": {"variables": ["probe.y[1]", "probe.u[2]"]}}
+    result, blocks = assert_same(monkeypatch, scenario)
+    assert result.outcome.status == "interrupted" and result.summary["steps"] == 37
+    assert len(result.rows) == 38 and blocks == [(0, 50)]
+
+
 class StopAt:
     """An observer that asks the master to stop (as a signal handler does) when it sees step ``k``."""
 
@@ -206,8 +222,28 @@ def test_a_remote_component_is_called_back(monkeypatch, tmp_path):
 
     server = Server("AttitudeController", "--bind", "127.0.0.1:0")
     try:
+        raw = yaml.safe_load(with_remote(HOVER.read_text(), "    fmu: AttitudeController", server.address))
+        raw["record"]["variables"].append("inner.eta[1]")  # a feedthrough input: read from the served FMU
         path = tmp_path / "hover_remote.yaml"
-        path.write_text(with_remote(HOVER.read_text(), "    fmu: AttitudeController", server.address))
-        assert_same(monkeypatch, path, set={"stop_time": 0.1})
+        path.write_text(yaml.safe_dump(raw))
+        result, _ = assert_same(monkeypatch, path, set={"stop_time": 0.1})
+        assert np.array_equal(result["inner.eta[1]"][1:], result["plant.eta[1]"][1:])
     finally:
         server.stop()
+
+
+def test_the_stepping_is_chosen_by_argument_or_environment(monkeypatch):
+    from orchestrator.scenario.schema import load_scenario
+    from orchestrator.scenario.system import resolve
+
+    system = resolve(load_scenario(HOVER, ["stop_time=0.01", "implementation=native"]))
+    monkeypatch.delenv("QCS_STEP_KERNEL", raising=False)
+    assert Master(system).stepping == "block" and Master(system, stepping="per-step").stepping == "per-step"
+    monkeypatch.setenv("QCS_STEP_KERNEL", "c-step")
+    assert Master(system).stepping == "per-step" and Master(system).step_kernel == "c"
+    monkeypatch.setenv("QCS_STEP_KERNEL", "python")
+    assert Master(system).stepping == "per-step" and Master(system).step_kernel == "python"
+    with pytest.raises(ValueError, match="block stepping needs the compiled step kernel"):
+        Master(system, stepping="block")
+    with pytest.raises(ValueError, match="stepping must be one of block, per-step"):
+        Master(system, stepping="fast")

@@ -18,7 +18,9 @@ Semantics (README.md, "How the master steps", says the same for users):
 The loop is written for speed. Per component step it makes one call of the instance's StepKernel (in C when
 compiled), which reads the inputs from the history, sets those whose bits changed, calls fmi2DoStep, gets the
 outputs and writes them to the next row; the recorded channels are copied out of the history in one block per
-run of steps. Observers are called only at the steps they ask for.
+run of steps. Observers are called only at the steps they ask for. With the compiled kernel the whole block of
+steps runs in C (_fmi_step.advance, Master._advance_block), which calls the Python-side runners back at their
+points; the per-step Python loop (_advance_per_step) is its reference, with the same bits.
 """
 from __future__ import annotations
 
