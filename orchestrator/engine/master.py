@@ -509,16 +509,13 @@ class Master:
             self._block = self._plan_blocks()
         plan = self._block[0]
         rec = self.recorder
-        if rec is not None:
+        if rec is not None:  # the loop writes the recording rows of this block straight into the buffer
             rec.reserve((k1 - k0) // rec.every + 1)
-        if rec is not None and self._rec_only:
             data = rec.data
             if data.dtype != np.float64 or not data.flags.c_contiguous or not data.flags.writeable:
                 raise RuntimeError("the block stepper records into a writeable C-contiguous float64 buffer")
-            plan.n_reads, plan.rec_data, plan.rec_cols = len(self._rec_only), data.ctypes.data, data.shape[1]
-            plan.rec_every, plan.rec_row = rec.every, rec.count
-        else:
-            plan.n_reads = 0
+            plan.rec_data, plan.rec_cols, plan.rec_row, plan.rec_total = data.ctypes.data, data.shape[1], \
+                rec.count, rec.total
         try:
             code = _fmu._fmi_step.advance(self._block[1], k0, k1)
             if code:
@@ -527,9 +524,9 @@ class Master:
                 unit.inst.fail(code)
         except BaseException:
             self.k = plan.k  # the failing macro step: its start time is when the run ended
-            self._record_rows(k0, plan.k)  # the rows of the steps that completed
+            self._record_rows(k0, plan.k, written=True)  # the rows of the steps that completed
             raise
-        self._record_rows(k0, k1)
+        self._record_rows(k0, k1, written=True)
         self.k = k1
 
     def _plan_blocks(self) -> tuple:
@@ -568,10 +565,18 @@ class Master:
                 def python_read(row: int, inst=inst, port=port, positions=positions) -> None:
                     self.recorder.data[row][positions] = inst.read(port)
                 read.python_read = python_read
+        rec = self.recorder
+        rec_channels = np.ascontiguousarray(self._rec_cols, dtype=np.int64)
+        rec_positions = np.ascontiguousarray(self._rec_pos, dtype=np.int64)
+        keep += [rec_channels, rec_positions]
         plan = BlockPlan(ring=data.ctypes.data, ring_cols=data.shape[1], ring_mask=mask,
                          t0=self.system.start_time, h=self.system.base_step, carry=int(bool(self._carry)),
                          n_units=len(self._step_order), units=ctypes.addressof(units), pending=pending,
-                         apply_pending=apply_pending, reads=ctypes.addressof(reads), k=0, failed=0)
+                         apply_pending=apply_pending, rec_data=None, rec_every=rec.every if rec is not None else 1,
+                         n_rec_channels=len(rec_channels), rec_channels=rec_channels.ctypes.data,
+                         rec_positions=rec_positions.ctypes.data,
+                         n_reads=len(self._rec_only) if rec is not None else 0, reads=ctypes.addressof(reads),
+                         k=0, failed=0)
         return plan, ctypes.addressof(plan), units, reads, keep
 
     def _advance_per_step(self, k0: int, k1: int) -> None:
@@ -623,9 +628,9 @@ class Master:
         self._record_rows(k0, k1)
         self.k = k1
 
-    def _record_rows(self, k_from: int, k_to: int) -> None:
-        """Copy the recorded channels of the steps after k_from up to k_to (still in the ring) to the recording;
-        the time column was filled at the start."""
+    def _record_rows(self, k_from: int, k_to: int, written: bool = False) -> None:
+        """Copy the recorded channels of the steps after k_from up to k_to (still in the ring) to the recording,
+        or with ``written`` only the recorded inputs (the block stepper wrote the rest of those rows)."""
         rec = self.recorder
         if rec is None:
             return
@@ -640,11 +645,12 @@ class Master:
         block = rec.data[rec.count: rec.count + m]
         # row i of the whole recording is at t0 + (i every) h, with i an integer: no accumulated rounding
         row0 = rec.total
-        block[:, 0] = self.system.start_time + (np.arange(row0, row0 + m) * every) * self.system.base_step
+        if not written:
+            block[:, 0] = self.system.start_time + (np.arange(row0, row0 + m) * every) * self.system.base_step
         data, size = self.history.data, self.history.size
         a = first & self.history.mask
-        if not len(self._rec_cols):
-            pass  # everything recorded is read from the FMUs, in the loop
+        if written or not len(self._rec_cols):
+            pass  # the block stepper copied them, or everything recorded is read from the FMUs, in the loop
         elif self._rec_slices is not None and a + (m - 1) * every < size:  # the rows do not wrap: a strided slice
             block[:, self._rec_slices[0]] = data[a: a + (m - 1) * every + 1: every, self._rec_slices[1]]
         else:

@@ -132,13 +132,15 @@ static PyObject *step(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
  *   empty, let apply_pending(k) write its entries for row k + 1; then every unit whose ratio divides k: a
  *   StepState unit is stepped here, any other (input tables, channel-model links, output manipulators,
  *   Integer/Boolean steps, Python kernels of remote FMUs) is called back as runner.call(runner.state, k, t),
- *   read from the runner at that moment as the Python loop does; then, at a recording row, the recorded-only
- *   variables are got with fmi2GetReal into row rec_row of rec_data (or by python_read(rec_row)).
+ *   read from the runner at that moment as the Python loop does; then, at a recording row (k + 1 a multiple of
+ *   rec_every), row rec_row of rec_data gets its time, the recorded history columns of row k + 1 and the
+ *   recorded-only variables, got with fmi2GetReal (or by python_read(rec_row)). Master._record_rows adds
+ *   the recorded inputs of those rows (which a link may still change) when the block has ended.
  *
  * code 0: all done, plan->k = k1. A nonzero code is a StepState code of unit plan->failed (or, when failed is
  * -1 - i, the fmi2GetReal of read i) in macro step plan->k, which has not completed. A Python exception
  * (from a callback, an FMU, or a signal handler: Ctrl-C is checked every macro step) is passed on with
- * plan->k the macro step it interrupted. rec_row is advanced past the rows written. */
+ * plan->k the macro step it interrupted. rec_row and rec_total are advanced past the rows written. */
 typedef struct {
     StepState *kernel;        /* NULL: call the runner back */
     PyObject *runner;
@@ -171,12 +173,16 @@ typedef struct {
     BlockUnit *units;
     PyObject *pending;          /* the master's dict {row: [(columns, values)]} written by Python-side units */
     PyObject *apply_pending;
-    size_t n_reads;
-    BlockRead *reads;
-    double *rec_data;
+    double *rec_data;           /* NULL: nothing recorded */
     size_t rec_cols;
     long long rec_every;
-    long long rec_row;
+    long long rec_row;          /* the row of rec_data the next recording row goes to */
+    long long rec_total;        /* its index in the whole recording (its time is t0 + rec_total rec_every h) */
+    size_t n_rec_channels;      /* history columns copied into the recording row */
+    const long long *rec_channels;
+    const long long *rec_positions;
+    size_t n_reads;
+    BlockRead *reads;
     long long k;
     long long failed;
 } BlockPlan;
@@ -221,7 +227,7 @@ static PyObject *advance(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     if (PyErr_Occurred())
         return NULL;
     const size_t cols = p->ring_cols;
-    long long rec_next = p->n_reads ? (k0 / p->rec_every + 1) * p->rec_every : -1;
+    long long rec_next = p->rec_data ? (k0 / p->rec_every + 1) * p->rec_every : -1;
     for (long long k = k0; k < k1; k++) {
         p->k = k;
         if (PyErr_CheckSignals())
@@ -262,6 +268,9 @@ static PyObject *advance(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         }
         if (k + 1 == rec_next) {
             double *rec = p->rec_data + p->rec_row * (long long)p->rec_cols;
+            rec[0] = p->t0 + (double)(p->rec_total * p->rec_every) * p->h; /* as numpy: int64 product, then float */
+            for (size_t j = 0; j < p->n_rec_channels; j++)
+                rec[p->rec_positions[j]] = row_next[p->rec_channels[j]];
             for (size_t i = 0; i < p->n_reads; i++) {
                 BlockRead *r = &p->reads[i];
                 if (r->python_read) {
@@ -282,6 +291,7 @@ static PyObject *advance(PyObject *self, PyObject *const *args, Py_ssize_t nargs
                     rec[r->positions[j]] = r->values[j];
             }
             p->rec_row++;
+            p->rec_total++;
             rec_next += p->rec_every;
         }
     }
@@ -309,7 +319,7 @@ static PyObject *block_layout(PyObject *self, PyObject *unused) {
     (void)unused;
 #define OFF(t, f) (Py_ssize_t)offsetof(t, f)
     return Py_BuildValue(
-        "((nnnnnnnnn)(nnnnnnnn)(nnnnnnnnnnnnnnnnnnn))",
+        "((nnnnnnnnn)(nnnnnnnn)(nnnnnnnnnnnnnnnnnnnnnnn))",
         (Py_ssize_t)sizeof(BlockUnit), OFF(BlockUnit, kernel), OFF(BlockUnit, runner), OFF(BlockUnit, ratio),
         OFF(BlockUnit, n_pub), OFF(BlockUnit, pub_from), OFF(BlockUnit, pub_cols), OFF(BlockUnit, pub_values),
         OFF(BlockUnit, pub_due),
@@ -317,8 +327,9 @@ static PyObject *block_layout(PyObject *self, PyObject *unused) {
         OFF(BlockRead, n), OFF(BlockRead, values), OFF(BlockRead, positions), OFF(BlockRead, python_read),
         (Py_ssize_t)sizeof(BlockPlan), OFF(BlockPlan, ring), OFF(BlockPlan, ring_cols), OFF(BlockPlan, ring_mask),
         OFF(BlockPlan, t0), OFF(BlockPlan, h), OFF(BlockPlan, carry), OFF(BlockPlan, n_units), OFF(BlockPlan, units),
-        OFF(BlockPlan, pending), OFF(BlockPlan, apply_pending), OFF(BlockPlan, n_reads), OFF(BlockPlan, reads),
-        OFF(BlockPlan, rec_data), OFF(BlockPlan, rec_cols), OFF(BlockPlan, rec_every), OFF(BlockPlan, rec_row),
+        OFF(BlockPlan, pending), OFF(BlockPlan, apply_pending), OFF(BlockPlan, rec_data), OFF(BlockPlan, rec_cols),
+        OFF(BlockPlan, rec_every), OFF(BlockPlan, rec_row), OFF(BlockPlan, rec_total), OFF(BlockPlan, n_rec_channels),
+        OFF(BlockPlan, rec_channels), OFF(BlockPlan, rec_positions), OFF(BlockPlan, n_reads), OFF(BlockPlan, reads),
         OFF(BlockPlan, k), OFF(BlockPlan, failed));
 #undef OFF
 }

@@ -786,9 +786,11 @@ class BlockPlan(ctypes.Structure):
     _fields_ = [("ring", ctypes.c_void_p), ("ring_cols", ctypes.c_size_t), ("ring_mask", ctypes.c_longlong),
                 ("t0", ctypes.c_double), ("h", ctypes.c_double), ("carry", ctypes.c_longlong),
                 ("n_units", ctypes.c_size_t), ("units", ctypes.c_void_p), ("pending", ctypes.py_object),
-                ("apply_pending", ctypes.py_object), ("n_reads", ctypes.c_size_t), ("reads", ctypes.c_void_p),
-                ("rec_data", ctypes.c_void_p), ("rec_cols", ctypes.c_size_t), ("rec_every", ctypes.c_longlong),
-                ("rec_row", ctypes.c_longlong), ("k", ctypes.c_longlong), ("failed", ctypes.c_longlong)]
+                ("apply_pending", ctypes.py_object), ("rec_data", ctypes.c_void_p), ("rec_cols", ctypes.c_size_t),
+                ("rec_every", ctypes.c_longlong), ("rec_row", ctypes.c_longlong), ("rec_total", ctypes.c_longlong),
+                ("n_rec_channels", ctypes.c_size_t), ("rec_channels", ctypes.c_void_p),
+                ("rec_positions", ctypes.c_void_p), ("n_reads", ctypes.c_size_t), ("reads", ctypes.c_void_p),
+                ("k", ctypes.c_longlong), ("failed", ctypes.c_longlong)]
 
 
 def check_block_layout() -> None:
