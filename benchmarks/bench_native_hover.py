@@ -10,7 +10,8 @@ Python loop, and the plain C loop of the same equations (benchmarks/plain_c_base
 
 Each master variant is run through Master.run with the recording and the divergence guard (as benchmarks/
 bench_native_twin.run_hover does), best of ``--repeats``, interleaved. Two times per variant: ``run`` (the whole of
-Master.run: instantiation, initialization, stepping, closing) and ``stepping`` (Master.advance_to only). Reported:
+Master.run: instantiation, initialization, stepping, closing) and ``stepping`` (Master.advance_to only, wall and
+CPU time of the process: on a loaded machine the CPU time is the steadier figure). Reported:
 the ratios python / native_block (the issue's target: >= 20) and native_block / c_loop (target: <= 3), for both
 times, and the per-step variant for comparison. Before reporting, the two native runs must agree bit for bit and
 the native run must equal the Python one to 1e-12 (relative, per recorded value).
@@ -39,27 +40,29 @@ from orchestrator.scenario.schema import load_scenario  # noqa: E402
 from orchestrator.scenario.system import resolve  # noqa: E402
 
 SCENARIO = HERE.parent / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
+TIMES = ("run_s", "stepping_s", "stepping_cpu_s")
 VARIANTS = {"python": ("python", "block"), "native_block": ("native", "block"),
             "native_per_step": ("native", "per-step")}
 
 
-def run_variant(path: Path, stepping: str) -> tuple[float, float, np.ndarray, int]:
-    """(wall seconds of Master.run, seconds in Master.advance_to, the recorded rows, base steps)."""
+def run_variant(path: Path, stepping: str) -> tuple[float, float, float, np.ndarray, int]:
+    """(wall seconds of Master.run, wall and CPU seconds in Master.advance_to, the recorded rows, base steps)."""
     system = resolve(load_scenario(path))
     labels = [f"{c}.{v.name}" for c, v in system.record]
     recorder = Recorder(system.record_every, system.n_steps, labels)
     master = Master(system, [DivergenceGuard(system.scenario.spec.divergence_limit, recorder)], recorder,
                     stepping=stepping)
-    stepping_seconds = 0.0
+    stepping_seconds = stepping_cpu = 0.0
     advance_to = master.advance_to
 
     def timed(n: int) -> None:
-        nonlocal stepping_seconds
-        t0 = time.perf_counter()
+        nonlocal stepping_seconds, stepping_cpu
+        t0, c0 = time.perf_counter(), time.process_time()
         try:
             advance_to(n)
         finally:
             stepping_seconds += time.perf_counter() - t0
+            stepping_cpu += time.process_time() - c0
 
     master.advance_to = timed
     t0 = time.perf_counter()
@@ -67,7 +70,7 @@ def run_variant(path: Path, stepping: str) -> tuple[float, float, np.ndarray, in
     wall = time.perf_counter() - t0
     if outcome.status != "completed":
         raise RuntimeError(f"{path.name} ({stepping}): {outcome.status}: {outcome.reason}")
-    return wall, stepping_seconds, recorder.data[:recorder.count].copy(), system.n_steps
+    return wall, stepping_seconds, stepping_cpu, recorder.data[:recorder.count].copy(), system.n_steps
 
 
 def main() -> int:
@@ -94,9 +97,10 @@ def main() -> int:
         n_steps = 0
         for _ in range(args.repeats):
             for name, (implementation, stepping) in VARIANTS.items():
-                wall, stepping_s, rows[name], n_steps = run_variant(paths[implementation], stepping)
-                b = best.setdefault(name, {"run_s": wall, "stepping_s": stepping_s})
+                wall, stepping_s, cpu_s, rows[name], n_steps = run_variant(paths[implementation], stepping)
+                b = best.setdefault(name, {"run_s": wall, "stepping_s": stepping_s, "stepping_cpu_s": cpu_s})
                 b["run_s"], b["stepping_s"] = min(b["run_s"], wall), min(b["stepping_s"], stepping_s)
+                b["stepping_cpu_s"] = min(b["stepping_cpu_s"], cpu_s)
     python, native = rows["python"], rows["native_block"]
     same_native = native.tobytes() == rows["native_per_step"].tobytes()
     close = python.shape == native.shape and bool(np.all(np.abs(native - python) <=
@@ -114,14 +118,10 @@ def main() -> int:
                     "c_loop": round(c_seconds, 5)},
         "us_per_base_step": {**{name: round(b["stepping_s"] / n_steps * 1e6, 3) for name, b in best.items()},
                              "c_loop": round(c_seconds / n_steps * 1e6, 4)},
-        "python_over_native_block": {"run": ratio(best["python"]["run_s"], best["native_block"]["run_s"]),
-                                     "stepping": ratio(best["python"]["stepping_s"],
-                                                       best["native_block"]["stepping_s"])},
-        "native_block_over_c_loop": {"run": ratio(best["native_block"]["run_s"], c_seconds),
-                                     "stepping": ratio(best["native_block"]["stepping_s"], c_seconds)},
-        "native_per_step_over_native_block": {
-            "run": ratio(best["native_per_step"]["run_s"], best["native_block"]["run_s"]),
-            "stepping": ratio(best["native_per_step"]["stepping_s"], best["native_block"]["stepping_s"])},
+        "python_over_native_block": {k: ratio(best["python"][k], best["native_block"][k]) for k in TIMES},
+        "native_block_over_c_loop": {k: ratio(best["native_block"][k], c_seconds) for k in TIMES},
+        "native_per_step_over_native_block": {k: ratio(best["native_per_step"][k], best["native_block"][k])
+                                              for k in TIMES},
         "targets": {"python_over_native_block_at_least": 20, "native_block_over_c_loop_at_most": 3},
         "native_block_equals_per_step_bitwise": same_native,
         "native_equals_python_to_1e-12": close,

@@ -121,7 +121,9 @@ class Master:
             if self.step_kernel != "c":
                 raise ValueError("block stepping needs the compiled step kernel (orchestrator.fmi._fmi_step)")
             check_block_layout()
-        self._block: tuple | None = None  # (BlockPlan, what it points into), made at the first block
+        #: [BlockPlan, its address, _fmi_step.advance, the recording buffer it points into, what it points into],
+        #: made at the first block
+        self._block: list | None = None
         #: None, or an int64 array [k, component index, phase, ...] the master and the step kernel keep current
         #: (phase 0 initialization, 1 stepping): it lives in memory shared with a watching process, which can
         #: then tell where a crashed simulation was (orchestrator/fmi/isolation.py)
@@ -507,17 +509,19 @@ class Master:
         """_advance_per_step in C: _fmi_step.advance runs the block with the plan made by _plan_blocks."""
         if self._block is None:
             self._block = self._plan_blocks()
-        plan = self._block[0]
+        plan, address, advance = self._block[:3]
         rec = self.recorder
         if rec is not None:  # the loop writes the recording rows of this block straight into the buffer
             rec.reserve((k1 - k0) // rec.every + 1)
             data = rec.data
-            if data.dtype != np.float64 or not data.flags.c_contiguous or not data.flags.writeable:
-                raise RuntimeError("the block stepper records into a writeable C-contiguous float64 buffer")
-            plan.rec_data, plan.rec_cols, plan.rec_row, plan.rec_total = data.ctypes.data, data.shape[1], \
-                rec.count, rec.total
+            if data is not self._block[3]:  # a new buffer (the recorder grew it): check it and point there
+                if data.dtype != np.float64 or not data.flags.c_contiguous or not data.flags.writeable:
+                    raise RuntimeError("the block stepper records into a writeable C-contiguous float64 buffer")
+                plan.rec_data, plan.rec_cols = data.ctypes.data, data.shape[1]
+                self._block[3] = data
+            plan.rec_row, plan.rec_total = rec.count, rec.flushed + rec.count
         try:
-            code = _fmu._fmi_step.advance(self._block[1], k0, k1)
+            code = advance(address, k0, k1)
             if code:
                 failed = plan.failed
                 unit = self._step_order[failed] if failed >= 0 else self._rec_only[-1 - failed][0]
@@ -529,7 +533,7 @@ class Master:
         self._record_rows(k0, k1, written=True)
         self.k = k1
 
-    def _plan_blocks(self) -> tuple:
+    def _plan_blocks(self) -> list:
         """The BlockPlan of the step order: StepState runners are stepped in C, the others called back."""
         data, mask = self.history.data, self.history.mask
         pending = self._pending
@@ -577,7 +581,7 @@ class Master:
                          rec_positions=rec_positions.ctypes.data,
                          n_reads=len(self._rec_only) if rec is not None else 0, reads=ctypes.addressof(reads),
                          k=0, failed=0)
-        return plan, ctypes.addressof(plan), units, reads, keep
+        return [plan, ctypes.addressof(plan), _fmu._fmi_step.advance, None, units, reads, keep]
 
     def _advance_per_step(self, k0: int, k1: int) -> None:
         """Macro steps k0 .. k1-1 (k1 - k0 <= chunk), one Python iteration per macro step: the reference of the
