@@ -247,3 +247,18 @@ def test_the_stepping_is_chosen_by_argument_or_environment(monkeypatch):
         Master(system, stepping="block")
     with pytest.raises(ValueError, match="stepping must be one of block, per-step"):
         Master(system, stepping="fast")
+
+
+def test_a_kernel_built_from_another_layout_is_refused(monkeypatch):
+    installed = fmu_module._fmi_step
+
+    class OtherBuild:  # a compiled kernel whose BlockPlan has one field more
+        @staticmethod
+        def block_layout():
+            unit, read, plan = installed.block_layout()
+            return unit, read, (plan[0] + 8,) + plan[1:]
+
+    fmu_module.check_block_layout()  # the installed one matches
+    monkeypatch.setattr(fmu_module, "_fmi_step", OtherBuild)
+    with pytest.raises(RuntimeError, match="block stepper's layout differs"):
+        fmu_module.check_block_layout()
