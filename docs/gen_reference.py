@@ -314,6 +314,13 @@ _FMU_NOTES = {
         'DLY_PRED_ON. Takes the delayed p, v and outputs the predicted p, v in N (so the OuterLoop consumes '
         'them as measurements) and the correction for the control forms (into OuterLoop `u_offset`)',
         'Sections 4.3, 4.4.1'),
+    'PredictorC': (
+        'native C twin of Predictor (`fmus/native/predictor`: the predictors in `predictor_model.c`, a thin FMI 2 '
+        'wrapper): every form and control source, both coordinates, the histories in the FMU state, the same '
+        'variables, checks and messages and the same step rule (the grid of the first step); results bit-identical '
+        "(the same float operations, the Pade exponential included, in the Python model's order); a delay of at "
+        'most 4000 steps; no Python at run time: `fmu: PredictorC`',
+        'Sections 4.3, 4.4.1'),
     'Camera': (
         'downward perspective camera rigidly attached to the vehicle (offset and rotation parameters) '
         'observing up to 8 ground points: projection (2.10) to normalized and pixel coordinates, '

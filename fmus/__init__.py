@@ -26,6 +26,7 @@ COMPONENTS: dict[str, Path] = {
     "Measurements": ROOT / "components" / "measurements_fmu.py",
     "Wind": ROOT / "components" / "wind_fmu.py",
     "Predictor": ROOT / "components" / "predictor_fmu.py",
+    "PredictorC": ROOT / "native" / "predictor",
     "Camera": ROOT / "components" / "camera_fmu.py",
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
     "DelayLine": ROOT / "native" / "delay_line",
