@@ -17,9 +17,10 @@ def description(path):
         return ET.fromstring(z.read("modelDescription.xml"))
 
 
-def compare_descriptions(python_path, native_path):
+def compare_descriptions(python_path, native_path, *, constant_step=False):
     """The two model descriptions declare the same variables, structure, units, annotations and step, and the twin
-    takes variable communication steps. Returns how many variables they declare."""
+    takes variable communication steps (constant_step: neither does, both keep a history on their first step's
+    grid). Returns how many variables they declare."""
     python, native = description(python_path), description(native_path)
 
     def variables(root):
@@ -38,7 +39,9 @@ def compare_descriptions(python_path, native_path):
         if mine is not None:
             assert ET.tostring(mine).split() == ET.tostring(theirs).split()
     assert native.find("DefaultExperiment").get("stepSize") == python.find("DefaultExperiment").get("stepSize")
-    assert native.find("CoSimulation").get("canHandleVariableCommunicationStepSize") == "true"
+    variable_steps = [root.find("CoSimulation").get("canHandleVariableCommunicationStepSize")
+                      for root in (native, python)]
+    assert variable_steps == ["false", "false"] if constant_step else variable_steps[0] == "true"
     return len(variables(native))
 
 

@@ -189,7 +189,8 @@ void predictor_system_matrices(PredictorCoordinates coordinates, double A0[6][6]
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) {
             const int diagonal_block = (i < 3) == (j < 3);
-            A0[i][j] = -(diagonal_block ? A0_BAR[i % 3][j % 3] : 0.0); /* chi A0 = -psi_dot diag(A0bar, A0bar), (4.42) */
+            /* chi A0 = -psi_dot diag(A0bar, A0bar), (4.42) */
+            A0[i][j] = -(diagonal_block ? A0_BAR[i % 3][j % 3] : 0.0);
             A1[i][j] = i < 3 && j == i + 3 ? 1.0 : 0.0;
             if (coordinates == COORDINATES_IMAGE) A1[i][j] = -A1[i][j]; /* Section 4.4.2 */
         }
@@ -281,7 +282,8 @@ int sync_predictor_build(SyncPredictor *p, int n, int m, const double A0[6][6], 
     p->n = n, p->m = m, p->form = form, p->control_source = control_source;
     memcpy(p->A0, A0, sizeof p->A0), memcpy(p->A1, A1, sizeof p->A1), memcpy(p->B, B, sizeof p->B);
     p->lam = lam, p->step_size = step;
-    const int control_form = form != FORM_KNOWN_DELAY; /* the correction goes into the control: (4.21), (4.25), (4.31) */
+    /* the correction goes into the control: (4.21), (4.25), (4.31) */
+    const int control_form = form != FORM_KNOWN_DELAY;
     if (form == FORM_KNOWN_DELAY) {
         if (!Ke) {
             snprintf(error, size, "Ke (%d x %d) is required for this form", n, n);
@@ -476,9 +478,13 @@ static void take_sample(MotionPredictor *p, const MotionSample *s, MotionOutput 
     motion_predictor_output(p, out);
 }
 
-void motion_predictor_start(MotionPredictor *p, const MotionSample *s, MotionOutput *out) { take_sample(p, s, out, 1); }
+void motion_predictor_start(MotionPredictor *p, const MotionSample *s, MotionOutput *out) {
+    take_sample(p, s, out, 1);
+}
 
-void motion_predictor_sample(MotionPredictor *p, const MotionSample *s, MotionOutput *out) { take_sample(p, s, out, 0); }
+void motion_predictor_sample(MotionPredictor *p, const MotionSample *s, MotionOutput *out) {
+    take_sample(p, s, out, 0);
+}
 
 int motion_predictor_prepare(MotionPredictor *p, double psi_dot, char *error, size_t size) {
     return sync_predictor_discretize(&p->core, psi_dot, error, size);
@@ -500,7 +506,8 @@ static void feedback_control(const MotionPredictor *p, const double u[3], const 
     }
     /* u^psi = g n3 - (T/m) [c_phi s_theta, -s_phi, c_phi c_theta] (Section 4.4.1) */
     const double cf = cos(phi), k = thrust / m;
-    const double realised[3] = {g * 0.0 - k * (cf * sin(theta)), g * 0.0 - k * -sin(phi), g * 1.0 - k * (cf * cos(theta))};
+    const double realised[3] = {g * 0.0 - k * (cf * sin(theta)), g * 0.0 - k * -sin(phi),
+                                g * 1.0 - k * (cf * cos(theta))};
     double rt[3][3], ra[3];
     yaw_rotation(p->last.psi, NULL, rt);
     matvec(3, 3, &rt[0][0], 3, a_d, ra);
