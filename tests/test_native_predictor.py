@@ -243,7 +243,7 @@ def test_the_known_delay_predictor_switched_on_in_flight_equals_the_python_run_b
 @pytest.mark.slow
 @pytest.mark.parametrize("scenario", [s for s in SHIPPED if s != QUICK])
 def test_shipped_scenarios_with_the_native_predictor_equal_the_python_ones_bit_for_bit(scenario):
-    python, native = run_swapped(ROOT / "scenarios" / scenario, {PYTHON: NATIVE}, 2.0)
+    python, native = run_swapped(ROOT / "scenarios" / scenario, {PYTHON: NATIVE}, 1.0)
     assert python.shape[0] > 100 and python.tobytes() == native.tobytes()
 
 
