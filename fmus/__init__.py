@@ -28,6 +28,7 @@ COMPONENTS: dict[str, Path] = {
     "Wind": ROOT / "components" / "wind_fmu.py",
     "WindC": ROOT / "native" / "wind",
     "Predictor": ROOT / "components" / "predictor_fmu.py",
+    "PredictorC": ROOT / "native" / "predictor",
     "Camera": ROOT / "components" / "camera_fmu.py",
     "CameraC": ROOT / "native" / "camera",
     "IbvsController": ROOT / "components" / "ibvs_controller_fmu.py",
