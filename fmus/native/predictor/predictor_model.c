@@ -1,7 +1,7 @@
 /* The predictors of fmus/models/predictor.py (SynchronizationPredictor, MotionControlPredictor, HistoryBuffer),
- * with the exponential of fmus/models/matrix_exponential.py (expm, zoh_discretize) and the products and the solve
- * of fmus/models/portable_linalg.py, with the same checks and messages. Every operation is the Python model's,
- * in its order (sums over the inner index from first to last, the zeros of the matrices with their signs), on
+ * with the exponential of fmus/models/matrix_exponential.py (qcs_portable_linalg.h's qcs_expm) and the
+ * products of fmus/models/portable_linalg.py, with the same checks and messages. Every operation is the Python
+ * model's, in its order (sums over the inner index from first to last, the zeros of the matrices with their signs), on
  * IEEE doubles rounded once each (no -ffast-math, no FMA contraction); sin, cos, asin and sqrt come from the same
  * libm as Python's math module, so the results are bit-identical. */
 #include "predictor_model.h"
@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "qcs_portable_linalg.h"
 #include "qcs_python_text.h"
 
 const char *const PREDICTOR_FORM_NAMES[] = {"known_delay", "known_delay_control", "unknown_lambda", "unknown_delay",
@@ -18,7 +19,8 @@ const char *const PREDICTOR_SOURCE_NAMES[] = {"applied", "nominal", NULL};
 const char *const PREDICTOR_COORDINATE_NAMES[] = {"pv", "sum", "image", NULL};
 const char *const PREDICTOR_FMU_COORDINATE_NAMES[] = {"pv", "sum", NULL};
 
-#define MAX_BLOCK (2 * PREDICTOR_MAX_STATES) /* Van Loan's block [[M h, I h], [0, 0]] */
+/* Van Loan's block [[M h, I h], [0, 0]] is (2 n) square */
+_Static_assert(2 * PREDICTOR_MAX_STATES <= QCS_LINALG_MAX, "the Van Loan block fits a QcsSquare");
 
 /* ------------------------------------------------------------------------- portable_linalg */
 /* matmul of an (n, k) and a (k, m) matrix: out[i][j] = a[i][0] b[0][j] + a[i][1] b[1][j] + ... (out may not
@@ -41,124 +43,22 @@ static void matvec(int n, int m, const double *a, int lda, const double *x, doub
     }
 }
 
-/* solve(a, b) for an n x n a and an n x m b, in place (b becomes x): Gaussian elimination with partial pivoting,
- * the first largest pivot on ties; 0 when a is singular. */
-static int solve(int n, int m, double a[MAX_BLOCK][MAX_BLOCK], double b[MAX_BLOCK][MAX_BLOCK]) {
-    for (int k = 0; k < n; k++) {
-        int pivot = k; /* numpy.argmax of |a[k:, k]|: the first largest, or the first nan */
-        for (int i = k; i < n; i++) {
-            if (isnan(a[i][k])) {
-                pivot = i;
-                break;
-            }
-            if (fabs(a[i][k]) > fabs(a[pivot][k])) pivot = i;
-        }
-        if (a[pivot][k] == 0.0 || !isfinite(a[pivot][k])) return 0;
-        if (pivot != k) {
-            double row[MAX_BLOCK];
-            memcpy(row, a[k], sizeof row), memcpy(a[k], a[pivot], sizeof row), memcpy(a[pivot], row, sizeof row);
-            memcpy(row, b[k], sizeof row), memcpy(b[k], b[pivot], sizeof row), memcpy(b[pivot], row, sizeof row);
-        }
-        for (int i = k + 1; i < n; i++) {
-            const double factor = a[i][k] / a[k][k];
-            if (factor != 0.0) {
-                for (int j = k; j < n; j++) a[i][j] = a[i][j] - factor * a[k][j];
-                for (int j = 0; j < m; j++) b[i][j] = b[i][j] - factor * b[k][j];
-            }
-        }
-    }
-    for (int i = n - 1; i >= 0; i--)
-        for (int j = 0; j < m; j++) {
-            double acc = b[i][j];
-            for (int q = i + 1; q < n; q++) acc = acc - a[i][q] * b[q][j];
-            b[i][j] = acc / a[i][i];
-        }
-    return 1;
-}
-
-/* ------------------------------------------------------------------------- matrix_exponential */
-/* Pade(13) coefficients of Higham (2005) */
-static const double B13[14] = {64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
-                               129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
-                               40840800.0, 960960.0, 16380.0, 182.0, 1.0};
-#define THETA13 5.371920351148152
-
-typedef double Block[MAX_BLOCK][MAX_BLOCK];
-
-static void product(int n, const Block a, const Block b, Block out) {
-    matmul(n, n, n, &a[0][0], MAX_BLOCK, &b[0][0], MAX_BLOCK, &out[0][0], MAX_BLOCK);
-}
-
-/* expm(a) into r by scaling and squaring with the degree-13 Pade approximant: 1, or 0 with the error. */
-static int expm(int n, const Block a_in, Block r, char *error, size_t size) {
-    double sums[MAX_BLOCK] = {0.0}, norm = 0.0; /* norm1: column sums of |a|, row by row, their max */
-    int finite = 1;
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) sums[j] = sums[j] + fabs(a_in[i][j]);
-    for (int j = 0; j < n; j++) {
-        finite &= isfinite(sums[j]);
-        if (sums[j] > norm) norm = sums[j];
-    }
-    if (!finite) {
-        snprintf(error, size, "ValueError: the matrix exponential needs a finite matrix");
-        return 0;
-    }
-    int s = 0; /* the least s with norm / 2^s <= theta_13 */
-    while (norm / ldexp(1.0, s) > THETA13) s++;
-    const double scale = ldexp(1.0, s);
-    static const Block ZERO;
-    Block a, a2, a4, a6, ident, t, inner, u, v, num;
-    memcpy(a, ZERO, sizeof a), memcpy(ident, ZERO, sizeof ident);
-    for (int i = 0; i < n; i++) {
-        ident[i][i] = 1.0;
-        for (int j = 0; j < n; j++) a[i][j] = a_in[i][j] / scale;
-    }
-    const double *b = B13;
-    product(n, a, a, a2);
-    product(n, a2, a2, a4);
-    product(n, a4, a2, a6);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) inner[i][j] = b[13] * a6[i][j] + b[11] * a4[i][j] + b[9] * a2[i][j];
-    product(n, a6, inner, t);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            t[i][j] = t[i][j] + b[7] * a6[i][j] + b[5] * a4[i][j] + b[3] * a2[i][j] + b[1] * ident[i][j];
-    product(n, a, t, u);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) inner[i][j] = b[12] * a6[i][j] + b[10] * a4[i][j] + b[8] * a2[i][j];
-    product(n, a6, inner, v);
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            v[i][j] = v[i][j] + b[6] * a6[i][j] + b[4] * a4[i][j] + b[2] * a2[i][j] + b[0] * ident[i][j];
-    for (int i = 0; i < n; i++) /* r = solve(v - u, v + u) */
-        for (int j = 0; j < n; j++) {
-            num[i][j] = v[i][j] + u[i][j];
-            v[i][j] = v[i][j] - u[i][j];
-        }
-    if (!solve(n, n, v, num)) {
-        snprintf(error, size, "numpy.linalg.LinAlgError: singular matrix");
-        return 0;
-    }
-    for (int k = 0; k < s; k++) {
-        product(n, num, num, t);
-        memcpy(num, t, sizeof t);
-    }
-    memcpy(r, num, sizeof num);
-    return 1;
-}
-
 /* zoh_discretize(a, eye(n), h): (Phi, Gamma) from exp([[A h, I h], [0, 0]]) (Van Loan) */
 static int zoh_discretize(int n, const double a[6][6], double h, double phi[6][6], double gamma[6][6], char *error,
                           size_t size) {
-    static const Block ZERO;
-    Block block, e;
-    memcpy(block, ZERO, sizeof block);
+    QcsSquare block = {{0.0}}, e;
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
             block[i][j] = a[i][j] * h;
             block[i][n + j] = (i == j ? 1.0 : 0.0) * h;
         }
-    if (!expm(2 * n, block, e, error, size)) return 0;
+    const int status = qcs_expm(block, 2 * n, e);
+    if (status != QCS_EXPM_OK) { /* the last line of the Python model's traceback */
+        snprintf(error, size, "%s", status == QCS_EXPM_NOT_FINITE
+                                        ? "ValueError: the matrix exponential needs a finite matrix"
+                                        : "numpy.linalg.LinAlgError: singular matrix");
+        return 0;
+    }
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) phi[i][j] = e[i][j], gamma[i][j] = e[i][n + j];
     return 1;
