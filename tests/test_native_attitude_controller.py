@@ -196,7 +196,8 @@ def test_a_refused_initialization_leaves_the_instance_usable(paths, tmp_path):
     assert s.slave.getString([s.vr["torque_mode"]]) == [b"simplified"]
     with pytest.raises(Exception):
         s.set_parameters({"kp": [1.0, 1.0, 1.0]})  # fixed parameters stay fixed in Step Mode
-    assert s.log[-1] == f"{NATIVE}: parameter kp[1] is fixed after initialization"
+    assert s.log[-1] == (f"{NATIVE}: fmi2SetReal: kp[1] (value reference 4) is a fixed parameter: it can only be set "
+                         "before fmi2ExitInitializationMode (tunable parameters of this FMU: none)")  # the shell's
     s.close()
 
 

@@ -95,6 +95,7 @@ def test_native_fmus_validate_clean_and_carry_their_sources(source, model_id, tm
     assert result.model_identifier == model_id
     assert validate(result.path) == []
     c_files = sorted(p.name for p in source.glob("*.c"))
+    own_headers = sorted(p.name for p in source.glob("*.h"))  # a model's header beside its sources
     common = sorted(p.name for p in (ROOT / "fmus" / "native" / "common").glob("*.h"))
     assert {"qcs_fmi2_common.h", "qcs_libm.h"} <= set(common)  # and the twins' (qcs_fmi2_twin.h, qcs_python_text.h)
     with zipfile.ZipFile(result.path) as z:
@@ -102,7 +103,7 @@ def test_native_fmus_validate_clean_and_carry_their_sources(source, model_id, tm
         assert z.read("modelDescription.xml") == (source / "modelDescription.xml").read_bytes()
         z.extractall(tmp_path)
     assert names == {"modelDescription.xml", f"binaries/linux64/{model_id}.so",
-                     *(f"sources/{n}" for n in c_files + common), "sources/buildDescription.xml"}
+                     *(f"sources/{n}" for n in c_files + own_headers + common), "sources/buildDescription.xml"}
     # the sources compile on their own, against the FMI headers only, as another platform's build would
     import fmpy
 

@@ -346,7 +346,8 @@ def test_a_refused_initialization_leaves_the_instance_usable(paths, tmp_path):
     assert s.slave.getReal([s.vr["y"]]) == [math.sin(math.pi / 2)]
     with pytest.raises(Exception):
         s.set_parameters({"amplitude": 2.0})  # fixed parameters stay fixed in Step Mode
-    assert s.log[-1] == "SignalSourceC: parameter amplitude is fixed after initialization"
+    assert s.log[-1] == ("SignalSourceC: fmi2SetReal: amplitude (value reference 1) is a fixed parameter: it can only "
+                         "be set before fmi2ExitInitializationMode (tunable parameters of this FMU: none)")  # the shell's
     s.close()
 
 

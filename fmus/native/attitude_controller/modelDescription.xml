@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- The AttitudeControllerC FMU: attitude_controller.c implements it; the value references and the guid are shared
-     with it. The variables are those of the pythonfmu AttitudeController (fmus/components/attitude_controller_fmu.py). -->
+<!-- The AttitudeControllerC FMU: attitude_controller_model.c (the equations) and fmi2_attitude_controller.c (the FMI 2
+     wrapper) implement it; the value references and the guid are shared with the latter. The variables are those of the pythonfmu AttitudeController (fmus/components/attitude_controller_fmu.py). -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="AttitudeControllerC"
@@ -22,7 +22,8 @@
     canSerializeFMUstate="true"
     providesDirectionalDerivative="false">
     <SourceFiles>
-      <File name="attitude_controller.c"/>
+      <File name="attitude_controller_model.c"/>
+      <File name="fmi2_attitude_controller.c"/>
     </SourceFiles>
   </CoSimulation>
   <UnitDefinitions>

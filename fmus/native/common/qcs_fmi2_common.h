@@ -6,9 +6,8 @@
  * Use: #define MODEL "Name" (the prefix of every message), #include "qcs_fmi2_common.h", define the FMU's Values
  * (with `Phase phase` and `fmi2Real time`, the communication point after the last step) and its Instance (with
  * `Values v`, `fmi2CallbackFunctions callbacks`, `char *instance_name`, `fmi2Boolean logging_on`), then expand
- * QCS_FMI2_INSTANCE_FUNCTIONS, QCS_FMI2_NO_DERIVATIVES and QCS_FMI2_STATUS_FUNCTIONS once each. An FMU whose
- * outputs are valid in Initialization Mode expands QCS_FMI2_INITIALIZATION_MODE (it includes the instance
- * functions) and QCS_FMI2_OUTPUTS_READY instead; QCS_FMI2_SERIALIZED_VALUES is its FMU state.
+ * QCS_FMI2_INSTANCE_FUNCTIONS, QCS_FMI2_NO_DERIVATIVES and QCS_FMI2_STATUS_FUNCTIONS once each. The native twins
+ * of pythonfmu components build on these through qcs_fmi2_twin.h (their variables, access rules and FMU state).
  */
 #ifndef QCS_FMI2_COMMON_H
 #define QCS_FMI2_COMMON_H
@@ -288,14 +287,6 @@ __attribute__((unused)) static int qcs_phase_allowed(const fmi2CallbackFunctions
 /* TERMINATED of an FMU that never asks to stop */
 #define QCS_NEVER(inst) ((void)(inst), fmi2False)
 
-/* ------------------------------------------------------------------------- outputs valid in Initialization Mode */
-/* The FMUs whose Values say, in `int outputs_stale`, that something was set since the outputs were computed, and
- * that define
- *   static void set_defaults(Values *v)           the start values, in phase INSTANTIATED, outputs stale
- *   static int initialize_outputs(Instance *inst) the parameters checked, the model built, its outputs computed:
- *                                                 1, or 0 with the reason logged
- * expand these. */
-
 /* The Instance of the FMU's Values. */
 #define QCS_FMI2_INSTANCE_TYPE()                                                                                  \
     typedef struct {                                                                                              \
@@ -304,186 +295,5 @@ __attribute__((unused)) static int qcs_phase_allowed(const fmi2CallbackFunctions
         char *instance_name;                                                                                      \
         fmi2Boolean logging_on;                                                                                   \
     } Instance;
-
-/* outputs_ready(inst): a read in Initialization Mode sees the outputs of the current parameters and inputs. */
-#define QCS_FMI2_OUTPUTS_READY()                                                                                  \
-    static int outputs_ready(Instance *inst) {                                                                    \
-        if (inst->v.phase == INITIALIZATION && inst->v.outputs_stale) return initialize_outputs(inst);           \
-        return 1;                                                                                                 \
-    }
-
-/* The instance functions (QCS_FMI2_INSTANCE_FUNCTIONS), fmi2SetupExperiment and fmi2Terminate, then
- * fmi2EnterInitializationMode, fmi2ExitInitializationMode (a refused initialization stays in Initialization Mode;
- * once the model stands, AFTER_INITIALIZATION(inst) runs: its warnings) and fmi2Reset (the start values again). */
-#define QCS_FMI2_INITIALIZATION_MODE(GUID, AFTER_INITIALIZATION)                                                  \
-    static void init_instance(Instance *inst) { set_defaults(&inst->v); }                                         \
-                                                                                                                  \
-    QCS_FMI2_INSTANCE_FUNCTIONS(GUID, init_instance, QCS_NOTHING)                                                 \
-                                                                                                                  \
-    QCS_FMI2_SETUP_AND_TERMINATE()                                                                                \
-                                                                                                                  \
-    fmi2Status fmi2EnterInitializationMode(fmi2Component c) {                                                     \
-        Instance *inst = c;                                                                                       \
-        if (!inst || !phase_allowed(inst, "fmi2EnterInitializationMode", IN(INSTANTIATED))) return fmi2Error;    \
-        inst->v.phase = INITIALIZATION;                                                                           \
-        inst->v.outputs_stale = 1;                                                                                \
-        return fmi2OK;                                                                                            \
-    }                                                                                                             \
-                                                                                                                  \
-    fmi2Status fmi2ExitInitializationMode(fmi2Component c) {                                                      \
-        Instance *inst = c;                                                                                       \
-        if (!inst || !phase_allowed(inst, "fmi2ExitInitializationMode", IN(INITIALIZATION))) return fmi2Error;   \
-        if (inst->v.outputs_stale && !initialize_outputs(inst)) return fmi2Error;                                 \
-        AFTER_INITIALIZATION(inst);                                                                               \
-        inst->v.phase = STEPPING;                                                                                 \
-        return fmi2OK;                                                                                            \
-    }                                                                                                             \
-                                                                                                                  \
-    fmi2Status fmi2Reset(fmi2Component c) {                                                                       \
-        Instance *inst = c;                                                                                       \
-        if (!inst) return fmi2Error;                                                                              \
-        set_defaults(&inst->v);                                                                                   \
-        return fmi2OK;                                                                                            \
-    }
-
-/* fmi2GetReal and fmi2SetReal of an FMU whose Real variables are v.reals[vr], vr in FIRST..LAST: the parameters
- * below FIRST_INPUT (fixed in Step Mode; NAME(vr, out, size) gives the name of one), the inputs, then the outputs
- * from FIRST_OUTPUT on (OUTPUTS, their names in the refusal of a set: "y[1..8]"). A refused call changes nothing;
- * a get in Initialization Mode sees the outputs of what was set (outputs_ready). */
-#define QCS_FMI2_REALS_BY_VR(FIRST, FIRST_INPUT, FIRST_OUTPUT, LAST, OUTPUTS, NAME)                               \
-    fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {        \
-        Instance *inst = c;                                                                                       \
-        if (!inst || !phase_allowed(inst, "fmi2GetReal", ANY_PHASE)) return fmi2Error;                           \
-        for (size_t j = 0; j < nvr; j++)                                                                          \
-            if (vr[j] < FIRST || vr[j] > LAST) {                                                                  \
-                log_error(inst, MODEL ": fmi2GetReal: no Real variable has value reference %u", vr[j]);          \
-                return fmi2Error;                                                                                 \
-            }                                                                                                     \
-        if (!outputs_ready(inst)) return fmi2Error;                                                               \
-        for (size_t j = 0; j < nvr; j++) value[j] = inst->v.reals[vr[j]];                                         \
-        return fmi2OK;                                                                                            \
-    }                                                                                                             \
-                                                                                                                  \
-    fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {  \
-        Instance *inst = c;                                                                                       \
-        if (!inst || !phase_allowed(inst, "fmi2SetReal", BEFORE_STEPPING | IN(STEPPING))) return fmi2Error;      \
-        for (size_t j = 0; j < nvr; j++) {                                                                        \
-            char name[32];                                                                                        \
-            if (vr[j] < FIRST || vr[j] >= FIRST_OUTPUT) {                                                         \
-                log_error(inst, MODEL ": fmi2SetReal: %s", vr[j] >= FIRST_OUTPUT && vr[j] <= LAST                 \
-                          ? "the outputs " OUTPUTS " cannot be set"                                               \
-                          : "no Real input or parameter has this value reference");                               \
-                return fmi2Error;                                                                                 \
-            }                                                                                                     \
-            if (vr[j] < FIRST_INPUT && inst->v.phase == STEPPING) {                                               \
-                log_error(inst, MODEL ": parameter %s is fixed after initialization", NAME(vr[j], name, sizeof name)); \
-                return fmi2Error;                                                                                 \
-            }                                                                                                     \
-        }                                                                                                         \
-        for (size_t j = 0; j < nvr; j++) inst->v.reals[vr[j]] = value[j];                                         \
-        inst->v.outputs_stale = 1;                                                                                \
-        return fmi2OK;                                                                                            \
-    }
-
-/* fmi2GetString and fmi2SetString of an FMU whose one String variable is the parameter NAME (a string literal) at
- * value reference VR, held in v.FIELD (MAX bytes at most), fixed after initialization. Its allowed values are
- * NAMES[0..COUNT-1]: a set refuses only a null pointer or a longer string (initialize_outputs checks the value). */
-#define QCS_FMI2_ONE_STRING_PARAMETER(VR, FIELD, NAME, MAX, NAMES, COUNT)                                         \
-    fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {    \
-        Instance *inst = c;                                                                                       \
-        if (!inst || !phase_allowed(inst, "fmi2GetString", ANY_PHASE)) return fmi2Error;                         \
-        for (size_t j = 0; j < nvr; j++)                                                                          \
-            if (vr[j] != VR) {                                                                                    \
-                log_error(inst, MODEL ": fmi2GetString: no String variable has value reference %u", vr[j]);      \
-                return fmi2Error;                                                                                 \
-            }                                                                                                     \
-        if (!outputs_ready(inst)) return fmi2Error;                                                               \
-        for (size_t j = 0; j < nvr; j++) value[j] = inst->v.FIELD;                                                \
-        return fmi2OK;                                                                                            \
-    }                                                                                                             \
-                                                                                                                  \
-    fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,                          \
-                             const fmi2String value[]) {                                                          \
-        Instance *inst = c;                                                                                       \
-        if (!inst || !phase_allowed(inst, "fmi2SetString (parameter " NAME ")", BEFORE_STEPPING)) return fmi2Error; \
-        for (size_t j = 0; j < nvr; j++) {                                                                        \
-            if (vr[j] != VR) {                                                                                    \
-                log_error(inst, MODEL ": fmi2SetString: no String parameter has value reference %u", vr[j]);     \
-                return fmi2Error;                                                                                 \
-            }                                                                                                     \
-            if (!value[j] || strlen(value[j]) > MAX) {                                                            \
-                char allowed[256];                                                                                \
-                size_t used = 0;                                                                                  \
-                allowed[0] = '\0';                                                                                \
-                for (int i = 0; i < (COUNT) && used < sizeof allowed; i++)                                        \
-                    used += (size_t)snprintf(allowed + used, sizeof allowed - used, "%s%s", i ? ", " : "", NAMES[i]); \
-                log_error(inst, MODEL ": parameter " NAME ": allowed values are %s (got %s)", allowed,             \
-                          value[j] ? "a longer string" : "a null pointer");                                       \
-                return fmi2Error;                                                                                 \
-            }                                                                                                     \
-        }                                                                                                         \
-        for (size_t j = 0; j < nvr; j++) strcpy(inst->v.FIELD, value[j]);                                         \
-        inst->v.outputs_stale = 1;                                                                                \
-        return fmi2OK;                                                                                            \
-    }
-
-/* The FMU state of QCS_FMI2_VALUES_STATE and its serialized form: a header (MAGIC, the size of Values), then the
- * Values, read back only by this same binary: bytes of another size, header or with PLAUSIBLE(const Values *)
- * false (a phase or a model this binary cannot have written) are refused. */
-#define QCS_FMI2_SERIALIZED_VALUES(MAGIC, PLAUSIBLE)                                                              \
-    QCS_FMI2_VALUES_STATE()                                                                                       \
-                                                                                                                  \
-    typedef struct {                                                                                              \
-        uint32_t magic;                                                                                           \
-        uint32_t values_size;                                                                                     \
-    } StateHeader;                                                                                                \
-                                                                                                                  \
-    fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {                 \
-        if (!c || !FMUstate || !size) return fmi2Error;                                                           \
-        *size = sizeof(StateHeader) + sizeof(Values);                                                             \
-        return fmi2OK;                                                                                            \
-    }                                                                                                             \
-                                                                                                                  \
-    fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],          \
-                                     size_t size) {                                                               \
-        Instance *inst = c;                                                                                       \
-        if (!inst || !FMUstate) return fmi2Error;                                                                 \
-        const size_t needed = sizeof(StateHeader) + sizeof(Values);                                               \
-        if (size < needed) {                                                                                      \
-            log_error(inst, MODEL ": fmi2SerializeFMUstate: %zu bytes given, the state needs %zu", size, needed); \
-            return fmi2Error;                                                                                     \
-        }                                                                                                         \
-        const StateHeader header = {MAGIC, (uint32_t)sizeof(Values)};                                             \
-        memcpy(serializedState, &header, sizeof header);                                                          \
-        memcpy(serializedState + sizeof header, FMUstate, sizeof(Values));                                        \
-        return fmi2OK;                                                                                            \
-    }                                                                                                             \
-                                                                                                                  \
-    fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,            \
-                                       fmi2FMUstate *FMUstate) {                                                  \
-        Instance *inst = c;                                                                                       \
-        if (!inst || !FMUstate) return fmi2Error;                                                                 \
-        StateHeader header;                                                                                       \
-        if (size != sizeof header + sizeof(Values)) {                                                             \
-            log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary (it writes " \
-                      "%zu)", size, sizeof header + sizeof(Values));                                              \
-            return fmi2Error;                                                                                     \
-        }                                                                                                         \
-        memcpy(&header, serializedState, sizeof header);                                                          \
-        Values v;                                                                                                 \
-        memcpy(&v, serializedState + sizeof header, sizeof v);                                                    \
-        if (header.magic != MAGIC || header.values_size != sizeof(Values) || !PLAUSIBLE(&v)) {                    \
-            log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary", size);   \
-            return fmi2Error;                                                                                     \
-        }                                                                                                         \
-        Values *state = *FMUstate ? *FMUstate : inst->callbacks.allocateMemory(1, sizeof(Values));                \
-        if (!state) {                                                                                             \
-            log_error(inst, MODEL ": cannot allocate an FMU state");                                              \
-            return fmi2Error;                                                                                     \
-        }                                                                                                         \
-        *state = v;                                                                                               \
-        *FMUstate = state;                                                                                        \
-        return fmi2OK;                                                                                            \
-    }
 
 #endif

@@ -17,9 +17,13 @@
  *   twin_initialize(inst, error, size)   build the model from the (checked) parameters, compute the outputs
  *   twin_retune(inst, changed, error, size)   tunable parameters changed in Step Mode (bit i: table entry i)
  *   twin_step(inst, t, h)    one fmi2DoStep
+ *                            (or, with TWIN_STEP_CAN_FAIL defined before the second include, instead:
+ *   twin_try_step(inst, t, h, error, size)  one fmi2DoStep: 1, or 0 with the reason in error, logged as the
+ *                            shell logs a failed step, "do_step at t=... failed: <reason>", and fmi2Error)
  *   twin_log_warnings(inst)  the warnings of the model that stands (after initialization and retune)
  *   twin_state_valid(v)      deserialized Values are of this model
- * (initialize and retune return 1, or 0 with the one-line reason in error).
+ * (initialize and retune return 1, or 0 with the one-line reason in error). An FMU without tunable parameters
+ * defines TWIN_NO_TUNABLE_PARAMETERS before the second include instead of twin_retune.
  */
 #ifndef QCS_FMI2_TWIN_H
 #define QCS_FMI2_TWIN_H
@@ -87,6 +91,13 @@ static const char *twin_element_name(const TwinVariable *var, int element, char 
     return out;
 }
 
+/* The index of `name` among names[0..count-1], or -1: a String parameter's value as the model's enumeration. */
+__attribute__((unused)) static int twin_index_of(const char *const *names, int count, const char *name) {
+    for (int i = 0; i < count; i++)
+        if (strcmp(names[i], name) == 0) return i;
+    return -1;
+}
+
 /* "allowed values are a, b, c" */
 static void twin_allowed_text(const TwinVariable *var, char *out, size_t size) {
     size_t j = (size_t)snprintf(out, size, "allowed values are ");
@@ -148,10 +159,37 @@ QCS_FMI2_INSTANCE_TYPE()
 
 static void twin_defaults(TwinValues *t); /* the start values of the model description */
 static int twin_initialize(Instance *inst, char *error, size_t size);
+#ifdef TWIN_NO_TUNABLE_PARAMETERS
+/* Not reached: twin_check_access refuses a fixed parameter in Step Mode before a retune. */
+static int twin_retune(Instance *inst, uint64_t changed, char *error, size_t size) {
+    (void)inst, (void)changed;
+    snprintf(error, size, "no parameter of this FMU is tunable");
+    return 0;
+}
+#else
 static int twin_retune(Instance *inst, uint64_t changed, char *error, size_t size);
+#endif
+#ifdef TWIN_STEP_CAN_FAIL
+static int twin_try_step(Instance *inst, double current_time, double step_size, char *error, size_t size);
+#else
 static void twin_step(Instance *inst, double current_time, double step_size);
+#endif
 static void twin_log_warnings(Instance *inst);
 static int twin_state_valid(const Values *v); /* the model part of deserialized bytes is one this binary wrote */
+
+/* FmuShell.do_step: the step taken, or refused (fmi2Error) with the shell's message; the instance stays usable. */
+static int twin_do_step(Instance *inst, double current_time, double step_size) {
+#ifdef TWIN_STEP_CAN_FAIL
+    char error[768];
+    if (!twin_try_step(inst, current_time, step_size, error, sizeof error)) {
+        log_error(inst, MODEL ": do_step at t=%.9g failed: %s", current_time, error);
+        return 0;
+    }
+#else
+    twin_step(inst, current_time, step_size);
+#endif
+    return 1;
+}
 
 /* FmuShell._short_message: a refusal is one line, every run of white space one space. */
 static const char *twin_one_line(char *text) {
@@ -201,16 +239,15 @@ static int twin_check_access(Instance *inst, const char *function, TwinType type
                       "0..%d)", function, vr[j], N_VR - 1);
             return 0;
         }
-        twin_element_name(var, element, name, sizeof name);
         if (var->type != type) {
-            log_error(inst, MODEL ": %s: %s (value reference %u) is not of type %s", function, name, vr[j],
-                      TWIN_TYPE_NAMES[type]);
+            log_error(inst, MODEL ": %s: %s (value reference %u) is not of type %s", function,
+                      twin_element_name(var, element, name, sizeof name), vr[j], TWIN_TYPE_NAMES[type]);
             return 0;
         }
         if (!setting) continue;
         if (var->causality == TWIN_OUTPUT) {
             log_error(inst, MODEL ": %s: %s (value reference %u) cannot be set (an output or a constant)", function,
-                      name, vr[j]);
+                      twin_element_name(var, element, name, sizeof name), vr[j]);
             return 0;
         }
         if (var->causality == TWIN_PARAMETER && inst->v.phase >= STEPPING) {
@@ -233,7 +270,8 @@ static int twin_check_access(Instance *inst, const char *function, TwinType type
                 for (size_t i = 0; i < n && used < sizeof list; i++)
                     used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", names[i]);
                 log_error(inst, MODEL ": %s: %s (value reference %u) is a fixed parameter: it can only be set before "
-                          "fmi2ExitInitializationMode (tunable parameters of this FMU: %s)", function, name, vr[j],
+                          "fmi2ExitInitializationMode (tunable parameters of this FMU: %s)", function,
+                          twin_element_name(var, element, name, sizeof name), vr[j],
                           n ? list : "none");
                 return 0;
             }
@@ -359,7 +397,7 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
         (void)noSetFMUStatePriorToCurrentPoint;                                                              \
         Instance *inst = c;                                                                                  \
         if (!inst || !phase_allowed(inst, "fmi2DoStep", IN(STEPPING))) return fmi2Error;                     \
-        twin_step(inst, currentCommunicationPoint, communicationStepSize);                                  \
+        if (!twin_do_step(inst, currentCommunicationPoint, communicationStepSize)) return fmi2Error;         \
         inst->v.time = currentCommunicationPoint + communicationStepSize;                                  \
         return fmi2OK;                                                                                       \
     }                                                                                                        \

@@ -1,170 +1,90 @@
 /* LinearStateSpaceC: the FMI 2.0 co-simulation wrapper of linear_state_space_model.c, the native twin of the
  * pythonfmu LinearStateSpace (fmus/components/linear_state_space_fmu.py): the same variables
  * (modelDescription.xml), the same parameter checks with the same messages (prefixed "LinearStateSpaceC: "), the
- * same states and outputs bit for bit, FMU state get/set/serialize (the state x and the discretisation with it).
- * The step sequence is the Python shell's: fmi2DoStep advances x over the step with u held, then evaluates
- * y = C x + D u on the same u; in Initialization Mode a read computes the outputs from the parameters and
- * inputs set so far. */
+ * same states and outputs bit for bit, FMU state get/set/serialize (qcs_fmi2_twin.h; the state x and the
+ * discretisation with it). The step sequence is the Python shell's: fmi2DoStep advances x over the step with u
+ * held, then evaluates y = C x + D u on the same u; in Initialization Mode a read computes the outputs from the
+ * parameters and inputs set so far. */
 #include <stdint.h>
-#include <stdlib.h>
 
 #include "linear_state_space_model.h"
 
 /* Must equal the guid in modelDescription.xml (the build checks that it appears here). */
-#define LSS_GUID "{a5e04711-edef-4506-9ea4-7272230193cb}"
+#define TWIN_GUID "{a5e04711-edef-4506-9ea4-7272230193cb}"
 #define MODEL "LinearStateSpaceC"
-#include "qcs_fmi2_common.h"
+#define N_VR 291
+#define TWIN_STATE_MAGIC 0x53534C51u /* "QLSS" */
+#include "qcs_fmi2_twin.h"
 
-/* Value references, as in modelDescription.xml (those of the Python LinearStateSpace). */
-#define VR_NX 0
-#define VR_NU 1
-#define VR_NY 2
-#define VR_A 3 /* A[i,j]: VR_A + 8 (i-1) + (j-1); B, C, D likewise */
-#define VR_B 67
-#define VR_C 131
-#define VR_D 195
-#define VR_X0 259
-#define VR_U 267
-#define VR_Y 275
-#define VR_X 283
-#define VR_LAST 290
-#define N_REALS (VR_LAST + 1) /* reals[vr] for vr 3..290 */
+/* Value references, as in modelDescription.xml (those of the Python LinearStateSpace); A[i,j] is
+ * VR_A + 8 (i-1) + (j-1), B, C, D likewise. */
+enum {
+    VR_NX = 0, VR_NU = 1, VR_NY = 2, VR_A = 3, VR_B = 67, VR_C = 131, VR_D = 195, VR_X0 = 259, VR_U = 267,
+    VR_Y = 275, VR_X = 283
+};
 
-/* Everything an FMU state holds; plain values, so a state is a copy. */
 typedef struct {
-    fmi2Integer sizes[3];    /* nx, nu, ny by value reference */
-    fmi2Real reals[N_REALS]; /* parameters, inputs and outputs by value reference */
-    LssModel model;          /* built at initialization: the state x, Phi and Gamma of the last step size */
-    int outputs_stale;       /* in Initialization Mode: something was set since the outputs were computed */
+    TwinValues t;
     Phase phase;
-    fmi2Real time;
+    fmi2Real time; /* the communication point after the last step */
+    LssModel model; /* the state x, Phi and Gamma of the last step size */
 } Values;
 
-QCS_FMI2_INSTANCE_TYPE()
+#define TWIN_DEFINE_FUNCTIONS
+#define TWIN_NO_TUNABLE_PARAMETERS
+#define TWIN_STEP_CAN_FAIL
+#include "qcs_fmi2_twin.h"
 
-#define STATE_MAGIC 0x53534C51u /* "QLSS" */
-static const char *const SIZE_NAMES[3] = {"nx", "nu", "ny"};
+#define SIZE(name, vr) {name, vr, 0, 0, TWIN_INTEGER, TWIN_PARAMETER, 0, 1, 1, 0, 1.0, LSS_MAX, NULL}
+#define MATRIX(name, vr) {name, vr, LSS_MAX, LSS_MAX, TWIN_REAL, TWIN_PARAMETER, 0, 0, 0, 0, 0.0, 0.0, NULL}
+#define VECTOR(name, vr, causality) {name, vr, LSS_MAX, 0, TWIN_REAL, causality, 0, 0, 0, 0, 0.0, 0.0, NULL}
 
-static void set_defaults(Values *v) {
-    memset(v, 0, sizeof *v);
-    for (int s = 0; s < 3; s++) v->sizes[s] = 1;
-    v->outputs_stale = 1;
-    v->phase = INSTANTIATED;
+static const TwinVariable VARIABLES[] = {
+    SIZE("nx", VR_NX), SIZE("nu", VR_NU), SIZE("ny", VR_NY),
+    MATRIX("A", VR_A), MATRIX("B", VR_B), MATRIX("C", VR_C), MATRIX("D", VR_D),
+    VECTOR("x0", VR_X0, TWIN_PARAMETER), VECTOR("u", VR_U, TWIN_INPUT),
+    VECTOR("y", VR_Y, TWIN_OUTPUT), VECTOR("x", VR_X, TWIN_OUTPUT),
+};
+
+static const TwinVariable *twin_variables(size_t *count) {
+    *count = sizeof VARIABLES / sizeof VARIABLES[0];
+    return VARIABLES;
+}
+
+static void twin_defaults(TwinValues *t) {
+    t->ints[VR_NX] = t->ints[VR_NU] = t->ints[VR_NY] = 1;
 }
 
 static void update_outputs(Values *v) {
-    lss_output(&v->model, v->reals + VR_U, v->reals + VR_Y);
-    memcpy(v->reals + VR_X, v->model.x, (size_t)v->model.nx * sizeof(double));
+    lss_output(&v->model, v->t.reals + VR_U, v->t.reals + VR_Y);
+    memcpy(v->t.reals + VR_X, v->model.x, (size_t)v->model.nx * sizeof(double));
 }
 
-/* LinearStateSpace.initialize after FmuShell.check_parameters (nx, nu, ny in 1..8; the matrices have no
- * bounds). */
-static int initialize_outputs(Instance *inst) {
+/* LinearStateSpace.initialize (nx, nu, ny checked against 1..8 by the table) */
+static int twin_initialize(Instance *inst, char *error, size_t size) {
     Values *v = &inst->v;
-    for (int s = 0; s < 3; s++) {
-        const fmi2Integer n = v->sizes[s];
-        if (n < 1 || n > LSS_MAX) {
-            log_error(inst, MODEL ": parameter %s = %d: must be %s", SIZE_NAMES[s], (int)n, n < 1 ? ">= 1" : "<= 8");
-            return 0;
-        }
-    }
-    char why[256];
-    const fmi2Real *r = v->reals;
-    if (!lss_init(&v->model, v->sizes[0], v->sizes[1], v->sizes[2], r + VR_A, r + VR_B, r + VR_C, r + VR_D,
-                  r + VR_X0, why, sizeof why)) {
-        log_error(inst, MODEL ": %s", why);
+    const fmi2Real *r = v->t.reals;
+    const fmi2Integer *n = v->t.ints;
+    if (!lss_init(&v->model, n[VR_NX], n[VR_NU], n[VR_NY], r + VR_A, r + VR_B, r + VR_C, r + VR_D, r + VR_X0,
+                  error, size))
         return 0;
-    }
     update_outputs(v);
-    v->outputs_stale = 0;
     return 1;
 }
 
-QCS_FMI2_OUTPUTS_READY()
-
-/* ------------------------------------------------------------------------- instance */
-QCS_FMI2_INITIALIZATION_MODE(LSS_GUID, QCS_NOTHING)
-
-/* ------------------------------------------------------------------------- values */
-static const char *real_name(fmi2ValueReference vr, char *out, size_t size) {
-    static const struct { char name; int vr; } MATRICES[] = {{'A', VR_A}, {'B', VR_B}, {'C', VR_C}, {'D', VR_D}};
-    for (int k = 0; k < 4; k++)
-        if (vr >= (fmi2ValueReference)MATRICES[k].vr && vr < (fmi2ValueReference)MATRICES[k].vr + 64) {
-            snprintf(out, size, "%c[%u,%u]", MATRICES[k].name, (vr - MATRICES[k].vr) / 8 + 1,
-                     (vr - MATRICES[k].vr) % 8 + 1);
-            return out;
-        }
-    if (vr >= VR_X0 && vr < VR_U)
-        snprintf(out, size, "x0[%u]", vr - VR_X0 + 1);
-    else
-        snprintf(out, size, "value reference %u", vr);
-    return out;
-}
-
-QCS_FMI2_REALS_BY_VR(VR_A, VR_U, VR_Y, VR_LAST, "y[1..8]", real_name)
-
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2GetInteger", ANY_PHASE)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++)
-        if (vr[j] > VR_NY) {
-            log_error(inst, MODEL ": fmi2GetInteger: no Integer variable has value reference %u", vr[j]);
-            return fmi2Error;
-        }
-    if (!outputs_ready(inst)) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++) value[j] = inst->v.sizes[vr[j]];
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2SetInteger", BEFORE_STEPPING | IN(STEPPING))) return fmi2Error;
-    for (size_t j = 0; j < nvr; j++) {
-        if (vr[j] > VR_NY) {
-            log_error(inst, MODEL ": fmi2SetInteger: no Integer parameter has value reference %u", vr[j]);
-            return fmi2Error;
-        }
-        if (inst->v.phase == STEPPING) {
-            log_error(inst, MODEL ": parameter %s is fixed after initialization", SIZE_NAMES[vr[j]]);
-            return fmi2Error;
-        }
-    }
-    for (size_t j = 0; j < nvr; j++) inst->v.sizes[vr[j]] = value[j];
-    inst->v.outputs_stale = 1;
-    return fmi2OK;
-}
-
-QCS_FMI2_NO_VARIABLES(Boolean)
-
-QCS_FMI2_NO_VARIABLES(String)
-
-/* ------------------------------------------------------------------------- stepping */
-fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
-                      fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
-    (void)noSetFMUStatePriorToCurrentPoint;
-    Instance *inst = c;
-    if (!inst || !phase_allowed(inst, "fmi2DoStep", IN(STEPPING))) return fmi2Error;
-    char why[256];
-    if (!lss_advance(&inst->v.model, inst->v.reals + VR_U, communicationStepSize, why, sizeof why)) {
-        log_error(inst, MODEL ": do_step at t=%.9g failed: %s", currentCommunicationPoint, why);
-        return fmi2Error;
-    }
+static int twin_try_step(Instance *inst, double current_time, double step_size, char *error, size_t size) {
+    (void)current_time;
+    if (!lss_advance(&inst->v.model, inst->v.t.reals + VR_U, step_size, error, size)) return 0;
     update_outputs(&inst->v);
-    inst->v.time = currentCommunicationPoint + communicationStepSize;
-    return fmi2OK;
+    return 1;
 }
 
-QCS_FMI2_NO_DERIVATIVES()
+static void twin_log_warnings(Instance *inst) { (void)inst; }
 
-QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER)
-
-/* ------------------------------------------------------------------------- FMU state */
-/* A state this binary wrote: its phase known, its model of a size the arrays hold (0 before initialization). */
-static int plausible(const Values *v) {
+/* its model of a size the arrays hold (0 before initialization) */
+static int twin_state_valid(const Values *v) {
     const int n[3] = {v->model.nx, v->model.nu, v->model.ny};
     for (int s = 0; s < 3; s++)
         if (n[s] < 0 || n[s] > LSS_MAX) return 0;
-    return (unsigned)v->phase <= TERMINATED;
+    return 1;
 }
-
-QCS_FMI2_SERIALIZED_VALUES(STATE_MAGIC, plausible)
