@@ -155,7 +155,20 @@ static int twin_check_parameter(const TwinValues *t, const TwinVariable *var, ch
 #if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_FUNCTIONS)
 #define QCS_FMI2_TWIN_FUNCTIONS
 
-QCS_FMI2_INSTANCE_TYPE()
+/* What a get or set of a value reference may do without a refusal or a retune: its type (bits 0-1), and
+ * whether it is declared, an input (set in any phase that allows a set) or a parameter (set before Step Mode;
+ * in Step Mode a set is a refusal or a retune). The hot calls test these bits; everything else takes the full
+ * check, which writes the refusal. */
+enum { TWIN_ACCESS_TYPE = 3, TWIN_ACCESS_DECLARED = 4, TWIN_ACCESS_INPUT = 8, TWIN_ACCESS_PARAMETER = 16 };
+
+/* The instance: the FMU's Values and the access bits of its value references (the table's, not state). */
+typedef struct {
+    Values v;
+    fmi2CallbackFunctions callbacks;
+    char *instance_name;
+    fmi2Boolean logging_on;
+    uint8_t access[N_VR];
+} Instance;
 
 static void twin_defaults(TwinValues *t); /* the start values of the model description */
 static int twin_initialize(Instance *inst, char *error, size_t size);
@@ -281,6 +294,34 @@ static int twin_check_access(Instance *inst, const char *function, TwinType type
     return 1;
 }
 
+static void twin_build_access(Instance *inst) {
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    memset(inst->access, 0, sizeof inst->access);
+    for (size_t i = 0; i < count; i++) {
+        const TwinVariable *var = &table[i];
+        const uint8_t bits = (uint8_t)(TWIN_ACCESS_DECLARED | var->type |
+                                       (var->causality == TWIN_INPUT ? TWIN_ACCESS_INPUT : 0) |
+                                       (var->causality == TWIN_PARAMETER ? TWIN_ACCESS_PARAMETER : 0));
+        for (int e = 0; e < TWIN_ELEMENTS(var) && var->vr + e < N_VR; e++) inst->access[var->vr + e] = bits;
+    }
+}
+
+/* 1 when twin_check_access would let the call through without a refusal and without a tunable parameter
+ * changed in Step Mode (so with nothing to log and nothing to retune); 0: take the full check. */
+static inline int twin_plain_access(const Instance *inst, TwinType type, const fmi2ValueReference vr[], size_t nvr,
+                                    int setting) {
+    const unsigned wanted = TWIN_ACCESS_DECLARED | (unsigned)type;
+    const unsigned settable = TWIN_ACCESS_INPUT | (inst->v.phase < STEPPING ? TWIN_ACCESS_PARAMETER : 0u);
+    for (size_t j = 0; j < nvr; j++) {
+        if (vr[j] >= (fmi2ValueReference)N_VR) return 0;
+        const unsigned bits = inst->access[vr[j]];
+        if ((bits & (TWIN_ACCESS_DECLARED | TWIN_ACCESS_TYPE)) != wanted) return 0;
+        if (setting && !(bits & settable)) return 0;
+    }
+    return 1;
+}
+
 /* After a set in Step Mode that changed tunable parameters: check them (by name), retune; a refusal restores
  * the Values `before` the set. */
 static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t changed, const char *function) {
@@ -315,7 +356,9 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
         Instance *inst = c;                                                                                  \
         if (!inst || !phase_allowed(inst, "fmi2Get" #TYPE, ANY_PHASE)) return fmi2Error;                     \
         TwinValues *t = &inst->v.t;                                                                          \
-        if (!twin_check_access(inst, "fmi2Get" #TYPE, CODE, vr, nvr, 0, NULL)) return fmi2Error;          \
+        if (!twin_plain_access(inst, CODE, vr, nvr, 0) &&                                                   \
+            !twin_check_access(inst, "fmi2Get" #TYPE, CODE, vr, nvr, 0, NULL))                               \
+            return fmi2Error;                                                                                \
         if (inst->v.phase == INITIALIZATION && t->outputs_stale && !twin_initialize_outputs(inst, t)) return fmi2Error; \
         for (size_t j = 0; j < nvr; j++) ASSIGN_GET;                                                        \
         return fmi2OK;                                                                                       \
@@ -327,7 +370,9 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
         if (!inst || !phase_allowed(inst, "fmi2Set" #TYPE, BEFORE_STEPPING | IN(STEPPING))) return fmi2Error; \
         TwinValues *t = &inst->v.t;                                                                          \
         uint64_t changed = 0;                                                                                \
-        if (!twin_check_access(inst, "fmi2Set" #TYPE, CODE, vr, nvr, 1, &changed)) return fmi2Error;      \
+        if (!twin_plain_access(inst, CODE, vr, nvr, 1) &&                                                   \
+            !twin_check_access(inst, "fmi2Set" #TYPE, CODE, vr, nvr, 1, &changed))                           \
+            return fmi2Error;                                                                                \
         if (CODE == TWIN_STRING)                                                                             \
             for (size_t j = 0; j < nvr; j++)                                                                 \
                 if (!value[j] || strlen((const char *)(uintptr_t)value[j]) > TWIN_MAX_STRING) {              \
@@ -355,6 +400,7 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
     static void twin_init_instance(Instance *inst) {                                                         \
         memset(&inst->v, 0, sizeof inst->v);                                                                 \
         twin_defaults(&inst->v.t);                                                                           \
+        twin_build_access(inst);                                                                             \
         inst->v.t.outputs_stale = 1;                                                                         \
         inst->v.phase = INSTANTIATED;                                                                        \
     }                                                                                                        \
