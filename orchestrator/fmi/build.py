@@ -385,9 +385,14 @@ NATIVE_FORMAT = 2  # 2: sources/buildDescription.xml (build_description: bump wh
 NATIVE_COMMON = FMUS_ROOT / "native" / "common"
 
 
+#: a twin's FMI 3 wrapper beside its FMI 2 one (fmi3_<name>.c, issue 22): not a source of the FMI 2 FMU
+FMI3_WRAPPER_PREFIX = "fmi3_"
+
+
 def _native_sources(folder: Path) -> list[Path]:
     """The FMU's own C files and the common headers, which its sources/ carry beside them."""
-    own = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix in (".c", ".h"))
+    own = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix in (".c", ".h")
+                 and not (p.suffix == ".c" and p.name.startswith(FMI3_WRAPPER_PREFIX)))
     names = {p.name for p in own}
     common = sorted(p for p in NATIVE_COMMON.glob("*.h") if p.name not in names) if NATIVE_COMMON.is_dir() else []
     return own + common

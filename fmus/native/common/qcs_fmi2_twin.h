@@ -7,6 +7,7 @@
  *     refusal puts the previous values back;
  *   - the FMU state is the Values struct (plain values), serialized with a header.
  * The python repr of numbers and strings in the messages is Python's (CPython's float repr and str repr).
+ * qcs_fmi3_twin.h is the FMI 3.0 side on the same table and hooks (the section "the hooks and the shared rules").
  *
  * Use: #define MODEL (the twin's name), TWIN_GUID, N_VR (value references 0..N_VR-1), TWIN_STATE_MAGIC; include
  * this header; define Values (plain values: `TwinValues t`, the variables by value reference; `Phase phase` and
@@ -149,32 +150,43 @@ static int twin_check_parameter(const TwinValues *t, const TwinVariable *var, ch
     return 1;
 }
 
-#endif /* QCS_FMI2_TWIN_H */
-
-/* ------------------------------------------------------------------------- the instance and the FMI functions */
-#if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_FUNCTIONS)
-#define QCS_FMI2_TWIN_FUNCTIONS
-
 /* What a get or set of a value reference may do without a refusal or a retune: its type (bits 0-1), and
  * whether it is declared, an input (set in any phase that allows a set) or a parameter (set before Step Mode;
  * in Step Mode a set is a refusal or a retune). The hot calls test these bits; everything else takes the full
  * check, which writes the refusal. */
 enum { TWIN_ACCESS_TYPE = 3, TWIN_ACCESS_DECLARED = 4, TWIN_ACCESS_INPUT = 8, TWIN_ACCESS_PARAMETER = 16 };
 
+/* What an Instance holds in either FMI version: the Values, qcs_log's callbacks, the access bits. */
+#define QCS_TWIN_INSTANCE_FIELDS      \
+    Values v;                         \
+    fmi2CallbackFunctions callbacks;  \
+    char *instance_name;              \
+    fmi2Boolean logging_on;           \
+    uint8_t access[N_VR];
+
+#endif /* QCS_FMI2_TWIN_H */
+
+/* ------------------------------------------------------------------------- the FMI 2 instance */
+#if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_INSTANCE)
+#define QCS_FMI2_TWIN_INSTANCE
+
 /* The instance: the FMU's Values and the access bits of its value references (the table's, not state). */
 typedef struct {
-    Values v;
-    fmi2CallbackFunctions callbacks;
-    char *instance_name;
-    fmi2Boolean logging_on;
-    uint8_t access[N_VR];
+    QCS_TWIN_INSTANCE_FIELDS
 } Instance;
+
+#endif
+
+/* ------------------------------------------------------------------------- the hooks and the shared rules */
+/* both FMI versions', after their Instance (qcs_fmi2_twin.h's for FMI 2, qcs_fmi3_twin.h's for FMI 3) */
+#if (defined(TWIN_DEFINE_FUNCTIONS) || defined(TWIN3_DEFINE_FUNCTIONS)) && !defined(QCS_TWIN_RULES)
+#define QCS_TWIN_RULES
 
 static void twin_defaults(TwinValues *t); /* the start values of the model description */
 static int twin_initialize(Instance *inst, char *error, size_t size);
 #ifdef TWIN_NO_TUNABLE_PARAMETERS
 /* Not reached: twin_check_access refuses a fixed parameter in Step Mode before a retune. */
-static int twin_retune(Instance *inst, uint64_t changed, char *error, size_t size) {
+__attribute__((unused)) static int twin_retune(Instance *inst, uint64_t changed, char *error, size_t size) {
     (void)inst, (void)changed;
     snprintf(error, size, "no parameter of this FMU is tunable");
     return 0;
@@ -237,6 +249,25 @@ static int twin_initialize_outputs(Instance *inst, TwinValues *t) {
     return 1;
 }
 
+static void twin_build_access(Instance *inst) {
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    memset(inst->access, 0, sizeof inst->access);
+    for (size_t i = 0; i < count; i++) {
+        const TwinVariable *var = &table[i];
+        const uint8_t bits = (uint8_t)(TWIN_ACCESS_DECLARED | var->type |
+                                       (var->causality == TWIN_INPUT ? TWIN_ACCESS_INPUT : 0) |
+                                       (var->causality == TWIN_PARAMETER ? TWIN_ACCESS_PARAMETER : 0));
+        for (int e = 0; e < TWIN_ELEMENTS(var) && var->vr + e < N_VR; e++) inst->access[var->vr + e] = bits;
+    }
+}
+
+#endif
+
+/* ------------------------------------------------------------------------- the FMI 2 functions */
+#if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_FUNCTIONS)
+#define QCS_FMI2_TWIN_FUNCTIONS
+
 /* The access of an FMI get or set call: 1 when every value reference names a variable of `type` that the call
  * may touch, else 0 and the refusal logged (nothing is changed). */
 static int twin_check_access(Instance *inst, const char *function, TwinType type,
@@ -292,19 +323,6 @@ static int twin_check_access(Instance *inst, const char *function, TwinType type
         }
     }
     return 1;
-}
-
-static void twin_build_access(Instance *inst) {
-    size_t count;
-    const TwinVariable *table = twin_variables(&count);
-    memset(inst->access, 0, sizeof inst->access);
-    for (size_t i = 0; i < count; i++) {
-        const TwinVariable *var = &table[i];
-        const uint8_t bits = (uint8_t)(TWIN_ACCESS_DECLARED | var->type |
-                                       (var->causality == TWIN_INPUT ? TWIN_ACCESS_INPUT : 0) |
-                                       (var->causality == TWIN_PARAMETER ? TWIN_ACCESS_PARAMETER : 0));
-        for (int e = 0; e < TWIN_ELEMENTS(var) && var->vr + e < N_VR; e++) inst->access[var->vr + e] = bits;
-    }
 }
 
 /* 1 when twin_check_access would let the call through without a refusal and without a tunable parameter
@@ -509,4 +527,4 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
 
 QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()
 
-#endif /* TWIN_DEFINE_FUNCTIONS */
+#endif /* the FMI 2 functions */
