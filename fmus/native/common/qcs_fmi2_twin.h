@@ -7,6 +7,7 @@
  *     refusal puts the previous values back;
  *   - the FMU state is the Values struct (plain values), serialized with a header.
  * The python repr of numbers and strings in the messages is Python's (CPython's float repr and str repr).
+ * qcs_fmi3_twin.h is the FMI 3.0 side on the same table and hooks (the section "the hooks and the shared rules").
  *
  * Use: #define MODEL (the twin's name), TWIN_GUID, N_VR (value references 0..N_VR-1), TWIN_STATE_MAGIC; include
  * this header; define Values (plain values: `TwinValues t`, the variables by value reference; `Phase phase` and
@@ -17,9 +18,13 @@
  *   twin_initialize(inst, error, size)   build the model from the (checked) parameters, compute the outputs
  *   twin_retune(inst, changed, error, size)   tunable parameters changed in Step Mode (bit i: table entry i)
  *   twin_step(inst, t, h)    one fmi2DoStep
+ *                            (or, with TWIN_STEP_CAN_FAIL defined before the second include, instead:
+ *   twin_try_step(inst, t, h, error, size)  one fmi2DoStep: 1, or 0 with the reason in error, logged as the
+ *                            shell logs a failed step, "do_step at t=... failed: <reason>", and fmi2Error)
  *   twin_log_warnings(inst)  the warnings of the model that stands (after initialization and retune)
  *   twin_state_valid(v)      deserialized Values are of this model
- * (initialize and retune return 1, or 0 with the one-line reason in error).
+ * (initialize and retune return 1, or 0 with the one-line reason in error). An FMU without tunable parameters
+ * defines TWIN_NO_TUNABLE_PARAMETERS before the second include instead of twin_retune.
  */
 #ifndef QCS_FMI2_TWIN_H
 #define QCS_FMI2_TWIN_H
@@ -87,6 +92,13 @@ static const char *twin_element_name(const TwinVariable *var, int element, char 
     return out;
 }
 
+/* The index of `name` among names[0..count-1], or -1: a String parameter's value as the model's enumeration. */
+__attribute__((unused)) static int twin_index_of(const char *const *names, int count, const char *name) {
+    for (int i = 0; i < count; i++)
+        if (strcmp(names[i], name) == 0) return i;
+    return -1;
+}
+
 /* "allowed values are a, b, c" */
 static void twin_allowed_text(const TwinVariable *var, char *out, size_t size) {
     size_t j = (size_t)snprintf(out, size, "allowed values are ");
@@ -138,20 +150,71 @@ static int twin_check_parameter(const TwinValues *t, const TwinVariable *var, ch
     return 1;
 }
 
+/* What a get or set of a value reference may do without a refusal or a retune: its type (bits 0-1), and
+ * whether it is declared, an input (set in any phase that allows a set) or a parameter (set before Step Mode;
+ * in Step Mode a set is a refusal or a retune). The hot calls test these bits; everything else takes the full
+ * check, which writes the refusal. */
+enum { TWIN_ACCESS_TYPE = 3, TWIN_ACCESS_DECLARED = 4, TWIN_ACCESS_INPUT = 8, TWIN_ACCESS_PARAMETER = 16 };
+
+/* What an Instance holds in either FMI version: the Values, qcs_log's callbacks, the access bits. */
+#define QCS_TWIN_INSTANCE_FIELDS      \
+    Values v;                         \
+    fmi2CallbackFunctions callbacks;  \
+    char *instance_name;              \
+    fmi2Boolean logging_on;           \
+    uint8_t access[N_VR];
+
 #endif /* QCS_FMI2_TWIN_H */
 
-/* ------------------------------------------------------------------------- the instance and the FMI functions */
-#if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_FUNCTIONS)
-#define QCS_FMI2_TWIN_FUNCTIONS
+/* ------------------------------------------------------------------------- the FMI 2 instance */
+#if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_INSTANCE)
+#define QCS_FMI2_TWIN_INSTANCE
 
-QCS_FMI2_INSTANCE_TYPE()
+/* The instance: the FMU's Values and the access bits of its value references (the table's, not state). */
+typedef struct {
+    QCS_TWIN_INSTANCE_FIELDS
+} Instance;
+
+#endif
+
+/* ------------------------------------------------------------------------- the hooks and the shared rules */
+/* both FMI versions', after their Instance (qcs_fmi2_twin.h's for FMI 2, qcs_fmi3_twin.h's for FMI 3) */
+#if (defined(TWIN_DEFINE_FUNCTIONS) || defined(TWIN3_DEFINE_FUNCTIONS)) && !defined(QCS_TWIN_RULES)
+#define QCS_TWIN_RULES
 
 static void twin_defaults(TwinValues *t); /* the start values of the model description */
 static int twin_initialize(Instance *inst, char *error, size_t size);
+#ifdef TWIN_NO_TUNABLE_PARAMETERS
+/* Not reached: twin_check_access refuses a fixed parameter in Step Mode before a retune. */
+__attribute__((unused)) static int twin_retune(Instance *inst, uint64_t changed, char *error, size_t size) {
+    (void)inst, (void)changed;
+    snprintf(error, size, "no parameter of this FMU is tunable");
+    return 0;
+}
+#else
 static int twin_retune(Instance *inst, uint64_t changed, char *error, size_t size);
+#endif
+#ifdef TWIN_STEP_CAN_FAIL
+static int twin_try_step(Instance *inst, double current_time, double step_size, char *error, size_t size);
+#else
 static void twin_step(Instance *inst, double current_time, double step_size);
+#endif
 static void twin_log_warnings(Instance *inst);
 static int twin_state_valid(const Values *v); /* the model part of deserialized bytes is one this binary wrote */
+
+/* FmuShell.do_step: the step taken, or refused (fmi2Error) with the shell's message; the instance stays usable. */
+static int twin_do_step(Instance *inst, double current_time, double step_size) {
+#ifdef TWIN_STEP_CAN_FAIL
+    char error[768];
+    if (!twin_try_step(inst, current_time, step_size, error, sizeof error)) {
+        log_error(inst, MODEL ": do_step at t=%.9g failed: %s", current_time, error);
+        return 0;
+    }
+#else
+    twin_step(inst, current_time, step_size);
+#endif
+    return 1;
+}
 
 /* FmuShell._short_message: a refusal is one line, every run of white space one space. */
 static const char *twin_one_line(char *text) {
@@ -186,6 +249,25 @@ static int twin_initialize_outputs(Instance *inst, TwinValues *t) {
     return 1;
 }
 
+static void twin_build_access(Instance *inst) {
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    memset(inst->access, 0, sizeof inst->access);
+    for (size_t i = 0; i < count; i++) {
+        const TwinVariable *var = &table[i];
+        const uint8_t bits = (uint8_t)(TWIN_ACCESS_DECLARED | var->type |
+                                       (var->causality == TWIN_INPUT ? TWIN_ACCESS_INPUT : 0) |
+                                       (var->causality == TWIN_PARAMETER ? TWIN_ACCESS_PARAMETER : 0));
+        for (int e = 0; e < TWIN_ELEMENTS(var) && var->vr + e < N_VR; e++) inst->access[var->vr + e] = bits;
+    }
+}
+
+#endif
+
+/* ------------------------------------------------------------------------- the FMI 2 functions */
+#if defined(TWIN_DEFINE_FUNCTIONS) && !defined(QCS_FMI2_TWIN_FUNCTIONS)
+#define QCS_FMI2_TWIN_FUNCTIONS
+
 /* The access of an FMI get or set call: 1 when every value reference names a variable of `type` that the call
  * may touch, else 0 and the refusal logged (nothing is changed). */
 static int twin_check_access(Instance *inst, const char *function, TwinType type,
@@ -201,16 +283,15 @@ static int twin_check_access(Instance *inst, const char *function, TwinType type
                       "0..%d)", function, vr[j], N_VR - 1);
             return 0;
         }
-        twin_element_name(var, element, name, sizeof name);
         if (var->type != type) {
-            log_error(inst, MODEL ": %s: %s (value reference %u) is not of type %s", function, name, vr[j],
-                      TWIN_TYPE_NAMES[type]);
+            log_error(inst, MODEL ": %s: %s (value reference %u) is not of type %s", function,
+                      twin_element_name(var, element, name, sizeof name), vr[j], TWIN_TYPE_NAMES[type]);
             return 0;
         }
         if (!setting) continue;
         if (var->causality == TWIN_OUTPUT) {
             log_error(inst, MODEL ": %s: %s (value reference %u) cannot be set (an output or a constant)", function,
-                      name, vr[j]);
+                      twin_element_name(var, element, name, sizeof name), vr[j]);
             return 0;
         }
         if (var->causality == TWIN_PARAMETER && inst->v.phase >= STEPPING) {
@@ -233,12 +314,28 @@ static int twin_check_access(Instance *inst, const char *function, TwinType type
                 for (size_t i = 0; i < n && used < sizeof list; i++)
                     used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", names[i]);
                 log_error(inst, MODEL ": %s: %s (value reference %u) is a fixed parameter: it can only be set before "
-                          "fmi2ExitInitializationMode (tunable parameters of this FMU: %s)", function, name, vr[j],
+                          "fmi2ExitInitializationMode (tunable parameters of this FMU: %s)", function,
+                          twin_element_name(var, element, name, sizeof name), vr[j],
                           n ? list : "none");
                 return 0;
             }
             *changed |= (uint64_t)1 << (var - table);
         }
+    }
+    return 1;
+}
+
+/* 1 when twin_check_access would let the call through without a refusal and without a tunable parameter
+ * changed in Step Mode (so with nothing to log and nothing to retune); 0: take the full check. */
+static inline int twin_plain_access(const Instance *inst, TwinType type, const fmi2ValueReference vr[], size_t nvr,
+                                    int setting) {
+    const unsigned wanted = TWIN_ACCESS_DECLARED | (unsigned)type;
+    const unsigned settable = TWIN_ACCESS_INPUT | (inst->v.phase < STEPPING ? TWIN_ACCESS_PARAMETER : 0u);
+    for (size_t j = 0; j < nvr; j++) {
+        if (vr[j] >= (fmi2ValueReference)N_VR) return 0;
+        const unsigned bits = inst->access[vr[j]];
+        if ((bits & (TWIN_ACCESS_DECLARED | TWIN_ACCESS_TYPE)) != wanted) return 0;
+        if (setting && !(bits & settable)) return 0;
     }
     return 1;
 }
@@ -277,7 +374,9 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
         Instance *inst = c;                                                                                  \
         if (!inst || !phase_allowed(inst, "fmi2Get" #TYPE, ANY_PHASE)) return fmi2Error;                     \
         TwinValues *t = &inst->v.t;                                                                          \
-        if (!twin_check_access(inst, "fmi2Get" #TYPE, CODE, vr, nvr, 0, NULL)) return fmi2Error;          \
+        if (!twin_plain_access(inst, CODE, vr, nvr, 0) &&                                                   \
+            !twin_check_access(inst, "fmi2Get" #TYPE, CODE, vr, nvr, 0, NULL))                               \
+            return fmi2Error;                                                                                \
         if (inst->v.phase == INITIALIZATION && t->outputs_stale && !twin_initialize_outputs(inst, t)) return fmi2Error; \
         for (size_t j = 0; j < nvr; j++) ASSIGN_GET;                                                        \
         return fmi2OK;                                                                                       \
@@ -289,7 +388,9 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
         if (!inst || !phase_allowed(inst, "fmi2Set" #TYPE, BEFORE_STEPPING | IN(STEPPING))) return fmi2Error; \
         TwinValues *t = &inst->v.t;                                                                          \
         uint64_t changed = 0;                                                                                \
-        if (!twin_check_access(inst, "fmi2Set" #TYPE, CODE, vr, nvr, 1, &changed)) return fmi2Error;      \
+        if (!twin_plain_access(inst, CODE, vr, nvr, 1) &&                                                   \
+            !twin_check_access(inst, "fmi2Set" #TYPE, CODE, vr, nvr, 1, &changed))                           \
+            return fmi2Error;                                                                                \
         if (CODE == TWIN_STRING)                                                                             \
             for (size_t j = 0; j < nvr; j++)                                                                 \
                 if (!value[j] || strlen((const char *)(uintptr_t)value[j]) > TWIN_MAX_STRING) {              \
@@ -317,6 +418,7 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
     static void twin_init_instance(Instance *inst) {                                                         \
         memset(&inst->v, 0, sizeof inst->v);                                                                 \
         twin_defaults(&inst->v.t);                                                                           \
+        twin_build_access(inst);                                                                             \
         inst->v.t.outputs_stale = 1;                                                                         \
         inst->v.phase = INSTANTIATED;                                                                        \
     }                                                                                                        \
@@ -359,7 +461,7 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
         (void)noSetFMUStatePriorToCurrentPoint;                                                              \
         Instance *inst = c;                                                                                  \
         if (!inst || !phase_allowed(inst, "fmi2DoStep", IN(STEPPING))) return fmi2Error;                     \
-        twin_step(inst, currentCommunicationPoint, communicationStepSize);                                  \
+        if (!twin_do_step(inst, currentCommunicationPoint, communicationStepSize)) return fmi2Error;         \
         inst->v.time = currentCommunicationPoint + communicationStepSize;                                  \
         return fmi2OK;                                                                                       \
     }                                                                                                        \
@@ -425,4 +527,4 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
 
 QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()
 
-#endif /* TWIN_DEFINE_FUNCTIONS */
+#endif /* the FMI 2 functions */
