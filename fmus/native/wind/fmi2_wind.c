@@ -35,14 +35,14 @@ typedef struct {
 
 /* The shared fmi2SetupExperiment and fmi2DoStep are wrapped: Wind's warnings need the stop time, and a step the
  * discretisation refuses is fmi2Error. They are defined under these names, with internal linkage. */
-static fmi2Status twin_setup_experiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+static fmi2Status wind_twin_setup_experiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                         fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime);
-static fmi2Status twin_do_step(fmi2Component c, fmi2Real currentCommunicationPoint,
+static fmi2Status wind_twin_do_step(fmi2Component c, fmi2Real currentCommunicationPoint,
                                fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint);
 #undef fmi2SetupExperiment
 #undef fmi2DoStep
-#define fmi2SetupExperiment twin_setup_experiment
-#define fmi2DoStep twin_do_step
+#define fmi2SetupExperiment wind_twin_setup_experiment
+#define fmi2DoStep wind_twin_do_step
 #define TWIN_DEFINE_FUNCTIONS
 #include "qcs_fmi2_twin.h"
 #undef fmi2SetupExperiment
@@ -52,7 +52,7 @@ static fmi2Status twin_do_step(fmi2Component c, fmi2Real currentCommunicationPoi
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
-    const fmi2Status status = twin_setup_experiment(c, toleranceDefined, tolerance, startTime, stopTimeDefined,
+    const fmi2Status status = wind_twin_setup_experiment(c, toleranceDefined, tolerance, startTime, stopTimeDefined,
                                                     stopTime);
     if (status == fmi2OK) {
         Values *v = &((Instance *)c)->v;
@@ -65,7 +65,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
                       fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     if (c) ((Instance *)c)->v.step_failed = 0;
-    const fmi2Status status = twin_do_step(c, currentCommunicationPoint, communicationStepSize,
+    const fmi2Status status = wind_twin_do_step(c, currentCommunicationPoint, communicationStepSize,
                                            noSetFMUStatePriorToCurrentPoint);
     return status == fmi2OK && ((Instance *)c)->v.step_failed ? fmi2Error : status;
 }
