@@ -126,3 +126,95 @@ def kill9_campaign_after(campaign, out: Path, stored_target: int, workers: int =
         p.kill()
     assert not alive, "worker processes outlived the killed campaign"
     return stored()
+
+
+# The CLI in one long-lived process under RLIMIT_AS, run once per invocation: a fresh interpreter per case cost
+# about 1.5 s of CPU (imports), the case itself a few milliseconds.
+_BOUNDED_CLI_LOOP = r"""
+import json, os, resource, sys, traceback
+headroom = int(sys.argv[1])
+hard = resource.getrlimit(resource.RLIMIT_AS)[1]
+replies = os.fdopen(int(sys.argv[2]), "w")
+from orchestrator.cli import main
+home = os.getcwd()
+for line in sys.stdin:
+    request = json.loads(line)
+    os.chdir(request["cwd"] or home)
+    sys.argv = ["orchestrator", *request["args"]]
+    # the limit counts from what earlier invocations left mapped (their imports), so each one gets the same room
+    mapped = next(int(l.split()[1]) << 10 for l in open("/proc/self/status") if l.startswith("VmSize:"))
+    with open(request["stderr"], "w") as err:
+        sys.stdout.flush(); sys.stderr.flush()
+        saved = os.dup(1), os.dup(2)
+        # the file descriptors, not only sys.stderr: what a child process or C code writes is captured too
+        os.dup2(err.fileno(), 1)
+        os.dup2(err.fileno(), 2)
+        try:
+            resource.setrlimit(resource.RLIMIT_AS, (mapped + headroom, hard))
+            code = main(request["args"])
+        except SystemExit as exc:  # argparse's refusals
+            code = exc.code if isinstance(exc.code, int) else 1
+        except BaseException:  # what the interpreter would print and exit 1 with
+            traceback.print_exc()
+            code = 1
+        finally:
+            resource.setrlimit(resource.RLIMIT_AS, (hard, hard))
+            sys.stdout.flush(); sys.stderr.flush()
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            os.close(saved[0]); os.close(saved[1])
+    replies.write(json.dumps({"code": code}) + "\n")
+    replies.flush()
+"""
+
+
+class BoundedCli:
+    """`orchestrator ARGS` with at most `headroom` bytes of address space (RLIMIT_AS) beyond what the process had
+    mapped before, one invocation after another in the same process; `run(args, tmp_path)` returns (exit code,
+    stderr). The limit is what shows that nothing was allocated: the refused sizes need gigabytes, so allocating them ends in a MemoryError (exit 1 and
+    its traceback), not in exit 2. An invocation that does not return within `timeout` seconds (a FIFO opened, a
+    simulation started) fails the test; the process is then started afresh for the next one."""
+
+    def __init__(self, headroom: int = 500 << 20, timeout: float = 120.0):
+        self.headroom, self.timeout, self.proc, self.replies = headroom, timeout, None, None
+
+    def _start(self):
+        import atexit
+        import subprocess
+
+        read_end, write_end = os.pipe()
+        self.proc = subprocess.Popen([sys.executable, "-c", _BOUNDED_CLI_LOOP, str(self.headroom), str(write_end)],
+                                     stdin=subprocess.PIPE, text=True, env=os.environ.copy(), pass_fds=(write_end,))
+        os.close(write_end)
+        self.replies = os.fdopen(read_end)
+        atexit.register(self.close)  # ended and waited for: its CPU time is counted as this process's children's
+
+    def run(self, args, tmp_path: Path, cwd: Path | None = None) -> tuple[int, str]:
+        import json
+        import select
+
+        if self.proc is None or self.proc.poll() is not None:
+            self._start()
+        stderr = Path(tmp_path) / f".bounded_cli_stderr_{os.getpid()}.txt"
+        self.proc.stdin.write(json.dumps({"args": [str(a) for a in args], "cwd": str(cwd) if cwd else None,
+                                          "stderr": str(stderr)}) + "\n")
+        self.proc.stdin.flush()
+        ready, _, _ = select.select([self.replies], [], [], self.timeout)
+        line = self.replies.readline() if ready else ""
+        text = stderr.read_text() if stderr.exists() else ""
+        stderr.unlink(missing_ok=True)
+        if not line:
+            died = self.proc.poll()
+            self.close()
+            raise AssertionError(f"orchestrator {' '.join(map(str, args))} " + (
+                f"killed its process (exit {died})" if died is not None else f"did not return in {self.timeout} s")
+                + f"; stderr: {text}")
+        return json.loads(line)["code"], text
+
+    def close(self):
+        if self.proc is not None:
+            self.proc.kill()
+            self.proc.wait()
+            self.proc.stdin.close()
+            self.replies.close()
+            self.proc = self.replies = None

@@ -11,7 +11,10 @@ from pathlib import Path
 import pytest
 
 from orchestrator.cli import main
+from tests.helpers import BoundedCli
 from tests.test_scenario_errors import GOOD
+
+BOUNDED_CLI = BoundedCli()
 
 BOMB = "\n".join([
     'a: &a ["lol","lol","lol","lol","lol","lol","lol","lol","lol"]',
@@ -22,12 +25,9 @@ BOMB = "\n".join([
 def _bounded(args, tmp_path, cwd=None):
     """Run the CLI with RLIMIT_AS 500 MB and return (code, stderr). The memory limit is what shows that nothing
     was allocated: the refused sizes need gigabytes, so allocating them ends in a MemoryError, not in exit 2. A
-    run that started the simulation instead never ends: the timeout is only a guard against that hang."""
-    code = ("import resource, sys, runpy; resource.setrlimit(resource.RLIMIT_AS, (500 << 20, 500 << 20)); "
-            "sys.argv = ['orchestrator'] + sys.argv[1:]; runpy.run_module('orchestrator.cli', run_name='__main__')")
-    res = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=cwd,
-                         env=os.environ.copy(), timeout=120)
-    return res.returncode, res.stderr
+    run that started the simulation instead never ends: the timeout is only a guard against that hang. One
+    process runs the invocations of a test worker one after another (tests/helpers.py BoundedCli)."""
+    return BOUNDED_CLI.run(args, tmp_path, cwd)
 
 
 def _one_paragraph(err: str) -> None:
