@@ -128,11 +128,11 @@ def kill9_campaign_after(campaign, out: Path, stored_target: int, workers: int =
     return stored()
 
 
-# The CLI in one long-lived process under RLIMIT_AS, run once per invocation: a fresh interpreter per case cost
-# about 1.5 s of CPU (imports), the case itself a few milliseconds.
-_BOUNDED_CLI_LOOP = r"""
+# The CLI in one long-lived process (under RLIMIT_AS when asked), run once per invocation: a fresh interpreter per
+# case cost about 1 s of CPU (imports), a refusal itself a few milliseconds.
+_CLI_LOOP = r"""
 import json, os, resource, sys, traceback
-headroom = int(sys.argv[1])
+headroom = int(sys.argv[1])  # 0: no limit
 hard = resource.getrlimit(resource.RLIMIT_AS)[1]
 replies = os.fdopen(int(sys.argv[2]), "w")
 from orchestrator.cli import main
@@ -143,14 +143,15 @@ for line in sys.stdin:
     sys.argv = ["orchestrator", *request["args"]]
     # the limit counts from what earlier invocations left mapped (their imports), so each one gets the same room
     mapped = next(int(l.split()[1]) << 10 for l in open("/proc/self/status") if l.startswith("VmSize:"))
-    with open(request["stderr"], "w") as err:
+    with open(request["stdout"], "w") as out, open(request["stderr"], "w") as err:
         sys.stdout.flush(); sys.stderr.flush()
         saved = os.dup(1), os.dup(2)
-        # the file descriptors, not only sys.stderr: what a child process or C code writes is captured too
-        os.dup2(err.fileno(), 1)
+        # the file descriptors, not only sys.stdout and sys.stderr: what C code or a child process writes counts too
+        os.dup2(out.fileno(), 1)
         os.dup2(err.fileno(), 2)
         try:
-            resource.setrlimit(resource.RLIMIT_AS, (mapped + headroom, hard))
+            if headroom:
+                resource.setrlimit(resource.RLIMIT_AS, (mapped + headroom, hard))
             code = main(request["args"])
         except SystemExit as exc:  # argparse's refusals
             code = exc.code if isinstance(exc.code, int) else 1
@@ -158,7 +159,8 @@ for line in sys.stdin:
             traceback.print_exc()
             code = 1
         finally:
-            resource.setrlimit(resource.RLIMIT_AS, (hard, hard))
+            if headroom:
+                resource.setrlimit(resource.RLIMIT_AS, (hard, hard))
             sys.stdout.flush(); sys.stderr.flush()
             os.dup2(saved[0], 1)
             os.dup2(saved[1], 2)
@@ -168,53 +170,62 @@ for line in sys.stdin:
 """
 
 
-class BoundedCli:
-    """`orchestrator ARGS` with at most `headroom` bytes of address space (RLIMIT_AS) beyond what the process had
-    mapped before, one invocation after another in the same process; `run(args, tmp_path)` returns (exit code,
-    stderr). The limit is what shows that nothing was allocated: the refused sizes need gigabytes, so allocating them ends in a MemoryError (exit 1 and
-    its traceback), not in exit 2. An invocation that does not return within `timeout` seconds (a FIFO opened, a
-    simulation started) fails the test; the process is then started afresh for the next one."""
+class CliProcess:
+    """`orchestrator ARGS`, one invocation after another in one process of its own; `run(args)` returns a
+    subprocess.CompletedProcess (exit code, stdout, stderr) as run_cli does. For refusals, which end before a
+    simulation starts. With `headroom`, each invocation may map at most that many bytes of address space
+    (RLIMIT_AS) beyond what the process had mapped before: that shows that nothing was allocated, as the refused
+    sizes need gigabytes, so allocating them ends in a MemoryError (exit 1 and its traceback), not in exit 2. An
+    invocation that does not return within `timeout` seconds (a FIFO opened, a simulation started) fails the test;
+    the process is then started afresh for the next one."""
 
-    def __init__(self, headroom: int = 500 << 20, timeout: float = 120.0):
-        self.headroom, self.timeout, self.proc, self.replies = headroom, timeout, None, None
+    def __init__(self, headroom: int | None = None, timeout: float = 120.0):
+        self.headroom, self.timeout = headroom or 0, timeout
+        self.proc = self.replies = self.folder = None
 
     def _start(self):
         import atexit
         import subprocess
+        import tempfile
 
         read_end, write_end = os.pipe()
-        self.proc = subprocess.Popen([sys.executable, "-c", _BOUNDED_CLI_LOOP, str(self.headroom), str(write_end)],
+        self.proc = subprocess.Popen([sys.executable, "-c", _CLI_LOOP, str(self.headroom), str(write_end)],
                                      stdin=subprocess.PIPE, text=True, env=os.environ.copy(), pass_fds=(write_end,))
         os.close(write_end)
         self.replies = os.fdopen(read_end)
+        self.folder = Path(tempfile.mkdtemp(prefix="qcs_cli_process_"))
         atexit.register(self.close)  # ended and waited for: its CPU time is counted as this process's children's
 
-    def run(self, args, tmp_path: Path, cwd: Path | None = None) -> tuple[int, str]:
+    def run(self, args, cwd: Path | None = None):
         import json
         import select
+        import subprocess
 
         if self.proc is None or self.proc.poll() is not None:
             self._start()
-        stderr = Path(tmp_path) / f".bounded_cli_stderr_{os.getpid()}.txt"
-        self.proc.stdin.write(json.dumps({"args": [str(a) for a in args], "cwd": str(cwd) if cwd else None,
-                                          "stderr": str(stderr)}) + "\n")
+        args = [str(a) for a in args]
+        files = {name: self.folder / f"{name}.txt" for name in ("stdout", "stderr")}
+        self.proc.stdin.write(json.dumps({"args": args, "cwd": str(cwd) if cwd else None,
+                                          **{name: str(path) for name, path in files.items()}}) + "\n")
         self.proc.stdin.flush()
         ready, _, _ = select.select([self.replies], [], [], self.timeout)
         line = self.replies.readline() if ready else ""
-        text = stderr.read_text() if stderr.exists() else ""
-        stderr.unlink(missing_ok=True)
+        out, err = (path.read_text() if path.exists() else "" for path in files.values())
         if not line:
             died = self.proc.poll()
             self.close()
-            raise AssertionError(f"orchestrator {' '.join(map(str, args))} " + (
+            raise AssertionError(f"orchestrator {' '.join(args)} " + (
                 f"killed its process (exit {died})" if died is not None else f"did not return in {self.timeout} s")
-                + f"; stderr: {text}")
-        return json.loads(line)["code"], text
+                + f"; stderr: {err}")
+        return subprocess.CompletedProcess(["orchestrator", *args], json.loads(line)["code"], out, err)
 
     def close(self):
+        import shutil
+
         if self.proc is not None:
             self.proc.kill()
             self.proc.wait()
             self.proc.stdin.close()
             self.replies.close()
-            self.proc = self.replies = None
+            shutil.rmtree(self.folder, ignore_errors=True)
+            self.proc = self.replies = self.folder = None

@@ -11,10 +11,10 @@ from pathlib import Path
 import pytest
 
 from orchestrator.cli import main
-from tests.helpers import BoundedCli
+from tests.helpers import CliProcess
 from tests.test_scenario_errors import GOOD
 
-BOUNDED_CLI = BoundedCli()
+BOUNDED_CLI = CliProcess(headroom=500 << 20)
 
 BOMB = "\n".join([
     'a: &a ["lol","lol","lol","lol","lol","lol","lol","lol","lol"]',
@@ -26,8 +26,9 @@ def _bounded(args, tmp_path, cwd=None):
     """Run the CLI with RLIMIT_AS 500 MB and return (code, stderr). The memory limit is what shows that nothing
     was allocated: the refused sizes need gigabytes, so allocating them ends in a MemoryError, not in exit 2. A
     run that started the simulation instead never ends: the timeout is only a guard against that hang. One
-    process runs the invocations of a test worker one after another (tests/helpers.py BoundedCli)."""
-    return BOUNDED_CLI.run(args, tmp_path, cwd)
+    process runs the invocations of a test worker one after another (tests/helpers.py CliProcess)."""
+    result = BOUNDED_CLI.run(args, cwd)
+    return result.returncode, result.stderr
 
 
 def _one_paragraph(err: str) -> None:

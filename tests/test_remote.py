@@ -24,7 +24,10 @@ import pytest
 
 from orchestrator.engine.results import read_series
 from tests.conftest import ROOT
-from tests.helpers import lines_in, run_cli, wait_until
+from tests.helpers import CliProcess, lines_in, run_cli, wait_until
+
+# the refusals (exit 2 before anything runs) one after another in one process, not an interpreter each
+REFUSALS = CliProcess()
 
 HOVER = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
 SCALAR = ROOT / "scenarios" / "validation" / "scalar_delay_stable.yaml"
@@ -279,7 +282,7 @@ def test_a_server_gone_between_resolve_and_run_fails_at_once(serve, tmp_path):
 def test_nothing_listening_is_a_resolve_error(write_scenario):
     port = free_port()
     path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", f"tcp://127.0.0.1:{port}", "timeout: 0.5"))
-    r = run_cli("run", str(path), "--no-progress")
+    r = REFUSALS.run(["run", path, "--no-progress"])
     assert r.returncode == 2
     err = one_paragraph(r.stderr, "orchestrator run: error: ")
     assert "components.feedback.remote: remote component 'feedback'" in err
@@ -310,7 +313,7 @@ def test_a_listener_that_is_not_zeromq_is_named_so(write_scenario):
     try:
         address = f"tcp://127.0.0.1:{listener.getsockname()[1]}"
         path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", address, "timeout: 5"))
-        r = run_cli("run", str(path), "--no-progress")
+        r = REFUSALS.run(["run", path, "--no-progress"])
     finally:
         done.set()
         thread.join()
@@ -416,14 +419,14 @@ def evil(self, model, xml, *args, **kwargs):
 rs.ModelServer.__init__ = evil
 """)
     path = write_scenario(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address))
-    r = run_cli("run", str(path), "--set", "stop_time=1", "--out", str(tmp_path / "out"), "--no-progress")
+    r = REFUSALS.run(["run", path, "--set", "stop_time=1", "--out", tmp_path / "out", "--no-progress"])
     assert r.returncode == 2, r.stderr
     assert "declares a DOCTYPE or entities" in one_paragraph(r.stderr, "orchestrator run: error: ")
 
 
 # ---------------------------------------------------------------------------------------------- security
 def test_a_non_local_bind_needs_the_flag():
-    r = run_cli("serve", "GainSum", "--bind", "0.0.0.0:0")
+    r = REFUSALS.run(["serve", "GainSum", "--bind", "0.0.0.0:0"])
     assert r.returncode == 2
     err = one_paragraph(r.stderr, "orchestrator serve: error: --bind '0.0.0.0:0' listens beyond this machine")
     assert "--allow-remote" in err and "--curve-secret-key" in err
@@ -586,7 +589,7 @@ def test_a_client_that_never_reads_its_replies_holds_up_nobody(serve):
      "CURVE key file no/such.key_secret does not exist"),
 ])
 def test_bad_serve_arguments(args, expected):
-    r = run_cli("serve", *args)
+    r = REFUSALS.run(["serve", *args])
     assert r.returncode == 2
     assert expected in one_paragraph(r.stderr, "orchestrator serve: error: ") and "error: serve:" not in r.stderr
 
@@ -610,7 +613,7 @@ def test_bad_remote_keys_in_a_scenario(write_scenario, component, expected):
     start = text.index("  feedback:\n")
     end = text.index("\nconnections:")
     path = write_scenario(text[:start] + f"  feedback: {component}\n" + text[end:])
-    r = run_cli("run", str(path), "--no-progress")
+    r = REFUSALS.run(["run", path, "--no-progress"])
     assert r.returncode == 2
     assert expected in one_paragraph(r.stderr, "orchestrator run: error: ")
 
@@ -619,6 +622,6 @@ def test_a_remote_component_is_not_exported(serve, tmp_path):
     server = serve("GainSum")
     path = tmp_path / "scalar_remote.yaml"
     path.write_text(with_remote(SCALAR.read_text(), "    fmu: GainSum", server.address))
-    r = run_cli("export", str(path), "--format", "ssp", str(tmp_path / "out.ssp"))
+    r = REFUSALS.run(["export", path, "--format", "ssp", tmp_path / "out.ssp"])
     assert r.returncode == 2 and not (tmp_path / "out.ssp").exists()
     assert "components.feedback.remote: a remote component" in one_paragraph(r.stderr, "orchestrator export: error: ")
