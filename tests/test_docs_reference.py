@@ -45,9 +45,12 @@ def test_pages_name_what_the_code_has(generated):
     assert "| 14 | DO_STEP |" in generated["wire-formats.md"]
 
 
-def test_check_mode_reports_a_stale_page(tmp_path, monkeypatch):
+def test_check_mode_reports_a_stale_page(generated, tmp_path, monkeypatch):
     generator = _generator()
-    pages = generator.generate()
+    pages = dict(generated)
+    # the pages as the module's fixture generated them (what generate() gives is asserted above): this test is
+    # about --check's comparison and exit code, and generating them again costs seconds
+    monkeypatch.setattr(generator, "generate", lambda: dict(pages))
     stale = tmp_path / "reference"
     stale.mkdir()
     for name, text in pages.items():

@@ -65,14 +65,19 @@ def _is_png(path):
     assert (w, h) == (round(FIGSIZE[0] * DPI), round(FIGSIZE[1] * DPI))
 
 
-@pytest.mark.parametrize("kind", ["hover", "tracking"])
-def test_all_figures_written_as_png(tmp_path, kind):
-    folder, _, _ = write_results(tmp_path / kind, kind)
+def _all_figures_written_as_png(folder):
     files = plot_results(folder)
     assert [f.name for f in files] == [f"{n}.png" for n in ALL]
     for f in files:
         _is_png(f)
     assert not list(folder.glob(".*partial"))
+    return files
+
+
+def test_all_figures_written_as_png(tmp_path):
+    """The hover; test_replot_is_byte_identical_and_user_files_are_kept checks the tracking run's figures."""
+    folder, _, _ = write_results(tmp_path / "hover", "hover")
+    _all_figures_written_as_png(folder)
 
 
 def test_missing_components_are_skipped_and_logged(tmp_path, caplog):
@@ -127,7 +132,7 @@ def test_several_plants_use_the_first_or_the_override(tmp_path, caplog):
 
 def test_replot_is_byte_identical_and_user_files_are_kept(tmp_path):
     folder, _, _ = write_results(tmp_path / "r", "tracking")
-    first = {f.name: f.read_bytes() for f in plot_results(folder)}
+    first = {f.name: f.read_bytes() for f in _all_figures_written_as_png(folder)}
     second = {f.name: f.read_bytes() for f in plot_results(folder)}
     assert first == second
     (folder / "thrust.png").write_bytes(b"my own figure")
