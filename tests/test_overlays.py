@@ -27,17 +27,18 @@ def _columns(folder: Path) -> dict[str, np.ndarray]:
 
 
 def _comparison(tmp_path: Path) -> Path:
-    """Two short runs of the no-delay hover, one from another start, labelled and styled."""
+    """Two short runs of the no-delay hover, one from another start, labelled and styled (1 s: the flights differ
+    from the first step)."""
     text = f"""
 name: two-starts
 title: two starts
 runs:
   - scenario: {NO_DELAY}
-    set: {{stop_time: 3.0}}
+    set: {{stop_time: 1.0}}
     label: from -0.8 m
     style: {{color: tab:red, linestyle: "-"}}
   - scenario: {NO_DELAY}
-    set: {{stop_time: 3.0, plant.p0: [0.3, -0.2, -0.6]}}
+    set: {{stop_time: 1.0, plant.p0: [0.3, -0.2, -0.6]}}
     label: from (0.3, -0.2, -0.6) m
 """
     path = tmp_path / "two.yaml"
@@ -111,9 +112,9 @@ def test_compare_reuses_finished_runs_and_reruns_a_changed_one(compared):
     compare(_comparison(tmp), out=out)
     assert (first.stat().st_mtime_ns, first.read_bytes()) == before
     changed = tmp / "changed.yaml"
-    changed.write_text(_comparison(tmp).read_text().replace("stop_time: 3.0}", "stop_time: 2.0}", 1))
+    changed.write_text(_comparison(tmp).read_text().replace("stop_time: 1.0}", "stop_time: 0.5}", 1))
     compare(changed, out=out)
-    assert _columns(out / "01-from-0.8-m")["time"][-1] == pytest.approx(2.0)
+    assert _columns(out / "01-from-0.8-m")["time"][-1] == pytest.approx(0.5)
 
 
 def test_cli_overlay_with_labels_and_refusals(compared, tmp_path, capsys):
