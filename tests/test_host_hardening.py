@@ -395,7 +395,8 @@ def check_store(out: Path) -> int:
 def test_a_signal_stops_a_campaign_cleanly_and_it_resumes(hanging_campaign, tmp_path, sig):
     """SIGTERM and SIGHUP used to kill the campaign without a word: now, like SIGINT and like `orchestrator run`,
     one line naming the signal, the workers and their simulation processes ended, the store consistent, exit
-    128 + signal; the same command resumes it."""
+    128 + signal; the same command resumes it. The resume is checked after SIGTERM only: what it reads, a store
+    whose last session is `interrupted`, is checked after each signal, and does not say which signal it was."""
     out = tmp_path / "out"
     stdout, stderr, family = signal_when_stored(start_campaign(hanging_campaign, out), out, sig)
     assert "Traceback" not in stderr, stderr
@@ -404,6 +405,8 @@ def test_a_signal_stops_a_campaign_cleanly_and_it_resumes(hanging_campaign, tmp_
     assert lines == [f"interrupted by {sig.name}: {stored} new run(s) stored; run the same command again to "
                      f"resume"], stdout
     wait_for(lambda: all(gone(p) for p in family), "end of every worker and simulation process")
+    if sig != signal.SIGTERM:
+        return
     proc = start_campaign(hanging_campaign, out)
     said = []  # "resuming ...", then "hardening: 2 variation(s) on ...": the campaign loop runs
     _, stdout, stderr = signal_when(proc, lambda: said.append(proc.stdout.readline()) or len(said) >= 2,
