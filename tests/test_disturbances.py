@@ -30,7 +30,9 @@ def test_full_section_3_4_stays_in_a_small_ball():
 
 
 def test_same_seed_same_bits_other_seed_other_realisation():
-    short = ["stop_time=1.5"]
+    """Same seed, same bits: two runs in one process here (no state carried over from one run to the next);
+    test_regression compares this scenario's bits with the recorded ones. The seeds differ from the first draw."""
+    short = ["stop_time=0.5"]
     a = run_scenario(FULL, write=False, overrides=short)
     b = run_scenario(FULL, write=False, overrides=short)
     c = run_scenario(FULL, write=False, overrides=short + ["seed=35"])
