@@ -116,8 +116,23 @@ def _module_file(dotted: str) -> Path:
     raise UserError(f"the FMU sources import {dotted!r}, which is not a module under {FMUS_ROOT}")
 
 
+#: (path, package, mtime, size) -> what _imports_of found: a campaign worker resolves the same built-in FMUs for
+#: every run, and parsing their sources each time cost more than a native run's whole set-up; keyed by the
+#: file's stat, so an edited source is parsed again (and its FMU's hash changes, as the campaign's stale check
+#: expects)
+_imports_found: dict[tuple[str, str, int, int], frozenset[str]] = {}
+
+
 def _imports_of(path: Path, package: str) -> set[str]:
     """Dotted names of the ``fmus`` modules that ``path`` (a module of ``package``) imports."""
+    st = path.stat()
+    key = (str(path), package, st.st_mtime_ns, st.st_size)
+    if key not in _imports_found:
+        _imports_found[key] = frozenset(_parse_imports(path, package))
+    return set(_imports_found[key])
+
+
+def _parse_imports(path: Path, package: str) -> set[str]:
     tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
     found: set[str] = set()
     for node in ast.walk(tree):

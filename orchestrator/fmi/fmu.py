@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import atexit
 import ctypes
+import dataclasses
 import hashlib
 import os
 import re
@@ -115,12 +116,29 @@ class FmuModel:
         return self.unzip_dir
 
 
+#: (path, mtime, size) -> the model read from that FMU file: a campaign worker loads the same FMUs for every run
+_models_read: dict[tuple[str, int, int], FmuModel] = {}
+
+
 def load_model(path: Path) -> FmuModel:
-    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 co-simulation FMU."""
+    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 co-simulation FMU. A file read
+    before (same path, modification time and size) is not parsed again: the copy returned shares only its
+    (frozen) variables."""
     path = Path(path)
     if not path.is_file():
         raise UserError(f"FMU file {path} does not exist" if not path.exists() else
                         f"FMU file {path} is not a regular file")
+    st = path.stat()
+    key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
+    if key not in _models_read:
+        _models_read[key] = _read_model(path)
+    model = _models_read[key]
+    return dataclasses.replace(model, variables=dict(model.variables),
+                               output_dependencies=dict(model.output_dependencies),
+                               initial_dependencies=dict(model.initial_dependencies), notes=list(model.notes))
+
+
+def _read_model(path: Path) -> FmuModel:
     try:
         with zipfile.ZipFile(path) as zf:
             check_archive(zf, path, "FMU")
