@@ -96,7 +96,8 @@ def _lock(out: Path):
 def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int | None = None,
                  scheduler: str | None = None, resume: bool = False, progress: bool | None = None,
                  connect_timeout: float = 10.0, echo: Callable[[str], None] | None = None,
-                 tls: dict[str, str | None] | None = None) -> CampaignOutcome:
+                 tls: dict[str, str | None] | None = None, overrides: list[str] | tuple[str, ...] = (),
+                 repetitions: int | None = None) -> CampaignOutcome:
     """Run or resume a campaign. SIGINT, SIGTERM and SIGHUP stop it cleanly (orchestrator.fmi.isolation.Interrupted:
     the workers are ended, what finished is stored, the report written; outside the main loop the exception
     propagates); a signal inherited as ignored stays ignored."""
@@ -104,18 +105,19 @@ def run_campaign(campaign: str | Path, *, out: Path | None = None, workers: int 
 
     with RaiseOnStopSignals():
         return _run_campaign(campaign, out=out, workers=workers, scheduler=scheduler, resume=resume,
-                             progress=progress, connect_timeout=connect_timeout, echo=echo, tls=tls)
+                             progress=progress, connect_timeout=connect_timeout, echo=echo, tls=tls,
+                             overrides=overrides, repetitions=repetitions)
 
 
 def _run_campaign(campaign, *, out, workers, scheduler, resume, progress, connect_timeout, echo,
-                  tls) -> CampaignOutcome:
+                  tls, overrides, repetitions) -> CampaignOutcome:
     from orchestrator.fmi.isolation import signal_name
     from orchestrator.campaign.executor import make_executor
     from orchestrator.campaign.report import describe_margin, report_write_error, summarize, write_report
 
     say = echo or (lambda text: print(text, flush=True))
     wall0 = time.perf_counter()
-    loaded = load_campaign(campaign)
+    loaded = load_campaign(campaign, overrides, repetitions)
     prepared = prepare(loaded)
     out = Path(out) if out is not None else default_out(loaded.path)
     mode = _check_folder(out, prepared, resume)

@@ -298,6 +298,9 @@ def _margins_md(meta, rows, dims, theory_names) -> str:
         lines += [f"Thesis: {meta['thesis']}", ""]
     if meta.get("description"):
         lines += [str(meta["description"]).strip(), ""]
+    if meta.get("implementations"):  # older stores do not say
+        lines += ["Implementations: " + "; ".join(f"{c} {what}" for c, what in meta["implementations"].items()),
+                  ""]
     lines += [_searched_text(meta),
               f"Stable: the error ({', '.join(st.get('signals', []))}, 2-norm) stays within {st.get('bound')} over "
               f"the final {st.get('window')} s and grows at most {st.get('growth')}x over the window before; "

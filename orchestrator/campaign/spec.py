@@ -85,8 +85,12 @@ class ParameterSearchSpec(_GridSearchSpec):
     resolution: float | None = Field(None, gt=0, description="grid of the values tried (default: tolerance)")
 
 
+#: the most repetitions of one value (a Monte-Carlo campaign of more runs has more values or variations)
+MAX_REPETITIONS = 1000
+
+
 class RepetitionsSpec(_Strict):
-    count: int = Field(ge=1, le=1000, description="runs per variation and value, seeds S, S+1, ... S+count-1 "
+    count: int = Field(ge=1, le=MAX_REPETITIONS, description="runs per variation and value, seeds S, S+1, ... S+count-1 "
                                                   "(S: the scenario's seed)")
     stable_fraction: float = Field(1.0, gt=0, le=1, description="a value counts as stable when at least this "
                                                                 "fraction of its repetitions is stable")
@@ -213,17 +217,53 @@ class LoadedCampaign:
         return ScenarioError(self.shown or str(self.path), _key_text(key), problem, _line_of(self.lines, key))
 
 
-def load_campaign(path: str | Path) -> LoadedCampaign:
+def load_campaign(path: str | Path, overrides: list[str] | tuple[str, ...] = (),
+                  repetitions: int | None = None) -> LoadedCampaign:
+    """The campaign file, validated. ``overrides``: the command line's ``--set TARGET=VALUE``, added to the
+    file's ``set:`` (after it, so they win; e.g. ``implementation=native``); ``repetitions``: ``--repetitions
+    N``, the file's ``repetitions.count`` replaced (its stable_fraction kept). Either makes another campaign
+    (another store hash) than the file alone."""
     path = Path(path)
     raw, lines = load_yaml_file(path, "campaign")  # a missing or not regular file: a UserError saying which
     if not isinstance(raw, dict):
         raise ScenarioError(str(path), "", f"expected a mapping of campaign keys at the top level, got "
                                            f"{type(raw).__name__}")
+    if overrides or repetitions is not None:
+        raw = _command_line_overrides(raw, str(path), overrides, repetitions)
     try:
         spec = Campaign.model_validate(raw)
     except ValidationError as exc:
         raise format_validation_error(exc, str(path), lines, _allowed_keys) from None
     return LoadedCampaign(spec, path.resolve(), raw, lines, str(path))
+
+
+def _command_line_overrides(raw: dict, file: str, overrides, repetitions: int | None) -> dict:
+    from orchestrator.scenario.schema import parse_yaml_value
+
+    raw = dict(raw)
+    given = raw.get("set")
+    if given is not None and not isinstance(given, dict):
+        raise ScenarioError(file, "set", f"expected a mapping of TARGET: value, got {type(given).__name__} (--set "
+                                         f"adds to it)")
+    merged = dict(given or {})
+    for item in overrides:
+        target, eq, text = item.partition("=")
+        target = target.strip()
+        if not eq or not target:
+            raise UserError(f"--set {item!r}: expected TARGET=VALUE, e.g. --set implementation=native or --set "
+                            f"channels.vicon_radio.loss.rate=0.1 (what the campaign's set: takes)")
+        if not is_target(target):
+            raise UserError(f"--set {item!r}: {_target_problem(target)}")
+        merged.pop(target, None)  # re-inserted last: the command line wins, and the order says so
+        merged[target] = parse_yaml_value(text, f"--set {item!r}")
+    if overrides:
+        raw["set"] = merged
+    if repetitions is not None:
+        if not 1 <= repetitions <= MAX_REPETITIONS:
+            raise UserError(f"--repetitions {repetitions}: expected a whole number from 1 to {MAX_REPETITIONS}")
+        reps = raw.get("repetitions")
+        raw["repetitions"] = ({**reps, "count": repetitions} if isinstance(reps, dict) else {"count": repetitions})
+    return raw
 
 
 def _allowed_keys(loc: tuple) -> list[str]:
@@ -263,6 +303,8 @@ class Variation:
     base: dict[str, Any] = field(default_factory=dict)  # what a worker needs to build the scenario
     run_timeout: float = 0.0  # s of wall time
     seeds: list[int] = field(default_factory=list)  # scenario seed of each repetition (empty: one run, as is)
+    #: component -> what runs it: "native (QuadrotorPlantC)", "python (Predictor)", "file (...)", "remote (...)"
+    implementations: dict[str, str] = field(default_factory=dict)
 
 
 def yaml_value(value: Any) -> str:
@@ -453,6 +495,16 @@ class PreparedCampaign:
     def name(self) -> str:
         return self.loaded.name
 
+    def implementations(self) -> dict[str, str]:
+        """Component -> the implementation its runs use; "A or B (by variation)" where a variation chooses."""
+        out: dict[str, list[str]] = {}
+        for var in self.variations:
+            for name, what in var.implementations.items():
+                if what not in out.setdefault(name, []):
+                    out[name].append(what)
+        return {name: whats[0] if len(whats) == 1 else " or ".join(whats) + " (by variation)"
+                for name, whats in out.items()}
+
     def report_meta(self) -> dict[str, Any]:
         """What the report shows besides the runs: refreshed in the store at every campaign run."""
         spec = self.loaded.spec
@@ -462,7 +514,8 @@ class PreparedCampaign:
                 "dimensions": dims, "delay": spec.delay.model_dump(mode="json") if spec.delay else None,
                 "search": spec.search.model_dump(mode="json") if spec.search else None,
                 "repetitions": spec.repetitions.model_dump(mode="json"),
-                "stability": spec.stability.model_dump(mode="json"), "links": [
+                "stability": spec.stability.model_dump(mode="json"),
+                "implementations": self.implementations(), "links": [
                     v for v in ((self.variations[0].info.get("links") or []) if self.variations else [])]}
 
 
@@ -580,6 +633,8 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
             raise err(("stability", "signals"), f"variation {var.label}: {exc}") from None
         if not fmus:
             fmus = {name: c.model.guid for name, c in system.components.items()}
+        var.implementations = {name: f"{c.implementation or 'file'} ({c.model.model_name})"
+                               for name, c in system.components.items()}
         tol = max(1, math.floor(d.tolerance / resolution + GRID_TOL))
         extra = []
         for j, x in enumerate(d.extra):

@@ -15,14 +15,19 @@ from orchestrator.cli.parsing import positive_number
 from orchestrator.errors import UserError
 
 
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of workers, got {text!r}") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1 worker, got {n}")
-    return n
+def _positive_int_of(what: str, one: str | None = None):
+    def parse(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number of {what}, got {text!r}") from None
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"expected at least 1 {one or what}, got {n}")
+        return n
+    return parse
+
+
+_positive_int = _positive_int_of("workers", "worker")
 
 
 
@@ -73,6 +78,13 @@ def register(subparsers) -> None:
     r.add_argument("--tls-ca-file", metavar="PEM", help="tls:// scheduler: the cluster's CA certificate")
     r.add_argument("--tls-cert", metavar="PEM", help="tls:// scheduler: this client's certificate")
     r.add_argument("--tls-key", metavar="PEM", help="tls:// scheduler: this client's private key")
+    r.add_argument("--set", dest="overrides", action="append", default=[], metavar="TARGET=VALUE",
+                   help="add to the campaign's set: for every run (the command line wins): COMPONENT.PARAMETER, a "
+                        "top-level key (--set stop_time=10, --set implementation=native: every built-in FMU's C "
+                        "twin), channels.NAME.KEY or components.NAME.KEY; repeatable")
+    r.add_argument("--repetitions", type=_positive_int_of("repetitions"), metavar="N",
+                   help="runs per variation and value, instead of the file's repetitions.count (a quick look at a "
+                        "Monte-Carlo campaign); its stable_fraction is kept")
     r.add_argument("--resume", action="store_true",
                    help="require an existing store in --out and continue it (a store of the same campaign is "
                         "also resumed without this flag)")
@@ -146,7 +158,7 @@ def _run(args) -> int:
     try:
         outcome = run_campaign(args.campaign, out=args.out, workers=args.workers, scheduler=args.scheduler,
                                resume=args.resume, progress=args.progress, connect_timeout=args.connect_timeout,
-                               tls=tls)
+                               tls=tls, overrides=args.overrides, repetitions=args.repetitions)
     except RuntimeError as exc:  # an FMU changed in the middle, an unexpected Dask failure
         print(f"orchestrator campaign run: error: {exc}; what finished is stored, rerun to resume",
               file=sys.stderr)
