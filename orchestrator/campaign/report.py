@@ -22,7 +22,8 @@ from typing import Any
 
 from orchestrator.campaign.search import SearchSpec, SearchState, as_search, plan, value_verdicts
 from orchestrator.campaign.report_cells import _num, _shown, value_columns
-from orchestrator.campaign.report_fractions import fraction_plot, fractions_csv, fractions_md, repetitions_text
+from orchestrator.campaign.report_fractions import (deviations_csv, deviations_md, fraction_plot, fractions_csv,
+                                                   fractions_md, has_deviations, repetitions_text)
 from orchestrator.campaign.store import Store
 
 REPORT_DIR = "report"
@@ -198,6 +199,8 @@ def write_report(folder: Path, store: Store | None = None) -> list[Path]:
     files["runs.csv"] = _runs_csv(meta, rows)
     if _repeated(rows):
         files["fractions.csv"] = fractions_csv(meta, rows, dims)
+        if has_deviations(rows):
+            files["deviations.csv"] = deviations_csv(meta, rows, dims)
     files.update(_plots(meta, rows, dims, theory_names))
     written = []
     for name, data in sorted(files.items()):
@@ -343,6 +346,10 @@ def _margins_md(meta, rows, dims, theory_names) -> str:
                   for r, x in notes]
     if _repeated(rows):
         lines += fractions_md(rows, name)
+        if has_deviations(rows):
+            dev = st.get("deviation") or {}
+            lines += deviations_md(rows, (name, unit), dev.get("signals") or st.get("signals", []),
+                                   dev.get("fraction", 0.5))
     errors = [r for r in rows if r["error_text"]]
     if errors:
         lines += ["", "Runs that failed (recorded as their result):", ""]
