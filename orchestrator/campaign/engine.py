@@ -178,12 +178,19 @@ def _run_campaign(campaign, *, out, workers, scheduler, resume, progress, connec
                 capacity = executor.capacity
                 # the variations with the most runs still to come first, so that no worker idles at the end
                 order = sorted(prepared.variations, key=lambda v: (-states[v.index].remaining, v.index))
+                # O(values) per result, not O(runs): a 10 000-run round is looked through once per finished run
                 for v in order:
+                    if executor.in_flight() >= capacity:
+                        break
                     for units in states[v.index].needed:
+                        done = known[v.index].get(units, {})
+                        if len(done) >= count:
+                            continue
                         for rep in range(count):
                             key = (v.index, units, rep)
-                            if (key in pending or rep in known[v.index].get(units, {})
-                                    or executor.in_flight() >= capacity):
+                            if executor.in_flight() >= capacity:
+                                break
+                            if key in pending or rep in done:
                                 continue
                             job = {"campaign": prepared.hash, "variation": v.index, "units": units,
                                    "delay_s": float(f"{units * v.resolution:.12g}"), "base": v.base,
