@@ -131,7 +131,7 @@ def deviations_md(rows, what: tuple[str, str], signals: list[str], fraction: flo
                  f"of each run's largest deviation ({', '.join(signals)}, 2-norm) over its final "
                  f"{fraction:.3g} of the run (runs that ended before it have none):", ""]
     several = len(rows) > 1
-    head = (["variation"] if several else []) + [f"{name}{u}", "runs", "stable", "with deviation"] + heads
+    head = (["variation"] if several else []) + [f"{name}{u}", "runs", "fraction stable", "with deviation"] + heads
     lines.append("| " + " | ".join(head) + " |")
     lines.append("|" + "|".join("---" for _ in head) + "|")
     for d in deviation_rows(rows):
