@@ -449,15 +449,24 @@ def _native_identity(folder: Path, sources: list[Path]) -> str:
     return cosim.get("modelIdentifier")
 
 
+#: the stat of a native source folder's files -> (model identifier, source hash)
+_native_identities: dict[tuple, tuple[str, str]] = {}
+
+
 def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = False) -> BuildResult:
     """Compile a native C FMU from its source folder (cached by content hash); validate it; return its path."""
     import zipfile
 
     folder = Path(folder).resolve()
     sources = _native_sources(folder)
-    model_id = _native_identity(folder, sources)
+    # parsing the description and hashing the sources once per version of the files (a campaign worker asks for
+    # the same twins every run); keyed by their stat, so an edited source is hashed again
+    stamp = tuple((str(p), p.stat().st_mtime_ns, p.stat().st_size) for p in sources + [folder / NATIVE_DESCRIPTION]
+                  if p.is_file())
+    if stamp not in _native_identities:
+        _native_identities[stamp] = (_native_identity(folder, sources), native_source_hash(folder))
+    model_id, digest = _native_identities[stamp]
     cache = cache or cache_dir()
-    digest = native_source_hash(folder)
     target = cache / f"{model_id}-{digest[:16]}.fmu"
     if target.exists() and not force:
         return BuildResult(model_id, target, digest, rebuilt=False)
