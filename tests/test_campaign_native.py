@@ -70,6 +70,21 @@ def test_native_runs_give_the_python_verdicts_and_metrics(both):
                 assert c["metrics"][key] == value, key
 
 
+def test_a_grid_over_the_implementation_runs_both_in_one_campaign():
+    loaded = load_campaign(VALIDATION, SHORT)
+    loaded.spec.variations.grid = {"implementation": ["python", "native"]}
+    loaded.spec.stability.window = 5.0
+    prepared = prepare(loaded)
+    python, native = prepared.variations
+    assert prepared.implementations()["plant"] == ("python (LinearStateSpace) or native (LinearStateSpaceC) (by "
+                                                   "variation)")
+    assert native.fmus != python.fmus == prepared.fmus
+    job = _jobs(prepared, [0.8])[0] | {"variation": 1, "base": native.base, "fmus": native.fmus}
+    assert _execute(job)["verdict"] == "stable"
+    # the campaign's first FMUs are not the native variation's: checked against them, its run would be stale
+    assert _execute(job | {"fmus": prepared.fmus})["verdict"] == "stale"
+
+
 def test_a_bad_command_line_set_names_itself(tmp_path, capsys):
     from orchestrator.cli.campaign import main
 

@@ -194,7 +194,7 @@ def _run_campaign(campaign, *, out, workers, scheduler, resume, progress, connec
                                 continue
                             job = {"campaign": prepared.hash, "variation": v.index, "units": units,
                                    "delay_s": float(f"{units * v.resolution:.12g}"), "base": v.base,
-                                   "criterion": criterion, "fmus": prepared.fmus, "timeout_s": v.run_timeout,
+                                   "criterion": criterion, "fmus": v.fmus, "timeout_s": v.run_timeout,
                                    "repetition": rep, "seed": v.seeds[rep] if v.seeds else None}
                             executor.submit(key, job)
                             pending.add(key)

@@ -305,6 +305,8 @@ class Variation:
     seeds: list[int] = field(default_factory=list)  # scenario seed of each repetition (empty: one run, as is)
     #: component -> what runs it: "native (QuadrotorPlantC)", "python (Predictor)", "file (...)", "remote (...)"
     implementations: dict[str, str] = field(default_factory=dict)
+    #: component -> GUID of the FMU its runs load (a variation may choose another implementation than the first)
+    fmus: dict[str, str] = field(default_factory=dict)
 
 
 def yaml_value(value: Any) -> str:
@@ -635,6 +637,7 @@ def prepare(loaded: LoadedCampaign, fmu_cache: Path | None = None) -> PreparedCa
             fmus = {name: c.model.guid for name, c in system.components.items()}
         var.implementations = {name: f"{c.implementation or 'file'} ({c.model.model_name})"
                                for name, c in system.components.items()}
+        var.fmus = {name: c.model.guid for name, c in system.components.items()}
         tol = max(1, math.floor(d.tolerance / resolution + GRID_TOL))
         extra = []
         for j, x in enumerate(d.extra):
