@@ -116,8 +116,23 @@ def _module_file(dotted: str) -> Path:
     raise UserError(f"the FMU sources import {dotted!r}, which is not a module under {FMUS_ROOT}")
 
 
+#: (path, package, mtime, size) -> what _imports_of found: a campaign worker resolves the same built-in FMUs for
+#: every run, and parsing their sources each time cost more than a native run's whole set-up; keyed by the
+#: file's stat, so an edited source is parsed again (and its FMU's hash changes, as the campaign's stale check
+#: expects)
+_imports_found: dict[tuple[str, str, int, int], frozenset[str]] = {}
+
+
 def _imports_of(path: Path, package: str) -> set[str]:
     """Dotted names of the ``fmus`` modules that ``path`` (a module of ``package``) imports."""
+    st = path.stat()
+    key = (str(path), package, st.st_mtime_ns, st.st_size)
+    if key not in _imports_found:
+        _imports_found[key] = frozenset(_parse_imports(path, package))
+    return set(_imports_found[key])
+
+
+def _parse_imports(path: Path, package: str) -> set[str]:
     tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
     found: set[str] = set()
     for node in ast.walk(tree):
@@ -439,15 +454,24 @@ def _native_identity(folder: Path, sources: list[Path]) -> str:
     return cosim.get("modelIdentifier")
 
 
+#: the stat of a native source folder's files -> (model identifier, source hash)
+_native_identities: dict[tuple, tuple[str, str]] = {}
+
+
 def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = False) -> BuildResult:
     """Compile a native C FMU from its source folder (cached by content hash); validate it; return its path."""
     import zipfile
 
     folder = Path(folder).resolve()
     sources = _native_sources(folder)
-    model_id = _native_identity(folder, sources)
+    # parsing the description and hashing the sources once per version of the files (a campaign worker asks for
+    # the same twins every run); keyed by their stat, so an edited source is hashed again
+    stamp = tuple((str(p), p.stat().st_mtime_ns, p.stat().st_size) for p in sources + [folder / NATIVE_DESCRIPTION]
+                  if p.is_file())
+    if stamp not in _native_identities:
+        _native_identities[stamp] = (_native_identity(folder, sources), native_source_hash(folder))
+    model_id, digest = _native_identities[stamp]
     cache = cache or cache_dir()
-    digest = native_source_hash(folder)
     target = cache / f"{model_id}-{digest[:16]}.fmu"
     if target.exists() and not force:
         return BuildResult(model_id, target, digest, rebuilt=False)
