@@ -389,29 +389,47 @@ NATIVE_COMMON = FMUS_ROOT / "native" / "common"
 FMI3_WRAPPER_PREFIX = "fmi3_"
 
 
-def _native_sources(folder: Path) -> list[Path]:
-    """The FMU's own C files and the common headers, which its sources/ carry beside them."""
+#: the FMI 2 wrapper of a twin that has an FMI 3 one: not a source of the FMI 3 FMU
+FMI2_WRAPPER_PREFIX = "fmi2_"
+#: the FMI versions `orchestrator build --fmi` knows, and what "both" means
+FMI_VERSIONS = {"2": (2,), "3": (3,), "both": (2, 3)}
+
+
+def _native_sources(folder: Path, fmi_version: int = 2) -> list[Path]:
+    """The FMU's own C files and the common headers, which its sources/ carry beside them; of the two wrappers
+    of a twin, the one of ``fmi_version``."""
+    left_out = FMI3_WRAPPER_PREFIX if fmi_version == 2 else FMI2_WRAPPER_PREFIX
     own = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix in (".c", ".h")
-                 and not (p.suffix == ".c" and p.name.startswith(FMI3_WRAPPER_PREFIX)))
+                 and not (p.suffix == ".c" and p.name.startswith(left_out)))
     names = {p.name for p in own}
     common = sorted(p for p in NATIVE_COMMON.glob("*.h") if p.name not in names) if NATIVE_COMMON.is_dir() else []
     return own + common
 
 
-def native_source_hash(folder: Path) -> str:
-    """The cache key of a native FMU: its model description, its C sources, the compiler flags, BUNDLE_FORMAT."""
+def has_fmi3_wrapper(folder: Path) -> bool:
+    """Whether a native FMU's source folder holds an FMI 3 wrapper (fmi3_<name>.c) beside its FMI 2 one."""
+    return Path(folder).is_dir() and any(Path(folder).glob(f"{FMI3_WRAPPER_PREFIX}*.c"))
+
+
+def native_source_hash(folder: Path, fmi_version: int = 2) -> str:
+    """The cache key of a native FMU: its model description, its C sources, the compiler flags, BUNDLE_FORMAT
+    (and, for FMI 3, the generator of its model description)."""
     h = hashlib.sha256()
+    if fmi_version == 3:
+        from orchestrator.fmi import fmi3_description
+
+        h.update(b"fmi3\0" + Path(fmi3_description.__file__).read_bytes())
     h.update(f"bundle-format={BUNDLE_FORMAT};native={NATIVE_FORMAT};"
              f"flags={' '.join(C_FLAGS + NATIVE_DEFINES + NATIVE_LIBRARIES)};"
              f"described={(BUILD_LANGUAGE, BUILD_OPTIONS, BUILD_LIBRARY, BUILD_DEFINITIONS)!r}\n".encode())
     description = folder / NATIVE_DESCRIPTION
     h.update(b"description\0" + (description.read_bytes() if description.is_file() else b"-"))
-    for path in _native_sources(folder):
+    for path in _native_sources(folder, fmi_version):
         h.update(f"\0{path.name}\0".encode() + path.read_bytes())
     return h.hexdigest()
 
 
-def _native_identity(folder: Path, sources: list[Path]) -> str:
+def _native_identity(folder: Path, sources: list[Path], fmi_version: int = 2) -> str:
     """The model identifier declared in a native FMU's model description, after checking that its source
     folder is complete and that the guid is the one its C code checks."""
     import xml.etree.ElementTree as ET
@@ -432,23 +450,31 @@ def _native_identity(folder: Path, sources: list[Path]) -> str:
     if not any(guid and guid in p.read_text(encoding="utf-8", errors="replace") for p in sources):
         raise UserError(f"{description}: guid {guid!r} appears in none of the C sources of {folder}; the "
                         f"binary would refuse to instantiate (or accept the wrong description)")
-    listed = {f.get("name") for f in cosim.findall("SourceFiles/File")}
+    # (the FMI 3 FMU's sources are its buildDescription.xml's, with the FMI 3 wrapper for the FMI 2 one)
+    listed = {f.get("name") for f in cosim.findall("SourceFiles/File")} if fmi_version == 2 else set()
     missing = sorted(listed - {p.name for p in sources})
     if missing:
         raise UserError(f"{description}: SourceFiles lists {', '.join(missing)}, not in {folder}")
     return cosim.get("modelIdentifier")
 
 
-def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = False) -> BuildResult:
-    """Compile a native C FMU from its source folder (cached by content hash); validate it; return its path."""
+def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = False,
+                     fmi_version: int = 2) -> BuildResult:
+    """Compile a native C FMU from its source folder (cached by content hash); validate it; return its path.
+    With ``fmi_version=3``: the FMI 3.0 FMU of a twin, from its fmi3_<name>.c and the model description
+    generated from the FMI 2 one (orchestrator/fmi/fmi3_description.py), cached as <id>-fmi3-<hash>.fmu."""
     import zipfile
 
     folder = Path(folder).resolve()
-    sources = _native_sources(folder)
-    model_id = _native_identity(folder, sources)
+    if fmi_version == 3 and not has_fmi3_wrapper(folder):
+        raise UserError(f"the native FMU in {folder} has no FMI 3 wrapper ({FMI3_WRAPPER_PREFIX}<name>.c): it is "
+                        f"built as FMI 2.0 only")
+    sources = _native_sources(folder, fmi_version)
+    model_id = _native_identity(folder, sources, fmi_version)
     cache = cache or cache_dir()
-    digest = native_source_hash(folder)
-    target = cache / f"{model_id}-{digest[:16]}.fmu"
+    digest = native_source_hash(folder, fmi_version)
+    version_tag = "-fmi3" if fmi_version == 3 else ""
+    target = cache / f"{model_id}{version_tag}-{digest[:16]}.fmu"
     if target.exists() and not force:
         return BuildResult(model_id, target, digest, rebuilt=False)
     unable = _no_compiler()
@@ -464,15 +490,42 @@ def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = F
                                           NATIVE_DEFINES + NATIVE_LIBRARIES, include=(NATIVE_COMMON,))
         if problem:
             raise UserError(f"compiling the native FMU {model_id} from {folder} failed: {problem}")
-        partial = cache / f".{model_id}-{digest[:16]}.{os.getpid()}.partial.fmu"
+        partial = cache / f".{model_id}{version_tag}-{digest[:16]}.{os.getpid()}.partial.fmu"
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
-            z.write(folder / NATIVE_DESCRIPTION, NATIVE_DESCRIPTION)
-            z.write(library, f"binaries/linux64/{model_id}.so")
+            if fmi_version == 3:
+                from orchestrator.fmi.fmi3_description import fmi3_model_description
+
+                z.writestr(NATIVE_DESCRIPTION, fmi3_model_description(folder / NATIVE_DESCRIPTION))
+                z.write(library, f"binaries/x86_64-linux/{model_id}.so")  # FMI 3's platform tuple
+            else:
+                z.write(folder / NATIVE_DESCRIPTION, NATIVE_DESCRIPTION)
+                z.write(library, f"binaries/linux64/{model_id}.so")
             for path in sources:
                 z.write(path, f"sources/{path.name}")
             z.writestr(f"sources/{BUILD_DESCRIPTION}", build_description(model_id, sources))
     _publish(partial, target, model_id, folder)
     return BuildResult(model_id, target, digest, rebuilt=True)
+
+
+def build_fmi3_fmu(name: str, cache: Path | None = None, *, force: bool = False) -> BuildResult:
+    """The FMI 3.0 FMU of the built-in component ``name`` (a native twin with an FMI 3 wrapper)."""
+    components = builtin_components()
+    if name not in components:
+        raise UserError(f"no built-in FMU named {name!r}; the built-in FMUs are {', '.join(sorted(components))}")
+    source = components[name]
+    if implementation_of(source) == "python":
+        twin = native_twins(components).get(name)
+        raise UserError(f"{name} cannot be built as FMI 3.0: not yet: the Python components are FMI 2 only "
+                        f"(pythonfmu writes FMI 2.0). "
+                        + (f"Its native twin {twin} is built as FMI 3.0 too (`orchestrator build --fmi 3 {twin}`)."
+                           if twin else "It has no native twin, so there is no FMI 3.0 build of this model yet."))
+    return build_native_fmu(source, cache, force=force, fmi_version=3)
+
+
+def fmi3_components() -> list[str]:
+    """The built-in components that build as FMI 3.0: the native twins with an FMI 3 wrapper."""
+    return [name for name, source in builtin_components().items()
+            if implementation_of(source) == "native" and has_fmi3_wrapper(source)]
 
 
 def build_description(model_id: str, sources: list[Path]) -> str:

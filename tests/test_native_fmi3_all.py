@@ -1,0 +1,219 @@
+"""Every native twin with an FMI 3 wrapper (fmus/native/<name>/fmi3_<name>.c, issue 22), built by
+build_fmi3_fmu with the model description generated from its FMI 2 one: it validates clean, runs under
+fmpy.simulate_fmu, and equals its FMI 2 twin bit for bit, array element for FMI 2 scalar, on the same scripted
+inputs; its FMU state round trip (get/set and serialize/deserialize) replays a step exactly. One build and one
+instance per FMU and version for the module."""
+import re
+import xml.etree.ElementTree as ET
+import zipfile
+
+import numpy as np
+import pytest
+
+from orchestrator.fmi import build
+from orchestrator.fmi.fmi3_description import fmi3_model_description
+
+TWINS = build.fmi3_components()
+STEPS = 12
+
+
+@pytest.fixture(scope="module")
+def fmus():
+    return {name: (build.builtin_fmu_path(name), build.build_fmi3_fmu(name).path) for name in TWINS}
+
+
+def _elements(fmi3_var):
+    """The FMI 2 names of an FMI 3 variable's elements, row-major: p -> p[1], p[2], p[3]; K -> K[1,1], K[1,2]..."""
+    shape = [int(d.start) for d in fmi3_var.dimensions]
+    if not shape:
+        return [fmi3_var.name]
+    return [f"{fmi3_var.name}[{','.join(str(i + 1) for i in index)}]" for index in np.ndindex(*shape)]
+
+
+class _Pair:
+    """The FMI 2 and the FMI 3 twin instantiated side by side; the FMI 2 side addressed by its own names."""
+
+    def __init__(self, fmi2_path, fmi3_path, tmp):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
+
+        self.md2, self.md3 = read_model_description(str(fmi2_path)), read_model_description(str(fmi3_path))
+        self.vr2 = {v.name: v.valueReference for v in self.md2.modelVariables}
+        self.fmu2 = FMU2Slave(guid=self.md2.guid, unzipDirectory=extract(str(fmi2_path), str(tmp / "2")),
+                              modelIdentifier=self.md2.coSimulation.modelIdentifier, instanceName="fmi2")
+        self.fmu3 = FMU3Slave(guid=self.md3.guid, unzipDirectory=extract(str(fmi3_path), str(tmp / "3")),
+                              modelIdentifier=self.md3.coSimulation.modelIdentifier, instanceName="fmi3")
+        self.fmu2.instantiate()
+        self.fmu3.instantiate()
+        self.step = float(self.md2.defaultExperiment.stepSize)
+        self.variables = [v for v in self.md3.modelVariables if v.causality != "independent"]
+        self.initialized = False
+
+    def get(self, var):
+        """(FMI 3 values, FMI 2 values) of one FMI 3 variable, element by element."""
+        n, vrs = len(_elements(var)), [self.vr2[e] for e in _elements(var)]
+        get3, get2 = {"Float64": (self.fmu3.getFloat64, self.fmu2.getReal),
+                      "Int32": (self.fmu3.getInt32, self.fmu2.getInteger),
+                      "Boolean": (self.fmu3.getBoolean, self.fmu2.getBoolean),
+                      "String": (self.fmu3.getString, self.fmu2.getString)}[var.type]
+        return list(get3([var.valueReference], n)), list(get2(vrs))
+
+    def set_inputs(self, k):
+        """Scripted inputs: each Float64 input element its start plus a small sine of the step and the element,
+        the same on both sides."""
+        for var in self.variables:
+            if var.causality != "input" or var.type != "Float64":
+                continue
+            names = _elements(var)
+            start = [float(s) for s in (var.start or "0").split()] if var.start else [0.0] * len(names)
+            values = [s + 0.05 * np.sin(0.7 * k + 1.3 * e) for e, s in enumerate(start)]
+            self.fmu3.setFloat64([var.valueReference], values)
+            self.fmu2.setReal([self.vr2[n] for n in names], values)
+
+    def initialize(self):
+        self.fmu2.setupExperiment(startTime=0.0)
+        self.fmu2.enterInitializationMode()
+        self.fmu3.enterInitializationMode(startTime=0.0)
+        self.set_inputs(0)
+        self.fmu2.exitInitializationMode()
+        self.fmu3.exitInitializationMode()
+        self.initialized = True
+
+    def outputs(self):
+        return {var.name: self.get(var) for var in self.variables if var.causality == "output"}
+
+    def close(self):
+        for fmu in (self.fmu2, self.fmu3):
+            if self.initialized:
+                fmu.terminate()
+            fmu.freeInstance()
+
+
+def _bits(values):
+    """Floats by their bits, strings as text (fmpy's FMI 2 getString gives bytes, its FMI 3 one str)."""
+    return [np.float64(v).tobytes() if isinstance(v, float) else v.decode() if isinstance(v, bytes) else v
+            for v in values]
+
+
+@pytest.mark.parametrize("name", TWINS)
+def test_it_validates_and_runs_under_fmpy(fmus, name):
+    import fmpy
+    from fmpy.validation import validate_fmu
+
+    fmi3 = fmus[name][1]
+    assert validate_fmu(str(fmi3)) == []
+    md = fmpy.read_model_description(str(fmi3))
+    assert md.fmiVersion == "3.0" and md.coSimulation.modelIdentifier == name
+    assert fmi3.name.startswith(f"{name}-fmi3-") and fmi3 != fmus[name][0]  # beside, not over, the FMI 2 one
+    step = float(md.defaultExperiment.stepSize)
+    result = fmpy.simulate_fmu(str(fmi3), stop_time=3 * step, step_size=step, output_interval=step)
+    assert len(result) == 4 and np.array_equal(result["time"], np.arange(4) * step)
+
+
+@pytest.mark.parametrize("name", TWINS)
+def test_it_equals_its_fmi2_twin_bit_for_bit(fmus, name, tmp_path):
+    pair = _Pair(*fmus[name], tmp_path)
+    try:
+        declared = {v.name for v in pair.md2.modelVariables}
+        assert sorted(e for var in pair.variables for e in _elements(var)) == sorted(declared)  # the same variables
+        for var in pair.variables:  # start values and parameters as instantiated
+            three, two = pair.get(var)
+            assert _bits(three) == _bits(two), var.name
+        pair.initialize()
+        compared = 0
+        for k in range(1, STEPS + 1):
+            for var_name, (three, two) in pair.outputs().items():
+                assert _bits(three) == _bits(two), (var_name, k)
+                compared += len(three)
+            pair.set_inputs(k)
+            pair.fmu2.doStep((k - 1) * pair.step, pair.step)
+            pair.fmu3.doStep((k - 1) * pair.step, pair.step)
+        assert compared > 0
+    finally:
+        pair.close()
+
+
+@pytest.mark.parametrize("name", TWINS)
+def test_its_fmu_state_round_trip_replays_a_step(fmus, name, tmp_path):
+    pair = _Pair(*fmus[name], tmp_path)
+    try:
+        assert pair.md3.coSimulation.canGetAndSetFMUstate and pair.md3.coSimulation.canSerializeFMUstate
+        pair.initialize()
+        fmu = pair.fmu3
+        for k in range(1, 4):
+            pair.set_inputs(k)
+            fmu.doStep((k - 1) * pair.step, pair.step)
+        state = fmu.getFMUState()
+        serialized = fmu.serializeFMUState(state)
+        pair.set_inputs(4)
+        fmu.doStep(3 * pair.step, pair.step)
+        after = {n: _bits(v[0]) for n, v in pair.outputs().items()}
+        for restore in (lambda: fmu.setFMUState(state), lambda: fmu.setFMUState(fmu.deserializeFMUState(serialized))):
+            pair.set_inputs(7)
+            fmu.doStep(3 * pair.step, pair.step)  # a different step, then back to the saved state
+            restore()
+            pair.set_inputs(4)
+            fmu.doStep(3 * pair.step, pair.step)
+            assert {n: _bits(v[0]) for n, v in pair.outputs().items()} == after
+        fmu.freeFMUState(state)
+    finally:
+        pair.close()
+
+
+def test_gain_sums_generated_description_is_the_hand_checked_one():
+    """The hand-checked FMI 3 GainSumC description (written before the generator) and the generated one declare
+    the same model; the only difference is that the hand-checked InitialUnknown lists its dependencies (every
+    parameter and input), where the generated one leaves the list out, which FMI 3 reads as the same."""
+    folder = build.FMUS_ROOT / "native" / "gain_sum"
+    generated = ET.fromstring(fmi3_model_description(folder / "modelDescription.xml"))
+    checked = ET.fromstring((folder / "fmi3ModelDescription.xml").read_bytes())
+    unknown = checked.find("ModelStructure/InitialUnknown")
+    knowns = [v.get("valueReference") for v in checked.find("ModelVariables")
+              if v.get("causality") in ("parameter", "input")]
+    assert unknown.attrib.pop("dependencies").split() == knowns
+    assert ET.tostring(generated) == ET.tostring(checked)
+
+
+def test_the_generated_arrays_keep_the_fmi2_attributes():
+    """QuadrotorPlantC: p is one Float64 p[3] with a Dimension at p[1]'s value reference, with its unit; a
+    String parameter's start is a Start element; the time is declared after the last value reference."""
+    folder = build.FMUS_ROOT / "native" / "quadrotor_plant"
+    fmi2 = ET.parse(folder / "modelDescription.xml").getroot()
+    fmi3 = ET.fromstring(fmi3_model_description(folder / "modelDescription.xml"))
+    scalars = {v.get("name"): v for v in fmi2.iter("ScalarVariable")}
+    p = fmi3.find("ModelVariables/Float64[@name='p']")
+    assert [d.get("start") for d in p.findall("Dimension")] == ["3"]
+    assert p.get("valueReference") == scalars["p[1]"].get("valueReference")
+    assert p.get("unit") == scalars["p[1]"][0].get("unit") == "m"
+    assert p.get("causality") == "output" and "p[2]" not in {v.get("name") for v in fmi3.find("ModelVariables")}
+    time = fmi3.find("ModelVariables/Float64[@name='time']")
+    assert int(time.get("valueReference")) == 1 + max(int(v.get("valueReference")) for v in scalars.values())
+    strings = fmi3.findall("ModelVariables/String")
+    assert strings and all(s.find("Start") is not None and s.get("start") is None for s in strings)
+
+
+def test_a_description_it_cannot_map_is_a_user_error(tmp_path):
+    from orchestrator.errors import UserError
+
+    source = (build.FMUS_ROOT / "native" / "signal_source" / "modelDescription.xml").read_text()
+    broken = tmp_path / "modelDescription.xml"
+    broken.write_text(re.sub(r'name="y"', 'name="y[2]"', source))  # an array element without its first
+    with pytest.raises(UserError, match=r"modelDescription.xml: cannot generate the FMI 3.0 model description: y"):
+        fmi3_model_description(broken)
+
+
+def test_a_python_component_asked_for_fmi3_is_refused():
+    from orchestrator.errors import UserError
+
+    with pytest.raises(UserError, match=r"not yet: the Python components are FMI 2 only.*QuadrotorPlantC"):
+        build.build_fmi3_fmu("QuadrotorPlant")
+
+
+def test_the_fmi3_fmu_carries_its_sources_and_build_description(fmus):
+    with zipfile.ZipFile(fmus["QuadrotorPlantC"][1]) as z:
+        names = set(z.namelist())
+        described = z.read("sources/buildDescription.xml").decode()
+    assert {"sources/fmi3_quadrotor_plant.c", "sources/quadrotor_plant_twin.h", "sources/qcs_fmi3_twin.h",
+            "binaries/x86_64-linux/QuadrotorPlantC.so"} <= names
+    assert "sources/fmi2_quadrotor_plant.c" not in names and "fmi3_quadrotor_plant.c" in described
