@@ -217,3 +217,72 @@ def test_the_fmi3_fmu_carries_its_sources_and_build_description(fmus):
     assert {"sources/fmi3_quadrotor_plant.c", "sources/quadrotor_plant_twin.h", "sources/qcs_fmi3_twin.h",
             "binaries/x86_64-linux/QuadrotorPlantC.so"} <= names
     assert "sources/fmi2_quadrotor_plant.c" not in names and "fmi3_quadrotor_plant.c" in described
+
+
+def test_build_fmi3_on_the_command_line(fmus, capsys, tmp_path):
+    from orchestrator.cli import main
+
+    assert main(["build", "--fmi", "both", "SignalSourceC", "--out", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert [line.split()[:3] for line in printed] == [["SignalSourceC", "FMI", "2.0"], ["SignalSourceC", "FMI", "3.0"]]
+    assert printed[1].endswith(str(fmus["SignalSourceC"][1]))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["SignalSourceC.fmi3.fmu", "SignalSourceC.fmu"]
+
+
+def test_build_fmi3_of_a_python_component_is_one_paragraph_and_exit_2(capsys):
+    from orchestrator.cli import main
+
+    assert main(["build", "--fmi", "3", "SignalSourceC", "QuadrotorPlant"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""  # refused before anything is built
+    assert captured.err.startswith("orchestrator build: error: QuadrotorPlant cannot be built as FMI 3.0: not yet: "
+                                   "the Python components are FMI 2 only")
+    assert len(captured.err.strip().splitlines()) == 1 and "Traceback" not in captured.err
+
+
+def _logged(capsys):
+    """fmpy's default loggers print each message as a line "[STATUS] message"."""
+    return [line for line in capsys.readouterr().out.splitlines() if line.startswith("[")]
+
+
+@pytest.mark.parametrize("name", ["PredictorC", "IbvsControllerC"])
+def test_a_step_off_the_grid_is_refused_as_in_fmi2(fmus, name, tmp_path, capsys):
+    """The wrapped fmi3DoStep of a twin on its first step's grid: a later step of another size is fmi3Error with
+    the FMI 2 twin's message, and the time stays at the step's start."""
+    from fmpy.fmi1 import FMICallException
+
+    pair = _Pair(*fmus[name], tmp_path)
+    try:
+        pair.initialize()
+        capsys.readouterr()
+        for fmu in (pair.fmu2, pair.fmu3):
+            fmu.doStep(0.0, pair.step)
+            with pytest.raises(FMICallException):
+                fmu.doStep(pair.step, 2 * pair.step)
+        two, three = _logged(capsys)
+        assert two.replace("fmi2", "fmi3") == three and "do_step" in three
+        assert pair.fmu3.getFloat64([int(pair.md3.modelVariables[0].valueReference)])[0] == pair.step  # the time
+        pair.fmu3.doStep(pair.step, pair.step)  # the grid's step still goes
+    finally:
+        pair.close()
+
+
+def test_wind_warns_of_a_run_too_short_from_the_fmi3_stop_time(fmus, tmp_path, capsys):
+    """WindC's FMI 2 wrapper takes the stop time from fmi2SetupExperiment, its FMI 3 one from
+    fmi3EnterInitializationMode: the same warning of a run too short for the turbulence statistics."""
+    pair = _Pair(*fmus["WindC"], tmp_path)
+    try:
+        pair.fmu2.setString([pair.vr2["model"]], ["dryden"])
+        pair.fmu3.setString([pair.vr2["model"]], ["dryden"])
+        pair.fmu2.setupExperiment(startTime=0.0, stopTime=0.5)
+        pair.fmu2.enterInitializationMode()
+        pair.fmu3.enterInitializationMode(startTime=0.0, stopTime=0.5)
+        capsys.readouterr()
+        pair.fmu2.exitInitializationMode()
+        two = _logged(capsys)
+        pair.fmu3.exitInitializationMode()
+        three = _logged(capsys)
+        pair.initialized = True
+        assert two == three and any("WARNING" in line for line in three), (two, three)
+    finally:
+        pair.close()

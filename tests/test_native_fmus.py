@@ -94,7 +94,7 @@ def test_native_fmus_validate_clean_and_carry_their_sources(source, model_id, tm
     result = build_fmu(source)
     assert result.model_identifier == model_id
     assert validate(result.path) == []
-    c_files = sorted(p.name for p in source.glob("*.c"))
+    c_files = sorted(p.name for p in source.glob("*.c") if not p.name.startswith("fmi3_"))  # FMI 3's: not here
     own_headers = sorted(p.name for p in source.glob("*.h"))  # a model's header beside its sources
     common = sorted(p.name for p in (ROOT / "fmus" / "native" / "common").glob("*.h"))
     assert {"qcs_fmi2_common.h", "qcs_libm.h"} <= set(common)  # and the twins' (qcs_fmi2_twin.h, qcs_python_text.h)

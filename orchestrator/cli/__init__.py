@@ -86,11 +86,18 @@ def _parser() -> argparse.ArgumentParser:
         "Build the built-in component FMUs (fmus/) into the FMU cache ($QCS_FMU_CACHE, default "
         "~/.cache/quadrotor-cosim/fmus); an FMU is rebuilt only when a source it bundles changed. A run builds what "
         "it needs by itself; this command is for using the FMUs in other tools.",
-        ["orchestrator build", "orchestrator build --out fmus_for_cosim_cli"],
+        ["orchestrator build", "orchestrator build --out fmus_for_cosim_cli", "orchestrator build --fmi 3",
+         "orchestrator build --fmi both QuadrotorPlantC"],
         [(0, "every FMU built or current (a native FMU without a C compiler is left out with a warning)"),
-         (2, "a build failed (the message names the FMU and the error), or bad input"), ("130", CTRL_C)]))
+         (2, "a build failed (the message names the FMU and the error), a Python FMU asked for FMI 3.0, or bad "
+             "input"), ("130", CTRL_C)]))
+    b.add_argument("names", nargs="*", metavar="NAME",
+                   help="build only these built-in FMUs (default: every one that exists in the FMI version asked for)")
+    b.add_argument("--fmi", choices=("2", "3", "both"), default="2",
+                   help="the FMI version: 2 (default; every FMU), 3 (the native twins' FMI 3.0 FMUs, "
+                        "<id>-fmi3-<hash>.fmu; the Python components are FMI 2.0 only) or both")
     b.add_argument("--force", action="store_true", help="rebuild even when the cache is current")
-    b.add_argument("--out", type=Path, help="also copy the built FMUs into this folder")
+    b.add_argument("--out", type=Path, help="also copy the built FMUs into this folder (FMI 3.0 ones as <id>.fmi3.fmu)")
 
     f = sub.add_parser("fmus", help="list the built-in FMUs and their variables", **command(
         "List the built-in FMUs with their parameters, inputs and outputs: type, start value, unit, bounds and "
@@ -361,13 +368,31 @@ def _plot_folder(folder: Path, only: list[str] | None = None) -> None:
 def _build(args) -> int:
     import shutil
 
-    from orchestrator.fmi.build import build_all
+    from orchestrator.fmi.build import (FMI_VERSIONS, build_all, build_fmi3_fmu, build_fmu, builtin_components,
+                                        fmi3_components)
 
-    for r in build_all(force=args.force):
-        print(f"{r.model_identifier:<20} {'built ' if r.rebuilt else 'cached'} {r.path}")
+    components = builtin_components()
+    unknown = [n for n in args.names if n not in components]
+    if unknown:
+        raise UserError(f"build: no built-in FMU named {', '.join(map(repr, unknown))}; the built-in FMUs are "
+                        f"{', '.join(sorted(components))}")
+    fmi3_names = args.names or fmi3_components()
+    if 3 in FMI_VERSIONS[args.fmi]:
+        for name in set(fmi3_names) - set(fmi3_components()):  # refused before anything is built
+            build_fmi3_fmu(name)
+    results = []  # (FMI version, BuildResult)
+    for version in FMI_VERSIONS[args.fmi]:
+        if version == 2:
+            built = ([build_fmu(components[n], force=args.force) for n in args.names] if args.names
+                     else build_all(force=args.force))
+        else:
+            built = [build_fmi3_fmu(n, force=args.force) for n in fmi3_names]
+        results += [(version, r) for r in built]
+    for version, r in results:
+        print(f"{r.model_identifier:<20} FMI {version}.0 {'built ' if r.rebuilt else 'cached'} {r.path}")
         if args.out:
             args.out.mkdir(parents=True, exist_ok=True)
-            target = args.out / f"{r.model_identifier}.fmu"
+            target = args.out / f"{r.model_identifier}{'.fmi3' if version == 3 else ''}.fmu"
             shutil.copy2(r.path, target)
     return 0
 

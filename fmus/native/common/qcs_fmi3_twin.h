@@ -19,6 +19,16 @@
 #include "qcs_fmi2_twin.h" /* the table, the values, the parameter checks (the FMI 2 part stays unexpanded) */
 #include "fmi3Functions.h"
 
+/* fmi3DoStep's parameters and their names, for a twin that wraps the header's fmi3DoStep under another name
+ * (its own fmi3DoStep calls it: wind, predictor, ibvs_controller) */
+#define QCS_TWIN3_DO_STEP_PARAMETERS                                                                          \
+    fmi3Instance instance, fmi3Float64 currentCommunicationPoint, fmi3Float64 communicationStepSize,         \
+        fmi3Boolean noSetFMUStatePriorToCurrentPoint, fmi3Boolean *eventHandlingNeeded,                      \
+        fmi3Boolean *terminateSimulation, fmi3Boolean *earlyReturn, fmi3Float64 *lastSuccessfulTime
+#define QCS_TWIN3_DO_STEP_ARGUMENTS                                                                           \
+    instance, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint,           \
+        eventHandlingNeeded, terminateSimulation, earlyReturn, lastSuccessfulTime
+
 #endif /* QCS_FMI3_TWIN_H */
 
 #if defined(TWIN3_DEFINE_FUNCTIONS) && !defined(QCS_FMI3_TWIN_FUNCTIONS)
