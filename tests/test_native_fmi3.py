@@ -1,7 +1,6 @@
-"""The FMI 3.0 GainSumC (issue 22, groundwork): fmus/native/gain_sum/fmi3_gain_sum.c on
-fmus/native/common/qcs_fmi3_twin.h, with its hand-written fmi3ModelDescription.xml. Built here as an importer would
-(the model source and the wrapper compiled with the FMU build's flags, zipped with the description); not wired
-into the master. It validates clean, exports the whole FMI 3 API, and runs under fmpy equal to the FMI 2 GainSumC
+"""The FMI 3.0 GainSumC (issue 22): fmus/native/gain_sum/fmi3_gain_sum.c on fmus/native/common/qcs_fmi3_twin.h,
+with the model description generated from its FMI 2 one (build_fmi3_fmu; tests/test_native_fmi3_all.py checks every
+twin so). It validates clean, exports the whole FMI 3 API, and runs under fmpy equal to the FMI 2 GainSumC
 bit for bit, arrays for arrays; its refusals are the twin's."""
 import re
 import zipfile
@@ -13,7 +12,6 @@ import pytest
 from orchestrator.fmi import build
 from orchestrator.fmi.build import builtin_fmu_path
 
-GAIN_SUM = build.FMUS_ROOT / "native" / "gain_sum"
 K = np.zeros((8, 8))
 K[0, :3] = [1.5, -2.0, 0.25]
 K[1, :3] = [3.0, 4.0, -1e-3]
@@ -22,20 +20,8 @@ START = {"nu": 3, "ny": 2, "K": K, "c": np.array([1 / 3, -2.5e-7] + [0.0] * 6),
 
 
 @pytest.fixture(scope="module")
-def fmi3_fmu(tmp_path_factory):
-    import fmpy
-
-    tmp = tmp_path_factory.mktemp("fmi3_gain_sum")
-    library = tmp / "GainSumC.so"
-    problem = build._compile_shared_library([GAIN_SUM / "gain_sum_model.c", GAIN_SUM / "fmi3_gain_sum.c"], library,
-                                            build.NATIVE_DEFINES + build.NATIVE_LIBRARIES,
-                                            include=(build.NATIVE_COMMON,))
-    assert problem is None, problem
-    fmu = tmp / "GainSumC3.fmu"
-    with zipfile.ZipFile(fmu, "w") as z:
-        z.write(GAIN_SUM / "fmi3ModelDescription.xml", "modelDescription.xml")
-        z.write(library, f"binaries/{fmpy.platform_tuple}/GainSumC.so")
-    return fmu
+def fmi3_fmu():
+    return build.build_fmi3_fmu("GainSumC").path
 
 
 def test_it_validates_and_exports_the_fmi3_api(fmi3_fmu, tmp_path):

@@ -161,20 +161,6 @@ def test_its_fmu_state_round_trip_replays_a_step(fmus, name, tmp_path):
         pair.close()
 
 
-def test_gain_sums_generated_description_is_the_hand_checked_one():
-    """The hand-checked FMI 3 GainSumC description (written before the generator) and the generated one declare
-    the same model; the only difference is that the hand-checked InitialUnknown lists its dependencies (every
-    parameter and input), where the generated one leaves the list out, which FMI 3 reads as the same."""
-    folder = build.FMUS_ROOT / "native" / "gain_sum"
-    generated = ET.fromstring(fmi3_model_description(folder / "modelDescription.xml"))
-    checked = ET.fromstring((folder / "fmi3ModelDescription.xml").read_bytes())
-    unknown = checked.find("ModelStructure/InitialUnknown")
-    knowns = [v.get("valueReference") for v in checked.find("ModelVariables")
-              if v.get("causality") in ("parameter", "input")]
-    assert unknown.attrib.pop("dependencies").split() == knowns
-    assert ET.tostring(generated) == ET.tostring(checked)
-
-
 def test_the_generated_arrays_keep_the_fmi2_attributes():
     """QuadrotorPlantC: p is one Float64 p[3] with a Dimension at p[1]'s value reference, with its unit; a
     String parameter's start is a Start element; the time is declared after the last value reference."""

@@ -1,8 +1,9 @@
-/* GainSumC as an FMI 3.0 co-simulation FMU (issue 22, groundwork; fmi3ModelDescription.xml): gain_sum_model.c
- * on qcs_fmi3_twin.h, with the variables and hooks of the FMI 2 wrapper (gain_sum_twin.h); K, c, u and y are
- * FMI 3 arrays. Not a source of the FMI 2 FMU (orchestrator/fmi/build.py leaves fmi3_*.c out of it). */
+/* GainSumC as an FMI 3.0 co-simulation FMU (issue 22): gain_sum_model.c on qcs_fmi3_twin.h, with the variables
+ * and hooks of the FMI 2 wrapper (gain_sum_twin.h); K, c, u and y are FMI 3 arrays (the model description is
+ * generated from modelDescription.xml by orchestrator/fmi/fmi3_description.py). Not a source of the FMI 2 FMU
+ * (orchestrator/fmi/build.py leaves fmi3_*.c out of it). */
 
-/* The instantiation token of fmi3ModelDescription.xml: the FMI 2 guid, the model being the same. */
+/* The instantiation token of the generated FMI 3 model description: the FMI 2 guid, the model being the same. */
 #define TWIN_GUID "{ce2e1180-f772-4911-a246-d498a3812871}"
 #define MODEL "GainSumC"
 #define N_VR 90
