@@ -272,3 +272,82 @@ def test_wind_warns_of_a_run_too_short_from_the_fmi3_stop_time(fmus, tmp_path, c
         assert two == three and any("WARNING" in line for line in three), (two, three)
     finally:
         pair.close()
+
+
+def _tunables(name):
+    """(FMI 3 variable name, FMI 3 type, a changed value, allowed strings or None) of each tunable parameter,
+    from the FMI 2 model description (its ParameterChecks name a String's allowed values)."""
+    fmi2 = ET.parse(build.FMUS_ROOT.joinpath(*build.builtin_components()[name].relative_to(build.FMUS_ROOT).parts,
+                                             "modelDescription.xml")).getroot()
+    allowed = {s.get("variable"): s.get("allowed").split() for s in fmi2.iter("String") if s.get("allowed")}
+    found = {}
+    for sv in fmi2.iter("ScalarVariable"):
+        if sv.get("variability") == "tunable":
+            found.setdefault(sv.get("name").split("[")[0], (sv[0].tag, sv[0].get("start")))
+    return [(var, tag, allowed.get(var)) for var, (tag, _) in found.items()]
+
+
+TUNABLE_TWINS = [name for name in TWINS if _tunables(name)]
+
+
+def _same_outcome(capsys, set2, set3):
+    """Both sets accepted, or both refused with the same message (fmi2 -> fmi3 in the function's name)."""
+    from fmpy.fmi1 import FMICallException
+
+    capsys.readouterr()
+    outcomes = []
+    for set_values in (set2, set3):
+        try:
+            set_values()
+            outcomes.append(None)
+        except FMICallException:
+            outcomes.append(_logged(capsys)[-1])
+    assert outcomes[0] is None or outcomes[0].replace("fmi2", "fmi3") == outcomes[1], outcomes
+    assert (outcomes[0] is None) == (outcomes[1] is None), outcomes
+    return outcomes[1]
+
+
+@pytest.mark.parametrize("name", TUNABLE_TWINS)
+def test_a_tunable_parameter_retunes_in_step_mode_as_in_fmi2(fmus, name, tmp_path, capsys):
+    """Each tunable parameter changed in Step Mode on both twins (a String first to a value not allowed, then to
+    each other allowed one; a Boolean toggled; a Float64 moved): both accept or both refuse with the same
+    message, keeping the previous value; the outputs of the next steps stay equal bit for bit."""
+    pair = _Pair(*fmus[name], tmp_path)
+    try:
+        pair.initialize()
+        by_name = {v.name: v for v in pair.variables}
+        for k in range(1, 3):
+            pair.set_inputs(k)
+            pair.fmu2.doStep((k - 1) * pair.step, pair.step)
+            pair.fmu3.doStep((k - 1) * pair.step, pair.step)
+        accepted = 0
+        for var_name, tag, allowed in _tunables(name):
+            var = by_name[var_name]
+            vrs2 = [pair.vr2[e] for e in _elements(var)]
+            three = pair.get(var)[0]
+            if tag == "Boolean":
+                tries = [[not v for v in three]]
+                set2, set3 = pair.fmu2.setBoolean, pair.fmu3.setBoolean
+            elif tag == "String":
+                tries = [["no such value"]] + [[a] for a in allowed if a != _bits(three)[0]]
+                set2, set3 = pair.fmu2.setString, pair.fmu3.setString
+            else:
+                tries = [[v + 0.5 for v in three]]
+                set2, set3 = pair.fmu2.setReal, pair.fmu3.setFloat64
+            for new in tries:
+                before = _bits(pair.get(var)[0])
+                refusal = _same_outcome(capsys, lambda: set2(vrs2, new), lambda: set3([var.valueReference], new))
+                three, two = pair.get(var)
+                assert _bits(three) == _bits(two) == (before if refusal else _bits(new))
+                if refusal:
+                    assert "in Step Mode; the previous value is kept" in refusal
+                accepted += refusal is None
+        assert accepted > 0  # a retune went through (else the steps below compare nothing retuned)
+        for k in range(3, 8):
+            pair.set_inputs(k)
+            pair.fmu2.doStep((k - 1) * pair.step, pair.step)
+            pair.fmu3.doStep((k - 1) * pair.step, pair.step)
+            for var_name, (three, two) in pair.outputs().items():
+                assert _bits(three) == _bits(two), (var_name, k)
+    finally:
+        pair.close()

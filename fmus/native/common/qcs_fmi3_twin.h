@@ -7,8 +7,8 @@
  * this header; define Values; #define TWIN3_DEFINE_FUNCTIONS (and TWIN_NO_TUNABLE_PARAMETERS or
  * TWIN_STEP_CAN_FAIL as there) and include this header again; then define the table and the hooks. The
  * differences from FMI 2: a get or set names whole variables (nValues is the sum of their sizes); the FMU
- * state is the same Values behind the same header. Groundwork (issue 22): tunable parameters are refused in
- * Step Mode (a retune is not wired here yet), Model Exchange and Scheduled Execution are not implemented, and
+ * state is the same Values behind the same header; a tunable parameter set in Step Mode is checked and retuned as
+ * in FMI 2 (a refusal keeps the previous values). Model Exchange and Scheduled Execution are not implemented, and
  * only Float64, Int32, Boolean and String variables exist.
  */
 #ifndef QCS_FMI3_TWIN_H
@@ -74,7 +74,9 @@ static const TwinVariable *twin3_variable(fmi3ValueReference vr) {
 /* The access of an FMI 3 get or set: every value reference a variable of `type` the call may touch, their
  * values nValues in all; else 0 and the refusal logged (nothing is changed). */
 static int twin3_check_access(Instance *inst, const char *function, TwinType type, const fmi3ValueReference vr[],
-                              size_t nvr, size_t n_values, int setting) {
+                              size_t nvr, size_t n_values, int setting, uint64_t *changed) {
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
     size_t total = 0;
     for (size_t j = 0; j < nvr; j++) {
         const TwinVariable *var = twin3_variable(vr[j]);
@@ -95,10 +97,12 @@ static int twin3_check_access(Instance *inst, const char *function, TwinType typ
             return 0;
         }
         if (var->causality == TWIN_PARAMETER && inst->v.phase >= STEPPING) {
-            log_error(inst, MODEL ": %s: %s (value reference %u) %s", function, var->name, vr[j],
-                      var->tunable ? "is tunable, but this FMI 3 wrapper does not retune in Step Mode yet"
-                                   : "is a fixed parameter: it can only be set before fmi3ExitInitializationMode");
-            return 0;
+            if (!var->tunable) {
+                log_error(inst, MODEL ": %s: %s (value reference %u) is a fixed parameter: it can only be set before "
+                          "fmi3ExitInitializationMode", function, var->name, vr[j]);
+                return 0;
+            }
+            *changed |= (uint64_t)1 << (var - table); /* retuned after the set (twin3_retune_or_restore) */
         }
     }
     if (total != n_values) {
@@ -109,6 +113,31 @@ static int twin3_check_access(Instance *inst, const char *function, TwinType typ
     return 1;
 }
 
+/* After a set in Step Mode that changed tunable parameters: the FMI 2 side's rule (qcs_fmi2_twin.h's
+ * twin_retune_or_restore, which is compiled with the FMI 2 functions only): the changed parameters checked
+ * sorted by name, then the model's retune; a refusal restores the Values `before` the set. */
+static int twin3_retune_or_restore(Instance *inst, const Values *before, uint64_t changed, const char *function) {
+    char error[768];
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    int ok = 1;
+    for (uint64_t left = changed; ok && left;) {
+        size_t first = 64;
+        for (size_t i = 0; i < count; i++)
+            if ((left >> i) & 1u && (first == 64 || strcmp(table[i].name, table[first].name) < 0)) first = i;
+        left &= ~((uint64_t)1 << first);
+        ok = twin_check_parameter(&inst->v.t, &table[first], error, sizeof error);
+    }
+    if (ok) ok = twin_retune(inst, changed, error, sizeof error);
+    if (!ok) {
+        inst->v = *before;
+        log_error(inst, MODEL ": %s (%s in Step Mode; the previous value is kept)", twin_one_line(error), function);
+        return 0;
+    }
+    twin_log_warnings(inst);
+    return 1;
+}
+
 /* The get and set functions of one type on the TwinValues array of its storage. */
 #define QCS_TWIN3_GET_SET(TYPE, CODE, ASSIGN_GET, ASSIGN_SET, GET_TIME)                                        \
     fmi3Status fmi3Get##TYPE(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,              \
@@ -116,7 +145,7 @@ static int twin3_check_access(Instance *inst, const char *function, TwinType typ
         Instance *inst = instance;                                                                           \
         if (!inst || !phase_allowed(inst, "fmi3Get" #TYPE, ANY_PHASE)) return fmi3Error;                     \
         TwinValues *t = &inst->v.t;                                                                          \
-        if (!twin3_check_access(inst, "fmi3Get" #TYPE, CODE, vr, nvr, n_values, 0)) return fmi3Error;         \
+        if (!twin3_check_access(inst, "fmi3Get" #TYPE, CODE, vr, nvr, n_values, 0, NULL)) return fmi3Error;   \
         if (inst->v.phase == INITIALIZATION && t->outputs_stale && !twin_initialize_outputs(inst, t))        \
             return fmi3Error;                                                                                \
         size_t k = 0;                                                                                        \
@@ -136,7 +165,9 @@ static int twin3_check_access(Instance *inst, const char *function, TwinType typ
         Instance *inst = instance;                                                                           \
         if (!inst || !phase_allowed(inst, "fmi3Set" #TYPE, BEFORE_STEPPING | IN(STEPPING))) return fmi3Error; \
         TwinValues *t = &inst->v.t;                                                                          \
-        if (!twin3_check_access(inst, "fmi3Set" #TYPE, CODE, vr, nvr, n_values, 1)) return fmi3Error;         \
+        uint64_t changed = 0;                                                                                \
+        if (!twin3_check_access(inst, "fmi3Set" #TYPE, CODE, vr, nvr, n_values, 1, &changed))                \
+            return fmi3Error;                                                                                \
         if (CODE == TWIN_STRING)                                                                             \
             for (size_t k = 0; k < n_values; k++)                                                            \
                 if (!values[k] || strlen((const char *)(uintptr_t)values[k]) > TWIN_MAX_STRING) {            \
@@ -144,13 +175,24 @@ static int twin3_check_access(Instance *inst, const char *function, TwinType typ
                               values[k] ? "a string of more than 63 bytes" : "a null pointer");              \
                     return fmi3Error;                                                                        \
                 }                                                                                            \
+        Values *before = NULL;                                                                               \
+        if (changed) {                                                                                       \
+            before = malloc(sizeof(Values));                                                                 \
+            if (!before) return fmi3Error;                                                                   \
+            *before = inst->v;                                                                               \
+        }                                                                                                    \
         size_t k = 0;                                                                                        \
         for (size_t j = 0; j < nvr; j++) {                                                                   \
             const TwinVariable *var = twin3_variable(vr[j]);                                                 \
             for (int e = 0; e < TWIN_ELEMENTS(var); e++, k++) ASSIGN_SET;                                    \
         }                                                                                                    \
         t->outputs_stale = 1;                                                                                \
-        return fmi3OK;                                                                                       \
+        fmi3Status status = fmi3OK;                                                                          \
+        if (changed) {                                                                                       \
+            if (!twin3_retune_or_restore(inst, before, changed, "fmi3Set" #TYPE)) status = fmi3Error;         \
+            free(before);                                                                                    \
+        }                                                                                                    \
+        return status;                                                                                       \
     }
 
 /* The functions of a type this twin has no variables of: an empty call is fine, any value reference refused. */
