@@ -351,3 +351,41 @@ def test_a_tunable_parameter_retunes_in_step_mode_as_in_fmi2(fmus, name, tmp_pat
                 assert _bits(three) == _bits(two), (var_name, k)
     finally:
         pair.close()
+
+
+@pytest.mark.parametrize("name", ["QuadrotorPlantC", "WindC"])
+def test_the_fmi3_sources_compile_on_their_own(fmus, name, tmp_path):
+    """What sources/buildDescription.xml lists compiles against the standard's FMI 3 headers and the sources/
+    folder only, warning-free, as another platform's build would (WindC: a twin with wrapped functions)."""
+    import subprocess
+    from pathlib import Path
+
+    import fmpy
+
+    with zipfile.ZipFile(fmus[name][1]) as z:
+        z.extractall(tmp_path)
+    sources = tmp_path / "sources"
+    listed = [f.get("name") for f in ET.parse(sources / "buildDescription.xml").iter("SourceFile")]
+    assert sorted(listed) == sorted(p.name for p in sources.glob("*.c")) and any(n.startswith("fmi3_") for n in listed)
+    proc = subprocess.run(["gcc", "-shared", "-fPIC", "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-I",
+                           str(Path(fmpy.__file__).parent / "c-code"), "-I", str(sources),
+                           *[str(sources / n) for n in listed], "-o", str(tmp_path / "again.so"), "-lm"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_the_fmi3_build_follows_the_fmi2_description(tmp_path):
+    """The FMI 3 FMU's cache key covers the FMI 2 model description it is generated from (and the generator):
+    an edit there rebuilds it, so the two versions cannot drift; an edit of the FMI 2 wrapper does not."""
+    import shutil
+
+    folder = tmp_path / "signal_source"
+    shutil.copytree(build.FMUS_ROOT / "native" / "signal_source", folder)
+    before = build.native_source_hash(folder, 3)
+    assert before != build.native_source_hash(folder, 2)
+    wrapper = folder / "fmi2_signal_source.c"
+    wrapper.write_text(wrapper.read_text() + "\n/* edited */\n")
+    assert build.native_source_hash(folder, 3) == before
+    description = folder / "modelDescription.xml"
+    description.write_text(description.read_text().replace('description="', 'description="edited: ', 1))
+    assert build.native_source_hash(folder, 3) != before
