@@ -34,6 +34,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from orchestrator.fmi import fmu as _fmu
+from orchestrator.fmi.fmi3 import open_instance
 from orchestrator.fmi.fmu import (DISCRETE_TYPES, BlockPlan, BlockRead, BlockUnit, FmuCallError, FmuInstance, RealPort,
                                   StepKernel, TypedPort, check_block_layout, step_kernel_implementation)
 from orchestrator.engine.channel_models import Link, Realisation
@@ -261,7 +262,7 @@ class Master:
     def _instantiate(self) -> None:
         for name in self.system.order:
             comp = self.system.components[name]
-            self.instances[name] = FmuInstance(comp.model, name) if comp.remote is None else \
+            self.instances[name] = open_instance(comp.model, name) if comp.remote is None else \
                 RemoteInstance(comp.model, name, comp.remote)
         self.runners: list[_Runner] = []
         for name in self.system.order:
@@ -408,10 +409,13 @@ class Master:
             out.status = "completed"
         except FmuCallError as exc:
             inst = self.instances.get(exc.instance)
-            if exc.function == "fmi2DoStep" and exc.status == 2 and inst is not None and inst.terminated():
-                # fmi2Discard with fmi2Terminated: the FMU asks to end the simulation, a normal end (FMI 2.0 4.2.3)
+            if exc.function in ("fmi2DoStep", "fmi3DoStep") and exc.status == 2 and inst is not None \
+                    and inst.terminated():
+                # fmi2Discard with fmi2Terminated, or fmi3DoStep's terminateSimulation: the FMU asks to end the
+                # simulation, a normal end (FMI 2.0 4.2.3, FMI 3.0 4.2.1)
+                flag = "terminateSimulation" if exc.function == "fmi3DoStep" else "fmi2Terminated"
                 out.status, out.component = "terminated", exc.instance
-                out.reason = f"{exc.instance} asked to end the simulation (fmi2Terminated) in the step from " \
+                out.reason = f"{exc.instance} asked to end the simulation ({flag}) in the step from " \
                              f"t = {self.time(self.k):.6g} s"
             else:
                 out.status, out.reason, out.component = "failed", str(exc), exc.instance

@@ -58,6 +58,7 @@ class Variable:
     max: float | None = None
     allowed: tuple[str, ...] | None = None  # allowed values of a String parameter (our FMUs' vendor annotation)
     exclusive_min: bool = False  # the value must be above min, not equal to it (our FMUs' vendor annotation)
+    fmi3_type: str | None = None  # an FMI 3.0 FMU's type of it (Float32, UInt8, ...); None in FMI 2.0
 
 
 @dataclass
@@ -78,6 +79,13 @@ class FmuModel:
     initial_dependencies: dict[str, tuple[str, ...]] = field(default_factory=dict)
     #: what fmpy's validation found that does not matter to co-simulation (shown as notes before a run)
     notes: list[str] = field(default_factory=list)
+    #: an FMI 3.0 FMU's arrays behind its element variables (FMI 3 instances: orchestrator/fmi/fmi3.py); None
+    #: for FMI 2.0
+    fmi3: Fmi3Layout | None = field(default=None, repr=False)
+
+    @property
+    def fmi_version(self) -> str:
+        return "2.0" if self.fmi3 is None else "3.0"
 
     def by_causality(self, causality: str) -> list[Variable]:
         return [v for v in self.variables.values() if v.causality == causality]
@@ -116,7 +124,7 @@ class FmuModel:
 
 
 def load_model(path: Path) -> FmuModel:
-    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 co-simulation FMU."""
+    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 or 3.0 co-simulation FMU."""
     path = Path(path)
     if not path.is_file():
         raise UserError(f"FMU file {path} does not exist" if not path.exists() else
@@ -128,7 +136,7 @@ def load_model(path: Path) -> FmuModel:
     except (zipfile.BadZipFile, KeyError, OSError) as exc:
         raise UserError(f"{path} is not a readable FMU: {type(exc).__name__}: {exc}") from None
     model = model_from_xml(xml, str(path))
-    _check_binary(path, model.model_identifier)
+    _check_binary(path, model.model_identifier, model.fmi_version)
     model.path = path.resolve()
     return model
 
@@ -253,11 +261,14 @@ def model_from_xml(xml: bytes, where: str) -> FmuModel:
         extras = _variable_extras(xml)
     except Exception as exc:  # lxml's XMLSyntaxError, fmpy's own for a broken document
         raise UserError(f"{where} is not a readable FMU: {type(exc).__name__}: {exc}") from None
-    if md.fmiVersion != "2.0":
-        raise UserError(f"{where} is an FMI {md.fmiVersion} FMU; this master imports FMI 2.0 co-simulation FMUs")
+    if md.fmiVersion not in ("2.0", "3.0"):
+        raise UserError(f"{where} is an FMI {md.fmiVersion} FMU; this master imports FMI 2.0 and 3.0 "
+                        "co-simulation FMUs")
     if md.coSimulation is None:
         raise UserError(f"{where} has no co-simulation interface (model exchange only); "
                         "export it for co-simulation")
+    if md.fmiVersion == "3.0":
+        return _fmi3_model(md, xml, where)
     variables = {}
     for v in md.modelVariables:
         unit, lo, hi, allowed, exclusive = extras.get(v.name, (None, None, None, None, False))
@@ -277,12 +288,108 @@ def model_from_xml(xml: bytes, where: str) -> FmuModel:
                     notes=_validate(xml, md, where))
 
 
+# ------------------------------------------------------------------------------------------------ FMI 3.0
+#: FMI 3.0 variable types -> the master's kinds (its ports carry Real as float64, Integer and Boolean as C int;
+#: an FMI 3 Enumeration is an Int64). Binary variables keep their start values: nothing sets or connects them.
+FMI3_KINDS = {"Float64": "Real", "Float32": "Real", "Int8": "Integer", "UInt8": "Integer", "Int16": "Integer",
+              "UInt16": "Integer", "Int32": "Integer", "UInt32": "Integer", "Int64": "Integer",
+              "UInt64": "Integer", "Enumeration": "Enumeration", "Boolean": "Boolean", "String": "String",
+              "Binary": "Binary"}
+#: the value range of each FMI 3 integer type (Enumeration: Int64)
+FMI3_INTEGER_RANGES = {"Int8": (-2 ** 7, 2 ** 7), "UInt8": (0, 2 ** 8), "Int16": (-2 ** 15, 2 ** 15),
+                       "UInt16": (0, 2 ** 16), "Int32": (-2 ** 31, 2 ** 31), "UInt32": (0, 2 ** 32),
+                       "Int64": (-2 ** 63, 2 ** 63), "UInt64": (0, 2 ** 64), "Enumeration": (-2 ** 63, 2 ** 63)}
+
+
+@dataclass(frozen=True)
+class Fmi3Layout:
+    """How an FMI 3.0 FMU's variables appear to the master: every element of an array is a variable of its own,
+    named as FMI 2.0 names an indexed scalar (``p[2]``, ``K[1,3]``, row-major as FMI 3.0 serializes arrays), with
+    a value reference of the master's (its position in these arrays). fmi3Set*/fmi3Get* take whole arrays, so
+    an instance sets and gets all elements of a variable at once (orchestrator/fmi/fmi3.py)."""
+
+    vr: np.ndarray  # element -> the FMU's value reference of its variable
+    first: np.ndarray  # element -> the first element of its variable
+    size: np.ndarray  # element -> the number of elements of its variable
+    type: tuple[str, ...]  # element -> the FMI 3 type of its variable (Float64, Int32, ...)
+    start: tuple[Any, ...]  # element -> its start value (None: none declared)
+
+
+def _fmi3_shape(v) -> tuple[int, ...]:
+    shape = []
+    for d in v.dimensions:
+        shape.append(int(d.start) if d.start is not None else int(d.variable.start))
+    return tuple(shape)
+
+
+def _fmi3_starts(v, n: int) -> list:
+    if v.start is None:
+        return [None] * n
+    if v.type == "String":
+        return [v.start] * n if n == 1 else list(v.start) if isinstance(v.start, (list, tuple)) else [v.start] * n
+    items = v.start if isinstance(v.start, (list, tuple)) else str(v.start).split()
+    return [str(x) for x in items] if len(items) == n else [str(v.start)] * n
+
+
+def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
+    """An FmuModel of an FMI 3.0 co-simulation model description, its arrays flattened into element variables
+    (Fmi3Layout). Clocks are refused: the master steps every component at fixed communication points."""
+    import itertools
+
+    notes = _validate(xml, md, where)
+    clocked = [v.name for v in md.modelVariables if v.type == "Clock" or v.clocks]
+    if clocked:
+        raise UserError(f"{where} declares clocks or clocked variables ({', '.join(clocked[:6])}"
+                        f"{', ...' if len(clocked) > 6 else ''}); this master imports FMI 3.0 co-simulation FMUs "
+                        "without clocks: clocks, clocked variables and Event Mode are not supported (periodic "
+                        "clocks mapped onto multi-rate steps are not implemented); export the FMU without clocks")
+    extras = _variable_extras(xml, fmi3=True)
+    variables: dict[str, Variable] = {}
+    elements: dict[str, list[str]] = {}  # FMI 3 variable name -> its element names
+    vrs, firsts, sizes, types, starts = [], [], [], [], []
+    for v in md.modelVariables:
+        shape = _fmi3_shape(v)
+        n = int(np.prod(shape)) if shape else 1
+        names = [v.name] if not shape else [
+            f"{v.name}[{','.join(str(i + 1) for i in index)}]" for index in itertools.product(*map(range, shape))]
+        first = len(vrs)
+        unit, lo, hi, allowed, exclusive = extras.get(v.name, (None, None, None, None, False))
+        kind = FMI3_KINDS.get(v.type, v.type)
+        for name, start in zip(names, _fmi3_starts(v, n)):
+            variables[name] = Variable(name, len(vrs), kind, v.causality or "local", v.variability or
+                                       ("continuous" if kind == "Real" else "discrete"), v.initial,
+                                       None if start is None else str(start), v.description or "",
+                                       unit, lo, hi, allowed, exclusive, fmi3_type=v.type)
+            vrs.append(int(v.valueReference))
+            firsts.append(first)
+            sizes.append(n)
+            types.append(v.type)
+            starts.append(start)
+        elements[v.name] = names
+    deps: dict[str, tuple[str, ...] | None] = {}
+    for unknown in md.outputs:
+        given = None if unknown.dependencies is None else tuple(
+            e for d in unknown.dependencies for e in elements[d.name])
+        for name in elements[unknown.variable.name]:
+            deps[name] = given
+    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    initial = {}
+    for u in md.initialUnknowns:
+        if u.dependencies is not None:
+            given = tuple(e for d in u.dependencies if d.name in inputs for e in elements[d.name])
+            initial.update({name: given for name in elements[u.variable.name]})
+    layout = Fmi3Layout(np.asarray(vrs, dtype=np.uint32), np.asarray(firsts, dtype=np.intp),
+                        np.asarray(sizes, dtype=np.intp), tuple(types), tuple(starts))
+    return FmuModel(None, md.guid, md.coSimulation.modelIdentifier, md.modelName, md.generationTool or "",
+                    variables, deps, initial_dependencies=initial, notes=notes, fmi3=layout)
+
+
 #: fmpy's problems that do not matter to co-simulation, which are notes rather than errors: units are only
 #: shown in messages here, never converted. Everything else fmpy finds (the schema, causality and variability,
 #: start values, the ModelStructure the master takes the feedthrough from) refuses the FMU.
 HARMLESS_PROBLEM = re.compile(r'^The (display )?unit "[^"]*" of (the )?variable')
 _validated: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {}  # sha256 of the XML -> (refused, harmless)
-_schema = None
+_schemas: dict[str, Any] = {}  # FMI major version -> fmpy's XML schema of its model description
 
 
 def _validate(xml: bytes, md, where: str) -> list[str]:
@@ -290,37 +397,39 @@ def _validate(xml: bytes, md, where: str) -> list[str]:
     ModelStructure; variable names are not checked against the naming convention: the master uses them as they
     are, and fmpy's grammar costs half a second per FMU), once per model description text. A UserError lists
     the problems that refuse the FMU; the harmless ones are returned as notes."""
-    global _schema
     key = hashlib.sha256(xml).hexdigest()
     if key not in _validated:
         import fmpy
         from fmpy.validation import validate_model_description
         from lxml import etree
 
-        if _schema is None:
-            _schema = etree.XMLSchema(file=str(Path(fmpy.__file__).parent / "schema" / "fmi2" /
-                                               "fmi2ModelDescription.xsd"))
+        major = md.fmiVersion[0]
+        if major not in _schemas:
+            _schemas[major] = etree.XMLSchema(file=str(Path(fmpy.__file__).parent / "schema" / f"fmi{major}" /
+                                                       f"fmi{major}ModelDescription.xsd"))
+        schema = _schemas[major]
         parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)
-        if _schema.validate(etree.fromstring(xml, parser)):
+        if schema.validate(etree.fromstring(xml, parser)):
             problems = validate_model_description(md, validate_variable_names=False, validate_model_structure=True)
         else:
-            problems = [f"line {e.line}: {e.message}" for e in _schema.error_log]
+            problems = [f"line {e.line}: {e.message}" for e in schema.error_log]
         _validated[key] = (tuple(p for p in problems if not HARMLESS_PROBLEM.match(p)),
                            tuple(p for p in problems if HARMLESS_PROBLEM.match(p)))
     refused, harmless = _validated[key]
     if refused:
         shown = "; ".join(p.rstrip(".") for p in refused[:10]) + (f"; and {len(refused) - 10} more" if len(refused) > 10 else "")
-        raise UserError(f"{where} is not a valid FMI 2.0 FMU: fmpy's validation (fmpy.validation) finds "
+        raise UserError(f"{where} is not a valid FMI {md.fmiVersion} FMU: fmpy's validation (fmpy.validation) finds "
                         f"{len(refused)} problem(s) in its modelDescription.xml: {shown}. Fix the FMU's model "
                         f"description (a master cannot rely on what it declares otherwise)")
     return [f"{where}: {p} (fmpy's validation; harmless for co-simulation)" for p in harmless]
 
 
-def _check_binary(path: Path, model_identifier: str) -> None:
+def _check_binary(path: Path, model_identifier: str, fmi_version: str = "2.0") -> None:
     """An FMU without a binary for this platform cannot be instantiated here: say so before the run starts."""
     import fmpy
 
-    wanted = f"binaries/{fmpy.platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
+    folder = fmpy.platform_tuple if fmi_version == "3.0" else fmpy.platform  # FMI 3.0 2.5.1: x86_64-linux
+    wanted = f"binaries/{folder}/{model_identifier}{fmpy.sharedLibraryExtension}"
     try:
         with zipfile.ZipFile(path) as zf:
             names = set(zf.namelist())
@@ -342,16 +451,17 @@ def _check_binary(path: Path, model_identifier: str) -> None:
 VENDOR_TOOL = "quadrotor-cosim"
 
 
-def _variable_extras(xml: bytes) -> dict[str, tuple]:
+def _variable_extras(xml: bytes, fmi3: bool = False) -> dict[str, tuple]:
     """unit, min, max, allowed strings and exclusive minimum per variable, read from modelDescription.xml itself:
-    fmpy does not read min/max of FMI 2.0 Integer variables, nor vendor annotations."""
+    fmpy does not read min/max of FMI 2.0 Integer variables, nor vendor annotations. FMI 3.0 puts the attributes
+    on the variable's element itself, FMI 2.0 on its type child."""
     import xml.etree.ElementTree as ET
 
     root = ET.fromstring(xml)
     out: dict[str, tuple] = {}
     mv = root.find("ModelVariables")
     for sv in (mv if mv is not None else []):
-        typed = next(iter(sv), None)
+        typed = sv if fmi3 else next(iter(sv), None)
         if typed is None:
             continue
         bounds = []
@@ -471,7 +581,11 @@ def coerce_value(var: Variable, value: Any) -> Any:
     if t in ("Integer", "Enumeration"):
         if isinstance(value, bool) or not (isinstance(value, int) or (isinstance(value, float) and value.is_integer())):
             raise ValueError(f"expected an integer for {t} variable {var.name!r}, got {value!r}")
-        if not -2 ** 31 <= value < 2 ** 31:
+        if var.fmi3_type in FMI3_INTEGER_RANGES:
+            lo, hi = FMI3_INTEGER_RANGES[var.fmi3_type]
+            if not lo <= value < hi:
+                raise ValueError(f"{var.name} = {value}: an FMI 3.0 {var.fmi3_type} holds {lo}..{hi - 1}")
+        elif not -2 ** 31 <= value < 2 ** 31:
             raise ValueError(f"{var.name} = {value}: FMI 2.0 Integer values are 32-bit")
         return _within_bounds(var, int(value))
     if t == "Boolean":
@@ -714,14 +828,19 @@ class FmuInstance:
         if not self._alive:
             return
         self._alive = False
-        try:
-            self._slave.terminate()
-        except Exception:
-            pass  # an instance that failed may refuse terminate; freeing it is what matters
-        try:
-            self._slave.freeInstance()
-        except Exception:
-            pass
+        terminate_and_free(self._slave)
+
+
+def terminate_and_free(slave) -> None:
+    """fmi2Terminate/fmi3Terminate and free an fmpy slave, whatever state a failure left it in."""
+    try:
+        slave.terminate()
+    except Exception:
+        pass  # an instance that failed may refuse terminate; freeing it is what matters
+    try:
+        slave.freeInstance()
+    except Exception:
+        pass
 
 
 # ---------------------------------------------------------------------------------------------- step kernel

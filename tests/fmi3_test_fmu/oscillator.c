@@ -1,0 +1,319 @@
+/* Oscillator3: a small FMI 3.0 co-simulation FMU written by hand against the standard's headers (fmpy ships
+ * them), the independent subject of tests/test_fmi3_import.py. A damped second-order system with an array state
+ * and array input,
+ *     x1' = x2 + u1,   x2' = -omega^2 x1 - 2 zeta omega x2 + u2 + f,
+ * stepped by symplectic Euler in SUBSTEPS substeps per communication step, with an Int32 output (the steps done)
+ * and a Boolean output (x2 > 0). Float64 arrays x0[2], u[2], x[2]; a Float32 input f; an Int32 parameter
+ * stop_after: when that many steps are done, fmi3DoStep returns terminateSimulation (0: never).
+ * Everything not needed for that (model exchange, scheduled execution, clocks, FMU states, the other types)
+ * answers fmi3Error, so an importer that calls it is caught. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi3Functions.h"
+
+#define SUBSTEPS 10
+enum { VR_TIME = 0, VR_OMEGA = 1, VR_ZETA = 2, VR_X0 = 3, VR_U = 4, VR_X = 5, VR_STEPS = 6, VR_RISING = 7,
+       VR_F = 8, VR_STOP_AFTER = 9 };
+enum { INSTANTIATED, INITIALIZATION, STEP, TERMINATED };
+
+typedef struct {
+    fmi3LogMessageCallback log;
+    fmi3InstanceEnvironment env;
+    fmi3Boolean logging;
+    int mode;
+    double time, omega, zeta, x0[2], u[2], x[2];
+    float f;
+    fmi3Int32 steps, stop_after;
+} Oscillator;
+
+static void logf_(Oscillator *o, fmi3Status status, const char *fmt, ...) {
+    char text[512];
+    va_list args;
+    if (!o || !o->log || (!o->logging && status == fmi3OK)) return;
+    va_start(args, fmt);
+    vsnprintf(text, sizeof text, fmt, args);
+    va_end(args);
+    o->log(o->env, status, "logStatusError", text);
+}
+
+static fmi3Status unsupported(fmi3Instance instance, const char *function) {
+    logf_((Oscillator *)instance, fmi3Error, "Oscillator3: %s is not supported by this FMU", function);
+    return fmi3Error;
+}
+
+/* nValues must equal what the value references hold: 2 for the arrays, 1 for scalars */
+static size_t count_of(fmi3ValueReference vr) { return vr == VR_X0 || vr == VR_U || vr == VR_X ? 2 : 1; }
+
+static fmi3Status check_count(Oscillator *o, const char *function, const fmi3ValueReference vrs[], size_t nvr,
+                              size_t nValues) {
+    size_t n = 0;
+    for (size_t i = 0; i < nvr; i++) n += count_of(vrs[i]);
+    if (n != nValues) {
+        logf_(o, fmi3Error, "Oscillator3: %s: nValues = %zu, but the value references hold %zu values", function,
+              nValues, n);
+        return fmi3Error;
+    }
+    return fmi3OK;
+}
+
+const char *fmi3GetVersion(void) { return fmi3Version; }
+
+fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, size_t nCategories,
+                               const fmi3String categories[]) {
+    (void)nCategories; (void)categories;
+    ((Oscillator *)instance)->logging = loggingOn;
+    return fmi3OK;
+}
+
+fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String instantiationToken,
+                                         fmi3String resourcePath, fmi3Boolean visible, fmi3Boolean loggingOn,
+                                         fmi3Boolean eventModeUsed, fmi3Boolean earlyReturnAllowed,
+                                         const fmi3ValueReference requiredIntermediateVariables[],
+                                         size_t nRequiredIntermediateVariables,
+                                         fmi3InstanceEnvironment instanceEnvironment,
+                                         fmi3LogMessageCallback logMessage,
+                                         fmi3IntermediateUpdateCallback intermediateUpdate) {
+    (void)instanceName; (void)resourcePath; (void)visible; (void)earlyReturnAllowed;
+    (void)requiredIntermediateVariables; (void)nRequiredIntermediateVariables; (void)intermediateUpdate;
+    Oscillator *o;
+    if (!instantiationToken || strcmp(instantiationToken, "{5f0c7a52-9d3e-4b8a-a6f1-0e2b3c4d5e6f}") != 0)
+        return NULL;
+    if (eventModeUsed) return NULL; /* the FMU has no events: hasEventMode="false" */
+    o = calloc(1, sizeof *o);
+    if (!o) return NULL;
+    o->log = logMessage;
+    o->env = instanceEnvironment;
+    o->logging = loggingOn;
+    o->mode = INSTANTIATED;
+    o->omega = 2.0;
+    o->zeta = 0.3;
+    o->x0[0] = 1.0;
+    return o;
+}
+
+void fmi3FreeInstance(fmi3Instance instance) { free(instance); }
+
+fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
+                                       fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
+    Oscillator *o = instance;
+    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
+    if (o->mode != INSTANTIATED) return unsupported(instance, "fmi3EnterInitializationMode outside Instantiated");
+    o->time = startTime;
+    o->mode = INITIALIZATION;
+    return fmi3OK;
+}
+
+fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
+    Oscillator *o = instance;
+    if (o->mode != INITIALIZATION) return unsupported(instance, "fmi3ExitInitializationMode outside Initialization");
+    if (!(o->omega > 0.0)) {
+        logf_(o, fmi3Error, "Oscillator3: parameter omega = %g: must be > 0", o->omega);
+        return fmi3Error;
+    }
+    o->x[0] = o->x0[0];
+    o->x[1] = o->x0[1];
+    o->mode = STEP;
+    return fmi3OK;
+}
+
+fmi3Status fmi3Terminate(fmi3Instance instance) { ((Oscillator *)instance)->mode = TERMINATED; return fmi3OK; }
+
+fmi3Status fmi3Reset(fmi3Instance instance) { return unsupported(instance, "fmi3Reset"); }
+
+fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                          size_t nValueReferences, fmi3Float64 values[], size_t nValues) {
+    Oscillator *o = instance;
+    size_t k = 0;
+    if (check_count(o, "fmi3GetFloat64", valueReferences, nValueReferences, nValues)) return fmi3Error;
+    for (size_t i = 0; i < nValueReferences; i++) {
+        switch (valueReferences[i]) {
+        case VR_TIME: values[k++] = o->time; break;
+        case VR_OMEGA: values[k++] = o->omega; break;
+        case VR_ZETA: values[k++] = o->zeta; break;
+        case VR_X0: values[k++] = o->x0[0]; values[k++] = o->x0[1]; break;
+        case VR_U: values[k++] = o->u[0]; values[k++] = o->u[1]; break;
+        case VR_X:
+            /* before initialization ends the state is its start x0 */
+            values[k++] = o->mode == STEP || o->mode == TERMINATED ? o->x[0] : o->x0[0];
+            values[k++] = o->mode == STEP || o->mode == TERMINATED ? o->x[1] : o->x0[1];
+            break;
+        default:
+            logf_(o, fmi3Error, "Oscillator3: fmi3GetFloat64: no Float64 variable has value reference %u",
+                  valueReferences[i]);
+            return fmi3Error;
+        }
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                          size_t nValueReferences, const fmi3Float64 values[], size_t nValues) {
+    Oscillator *o = instance;
+    size_t k = 0;
+    if (check_count(o, "fmi3SetFloat64", valueReferences, nValueReferences, nValues)) return fmi3Error;
+    for (size_t i = 0; i < nValueReferences; i++) {
+        fmi3ValueReference vr = valueReferences[i];
+        if ((vr == VR_OMEGA || vr == VR_ZETA || vr == VR_X0) && o->mode != INSTANTIATED && o->mode != INITIALIZATION) {
+            logf_(o, fmi3Error, "Oscillator3: fmi3SetFloat64: value reference %u is a fixed parameter", vr);
+            return fmi3Error;
+        }
+        switch (vr) {
+        case VR_OMEGA: o->omega = values[k++]; break;
+        case VR_ZETA: o->zeta = values[k++]; break;
+        case VR_X0: o->x0[0] = values[k++]; o->x0[1] = values[k++]; break;
+        case VR_U: o->u[0] = values[k++]; o->u[1] = values[k++]; break;
+        default:
+            logf_(o, fmi3Error, "Oscillator3: fmi3SetFloat64: value reference %u cannot be set", vr);
+            return fmi3Error;
+        }
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3GetFloat32(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                          size_t nValueReferences, fmi3Float32 values[], size_t nValues) {
+    Oscillator *o = instance;
+    if (nValueReferences != nValues) return unsupported(instance, "fmi3GetFloat32 with nValues != nValueReferences");
+    for (size_t i = 0; i < nValueReferences; i++) {
+        if (valueReferences[i] != VR_F) return unsupported(instance, "fmi3GetFloat32 of a non-Float32 variable");
+        values[i] = o->f;
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3SetFloat32(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                          size_t nValueReferences, const fmi3Float32 values[], size_t nValues) {
+    Oscillator *o = instance;
+    if (nValueReferences != nValues) return unsupported(instance, "fmi3SetFloat32 with nValues != nValueReferences");
+    for (size_t i = 0; i < nValueReferences; i++) {
+        if (valueReferences[i] != VR_F) return unsupported(instance, "fmi3SetFloat32 of a non-Float32 variable");
+        o->f = values[i];
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
+                        fmi3Int32 values[], size_t nValues) {
+    Oscillator *o = instance;
+    if (nValueReferences != nValues) return unsupported(instance, "fmi3GetInt32 with nValues != nValueReferences");
+    for (size_t i = 0; i < nValueReferences; i++) {
+        if (valueReferences[i] == VR_STEPS) values[i] = o->steps;
+        else if (valueReferences[i] == VR_STOP_AFTER) values[i] = o->stop_after;
+        else return unsupported(instance, "fmi3GetInt32 of a non-Int32 variable");
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
+                        const fmi3Int32 values[], size_t nValues) {
+    Oscillator *o = instance;
+    if (nValueReferences != nValues) return unsupported(instance, "fmi3SetInt32 with nValues != nValueReferences");
+    for (size_t i = 0; i < nValueReferences; i++) {
+        if (valueReferences[i] != VR_STOP_AFTER || o->mode == STEP)
+            return unsupported(instance, "fmi3SetInt32 of other than the parameter stop_after");
+        o->stop_after = values[i];
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                          size_t nValueReferences, fmi3Boolean values[], size_t nValues) {
+    Oscillator *o = instance;
+    if (nValueReferences != nValues) return unsupported(instance, "fmi3GetBoolean with nValues != nValueReferences");
+    for (size_t i = 0; i < nValueReferences; i++) {
+        if (valueReferences[i] != VR_RISING) return unsupported(instance, "fmi3GetBoolean of a non-Boolean variable");
+        values[i] = (o->mode == STEP || o->mode == TERMINATED ? o->x[1] : o->x0[1]) > 0.0;
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                          size_t nValueReferences, const fmi3Boolean values[], size_t nValues) {
+    (void)valueReferences; (void)nValueReferences; (void)values; (void)nValues;
+    return unsupported(instance, "fmi3SetBoolean (the Boolean variable is an output)");
+}
+
+fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoint,
+                      fmi3Float64 communicationStepSize, fmi3Boolean noSetFMUStatePriorToCurrentPoint,
+                      fmi3Boolean *eventHandlingNeeded, fmi3Boolean *terminateSimulation, fmi3Boolean *earlyReturn,
+                      fmi3Float64 *lastSuccessfulTime) {
+    Oscillator *o = instance;
+    const double dt = communicationStepSize / SUBSTEPS, w2 = o->omega * o->omega, d = 2.0 * o->zeta * o->omega;
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (o->mode != STEP) return unsupported(instance, "fmi3DoStep outside Step Mode");
+    for (int i = 0; i < SUBSTEPS; i++) {
+        o->x[1] += dt * (-w2 * o->x[0] - d * o->x[1] + o->u[1] + (double)o->f);
+        o->x[0] += dt * (o->x[1] + o->u[0]);
+    }
+    o->steps += 1;
+    o->time = currentCommunicationPoint + communicationStepSize;
+    *eventHandlingNeeded = fmi3False;
+    *earlyReturn = fmi3False;
+    *terminateSimulation = o->stop_after > 0 && o->steps >= o->stop_after;
+    *lastSuccessfulTime = o->time;
+    return fmi3OK;
+}
+
+/* ---- the rest of the FMI 3.0 API (fmi3FunctionTypes.h), which this FMU does not support */
+fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath, fmi3Boolean visible, fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment, fmi3LogMessageCallback logMessage) { (void)instanceName; return NULL; /* this FMU is co-simulation only */ }
+fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath, fmi3Boolean visible, fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment, fmi3LogMessageCallback logMessage, fmi3ClockUpdateCallback clockUpdate, fmi3LockPreemptionCallback lockPreemption, fmi3UnlockPreemptionCallback unlockPreemption) { (void)instanceName; return NULL; /* this FMU is co-simulation only */ }
+fmi3Status fmi3EnterEventMode(fmi3Instance instance) { return unsupported(instance, "fmi3EnterEventMode"); }
+fmi3Status fmi3GetInt8(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Int8 values[], size_t nValues) { return unsupported(instance, "fmi3GetInt8"); }
+fmi3Status fmi3GetUInt8(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3UInt8 values[], size_t nValues) { return unsupported(instance, "fmi3GetUInt8"); }
+fmi3Status fmi3GetInt16(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Int16 values[], size_t nValues) { return unsupported(instance, "fmi3GetInt16"); }
+fmi3Status fmi3GetUInt16(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3UInt16 values[], size_t nValues) { return unsupported(instance, "fmi3GetUInt16"); }
+fmi3Status fmi3GetUInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3UInt32 values[], size_t nValues) { return unsupported(instance, "fmi3GetUInt32"); }
+fmi3Status fmi3GetInt64(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Int64 values[], size_t nValues) { return unsupported(instance, "fmi3GetInt64"); }
+fmi3Status fmi3GetUInt64(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3UInt64 values[], size_t nValues) { return unsupported(instance, "fmi3GetUInt64"); }
+fmi3Status fmi3GetString(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3String values[], size_t nValues) { return unsupported(instance, "fmi3GetString"); }
+fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, size_t valueSizes[], fmi3Binary values[], size_t nValues) { return unsupported(instance, "fmi3GetBinary"); }
+fmi3Status fmi3GetClock(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Clock values[]) { return unsupported(instance, "fmi3GetClock"); }
+fmi3Status fmi3SetInt8(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Int8 values[], size_t nValues) { return unsupported(instance, "fmi3SetInt8"); }
+fmi3Status fmi3SetUInt8(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3UInt8 values[], size_t nValues) { return unsupported(instance, "fmi3SetUInt8"); }
+fmi3Status fmi3SetInt16(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Int16 values[], size_t nValues) { return unsupported(instance, "fmi3SetInt16"); }
+fmi3Status fmi3SetUInt16(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3UInt16 values[], size_t nValues) { return unsupported(instance, "fmi3SetUInt16"); }
+fmi3Status fmi3SetUInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3UInt32 values[], size_t nValues) { return unsupported(instance, "fmi3SetUInt32"); }
+fmi3Status fmi3SetInt64(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Int64 values[], size_t nValues) { return unsupported(instance, "fmi3SetInt64"); }
+fmi3Status fmi3SetUInt64(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3UInt64 values[], size_t nValues) { return unsupported(instance, "fmi3SetUInt64"); }
+fmi3Status fmi3SetString(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3String values[], size_t nValues) { return unsupported(instance, "fmi3SetString"); }
+fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const size_t valueSizes[], const fmi3Binary values[], size_t nValues) { return unsupported(instance, "fmi3SetBinary"); }
+fmi3Status fmi3SetClock(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Clock values[]) { return unsupported(instance, "fmi3SetClock"); }
+fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance instance, fmi3ValueReference valueReference, size_t* nDependencies) { return unsupported(instance, "fmi3GetNumberOfVariableDependencies"); }
+fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference dependent, size_t elementIndicesOfDependent[], fmi3ValueReference independents[], size_t elementIndicesOfIndependents[], fmi3DependencyKind dependencyKinds[], size_t nDependencies) { return unsupported(instance, "fmi3GetVariableDependencies"); }
+fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState* FMUState) { return unsupported(instance, "fmi3GetFMUState"); }
+fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) { return unsupported(instance, "fmi3SetFMUState"); }
+fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState* FMUState) { return unsupported(instance, "fmi3FreeFMUState"); }
+fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t* size) { return unsupported(instance, "fmi3SerializedFMUStateSize"); }
+fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[], size_t size) { return unsupported(instance, "fmi3SerializeFMUState"); }
+fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size, fmi3FMUState* FMUState) { return unsupported(instance, "fmi3DeserializeFMUState"); }
+fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns, const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[], size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity) { return unsupported(instance, "fmi3GetDirectionalDerivative"); }
+fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns, const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[], size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity) { return unsupported(instance, "fmi3GetAdjointDerivative"); }
+fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance) { return unsupported(instance, "fmi3EnterConfigurationMode"); }
+fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance) { return unsupported(instance, "fmi3ExitConfigurationMode"); }
+fmi3Status fmi3GetIntervalDecimal(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Float64 intervals[], fmi3IntervalQualifier qualifiers[]) { return unsupported(instance, "fmi3GetIntervalDecimal"); }
+fmi3Status fmi3GetIntervalFraction(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3UInt64 counters[], fmi3UInt64 resolutions[], fmi3IntervalQualifier qualifiers[]) { return unsupported(instance, "fmi3GetIntervalFraction"); }
+fmi3Status fmi3GetShiftDecimal(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Float64 shifts[]) { return unsupported(instance, "fmi3GetShiftDecimal"); }
+fmi3Status fmi3GetShiftFraction(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3UInt64 counters[], fmi3UInt64 resolutions[]) { return unsupported(instance, "fmi3GetShiftFraction"); }
+fmi3Status fmi3SetIntervalDecimal(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Float64 intervals[]) { return unsupported(instance, "fmi3SetIntervalDecimal"); }
+fmi3Status fmi3SetIntervalFraction(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3UInt64 counters[], const fmi3UInt64 resolutions[]) { return unsupported(instance, "fmi3SetIntervalFraction"); }
+fmi3Status fmi3SetShiftDecimal(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Float64 shifts[]) { return unsupported(instance, "fmi3SetShiftDecimal"); }
+fmi3Status fmi3SetShiftFraction(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3UInt64 counters[], const fmi3UInt64 resolutions[]) { return unsupported(instance, "fmi3SetShiftFraction"); }
+fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance) { return unsupported(instance, "fmi3EvaluateDiscreteStates"); }
+fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean* discreteStatesNeedUpdate, fmi3Boolean* terminateSimulation, fmi3Boolean* nominalsOfContinuousStatesChanged, fmi3Boolean* valuesOfContinuousStatesChanged, fmi3Boolean* nextEventTimeDefined, fmi3Float64* nextEventTime) { return unsupported(instance, "fmi3UpdateDiscreteStates"); }
+fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance) { return unsupported(instance, "fmi3EnterContinuousTimeMode"); }
+fmi3Status fmi3CompletedIntegratorStep(fmi3Instance instance, fmi3Boolean noSetFMUStatePriorToCurrentPoint, fmi3Boolean* enterEventMode, fmi3Boolean* terminateSimulation) { return unsupported(instance, "fmi3CompletedIntegratorStep"); }
+fmi3Status fmi3SetTime(fmi3Instance instance, fmi3Float64 time) { return unsupported(instance, "fmi3SetTime"); }
+fmi3Status fmi3SetContinuousStates(fmi3Instance instance, const fmi3Float64 continuousStates[], size_t nContinuousStates) { return unsupported(instance, "fmi3SetContinuousStates"); }
+fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance, fmi3Float64 derivatives[], size_t nContinuousStates) { return unsupported(instance, "fmi3GetContinuousStateDerivatives"); }
+fmi3Status fmi3GetEventIndicators(fmi3Instance instance, fmi3Float64 eventIndicators[], size_t nEventIndicators) { return unsupported(instance, "fmi3GetEventIndicators"); }
+fmi3Status fmi3GetContinuousStates(fmi3Instance instance, fmi3Float64 continuousStates[], size_t nContinuousStates) { return unsupported(instance, "fmi3GetContinuousStates"); }
+fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, fmi3Float64 nominals[], size_t nContinuousStates) { return unsupported(instance, "fmi3GetNominalsOfContinuousStates"); }
+fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, size_t* nEventIndicators) { return unsupported(instance, "fmi3GetNumberOfEventIndicators"); }
+fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t* nContinuousStates) { return unsupported(instance, "fmi3GetNumberOfContinuousStates"); }
+fmi3Status fmi3EnterStepMode(fmi3Instance instance) { return unsupported(instance, "fmi3EnterStepMode"); }
+fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Int32 orders[], fmi3Float64 values[], size_t nValues) { return unsupported(instance, "fmi3GetOutputDerivatives"); }
+fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference clockReference, fmi3Float64 activationTime) { return unsupported(instance, "fmi3ActivateModelPartition"); }
