@@ -199,3 +199,16 @@ def test_an_fmu_with_clocks_is_refused_naming_what_is_not_supported(fmus, capsys
 def test_an_fmi3_fmu_without_co_simulation_is_refused(fmus, capsys):
     err = _refusal(fmus, "exchange_only", capsys)
     assert "no co-simulation interface" in err
+
+
+def test_integer_parameters_take_their_fmi3_types_range():
+    from orchestrator.fmi.fmu import Variable, coerce_value
+
+    def var(fmi3_type):
+        return Variable("n", 0, "Integer", "parameter", "fixed", None, None, "", fmi3_type=fmi3_type)
+
+    assert coerce_value(var("UInt8"), 255) == 255 and coerce_value(var("Int64"), -2 ** 40) == -2 ** 40
+    assert coerce_value(var("UInt64"), 2 ** 64 - 1) == 2 ** 64 - 1
+    for fmi3_type, value in (("UInt8", 256), ("UInt8", -1), ("Int16", 2 ** 15), ("UInt64", 2 ** 64)):
+        with pytest.raises(ValueError, match=f"FMI 3.0 {fmi3_type} holds"):
+            coerce_value(var(fmi3_type), value)

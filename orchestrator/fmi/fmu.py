@@ -688,6 +688,10 @@ class FmuInstance:
     def __init__(self, model: FmuModel, instance_name: str):
         from fmpy.fmi2 import FMU2Slave
 
+        if model.fmi3 is not None:  # the master opens those through orchestrator.fmi.fmi3.open_instance
+            raise UserError(f"{model.path or model.model_identifier} is an FMI 3.0 FMU: it runs in the master "
+                            "(orchestrator run), not served to a remote master (orchestrator serve) or in other "
+                            "FMI 2.0-only hosts here")
         self.model = model
         self.name = instance_name
         self.log: list[str] = []
