@@ -212,3 +212,16 @@ def test_integer_parameters_take_their_fmi3_types_range():
     for fmi3_type, value in (("UInt8", 256), ("UInt8", -1), ("Int16", 2 ** 15), ("UInt64", 2 ** 64)):
         with pytest.raises(ValueError, match=f"FMI 3.0 {fmi3_type} holds"):
             coerce_value(var(fmi3_type), value)
+
+
+def test_a_failing_fmi3_call_is_named_with_the_fmus_log(fmus):
+    path = _scenario(fmus["tmp"], "refused", f"""stop_time: 0.05
+components:
+  osc:
+    fmu: {fmus['osc']}
+    parameters: {{omega: 0.0}}
+""")
+    out = orchestrator.run(path).outcome
+    assert out.status == "failed" and out.component == "osc"
+    assert out.reason.startswith("fmi3ExitInitializationMode returned error in osc")
+    assert out.fmu_log == ["[error] Oscillator3: parameter omega = 0: must be > 0"]
