@@ -66,6 +66,17 @@ def _scenario(tmp: Path, name: str, text: str, step: float = H) -> Path:
     return path
 
 
+@pytest.fixture(params=["compiled", "python"])
+def kernel(request, monkeypatch):
+    """Both step kernels: the compiled one calls the fmi3 functions itself where a component's Real ports are
+    whole Float64 variables (the others run the Python one); QCS_STEP_KERNEL=python runs every step in Python."""
+    if request.param == "python":
+        monkeypatch.setenv("QCS_STEP_KERNEL", "python")
+    else:
+        monkeypatch.delenv("QCS_STEP_KERNEL", raising=False)
+    return request.param
+
+
 def _run(path: Path, *settings: str):
     result = orchestrator.run(path, set=list(settings))
     return result, np.asarray(result.rows, dtype=float)
@@ -74,7 +85,7 @@ def _run(path: Path, *settings: str):
 PARAMETERS = {"omega": 3.0, "zeta": 0.2, "x0": [0.5, 0.2]}
 
 
-def test_the_hand_written_fmu_in_the_master_equals_fmpys_own_loop(fmus):
+def test_the_hand_written_fmu_in_the_master_equals_fmpys_own_loop(fmus, kernel):
     """fmpy steps from time to the next output point, next - time: with a binary fraction for the step both
     loops pass the FMU the very same h (with 0.01 fmpy's steps differ from it in the last bit)."""
     import fmpy
@@ -91,6 +102,7 @@ record:
 """, step)
     result, rows = _run(path)
     assert result.outcome.status == "completed", result.outcome.reason
+    assert result.summary["step_kernel"] == ("c" if kernel == "compiled" else "python")
     assert result.labels == ["osc.x[1]", "osc.x[2]", "osc.steps", "osc.rising"]
     reference = fmpy.simulate_fmu(str(fmus["osc"]), stop_time=0.5, step_size=step, output_interval=step,
                                   start_values={"omega": 3.0, "zeta": 0.2, "x0": np.array([0.5, 0.2])})
@@ -150,7 +162,7 @@ def _oscillator_step(x, u, f, omega, zeta):
     return x
 
 
-def test_an_array_connects_whole_or_by_element_alike(fmus):
+def test_an_array_connects_whole_or_by_element_alike(fmus, kernel):
     whole = _coupled(fmus, "whole", "  - from: a.x\n    to: b.u\n")
     by_element = _coupled(fmus, "by_element", "  - from: a.x[1]\n    to: b.u[1]\n  - from: a.x[2]\n    to: b.u[2]\n")
     assert whole.shape == (31, 5) and whole.tobytes() == by_element.tobytes()
@@ -163,7 +175,7 @@ def test_an_array_connects_whole_or_by_element_alike(fmus):
     assert np.array_equal(whole[:, 1:], np.array(expected))
 
 
-def test_terminate_simulation_ends_the_run_as_fmi2_terminated_does(fmus):
+def test_terminate_simulation_ends_the_run_as_fmi2_terminated_does(fmus, kernel):
     path = _scenario(fmus["tmp"], "stops", f"""stop_time: 0.5
 components:
   osc:
@@ -171,12 +183,15 @@ components:
     parameters: {{stop_after: 7}}
 record:
   interval: {H}
-  variables: [osc.steps]
+  variables: [osc.steps, osc.x]
 """)
     result, rows = _run(path)
     out = result.outcome
     assert out.status == "terminated" and out.component == "osc", (out.status, out.reason)
     assert "terminateSimulation" in out.reason and "t = 0.06 s" in out.reason
+    # the seventh step asked to end: the rows of the six before it are kept, as with fmi2Terminated
+    assert rows.shape == (7, 4) and np.array_equal(rows[:, 1], np.arange(7))
+    assert result.summary["outcome"]["terminated_by"] == "osc"
 
 
 def _refusal(fmus, key: str, capsys) -> str:

@@ -13,18 +13,24 @@
  *
  * step(state_address, k, t) -> code
  *   code is 0 when every call returned ok or warning, else (call << 4) | status with call 1 = fmi2SetReal,
- *   2 = fmi2DoStep, 3 = fmi2GetReal. A Python exception raised during a call is passed on. After a failed
+ *   2 = fmi2DoStep, 3 = fmi2GetReal (fmi3SetFloat64, fmi3DoStep, fmi3GetFloat64 with fmi_version 3). A Python exception raised during a call is passed on. After a failed
  *   call the next history row and the port buffers hold unspecified values; the inputs count as given only
  *   once fmi2SetReal succeeded. With progress set, (k, id) are written there before any FMI call.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <string.h>
 
 typedef int (*set_real_t)(void *, const unsigned int *, size_t, const double *);
 typedef int (*get_real_t)(void *, const unsigned int *, size_t, double *);
 typedef int (*do_step_t)(void *, double, double, int);
+/* FMI 3.0's: fmi3SetFloat64/fmi3GetFloat64 take the number of values beside the number of value references (an
+ * array variable holds several), fmi3DoStep reports events, termination and early return through pointers */
+typedef int (*set_float64_t)(void *, const unsigned int *, size_t, const double *, size_t);
+typedef int (*get_float64_t)(void *, const unsigned int *, size_t, double *, size_t);
+typedef int (*do_step3_t)(void *, double, double, bool, bool *, bool *, bool *, double *);
 
 typedef struct {
     set_real_t set_real;
@@ -51,6 +57,13 @@ typedef struct {
      * process, so the process that watches a run can say which component at which step took it down */
     volatile long long *progress;
     long long id;
+    /* 3: the functions above are fmi3SetFloat64, fmi3GetFloat64 and fmi3DoStep; the ports then hold whole
+     * Float64 variables, in_vrs/out_vrs the first n_in_vrs/n_out_vrs entries being their value references, and
+     * every input is set whenever one changed (an FMI 3 array is set whole) */
+    long long fmi_version;
+    size_t n_in_vrs;
+    size_t n_out_vrs;
+    long long terminated; /* set when fmi3DoStep returned terminateSimulation (the step's code is then 0x22) */
 } StepState;
 
 /* One step of one FMU: 0, a nonzero code, or -1 with a Python exception set. */
@@ -72,8 +85,11 @@ static long step_once(StepState *s, long long k, double t) {
             }
         }
         if (n) {
-            status = n == s->n_in ? s->set_real(s->component, s->in_vrs, n, in)
-                                  : s->set_real(s->component, s->changed_vrs, n, s->changed_values);
+            if (s->fmi_version == 3)
+                status = ((set_float64_t)(void *)s->set_real)(s->component, s->in_vrs, s->n_in_vrs, in, s->n_in);
+            else
+                status = n == s->n_in ? s->set_real(s->component, s->in_vrs, n, in)
+                                      : s->set_real(s->component, s->changed_vrs, n, s->changed_values);
             if (PyErr_Occurred())
                 return -1;
             if (status > 1)
@@ -81,13 +97,31 @@ static long step_once(StepState *s, long long k, double t) {
             memcpy(s->last, in, s->n_in * sizeof(double)); /* given now; the others were equal bits already */
         }
     }
-    status = s->do_step(s->component, t, s->h, 1);
+    if (s->fmi_version == 3) {
+        bool event = false, terminate = false, early = false;
+        double reached = t;
+        status = ((do_step3_t)(void *)s->do_step)(s->component, t, s->h, true, &event, &terminate, &early,
+                                                   &reached);
+        if (PyErr_Occurred())
+            return -1;
+        if (status <= 1 && terminate) {
+            s->terminated = 1;
+            status = 2; /* ends the run as fmi2Discard with fmi2Terminated does */
+        } else if (status <= 1 && early) {
+            status = 3; /* early return was not allowed at instantiation */
+        }
+    } else {
+        status = s->do_step(s->component, t, s->h, 1);
+    }
     if (PyErr_Occurred())
         return -1;
     if (status > 1)
         return (2 << 4) | status;
     if (s->n_out) {
-        status = s->get_real(s->component, s->out_vrs, s->n_out, s->out_values);
+        status = s->fmi_version == 3
+                     ? ((get_float64_t)(void *)s->get_real)(s->component, s->out_vrs, s->n_out_vrs, s->out_values,
+                                                              s->n_out)
+                     : s->get_real(s->component, s->out_vrs, s->n_out, s->out_values);
         if (PyErr_Occurred())
             return -1;
         if (status > 1)
@@ -304,12 +338,13 @@ static PyObject *advance(PyObject *self, PyObject *const *args, Py_ssize_t nargs
 static PyObject *state_layout(PyObject *self, PyObject *unused) {
     (void)self;
     (void)unused;
-    return Py_BuildValue("(nnnnnnnnnnnnnnnnnnnnnnn)", (Py_ssize_t)sizeof(StepState),
+    return Py_BuildValue("(nnnnnnnnnnnnnnnnnnnnnnnnnnn)", (Py_ssize_t)sizeof(StepState),
 #define OFF(f) (Py_ssize_t)offsetof(StepState, f)
                          OFF(set_real), OFF(get_real), OFF(do_step), OFF(component), OFF(h), OFF(ring),
                          OFF(ring_cols), OFF(ring_mask), OFF(n_in), OFF(in_vrs), OFF(in_offsets), OFF(in_cols),
                          OFF(in_values), OFF(last), OFF(changed_vrs), OFF(changed_values), OFF(n_out), OFF(out_vrs),
-                         OFF(out_cols), OFF(out_values), OFF(progress), OFF(id));
+                         OFF(out_cols), OFF(out_values), OFF(progress), OFF(id), OFF(fmi_version), OFF(n_in_vrs),
+                         OFF(n_out_vrs), OFF(terminated));
 #undef OFF
 }
 

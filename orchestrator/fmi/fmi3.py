@@ -4,9 +4,12 @@ completes the step it is given.
 
 The master addresses every element of an FMI 3 array as a variable of its own (fmu.Fmi3Layout), but
 fmi3Set*/fmi3Get* take whole arrays: setting elements sets all elements of their variables, the others at the
-values last given (the start values until then), and getting elements gets their whole variables. The step
-kernel calls ``_set_real``/``_get_real``/``_do_step`` below through its Python implementation (NATIVE_CALLS
-False), as it does a remote instance's.
+values last given (the start values until then), and getting elements gets their whole variables.
+
+The step kernel: where a component's Real inputs and outputs are whole Float64 variables, the compiled kernel
+calls fmi3SetFloat64/fmi3DoStep/fmi3GetFloat64 itself (``compiled_calls``); otherwise (part of an array
+connected, a Float32) its Python implementation calls ``_set_real``/``_get_real``/``_do_step`` below, as it
+does a remote instance's. NATIVE_CALLS stays False: the block stepper's recorded-only reads are FMI 2 calls.
 """
 from __future__ import annotations
 
@@ -15,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.fmi.fmu import (FMI2_STATUS, FmuCallError, FmuModel, RealPort, StepKernel, TypedPort,
-                                  terminate_and_free)
+from orchestrator.fmi.fmu import (FMI2_STATUS, NEVER_SET_BITS, FmuCallError, FmuModel, RealPort, StepKernel,
+                                  TypedPort, terminate_and_free)
 
 #: FMI 3 type -> (numpy dtype, ctypes type) of its values in fmi3Set*/fmi3Get* (an Enumeration is an Int64)
 _C_TYPES = {"Float64": (np.float64, ctypes.c_double), "Float32": (np.float32, ctypes.c_float),
@@ -26,6 +29,8 @@ _C_TYPES = {"Float64": (np.float64, ctypes.c_double), "Float32": (np.float32, ct
             "Int64": (np.int64, ctypes.c_int64), "UInt64": (np.uint64, ctypes.c_uint64),
             "Enumeration": (np.int64, ctypes.c_int64), "Boolean": (np.bool_, ctypes.c_bool)}
 _INT_MIN, _INT_MAX = -2 ** 31, 2 ** 31 - 1  # the master's Integer ports are C ints
+#: the functions behind a compiled kernel's failure codes (StepKernel.CALLS for FMI 2.0)
+COMPILED_CALLS = {1: "fmi3SetFloat64", 2: "fmi3DoStep", 3: "fmi3GetFloat64"}
 
 
 def _function(ftype: str) -> str:
@@ -62,6 +67,7 @@ class FmuInstance3:
             else:
                 self._ints[i] = np.array(int(start)).astype(_C_TYPES[ftype][0]).astype(np.int64)
         self._plans: dict[bytes, list] = {}
+        self._kernels: list[tuple[StepKernel, np.ndarray]] = []  # compiled kernels and the elements they set
         self._start_stop = (0.0, None)
         self._terminated = False
         self._failed: tuple[str, int] | None = None  # the FMI function and status of the last failing call
@@ -113,6 +119,8 @@ class FmuInstance3:
     def _set_elements(self, elements: np.ndarray) -> int:
         """fmi3Set* of the whole variables of these elements from the values last given; returns the status."""
         worst = 0
+        if self._kernels:
+            self._refresh_from_kernels()
         for ftype, vrs, nvr, flat in self._plan(elements):
             function = f"fmi3Set{_function(ftype)}"
             if ftype == "String":
@@ -159,7 +167,43 @@ class FmuInstance3:
     def _elements(vr_array, n: int) -> np.ndarray:
         return np.ctypeslib.as_array(ctypes.cast(vr_array, ctypes.POINTER(ctypes.c_uint)), shape=(n,)).astype(np.intp)
 
-    # -------------------------------------------------------------- what the step kernel calls
+    # -------------------------------------------------------------- the compiled step kernel
+    def _whole_float64(self, port: RealPort):
+        """(value references, their number) when the port's elements are whole Float64 variables, each with
+        its elements in order (what fmi3SetFloat64/fmi3GetFloat64 take as they are); else None."""
+        lay, elements = self.layout, port.vrs.astype(np.intp)
+        vrs, i = [], 0
+        while i < len(elements):
+            first = int(lay.first[elements[i]])
+            size = int(lay.size[first])
+            if lay.type[first] != "Float64" or elements[i] != first or \
+                    not np.array_equal(elements[i:i + size], np.arange(first, first + size)):
+                return None
+            vrs.append(int(lay.vr[first]))
+            i += size
+        return (ctypes.c_uint * max(len(vrs), 1))(*vrs), len(vrs)
+
+    def compiled_calls(self, in_port: RealPort, out_port: RealPort):
+        """What the compiled step kernel calls for these ports (StepKernel), or None when it cannot: an input
+        or output that is part of an array, or of another type than Float64, runs the Python kernel."""
+        ins, outs = self._whole_float64(in_port), self._whole_float64(out_port)
+        if ins is None or outs is None:
+            return None
+        f = self._f
+        return (3, f["fmi3SetFloat64"], f["fmi3GetFloat64"], f["fmi3DoStep"], ins[0], ins[1], outs[0], outs[1])
+
+    def kernel_started(self, kernel: StepKernel, in_port: RealPort) -> None:
+        """A compiled kernel sets these inputs from now on; the values it gave are the ones to send when other
+        elements of their variables are set from Python (_set_elements)."""
+        self._kernels.append((kernel, in_port.vrs.astype(np.intp)))
+
+    def _refresh_from_kernels(self) -> None:
+        for kernel, elements in self._kernels:
+            bits = kernel._last.view(np.uint64)
+            given = bits != NEVER_SET_BITS
+            self._reals[elements[given]] = kernel._last[given]
+
+    # -------------------------------------------------------------- what the Python step kernel calls
     def _set_real(self, component, vr_array, n: int, values) -> int:
         if not n:
             return 0
@@ -202,7 +246,7 @@ class FmuInstance3:
 
     def fail(self, code: int) -> None:
         """Raise FmuCallError for a nonzero StepKernel code, naming the FMI 3 function that failed."""
-        function, status = self._failed or (StepKernel.CALLS[code >> 4], code & 15)
+        function, status = self._failed or (COMPILED_CALLS[code >> 4], code & 15)
         self._failed = None
         raise FmuCallError(self.name, function, status, self.log)
 
@@ -290,7 +334,7 @@ class FmuInstance3:
 
     def terminated(self) -> bool:
         """Whether fmi3DoStep returned terminateSimulation (the FMU asks to end the simulation)."""
-        return self._terminated
+        return self._terminated or any(kernel._struct.terminated for kernel, _ in self._kernels)
 
     def get_state(self):
         return self._slave.getFMUState(), self._reals.copy(), self._ints.copy(), list(self._strings)

@@ -880,7 +880,9 @@ class _StepState(ctypes.Structure):
                 ("in_cols", ctypes.c_void_p), ("in_values", ctypes.c_void_p), ("last", ctypes.c_void_p),
                 ("changed_vrs", ctypes.c_void_p), ("changed_values", ctypes.c_void_p),
                 ("n_out", ctypes.c_size_t), ("out_vrs", ctypes.c_void_p), ("out_cols", ctypes.c_void_p),
-                ("out_values", ctypes.c_void_p), ("progress", ctypes.c_void_p), ("id", ctypes.c_longlong)]
+                ("out_values", ctypes.c_void_p), ("progress", ctypes.c_void_p), ("id", ctypes.c_longlong),
+                ("fmi_version", ctypes.c_longlong), ("n_in_vrs", ctypes.c_size_t), ("n_out_vrs", ctypes.c_size_t),
+                ("terminated", ctypes.c_longlong)]
 
 
 def _state_layout() -> tuple[int, ...]:
@@ -986,7 +988,12 @@ class StepKernel:
             if len(cols) and (cols.min() < 0 or cols.max() >= ring.shape[1]):
                 raise ValueError(f"step kernel column out of range 0..{ring.shape[1] - 1}")
         self.implementation = implementation or step_kernel_implementation()
-        if not getattr(inst, "NATIVE_CALLS", True):  # no C function table to hand the compiled kernel
+        # an FMI 3.0 instance hands the compiled kernel its fmi3 functions when the ports hold whole Float64
+        # variables (orchestrator/fmi/fmi3.py); FMI 2.0: (2, the instance's functions, the ports' vrs)
+        native = inst.compiled_calls(in_port, out_port) if hasattr(inst, "compiled_calls") else \
+            (2, inst._set_real, inst._get_real, inst._do_step, in_port.vr_array, in_port.n, out_port.vr_array,
+             out_port.n) if getattr(inst, "NATIVE_CALLS", True) else None
+        if native is None:  # no C function table to hand the compiled kernel
             self.implementation = "python"
         if self.implementation == "c" and _fmi_step is None:
             raise RuntimeError("the compiled step kernel orchestrator.fmi._fmi_step is not installed")
@@ -1003,14 +1010,19 @@ class StepKernel:
             self._changed_vrs = (ctypes.c_uint * max(in_port.n, 1))()
             self._changed_values = (ctypes.c_double * max(in_port.n, 1))()
             vp = ctypes.c_void_p
+            version, set_real, get_real, do_step, in_vrs, n_in_vrs, out_vrs, n_out_vrs = native
             self._struct = _StepState(
-                ctypes.cast(inst._set_real, vp), ctypes.cast(inst._get_real, vp), ctypes.cast(inst._do_step, vp),
+                ctypes.cast(set_real, vp), ctypes.cast(get_real, vp), ctypes.cast(do_step, vp),
                 self.c, h, ring.ctypes.data, ring.shape[1], mask,
-                in_port.n, ctypes.cast(in_port.vr_array, vp), in_offsets.ctypes.data, in_cols.ctypes.data,
+                in_port.n, ctypes.cast(in_vrs, vp), in_offsets.ctypes.data, in_cols.ctypes.data,
                 ctypes.cast(in_port.buffer, vp), self._last.ctypes.data, ctypes.cast(self._changed_vrs, vp),
                 ctypes.cast(self._changed_values, vp),
-                out_port.n, ctypes.cast(out_port.vr_array, vp), None if out_cols is None else out_cols.ctypes.data,
-                ctypes.cast(out_port.buffer, vp), None if progress is None else progress.ctypes.data, ident)
+                out_port.n, ctypes.cast(out_vrs, vp), None if out_cols is None else out_cols.ctypes.data,
+                ctypes.cast(out_port.buffer, vp), None if progress is None else progress.ctypes.data, ident,
+                version, n_in_vrs, n_out_vrs, 0)
+            self._keep += (native,)
+            if version == 3:
+                inst.kernel_started(self, in_port)
             if _fmi_step.state_layout() != _state_layout():
                 raise RuntimeError("orchestrator.fmi._fmi_step was built from another version of _fmi_step.c (its "
                                    "StepState layout differs); reinstall the package (pip install .)")
