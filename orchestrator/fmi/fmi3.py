@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.fmi.fmu import (FMI2_STATUS, NEVER_SET_BITS, FmuCallError, FmuModel, RealPort, StepKernel,
-                                  TypedPort, terminate_and_free)
+from orchestrator.fmi.fmu import (FMI2_STATUS, FMI3_INTEGER_RANGES, NEVER_SET_BITS, FmuCallError, FmuModel,
+                                  RealPort, StepKernel, TypedPort, terminate_and_free)
 
 #: FMI 3 type -> (numpy dtype, ctypes type) of its values in fmi3Set*/fmi3Get* (an Enumeration is an Int64)
 _C_TYPES = {"Float64": (np.float64, ctypes.c_double), "Float32": (np.float32, ctypes.c_float),
@@ -132,6 +132,13 @@ class FmuInstance3:
             else:
                 dtype, ctype = _C_TYPES[ftype]
                 source = self._reals if ftype.startswith("Float") else self._ints
+                if ftype in FMI3_INTEGER_RANGES and ftype not in ("Int64", "UInt64"):  # int64 holds those
+                    lo, hi = FMI3_INTEGER_RANGES[ftype]
+                    given = source[flat]
+                    if len(given) and (given.min() < lo or given.max() >= hi):
+                        self.log.append(f"[error] {function}: a value of {given.min()}..{given.max()} does not "
+                                        f"fit an {ftype} ({lo}..{hi - 1})")
+                        return self._fault(function, 3)
                 values = np.ascontiguousarray(source[flat].astype(dtype))
                 status = self._f[function](self._component, vrs, nvr, values.ctypes.data_as(ctypes.POINTER(ctype)),
                                            len(flat))
