@@ -124,7 +124,7 @@ class FmuModel:
 
 
 def load_model(path: Path) -> FmuModel:
-    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 or 3.0 co-simulation FMU."""
+    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 co-simulation FMU."""
     path = Path(path)
     if not path.is_file():
         raise UserError(f"FMU file {path} does not exist" if not path.exists() else
@@ -247,7 +247,7 @@ def extract_archive(path: Path, target: Path, what: str) -> None:
 def model_from_xml(xml: bytes, where: str) -> FmuModel:
     """An FmuModel from the text of a modelDescription.xml (an FMU's, or one a remote component's server sent:
     orchestrator/fmi/remote.py), without a file behind it (``path`` None); ``where`` names its origin in errors.
-    UserError if it is not an FMI 2.0 co-simulation model description."""
+    UserError if it is not an FMI 2.0 or 3.0 co-simulation model description."""
     import io
 
     from fmpy import read_model_description
