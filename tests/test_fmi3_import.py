@@ -85,6 +85,18 @@ def _run(path: Path, *settings: str):
 PARAMETERS = {"omega": 3.0, "zeta": 0.2, "x0": [0.5, 0.2]}
 
 
+def test_the_hand_written_fmu_validates_clean(fmus):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(fmus["osc"])) == []
+    model = load_model(fmus["osc"])
+    assert model.fmi_version == "3.0" and model.notes == []
+    assert [name for name, v in model.variables.items() if v.causality == "output"] == ["x[1]", "x[2]", "steps",
+                                                                                        "rising"]
+    assert (model.variables["steps"].type, model.variables["rising"].type, model.variables["f"].type) == \
+        ("Integer", "Boolean", "Real")
+
+
 def test_the_hand_written_fmu_in_the_master_equals_fmpys_own_loop(fmus, kernel):
     """fmpy steps from time to the next output point, next - time: with a binary fraction for the step both
     loops pass the FMU the very same h (with 0.01 fmpy's steps differ from it in the last bit)."""
