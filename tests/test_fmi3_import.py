@@ -21,7 +21,6 @@ from orchestrator.fmi.fmu import load_model
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCES = Path(__file__).parent / "fmi3_test_fmu"
-GAIN_SUM = build.FMUS_ROOT / "native" / "gain_sum"
 H = 0.01
 
 
@@ -38,12 +37,8 @@ def _zip_fmu(target: Path, xml: bytes, library: Path | None, identifier: str) ->
 @pytest.fixture(scope="module")
 def fmus(tmp_path_factory) -> dict[str, Path]:
     tmp = tmp_path_factory.mktemp("fmi3_import")
-    osc_lib, gain_lib = tmp / "Oscillator3.so", tmp / "GainSumC.so"
+    osc_lib = tmp / "Oscillator3.so"
     problem = build._compile_shared_library([SOURCES / "oscillator.c"], osc_lib, build.NATIVE_LIBRARIES)
-    assert problem is None, problem
-    problem = build._compile_shared_library([GAIN_SUM / "gain_sum_model.c", GAIN_SUM / "fmi3_gain_sum.c"], gain_lib,
-                                            build.NATIVE_DEFINES + build.NATIVE_LIBRARIES,
-                                            include=(build.NATIVE_COMMON,))
     assert problem is None, problem
     xml = (SOURCES / "modelDescription.xml").read_bytes()
     clocked = xml.replace(b"  </ModelVariables>", b'    <Clock name="tick" valueReference="10" causality="input" '
@@ -53,8 +48,7 @@ def fmus(tmp_path_factory) -> dict[str, Path]:
                                 b'<ModelExchange\n    modelIdentifier="Oscillator3"')
     assert clocked != xml and exchange_only != xml
     return {"osc": _zip_fmu(tmp / "Oscillator3.fmu", xml, osc_lib, "Oscillator3"),
-            "gain": _zip_fmu(tmp / "GainSumC3.fmu", (GAIN_SUM / "fmi3ModelDescription.xml").read_bytes(), gain_lib,
-                             "GainSumC"),
+            "gain": build.build_fmi3_fmu("GainSumC").path,  # the FMI 3.0 GainSumC that `orchestrator build --fmi 3` makes
             "clocked": _zip_fmu(tmp / "Clocked3.fmu", clocked, osc_lib, "Oscillator3"),
             "exchange_only": _zip_fmu(tmp / "ExchangeOnly3.fmu", exchange_only, osc_lib, "Oscillator3"),
             "tmp": tmp}

@@ -129,7 +129,7 @@ _models_read: dict[tuple[str, int, int], FmuModel] = {}
 
 
 def load_model(path: Path) -> FmuModel:
-    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 co-simulation FMU. A file read
+    """Read an FMU's model description; raise UserError if it is not an FMI 2.0 or 3.0 co-simulation FMU. A file read
     before (same path, modification time and size) is not parsed again: the copy returned shares only its
     (frozen) variables."""
     path = Path(path)
