@@ -246,3 +246,24 @@ components:
     assert out.status == "failed" and out.component == "osc"
     assert out.reason.startswith("fmi3ExitInitializationMode returned error in osc")
     assert out.fmu_log == ["[error] Oscillator3: parameter omega = 0: must be > 0"]
+
+
+def test_a_mixed_fmi2_and_fmi3_hover_equals_the_all_fmi2_hover():
+    """Issue 22's check: the Section 3.4 hover with the plant and the outer loop as the FMI 3.0 twins (arrays
+    p[3], v[3], eta[3], ... connected by element to FMI 2.0 scalars) and the reference and inner loop as FMI 2.0
+    twins flies the all-FMI-2.0 hover bit for bit (which equals the Python hover: tests/test_all_native.py)."""
+    import yaml
+
+    shipped = ROOT / "scenarios" / "chapter3" / "section_3_4_hover.yaml"
+    fmi2 = orchestrator.run(shipped, set=["implementation=native", "stop_time=2.0"])
+    raw = yaml.safe_load(yaml.safe_dump(orchestrator.load(shipped).raw))
+    raw.update(implementation="native", stop_time=2.0)
+    for name, twin in (("plant", "QuadrotorPlantC"), ("outer", "OuterLoopC")):
+        raw["components"][name]["fmu"] = str(build.build_fmi3_fmu(twin).path)
+    mixed = orchestrator.run(raw)
+    assert fmi2.outcome.status == mixed.outcome.status == "completed", mixed.outcome.reason
+    versions = {name: load_model(Path(c["fmu"])).fmi_version for name, c in mixed.summary["components"].items()}
+    assert versions == {"ref": "2.0", "inner": "2.0", "outer": "3.0", "plant": "3.0"}, versions
+    assert fmi2.labels == mixed.labels
+    a, b = np.asarray(fmi2.rows, dtype=float), np.asarray(mixed.rows, dtype=float)
+    assert a.shape == b.shape and a.shape[0] > 100 and a.tobytes() == b.tobytes()
