@@ -53,10 +53,10 @@ PID = {"inner.ki": [2.0, 2.0, 1.0], "inner.integral_limit": [0.05, 0.05, 0.02],
 @pytest.mark.parametrize("scenario, settings", [
     ("section_3_4_hover.yaml", {}),
     ("section_3_4_hover_disturbed.yaml", {}),
-    ("section_3_5_1_hover_integral_disturbed.yaml", {}),
-    ("section_3_4_hover_disturbed.yaml", PID),
-    ("section_3_4_hover.yaml", {"inner.torque_mode": "simplified", "inner.kp": [133.0] * 3,
-                                "inner.kd": [40.0] * 3, **PID}),
+    pytest.param("section_3_5_1_hover_integral_disturbed.yaml", {}, marks=pytest.mark.slow),
+    pytest.param("section_3_4_hover_disturbed.yaml", PID, marks=pytest.mark.slow),
+    pytest.param("section_3_4_hover.yaml", {"inner.torque_mode": "simplified", "inner.kp": [133.0] * 3,
+                                            "inner.kd": [40.0] * 3, **PID}, marks=pytest.mark.slow),
 ], ids=["hover", "hover_disturbed", "integral_disturbed", "pid_limits_disturbed", "simplified_pid_limits"])
 def test_the_hover_with_the_native_inner_loop_equals_the_python_one_bit_for_bit(scenario, settings):
     python = _compare(CHAPTER3 / scenario, settings, bitwise=True)

@@ -215,16 +215,18 @@ def test_fmu_state_and_its_serialization_restore_the_integrator(paths, tmp_path)
 
 
 # ---------------------------------------------------------------------------------------------- shipped scenarios
+# 2 s: every controller variant in flight, saturated at the start (the whole lengths: the exhaustive sweeps of
+# tests/test_all_native.py and tests/test_native_quadrotor_plant.py)
 @pytest.mark.parametrize("scenario, stop_time", [
-    ("chapter3/section_3_4_hover.yaml", 5.0),  # body_nested, smooth
-    ("chapter3/section_3_4_initial_velocity_disturbed.yaml", 5.0),
-    ("chapter3/section_3_5_1_hover_integral_disturbed.yaml", 5.0),  # body_nested_integral
-    ("chapter3/section_3_5_2_triangle.yaml", 5.0),  # body_tracking with the integral
+    ("chapter3/section_3_4_hover.yaml", 2.0),  # body_nested, smooth
+    ("chapter3/section_3_4_initial_velocity_disturbed.yaml", 2.0),
+    ("chapter3/section_3_5_1_hover_integral_disturbed.yaml", 2.0),  # body_nested_integral
+    ("chapter3/section_3_5_2_triangle.yaml", 2.0),  # body_tracking with the integral
     pytest.param("chapter4/section_4_5_1_known_delay_predictor.yaml", 3.0,  # npsi_linear, the predictor's offset
                  marks=pytest.mark.slow),
-    ("chapter4/section_4_6_circle.yaml", 3.0),
-    ("chapter5/section_5_4_hover_delay_125_disturbed.yaml", 5.0),  # npsi_nested, hard
-    ("chapter5/section_5_4_line_delay_025.yaml", 5.0),
+    ("chapter4/section_4_6_circle.yaml", 2.0),
+    ("chapter5/section_5_4_hover_delay_125_disturbed.yaml", 2.0),  # npsi_nested, hard
+    ("chapter5/section_5_4_line_delay_025.yaml", 2.0),
 ])
 def test_shipped_scenarios_with_the_native_outer_loop_equal_the_python_ones_bit_for_bit(scenario, stop_time):
     python, native = run_swapped(ROOT / "scenarios" / scenario, {PYTHON: NATIVE}, stop_time)
@@ -232,6 +234,7 @@ def test_shipped_scenarios_with_the_native_outer_loop_equal_the_python_ones_bit_
     assert python.tobytes() == native.tobytes()
 
 
+@pytest.mark.slow  # 14 s of tracking; both twins together fly in the quick pass in tests/test_all_native.py
 @pytest.mark.parametrize("scenario", ["chapter3/section_3_5_2_triangle.yaml", "chapter5/section_5_4_line_delay_125.yaml"])
 def test_both_twins_together_fly_the_tracking_scenarios_bit_for_bit(scenario):
     python, native = run_swapped(ROOT / "scenarios" / scenario, {PYTHON: NATIVE, "Reference": "ReferenceC"}, 14.0)

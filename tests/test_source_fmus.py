@@ -42,7 +42,13 @@ def _extract(fmu: Path, where: Path, *, binaries: bool) -> Path:
     return where
 
 
-@pytest.fixture(scope="module", params=NATIVE)
+#: built from their sources in the quick pass: the FMU without a Python twin, the largest model and the one with
+#: the random stream and the matrix exponential; every other native FMU in the slow pass (a CMake build each)
+QUICK = ("DelayLine", "QuadrotorPlantC", "WindC")
+
+
+@pytest.fixture(scope="module", params=[name if name in QUICK else pytest.param(name, marks=pytest.mark.slow)
+                                        for name in NATIVE])
 def built(request, tmp_path_factory):
     """(name, the FMU as built here, its folder with the binary fmpy's builder made from its sources alone)."""
     from fmpy.build import build_platform_binary
