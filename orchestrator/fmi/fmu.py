@@ -696,6 +696,35 @@ def callback_functions(logger):
     return callbacks
 
 
+#: (slave class, GUID, extracted folder, model identifier) -> an fmpy slave with the FMU's library loaded and its FMI
+#: functions typed, never instantiated: an instance of that FMU starts as a shallow copy of it (fmpy types the
+#: functions of every new slave by inspecting their signatures, about 6 ms, a fifth of a native campaign run). The
+#: library stays loaded while the process lives, as in hosts that keep a model loaded across its instances: one
+#: per FMU file (each is extracted once per process, _extract), never unloaded under a live copy.
+_slave_templates: dict[tuple, Any] = {}
+
+
+def _new_slave(slave_class, model: "FmuModel", instance_name: str):
+    """A fresh fmpy slave of ``model`` named ``instance_name``: its own component and callbacks once instantiated,
+    the shared library and the typed function table (read-only) shared with the other slaves of that FMU."""
+    import copy
+
+    key = (slave_class, model.guid, str(model.extract()), model.model_identifier)
+    template = _slave_templates.get(key)
+    if template is None:
+        template = slave_class(guid=model.guid, unzipDirectory=key[2], modelIdentifier=model.model_identifier,
+                               instanceName=instance_name)
+        _slave_templates[key] = template
+    slave = copy.copy(template)
+    slave.instanceName, slave.component, slave.callbacks = instance_name, None, None
+    slave.freeLibrary = _keep_library  # its freeInstance frees the instance only: the template holds the library
+    return slave
+
+
+def _keep_library() -> None:
+    """freeLibrary of a slave copied from a template: the library is the template's, and stays loaded."""
+
+
 class FmuInstance:
     """One instance of an FmuModel, with its log; the master holds one per component."""
 
@@ -713,8 +742,7 @@ class FmuInstance:
         self.model = model
         self.name = instance_name
         self.log: list[str] = []
-        self._slave = FMU2Slave(guid=model.guid, unzipDirectory=str(model.extract()),
-                                modelIdentifier=model.model_identifier, instanceName=instance_name)
+        self._slave = _new_slave(FMU2Slave, model, instance_name)
 
         def logger(env, name, status, category, message):
             # the message is a printf format without arguments (FMI 2.0 2.1.5): our FMUs' binary escapes % as %%
