@@ -5,7 +5,7 @@ together, as a user who sets `--set implementation=native` does.
 
 The quick pass flies the disturbed Chapter 5 line (plant, inner and outer loop, reference, wind and noisy sensors
 native) and the Section 4.5.2 visual servoing (camera, IBVS and its predictor) for a second each; the exhaustive
-sweep flies every shipped scenario for four seconds."""
+sweep flies every shipped scenario over its whole length."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -22,18 +22,18 @@ SCENARIOS = sorted(str(p.relative_to(ROOT / "scenarios")) for p in (ROOT / "scen
 #: the MAVLink bridge has no twin: it is the Python end of a MAVLink link)
 
 
-def both_runs(scenario: str, stop_time: float):
-    """The scenario run as shipped (Python) and all native, both completed, with the components each ran."""
+def both_runs(scenario: str, stop_time: float | None):
+    """The scenario run as shipped (Python) and all native (to stop_time, or its whole length), both completed."""
     runs = []
     for implementation in ("python", "native"):
-        result = orchestrator.run(ROOT / "scenarios" / scenario,
-                                  set=[f"stop_time={stop_time}", f"implementation={implementation}"])
+        length = [f"stop_time={stop_time}"] if stop_time is not None else []
+        result = orchestrator.run(ROOT / "scenarios" / scenario, set=length + [f"implementation={implementation}"])
         assert result.outcome.status == "completed", (implementation, result.outcome.reason)
         runs.append(result)
     return runs
 
 
-def assert_all_native_equals_python(scenario: str, stop_time: float) -> None:
+def assert_all_native_equals_python(scenario: str, stop_time: float | None) -> None:
     python, native = both_runs(scenario, stop_time)
     ran, python_ran = native.summary["components"], python.summary["components"]
     # every component ran its twin: the model of the Python one with a C, and says so
@@ -62,4 +62,4 @@ def test_the_sweep_is_every_shipped_thesis_and_validation_scenario():
 @pytest.mark.exhaustive
 @pytest.mark.parametrize("scenario", SCENARIOS, ids=[Path(s).stem for s in SCENARIOS])
 def test_every_shipped_scenario_all_native_equals_python(scenario):
-    assert_all_native_equals_python(scenario, 4.0)
+    assert_all_native_equals_python(scenario, None)  # over its whole length
