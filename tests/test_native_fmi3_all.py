@@ -17,9 +17,26 @@ TWINS = build.fmi3_components()
 STEPS = 12
 
 
+#: the twins compared in the quick pass: the first one ported, the largest (arrays everywhere) and one that wraps
+#: the header's step (its stop-time warning); every other twin in the slow pass, as a cold build costs about 1 s each
+QUICK = ("GainSumC", "QuadrotorPlantC", "WindC")
+
+
+def _twins(names):
+    return [name if name in QUICK else pytest.param(name, marks=pytest.mark.slow) for name in names]
+
+
+class _Built(dict):
+    """name -> (its FMI 2 FMU, its FMI 3 FMU), built when a test first asks for it."""
+
+    def __missing__(self, name):
+        self[name] = (build.builtin_fmu_path(name), build.build_fmi3_fmu(name).path)
+        return self[name]
+
+
 @pytest.fixture(scope="module")
 def fmus():
-    return {name: (build.builtin_fmu_path(name), build.build_fmi3_fmu(name).path) for name in TWINS}
+    return _Built()
 
 
 def _elements(fmi3_var):
@@ -96,7 +113,7 @@ def _bits(values):
             for v in values]
 
 
-@pytest.mark.parametrize("name", TWINS)
+@pytest.mark.parametrize("name", _twins(TWINS))
 def test_it_validates_and_runs_under_fmpy(fmus, name):
     import fmpy
     from fmpy.validation import validate_fmu
@@ -111,7 +128,7 @@ def test_it_validates_and_runs_under_fmpy(fmus, name):
     assert len(result) == 4 and np.array_equal(result["time"], np.arange(4) * step)
 
 
-@pytest.mark.parametrize("name", TWINS)
+@pytest.mark.parametrize("name", _twins(TWINS))
 def test_it_equals_its_fmi2_twin_bit_for_bit(fmus, name, tmp_path):
     pair = _Pair(*fmus[name], tmp_path)
     try:
@@ -134,7 +151,7 @@ def test_it_equals_its_fmi2_twin_bit_for_bit(fmus, name, tmp_path):
         pair.close()
 
 
-@pytest.mark.parametrize("name", TWINS)
+@pytest.mark.parametrize("name", _twins(TWINS))
 def test_its_fmu_state_round_trip_replays_a_step(fmus, name, tmp_path):
     pair = _Pair(*fmus[name], tmp_path)
     try:
@@ -307,7 +324,7 @@ def _same_outcome(capsys, set2, set3):
     return outcomes[1]
 
 
-@pytest.mark.parametrize("name", TUNABLE_TWINS)
+@pytest.mark.parametrize("name", _twins(TUNABLE_TWINS))
 def test_a_tunable_parameter_retunes_in_step_mode_as_in_fmi2(fmus, name, tmp_path, capsys):
     """Each tunable parameter changed in Step Mode on both twins (a String first to a value not allowed, then to
     each other allowed one; a Boolean toggled; a Float64 moved): both accept or both refuse with the same
