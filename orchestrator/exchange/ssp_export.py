@@ -6,9 +6,11 @@ grid, the base step and the time span. Two formats:
 
 * SSP 1.0 (``.ssp``, a zip): ``SystemStructure.ssd``, the FMUs under ``resources/``, one ``.ssv`` parameter set per
   component bound to it, each component's step as libcosim reads it (``osp:StepSizeHint``) and the base step in the
-  DefaultExperiment (``osp:FixedStepAlgorithm``). The .ssd validates against the SSP 1.0 schema fmpy ships.
+  DefaultExperiment (``osp:FixedStepAlgorithm``). The .ssd validates against the SSP 1.0 schema fmpy ships. A
+  system with FMI 3.0 components is SSP 2.0 (ssp2.py): their connectors and parameter sets name the FMI 3
+  variables, with their FMI 3 types and dimensions, and a connection to an array element gives its indices.
 * OSP (a folder): ``OspSystemStructure.xml`` for libcosim / cosim-cli (per-simulator ``stepSize``,
-  ``InitialValues``, ``VariableConnections``) with the FMUs beside it.
+  ``InitialValues``, ``VariableConnections``) with the FMUs beside it; FMI 2.0 components only.
 
 Neither format has a connection delay. Each delayed scenario connection goes through a DelayLine FMU of its own
 (native C, built in): ``n`` elements, ``delay`` the connection's delay on the grid, ``hold_first_sample`` unless the
@@ -28,6 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.errors import UserError
+from orchestrator.exchange.ssp2 import as_ssp1, by_element, fmi3_variables
 
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -59,6 +62,7 @@ class ExportComponent:
     connectors: list[tuple[str, str, str]]  # (variable, "input" | "output", FMI type)
     delay: dict[str, Any] | None = None  # a DelayLine: the scenario connection it stands for
     direct_feedthrough: bool | None = None  # the scenario's override of the FMU's output dependencies
+    fmi3: bool = False  # an FMI 3.0 FMU: SSP 2.0 connectors and parameters (ssp2.py)
 
 
 @dataclass
@@ -170,10 +174,13 @@ def plan(system) -> ExportSystem:
     components: list[ExportComponent] = []
     for name, comp in system.components.items():
         variables = comp.model.variables
-        values = [(v, variables[v].type, comp.values[v]) for v in variables if v in comp.values]
+        given = _whole_arrays(system, name, comp.model, comp.values) if comp.model.fmi_version == "3.0" else \
+            comp.values
+        values = [(v, variables[v].type, given[v]) for v in variables if v in given]
         connectors = [(v.name, v.causality, v.type) for v in variables.values() if v.name in used[name]]
         components.append(ExportComponent(name, comp.model.path, comp.step, values, connectors,
-                                          direct_feedthrough=spec.components[name].direct_feedthrough))
+                                          direct_feedthrough=spec.components[name].direct_feedthrough,
+                                          fmi3=comp.model.fmi_version == "3.0"))
         # a DelayLine right after its source: hosts that initialize in declaration order see its first sample
         components.extend(lines[name])
 
@@ -188,6 +195,26 @@ def plan(system) -> ExportSystem:
     return ExportSystem(system.scenario.name, system.start_time,
                         system.start_time + system.n_steps * system.base_step, system.base_step, system.algorithm,
                         components, connections, scenario, slow)
+
+
+def _whole_arrays(system, name: str, model, values: dict[str, Any]) -> dict[str, Any]:
+    """An FMI 3.0 component's values with every element of each array one of them is in (an SSP 2.0 parameter is
+    a whole variable): the others at their start values, which is what fmi3Set* of the array sends for them."""
+    elements = by_element(fmi3_variables(model.path))
+    out = dict(values)
+    for element in values:
+        for other in elements[element][0].elements:
+            if other in out:
+                continue
+            var = model.variables[other]
+            if var.start is None or var.type not in ("Real", "Integer", "Boolean"):
+                raise system.scenario.error(("components", name), f"{element} is given, so the SSP 2.0 parameter "
+                                            f"set holds the whole array {elements[element][0].name}, but "
+                                            f"{other} has no start value to complete it with (give all its "
+                                            "elements)")
+            out[other] = float(var.start) if var.type == "Real" else int(var.start) if var.type == "Integer" \
+                else var.start.strip().lower() in ("true", "1")
+    return out
 
 
 def _vector_name(group, end: str) -> str:
@@ -234,8 +261,9 @@ def ssd_document(export: ExportSystem, fmu_names: dict[str, str]) -> bytes:
     from lxml import etree
 
     nsmap = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "osp": OSP_ANNOTATIONS, "qcs": QCS}
-    root = etree.Element(f"{{{SSD}}}SystemStructureDescription", nsmap=nsmap, version="1.0", name=export.name,
-                         generationTool=f"quadrotor-cosim {_version()}")
+    fmi3 = {comp.name: by_element(fmi3_variables(comp.fmu)) for comp in export.components if comp.fmi3}
+    root = etree.Element(f"{{{SSD}}}SystemStructureDescription", nsmap=nsmap, version="2.0" if fmi3 else "1.0",
+                         name=export.name, generationTool=f"quadrotor-cosim {_version()}")
     system = etree.SubElement(root, f"{{{SSD}}}System", name=export.name)
     elements = etree.SubElement(system, f"{{{SSD}}}Elements")
     for comp in export.components:
@@ -243,9 +271,11 @@ def ssd_document(export: ExportSystem, fmu_names: dict[str, str]) -> bytes:
                              type="application/x-fmu-sharedlibrary")
         if comp.connectors:
             connectors = etree.SubElement(e, f"{{{SSD}}}Connectors")
-            for var, kind, fmi_type in comp.connectors:
+            for var, kind, fmi_type, shape in _connectors(comp, fmi3.get(comp.name)):
                 c = etree.SubElement(connectors, f"{{{SSD}}}Connector", name=var, kind=kind)
                 etree.SubElement(c, f"{{{SSC}}}{fmi_type}")
+                for size in shape:
+                    etree.SubElement(c, f"{{{SSC}}}Dimension", size=str(size))
         if comp.values:
             bindings = etree.SubElement(e, f"{{{SSD}}}ParameterBindings")
             etree.SubElement(bindings, f"{{{SSD}}}ParameterBinding", source=f"resources/{comp.name}.ssv")
@@ -264,8 +294,10 @@ def ssd_document(export: ExportSystem, fmu_names: dict[str, str]) -> bytes:
                              delaySteps=str(d["delay_steps"]), initial=initial)
     connections = etree.SubElement(system, f"{{{SSD}}}Connections")
     for src, out, dst, inp in export.connections:
-        etree.SubElement(connections, f"{{{SSD}}}Connection", startElement=src, startConnector=out,
-                         endElement=dst, endConnector=inp)
+        c = etree.SubElement(connections, f"{{{SSD}}}Connection", startElement=src)
+        _end(c, "start", out, fmi3.get(src))
+        c.set("endElement", dst)
+        _end(c, "end", inp, fmi3.get(dst))
     if not len(connections):
         system.remove(connections)
     experiment = etree.SubElement(root, f"{{{SSD}}}DefaultExperiment", startTime=repr(export.start_time),
@@ -288,9 +320,33 @@ def ssd_document(export: ExportSystem, fmu_names: dict[str, str]) -> bytes:
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
 
 
+def _connectors(comp: ExportComponent, fmi3) -> list[tuple[str, str, str, tuple[int, ...]]]:
+    """(name, kind, SSP type, dimensions) of a component's connectors: its variables' for FMI 2.0; for FMI 3.0 one
+    per FMI 3 variable one of whose elements is used, of its FMI 3 type and shape (SSP 2.0)."""
+    if fmi3 is None:
+        return [(var, kind, fmi_type, ()) for var, kind, fmi_type in comp.connectors]
+    out: dict[str, tuple[str, str, str, tuple[int, ...]]] = {}
+    for element, kind, _ in comp.connectors:
+        var = fmi3[element][0]
+        out.setdefault(var.name, (var.name, kind, var.type, var.shape))
+    return list(out.values())
+
+
+def _end(connection, end: str, variable: str, fmi3) -> None:
+    """A connection's startConnector/endConnector, and for an element of an FMI 3 array its indices."""
+    if fmi3 is None or fmi3[variable][1] is None:
+        connection.set(f"{end}Connector", variable)
+        return
+    var, indices = fmi3[variable]
+    connection.set(f"{end}Connector", var.name)
+    connection.set(f"{end}Indices", " ".join(map(str, indices)))
+
+
 def ssv_document(comp: ExportComponent) -> bytes:
     from lxml import etree
 
+    if comp.fmi3:
+        return _ssv2_document(comp)
     root = etree.Element(f"{{{SSV}}}ParameterSet", nsmap={"ssv": SSV, "ssc": SSC}, version="1.0", name=comp.name)
     parameters = etree.SubElement(root, f"{{{SSV}}}Parameters")
     for var, fmi_type, value in comp.values:
@@ -299,13 +355,42 @@ def ssv_document(comp: ExportComponent) -> bytes:
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
 
 
+def _ssv2_document(comp: ExportComponent) -> bytes:
+    """An FMI 3.0 component's parameter set (SSP 2.0): one parameter per FMI 3 variable, of its FMI 3 type, an
+    array's values in row-major order with its dimensions (plan completed the arrays: _whole_arrays)."""
+    from lxml import etree
+
+    fmi3 = by_element(fmi3_variables(comp.fmu))
+    given = {var: (fmi_type, value) for var, fmi_type, value in comp.values}
+    root = etree.Element(f"{{{SSV}}}ParameterSet", nsmap={"ssv": SSV, "ssc": SSC}, version="2.0", name=comp.name)
+    parameters = etree.SubElement(root, f"{{{SSV}}}Parameters")
+    done: set[str] = set()
+    for element, _, _ in comp.values:
+        var = fmi3[element][0]
+        if var.name in done:
+            continue
+        done.add(var.name)
+        if var.type in ("String", "Binary", "Enumeration") and var.shape:
+            raise UserError(f"{comp.name}.{var.name}: an array of {var.type} values cannot be exported (an SSP "
+                            f"2.0 parameter set of this tool holds Float, Int, UInt and Boolean arrays)")
+        p = etree.SubElement(parameters, f"{{{SSV}}}Parameter", name=var.name)
+        text = " ".join(_text(given[e][1], given[e][0]) for e in var.elements)
+        etree.SubElement(p, f"{{{SSV}}}{'Int64' if var.type == 'Enumeration' else var.type}", value=text)
+        for size in var.shape:
+            etree.SubElement(p, f"{{{SSC}}}Dimension", size=str(size))
+    return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
+
+
 def schema_problems(document: bytes, schema: str = "SystemStructureDescription.xsd") -> list[str]:
-    """What the SSP 1.0 schema fmpy ships says about an .ssd (or, with its schema name, .ssv) document."""
+    """What the SSP 1.0 schema fmpy ships says about an .ssd (or, with its schema name, .ssv) document (of SSP 2.0:
+    about its SSP 1.0 form, ssp2.as_ssp1)."""
     import fmpy
     from lxml import etree
 
     xsd = etree.XMLSchema(file=str(Path(fmpy.__file__).parent / "ssp" / "schema" / schema))
     tree = etree.fromstring(document)
+    if (tree.get("version") or "").startswith("2."):
+        tree = as_ssp1(tree)
     if xsd.validate(tree):
         return []
     return [f"line {e.line}: {e.message}" for e in xsd.error_log]
@@ -317,12 +402,16 @@ def write_ssp(export: ExportSystem, out: Path) -> None:
     problems = schema_problems(ssd)
     if problems:  # a bug of this exporter, not of the user's input
         raise RuntimeError("the exported SystemStructure.ssd does not validate: " + "; ".join(problems[:5]))
+    ssvs = {comp.name: ssv_document(comp) for comp in export.components if comp.values}
+    for name, ssv in ssvs.items():
+        problems = schema_problems(ssv, "SystemStructureParameterValues.xsd")
+        if problems:
+            raise RuntimeError(f"the exported {name}.ssv does not validate: " + "; ".join(problems[:5]))
     tmp = out.with_name(out.name + ".partial")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("SystemStructure.ssd", ssd)
-        for comp in export.components:
-            if comp.values:
-                z.writestr(f"resources/{comp.name}.ssv", ssv_document(comp))
+        for name, ssv in ssvs.items():
+            z.writestr(f"resources/{name}.ssv", ssv)
         for source, name in names.items():
             z.write(source, f"resources/{name}")
     tmp.replace(out)
@@ -373,6 +462,11 @@ def _comment(text: str):
 
 
 def write_osp(export: ExportSystem, out: Path) -> None:
+    fmi3 = [comp.name for comp in export.components if comp.fmi3]
+    if fmi3:
+        raise UserError(f"{', '.join(fmi3)}: FMI 3.0 components cannot be exported as an OSP system structure, "
+                        "whose variables are FMI 2.0 ScalarVariables (an FMI 3 array has no variable per "
+                        "element); export with --format ssp, which writes SSP 2.0 for them")
     names = _resource_names(export)
     document = osp_document(export, names)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))

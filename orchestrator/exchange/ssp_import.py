@@ -28,6 +28,7 @@ from typing import Any
 from urllib.parse import unquote, urlparse
 
 from orchestrator.errors import ScenarioError, UserError
+from orchestrator.exchange.ssp2 import FLOATS, INTEGERS, as_ssp1, fmi3_variables
 
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -67,7 +68,10 @@ class _Reader:
             raise self.error(None, f"not well-formed XML: {exc}", name) from None
         problems = _schema_problems(root, schema)
         if problems:
-            raise self.error(None, "does not follow the SSP 1.0 schema (" + "; ".join(problems[:3]) + ")", name)
+            what = "SSP 1.0 schema" if not (root.get("version") or "").startswith("2.") else \
+                "SSP 1.0 schema in its SSP 1.0 form (of SSP 2.0, this master reads FMI 3 types, dimensions and " \
+                "connection indices)"
+            raise self.error(None, f"does not follow the {what} (" + "; ".join(problems[:3]) + ")", name)
         return root
 
     def member(self, name: str, line: int | None = None, base: str = "") -> Path:
@@ -92,6 +96,8 @@ def _schema_problems(root, schema: str) -> list[str]:
     from lxml import etree
 
     xsd = etree.XMLSchema(file=str(Path(fmpy.__file__).parent / "ssp" / "schema" / schema))
+    if (root.get("version") or "").startswith("2."):
+        root = as_ssp1(root)
     if xsd.validate(root):
         return []
     return [f"line {e.line}: {e.message}" for e in xsd.error_log]
@@ -184,8 +190,12 @@ def ssp_scenario(path: str | Path) -> tuple[dict[str, Any], dict[tuple, int], Pa
                            f"(ignored, as SSP says)")
     for name, vals in values.items():
         model = models[name]
+        if model.fmi_version == "3.0":
+            vals = _fmi3_elements(r, name, Path(components[name]["fmu"]), vals)
         for var, (value, line) in vals.items():
             v = model.variables.get(var)
+            if isinstance(value, list) and v is not None:
+                raise r.error(line, f"{name}.{var}: {len(value)} values for one scalar variable")
             if v is None:
                 r.notes.append(f"{SSD_NAME}, line {line}: {name} ({model.model_identifier}) has no variable {var!r} "
                                f"(ignored, as SSP says)")
@@ -205,8 +215,7 @@ def ssp_scenario(path: str | Path) -> tuple[dict[str, Any], dict[tuple, int], Pa
                 raise r.error(c.sourceline, f"connection {c.get('startElement')}.{c.get('startConnector')} -> "
                                             f"{c.get('endElement')}.{c.get('endConnector')} has a {t}; this master "
                                             f"connects values unchanged")
-        connections.append({"from": f"{c.get('startElement')}.{c.get('startConnector')}",
-                            "to": f"{c.get('endElement')}.{c.get('endConnector')}"})
+        connections.append({"from": _endpoint(r, c, "start", models), "to": _endpoint(r, c, "end", models)})
         lines[("connections", i)] = lines[("connections", i, "from")] = lines[("connections", i, "to")] = c.sourceline
     raw["connections"] = connections
 
@@ -231,6 +240,46 @@ def ssp_scenario(path: str | Path) -> tuple[dict[str, Any], dict[tuple, int], Pa
     for note in r.notes:
         print(f"note: {path}: {note}", file=sys.stderr)
     return raw, lines, folder
+
+
+def _endpoint(r: _Reader, c, end: str, models: dict) -> str:
+    """The master's name of a connection's start or end: ``element.connector``, and of one element of an FMI 3
+    array ``element.connector[i,j]`` from its indices (SSP 2.0: one per dimension, from 1 as FMI 3 names them)."""
+    element, connector, indices = c.get(f"{end}Element"), c.get(f"{end}Connector"), c.get(f"{end}Indices")
+    if indices is None:
+        return f"{element}.{connector}"
+    model = models.get(element)
+    if model is None or model.fmi_version != "3.0":
+        raise r.error(c.sourceline, f"{end}Indices={indices!r} on {element}.{connector}: indices select an element "
+                                    f"of an FMI 3.0 array, and {element} is "
+                                    f"{'no component' if model is None else 'an FMI 2.0 FMU'}")
+    var = fmi3_variables(model.path).get(connector)
+    numbers = indices.split()
+    if var is None or len(numbers) != len(var.shape) or not all(
+            n.isdigit() and 1 <= int(n) <= size for n, size in zip(numbers, var.shape)):
+        shape = "no such variable" if var is None else \
+            f"{'a scalar' if not var.shape else 'an array of shape ' + 'x'.join(map(str, var.shape))}"
+        raise r.error(c.sourceline, f"{end}Indices={indices!r} on {element}.{connector} ({shape}): expected one "
+                                    f"index per dimension, each from 1 to its size")
+    return f"{element}.{var.element(tuple(int(n) for n in numbers))}"
+
+
+def _fmi3_elements(r: _Reader, name: str, fmu: Path, vals: dict[str, tuple[Any, int]]) -> dict[str, tuple[Any, int]]:
+    """An FMI 3.0 component's parameter values by the master's element names: an array parameter's values (a
+    list, row-major) spread over its elements."""
+    variables = fmi3_variables(fmu)
+    out: dict[str, tuple[Any, int]] = {}
+    for var, (value, line) in vals.items():
+        v = variables.get(var)
+        if v is None or not v.shape:
+            out[var] = (value, line)
+            continue
+        given = value if isinstance(value, list) else [value]
+        if len(given) != len(v.elements):
+            raise r.error(line, f"{name}.{var} is an array of shape {'x'.join(map(str, v.shape))} "
+                                f"({len(v.elements)} values, row-major); the parameter gives {len(given)}")
+        out.update({element: (x, line) for element, x in zip(v.elements, given)})
+    return out
 
 
 def _our_annotation(r: _Reader, e, raw: dict) -> None:
@@ -317,20 +366,32 @@ def _member_name(r: _Reader, uri: str, line: int) -> str:
 
 
 def _value(r: _Reader, p, file: str) -> Any:
-    for kind in ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary"):
+    """A parameter's value; of an SSP 2.0 array parameter (ssc:Dimension) or value list, the list of them."""
+    for kind in ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary") + FLOATS + INTEGERS:
         e = p.find(f"ssv:{kind}", NS)
         if e is None:
             continue
-        text = e.get("value")
-        if kind == "Real":
-            return _number(r, e, "value", file)
-        if kind == "Integer":
-            return int(text)
-        if kind == "Boolean":
-            return text.strip() in ("true", "1")
-        if kind == "String":
-            return text
-        raise r.error(e.sourceline, f"parameter {p.get('name')!r}: {kind} values are not supported", file)
+        if kind in ("String", "Enumeration", "Binary"):
+            if kind == "String" and e.find("ssv:Value", NS) is None and e.get("value") is not None:
+                return e.get("value")
+            raise r.error(e.sourceline, f"parameter {p.get('name')!r}: {kind} values are not supported"
+                                        f"{' (of String: scalar ones only)' if kind == 'String' else ''}", file)
+        items = (e.get("value") or "").split()
+        try:
+            if kind in ("Real",) + FLOATS:
+                values = [float(x) for x in items]
+            elif kind == "Boolean":
+                values = [{"true": True, "1": True, "false": False, "0": False}[x] for x in items]
+            else:
+                values = [int(x) for x in items]
+        except (KeyError, ValueError):
+            raise r.error(e.sourceline, f"parameter {p.get('name')!r}: value={e.get('value')!r} is not a list of "
+                                        f"{kind} values", file) from None
+        array = p.find("ssc:Dimension", NS) is not None
+        if not values or (len(values) > 1 and not array):
+            raise r.error(e.sourceline, f"parameter {p.get('name')!r}: value={e.get('value')!r} must be one "
+                                        f"{kind} value (a list only with Dimension elements)", file)
+        return values if array else values[0]
     raise r.error(p.sourceline, f"parameter {p.get('name')!r} has no value", file)
 
 
