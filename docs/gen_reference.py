@@ -563,7 +563,11 @@ def wire_formats_page() -> str:
            "before the next; each request and each reply is one frame. Integers are little-endian (unsigned "
            "unless marked i32), reals IEEE 754 binary64 little-endian, value references uint32 as in "
            "modelDescription.xml; every float64 sits at an offset that is a multiple of 8. Nothing else is "
-           "encoded: no pickle, no JSON.", "",
+           "encoded: no pickle, no JSON. An FMI 3.0 FMU (its modelDescription.xml says fmiVersion=\"3.0\") is "
+           "addressed by element: a value reference on the wire is an element's position (from 0) among the "
+           "model description's variables in their order, each array counted as its elements in row-major "
+           "order, not the FMI 3 valueReference; Int8..UInt64 values travel as the i32 Integer ones "
+           "(SET_INTEGER/GET_INTEGER), Float32 as binary64, and the server sets and gets whole arrays.", "",
            f"- Request header: {_struct_fields(remote.REQUEST)}: u8 message type, u8 0, u16 protocol version "
            f"({remote.PROTOCOL}) in HELLO else 0, u32 n (items in the body).",
            f"- Reply header: {_struct_fields(remote.REPLY)}: u8 request type + {remote.REPLY_BIT:#04x} "

@@ -72,6 +72,12 @@ MESSAGE_NAMES = {HELLO: "HELLO", INSTANTIATE: "INSTANTIATE", SETUP_EXPERIMENT: "
 #: which FMI call a reply's status comes from (1-7 are the step kernel's codes, StepKernel.CALLS)
 FUNCTIONS = {0: None, **StepKernel.CALLS, 8: "fmi2SetString", 9: "fmi2Instantiate", 10: "fmi2SetupExperiment",
              11: "fmi2EnterInitializationMode", 12: "fmi2ExitInitializationMode", 13: "fmi2Terminate"}
+#: an FMI 3.0 FMU's functions, from 16 on: its lifecycle, fmi3DoStep, then fmi3Set<T> and fmi3Get<T> per type
+FMI3_TYPES = ("Float64", "Float32", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
+              "Boolean", "String", "Binary")
+FUNCTIONS.update(enumerate(("fmi3InstantiateCoSimulation", "fmi3EnterInitializationMode",
+                            "fmi3ExitInitializationMode", "fmi3DoStep", "fmi3Terminate",
+                            *(f"fmi3{op}{t}" for t in FMI3_TYPES for op in ("Set", "Get"))), start=16))
 FUNCTION_CODES = {name: code for code, name in FUNCTIONS.items() if name}
 
 #: the largest message either side takes (a model description, a long list of values)

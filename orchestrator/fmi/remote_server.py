@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from orchestrator.errors import UserError
+from orchestrator.fmi.fmi3 import open_instance
 from orchestrator.fmi.fmu import FmuCallError, FmuInstance, FmuModel, RealPort, TypedPort
 from orchestrator.fmi.remote import (ENTER_INITIALIZATION_MODE, ERROR, EXIT_INITIALIZATION_MODE, FLAG_TERMINATED,
                                      FREE, FUNCTION_CODES, GET_BOOLEAN, GET_INTEGER, GET_REAL, HELLO, INSTANTIATE,
@@ -230,10 +231,11 @@ class ModelServer:
         self._free(client)
         name = name.decode("utf-8", "replace")
         try:
-            inst = FmuInstance(self.model, name)
+            inst = open_instance(self.model, name)  # an FmuInstance3 for an FMI 3.0 FMU
         except FmuCallError as exc:
             text = "".join(line + "\n" for line in exc.log).encode("utf-8", "replace")
-            return REPLY.pack(INSTANTIATE | REPLY_BIT, exc.status, FUNCTION_CODES["fmi2Instantiate"], 0, 0) + text
+            code = FUNCTION_CODES.get(exc.function, FUNCTION_CODES["fmi2Instantiate"])
+            return REPLY.pack(INSTANTIATE | REPLY_BIT, exc.status, code, 0, 0) + text
         client.instance = inst
         status, function = self._fmi(inst.set_values, self.values) if self.values else (0, 0)
         self._say(f"client {client.number} instantiated {name!r}")
@@ -247,6 +249,15 @@ class ModelServer:
         except FmuCallError as exc:
             return exc.status, FUNCTION_CODES.get(exc.function, 0)
         return 0, 0
+
+    def _failed(self, inst, status: int, fmi2_function: str) -> tuple[int, int]:
+        """(status, function code) of a call that returned a status: an FMI 3.0 instance names the fmi3Set* of
+        the type that failed (its fail raises FmuCallError naming it)."""
+        if status <= 1:
+            return status, 0
+        if inst.model.fmi_version == "3.0":
+            return self._fmi(inst.fail, status)
+        return status, FUNCTION_CODES[fmi2_function]
 
     @staticmethod
     def _arrays(body: memoryview, n: int, item: str, what: str, extra: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -290,14 +301,14 @@ class ModelServer:
         values, vrs = self._arrays(body, n, "<f8", "SET_REAL")
         self._finite(values, vrs, "SET_REAL")
         status = inst.set_real_status(vrs, values) if n else 0
-        return (status, 1 if status > 1 else 0, 0, 0, b"")
+        return (*self._failed(inst, status, "fmi2SetReal"), 0, 0, b"")
 
     def _set_discrete(self, client, inst, n, body, kind: str):
         values, vrs = self._arrays(body, n, "<i4", f"SET_{kind.upper()}")
         port = TypedPort([int(v) for v in vrs], kind)
         port.values[:] = values != 0 if kind == "Boolean" else values
         status = inst.write_typed_status(port) if n else 0
-        return (status, FUNCTION_CODES[f"fmi2Set{kind}"] if status > 1 else 0, 0, 0, b"")
+        return (*self._failed(inst, status, f"fmi2Set{kind}"), 0, 0, b"")
 
     def _set_string(self, client, inst, n, body):
         if len(body) < 4 * n:
