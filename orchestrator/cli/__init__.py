@@ -49,7 +49,7 @@ def _parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("run", help="run a scenario file (YAML or SSP) and write a results folder", **command(
         "Run a scenario and write its results folder as the run goes: timeseries.csv, summary.json (status, "
-        "reason, verdict, real-time factor), events.csv. The scenario is a YAML scenario file or an SSP 1.0 "
+        "reason, verdict, real-time factor), events.csv. The scenario is a YAML scenario file or an SSP 1.0 or 2.0 "
         "archive (.ssp, e.g. one written by 'orchestrator export'). The simulation runs in a child process: a "
         "crash, a hang past --timeout or a signal ends the run with its reason and keeps the rows recorded.",
         [f"orchestrator run {HOVER} --plot",
@@ -58,7 +58,8 @@ def _parser() -> argparse.ArgumentParser:
          "--set channels.vicon_radio.loss.rate=0.1",
          "orchestrator run system.ssp --timeout 60"],
         RUN_EXIT_CODES))
-    r.add_argument("scenario", type=Path, help="scenario file: YAML (scenarios/...) or an SSP 1.0 archive (.ssp)")
+    r.add_argument("scenario", type=Path,
+                   help="scenario file: YAML (scenarios/...) or an SSP 1.0 or 2.0 archive (.ssp)")
     r.add_argument("--out", type=Path, help="results folder (default: results/<scenario file name>)")
     r.add_argument("--force", action="store_true",
                    help="replace the contents of an existing results folder (only one this command wrote)")

@@ -70,10 +70,12 @@ def register(subparsers) -> None:
     """Add ``export`` to an argparse subparsers object (orchestrator/cli/__init__.py)."""
     from orchestrator.cli.help import BAD_INPUT, CTRL_C, SCENARIO_SET_HELP, command
 
-    e = subparsers.add_parser("export", help="write a scenario as an SSP 1.0 file or an OSP (libcosim) folder",
-                              **command("Export a scenario for other co-simulation hosts: an SSP 1.0 archive "
-                                        "(orchestrator run reads it back) or an OSP system structure with its FMUs "
-                                        "for libcosim / cosim-cli; delayed connections go through DelayLine FMUs.",
+    e = subparsers.add_parser("export", help="write a scenario as an SSP file (SSP 2.0 with FMI 3.0 components) "
+                                             "or an OSP (libcosim) folder",
+                              **command("Export a scenario for other co-simulation hosts: an SSP 1.0 archive (SSP "
+                                        "2.0 with FMI 3.0 components; orchestrator run reads it back) or an OSP "
+                                        "system structure with its FMUs for libcosim / cosim-cli; delayed "
+                                        "connections go through DelayLine FMUs.",
                                         ["orchestrator export scenarios/chapter3/section_3_4_hover.yaml hover.ssp "
                                          "--format ssp",
                                          "orchestrator export scenarios/chapter3/section_3_4_hover.yaml hover_osp "
@@ -84,7 +86,8 @@ def register(subparsers) -> None:
     e.add_argument("scenario", type=Path, help="scenario YAML file")
     e.add_argument("out", type=Path, help="OUT.ssp (--format ssp) or a folder (--format osp)")
     e.add_argument("--format", dest="format", required=True, metavar="ssp|osp",
-                   help="ssp: SSP 1.0 archive; osp: OspSystemStructure.xml and the FMUs, for libcosim / cosim-cli")
+                   help="ssp: SSP 1.0 archive (2.0 with FMI 3.0 components); osp: OspSystemStructure.xml and the "
+                        "FMUs, for libcosim / cosim-cli")
     e.add_argument("--force", action="store_true", help="replace an earlier export at OUT")
     e.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help=SCENARIO_SET_HELP)

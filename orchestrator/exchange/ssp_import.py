@@ -1,4 +1,4 @@
-"""An SSP 1.0 archive as a scenario: ``orchestrator run SYSTEM.ssp``.
+"""An SSP 1.0 or 2.0 archive as a scenario: ``orchestrator run SYSTEM.ssp``.
 
 :func:`ssp_scenario` reads ``SystemStructure.ssd`` (checked against the SSP 1.0 schema fmpy ships), extracts the
 archive into this process's FMU extraction folder, and returns the mapping a scenario file would hold, with the
@@ -12,10 +12,13 @@ line of the .ssd element behind every key (the error messages cite them). What i
 * connections between component connectors (no transformations: the master has none);
 * the DefaultExperiment (start and stop time) and the base step (``osp:FixedStepAlgorithm baseStepSize``, else the
   smallest step hint);
-* this tool's own annotation (written by ``orchestrator export``): algorithm, seed, recording, divergence limit.
+* this tool's own annotation (written by ``orchestrator export``): algorithm, seed, recording, divergence limit;
+* of SSP 2.0 (ssp2.py), for FMI 3.0 components: the FMI 3 types, array connectors and parameters (values in
+  row-major order), connections of whole arrays and of elements by their indices.
 
 Not read (an error names them): nested systems, signal dictionaries, system connectors, connection
-transformations, components that are not FMUs, units other than the FMU's own, Enumeration and Binary values.
+transformations, components that are not FMUs, units other than the FMU's own, Enumeration and Binary values,
+String arrays; of SSP 2.0 also clocks and structural parameters (the schema check of its SSP 1.0 form names them).
 """
 from __future__ import annotations
 
