@@ -74,6 +74,7 @@ def test_a_served_fmi3_fmus_failure_and_end_are_named_as_local_ones_are(oscillat
     assert np.asarray(local.rows).tobytes() == np.asarray(served.rows).tobytes() and len(served.rows) == 7
 
 
+@pytest.mark.slow  # a second server process: 2-3 s
 def test_the_mixed_hover_with_its_fmi3_plant_served_equals_the_local_run():
     raw = yaml.safe_load(yaml.safe_dump(orchestrator.load(HOVER).raw))
     raw.update(implementation="native", stop_time=0.3)

@@ -184,3 +184,24 @@ def test_indices_on_an_fmi2_component_are_refused(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "startIndices='1' on gain.y: indices select an element of an FMI 3.0 array, and gain is an FMI 2.0 " \
            "FMU" in err and "Traceback" not in err
+
+
+def test_delay_lines_after_an_fmi3_source_round_trip_bit_for_bit(tmp_path):
+    """The Section 4.5.1 predictor with the FMI 3.0 plant: its delayed p and v links become DelayLines (FMI 2.0)
+    fed element by element from the plant's arrays (startIndices), and the export runs as the scenario does."""
+    shipped = ROOT / "scenarios" / "chapter4" / "section_4_5_1_known_delay_predictor.yaml"
+    raw = yaml.safe_load(yaml.safe_dump(orchestrator.load(shipped).raw))
+    raw.update(implementation="native", stop_time=0.5)
+    raw["components"]["plant"]["fmu"] = str(build.build_fmi3_fmu("QuadrotorPlantC").path)
+    scenario = tmp_path / "predictor.yaml"
+    scenario.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "predictor.ssp"
+    assert cli(["export", str(scenario), str(out), "--format", "ssp"]) == 0
+    ssd = _member(out, "SystemStructure.ssd")
+    into_delays = {(c.get("startConnector"), c.get("startIndices")) for c in ssd.iter(f"{SSD}Connection")
+                   if c.get("startElement") == "plant" and c.get("endElement").startswith("delay_")}
+    assert into_delays == {(v, str(i)) for v in ("p", "v") for i in (1, 2, 3)}
+    original, again = orchestrator.run(scenario), orchestrator.run(out)
+    assert original.outcome.status == again.outcome.status == "completed", again.outcome.reason
+    assert again.labels == original.labels
+    assert np.asarray(again.rows).tobytes() == np.asarray(original.rows).tobytes()
