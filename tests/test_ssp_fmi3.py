@@ -120,21 +120,26 @@ def _pack(tmp_path: Path, fmus: dict[str, Path], old: str = "", new: str = "") -
     return out
 
 
-def test_a_hand_written_ssp_2_of_fmi3_fmus_runs_like_the_same_scenario(tmp_path, fmi3_fmus):
-    result = orchestrator.run(_pack(tmp_path, fmi3_fmus))
+def _oscillators(fmus: dict[str, Path]) -> dict:
+    """The hand-written archive's system as a scenario."""
     K = np.zeros((8, 8))
     K[0, 0], K[0, 1], K[1, 1] = -1.5, 0.25, 0.5
-    osc = str(fmi3_fmus["Oscillator3"])
-    expected = orchestrator.run({
+    osc = str(fmus["Oscillator3"])
+    return {
         "stop_time": 1.0, "base_step": 0.01,
         "components": {
             "osc1": {"fmu": osc, "parameters": {"omega": 3.0, "zeta": 0.2, "x0": [0.5, 0.2], "stop_after": 0}},
-            "gain": {"fmu": str(fmi3_fmus["GainSumC"]),
+            "gain": {"fmu": str(fmus["GainSumC"]),
                      "parameters": {"nu": 2, "ny": 2, "K": K.tolist(), "c": [0.1, -0.2, 0, 0, 0, 0, 0, 0]}},
             "osc2": {"fmu": osc, "step": 0.02, "parameters": {"omega": 5.0}, "start": {"f": 0.125}}},
         "connections": [{"from": "osc1.x[1]", "to": "gain.u[1]"}, {"from": "osc1.x[2]", "to": "gain.u[2]"},
                         {"from": "gain.y[1]", "to": "osc2.u[1]"}, {"from": "gain.y[2]", "to": "osc2.u[2]"},
-                        {"from": "osc2.x", "to": "osc1.u"}]})
+                        {"from": "osc2.x", "to": "osc1.u"}]}
+
+
+def test_a_hand_written_ssp_2_of_fmi3_fmus_runs_like_the_same_scenario(tmp_path, fmi3_fmus):
+    result = orchestrator.run(_pack(tmp_path, fmi3_fmus))
+    expected = orchestrator.run(_oscillators(fmi3_fmus))
     assert result.ok and expected.ok and result.labels == expected.labels
     assert np.asarray(result.rows).tobytes() == np.asarray(expected.rows).tobytes()
     # the parameters arrived where the file put them: the 8x8 K row-major, x0 an array of the .ssv
@@ -204,4 +209,25 @@ def test_delay_lines_after_an_fmi3_source_round_trip_bit_for_bit(tmp_path):
     original, again = orchestrator.run(scenario), orchestrator.run(out)
     assert original.outcome.status == again.outcome.status == "completed", again.outcome.reason
     assert again.labels == original.labels
+    assert np.asarray(again.rows).tobytes() == np.asarray(original.rows).tobytes()
+
+
+def test_the_same_system_exported_has_float32_int32_and_matrix_parameters_and_runs_back(tmp_path, fmi3_fmus):
+    scenario = tmp_path / "oscillators.yaml"
+    scenario.write_text(yaml.safe_dump({"name": "oscillators", **_oscillators(fmi3_fmus)}))
+    out = tmp_path / "oscillators.ssp"
+    assert cli(["export", str(scenario), str(out), "--format", "ssp"]) == 0
+    gain = _member(out, "resources/gain.ssv")
+    k = gain.find(f".//{SSV}Parameter[@name='K']")
+    assert [d.get("size") for d in k.findall(f"{SSC}Dimension")] == ["8", "8"]
+    values = [float(x) for x in k.find(f"{SSV}Float64").get("value").split()]
+    assert len(values) == 64 and (values[0], values[1], values[9]) == (-1.5, 0.25, 0.5) and sum(values) == -0.75
+    assert gain.find(f".//{SSV}Parameter[@name='nu']/{SSV}Int32").get("value") == "2"
+    assert _member(out, "resources/osc2.ssv").find(f".//{SSV}Parameter[@name='f']/{SSV}Float32").get("value") == \
+        "0.125"
+    ssd = _member(out, "SystemStructure.ssd")
+    assert ssd.find(f".//{SSD}Component[@name='osc2']/{SSD}Connectors/{SSD}Connector[@name='u']/{SSC}Float64") \
+        is not None
+    original, again = orchestrator.run(scenario), orchestrator.run(out)
+    assert original.ok and again.ok and again.labels == original.labels
     assert np.asarray(again.rows).tobytes() == np.asarray(original.rows).tobytes()
