@@ -5,7 +5,8 @@ GainSumC (fmus/native/gain_sum/fmi3_gain_sum.c), both compiled and zipped here a
 The hand-written FMU in the master equals fmpy's own co-simulation loop bit for bit; a validation scenario with
 its GainSum swapped for the FMI 3 GainSumC equals the FMI 2 run bit for bit; an array connects whole or by
 element alike, and the coupled run equals the equations stepped here in numpy; terminateSimulation ends a run
-as fmi2Terminated does; FMUs with clocks, or without co-simulation, are refused with one paragraph, exit 2."""
+as fmi2Terminated does; FMUs with clocks but no Event Mode (tests/test_fmi3_clocks.py: the clocks that
+run), or without co-simulation, are refused with one paragraph, exit 2."""
 from __future__ import annotations
 
 import zipfile
@@ -38,7 +39,8 @@ def _zip_fmu(target: Path, xml: bytes, library: Path | None, identifier: str) ->
 def fmus(tmp_path_factory) -> dict[str, Path]:
     tmp = tmp_path_factory.mktemp("fmi3_import")
     osc_lib = tmp / "Oscillator3.so"
-    problem = build._compile_shared_library([SOURCES / "oscillator.c"], osc_lib, build.NATIVE_LIBRARIES)
+    problem = build._compile_shared_library([SOURCES / "oscillator.c", SOURCES / "fmi3_unsupported.c"], osc_lib,
+                                            build.NATIVE_LIBRARIES)
     assert problem is None, problem
     xml = (SOURCES / "modelDescription.xml").read_bytes()
     clocked = xml.replace(b"  </ModelVariables>", b'    <Clock name="tick" valueReference="10" causality="input" '
@@ -213,7 +215,7 @@ def _refusal(fmus, key: str, capsys) -> str:
 def test_an_fmu_with_clocks_is_refused_naming_what_is_not_supported(fmus, capsys):
     err = _refusal(fmus, "clocked", capsys)
     assert "clocks" in err and "tick" in err and "not supported" in err
-    with pytest.raises(UserError, match="clocks, clocked variables and Event Mode are not supported"):
+    with pytest.raises(UserError, match='does not say hasEventMode="true": clocks tick in Event Mode only'):
         load_model(fmus["clocked"])
 
 

@@ -264,6 +264,8 @@ class Master:
             comp = self.system.components[name]
             self.instances[name] = open_instance(comp.model, name) if comp.remote is None else \
                 RemoteInstance(comp.model, name, comp.remote)
+            if hasattr(self.instances[name], "clock_step"):  # FMI 3.0: a fixed clock's ticks are checked on it
+                self.instances[name].clock_step(comp.step, self.system.base_step)
         self.runners: list[_Runner] = []
         for name in self.system.order:
             comp = self.system.components[name]

@@ -10,6 +10,16 @@ The step kernel: where a component's Real inputs and outputs are whole Float64 v
 calls fmi3SetFloat64/fmi3DoStep/fmi3GetFloat64 itself (``compiled_calls``); otherwise (part of an array
 connected, a Float32) its Python implementation calls ``_set_real``/``_get_real``/``_do_step`` below, as it
 does a remote instance's. NATIVE_CALLS stays False: the block stepper's recorded-only reads are FMI 2 calls.
+
+Clocks (FMI 3.0 2.2.9, 4.2): an FMU with time-based periodic input clocks (constant or fixed interval) is
+instantiated with Event Mode used. Its tick at t_i = t0 + shift + i interval is handled at the communication
+point t_i, with the inputs the master applies from t_i, before the fmi3DoStep from t_i: fmi3EnterEventMode,
+fmi3SetClock, the clocked inputs set, fmi3UpdateDiscreteStates until no update is needed, the clocked outputs
+read, fmi3EnterStepMode. Clocked inputs are set only there (their values wait until the tick); clocked outputs
+are read only there (and after initialization), and the master reads those values at its next communication
+point, as it reads every output at the end of a step. The component's step must divide interval and shift
+(clock_grid_problem): checked when the scenario is loaded for a constant clock, after initialization for a
+fixed one. Such a component steps through the Python kernel.
 """
 from __future__ import annotations
 
@@ -31,6 +41,33 @@ _C_TYPES = {"Float64": (np.float64, ctypes.c_double), "Float32": (np.float32, ct
 _INT_MIN, _INT_MAX = -2 ** 31, 2 ** 31 - 1  # the master's Integer ports are C ints
 #: the functions behind a compiled kernel's failure codes (StepKernel.CALLS for FMI 2.0)
 COMPILED_CALLS = {1: "fmi3SetFloat64", 2: "fmi3DoStep", 3: "fmi3GetFloat64"}
+_INTERVAL_CHANGED, _INTERVAL_NOT_YET_KNOWN = 2, 0  # fmi3IntervalQualifier
+_MAX_DISCRETE_UPDATES = 1000  # fmi3UpdateDiscreteStates calls per tick before the FMU is taken to loop forever
+
+
+def _is_multiple(value: float, step: float) -> bool:
+    n = round(value / step)
+    return abs(n * step - value) <= 1e-9 * max(abs(value), step)
+
+
+class ClockGridError(FmuCallError):
+    """A fixed clock's interval, known after initialization only, that the component's step cannot hit: the
+    run fails at initialization (a constant clock's is refused when the scenario is loaded, exit 2)."""
+
+    def __init__(self, instance: str, message: str, log: list[str]):
+        self.instance, self.function, self.status, self.log = instance, "fmi3GetIntervalDecimal", 3, log
+        Exception.__init__(self, message)
+
+
+def clock_grid_problem(component: str, clock, interval: float, shift: float, step: float, base_step: float):
+    """Why the component's communication points t0 + k step miss some tick of ``clock`` (None: they hit all)."""
+    if _is_multiple(interval, step) and _is_multiple(shift, step):
+        return None
+    return (f"component {component!r}: its FMI 3.0 input clock {clock.name!r} ({clock.interval_variability} "
+            f"interval {interval:g} s, shift {shift:g} s) ticks where the component has no communication point: "
+            f"its step {step:g} s (base_step {base_step:g} s) must divide both the interval and the shift, since "
+            f"the master handles a tick only at a communication point; give the component a step that does (or "
+            f"a base_step that does, the default step)")
 
 
 def _function(ftype: str) -> str:
@@ -55,10 +92,13 @@ class FmuInstance3:
         self._reals = np.zeros(n)
         self._ints = np.zeros(n, dtype=np.int64)
         self._strings: list[str] = [""] * n
+        self._binaries: list[bytes] = [b""] * n
         for i, (ftype, start) in enumerate(zip(layout.type, layout.start)):
-            if start is None or ftype == "Binary":
+            if start is None:
                 continue
-            if ftype == "String":
+            if ftype == "Binary":
+                self._binaries[i] = bytes.fromhex(start)
+            elif ftype == "String":
                 self._strings[i] = start
             elif ftype.startswith("Float"):
                 self._reals[i] = float(start)
@@ -69,6 +109,8 @@ class FmuInstance3:
         self._plans: dict[bytes, list] = {}
         self._kernels: list[tuple[StepKernel, np.ndarray]] = []  # compiled kernels and the elements they set
         self._start_stop = (0.0, None)
+        self._t0 = 0.0
+        self._stepping = False  # after initialization: clocked inputs wait for ticks, clocked outputs are cached
         self._terminated = False
         self._failed: tuple[str, int] | None = None  # the FMI function and status of the last failing call
         self._slave = FMU3Slave(guid=model.guid, unzipDirectory=str(model.extract()),
@@ -78,9 +120,23 @@ class FmuInstance3:
             self.log.append(f"[{FMI2_STATUS.get(status, status)}] "
                             f"{message.decode('utf-8', 'replace') if message else ''}")
 
+        self._clocks = layout.clocks
+        clocked = layout.clock_of if layout.clock_of is not None else np.full(n, -1)
+        self._clocked = clocked >= 0  # element -> whether it changes on a clock tick only
+        self._clocked_inputs = np.flatnonzero(self._clocked & np.array(
+            [v.causality == "input" for v in sorted(model.variables.values(), key=lambda v: v.vr)], dtype=bool))
+        self._clocked_outputs = np.flatnonzero(self._clocked & np.array(
+            [v.causality == "output" and v.type in ("Real", "Integer", "Enumeration", "Boolean")
+             for v in sorted(model.variables.values(), key=lambda v: v.vr)], dtype=bool))
+        self._clocked_values = np.zeros(n)  # the clocked outputs as read at the last tick
+        self._in_event = False  # in Event Mode at a tick: clocked inputs may be set
+        self._ticks = np.zeros(len(self._clocks), dtype=np.int64)  # per clock: the index of its next tick
+        self._periods: list[tuple[float, float]] = [(c.interval, c.shift) for c in self._clocks]
+        self._step: tuple[float, float] | None = None  # (the component's step, the base step) when known
         self._alive = False
         try:
-            self._slave.instantiate(loggingOn=True, eventModeUsed=False, earlyReturnAllowed=False, logMessage=logger)
+            self._slave.instantiate(loggingOn=True, eventModeUsed=bool(self._clocks), earlyReturnAllowed=False,
+                                    logMessage=logger)
         except Exception as exc:
             raise FmuCallError(instance_name, "fmi3InstantiateCoSimulation", 3, self.log + [str(exc)]) from None
         self._alive = True
@@ -117,18 +173,27 @@ class FmuInstance3:
         return status
 
     def _set_elements(self, elements: np.ndarray) -> int:
-        """fmi3Set* of the whole variables of these elements from the values last given; returns the status."""
+        """fmi3Set* of the whole variables of these elements from the values last given; returns the status.
+        In Step Mode a clocked input is not set: its value waits for the next tick of its clock."""
         worst = 0
         if self._kernels:
             self._refresh_from_kernels()
+        if self._clocks and self._stepping and not self._in_event:
+            elements = elements[~self._clocked[elements]]
+            if not len(elements):
+                return 0
         for ftype, vrs, nvr, flat in self._plan(elements):
             function = f"fmi3Set{_function(ftype)}"
             if ftype == "String":
                 values = (ctypes.c_char_p * len(flat))(*[self._strings[i].encode() for i in flat])
                 status = self._f[function](self._component, vrs, nvr, values, len(flat))
             elif ftype == "Binary":
-                self.log.append(f"[error] {function}: this master does not set Binary variables")
-                return self._fault(function, 3)
+                data = [self._binaries[i] for i in flat]
+                buffers = [(ctypes.c_uint8 * max(len(b), 1)).from_buffer_copy(b.ljust(1, b"\0")) for b in data]
+                values = (ctypes.POINTER(ctypes.c_uint8) * len(flat))(
+                    *[ctypes.cast(b, ctypes.POINTER(ctypes.c_uint8)) for b in buffers])
+                sizes = (ctypes.c_size_t * len(flat))(*[len(b) for b in data])
+                status = self._f[function](self._component, vrs, nvr, sizes, values, len(flat))
             else:
                 dtype, ctype = _C_TYPES[ftype]
                 source = self._reals if ftype.startswith("Float") else self._ints
@@ -148,7 +213,24 @@ class FmuInstance3:
         return worst
 
     def _get_elements(self, elements: np.ndarray, out: np.ndarray) -> int:
-        """fmi3Get* of the whole variables of these elements, their values written to ``out``; the status."""
+        """fmi3Get* of the whole variables of these elements, their values written to ``out``; the status.
+        A clocked output gives its value as read at the last tick of its clock."""
+        if self._clocks and self._stepping:
+            clocked = self._clocked[elements]
+            if clocked.any():
+                values = self._clocked_values[elements[clocked]]
+                if out.dtype != np.float64 and len(values) and (values.min() < _INT_MIN or values.max() > _INT_MAX):
+                    self.log.append(f"[error] a clocked output's value {values.min()}..{values.max()} does not "
+                                    f"fit the master's 32-bit integer ports")
+                    return self._fault("fmi3GetInt64", 3)
+                rest = np.zeros(int((~clocked).sum()), dtype=out.dtype)
+                status = self._fetch(elements[~clocked], rest) if len(rest) else 0
+                out[clocked], out[~clocked] = values, rest
+                return status
+        return self._fetch(elements, out)
+
+    def _fetch(self, elements: np.ndarray, out: np.ndarray) -> int:
+        """fmi3Get* of the whole variables of these elements from the FMU itself."""
         gathered = np.zeros(len(self.layout.vr), dtype=out.dtype)
         for ftype, vrs, nvr, flat in self._plan(elements):
             function = f"fmi3Get{_function(ftype)}"
@@ -193,6 +275,8 @@ class FmuInstance3:
     def compiled_calls(self, in_port: RealPort, out_port: RealPort):
         """What the compiled step kernel calls for these ports (StepKernel), or None when it cannot: an input
         or output that is part of an array, or of another type than Float64, runs the Python kernel."""
+        if self._clocks:  # its ticks are handled around fmi3DoStep, in Python
+            return None
         ins, outs = self._whole_float64(in_port), self._whole_float64(out_port)
         if ins is None or outs is None:
             return None
@@ -239,6 +323,13 @@ class FmuInstance3:
                                   np.ctypeslib.as_array(ctypes.cast(out, ctypes.POINTER(ctypes.c_int)), shape=(n,)))
 
     def _do_step(self, component, t: float, h: float, no_prior: int) -> int:
+        if self._clocks:
+            due = [i for i, (interval, shift) in enumerate(self._periods)
+                   if t + 0.5 * h > self._t0 + shift + self._ticks[i] * interval]
+            if due:
+                status = self._tick(due)
+                if status > 1:
+                    return status
         status = self._f["fmi3DoStep"](self._component, t, h, bool(no_prior), *self._step_args)
         if status > 1:
             return self._fault("fmi3DoStep", status)
@@ -250,6 +341,60 @@ class FmuInstance3:
                             "return was not allowed at instantiation")
             return self._fault("fmi3DoStep", 3)
         return status
+
+    def _tick(self, due: list[int]) -> int:
+        """Event Mode at a communication point where the clocks ``due`` tick; the status."""
+        f, c = self._f, self._component
+        status = f["fmi3EnterEventMode"](c)
+        if status > 1:
+            return self._fault("fmi3EnterEventMode", status)
+        vrs = (ctypes.c_uint32 * len(due))(*[self._clocks[i].vr for i in due])
+        status = f["fmi3SetClock"](c, vrs, len(due), (ctypes.c_bool * len(due))(*[True] * len(due)))
+        if status > 1:
+            return self._fault("fmi3SetClock", status)
+        self._ticks[due] += 1
+        ticking = np.isin(self.layout.clock_of[self._clocked_inputs], [self._clocks[i].vr for i in due])
+        return self._event(self._clocked_inputs[ticking], due)
+
+    def _event(self, inputs: np.ndarray, due: list[int]) -> int:
+        """In Event Mode: set these clocked inputs, update the discrete states until done, read the clocked
+        outputs (of the clocks ``due``), enter Step Mode; the status."""
+        f, c = self._f, self._component
+        self._in_event = True
+        try:
+            status = self._set_elements(inputs) if len(inputs) else 0
+        finally:
+            self._in_event = False
+        if status > 1:
+            return status
+        flags = [ctypes.c_bool() for _ in range(5)]
+        next_time = ctypes.c_double()
+        for _ in range(_MAX_DISCRETE_UPDATES):
+            status = f["fmi3UpdateDiscreteStates"](c, *[ctypes.byref(b) for b in flags], ctypes.byref(next_time))
+            if status > 1:
+                return self._fault("fmi3UpdateDiscreteStates", status)
+            if flags[1].value:  # terminateSimulation
+                self._terminated = True
+                return self._fault("fmi3DoStep", 2)
+            if not flags[0].value:  # discreteStatesNeedUpdate
+                break
+        else:
+            self.log.append(f"[error] fmi3UpdateDiscreteStates still needs an update after "
+                            f"{_MAX_DISCRETE_UPDATES} calls")
+            return self._fault("fmi3UpdateDiscreteStates", 3)
+        vrs = [self._clocks[i].vr for i in due]
+        outputs = self._clocked_outputs[np.isin(self.layout.clock_of[self._clocked_outputs], vrs)] \
+            if due else self._clocked_outputs
+        if len(outputs):
+            values = np.zeros(len(outputs))
+            status = self._fetch(outputs, values)
+            if status > 1:
+                return status
+            self._clocked_values[outputs] = values
+        status = f["fmi3EnterStepMode"](c)
+        if status > 1:
+            return self._fault("fmi3EnterStepMode", status)
+        return 0
 
     def fail(self, code: int) -> None:
         """Raise FmuCallError for a nonzero StepKernel code, naming the FMI 3 function that failed."""
@@ -263,6 +408,7 @@ class FmuInstance3:
 
     # -------------------------------------------------------------- FmuInstance's interface
     def setup_experiment(self, start_time: float, stop_time: float) -> None:
+        self._t0 = start_time
         self._start_stop = (start_time, stop_time)  # FMI 3.0 passes them to fmi3EnterInitializationMode
 
     def enter_initialization_mode(self) -> None:
@@ -272,6 +418,42 @@ class FmuInstance3:
 
     def exit_initialization_mode(self) -> None:
         self._lifecycle(self._slave.exitInitializationMode, "fmi3ExitInitializationMode")
+        if self._clocks:  # now in Event Mode (FMI 3.0 4.2.2): the fixed clocks' intervals, the initial outputs
+            self._fixed_intervals()
+            self._check(self._event(np.zeros(0, dtype=np.intp), []))
+            self._stepping = True
+
+    def clock_step(self, step: float, base_step: float) -> None:
+        """The component's communication step, which must divide every clock's interval and shift."""
+        self._step = (step, base_step)
+
+    def _fixed_intervals(self) -> None:
+        f, c = self._f, self._component
+        for i, clock in enumerate(self._clocks):
+            if clock.interval_variability != "fixed":
+                continue
+            vr = (ctypes.c_uint32 * 1)(clock.vr)
+            interval, qualifier, shift = (ctypes.c_double * 1)(), (ctypes.c_int * 1)(), (ctypes.c_double * 1)()
+            status = f["fmi3GetIntervalDecimal"](c, vr, 1, interval, qualifier)
+            if status > 1:
+                self._fault("fmi3GetIntervalDecimal", status)
+                self.fail(0)
+            status = f["fmi3GetShiftDecimal"](c, vr, 1, shift)
+            if status > 1:
+                self._fault("fmi3GetShiftDecimal", status)
+                self.fail(0)
+            if qualifier[0] == _INTERVAL_NOT_YET_KNOWN or not interval[0] > 0 or not shift[0] >= 0:
+                raise ClockGridError(self.name, f"component {self.name!r}: its FMI 3.0 fixed clock {clock.name!r} "
+                                                f"has no positive interval after initialization "
+                                                f"(fmi3GetIntervalDecimal gives {interval[0]!r}, qualifier "
+                                                f"{qualifier[0]}; shift {shift[0]!r}); a fixed clock's interval "
+                                                f"must be known when Initialization Mode ends", self.log)
+            self._periods[i] = (interval[0], shift[0])
+            if self._step is not None:
+                problem = clock_grid_problem(self.name, clock, interval[0], shift[0], *self._step)
+                if problem is not None:
+                    raise ClockGridError(self.name, f"{problem} (the interval of a fixed clock, read with "
+                                                    f"fmi3GetIntervalDecimal after initialization)", self.log)
 
     def _lifecycle(self, fn, name: str, **kwargs) -> None:
         from fmpy.fmi1 import FMICallException
@@ -293,9 +475,8 @@ class FmuInstance3:
                 self._reals[var.vr] = value
             elif var.type == "String":
                 self._strings[var.vr] = value
-            elif var.type == "Binary":
-                raise FmuCallError(self.name, "fmi3SetBinary", 3, self.log + [f"{name}: this master does not set "
-                                                                              "Binary variables"])
+            elif var.type == "Binary":  # a hex string (fmu.coerce_value)
+                self._binaries[var.vr] = bytes.fromhex(value)
             else:
                 self._ints[var.vr] = np.array(int(value)).astype(_C_TYPES[var.fmi3_type][0]).astype(np.int64)
             elements.append(var.vr)

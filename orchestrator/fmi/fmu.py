@@ -308,7 +308,8 @@ def model_from_xml(xml: bytes, where: str) -> FmuModel:
 
 # ------------------------------------------------------------------------------------------------ FMI 3.0
 #: FMI 3.0 variable types -> the master's kinds (its ports carry Real as float64, Integer and Boolean as C int;
-#: an FMI 3 Enumeration is an Int64). Binary variables keep their start values: nothing sets or connects them.
+#: an FMI 3 Enumeration is an Int64). Binary parameters and start values are set (hex strings, as fmpy reads
+#: them); nothing connects or records a Binary.
 FMI3_KINDS = {"Float64": "Real", "Float32": "Real", "Int8": "Integer", "UInt8": "Integer", "Int16": "Integer",
               "UInt16": "Integer", "Int32": "Integer", "UInt32": "Integer", "Int64": "Integer",
               "UInt64": "Integer", "Enumeration": "Enumeration", "Boolean": "Boolean", "String": "String",
@@ -331,6 +332,23 @@ class Fmi3Layout:
     size: np.ndarray  # element -> the number of elements of its variable
     type: tuple[str, ...]  # element -> the FMI 3 type of its variable (Float64, Int32, ...)
     start: tuple[Any, ...]  # element -> its start value (None: none declared)
+    #: the FMU's time-based periodic input clocks (orchestrator/fmi/fmi3.py ticks them in Event Mode)
+    clocks: tuple[Fmi3Clock, ...] = ()
+    #: element -> the value reference of the clock that its variable's value changes on (-1: not clocked)
+    clock_of: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class Fmi3Clock:
+    """A time-based periodic input Clock of an FMI 3.0 FMU: it ticks at start time + shift + i interval.
+    ``interval``/``shift`` are the model description's for intervalVariability constant, None for fixed
+    (read with fmi3GetIntervalDecimal/fmi3GetShiftDecimal after initialization)."""
+
+    name: str
+    vr: int
+    interval_variability: str  # constant | fixed
+    interval: float | None
+    shift: float | None
 
 
 def _fmi3_shape(v) -> tuple[int, ...]:
@@ -355,17 +373,14 @@ def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
     import itertools
 
     notes = _validate(xml, md, where)
-    clocked = [v.name for v in md.modelVariables if v.type == "Clock" or v.clocks]
-    if clocked:
-        raise UserError(f"{where} declares clocks or clocked variables ({', '.join(clocked[:6])}"
-                        f"{', ...' if len(clocked) > 6 else ''}); this master imports FMI 3.0 co-simulation FMUs "
-                        "without clocks: clocks, clocked variables and Event Mode are not supported (periodic "
-                        "clocks mapped onto multi-rate steps are not implemented); export the FMU without clocks")
+    clocks = _fmi3_clocks(md, xml, where)
     extras = _variable_extras(xml, fmi3=True)
     variables: dict[str, Variable] = {}
     elements: dict[str, list[str]] = {}  # FMI 3 variable name -> its element names
-    vrs, firsts, sizes, types, starts = [], [], [], [], []
+    vrs, firsts, sizes, types, starts, clock_of = [], [], [], [], [], []
     for v in md.modelVariables:
+        if v.type == "Clock":  # ticked by the instance, not a port
+            continue
         shape = _fmi3_shape(v)
         n = int(np.prod(shape)) if shape else 1
         names = [v.name] if not shape else [
@@ -383,6 +398,7 @@ def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
             sizes.append(n)
             types.append(v.type)
             starts.append(start)
+            clock_of.append(int(v.clocks[0].valueReference) if v.clocks else -1)
         elements[v.name] = names
     deps: dict[str, tuple[str, ...] | None] = {}
     for unknown in md.outputs:
@@ -397,9 +413,62 @@ def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
             given = tuple(e for d in u.dependencies if d.name in inputs for e in elements[d.name])
             initial.update({name: given for name in elements[u.variable.name]})
     layout = Fmi3Layout(np.asarray(vrs, dtype=np.uint32), np.asarray(firsts, dtype=np.intp),
-                        np.asarray(sizes, dtype=np.intp), tuple(types), tuple(starts))
+                        np.asarray(sizes, dtype=np.intp), tuple(types), tuple(starts), clocks,
+                        np.asarray(clock_of, dtype=np.int64))
     return FmuModel(None, md.guid, md.coSimulation.modelIdentifier, md.modelName, md.generationTool or "",
                     variables, deps, initial_dependencies=initial, notes=notes, fmi3=layout)
+
+
+_CLOCK_KINDS = {"tunable": "tunable periodic clock", "changing": "changing aperiodic clock",
+                "countdown": "countdown aperiodic clock", "triggered": "triggered clock"}
+
+
+def _fmi3_clocks(md, xml: bytes, where: str) -> tuple[Fmi3Clock, ...]:
+    """The FMU's clocks, each a time-based periodic input Clock of constant or fixed interval; any other kind
+    refuses the FMU, naming the clock and what it is. fmpy does not read the interval attributes: they are read
+    here from the XML."""
+    import xml.etree.ElementTree as ET
+
+    declared = [v for v in md.modelVariables if v.type == "Clock"]
+    if not declared:
+        return ()
+    names = ", ".join(v.name for v in declared[:6]) + (", ..." if len(declared) > 6 else "")
+    unsupported = "this master ticks time-based periodic input clocks of intervalVariability constant or fixed " \
+                  "in Event Mode, and no other kind"
+    if not md.coSimulation.hasEventMode:
+        raise UserError(f"{where} declares clocks ({names}) but its CoSimulation element does not say "
+                        f'hasEventMode="true": clocks tick in Event Mode only, so they are not supported in this '
+                        f"FMU; {unsupported}")
+    attributes = {e.get("name"): e.attrib for e in ET.fromstring(xml).iter("Clock")}
+    clocks = []
+    for v in declared:
+        a = attributes.get(v.name, {})
+        kind = a.get("intervalVariability", "")
+        problem = None
+        if v.causality != "input":
+            problem = f"an {v.causality} clock (the master activates input clocks only)"
+        elif v.dimensions:
+            problem = "an array of clocks"
+        elif kind not in ("constant", "fixed"):
+            problem = f'intervalVariability="{kind}" (a {_CLOCK_KINDS.get(kind, "clock of an unknown kind")})'
+        interval = shift = None
+        if problem is None and kind == "constant":
+            try:
+                if a.get("intervalDecimal") is not None:
+                    interval, shift = float(a["intervalDecimal"]), float(a.get("shiftDecimal", "0"))
+                elif a.get("intervalCounter") is not None:
+                    resolution = int(a.get("resolution", "1"))
+                    interval = int(a["intervalCounter"]) / resolution
+                    shift = int(a.get("shiftCounter", "0")) / resolution
+            except (ValueError, ZeroDivisionError):
+                interval = None
+            if interval is None or not interval > 0 or not shift >= 0:
+                problem = "a constant clock without a positive intervalDecimal (or intervalCounter/resolution) " \
+                          "and a shift >= 0"
+        if problem is not None:
+            raise UserError(f"{where}: clock {v.name!r} is {problem}, which is not supported: {unsupported}")
+        clocks.append(Fmi3Clock(v.name, int(v.valueReference), kind, interval, shift))
+    return tuple(clocks)
 
 
 #: fmpy's problems that do not matter to co-simulation, which are notes rather than errors: units are only
@@ -618,7 +687,17 @@ def coerce_value(var: Variable, value: Any) -> Any:
             raise ValueError(f"{var.name} = {value!r} is not one of {', '.join(var.allowed)}"
                              f"{did_you_mean(value, var.allowed)}")
         return value
+    if t == "Binary":  # as fmpy reads a Binary start value: hexadecimal digits, two per byte
+        try:
+            return bytes.fromhex(value).hex() if isinstance(value, str) else _no_hex()
+        except ValueError:
+            raise ValueError(f"expected a string of hexadecimal digits, two per byte (such as \"0a0b0c\"), for "
+                             f"Binary variable {var.name!r}, got {value!r}") from None
     raise ValueError(f"variables of type {t} are not supported")
+
+
+def _no_hex():
+    raise ValueError("not a string")
 
 
 def _within_bounds(var: Variable, value):

@@ -17,6 +17,7 @@ from orchestrator.fmi.build import builtin_components, build_fmu, implementation
 from orchestrator.errors import UserError, did_you_mean
 from orchestrator.files import check_regular, file_kind
 from orchestrator.fmi.fmu import FmuModel, Variable, coerce_value, load_model
+from orchestrator.fmi.fmi3 import clock_grid_problem
 from orchestrator.scenario.channels import Channel, record_rounding, resolve_channel
 from orchestrator.scenario.events import Event, resolve_events
 from orchestrator.scenario.input_table import InputTable, read_input_table
@@ -116,6 +117,11 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
         if ratio is None or ratio < 1:
             raise err(("components", name, "step"), f"step {step:g} s is not a positive multiple of "
                                                    f"base_step {base:g} s")
+        for clock in model.fmi3.clocks if model.fmi3 is not None else ():
+            if clock.interval is not None:  # constant; a fixed clock is checked after initialization
+                problem = clock_grid_problem(name, clock, clock.interval, clock.shift, ratio * base, base)
+                if problem is not None:
+                    raise err(("components", name, "step"), problem)
         values: dict[str, Any] = {}
         for section, allowed in (("parameters", ("parameter",)), ("start", ("input", "local", "output"))):
             for key, value in getattr(cspec, section).items():
