@@ -525,12 +525,14 @@ class FmuInstance3:
         return self._terminated or any(kernel._struct.terminated for kernel, _ in self._kernels)
 
     def get_state(self):
-        return self._slave.getFMUState(), self._reals.copy(), self._ints.copy(), list(self._strings)
+        return (self._slave.getFMUState(), self._reals.copy(), self._ints.copy(), list(self._strings),
+                self._ticks.copy(), self._clocked_values.copy())
 
     def set_state(self, state) -> None:
-        fmu_state, reals, ints, strings = state
+        fmu_state, reals, ints, strings, ticks, clocked_values = state
         self._slave.setFMUState(fmu_state)
         self._reals[:], self._ints[:], self._strings[:] = reals, ints, strings
+        self._ticks[:], self._clocked_values[:] = ticks, clocked_values
 
     def close(self) -> None:
         """Terminate and free; safe to call twice and after a failure."""
