@@ -9,7 +9,6 @@ Event Mode sequence itself, and the controller's equations stepped in numpy. Clo
 tick, and a period its step cannot hit, are refused with one paragraph, exit 2."""
 from __future__ import annotations
 
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -17,23 +16,14 @@ import pytest
 
 import orchestrator
 from orchestrator.errors import UserError
-from orchestrator.fmi import build
 from orchestrator.fmi.fmu import load_model
+from tests.fmi3_test_libraries import OSCILLATOR as OSCILLATOR_SOURCES, SAMPLER, compiled, zip_fmu
 
 SOURCES = Path(__file__).parent / "fmi3_test_fmu_clocked"
 OSCILLATOR = Path(__file__).parent / "fmi3_test_fmu"
 H = 0.01
 CLOCK = '<Clock name="tick" valueReference="1" causality="input" intervalVariability="constant" ' \
         'intervalDecimal="0.02"/>'
-
-
-def _zip_fmu(target: Path, xml: bytes, library: Path, identifier: str) -> Path:
-    import fmpy
-
-    with zipfile.ZipFile(target, "w") as z:
-        z.writestr("modelDescription.xml", xml)
-        z.write(library, f"binaries/{fmpy.platform_tuple}/{identifier}.so")
-    return target
 
 
 def _variant(xml: bytes, old: str, new: str) -> bytes:
@@ -45,12 +35,7 @@ def _variant(xml: bytes, old: str, new: str) -> bytes:
 @pytest.fixture(scope="module")
 def fmus(tmp_path_factory) -> dict[str, Path]:
     tmp = tmp_path_factory.mktemp("fmi3_clocks")
-    libs = {}
-    for name, source in (("SampledPI3", SOURCES / "sampler.c"), ("Oscillator3", OSCILLATOR / "oscillator.c")):
-        libs[name] = tmp / f"{name}.so"
-        problem = build._compile_shared_library([source, OSCILLATOR / "fmi3_unsupported.c"], libs[name],
-                                                build.NATIVE_LIBRARIES)
-        assert problem is None, problem
+    libs = {"SampledPI3": compiled(SAMPLER), "Oscillator3": compiled(OSCILLATOR_SOURCES)}
     xml = (SOURCES / "modelDescription.xml").read_bytes()
     assert CLOCK.encode() in xml
     variants = {
@@ -67,9 +52,9 @@ def fmus(tmp_path_factory) -> dict[str, Path]:
                                  '    <InitialUnknown valueReference="1"/>\n    <InitialUnknown valueReference="9"'),
         "no_event_mode": _variant(xml, 'hasEventMode="true"', 'hasEventMode="false"'),
     }
-    paths = {key: _zip_fmu(tmp / f"SampledPI3_{key}.fmu", text, libs["SampledPI3"], "SampledPI3")
+    paths = {key: zip_fmu(tmp / f"SampledPI3_{key}.fmu", text, libs["SampledPI3"], "SampledPI3")
              for key, text in variants.items()}
-    paths["osc"] = _zip_fmu(tmp / "Oscillator3.fmu", (OSCILLATOR / "modelDescription.xml").read_bytes(),
+    paths["osc"] = zip_fmu(tmp / "Oscillator3.fmu", (OSCILLATOR / "modelDescription.xml").read_bytes(),
                             libs["Oscillator3"], "Oscillator3")
     paths["tmp"] = tmp
     return paths

@@ -57,14 +57,90 @@ typedef struct {
      * process, so the process that watches a run can say which component at which step took it down */
     volatile long long *progress;
     long long id;
-    /* 3: the functions above are fmi3SetFloat64, fmi3GetFloat64 and fmi3DoStep; the ports then hold whole
-     * Float64 variables, in_vrs/out_vrs the first n_in_vrs/n_out_vrs entries being their value references, and
-     * every input is set whenever one changed (an FMI 3 array is set whole) */
+    /* 3: the functions above are fmi3SetFloat64, fmi3GetFloat64 and fmi3DoStep; without in_map/out_map the ports
+     * hold whole Float64 variables, in_vrs/out_vrs the first n_in_vrs/n_out_vrs entries being their value
+     * references; either way every input is set whenever one changed (an FMI 3 array is set whole) */
     long long fmi_version;
     size_t n_in_vrs;
     size_t n_out_vrs;
     long long terminated; /* set when fmi3DoStep returned terminateSimulation (the step's code is then 0x22) */
+    /* FMI 3 ports that hold part of an array, or Float32 variables (in_map/out_map not NULL): the calls take the
+     * whole variables touched, the Float64 ones in in_whole/out_whole (value references in_vrs/out_vrs) and the
+     * Float32 ones in in_whole32/out_whole32 (value references in_vrs32/out_vrs32, set and got with
+     * set_float32/get_float32); element i of a port is in_whole[map[i]] for map[i] >= 0, else
+     * in_whole32[-1 - map[i]] (rounded to the nearest float when set). The elements of those variables outside
+     * the port keep the values last given, which Python writes into the whole buffers when it sets them. */
+    const void *set_float32;
+    const void *get_float32;
+    const long long *in_map;
+    double *in_whole;
+    size_t n_in_whole;
+    const unsigned int *in_vrs32;
+    size_t n_in_vrs32;
+    float *in_whole32;
+    size_t n_in_whole32;
+    const long long *out_map;
+    double *out_whole;
+    size_t n_out_whole;
+    const unsigned int *out_vrs32;
+    size_t n_out_vrs32;
+    float *out_whole32;
+    size_t n_out_whole32;
 } StepState;
+
+typedef int (*set_float32_t)(void *, const unsigned int *, size_t, const float *, size_t);
+typedef int (*get_float32_t)(void *, const unsigned int *, size_t, float *, size_t);
+
+/* fmi3SetFloat64/fmi3SetFloat32 of the whole variables behind a mapped input port */
+static int set_mapped(StepState *s, const double *in) {
+    int status = 0, worst = 0;
+    for (size_t i = 0; i < s->n_in; i++) {
+        long long m = s->in_map[i];
+        if (m >= 0)
+            s->in_whole[m] = in[i];
+        else
+            s->in_whole32[-1 - m] = (float)in[i];
+    }
+    if (s->n_in_vrs) {
+        status = ((set_float64_t)(void *)s->set_real)(s->component, s->in_vrs, s->n_in_vrs, s->in_whole,
+                                                       s->n_in_whole);
+        if (status > 1 || PyErr_Occurred())
+            return status;
+        worst = status;
+    }
+    if (s->n_in_vrs32) {
+        status = ((set_float32_t)s->set_float32)(s->component, s->in_vrs32, s->n_in_vrs32, s->in_whole32,
+                                                  s->n_in_whole32);
+        if (status > worst)
+            worst = status;
+    }
+    return worst;
+}
+
+/* fmi3GetFloat64/fmi3GetFloat32 of the whole variables behind a mapped output port, its elements picked */
+static int get_mapped(StepState *s) {
+    int status = 0, worst = 0;
+    if (s->n_out_vrs) {
+        status = ((get_float64_t)(void *)s->get_real)(s->component, s->out_vrs, s->n_out_vrs, s->out_whole,
+                                                       s->n_out_whole);
+        if (status > 1 || PyErr_Occurred())
+            return status;
+        worst = status;
+    }
+    if (s->n_out_vrs32) {
+        status = ((get_float32_t)s->get_float32)(s->component, s->out_vrs32, s->n_out_vrs32, s->out_whole32,
+                                                  s->n_out_whole32);
+        if (status > 1 || PyErr_Occurred())
+            return status;
+        if (status > worst)
+            worst = status;
+    }
+    for (size_t j = 0; j < s->n_out; j++) {
+        long long m = s->out_map[j];
+        s->out_values[j] = m >= 0 ? s->out_whole[m] : (double)s->out_whole32[-1 - m];
+    }
+    return worst;
+}
 
 /* One step of one FMU: 0, a nonzero code, or -1 with a Python exception set. */
 static long step_once(StepState *s, long long k, double t) {
@@ -85,7 +161,9 @@ static long step_once(StepState *s, long long k, double t) {
             }
         }
         if (n) {
-            if (s->fmi_version == 3)
+            if (s->fmi_version == 3 && s->in_map)
+                status = set_mapped(s, in);
+            else if (s->fmi_version == 3)
                 status = ((set_float64_t)(void *)s->set_real)(s->component, s->in_vrs, s->n_in_vrs, in, s->n_in);
             else
                 status = n == s->n_in ? s->set_real(s->component, s->in_vrs, n, in)
@@ -118,7 +196,8 @@ static long step_once(StepState *s, long long k, double t) {
     if (status > 1)
         return (2 << 4) | status;
     if (s->n_out) {
-        status = s->fmi_version == 3
+        status = s->fmi_version == 3 && s->out_map ? get_mapped(s)
+                 : s->fmi_version == 3
                      ? ((get_float64_t)(void *)s->get_real)(s->component, s->out_vrs, s->n_out_vrs, s->out_values,
                                                               s->n_out)
                      : s->get_real(s->component, s->out_vrs, s->n_out, s->out_values);
@@ -338,13 +417,16 @@ static PyObject *advance(PyObject *self, PyObject *const *args, Py_ssize_t nargs
 static PyObject *state_layout(PyObject *self, PyObject *unused) {
     (void)self;
     (void)unused;
-    return Py_BuildValue("(nnnnnnnnnnnnnnnnnnnnnnnnnnn)", (Py_ssize_t)sizeof(StepState),
+    return Py_BuildValue("(nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnn)", (Py_ssize_t)sizeof(StepState),
 #define OFF(f) (Py_ssize_t)offsetof(StepState, f)
                          OFF(set_real), OFF(get_real), OFF(do_step), OFF(component), OFF(h), OFF(ring),
                          OFF(ring_cols), OFF(ring_mask), OFF(n_in), OFF(in_vrs), OFF(in_offsets), OFF(in_cols),
                          OFF(in_values), OFF(last), OFF(changed_vrs), OFF(changed_values), OFF(n_out), OFF(out_vrs),
                          OFF(out_cols), OFF(out_values), OFF(progress), OFF(id), OFF(fmi_version), OFF(n_in_vrs),
-                         OFF(n_out_vrs), OFF(terminated));
+                         OFF(n_out_vrs), OFF(terminated), OFF(set_float32), OFF(get_float32), OFF(in_map),
+                         OFF(in_whole), OFF(n_in_whole), OFF(in_vrs32), OFF(n_in_vrs32), OFF(in_whole32),
+                         OFF(n_in_whole32), OFF(out_map), OFF(out_whole), OFF(n_out_whole), OFF(out_vrs32),
+                         OFF(n_out_vrs32), OFF(out_whole32), OFF(n_out_whole32));
 #undef OFF
 }
 

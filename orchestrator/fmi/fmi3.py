@@ -6,10 +6,12 @@ The master addresses every element of an FMI 3 array as a variable of its own (f
 fmi3Set*/fmi3Get* take whole arrays: setting elements sets all elements of their variables, the others at the
 values last given (the start values until then), and getting elements gets their whole variables.
 
-The step kernel: where a component's Real inputs and outputs are whole Float64 variables, the compiled kernel
-calls fmi3SetFloat64/fmi3DoStep/fmi3GetFloat64 itself (``compiled_calls``); otherwise (part of an array
-connected, a Float32) its Python implementation calls ``_set_real``/``_get_real``/``_do_step`` below, as it
-does a remote instance's. NATIVE_CALLS stays False: the block stepper's recorded-only reads are FMI 2 calls.
+The step kernel: the compiled kernel calls fmi3SetFloat64/fmi3DoStep/fmi3GetFloat64 itself
+(``compiled_calls``): as they are where a component's Real ports are whole Float64 variables, else through an
+Fmi3Mapping of its ports onto the whole Float64 and Float32 variables they touch (part of an array connected, a
+Float32). A component with clocks steps through the Python implementation, which calls
+``_set_real``/``_get_real``/``_do_step`` below, as it does a remote instance's. NATIVE_CALLS stays False: the
+block stepper's recorded-only reads are FMI 2 calls.
 
 Clocks (FMI 3.0 2.2.9, 4.2): an FMU with time-based periodic input clocks (constant or fixed interval) is
 instantiated with Event Mode used. Its tick at t_i = t0 + shift + i interval is handled at the communication
@@ -74,6 +76,58 @@ def _function(ftype: str) -> str:
     return "Int64" if ftype == "Enumeration" else ftype
 
 
+class Fmi3Mapping:
+    """What the compiled kernel needs for ports that hold part of an array, or Float32 variables: per port the
+    whole Float64 and Float32 variables touched (value references, buffers of all their elements) and where
+    each port element sits in them (>= 0 in the Float64 buffer, -1 - j at j of the Float32 one)."""
+
+    def __init__(self, inst: "FmuInstance3", in_port: RealPort, out_port: RealPort):
+        f = inst._f
+        self.set32, self.get32 = f["fmi3SetFloat32"], f["fmi3GetFloat32"]
+        self.ins = self._side(inst, in_port.vrs.astype(np.intp))
+        self.outs = self._side(inst, out_port.vrs.astype(np.intp))
+        self.given(inst._reals)  # what the FMU has been given so far
+
+    @staticmethod
+    def _side(inst: "FmuInstance3", elements: np.ndarray):
+        lay = inst.layout
+        firsts = list(dict.fromkeys(int(f) for f in lay.first[elements]))
+        groups = []
+        for ftype, dtype in (("Float64", np.float64), ("Float32", np.float32)):
+            members = [f for f in firsts if lay.type[f] == ftype]
+            whole = np.concatenate([np.arange(f, f + lay.size[f]) for f in members]).astype(np.intp) \
+                if members else np.zeros(0, dtype=np.intp)
+            vrs = (ctypes.c_uint * max(len(members), 1))(*[int(lay.vr[f]) for f in members])
+            groups.append((whole, np.zeros(max(len(whole), 1), dtype=dtype), len(whole), vrs, len(members)))
+        (whole64, *_), (whole32, *_) = groups
+        position64 = {int(e): i for i, e in enumerate(whole64)}
+        position32 = {int(e): i for i, e in enumerate(whole32)}
+        mapping = np.array([position64[int(e)] if int(e) in position64 else -1 - position32[int(e)]
+                            for e in elements], dtype=np.int64)
+        return (np.ascontiguousarray(mapping), *groups)
+
+    def fill(self, struct) -> None:
+        vp = ctypes.c_void_p
+        struct.set_float32, struct.get_float32 = ctypes.cast(self.set32, vp), ctypes.cast(self.get32, vp)
+        for side, prefix in ((self.ins, "in"), (self.outs, "out")):
+            mapping, (_, buf64, n64, vrs64, nvr64), (_, buf32, n32, vrs32, nvr32) = side
+            setattr(struct, f"{prefix}_map", mapping.ctypes.data)
+            setattr(struct, f"{prefix}_whole", buf64.ctypes.data)
+            setattr(struct, f"n_{prefix}_whole", n64)
+            setattr(struct, f"{prefix}_vrs", ctypes.cast(vrs64, vp))
+            setattr(struct, f"n_{prefix}_vrs", nvr64)
+            setattr(struct, f"{prefix}_vrs32", ctypes.cast(vrs32, vp))
+            setattr(struct, f"n_{prefix}_vrs32", nvr32)
+            setattr(struct, f"{prefix}_whole32", buf32.ctypes.data)
+            setattr(struct, f"n_{prefix}_whole32", n32)
+
+    def given(self, reals: np.ndarray) -> None:
+        """Python set elements of these variables: the kernel's next fmi3Set* sends their values too."""
+        for elements, buffer, n, _, _ in self.ins[1:3]:
+            if n:
+                buffer[:n] = reals[elements]
+
+
 class FmuInstance3:
     """One instance of an FMI 3.0 FmuModel, with its log; see the module docstring."""
 
@@ -108,6 +162,7 @@ class FmuInstance3:
                 self._ints[i] = np.array(int(start)).astype(_C_TYPES[ftype][0]).astype(np.int64)
         self._plans: dict[bytes, list] = {}
         self._kernels: list[tuple[StepKernel, np.ndarray]] = []  # compiled kernels and the elements they set
+        self._mappings: list[Fmi3Mapping] = []  # those kernels' whole-variable buffers
         self._start_stop = (0.0, None)
         self._t0 = 0.0
         self._stepping = False  # after initialization: clocked inputs wait for ticks, clocked outputs are cached
@@ -210,6 +265,8 @@ class FmuInstance3:
             if status > 1:
                 return self._fault(function, status)
             worst = max(worst, status)
+        for mapping in self._mappings:
+            mapping.given(self._reals)
         return worst
 
     def _get_elements(self, elements: np.ndarray, out: np.ndarray) -> int:
@@ -273,20 +330,26 @@ class FmuInstance3:
         return (ctypes.c_uint * max(len(vrs), 1))(*vrs), len(vrs)
 
     def compiled_calls(self, in_port: RealPort, out_port: RealPort):
-        """What the compiled step kernel calls for these ports (StepKernel), or None when it cannot: an input
-        or output that is part of an array, or of another type than Float64, runs the Python kernel."""
-        if self._clocks:  # its ticks are handled around fmi3DoStep, in Python
-            return None
-        ins, outs = self._whole_float64(in_port), self._whole_float64(out_port)
-        if ins is None or outs is None:
+        """What the compiled step kernel calls for these ports (StepKernel), or None when it cannot (a component
+        with clocks, whose ticks are handled around fmi3DoStep in Python). Ports of whole Float64 variables are
+        set and got as they are; ports with part of an array or a Float32 through an Fmi3Mapping."""
+        if self._clocks:
             return None
         f = self._f
+        ins, outs = self._whole_float64(in_port), self._whole_float64(out_port)
+        if ins is None or outs is None:
+            mapping = Fmi3Mapping(self, in_port, out_port)
+            return (3, f["fmi3SetFloat64"], f["fmi3GetFloat64"], f["fmi3DoStep"], None, 0, None, 0, mapping)
         return (3, f["fmi3SetFloat64"], f["fmi3GetFloat64"], f["fmi3DoStep"], ins[0], ins[1], outs[0], outs[1])
 
     def kernel_started(self, kernel: StepKernel, in_port: RealPort) -> None:
         """A compiled kernel sets these inputs from now on; the values it gave are the ones to send when other
-        elements of their variables are set from Python (_set_elements)."""
+        elements of their variables are set from Python (_set_elements), and those Python gives are the ones
+        it sends for the elements outside its port (Fmi3Mapping.given)."""
         self._kernels.append((kernel, in_port.vrs.astype(np.intp)))
+        mapping = kernel._keep[-1][8:]
+        if mapping:
+            self._mappings.append(mapping[0])
 
     def _refresh_from_kernels(self) -> None:
         for kernel, elements in self._kernels:

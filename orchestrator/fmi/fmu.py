@@ -1007,7 +1007,15 @@ class _StepState(ctypes.Structure):
                 ("n_out", ctypes.c_size_t), ("out_vrs", ctypes.c_void_p), ("out_cols", ctypes.c_void_p),
                 ("out_values", ctypes.c_void_p), ("progress", ctypes.c_void_p), ("id", ctypes.c_longlong),
                 ("fmi_version", ctypes.c_longlong), ("n_in_vrs", ctypes.c_size_t), ("n_out_vrs", ctypes.c_size_t),
-                ("terminated", ctypes.c_longlong)]
+                ("terminated", ctypes.c_longlong),
+                # FMI 3 ports with part of an array or Float32 variables (orchestrator/fmi/fmi3.py, Fmi3Mapping)
+                ("set_float32", ctypes.c_void_p), ("get_float32", ctypes.c_void_p),
+                ("in_map", ctypes.c_void_p), ("in_whole", ctypes.c_void_p), ("n_in_whole", ctypes.c_size_t),
+                ("in_vrs32", ctypes.c_void_p), ("n_in_vrs32", ctypes.c_size_t), ("in_whole32", ctypes.c_void_p),
+                ("n_in_whole32", ctypes.c_size_t),
+                ("out_map", ctypes.c_void_p), ("out_whole", ctypes.c_void_p), ("n_out_whole", ctypes.c_size_t),
+                ("out_vrs32", ctypes.c_void_p), ("n_out_vrs32", ctypes.c_size_t), ("out_whole32", ctypes.c_void_p),
+                ("n_out_whole32", ctypes.c_size_t)]
 
 
 def _state_layout() -> tuple[int, ...]:
@@ -1135,7 +1143,7 @@ class StepKernel:
             self._changed_vrs = (ctypes.c_uint * max(in_port.n, 1))()
             self._changed_values = (ctypes.c_double * max(in_port.n, 1))()
             vp = ctypes.c_void_p
-            version, set_real, get_real, do_step, in_vrs, n_in_vrs, out_vrs, n_out_vrs = native
+            version, set_real, get_real, do_step, in_vrs, n_in_vrs, out_vrs, n_out_vrs, *mapping = native
             self._struct = _StepState(
                 ctypes.cast(set_real, vp), ctypes.cast(get_real, vp), ctypes.cast(do_step, vp),
                 self.c, h, ring.ctypes.data, ring.shape[1], mask,
@@ -1145,6 +1153,8 @@ class StepKernel:
                 out_port.n, ctypes.cast(out_vrs, vp), None if out_cols is None else out_cols.ctypes.data,
                 ctypes.cast(out_port.buffer, vp), None if progress is None else progress.ctypes.data, ident,
                 version, n_in_vrs, n_out_vrs, 0)
+            if mapping:  # an FMI 3 port with part of an array or a Float32 (fmi3.Fmi3Mapping)
+                mapping[0].fill(self._struct)
             self._keep += (native,)
             if version == 3:
                 inst.kernel_started(self, in_port)
