@@ -1,12 +1,13 @@
 """FMI 3.0 time-based periodic clocks and Binary parameters in the master (issue 22, "Import": clocks mapped onto
 the master's multi-rate steps, Binary variables).
 
-Subject: SampledPI3, a discrete PI controller on a 50 Hz input clock, written by hand in C against the standard's
-headers (tests/fmi3_test_fmu_clocked/), which refuses an importer that misses a tick, crosses one, or sets its
-clocked input outside one. fmpy's simulate_fmu never activates an input clock (its co-simulation loop calls no
-fmi3SetClock), so the independent references are a loop written here on fmpy's FMU3Slave, calling the standard's
-Event Mode sequence itself, and the controller's equations stepped in numpy. Clock kinds the master does not
-tick, and a period its step cannot hit, are refused with one paragraph, exit 2."""
+Subject: SampledPI3, a discrete PI controller on a 50 Hz input clock with a 25 Hz output clock, written by hand
+in C against the standard's headers (tests/fmi3_test_fmu_clocked/), which refuses an importer that misses a tick,
+crosses one, sets its clocked input outside one, or steps on before the event it asked for. fmpy's simulate_fmu
+never activates an input clock (its co-simulation loop calls no fmi3SetClock), so the independent references
+are a loop written here on fmpy's FMU3Slave, calling the standard's Event Mode sequence itself, the controller's
+equations stepped in numpy, and simulate_fmu for the output clock alone. Clock kinds the master does not
+support, and a period its step cannot hit, are refused with one paragraph, exit 2."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -24,6 +25,8 @@ OSCILLATOR = Path(__file__).parent / "fmi3_test_fmu"
 H = 0.01
 CLOCK = '<Clock name="tick" valueReference="1" causality="input" intervalVariability="constant" ' \
         'intervalDecimal="0.02"/>'
+SLOW = '<Clock name="slow" valueReference="13" causality="output" intervalVariability="constant" ' \
+       'intervalDecimal="0.04"\n      shiftDecimal="0.04"/>'
 
 
 def _variant(xml: bytes, old: str, new: str) -> bytes:
@@ -37,7 +40,7 @@ def fmus(tmp_path_factory) -> dict[str, Path]:
     tmp = tmp_path_factory.mktemp("fmi3_clocks")
     libs = {"SampledPI3": compiled(SAMPLER), "Oscillator3": compiled(OSCILLATOR_SOURCES)}
     xml = (SOURCES / "modelDescription.xml").read_bytes()
-    assert CLOCK.encode() in xml
+    assert CLOCK.encode() in xml and SLOW.encode() in xml
     variants = {
         "pi": xml,
         "fixed": _variant(xml, CLOCK, CLOCK.replace('"constant" intervalDecimal="0.02"', '"fixed"')),
@@ -47,9 +50,10 @@ def fmus(tmp_path_factory) -> dict[str, Path]:
         "countdown": _variant(xml, CLOCK, CLOCK.replace('"constant" intervalDecimal="0.02"', '"countdown"')),
         "changing": _variant(xml, CLOCK, CLOCK.replace('"constant" intervalDecimal="0.02"', '"changing"')),
         "tunable": _variant(xml, CLOCK, CLOCK.replace('"constant"', '"tunable"')),
-        "output_clock": _variant(_variant(xml, CLOCK, CLOCK.replace('causality="input"', 'causality="output"')),
-                                 '    <InitialUnknown valueReference="9"', '    <Output valueReference="1"/>\n'
-                                 '    <InitialUnknown valueReference="1"/>\n    <InitialUnknown valueReference="9"'),
+        "late": _variant(xml, CLOCK, CLOCK.replace('"0.02"', '"0.02" shiftDecimal="10"')),
+        "triggered_output": _variant(xml, SLOW, SLOW.replace('intervalVariability="constant" intervalDecimal="0.04"'
+                                                             '\n      shiftDecimal="0.04"',
+                                                             'intervalVariability="triggered"')),
         "no_event_mode": _variant(xml, 'hasEventMode="true"', 'hasEventMode="false"'),
     }
     paths = {key: zip_fmu(tmp / f"SampledPI3_{key}.fmu", text, libs["SampledPI3"], "SampledPI3")
@@ -93,9 +97,10 @@ def _pi_ticks(n_steps: int, every: int, first: int, u, r, kp: float, ki: float, 
 
 def _fmpy_loop(path: Path, n_steps: int, every: int, parameters: dict, u: float) -> np.ndarray:
     """SampledPI3 co-simulated on fmpy's FMU3Slave directly, as FMI 3.0 (4.2) describes a clocked
-    co-simulation: Event Mode after initialization, then at each tick fmi3EnterEventMode, fmi3SetClock,
-    fmi3UpdateDiscreteStates until none is needed, fmi3EnterStepMode, and fmi3DoStep between communication
-    points. Rows (y, ticks, z) read after each step, as the master records them."""
+    co-simulation: Event Mode after initialization, then at each input tick fmi3EnterEventMode, fmi3SetClock,
+    fmi3UpdateDiscreteStates until none is needed, fmi3EnterStepMode, and after a fmi3DoStep that asks for it
+    (eventHandlingNeeded) an Event Mode in which fmi3GetClock finds the output clock ticking. Rows
+    (y, ticks, z, slow_ticks) read after each step, as the master records them."""
     from fmpy import extract, read_model_description
     from fmpy.fmi3 import FMU3Slave
 
@@ -115,17 +120,26 @@ def _fmpy_loop(path: Path, n_steps: int, every: int, parameters: dict, u: float)
         slave.enterStepMode()
 
         def outputs():
-            return (slave.getFloat64([vr["y"]])[0], slave.getInt32([vr["ticks"]])[0], slave.getFloat64([vr["z"]])[0])
+            return (slave.getFloat64([vr["y"]])[0], slave.getInt32([vr["ticks"]])[0], slave.getFloat64([vr["z"]])[0],
+                    slave.getInt32([vr["slow_ticks"]])[0])
+
+        def event_mode(clocks):
+            """clocks: set these input clocks, or None: see which output clocks tick (the FMU's event)"""
+            slave.enterEventMode()
+            if clocks is None:
+                assert slave.getClock([vr["slow"]]) == [True]
+            else:
+                slave.setClock([vr[c] for c in clocks], [True] * len(clocks))
+            while slave.updateDiscreteStates()[0]:
+                pass
+            slave.enterStepMode()
 
         rows = [outputs()]
         for k in range(n_steps):
             if k % every == 0:
-                slave.enterEventMode()
-                slave.setClock([vr["tick"]], [True])
-                while slave.updateDiscreteStates()[0]:
-                    pass
-                slave.enterStepMode()
-            slave.doStep(k * H, H)
+                event_mode(["tick"])
+            if slave.doStep(k * H, H)[0]:  # eventHandlingNeeded
+                event_mode(None)
             rows.append(outputs())
         slave.terminate()
     finally:
@@ -139,9 +153,9 @@ def test_the_clocked_fmu_validates_clean(fmus):
     for key in ("pi", "fixed", "shifted"):
         assert validate_fmu(str(fmus[key])) == [], key
     model = load_model(fmus["pi"])
-    (clock,) = model.fmi3.clocks
-    assert (clock.name, clock.interval_variability, clock.interval, clock.shift) == ("tick", "constant", 0.02, 0.0)
-    assert "tick" not in model.variables  # a clock is ticked by the master, not a port
+    assert [(c.name, c.causality, c.interval_variability, c.interval, c.shift) for c in model.fmi3.clocks] == \
+        [("tick", "input", "constant", 0.02, 0.0), ("slow", "output", "constant", 0.04, 0.04)]
+    assert "tick" not in model.variables and "slow" not in model.variables  # clocks are not ports
     assert load_model(fmus["shifted"]).fmi3.clocks[0].shift == 0.01
     assert load_model(fmus["fixed"]).fmi3.clocks[0].interval is None
 
@@ -154,17 +168,42 @@ def test_a_constant_clock_ticks_on_every_second_step_as_fmpys_api_loop_and_numpy
     start: {{u: 0.25}}
 record:
   interval: {H}
-  variables: [pi.y, pi.ticks, pi.z]
+  variables: [pi.y, pi.ticks, pi.z, pi.slow_ticks]
 """)
     result, rows = _run(path)
-    assert rows.shape == (21, 4)
+    assert rows.shape == (21, 5)
     reference = _fmpy_loop(fmus["pi"], 20, 2, {"kp": 1.5, "ki": 4.0}, 0.25)
     assert rows[:, 1:].tobytes() == reference.tobytes()
     expected = _pi_ticks(20, 2, 0, lambda k: 0.25, lambda k: 1.0, 1.5, 4.0, 0.02)
-    np.testing.assert_allclose(rows[:, 1:], expected, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rows[:, 1:4], expected, rtol=0, atol=1e-12)
     # ten ticks at t = 0, 0.02, ..., 0.18, each seen one step later; y grows by ki T e per tick
     assert np.array_equal(rows[:, 2], np.r_[0, np.repeat(np.arange(1, 11), 2)])
-    assert result.summary["step_kernel"] in ("c", "python")
+    # the output clock ticks at t = 0.04, 0.08, ...: the step that reaches it asks for the Event Mode, seen at once
+    assert np.array_equal(rows[:, 4], np.arange(21) // 4)
+
+
+def test_an_output_clock_ticks_as_in_fmpys_simulate_fmu(fmus):
+    """fmpy's simulate_fmu with Event Mode enters it when fmi3DoStep asks (it never activates an input clock:
+    here the input clock's first tick is after the run)."""
+    import fmpy
+
+    path = _scenario(fmus["tmp"], "late", f"""components:
+  pi:
+    fmu: {fmus['late']}
+    parameters: {{shift: 10.0}}
+record:
+  interval: {H}
+  variables: [pi.ticks, pi.slow_ticks]
+""")
+    rows = _run(path)[1]
+    reference = fmpy.simulate_fmu(str(fmus["late"]), stop_time=0.2, step_size=H, output_interval=H,
+                                  use_event_mode=True, start_values={"shift": 10.0},
+                                  output=["ticks", "slow_ticks"])
+    # fmpy records an event's time twice, before and after the Event Mode: the master's row is the one after
+    after = reference[np.r_[reference["time"][1:] != reference["time"][:-1], True]]
+    assert len(reference) == 26 and len(after) == len(rows) == 21 and np.array_equal(after["time"], rows[:, 0])
+    assert np.array_equal(rows[:, 1], after["ticks"]) and not rows[:, 1].any()
+    assert np.array_equal(rows[:, 2], after["slow_ticks"]) and np.array_equal(rows[:, 2], np.arange(21) // 4)
 
 
 def _closed_loop(fmus, name: str, pi_key: str, extra: str = "", stop_time: float = 0.2) -> np.ndarray:
@@ -260,18 +299,18 @@ def test_a_period_the_components_step_misses_is_one_paragraph_exit_2(fmus):
     assert "'tick'" in out.reason and "fixed interval 0.025 s" in out.reason and "step 0.01 s" in out.reason
 
 
-@pytest.mark.parametrize("key, what", [("triggered", 'intervalVariability="triggered"'),
-                                       ("countdown", 'intervalVariability="countdown"'),
-                                       ("changing", 'intervalVariability="changing"'),
-                                       ("tunable", 'intervalVariability="tunable"'),
-                                       ("output_clock", "an output clock"),
-                                       ("no_event_mode", 'hasEventMode="true"')])
-def test_every_other_clock_kind_is_refused_naming_it(fmus, key, what):
+@pytest.mark.parametrize("key, clock, what", [
+    ("triggered", "'tick'", 'intervalVariability="triggered" (a triggered clock)'),
+    ("countdown", "'tick'", 'intervalVariability="countdown" (a countdown aperiodic clock)'),
+    ("changing", "'tick'", 'intervalVariability="changing" (a changing aperiodic clock)'),
+    ("tunable", "'tick'", 'intervalVariability="tunable" (a tunable periodic clock)'),
+    ("triggered_output", "'slow'", 'an output clock of intervalVariability="triggered"'),
+    ("no_event_mode", "(tick, slow)", 'hasEventMode="true"')])
+def test_every_other_clock_kind_is_refused_naming_it(fmus, key, clock, what):
     with pytest.raises(UserError) as raised:
         load_model(fmus[key])
     message = str(raised.value)
-    assert "'tick'" in message or "(tick)" in message
-    assert what in message and "not supported" in message and "\n" not in message
+    assert clock in message and what in message and "not supported" in message and "\n" not in message
 
 
 def test_binary_parameters_are_hex_strings_as_fmpy_reads_them(fmus):

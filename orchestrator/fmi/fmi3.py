@@ -13,15 +13,18 @@ Float32). A component with clocks steps through the Python implementation, which
 ``_set_real``/``_get_real``/``_do_step`` below, as it does a remote instance's. NATIVE_CALLS stays False: the
 block stepper's recorded-only reads are FMI 2 calls.
 
-Clocks (FMI 3.0 2.2.9, 4.2): an FMU with time-based periodic input clocks (constant or fixed interval) is
-instantiated with Event Mode used. Its tick at t_i = t0 + shift + i interval is handled at the communication
-point t_i, with the inputs the master applies from t_i, before the fmi3DoStep from t_i: fmi3EnterEventMode,
-fmi3SetClock, the clocked inputs set, fmi3UpdateDiscreteStates until no update is needed, the clocked outputs
-read, fmi3EnterStepMode. Clocked inputs are set only there (their values wait until the tick); clocked outputs
-are read only there (and after initialization), and the master reads those values at its next communication
-point, as it reads every output at the end of a step. The component's step must divide interval and shift
-(clock_grid_problem): checked when the scenario is loaded for a constant clock, after initialization for a
-fixed one. Such a component steps through the Python kernel.
+Clocks (FMI 3.0 2.2.9, 4.2): an FMU with time-based periodic clocks (input clocks of constant or fixed
+interval, output clocks of constant interval) is instantiated with Event Mode used. An input clock's tick at
+t_i = t0 + shift + i interval is handled at the communication point t_i, with the inputs the master applies
+from t_i, before the fmi3DoStep from t_i: fmi3EnterEventMode, fmi3SetClock, the clocked inputs set, the clocked
+outputs got, fmi3UpdateDiscreteStates until no update is needed, fmi3EnterStepMode; the master reads those
+outputs at its next communication point, as it reads every output at the end of a step. An output clock's
+tick makes the fmi3DoStep that reaches it return eventHandlingNeeded: an Event Mode follows at once, in which
+fmi3GetClock names the ticking output clocks and their clocked outputs are got. Clocked inputs are set only in
+those Event Modes (their values wait until the tick); clocked outputs are got only there (and after
+initialization). The component's step must divide interval and shift (clock_grid_problem): checked when the
+scenario is loaded for a constant clock, after initialization for a fixed one. Such a component steps through
+the Python kernel.
 """
 from __future__ import annotations
 
@@ -65,8 +68,9 @@ def clock_grid_problem(component: str, clock, interval: float, shift: float, ste
     """Why the component's communication points t0 + k step miss some tick of ``clock`` (None: they hit all)."""
     if _is_multiple(interval, step) and _is_multiple(shift, step):
         return None
-    return (f"component {component!r}: its FMI 3.0 input clock {clock.name!r} ({clock.interval_variability} "
-            f"interval {interval:g} s, shift {shift:g} s) ticks where the component has no communication point: "
+    return (f"component {component!r}: its FMI 3.0 {clock.causality} clock {clock.name!r} "
+            f"({clock.interval_variability} interval {interval:g} s, shift {shift:g} s) ticks where the component "
+            f"has no communication point: "
             f"its step {step:g} s (base_step {base_step:g} s) must divide both the interval and the shift, since "
             f"the master handles a tick only at a communication point; give the component a step that does (or "
             f"a base_step that does, the default step)")
@@ -185,7 +189,9 @@ class FmuInstance3:
              for v in sorted(model.variables.values(), key=lambda v: v.vr)], dtype=bool))
         self._clocked_values = np.zeros(n)  # the clocked outputs as read at the last tick
         self._in_event = False  # in Event Mode at a tick: clocked inputs may be set
-        self._ticks = np.zeros(len(self._clocks), dtype=np.int64)  # per clock: the index of its next tick
+        self._input_clocks = [i for i, clock in enumerate(self._clocks) if clock.causality == "input"]
+        self._output_clocks = [i for i, clock in enumerate(self._clocks) if clock.causality == "output"]
+        self._ticks = np.zeros(len(self._clocks), dtype=np.int64)  # per input clock: the index of its next tick
         self._periods: list[tuple[float, float]] = [(c.interval, c.shift) for c in self._clocks]
         self._step: tuple[float, float] | None = None  # (the component's step, the base step) when known
         self._alive = False
@@ -387,8 +393,8 @@ class FmuInstance3:
 
     def _do_step(self, component, t: float, h: float, no_prior: int) -> int:
         if self._clocks:
-            due = [i for i, (interval, shift) in enumerate(self._periods)
-                   if t + 0.5 * h > self._t0 + shift + self._ticks[i] * interval]
+            due = [i for i in self._input_clocks
+                   if t + 0.5 * h > self._t0 + self._periods[i][1] + self._ticks[i] * self._periods[i][0]]
             if due:
                 status = self._tick(due)
                 if status > 1:
@@ -403,33 +409,62 @@ class FmuInstance3:
             self.log.append(f"[error] fmi3DoStep returned early at t = {self._last_time.value!r} although early "
                             "return was not allowed at instantiation")
             return self._fault("fmi3DoStep", 3)
+        if self._flags[0].value and self._clocks:  # eventHandlingNeeded: an output clock ticks at t + h
+            event = self._output_event()
+            if event > 1:
+                return event
         return status
 
     def _tick(self, due: list[int]) -> int:
-        """Event Mode at a communication point where the clocks ``due`` tick; the status."""
+        """Event Mode at a communication point where the input clocks ``due`` tick; the status."""
         f, c = self._f, self._component
         status = f["fmi3EnterEventMode"](c)
         if status > 1:
             return self._fault("fmi3EnterEventMode", status)
-        vrs = (ctypes.c_uint32 * len(due))(*[self._clocks[i].vr for i in due])
-        status = f["fmi3SetClock"](c, vrs, len(due), (ctypes.c_bool * len(due))(*[True] * len(due)))
+        vrs = [self._clocks[i].vr for i in due]
+        status = f["fmi3SetClock"](c, (ctypes.c_uint32 * len(vrs))(*vrs), len(vrs),
+                                   (ctypes.c_bool * len(vrs))(*[True] * len(vrs)))
         if status > 1:
             return self._fault("fmi3SetClock", status)
         self._ticks[due] += 1
-        ticking = np.isin(self.layout.clock_of[self._clocked_inputs], [self._clocks[i].vr for i in due])
-        return self._event(self._clocked_inputs[ticking], due)
+        return self._event(vrs)
 
-    def _event(self, inputs: np.ndarray, due: list[int]) -> int:
-        """In Event Mode: set these clocked inputs, update the discrete states until done, read the clocked
-        outputs (of the clocks ``due``), enter Step Mode; the status."""
+    def _output_event(self) -> int:
+        """Event Mode after a step that asked for it: the output clocks fmi3GetClock says are active; the status."""
         f, c = self._f, self._component
-        self._in_event = True
-        try:
-            status = self._set_elements(inputs) if len(inputs) else 0
-        finally:
-            self._in_event = False
+        status = f["fmi3EnterEventMode"](c)
         if status > 1:
-            return status
+            return self._fault("fmi3EnterEventMode", status)
+        vrs = [self._clocks[i].vr for i in self._output_clocks]
+        active = (ctypes.c_bool * max(len(vrs), 1))()
+        if vrs:
+            status = f["fmi3GetClock"](c, (ctypes.c_uint32 * len(vrs))(*vrs), len(vrs), active)
+            if status > 1:
+                return self._fault("fmi3GetClock", status)
+        return self._event([vr for vr, on in zip(vrs, active) if on])
+
+    def _event(self, clocks: list[int] | None) -> int:
+        """In Event Mode with the clocks of these value references active (None: after initialization, none):
+        set their clocked inputs, get their clocked outputs (which evaluates them, FMI 3.0 2.2.9), update the
+        discrete states until no update is needed, enter Step Mode; the status."""
+        f, c, lay = self._f, self._component, self.layout
+        if clocks:
+            self._in_event = True
+            try:
+                inputs = self._clocked_inputs[np.isin(lay.clock_of[self._clocked_inputs], clocks)]
+                status = self._set_elements(inputs) if len(inputs) else 0
+            finally:
+                self._in_event = False
+            if status > 1:
+                return status
+        outputs = self._clocked_outputs if clocks is None else \
+            self._clocked_outputs[np.isin(lay.clock_of[self._clocked_outputs], clocks)]
+        if len(outputs):
+            values = np.zeros(len(outputs))
+            status = self._fetch(outputs, values)
+            if status > 1:
+                return status
+            self._clocked_values[outputs] = values
         flags = [ctypes.c_bool() for _ in range(5)]
         next_time = ctypes.c_double()
         for _ in range(_MAX_DISCRETE_UPDATES):
@@ -445,15 +480,6 @@ class FmuInstance3:
             self.log.append(f"[error] fmi3UpdateDiscreteStates still needs an update after "
                             f"{_MAX_DISCRETE_UPDATES} calls")
             return self._fault("fmi3UpdateDiscreteStates", 3)
-        vrs = [self._clocks[i].vr for i in due]
-        outputs = self._clocked_outputs[np.isin(self.layout.clock_of[self._clocked_outputs], vrs)] \
-            if due else self._clocked_outputs
-        if len(outputs):
-            values = np.zeros(len(outputs))
-            status = self._fetch(outputs, values)
-            if status > 1:
-                return status
-            self._clocked_values[outputs] = values
         status = f["fmi3EnterStepMode"](c)
         if status > 1:
             return self._fault("fmi3EnterStepMode", status)
@@ -483,7 +509,7 @@ class FmuInstance3:
         self._lifecycle(self._slave.exitInitializationMode, "fmi3ExitInitializationMode")
         if self._clocks:  # now in Event Mode (FMI 3.0 4.2.2): the fixed clocks' intervals, the initial outputs
             self._fixed_intervals()
-            self._check(self._event(np.zeros(0, dtype=np.intp), []))
+            self._check(self._event(None))
             self._stepping = True
 
     def clock_step(self, step: float, base_step: float) -> None:

@@ -340,13 +340,14 @@ class Fmi3Layout:
 
 @dataclass(frozen=True)
 class Fmi3Clock:
-    """A time-based periodic input Clock of an FMI 3.0 FMU: it ticks at start time + shift + i interval.
+    """A time-based periodic Clock of an FMI 3.0 FMU: it ticks at start time + shift + i interval.
     ``interval``/``shift`` are the model description's for intervalVariability constant, None for fixed
     (read with fmi3GetIntervalDecimal/fmi3GetShiftDecimal after initialization)."""
 
     name: str
     vr: int
-    interval_variability: str  # constant | fixed
+    causality: str  # input: the master activates it; output: the FMU does (eventHandlingNeeded from fmi3DoStep)
+    interval_variability: str  # constant | fixed (input clocks only)
     interval: float | None
     shift: float | None
 
@@ -403,15 +404,15 @@ def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
     deps: dict[str, tuple[str, ...] | None] = {}
     for unknown in md.outputs:
         given = None if unknown.dependencies is None else tuple(
-            e for d in unknown.dependencies for e in elements[d.name])
-        for name in elements[unknown.variable.name]:
+            e for d in unknown.dependencies for e in elements.get(d.name, ()))
+        for name in elements.get(unknown.variable.name, ()):  # an output clock is no port
             deps[name] = given
     inputs = {v.name for v in md.modelVariables if v.causality == "input"}
     initial = {}
     for u in md.initialUnknowns:
         if u.dependencies is not None:
-            given = tuple(e for d in u.dependencies if d.name in inputs for e in elements[d.name])
-            initial.update({name: given for name in elements[u.variable.name]})
+            given = tuple(e for d in u.dependencies if d.name in inputs for e in elements.get(d.name, ()))
+            initial.update({name: given for name in elements.get(u.variable.name, ())})
     layout = Fmi3Layout(np.asarray(vrs, dtype=np.uint32), np.asarray(firsts, dtype=np.intp),
                         np.asarray(sizes, dtype=np.intp), tuple(types), tuple(starts), clocks,
                         np.asarray(clock_of, dtype=np.int64))
@@ -419,8 +420,9 @@ def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
                     variables, deps, initial_dependencies=initial, notes=notes, fmi3=layout)
 
 
-_CLOCK_KINDS = {"tunable": "tunable periodic clock", "changing": "changing aperiodic clock",
-                "countdown": "countdown aperiodic clock", "triggered": "triggered clock"}
+_CLOCK_KINDS = {"fixed": "fixed periodic clock", "tunable": "tunable periodic clock",
+                "changing": "changing aperiodic clock", "countdown": "countdown aperiodic clock",
+                "triggered": "triggered clock"}
 
 
 def _fmi3_clocks(md, xml: bytes, where: str) -> tuple[Fmi3Clock, ...]:
@@ -433,8 +435,9 @@ def _fmi3_clocks(md, xml: bytes, where: str) -> tuple[Fmi3Clock, ...]:
     if not declared:
         return ()
     names = ", ".join(v.name for v in declared[:6]) + (", ..." if len(declared) > 6 else "")
-    unsupported = "this master ticks time-based periodic input clocks of intervalVariability constant or fixed " \
-                  "in Event Mode, and no other kind"
+    unsupported = "this master supports time-based periodic clocks in Event Mode: input clocks of " \
+                  "intervalVariability constant or fixed, output clocks of intervalVariability constant, and no " \
+                  "other kind"
     if not md.coSimulation.hasEventMode:
         raise UserError(f"{where} declares clocks ({names}) but its CoSimulation element does not say "
                         f'hasEventMode="true": clocks tick in Event Mode only, so they are not supported in this '
@@ -445,8 +448,12 @@ def _fmi3_clocks(md, xml: bytes, where: str) -> tuple[Fmi3Clock, ...]:
         a = attributes.get(v.name, {})
         kind = a.get("intervalVariability", "")
         problem = None
-        if v.causality != "input":
-            problem = f"an {v.causality} clock (the master activates input clocks only)"
+        if v.causality not in ("input", "output"):
+            problem = f"a {v.causality} clock"
+        elif v.causality == "output" and kind != "constant":
+            problem = f'an output clock of intervalVariability="{kind}" (a ' \
+                      f'{_CLOCK_KINDS.get(kind, kind + " clock")} ticking when the FMU decides, between the ' \
+                      f"master's communication points)"
         elif v.dimensions:
             problem = "an array of clocks"
         elif kind not in ("constant", "fixed"):
@@ -467,7 +474,7 @@ def _fmi3_clocks(md, xml: bytes, where: str) -> tuple[Fmi3Clock, ...]:
                           "and a shift >= 0"
         if problem is not None:
             raise UserError(f"{where}: clock {v.name!r} is {problem}, which is not supported: {unsupported}")
-        clocks.append(Fmi3Clock(v.name, int(v.valueReference), kind, interval, shift))
+        clocks.append(Fmi3Clock(v.name, int(v.valueReference), v.causality, kind, interval, shift))
     return tuple(clocks)
 
 

@@ -3,7 +3,7 @@
   fmiVersion="3.0"
   modelName="SampledPI3"
   instantiationToken="{8d2b6f40-3c1e-4a57-9b0d-5e7f6a1c2b3d}"
-  description="A discrete PI controller on a 50 Hz periodic input clock, written by hand in C (sampler.c)"
+  description="A discrete PI controller on a 50 Hz periodic input clock, with a 25 Hz output clock, written by hand in C (sampler.c)"
   generationTool="quadrotor-cosim tests"
   variableNamingConvention="structured">
   <CoSimulation
@@ -30,13 +30,20 @@
     </Binary>
     <Int32 name="tag_sum" valueReference="11" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="shift" valueReference="12" causality="parameter" variability="fixed" start="0"/>
+    <Clock name="slow" valueReference="13" causality="output" intervalVariability="constant" intervalDecimal="0.04"
+      shiftDecimal="0.04"/>
+    <Int32 name="slow_ticks" valueReference="14" causality="output" variability="discrete" clocks="13"
+      initial="calculated"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="7" dependencies=""/>
     <Output valueReference="8" dependencies=""/>
     <Output valueReference="9" dependencies=""/>
     <Output valueReference="11" dependencies=""/>
+    <Output valueReference="13" dependencies=""/>
+    <Output valueReference="14" dependencies=""/>
     <InitialUnknown valueReference="9" dependencies=""/>
+    <InitialUnknown valueReference="13" dependencies=""/>
     <InitialUnknown valueReference="11" dependencies="10"/>
   </ModelStructure>
 </fmiModelDescription>

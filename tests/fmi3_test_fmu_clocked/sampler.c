@@ -1,11 +1,15 @@
 /* SampledPI3: a sampled-data component for FMI 3.0 co-simulation with Event Mode, written by hand against the
  * standard's headers (fmpy ships them), the independent subject of tests/test_fmi3_clocks.py. A discrete PI
  * controller ticking on the time-based periodic input Clock `tick` (period T = `period`, first tick at the start
- * time plus `shift`): at tick k, in Event Mode,
+ * time plus `shift`): at tick k, in Event Mode (computed when a clocked output is got, or else in
+ * fmi3UpdateDiscreteStates, as the standard's clocked partitions are),
  *     e_k = r_k - u(t_k),   I_k = I_{k-1} + T e_k,   y_k = kp e_k + ki I_k,   ticks = k + 1,
  * with r a clocked input (set in Event Mode only while `tick` is active) and y, ticks clocked outputs; between
  * ticks y is held (zero-order hold) and integrated in Step Mode, z(t) = integral of y from the start time.
  * A Binary parameter `tag` is summarized in the Int32 output tag_sum = sum over i of (i + 1) byte_i.
+ * A periodic output Clock `slow` ticks every SLOW_INTERVAL from the start time plus SLOW_INTERVAL: the fmi3DoStep
+ * that reaches a tick returns eventHandlingNeeded, and in that Event Mode the clocked output slow_ticks counts
+ * it; a doStep before the event is handled, or across a tick, answers fmi3Error.
  * The FMU checks its importer: a tick set at another time than the one due, a doStep that crosses a tick or
  * starts at one not handled, a clocked input set while its clock is inactive, each answers fmi3Error. The model
  * description declares `tick` constant (intervalDecimal) or fixed (fmi3GetIntervalDecimal gives `period` after
@@ -19,7 +23,8 @@
 #include "fmi3Functions.h"
 
 enum { VR_TIME = 0, VR_TICK = 1, VR_KP = 2, VR_KI = 3, VR_PERIOD = 4, VR_U = 5, VR_R = 6, VR_Y = 7, VR_TICKS = 8,
-       VR_Z = 9, VR_TAG = 10, VR_TAG_SUM = 11, VR_SHIFT = 12 };
+       VR_Z = 9, VR_TAG = 10, VR_TAG_SUM = 11, VR_SHIFT = 12, VR_SLOW = 13, VR_SLOW_TICKS = 14 };
+#define SLOW_INTERVAL 0.04 /* the output clock's intervalDecimal and shiftDecimal */
 enum { INSTANTIATED, INITIALIZATION, EVENT, STEP, TERMINATED };
 #define TAG_MAX 64
 
@@ -29,10 +34,10 @@ typedef struct {
     fmi3Boolean logging;
     int mode;
     double start, time, kp, ki, period, shift, u, r, y, integral, z;
-    fmi3Int32 ticks, tag_sum;
+    fmi3Int32 ticks, tag_sum, slow_ticks;
     fmi3Byte tag[TAG_MAX];
     size_t tag_size;
-    fmi3Boolean active, computed, interval_reported;
+    fmi3Boolean active, computed, interval_reported, slow_active, slow_computed;
 } Sampler;
 
 static void logf_(Sampler *s, fmi3Status status, const char *fmt, ...) {
@@ -151,8 +156,9 @@ fmi3Status fmi3GetClock(fmi3Instance instance, const fmi3ValueReference valueRef
                         fmi3Clock values[]) {
     Sampler *s = instance;
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_TICK) return refuse(s, "fmi3GetClock of a variable that is not a clock");
-        values[i] = s->active;
+        if (valueReferences[i] == VR_TICK) values[i] = s->active;
+        else if (valueReferences[i] == VR_SLOW) values[i] = s->slow_active;
+        else return refuse(s, "fmi3GetClock of a variable that is not a clock");
     }
     return fmi3OK;
 }
@@ -180,12 +186,9 @@ fmi3Status fmi3GetShiftDecimal(fmi3Instance instance, const fmi3ValueReference v
     return fmi3OK;
 }
 
-fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
-                                    fmi3Boolean *terminateSimulation, fmi3Boolean *nominalsOfContinuousStatesChanged,
-                                    fmi3Boolean *valuesOfContinuousStatesChanged, fmi3Boolean *nextEventTimeDefined,
-                                    fmi3Float64 *nextEventTime) {
-    Sampler *s = instance;
-    if (s->mode != EVENT) return refuse(s, "fmi3UpdateDiscreteStates outside Event Mode");
+/* the clocked partitions of the active clocks, once per Event Mode */
+static void compute(Sampler *s) {
+    if (s->mode != EVENT) return;
     if (s->active && !s->computed) {
         const double e = s->r - s->u;
         s->integral += s->period * e;
@@ -193,6 +196,21 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
         s->ticks += 1;
         s->computed = fmi3True;
     }
+    if (s->slow_active && !s->slow_computed) {
+        s->slow_ticks += 1;
+        s->slow_computed = fmi3True;
+    }
+}
+
+static double slow_time(const Sampler *s, fmi3Int32 k) { return s->start + (double)(k + 1) * SLOW_INTERVAL; }
+
+fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
+                                    fmi3Boolean *terminateSimulation, fmi3Boolean *nominalsOfContinuousStatesChanged,
+                                    fmi3Boolean *valuesOfContinuousStatesChanged, fmi3Boolean *nextEventTimeDefined,
+                                    fmi3Float64 *nextEventTime) {
+    Sampler *s = instance;
+    if (s->mode != EVENT) return refuse(s, "fmi3UpdateDiscreteStates outside Event Mode");
+    compute(s);
     *discreteStatesNeedUpdate = fmi3False;
     *terminateSimulation = fmi3False;
     *nominalsOfContinuousStatesChanged = fmi3False;
@@ -205,7 +223,7 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
 fmi3Status fmi3EnterStepMode(fmi3Instance instance) {
     Sampler *s = instance;
     if (s->mode != EVENT) return unsupported(instance, "fmi3EnterStepMode outside Event Mode");
-    s->active = s->computed = fmi3False;
+    s->active = s->computed = s->slow_active = s->slow_computed = fmi3False;
     s->mode = STEP;
     return fmi3OK;
 }
@@ -229,7 +247,7 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
         case VR_SHIFT: values[i] = s->shift; break;
         case VR_U: values[i] = s->u; break;
         case VR_R: values[i] = s->r; break;
-        case VR_Y: values[i] = s->y; break;
+        case VR_Y: compute(s); values[i] = s->y; break;
         case VR_Z: values[i] = s->z; break;
         default: return refuse(s, "fmi3GetFloat64 of a value reference that is not a Float64");
         }
@@ -266,7 +284,8 @@ fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
     Sampler *s = instance;
     if (nValueReferences != nValues) return refuse(s, "fmi3GetInt32 with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] == VR_TICKS) values[i] = s->ticks;
+        if (valueReferences[i] == VR_TICKS) { compute(s); values[i] = s->ticks; }
+        else if (valueReferences[i] == VR_SLOW_TICKS) { compute(s); values[i] = s->slow_ticks; }
         else if (valueReferences[i] == VR_TAG_SUM) values[i] = s->tag_sum;
         else return refuse(s, "fmi3GetInt32 of a value reference that is not an Int32");
     }
@@ -305,6 +324,7 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
                       fmi3Float64 *lastSuccessfulTime) {
     Sampler *s = instance;
     const double due = tick_time(s, s->ticks), end = currentCommunicationPoint + communicationStepSize;
+    double slow_due;
     char text[200];
     (void)noSetFMUStatePriorToCurrentPoint;
     if (s->mode != STEP) return unsupported(instance, "fmi3DoStep outside Step Mode");
@@ -318,9 +338,17 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
                  currentCommunicationPoint, end, (int)s->ticks, due);
         return refuse(s, text);
     }
+    if (s->slow_active) return refuse(s, "fmi3DoStep before the event it asked for (eventHandlingNeeded) was handled");
+    slow_due = slow_time(s, s->slow_ticks);
+    if (end > slow_due && !same_time(end, slow_due)) {
+        snprintf(text, sizeof text, "fmi3DoStep from t = %.17g to %.17g crosses output clock tick %d at t = %.17g",
+                 currentCommunicationPoint, end, (int)s->slow_ticks, slow_due);
+        return refuse(s, text);
+    }
     s->z += communicationStepSize * s->y; /* y is held between ticks: z is its exact integral */
     s->time = end;
-    *eventHandlingNeeded = fmi3False; /* input clocks only: the importer ticks them */
+    /* the output clock ticks at the end of this step: the importer is to enter Event Mode there */
+    s->slow_active = *eventHandlingNeeded = same_time(end, slow_due);
     *earlyReturn = fmi3False;
     *terminateSimulation = fmi3False;
     *lastSuccessfulTime = s->time;
