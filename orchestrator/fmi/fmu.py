@@ -695,16 +695,14 @@ def coerce_value(var: Variable, value: Any) -> Any:
                              f"{did_you_mean(value, var.allowed)}")
         return value
     if t == "Binary":  # as fmpy reads a Binary start value: hexadecimal digits, two per byte
-        try:
-            return bytes.fromhex(value).hex() if isinstance(value, str) else _no_hex()
-        except ValueError:
-            raise ValueError(f"expected a string of hexadecimal digits, two per byte (such as \"0a0b0c\"), for "
-                             f"Binary variable {var.name!r}, got {value!r}") from None
+        if isinstance(value, str):
+            try:
+                return bytes.fromhex(value).hex()
+            except ValueError:
+                pass
+        raise ValueError(f"expected a string of hexadecimal digits, two per byte (such as \"0a0b0c\"), for "
+                         f"Binary variable {var.name!r}, got {value!r}")
     raise ValueError(f"variables of type {t} are not supported")
-
-
-def _no_hex():
-    raise ValueError("not a string")
 
 
 def _within_bounds(var: Variable, value):
