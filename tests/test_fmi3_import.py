@@ -19,6 +19,7 @@ import orchestrator
 from orchestrator.errors import UserError
 from orchestrator.fmi import build
 from orchestrator.fmi.fmu import load_model
+from tests.fmi3_test_libraries import OSCILLATOR, compiled
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCES = Path(__file__).parent / "fmi3_test_fmu"
@@ -38,10 +39,7 @@ def _zip_fmu(target: Path, xml: bytes, library: Path | None, identifier: str) ->
 @pytest.fixture(scope="module")
 def fmus(tmp_path_factory) -> dict[str, Path]:
     tmp = tmp_path_factory.mktemp("fmi3_import")
-    osc_lib = tmp / "Oscillator3.so"
-    problem = build._compile_shared_library([SOURCES / "oscillator.c", SOURCES / "fmi3_unsupported.c"], osc_lib,
-                                            build.NATIVE_LIBRARIES)
-    assert problem is None, problem
+    osc_lib = compiled(OSCILLATOR)
     xml = (SOURCES / "modelDescription.xml").read_bytes()
     clocked = xml.replace(b"  </ModelVariables>", b'    <Clock name="tick" valueReference="10" causality="input" '
                           b'variability="discrete" intervalVariability="constant" intervalDecimal="0.01"/>\n'
