@@ -370,7 +370,8 @@ def _fmi3_starts(v, n: int) -> list:
 
 def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
     """An FmuModel of an FMI 3.0 co-simulation model description, its arrays flattened into element variables
-    (Fmi3Layout). Clocks are refused: the master steps every component at fixed communication points."""
+    (Fmi3Layout). Its clocks are no ports: the time-based periodic ones the master supports are in the layout
+    (_fmi3_clocks), any other kind refuses the FMU."""
     import itertools
 
     notes = _validate(xml, md, where)
