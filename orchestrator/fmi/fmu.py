@@ -308,7 +308,8 @@ def model_from_xml(xml: bytes, where: str) -> FmuModel:
 
 # ------------------------------------------------------------------------------------------------ FMI 3.0
 #: FMI 3.0 variable types -> the master's kinds (its ports carry Real as float64, Integer and Boolean as C int;
-#: an FMI 3 Enumeration is an Int64). Binary variables keep their start values: nothing sets or connects them.
+#: an FMI 3 Enumeration is an Int64). Binary parameters and start values are set (hex strings, as fmpy reads
+#: them); nothing connects or records a Binary.
 FMI3_KINDS = {"Float64": "Real", "Float32": "Real", "Int8": "Integer", "UInt8": "Integer", "Int16": "Integer",
               "UInt16": "Integer", "Int32": "Integer", "UInt32": "Integer", "Int64": "Integer",
               "UInt64": "Integer", "Enumeration": "Enumeration", "Boolean": "Boolean", "String": "String",
@@ -331,6 +332,24 @@ class Fmi3Layout:
     size: np.ndarray  # element -> the number of elements of its variable
     type: tuple[str, ...]  # element -> the FMI 3 type of its variable (Float64, Int32, ...)
     start: tuple[Any, ...]  # element -> its start value (None: none declared)
+    #: the FMU's time-based periodic input clocks (orchestrator/fmi/fmi3.py ticks them in Event Mode)
+    clocks: tuple[Fmi3Clock, ...] = ()
+    #: element -> the value reference of the clock that its variable's value changes on (-1: not clocked)
+    clock_of: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class Fmi3Clock:
+    """A time-based periodic Clock of an FMI 3.0 FMU: it ticks at start time + shift + i interval.
+    ``interval``/``shift`` are the model description's for intervalVariability constant, None for fixed
+    (read with fmi3GetIntervalDecimal/fmi3GetShiftDecimal after initialization)."""
+
+    name: str
+    vr: int
+    causality: str  # input: the master activates it; output: the FMU does (eventHandlingNeeded from fmi3DoStep)
+    interval_variability: str  # constant | fixed (input clocks only)
+    interval: float | None
+    shift: float | None
 
 
 def _fmi3_shape(v) -> tuple[int, ...]:
@@ -351,21 +370,19 @@ def _fmi3_starts(v, n: int) -> list:
 
 def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
     """An FmuModel of an FMI 3.0 co-simulation model description, its arrays flattened into element variables
-    (Fmi3Layout). Clocks are refused: the master steps every component at fixed communication points."""
+    (Fmi3Layout). Its clocks are no ports: the time-based periodic ones the master supports are in the layout
+    (_fmi3_clocks), any other kind refuses the FMU."""
     import itertools
 
     notes = _validate(xml, md, where)
-    clocked = [v.name for v in md.modelVariables if v.type == "Clock" or v.clocks]
-    if clocked:
-        raise UserError(f"{where} declares clocks or clocked variables ({', '.join(clocked[:6])}"
-                        f"{', ...' if len(clocked) > 6 else ''}); this master imports FMI 3.0 co-simulation FMUs "
-                        "without clocks: clocks, clocked variables and Event Mode are not supported (periodic "
-                        "clocks mapped onto multi-rate steps are not implemented); export the FMU without clocks")
+    clocks = _fmi3_clocks(md, xml, where)
     extras = _variable_extras(xml, fmi3=True)
     variables: dict[str, Variable] = {}
     elements: dict[str, list[str]] = {}  # FMI 3 variable name -> its element names
-    vrs, firsts, sizes, types, starts = [], [], [], [], []
+    vrs, firsts, sizes, types, starts, clock_of = [], [], [], [], [], []
     for v in md.modelVariables:
+        if v.type == "Clock":  # ticked by the instance, not a port
+            continue
         shape = _fmi3_shape(v)
         n = int(np.prod(shape)) if shape else 1
         names = [v.name] if not shape else [
@@ -383,23 +400,83 @@ def _fmi3_model(md, xml: bytes, where: str) -> FmuModel:
             sizes.append(n)
             types.append(v.type)
             starts.append(start)
+            clock_of.append(int(v.clocks[0].valueReference) if v.clocks else -1)
         elements[v.name] = names
     deps: dict[str, tuple[str, ...] | None] = {}
     for unknown in md.outputs:
         given = None if unknown.dependencies is None else tuple(
-            e for d in unknown.dependencies for e in elements[d.name])
-        for name in elements[unknown.variable.name]:
+            e for d in unknown.dependencies for e in elements.get(d.name, ()))
+        for name in elements.get(unknown.variable.name, ()):  # an output clock is no port
             deps[name] = given
     inputs = {v.name for v in md.modelVariables if v.causality == "input"}
     initial = {}
     for u in md.initialUnknowns:
         if u.dependencies is not None:
-            given = tuple(e for d in u.dependencies if d.name in inputs for e in elements[d.name])
-            initial.update({name: given for name in elements[u.variable.name]})
+            given = tuple(e for d in u.dependencies if d.name in inputs for e in elements.get(d.name, ()))
+            initial.update({name: given for name in elements.get(u.variable.name, ())})
     layout = Fmi3Layout(np.asarray(vrs, dtype=np.uint32), np.asarray(firsts, dtype=np.intp),
-                        np.asarray(sizes, dtype=np.intp), tuple(types), tuple(starts))
+                        np.asarray(sizes, dtype=np.intp), tuple(types), tuple(starts), clocks,
+                        np.asarray(clock_of, dtype=np.int64))
     return FmuModel(None, md.guid, md.coSimulation.modelIdentifier, md.modelName, md.generationTool or "",
                     variables, deps, initial_dependencies=initial, notes=notes, fmi3=layout)
+
+
+_CLOCK_KINDS = {"fixed": "fixed periodic clock", "tunable": "tunable periodic clock",
+                "changing": "changing aperiodic clock", "countdown": "countdown aperiodic clock",
+                "triggered": "triggered clock"}
+
+
+def _fmi3_clocks(md, xml: bytes, where: str) -> tuple[Fmi3Clock, ...]:
+    """The FMU's clocks, each a time-based periodic input Clock of constant or fixed interval; any other kind
+    refuses the FMU, naming the clock and what it is. fmpy does not read the interval attributes: they are read
+    here from the XML."""
+    import xml.etree.ElementTree as ET
+
+    declared = [v for v in md.modelVariables if v.type == "Clock"]
+    if not declared:
+        return ()
+    names = ", ".join(v.name for v in declared[:6]) + (", ..." if len(declared) > 6 else "")
+    unsupported = "this master supports time-based periodic clocks in Event Mode: input clocks of " \
+                  "intervalVariability constant or fixed, output clocks of intervalVariability constant, and no " \
+                  "other kind"
+    if not md.coSimulation.hasEventMode:
+        raise UserError(f"{where} declares clocks ({names}) but its CoSimulation element does not say "
+                        f'hasEventMode="true": clocks tick in Event Mode only, so they are not supported in this '
+                        f"FMU; {unsupported}")
+    attributes = {e.get("name"): e.attrib for e in ET.fromstring(xml).iter("Clock")}
+    clocks = []
+    for v in declared:
+        a = attributes.get(v.name, {})
+        kind = a.get("intervalVariability", "")
+        problem = None
+        if v.causality not in ("input", "output"):
+            problem = f"a {v.causality} clock"
+        elif v.causality == "output" and kind != "constant":
+            problem = f'an output clock of intervalVariability="{kind}" (a ' \
+                      f'{_CLOCK_KINDS.get(kind, kind + " clock")} ticking when the FMU decides, between the ' \
+                      f"master's communication points)"
+        elif v.dimensions:
+            problem = "an array of clocks"
+        elif kind not in ("constant", "fixed"):
+            problem = f'intervalVariability="{kind}" (a {_CLOCK_KINDS.get(kind, "clock of an unknown kind")})'
+        interval = shift = None
+        if problem is None and kind == "constant":
+            try:
+                if a.get("intervalDecimal") is not None:
+                    interval, shift = float(a["intervalDecimal"]), float(a.get("shiftDecimal", "0"))
+                elif a.get("intervalCounter") is not None:
+                    resolution = int(a.get("resolution", "1"))
+                    interval = int(a["intervalCounter"]) / resolution
+                    shift = int(a.get("shiftCounter", "0")) / resolution
+            except (ValueError, ZeroDivisionError):
+                interval = None
+            if interval is None or not interval > 0 or not shift >= 0:
+                problem = "a constant clock without a positive intervalDecimal (or intervalCounter/resolution) " \
+                          "and a shift >= 0"
+        if problem is not None:
+            raise UserError(f"{where}: clock {v.name!r} is {problem}, which is not supported: {unsupported}")
+        clocks.append(Fmi3Clock(v.name, int(v.valueReference), v.causality, kind, interval, shift))
+    return tuple(clocks)
 
 
 #: fmpy's problems that do not matter to co-simulation, which are notes rather than errors: units are only
@@ -618,6 +695,14 @@ def coerce_value(var: Variable, value: Any) -> Any:
             raise ValueError(f"{var.name} = {value!r} is not one of {', '.join(var.allowed)}"
                              f"{did_you_mean(value, var.allowed)}")
         return value
+    if t == "Binary":  # as fmpy reads a Binary start value: hexadecimal digits, two per byte
+        if isinstance(value, str):
+            try:
+                return bytes.fromhex(value).hex()
+            except ValueError:
+                pass
+        raise ValueError(f"expected a string of hexadecimal digits, two per byte (such as \"0a0b0c\"), for "
+                         f"Binary variable {var.name!r}, got {value!r}")
     raise ValueError(f"variables of type {t} are not supported")
 
 
@@ -928,7 +1013,15 @@ class _StepState(ctypes.Structure):
                 ("n_out", ctypes.c_size_t), ("out_vrs", ctypes.c_void_p), ("out_cols", ctypes.c_void_p),
                 ("out_values", ctypes.c_void_p), ("progress", ctypes.c_void_p), ("id", ctypes.c_longlong),
                 ("fmi_version", ctypes.c_longlong), ("n_in_vrs", ctypes.c_size_t), ("n_out_vrs", ctypes.c_size_t),
-                ("terminated", ctypes.c_longlong)]
+                ("terminated", ctypes.c_longlong),
+                # FMI 3 ports with part of an array or Float32 variables (orchestrator/fmi/fmi3.py, Fmi3Mapping)
+                ("set_float32", ctypes.c_void_p), ("get_float32", ctypes.c_void_p),
+                ("in_map", ctypes.c_void_p), ("in_whole", ctypes.c_void_p), ("n_in_whole", ctypes.c_size_t),
+                ("in_vrs32", ctypes.c_void_p), ("n_in_vrs32", ctypes.c_size_t), ("in_whole32", ctypes.c_void_p),
+                ("n_in_whole32", ctypes.c_size_t),
+                ("out_map", ctypes.c_void_p), ("out_whole", ctypes.c_void_p), ("n_out_whole", ctypes.c_size_t),
+                ("out_vrs32", ctypes.c_void_p), ("n_out_vrs32", ctypes.c_size_t), ("out_whole32", ctypes.c_void_p),
+                ("n_out_whole32", ctypes.c_size_t)]
 
 
 def _state_layout() -> tuple[int, ...]:
@@ -1056,7 +1149,7 @@ class StepKernel:
             self._changed_vrs = (ctypes.c_uint * max(in_port.n, 1))()
             self._changed_values = (ctypes.c_double * max(in_port.n, 1))()
             vp = ctypes.c_void_p
-            version, set_real, get_real, do_step, in_vrs, n_in_vrs, out_vrs, n_out_vrs = native
+            version, set_real, get_real, do_step, in_vrs, n_in_vrs, out_vrs, n_out_vrs, *mapping = native
             self._struct = _StepState(
                 ctypes.cast(set_real, vp), ctypes.cast(get_real, vp), ctypes.cast(do_step, vp),
                 self.c, h, ring.ctypes.data, ring.shape[1], mask,
@@ -1066,6 +1159,8 @@ class StepKernel:
                 out_port.n, ctypes.cast(out_vrs, vp), None if out_cols is None else out_cols.ctypes.data,
                 ctypes.cast(out_port.buffer, vp), None if progress is None else progress.ctypes.data, ident,
                 version, n_in_vrs, n_out_vrs, 0)
+            if mapping:  # an FMI 3 port with part of an array or a Float32 (fmi3.Fmi3Mapping)
+                mapping[0].fill(self._struct)
             self._keep += (native,)
             if version == 3:
                 inst.kernel_started(self, in_port)
