@@ -13,6 +13,7 @@ import yaml
 import orchestrator
 from orchestrator.fmi import build
 from tests.conftest import ROOT
+from tests.fmi3_test_libraries import OSCILLATOR, compiled
 from tests.test_fmi3_import import SOURCES as OSCILLATOR_SOURCES, _zip_fmu
 from tests.test_remote import Server
 
@@ -23,9 +24,7 @@ STEP = 2.0 ** -7
 @pytest.fixture(scope="module")
 def oscillator(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("remote_fmi3")
-    library = tmp / "Oscillator3.so"
-    assert build._compile_shared_library([OSCILLATOR_SOURCES / "oscillator.c"], library,
-                                         build.NATIVE_LIBRARIES) is None
+    library = compiled(OSCILLATOR)  # oscillator.c with the FMI 3 functions it leaves out
     fmu = _zip_fmu(tmp / "Oscillator3.fmu", (OSCILLATOR_SOURCES / "modelDescription.xml").read_bytes(), library,
                    "Oscillator3")
     server = Server(fmu, "--bind", "127.0.0.1:0")

@@ -21,6 +21,7 @@ from orchestrator.cli import main as cli
 from orchestrator.exchange.ssp_export import schema_problems
 from orchestrator.fmi import build
 from tests.conftest import ROOT
+from tests.fmi3_test_libraries import OSCILLATOR, compiled
 from tests.test_fmi3_import import SOURCES as OSCILLATOR_SOURCES, _zip_fmu
 
 SSP_SOURCES = ROOT / "tests" / "ssp_sources"
@@ -96,9 +97,7 @@ def test_an_osp_export_of_fmi3_components_is_refused(mixed, capsys):
 @pytest.fixture(scope="module")
 def fmi3_fmus(tmp_path_factory) -> dict[str, Path]:
     tmp = tmp_path_factory.mktemp("ssp_fmi3_fmus")
-    library = tmp / "Oscillator3.so"
-    assert build._compile_shared_library([OSCILLATOR_SOURCES / "oscillator.c"], library,
-                                         build.NATIVE_LIBRARIES) is None
+    library = compiled(OSCILLATOR)  # oscillator.c with the FMI 3 functions it leaves out
     return {"Oscillator3": _zip_fmu(tmp / "Oscillator3.fmu", (OSCILLATOR_SOURCES / "modelDescription.xml")
                                     .read_bytes(), library, "Oscillator3"),
             "GainSumC": build.build_fmi3_fmu("GainSumC").path}
