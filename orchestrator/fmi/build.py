@@ -198,7 +198,7 @@ def source_hash(script: Path) -> str:
     h.update(b"script\0" + script.read_bytes())
     for mod in bundled_modules(script):
         h.update(f"\0{mod}\0".encode() + _module_file(mod).read_bytes())
-    h.update(b"\0native\0" + (NATIVE_EXPORT_SOURCE.read_bytes() if NATIVE_EXPORT_SOURCE.is_file() else b"-"))
+    h.update(b"\0native\0" + _export_sources_bytes(NATIVE_EXPORT_SOURCE))
     return h.hexdigest()
 
 
@@ -265,6 +265,15 @@ def build_fmu(script: Path, cache: Path | None = None, *, force: bool = False) -
 # sources. fmus/native/pythonfmu_export/qcs_fmi2_python.c is a replacement written for this project: the
 # same calls into the Python slave (bit-identical results), libpython found and started by the library itself.
 NATIVE_EXPORT_SOURCE = FMUS_ROOT / "native" / "pythonfmu_export" / "qcs_fmi2_python.c"
+#: the FMI 3.0 binary of the same pythonfmu FMUs (issue 22), on the same Python embedding as the FMI 2.0 one
+NATIVE_EXPORT3_SOURCE = NATIVE_EXPORT_SOURCE.with_name("qcs_fmi3_python.c")
+#: the Python embedding both binaries include (qcs_python_embed.h)
+NATIVE_EXPORT_HEADER = NATIVE_EXPORT_SOURCE.with_name("qcs_python_embed.h")
+
+
+def _export_sources_bytes(source: Path) -> bytes:
+    """What an export binary is compiled from (its source and the shared embedding), for the cache keys."""
+    return b"\0".join(p.read_bytes() if p.is_file() else b"-" for p in (source, NATIVE_EXPORT_HEADER))
 PYTHON_CONFIG_FILE = "qcs_python.txt"
 
 
@@ -326,15 +335,17 @@ def _compile_shared_library(sources: list[Path], target: Path, libraries: tuple[
     return None
 
 
-def _compile_export_library(cache: Path) -> Path | str:
-    """The compiled replacement binary (cached by source hash), or why it could not be built."""
-    if not NATIVE_EXPORT_SOURCE.is_file():
-        return f"its source {NATIVE_EXPORT_SOURCE} is not installed"
-    source = NATIVE_EXPORT_SOURCE.read_bytes()
-    target = cache / "native" / f"qcs_fmi2_python-{hashlib.sha256(source).hexdigest()[:16]}.so"
+def _compile_export_library(cache: Path, source: Path = NATIVE_EXPORT_SOURCE) -> Path | str:
+    """The compiled FMI binary of the pythonfmu FMUs (``source``: the FMI 2.0 or the FMI 3.0 one; cached by the
+    hash of its sources), or why it could not be built."""
+    missing = [p for p in (source, NATIVE_EXPORT_HEADER) if not p.is_file()]
+    if missing:
+        return f"its source {missing[0]} is not installed"
+    digest = hashlib.sha256(_export_sources_bytes(source)).hexdigest()[:16]
+    target = cache / "native" / f"{source.stem}-{digest}.so"
     if target.exists():
         return target
-    problem = _compile_shared_library([NATIVE_EXPORT_SOURCE], target, ("-ldl", "-lpthread"))
+    problem = _compile_shared_library([source], target, ("-ldl", "-lpthread"))
     return problem if problem else target
 
 
