@@ -544,24 +544,91 @@ def build_native_fmu(folder: Path, cache: Path | None = None, *, force: bool = F
 
 
 def build_fmi3_fmu(name: str, cache: Path | None = None, *, force: bool = False) -> BuildResult:
-    """The FMI 3.0 FMU of the built-in component ``name`` (a native twin with an FMI 3 wrapper)."""
+    """The FMI 3.0 FMU of the built-in component ``name``: a native twin's from its FMI 3 wrapper, a Python
+    component's from its pythonfmu FMU (build_python_fmi3_fmu)."""
     components = builtin_components()
     if name not in components:
         raise UserError(f"no built-in FMU named {name!r}; the built-in FMUs are {', '.join(sorted(components))}")
     source = components[name]
     if implementation_of(source) == "python":
-        twin = native_twins(components).get(name)
-        raise UserError(f"{name} cannot be built as FMI 3.0: not yet: the Python components are FMI 2 only "
-                        f"(pythonfmu writes FMI 2.0). "
-                        + (f"Its native twin {twin} is built as FMI 3.0 too (`orchestrator build --fmi 3 {twin}`)."
-                           if twin else "It has no native twin, so there is no FMI 3.0 build of this model yet."))
+        return build_python_fmi3_fmu(source, cache, force=force)
     return build_native_fmu(source, cache, force=force, fmi_version=3)
 
 
 def fmi3_components() -> list[str]:
-    """The built-in components that build as FMI 3.0: the native twins with an FMI 3 wrapper."""
+    """The built-in components that build as FMI 3.0: every Python component and the native FMUs with an FMI 3
+    wrapper."""
     return [name for name, source in builtin_components().items()
-            if implementation_of(source) == "native" and has_fmi3_wrapper(source)]
+            if implementation_of(source) == "python" or has_fmi3_wrapper(source)]
+
+
+def python_fmi3_source_hash(script: Path) -> str:
+    """The cache key of a Python component's FMI 3.0 FMU: its FMI 2.0 FMU's, the FMI 3 binary's sources and the
+    generator of its model description."""
+    from orchestrator.fmi import fmi3_description
+
+    h = hashlib.sha256(f"fmi3;{source_hash(script)}\n".encode())
+    h.update(b"\0binary\0" + _export_sources_bytes(NATIVE_EXPORT3_SOURCE))
+    h.update(b"\0description\0" + Path(fmi3_description.__file__).read_bytes())
+    return h.hexdigest()
+
+
+#: the FMI 3 binary's table of the variables (resources/ of a Python component's FMI 3.0 FMU)
+FMI3_VARIABLES_FILE = "qcs_fmi3_variables.txt"
+_FMI3_TYPE_CODES = {"Float64": 0, "Int32": 1, "Boolean": 2, "String": 3}
+
+
+def fmi3_variable_table(fmi3_description: str) -> str:
+    """resources/qcs_fmi3_variables.txt: per variable of an FMI 3.0 model description its value reference, number
+    of elements and type code (qcs_fmi3_python.c expands an array's value reference to its elements' with it)."""
+    import xml.etree.ElementTree as ET
+
+    lines = ["# value reference, elements, type (0 Float64, 1 Int32, 2 Boolean, 3 String, -1 time, -2 other)"]
+    for var in ET.fromstring(fmi3_description.encode()).find("ModelVariables"):
+        elements = 1
+        for dim in var.findall("Dimension"):
+            elements *= int(dim.get("start"))
+        code = -1 if var.get("causality") == "independent" else _FMI3_TYPE_CODES.get(var.tag, -2)
+        lines.append(f"{var.get('valueReference')} {elements} {code}")
+    return "\n".join(lines) + "\n"
+
+
+def build_python_fmi3_fmu(script: Path, cache: Path | None = None, *, force: bool = False) -> BuildResult:
+    """The FMI 3.0 FMU of a pythonfmu component: its FMI 2.0 FMU (built_fmu) repacked with the FMI 3.0 model
+    description generated from its FMI 2.0 one and the FMI 3 binary (qcs_fmi3_python.c) at
+    binaries/x86_64-linux/<id>.so, its resources (the slave's Python code, qcs_python.txt) kept; cached as
+    <id>-fmi3-<hash>.fmu. The same Python slave class runs under both binaries."""
+    import zipfile
+
+    from orchestrator.fmi.fmi3_description import fmi3_model_description
+
+    script = Path(script).resolve()
+    cache = cache or cache_dir()
+    fmi2 = build_fmu(script, cache, force=force)
+    digest = python_fmi3_source_hash(script)
+    target = cache / f"{fmi2.model_identifier}-fmi3-{digest[:16]}.fmu"
+    if target.exists() and not force:
+        return BuildResult(fmi2.model_identifier, target, digest, rebuilt=False)
+    library = _compile_export_library(cache, NATIVE_EXPORT3_SOURCE)
+    if isinstance(library, str):
+        raise NoCompilerError(f"{fmi2.model_identifier} cannot be built as FMI 3.0 here: its FMI 3 binary is "
+                              f"compiled from {NATIVE_EXPORT3_SOURCE.name}, and {library}")
+    _announce_build(cache, force)
+    partial = cache / f".{fmi2.model_identifier}-fmi3-{digest[:16]}.{os.getpid()}.partial.fmu"
+    with tempfile.TemporaryDirectory(prefix="qcs_fmi3_") as tmp, zipfile.ZipFile(fmi2.path) as src:
+        description = Path(tmp) / NATIVE_DESCRIPTION
+        description.write_bytes(src.read(NATIVE_DESCRIPTION))
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as dst:
+            fmi3_description = fmi3_model_description(
+                description, "the FMI 3 binary runs the same Python slave as the FMI 2 one (qcs_fmi3_python.c)")
+            dst.writestr(NATIVE_DESCRIPTION, fmi3_description)
+            for item in src.infolist():
+                if item.filename.startswith("resources/") and item.filename != f"resources/{FMI3_VARIABLES_FILE}":
+                    dst.writestr(item, src.read(item))
+            dst.writestr(f"resources/{FMI3_VARIABLES_FILE}", fmi3_variable_table(fmi3_description))
+            dst.write(library, f"binaries/x86_64-linux/{fmi2.model_identifier}.so")
+    _publish(partial, target, fmi2.model_identifier, script)
+    return BuildResult(fmi2.model_identifier, target, digest, rebuilt=True)
 
 
 def build_description(model_id: str, sources: list[Path]) -> str:

@@ -113,6 +113,14 @@ static const char HELPER_SOURCE[] =
     "        if line.startswith('site=') and os.path.isdir(line[5:]):\n"
     "            site.addsitedir(line[5:])\n"
     "\n"
+    "def fmi3_layout(resources):\n"
+    "    # the FMI 3.0 binary's table of the FMU's variables, resources/qcs_fmi3_variables.txt (written by the\n"
+    "    # build from the FMI 3 model description, which a host need not extract): per line a value\n"
+    "    # reference, its number of elements and its type (0-3: Float64, Int32, Boolean, String; -1 the\n"
+    "    # independent variable; -2 another type); returned flat\n"
+    "    with open(os.path.join(resources, 'qcs_fmi3_variables.txt'), encoding='ascii') as f:\n"
+    "        return [int(word) for line in f if not line.startswith('#') for word in line.split()]\n"
+    "\n"
     "def flush_std_streams():\n"
     "    for stream in (sys.stdout, sys.stderr):\n"
     "        try:\n"
@@ -123,7 +131,7 @@ static const char HELPER_SOURCE[] =
 static pthread_mutex_t g_start_lock = PTHREAD_MUTEX_INITIALIZER;
 static int g_started;        /* the C-API is resolved and the helper compiled */
 static int g_own_interpreter; /* this library started the interpreter (a non-Python host) */
-static PyObject *g_none, *g_value_error, *g_load_slave_class, *g_describe, *g_flush_std_streams;
+static PyObject *g_none, *g_value_error, *g_load_slave_class, *g_describe, *g_flush_std_streams, *g_fmi3_layout;
 static PyObject *n_set_real, *n_get_real, *n_set_integer, *n_get_integer, *n_set_boolean, *n_get_boolean,
     *n_set_string, *n_get_string, *n_setup_experiment, *n_enter_init, *n_exit_init, *n_do_step, *n_terminate,
     *n_get_state, *n_set_state, *n_state_to_bytes, *n_state_from_bytes, *n_get_log_queue, *n_access_function;
@@ -474,6 +482,7 @@ static int load_helpers(const char *config, char *err, size_t errlen)
         g_load_slave_class = helper(globals, "load_slave_class");
         g_describe = helper(globals, "describe");
         g_flush_std_streams = helper(globals, "flush_std_streams");
+        g_fmi3_layout = helper(globals, "fmi3_layout");
         if (g_own_interpreter && config) {
             PyObject *add = helper(globals, "add_site_dirs");
             PyObject *text = p_PyUnicode_FromString(config);
@@ -481,7 +490,8 @@ static int load_helpers(const char *config, char *err, size_t errlen)
             decref(text), decref(add);
         }
     }
-    int ok = done && g_load_slave_class && g_describe && g_flush_std_streams && !p_PyErr_Occurred();
+    int ok = done && g_load_slave_class && g_describe && g_flush_std_streams && g_fmi3_layout
+             && !p_PyErr_Occurred();
     if (!ok) {
         char *what = p_PyErr_Occurred() ? take_exception_text() : strdup("no details");
         snprintf(err, errlen, "the embedded Python failed to start: %s", what ? what : "");
