@@ -13,7 +13,7 @@ import pytest
 from orchestrator.fmi import build
 from orchestrator.fmi.fmi3_description import fmi3_model_description
 
-TWINS = build.fmi3_components()
+TWINS = [n for n in build.fmi3_components() if build.implementation_of(build.builtin_components()[n]) == "native"]
 STEPS = 12
 
 
@@ -206,13 +206,6 @@ def test_a_description_it_cannot_map_is_a_user_error(tmp_path):
         fmi3_model_description(broken)
 
 
-def test_a_python_component_asked_for_fmi3_is_refused():
-    from orchestrator.errors import UserError
-
-    with pytest.raises(UserError, match=r"not yet: the Python components are FMI 2 only.*QuadrotorPlantC"):
-        build.build_fmi3_fmu("QuadrotorPlant")
-
-
 def test_the_fmi3_fmu_carries_its_sources_and_build_description(fmus):
     with zipfile.ZipFile(fmus["QuadrotorPlantC"][1]) as z:
         names = set(z.namelist())
@@ -230,17 +223,6 @@ def test_build_fmi3_on_the_command_line(fmus, capsys, tmp_path):
     assert [line.split()[:3] for line in printed] == [["SignalSourceC", "FMI", "2.0"], ["SignalSourceC", "FMI", "3.0"]]
     assert printed[1].endswith(str(fmus["SignalSourceC"][1]))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["SignalSourceC.fmi3.fmu", "SignalSourceC.fmu"]
-
-
-def test_build_fmi3_of_a_python_component_is_one_paragraph_and_exit_2(capsys):
-    from orchestrator.cli import main
-
-    assert main(["build", "--fmi", "3", "SignalSourceC", "QuadrotorPlant"]) == 2
-    captured = capsys.readouterr()
-    assert captured.out == ""  # refused before anything is built
-    assert captured.err.startswith("orchestrator build: error: QuadrotorPlant cannot be built as FMI 3.0: not yet: "
-                                   "the Python components are FMI 2 only")
-    assert len(captured.err.strip().splitlines()) == 1 and "Traceback" not in captured.err
 
 
 def _logged(capsys):

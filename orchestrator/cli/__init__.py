@@ -89,13 +89,14 @@ def _parser() -> argparse.ArgumentParser:
         ["orchestrator build", "orchestrator build --out fmus_for_cosim_cli", "orchestrator build --fmi 3",
          "orchestrator build --fmi both QuadrotorPlantC"],
         [(0, "every FMU built or current (a native FMU without a C compiler is left out with a warning)"),
-         (2, "a build failed (the message names the FMU and the error), a Python FMU asked for FMI 3.0, or bad "
-             "input"), ("130", CTRL_C)]))
+         (2, "a build failed (the message names the FMU and the error), an FMU without an FMI 3.0 build asked "
+             "for FMI 3.0, or bad input"), ("130", CTRL_C)]))
     b.add_argument("names", nargs="*", metavar="NAME",
                    help="build only these built-in FMUs (default: every one that exists in the FMI version asked for)")
     b.add_argument("--fmi", choices=("2", "3", "both"), default="2",
-                   help="the FMI version: 2 (default; every FMU), 3 (the native twins' FMI 3.0 FMUs, "
-                        "<id>-fmi3-<hash>.fmu; the Python components are FMI 2.0 only) or both")
+                   help="the FMI version: 2 (default; every FMU), 3 (the FMI 3.0 FMUs, <id>-fmi3-<hash>.fmu: "
+                        "every Python component, on the same Python slave as its FMI 2.0 FMU, and the native "
+                        "twins) or both")
     b.add_argument("--force", action="store_true", help="rebuild even when the cache is current")
     b.add_argument("--out", type=Path, help="also copy the built FMUs into this folder (FMI 3.0 ones as <id>.fmi3.fmu)")
 

@@ -62,6 +62,10 @@ class ComponentSpec(_Strict):
         None, description="a built-in FMU's implementation: python (the pythonfmu FMU, the reference) or native "
                           "(its C twin, `orchestrator fmus` lists them); default: the scenario's implementation, "
                           "else the FMU as named")
+    fmi_version: Literal[2, 3] | None = Field(
+        None, description="a built-in FMU's FMI version: 2 (its FMI 2.0 FMU) or 3 (its FMI 3.0 FMU, `orchestrator "
+                          "build --fmi 3`; the same model, equal results); default: the scenario's fmi_version, "
+                          "else 2")
 
     @field_validator("remote")
     @classmethod
@@ -83,9 +87,10 @@ class ComponentSpec(_Strict):
             raise ValueError(f"{' and '.join(extra)} appl{'ies' if len(extra) == 1 else 'y'} to a remote: component, "
                              f"and this one has fmu: "
                              f"{self.fmu}")
-        if self.remote is not None and self.implementation is not None:
-            raise ValueError("implementation applies to a built-in fmu:, and this component is remote: (the "
-                             "server chose its FMU)")
+        for key in ("implementation", "fmi_version"):
+            if self.remote is not None and getattr(self, key) is not None:
+                raise ValueError(f"{key} applies to a built-in fmu:, and this component is remote: (the server "
+                                 f"chose its FMU)")
         return self
 
 
@@ -323,6 +328,9 @@ class Scenario(_Strict):
     implementation: Literal["python", "native"] | None = Field(
         None, description="the implementation of every built-in FMU: python (the pythonfmu FMUs) or native (their "
                           "C twins; an FMU without a twin stays python); a component's own implementation wins")
+    fmi_version: Literal[2, 3] | None = Field(
+        None, description="the FMI version of every built-in FMU: 2 (default) or 3 (their FMI 3.0 FMUs; an FMU "
+                          "without an FMI 3.0 build stays 2.0); a component's own fmi_version wins")
     divergence_limit: float | None = Field(
         None, gt=0, description="end the run as diverged when a connected or recorded signal exceeds this "
                                 "magnitude")

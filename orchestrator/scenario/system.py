@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from orchestrator.fmi.build import builtin_components, build_fmu, implementation_of, native_twins
+from orchestrator.fmi.build import (build_fmi3_fmu, build_fmu, builtin_components, fmi3_components,
+                                    implementation_of, native_twins)
 from orchestrator.errors import UserError, did_you_mean
 from orchestrator.files import check_regular, file_kind
 from orchestrator.fmi.fmu import FmuModel, Variable, coerce_value, load_model
@@ -102,10 +103,15 @@ def resolve(loaded: LoadedScenario, fmu_cache: Path | None = None) -> System:
     implementations = {name: _implementation(loaded, name, cspec) for name, cspec in spec.components.items()}
     if spec.implementation is not None or any(c.implementation for c in spec.components.values()):
         notes.append(_implementation_note(implementations))
+    versions = {name: _fmi_version(loaded, name, cspec, implementations[name][0])
+                for name, cspec in spec.components.items()}
+    if spec.fmi_version is not None or any(c.fmi_version for c in spec.components.values()):
+        notes.append("FMI versions: " + "; ".join(f"{name} {version}.0" + (f" ({why})" if why else "")
+                                                  for name, (version, why) in versions.items() if version))
     for name, cspec in spec.components.items():
         endpoint = _remote_endpoint(loaded, name, cspec) if cspec.remote is not None else None
-        model = _resolve_fmu(loaded, name, implementations[name][0], fmu_cache) if endpoint is None else \
-            _fetch_remote(loaded, name, endpoint)
+        model = _resolve_fmu(loaded, name, implementations[name][0], fmu_cache, versions[name][0]) \
+            if endpoint is None else _fetch_remote(loaded, name, endpoint)
         if endpoint is None:
             try:
                 require_for_fmu(model.model_identifier)
@@ -399,11 +405,35 @@ def _implementation_note(implementations: dict[str, tuple[str | None, str, str]]
     return "implementations: " + "; ".join(parts)
 
 
-def _resolve_fmu(loaded: LoadedScenario, name: str, ref: str, cache: Path | None) -> FmuModel:
+def _fmi_version(loaded: LoadedScenario, name: str, cspec, ref: str | None) -> tuple[int | None, str]:
+    """The FMI version of the build a built-in FMU runs as (scenario fmi_version:) and, when the scenario's
+    could not be followed, why; (None, "") for an FMU file or a remote component (their version is their own)."""
+    wanted = cspec.fmi_version or loaded.spec.fmi_version
+    if cspec.remote is not None:
+        return None, ""
+    if ref not in builtin_components():
+        if cspec.fmi_version is not None:
+            raise loaded.error(("components", name, "fmi_version"), f"fmi_version chooses between the FMI 2.0 and "
+                               f"the FMI 3.0 build of a built-in FMU, and fmu: {ref} is an FMU file (its FMI "
+                               f"version is the one it declares); remove fmi_version: or name a built-in FMU")
+        return None, ""
+    if wanted != 3:
+        return 2, ""
+    if ref in fmi3_components():
+        return 3, ""
+    if cspec.fmi_version is not None:
+        raise loaded.error(("components", name, "fmi_version"), f"{ref} has no FMI 3.0 build; the built-in FMUs "
+                           f"with one are {', '.join(fmi3_components())}; remove fmi_version: 3 or use one of "
+                           f"those")
+    return 2, "no FMI 3.0 build"
+
+
+def _resolve_fmu(loaded: LoadedScenario, name: str, ref: str, cache: Path | None,
+                 fmi_version: int | None = None) -> FmuModel:
     key = ("components", name, "fmu")
     builtins = builtin_components()
     if ref in builtins:
-        path = build_fmu(builtins[ref], cache).path
+        path = (build_fmi3_fmu(ref, cache) if fmi_version == 3 else build_fmu(builtins[ref], cache)).path
     else:
         path = Path(ref).expanduser()
         if not path.is_absolute():
