@@ -172,6 +172,25 @@ def test_the_fmu_state_round_trips_and_serializes_as_the_fmi2_state(tmp_path):
         pair.close()
 
 
+def test_reset_starts_the_slave_over(tmp_path):
+    pair = Pair("QuadrotorPlant", tmp_path)
+    try:
+        fresh = pair.all_values()
+        step_both(pair, 0, 3)
+        assert pair.all_values() != fresh
+        pair.s3.reset()
+        pair.s3.enterInitializationMode(startTime=0.0)
+        pair.s3.exitInitializationMode()
+        pair.s2.reset()
+        pair.s2.setupExperiment(startTime=0.0)
+        pair.s2.enterInitializationMode()
+        pair.s2.exitInitializationMode()
+        assert pair.all_values() == fresh
+        step_both(pair, 0, 3)
+    finally:
+        pair.close()
+
+
 def test_array_access_refuses_a_wrong_type_or_count_with_a_message(tmp_path):
     pair = Pair("GainSum", tmp_path)
     try:
@@ -323,6 +342,14 @@ def test_fmi_version_on_an_fmu_file_is_one_paragraph_naming_the_key(tmp_path):
     path.write_text("stop_time: 0.1\nbase_step: 0.01\ncomponents:\n  g:\n    fmu: GainSum\n    fmi_version: 4\n")
     with pytest.raises(UserError, match=r"components\.g\.fmi_version"):
         orchestrator.run(path)
+
+
+def test_fmi_version_on_a_remote_component_is_refused(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text("stop_time: 0.1\nbase_step: 0.01\ncomponents:\n  g:\n    remote: tcp://127.0.0.1:5999\n"
+                    "    fmi_version: 3\n")
+    with pytest.raises(UserError, match=r"fmi_version applies to a built-in fmu:, and this component is remote"):
+        orchestrator.load(path)
 
 
 def test_orchestrator_build_fmi_3_builds_a_python_component(capsys, tmp_path):
