@@ -262,6 +262,98 @@ static void twin_build_access(Instance *inst) {
     }
 }
 
+/* A fresh instance (instantiation and reset): the start values, the access bits, in Instantiated. */
+static void twin_init_instance(Instance *inst) {
+    memset(&inst->v, 0, sizeof inst->v);
+    twin_defaults(&inst->v.t);
+    twin_build_access(inst);
+    inst->v.t.outputs_stale = 1;
+    inst->v.phase = INSTANTIATED;
+}
+
+/* fmiNExitInitializationMode: the outputs computed if a set left them stale, the model's warnings, Step Mode. */
+static int twin_exit_initialization(Instance *inst) {
+    if (inst->v.t.outputs_stale && !twin_initialize_outputs(inst, &inst->v.t)) return 0;
+    twin_log_warnings(inst);
+    inst->v.phase = STEPPING; /* (an FMI 3 co-simulation FMU without Event Mode enters Step Mode here) */
+    return 1;
+}
+
+/* After a set in Step Mode that changed tunable parameters: check them (by name), retune; a refusal restores
+ * the Values `before` the set. */
+static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t changed, const char *function) {
+    const TwinValues *t = &inst->v.t;
+    char error[768];
+    int ok = 1;
+    /* the shell checks the changed parameters sorted by name */
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    uint64_t left = changed;
+    while (ok && left) {
+        size_t first = 64;
+        for (size_t i = 0; i < count; i++)
+            if ((left >> i) & 1u && (first == 64 || strcmp(table[i].name, table[first].name) < 0)) first = i;
+        left &= ~((uint64_t)1 << first);
+        ok = twin_check_parameter(t, &table[first], error, sizeof error);
+    }
+    if (ok) ok = twin_retune(inst, changed, error, sizeof error);
+    if (!ok) {
+        inst->v = *before;
+        log_error(inst, MODEL ": %s (%s in Step Mode; the previous value is kept)", twin_one_line(error), function);
+        return 0;
+    }
+    twin_log_warnings(inst);
+    return 1;
+}
+
+/* The serialized FMU state: this header, then the Values (plain values), read back only by the same binary. */
+typedef struct { uint32_t magic, values_size; } TwinStateHeader;
+#define TWIN_SERIALIZED_SIZE (sizeof(TwinStateHeader) + sizeof(Values))
+
+/* The state's bytes into `bytes` (`size` of them; 0 and the refusal logged when too few). */
+static int twin_serialize_state(Instance *inst, const Values *state, uint8_t *bytes, size_t size,
+                                const char *function) {
+    if (size < TWIN_SERIALIZED_SIZE) {
+        log_error(inst, MODEL ": %s: %zu bytes given, the state needs %zu", function, size, TWIN_SERIALIZED_SIZE);
+        return 0;
+    }
+    const TwinStateHeader header = {TWIN_STATE_MAGIC, (uint32_t)sizeof(Values)};
+    memcpy(bytes, &header, sizeof header);
+    memcpy(bytes + sizeof header, state, sizeof(Values));
+    return 1;
+}
+
+/* The state `size` bytes hold, into *state (allocated when NULL): 1, or 0 with the refusal logged when they
+ * are not a state this binary wrote. */
+static int twin_deserialize_state(Instance *inst, const uint8_t *bytes, size_t size, void **state,
+                                  const char *function) {
+    TwinStateHeader header;
+    Values *v = NULL;
+    int valid = size == TWIN_SERIALIZED_SIZE;
+    if (valid) {
+        memcpy(&header, bytes, sizeof header);
+        v = inst->callbacks.allocateMemory(1, sizeof(Values));
+        if (!v) return 0;
+        memcpy(v, bytes + sizeof header, sizeof(Values));
+        valid = header.magic == TWIN_STATE_MAGIC && header.values_size == sizeof(Values) &&
+                (unsigned)v->phase <= TERMINATED && twin_state_valid(v);
+        for (int i = 0; valid && i < N_VR; i++) valid = memchr(v->t.strings[i], '\0', sizeof v->t.strings[i]) != NULL;
+    }
+    if (!valid) {
+        if (v) inst->callbacks.freeMemory(v);
+        log_error(inst, MODEL ": %s: %zu bytes are not a state of this binary (it writes %zu)", function, size,
+                  TWIN_SERIALIZED_SIZE);
+        return 0;
+    }
+    if (*state) {
+        *(Values *)*state = *v;
+        inst->callbacks.freeMemory(v);
+    } else {
+        *state = v;
+    }
+    return 1;
+}
+
 #endif
 
 /* ------------------------------------------------------------------------- the FMI 2 functions */
@@ -340,33 +432,6 @@ static inline int twin_plain_access(const Instance *inst, TwinType type, const f
     return 1;
 }
 
-/* After a set in Step Mode that changed tunable parameters: check them (by name), retune; a refusal restores
- * the Values `before` the set. */
-static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t changed, const char *function) {
-    const TwinValues *t = &inst->v.t;
-    char error[768];
-    int ok = 1;
-    /* the shell checks the changed parameters sorted by name */
-    size_t count;
-    const TwinVariable *table = twin_variables(&count);
-    uint64_t left = changed;
-    while (ok && left) {
-        size_t first = 64;
-        for (size_t i = 0; i < count; i++)
-            if ((left >> i) & 1u && (first == 64 || strcmp(table[i].name, table[first].name) < 0)) first = i;
-        left &= ~((uint64_t)1 << first);
-        ok = twin_check_parameter(t, &table[first], error, sizeof error);
-    }
-    if (ok) ok = twin_retune(inst, changed, error, sizeof error);
-    if (!ok) {
-        inst->v = *before;
-        log_error(inst, MODEL ": %s (%s in Step Mode; the previous value is kept)", twin_one_line(error), function);
-        return 0;
-    }
-    twin_log_warnings(inst);
-    return 1;
-}
-
 /* The get and set functions of one type, on the TwinValues array `field` (a set in Step Mode of a tunable
  * parameter copies the whole Values first, to restore them on a refusal). */
 #define QCS_TWIN_GET_SET(TYPE, CODE, ASSIGN_GET, ASSIGN_SET)                                                   \
@@ -415,14 +480,6 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
     }
 
 #define QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()                                                                             \
-    static void twin_init_instance(Instance *inst) {                                                         \
-        memset(&inst->v, 0, sizeof inst->v);                                                                 \
-        twin_defaults(&inst->v.t);                                                                           \
-        twin_build_access(inst);                                                                             \
-        inst->v.t.outputs_stale = 1;                                                                         \
-        inst->v.phase = INSTANTIATED;                                                                        \
-    }                                                                                                        \
-                                                                                                             \
     QCS_FMI2_INSTANCE_FUNCTIONS(TWIN_GUID, twin_init_instance, QCS_NOTHING)                                  \
                                                                                                              \
     QCS_FMI2_SETUP_AND_TERMINATE()                                                                           \
@@ -438,10 +495,7 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
     fmi2Status fmi2ExitInitializationMode(fmi2Component c) {                                                 \
         Instance *inst = c;                                                                                  \
         if (!inst || !phase_allowed(inst, "fmi2ExitInitializationMode", IN(INITIALIZATION))) return fmi2Error; \
-        if (inst->v.t.outputs_stale && !twin_initialize_outputs(inst, &inst->v.t)) return fmi2Error;         \
-        twin_log_warnings(inst);                                                                             \
-        inst->v.phase = STEPPING;                                                                          \
-        return fmi2OK;                                                                                       \
+        return twin_exit_initialization(inst) ? fmi2OK : fmi2Error;                                          \
     }                                                                                                        \
                                                                                                              \
     fmi2Status fmi2Reset(fmi2Component c) {                                                                  \
@@ -473,56 +527,22 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
 #define QCS_TWIN_STATUS_AND_STATE()                                                                           \
     QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* a twin never asks to stop */                                      \
     QCS_FMI2_VALUES_STATE()                                                                                   \
-    typedef struct { uint32_t magic, values_size; } TwinStateHeader;                                         \
     fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {             \
         if (!c || !FMUstate || !size) return fmi2Error;                                                       \
-        *size = sizeof(TwinStateHeader) + sizeof(Values);                                                     \
+        *size = TWIN_SERIALIZED_SIZE;                                                                         \
         return fmi2OK;                                                                                        \
     }                                                                                                         \
     fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],      \
                                      size_t size) {                                                           \
-        Instance *inst = c;                                                                                   \
-        if (!inst || !FMUstate) return fmi2Error;                                                             \
-        const size_t needed = sizeof(TwinStateHeader) + sizeof(Values);                                      \
-        if (size < needed) {                                                                                  \
-            log_error(inst, MODEL ": fmi2SerializeFMUstate: %zu bytes given, the state needs %zu", size, needed); \
-            return fmi2Error;                                                                                 \
-        }                                                                                                     \
-        const TwinStateHeader header = {TWIN_STATE_MAGIC, (uint32_t)sizeof(Values)};                          \
-        memcpy(serializedState, &header, sizeof header);                                                      \
-        memcpy(serializedState + sizeof header, FMUstate, sizeof(Values));                                    \
-        return fmi2OK;                                                                                        \
+        if (!c || !FMUstate) return fmi2Error;                                                                \
+        return twin_serialize_state(c, FMUstate, (uint8_t *)serializedState, size, "fmi2SerializeFMUstate")   \
+                   ? fmi2OK : fmi2Error;                                                                      \
     }                                                                                                         \
     fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,        \
                                        fmi2FMUstate *FMUstate) {                                              \
-        Instance *inst = c;                                                                                   \
-        if (!inst || !FMUstate) return fmi2Error;                                                             \
-        TwinStateHeader header;                                                                               \
-        Values *v = NULL;                                                                                     \
-        int valid = size == sizeof header + sizeof(Values);                                                   \
-        if (valid) {                                                                                          \
-            memcpy(&header, serializedState, sizeof header);                                                  \
-            v = inst->callbacks.allocateMemory(1, sizeof(Values));                                            \
-            if (!v) return fmi2Error;                                                                         \
-            memcpy(v, serializedState + sizeof header, sizeof(Values));                                       \
-            valid = header.magic == TWIN_STATE_MAGIC && header.values_size == sizeof(Values) &&               \
-                    (unsigned)v->phase <= TERMINATED && twin_state_valid(v);                                 \
-            for (int i = 0; valid && i < N_VR; i++)                                                           \
-                valid = memchr(v->t.strings[i], '\0', sizeof v->t.strings[i]) != NULL;                        \
-        }                                                                                                     \
-        if (!valid) {                                                                                         \
-            if (v) inst->callbacks.freeMemory(v);                                                             \
-            log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary (it writes " \
-                      "%zu)", size, sizeof(TwinStateHeader) + sizeof(Values));                                 \
-            return fmi2Error;                                                                                 \
-        }                                                                                                     \
-        if (*FMUstate) {                                                                                      \
-            *(Values *)*FMUstate = *v;                                                                        \
-            inst->callbacks.freeMemory(v);                                                                    \
-        } else {                                                                                              \
-            *FMUstate = v;                                                                                    \
-        }                                                                                                     \
-        return fmi2OK;                                                                                        \
+        if (!c || !FMUstate) return fmi2Error;                                                                \
+        return twin_deserialize_state(c, (const uint8_t *)serializedState, size, FMUstate,                    \
+                                      "fmi2DeSerializeFMUstate") ? fmi2OK : fmi2Error;                        \
     }
 
 QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()
