@@ -128,7 +128,7 @@ def test_native_build_is_cached_and_rebuilt_when_a_source_changes(tmp_path, monk
     assert first.rebuilt and first.source_hash == source_hash(folder)
     again = build_fmu(folder, cache)
     assert not again.rebuilt and again.path == first.path
-    source = folder / "delay_line.c"
+    source = folder / "delay_line_model.c"
     source.write_text(source.read_text() + "\n/* edited */\n")
     edited = build_fmu(folder, cache)
     assert edited.rebuilt and edited.path != first.path and edited.path.exists()

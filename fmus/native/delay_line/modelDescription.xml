@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- The DelayLine FMU: delay_line.c implements it; the value references and the guid are shared with it. -->
+<!-- The DelayLine FMU: delay_line_model.c implements it, fmi2_delay_line.c wraps it (fmi3_delay_line.c for FMI 3.0); the value
+     references and the guid are shared with them. -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="DelayLine"
@@ -21,7 +22,8 @@
     canSerializeFMUstate="true"
     providesDirectionalDerivative="false">
     <SourceFiles>
-      <File name="delay_line.c"/>
+      <File name="fmi2_delay_line.c"/>
+      <File name="delay_line_model.c"/>
     </SourceFiles>
   </CoSimulation>
   <UnitDefinitions>
@@ -39,7 +41,7 @@
       <Integer start="1" min="1" max="16"/>
     </ScalarVariable>
     <ScalarVariable name="delay" valueReference="3" causality="parameter" variability="fixed"
-      description="delay: a positive multiple of the step size (the first fmi2DoStep sets the step)">
+      description="delay: a positive multiple of the step size (the first step fixes the grid)">
       <Real unit="s" start="0.1" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="hold_first_sample" valueReference="2" causality="parameter" variability="fixed"
@@ -47,195 +49,195 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="initial[1]" valueReference="101" causality="parameter" variability="fixed"
-      description="y[1] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[2]" valueReference="102" causality="parameter" variability="fixed"
-      description="y[2] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[3]" valueReference="103" causality="parameter" variability="fixed"
-      description="y[3] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[4]" valueReference="104" causality="parameter" variability="fixed"
-      description="y[4] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[5]" valueReference="105" causality="parameter" variability="fixed"
-      description="y[5] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[6]" valueReference="106" causality="parameter" variability="fixed"
-      description="y[6] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[7]" valueReference="107" causality="parameter" variability="fixed"
-      description="y[7] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[8]" valueReference="108" causality="parameter" variability="fixed"
-      description="y[8] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[9]" valueReference="109" causality="parameter" variability="fixed"
-      description="y[9] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[10]" valueReference="110" causality="parameter" variability="fixed"
-      description="y[10] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[11]" valueReference="111" causality="parameter" variability="fixed"
-      description="y[11] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[12]" valueReference="112" causality="parameter" variability="fixed"
-      description="y[12] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[13]" valueReference="113" causality="parameter" variability="fixed"
-      description="y[13] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[14]" valueReference="114" causality="parameter" variability="fixed"
-      description="y[14] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[15]" valueReference="115" causality="parameter" variability="fixed"
-      description="y[15] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial[16]" valueReference="116" causality="parameter" variability="fixed"
-      description="y[16] until the first delayed sample arrives, when hold_first_sample is false">
+      description="y[i] until the first delayed sample arrives, when hold_first_sample is false">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[1]" valueReference="201" causality="input" variability="continuous"
-      description="signal 1 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[2]" valueReference="202" causality="input" variability="continuous"
-      description="signal 2 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[3]" valueReference="203" causality="input" variability="continuous"
-      description="signal 3 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[4]" valueReference="204" causality="input" variability="continuous"
-      description="signal 4 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[5]" valueReference="205" causality="input" variability="continuous"
-      description="signal 5 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[6]" valueReference="206" causality="input" variability="continuous"
-      description="signal 6 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[7]" valueReference="207" causality="input" variability="continuous"
-      description="signal 7 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[8]" valueReference="208" causality="input" variability="continuous"
-      description="signal 8 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[9]" valueReference="209" causality="input" variability="continuous"
-      description="signal 9 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[10]" valueReference="210" causality="input" variability="continuous"
-      description="signal 10 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[11]" valueReference="211" causality="input" variability="continuous"
-      description="signal 11 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[12]" valueReference="212" causality="input" variability="continuous"
-      description="signal 12 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[13]" valueReference="213" causality="input" variability="continuous"
-      description="signal 13 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[14]" valueReference="214" causality="input" variability="continuous"
-      description="signal 14 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[15]" valueReference="215" causality="input" variability="continuous"
-      description="signal 15 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="u[16]" valueReference="216" causality="input" variability="continuous"
-      description="signal 16 in">
+      description="signal i in">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="y[1]" valueReference="301" causality="output" variability="continuous" initial="calculated"
-      description="signal 1 delayed: u[1] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[2]" valueReference="302" causality="output" variability="continuous" initial="calculated"
-      description="signal 2 delayed: u[2] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[3]" valueReference="303" causality="output" variability="continuous" initial="calculated"
-      description="signal 3 delayed: u[3] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[4]" valueReference="304" causality="output" variability="continuous" initial="calculated"
-      description="signal 4 delayed: u[4] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[5]" valueReference="305" causality="output" variability="continuous" initial="calculated"
-      description="signal 5 delayed: u[5] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[6]" valueReference="306" causality="output" variability="continuous" initial="calculated"
-      description="signal 6 delayed: u[6] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[7]" valueReference="307" causality="output" variability="continuous" initial="calculated"
-      description="signal 7 delayed: u[7] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[8]" valueReference="308" causality="output" variability="continuous" initial="calculated"
-      description="signal 8 delayed: u[8] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[9]" valueReference="309" causality="output" variability="continuous" initial="calculated"
-      description="signal 9 delayed: u[9] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[10]" valueReference="310" causality="output" variability="continuous" initial="calculated"
-      description="signal 10 delayed: u[10] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[11]" valueReference="311" causality="output" variability="continuous" initial="calculated"
-      description="signal 11 delayed: u[11] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[12]" valueReference="312" causality="output" variability="continuous" initial="calculated"
-      description="signal 12 delayed: u[12] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[13]" valueReference="313" causality="output" variability="continuous" initial="calculated"
-      description="signal 13 delayed: u[13] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[14]" valueReference="314" causality="output" variability="continuous" initial="calculated"
-      description="signal 14 delayed: u[14] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[15]" valueReference="315" causality="output" variability="continuous" initial="calculated"
-      description="signal 15 delayed: u[15] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="y[16]" valueReference="316" causality="output" variability="continuous" initial="calculated"
-      description="signal 16 delayed: u[16] of delay seconds earlier">
+      description="signal i delayed: u[i] of delay seconds earlier">
       <Real/>
     </ScalarVariable>
   </ModelVariables>
