@@ -214,6 +214,36 @@ __attribute__((unused)) static int qcs_phase_allowed(const fmi2CallbackFunctions
         return fmi2OK;                                                                                            \
     }
 
+/* The FMU state functions on the FMU's own, as QCS_FMI3_STATE_FUNCTIONS in qcs_fmi3_common.h (the FMI 2
+ * names of the functions). */
+#define QCS_FMI2_STATE_FUNCTIONS(GET, SET, FREE, SIZE, SERIALIZE, DESERIALIZE)                                  \
+    fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {                                     \
+        return c && FMUstate && GET(c, FMUstate) ? fmi2OK : fmi2Error;                                         \
+    }                                                                                                          \
+    fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {                                      \
+        return c && SET(c, FMUstate, "fmi2SetFMUstate") ? fmi2OK : fmi2Error;                                  \
+    }                                                                                                          \
+    fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {                                    \
+        if (!c || !FMUstate) return fmi2Error;                                                                 \
+        FREE(c, FMUstate);                                                                                     \
+        return fmi2OK;                                                                                         \
+    }                                                                                                          \
+    fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {             \
+        if (!c || !FMUstate || !size) return fmi2Error;                                                        \
+        *size = SIZE(FMUstate);                                                                                \
+        return fmi2OK;                                                                                         \
+    }                                                                                                          \
+    fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],       \
+                                     size_t size) {                                                            \
+        return c && FMUstate && SERIALIZE(c, FMUstate, (uint8_t *)serializedState, size,                       \
+                                          "fmi2SerializeFMUstate") ? fmi2OK : fmi2Error;                       \
+    }                                                                                                          \
+    fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,         \
+                                       fmi2FMUstate *FMUstate) {                                               \
+        return c && FMUstate && DESERIALIZE(c, (const uint8_t *)serializedState, size, FMUstate,               \
+                                            "fmi2DeSerializeFMUstate") ? fmi2OK : fmi2Error;                   \
+    }
+
 /* INIT or RELEASE with nothing to do */
 #define QCS_NOTHING(inst) ((void)(inst))
 

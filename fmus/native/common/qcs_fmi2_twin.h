@@ -174,6 +174,8 @@ enum { TWIN_ACCESS_TYPE = 3, TWIN_ACCESS_DECLARED = 4, TWIN_ACCESS_INPUT = 8, TW
 typedef struct {
     QCS_TWIN_INSTANCE_FIELDS
 } Instance;
+#define TWIN_NO_STATE_MEMORY "cannot allocate an FMU state"
+#define TWIN_NULL_STATE " with a null state"
 
 #endif
 
@@ -321,6 +323,38 @@ static int twin_serialize_state(Instance *inst, const Values *state, uint8_t *by
     memcpy(bytes, &header, sizeof header);
     memcpy(bytes + sizeof header, state, sizeof(Values));
     return 1;
+}
+
+/* The state functions' hooks (QCS_FMI2_STATE_FUNCTIONS, QCS_FMI3_STATE_FUNCTIONS): a copy of the Values. The
+ * refusals' texts are each FMI version's own (TWIN_NO_STATE_MEMORY, TWIN_NULL_STATE, defined with its Instance). */
+static int twin_get_state(Instance *inst, void **state) {
+    Values *into = *state ? *state : inst->callbacks.allocateMemory(1, sizeof(Values));
+    if (!into) {
+        log_error(inst, MODEL ": " TWIN_NO_STATE_MEMORY);
+        return 0;
+    }
+    *into = inst->v;
+    *state = into;
+    return 1;
+}
+
+static int twin_set_state(Instance *inst, const Values *state, const char *function) {
+    if (!state) {
+        log_error(inst, MODEL ": %s" TWIN_NULL_STATE, function);
+        return 0;
+    }
+    inst->v = *state;
+    return 1;
+}
+
+static void twin_free_state(Instance *inst, void **state) {
+    if (*state) inst->callbacks.freeMemory(*state);
+    *state = NULL;
+}
+
+static size_t twin_serialized_size(const Values *state) {
+    (void)state;
+    return TWIN_SERIALIZED_SIZE;
 }
 
 /* The state `size` bytes hold, into *state (allocated when NULL): 1, or 0 with the refusal logged when they
@@ -526,24 +560,8 @@ static inline int twin_plain_access(const Instance *inst, TwinType type, const f
 /* The status functions and the FMU state (the Values struct; serialized behind a header). */
 #define QCS_TWIN_STATUS_AND_STATE()                                                                           \
     QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* a twin never asks to stop */                                      \
-    QCS_FMI2_VALUES_STATE()                                                                                   \
-    fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {             \
-        if (!c || !FMUstate || !size) return fmi2Error;                                                       \
-        *size = TWIN_SERIALIZED_SIZE;                                                                         \
-        return fmi2OK;                                                                                        \
-    }                                                                                                         \
-    fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],      \
-                                     size_t size) {                                                           \
-        if (!c || !FMUstate) return fmi2Error;                                                                \
-        return twin_serialize_state(c, FMUstate, (uint8_t *)serializedState, size, "fmi2SerializeFMUstate")   \
-                   ? fmi2OK : fmi2Error;                                                                      \
-    }                                                                                                         \
-    fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,        \
-                                       fmi2FMUstate *FMUstate) {                                              \
-        if (!c || !FMUstate) return fmi2Error;                                                                \
-        return twin_deserialize_state(c, (const uint8_t *)serializedState, size, FMUstate,                    \
-                                      "fmi2DeSerializeFMUstate") ? fmi2OK : fmi2Error;                        \
-    }
+    QCS_FMI2_STATE_FUNCTIONS(twin_get_state, twin_set_state, twin_free_state, twin_serialized_size,          \
+                             twin_serialize_state, twin_deserialize_state)
 
 QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()
 

@@ -1,14 +1,16 @@
 /* What the native FMI 3.0 co-simulation FMUs of this project have in common (the twins through qcs_fmi3_twin.h,
  * and DelayLine): the FMI 2 phases, logger and phase check of qcs_fmi2_common.h (an FMI 3 instance keeps FMI 2
  * callbacks whose logger forwards to logMessage, so that code shared with the FMI 2 wrapper logs the same
- * messages), instantiation (Co-Simulation only), termination, and every function of an interface or capability
- * these FMUs do not implement (their model descriptions say so): Model Exchange, Scheduled Execution, Event
- * Mode, clocks, Binary variables, derivatives, dependencies, Configuration Mode.
+ * messages), instantiation (Co-Simulation only), the modes, the step, the FMU state functions on the FMU's own
+ * hooks, and every function of an interface or capability these FMUs do not implement (their model descriptions
+ * say so): Model Exchange, Scheduled Execution, Event Mode, clocks, Binary variables, derivatives, dependencies,
+ * Configuration Mode.
  *
  * Use: #define MODEL "Name", #include "qcs_fmi3_common.h", define Values (with `Phase phase` and `fmi2Real time`)
  * and an Instance holding `Values v` and QCS_FMI3_INSTANCE_FIELDS, then expand QCS_FMI3_INSTANCE_FUNCTIONS,
- * QCS_FMI3_TERMINATE and QCS_FMI3_NOT_IMPLEMENTED_FUNCTIONS once each, and QCS_FMI3_NO_VARIABLES for each
- * variable type the FMU has none of.
+ * QCS_FMI3_INITIALIZATION_MODE, QCS_FMI3_TERMINATE_AND_RESET, QCS_FMI3_DO_STEP, QCS_FMI3_STATE_FUNCTIONS and
+ * QCS_FMI3_NOT_IMPLEMENTED_FUNCTIONS once each, and QCS_FMI3_NO_VARIABLES for each variable type the FMU has
+ * none of (QCS_FMI3_NO_OTHER_NUMERIC_VARIABLES: all but Float64 and Int32).
  */
 #ifndef QCS_FMI3_COMMON_H
 #define QCS_FMI3_COMMON_H
@@ -158,13 +160,46 @@
         free(inst);                                                                                             \
     }
 
-/* fmi3Terminate, and the refusal of fmi3EnterStepMode (a co-simulation FMU without Event Mode enters Step Mode
- * at fmi3ExitInitializationMode). */
-#define QCS_FMI3_TERMINATE()                                                                                    \
+/* fmi3EnterInitializationMode (the start time becomes v.time; then ENTERED(inst)) and
+ * fmi3ExitInitializationMode (EXIT(inst): 1, or 0 refused, logged), which enters Step Mode, as a co-simulation
+ * FMU without Event Mode does. */
+#define QCS_FMI3_INITIALIZATION_MODE(ENTERED, EXIT)                                                             \
+    fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined,               \
+                                           fmi3Float64 tolerance, fmi3Float64 startTime,                       \
+                                           fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {                \
+        (void)toleranceDefined, (void)tolerance, (void)stopTimeDefined, (void)stopTime;                        \
+        Instance *inst = instance;                                                                             \
+        if (!inst || !phase_allowed(inst, "fmi3EnterInitializationMode", IN(INSTANTIATED))) return fmi3Error;  \
+        inst->v.time = startTime;                                                                              \
+        inst->v.phase = INITIALIZATION;                                                                        \
+        ENTERED(inst);                                                                                         \
+        return fmi3OK;                                                                                         \
+    }                                                                                                          \
+                                                                                                               \
+    fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {                                            \
+        Instance *inst = instance;                                                                             \
+        if (!inst || !phase_allowed(inst, "fmi3ExitInitializationMode", IN(INITIALIZATION))) return fmi3Error; \
+        if (!EXIT(inst)) return fmi3Error;                                                                     \
+        inst->v.phase = STEPPING;                                                                              \
+        return fmi3OK;                                                                                         \
+    }
+
+/* EXIT of an FMU with nothing to compute when it leaves Initialization Mode */
+#define QCS_FMI3_READY(inst) ((void)(inst), 1)
+
+/* fmi3Terminate, fmi3Reset (RESET(inst) makes the instance as instantiated), and the refusal of
+ * fmi3EnterStepMode (a co-simulation FMU without Event Mode enters Step Mode at fmi3ExitInitializationMode). */
+#define QCS_FMI3_TERMINATE_AND_RESET(RESET)                                                                     \
     fmi3Status fmi3Terminate(fmi3Instance instance) {                                                          \
         Instance *inst = instance;                                                                              \
         if (!inst || !phase_allowed(inst, "fmi3Terminate", IN(STEPPING) | IN(INITIALIZATION))) return fmi3Error; \
         inst->v.phase = TERMINATED;                                                                             \
+        return fmi3OK;                                                                                          \
+    }                                                                                                           \
+                                                                                                                \
+    fmi3Status fmi3Reset(fmi3Instance instance) {                                                              \
+        if (!instance) return fmi3Error;                                                                        \
+        RESET((Instance *)instance);                                                                            \
         return fmi3OK;                                                                                          \
     }                                                                                                           \
                                                                                                                 \
@@ -221,6 +256,38 @@
         const int ok = STEP(inst, currentCommunicationPoint, communicationStepSize);                          \
         if (lastSuccessfulTime) *lastSuccessfulTime = inst->v.time;                                            \
         return ok ? fmi3OK : fmi3Error;                                                                        \
+    }
+
+/* The FMU state functions on the FMU's own, which return 1 or 0 (the refusal logged): GET(inst, void **state)
+ * (into *state, allocated when NULL), SET(inst, const void *state, function), FREE(inst, void **state) (then
+ * NULL), SIZE(const void *state) (its serialized bytes), SERIALIZE(inst, const void *state, uint8_t *bytes,
+ * size_t size, function), DESERIALIZE(inst, const uint8_t *bytes, size_t size, void **state, function). */
+#define QCS_FMI3_STATE_FUNCTIONS(GET, SET, FREE, SIZE, SERIALIZE, DESERIALIZE)                                  \
+    fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {                               \
+        return instance && FMUState && GET(instance, FMUState) ? fmi3OK : fmi3Error;                           \
+    }                                                                                                          \
+    fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {                                \
+        return instance && SET(instance, FMUState, "fmi3SetFMUState") ? fmi3OK : fmi3Error;                    \
+    }                                                                                                          \
+    fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {                              \
+        if (!instance || !FMUState) return fmi3Error;                                                          \
+        FREE(instance, FMUState);                                                                              \
+        return fmi3OK;                                                                                         \
+    }                                                                                                          \
+    fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size) {       \
+        if (!instance || !FMUState || !size) return fmi3Error;                                                 \
+        *size = SIZE(FMUState);                                                                                \
+        return fmi3OK;                                                                                         \
+    }                                                                                                          \
+    fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[], \
+                                     size_t size) {                                                            \
+        return instance && FMUState && SERIALIZE(instance, FMUState, serializedState, size,                    \
+                                                 "fmi3SerializeFMUState") ? fmi3OK : fmi3Error;                \
+    }                                                                                                          \
+    fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,   \
+                                       fmi3FMUState *FMUState) {                                               \
+        return instance && FMUState && DESERIALIZE(instance, serializedState, size, FMUState,                  \
+                                                   "fmi3DeserializeFMUState") ? fmi3OK : fmi3Error;            \
     }
 
 /* A function of an interface or capability this FMU does not implement: refused, naming why. */

@@ -29,6 +29,8 @@ typedef struct {
     uint8_t access[N_VR];
     QCS_FMI3_INSTANCE_FIELDS
 } Instance;
+#define TWIN_NO_STATE_MEMORY "fmi3GetFMUState: cannot allocate an FMU state"
+#define TWIN_NULL_STATE ": a null state"
 
 #include "qcs_fmi2_twin.h" /* the hooks' declarations and the rules both FMI versions share */
 
@@ -139,31 +141,11 @@ static int twin3_check_access(Instance *inst, const char *function, TwinType typ
         return status;                                                                                       \
     }
 
-fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
-                                       fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
-    (void)toleranceDefined, (void)tolerance, (void)stopTimeDefined, (void)stopTime;
-    Instance *inst = instance;
-    if (!inst || !phase_allowed(inst, "fmi3EnterInitializationMode", IN(INSTANTIATED))) return fmi3Error;
-    inst->v.time = startTime;
-    inst->v.phase = INITIALIZATION;
-    inst->v.t.outputs_stale = 1;
-    return fmi3OK;
-}
+/* Initialization Mode: a read computes the outputs afresh (twin_initialize_outputs) until it is left. */
+#define TWIN3_OUTPUTS_STALE(inst) ((inst)->v.t.outputs_stale = 1)
+QCS_FMI3_INITIALIZATION_MODE(TWIN3_OUTPUTS_STALE, twin_exit_initialization)
 
-fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
-    Instance *inst = instance;
-    if (!inst || !phase_allowed(inst, "fmi3ExitInitializationMode", IN(INITIALIZATION))) return fmi3Error;
-    return twin_exit_initialization(inst) ? fmi3OK : fmi3Error;
-}
-
-QCS_FMI3_TERMINATE()
-
-fmi3Status fmi3Reset(fmi3Instance instance) {
-    Instance *inst = instance;
-    if (!inst) return fmi3Error;
-    twin_init_instance(inst);
-    return fmi3OK;
-}
+QCS_FMI3_TERMINATE_AND_RESET(twin_init_instance)
 
 /* (only a Float64 get can name the time: it is of that type and cannot be set) */
 QCS_TWIN3_GET_SET(Float64, TWIN_REAL, values[k] = t->reals[var->vr + e], t->reals[var->vr + e] = values[k],
@@ -185,50 +167,8 @@ static int twin3_step(Instance *inst, double current_time, double step_size) {
 QCS_FMI3_DO_STEP(twin3_step)
 
 /* The FMU state: the Values, serialized as FMI 2 serializes them (twin_serialize_state). */
-
-fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
-    Instance *inst = instance;
-    if (!inst || !FMUState) return fmi3Error;
-    Values *state = *FMUState ? *FMUState : malloc(sizeof(Values));
-    if (!state) return qcs3_not_implemented(instance, "fmi3GetFMUState", "cannot allocate an FMU state");
-    *state = inst->v;
-    *FMUState = state;
-    return fmi3OK;
-}
-
-fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
-    Instance *inst = instance;
-    if (!inst || !FMUState) return qcs3_not_implemented(instance, "fmi3SetFMUState", "a null state");
-    inst->v = *(const Values *)FMUState;
-    return fmi3OK;
-}
-
-fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
-    if (!instance || !FMUState) return fmi3Error;
-    free(*FMUState);
-    *FMUState = NULL;
-    return fmi3OK;
-}
-
-fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size) {
-    if (!instance || !FMUState || !size) return fmi3Error;
-    *size = TWIN_SERIALIZED_SIZE;
-    return fmi3OK;
-}
-
-fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[],
-                                 size_t size) {
-    if (!instance || !FMUState) return fmi3Error;
-    return twin_serialize_state(instance, FMUState, serializedState, size, "fmi3SerializeFMUState") ? fmi3OK
-                                                                                                  : fmi3Error;
-}
-
-fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
-                                   fmi3FMUState *FMUState) {
-    if (!instance || !FMUState) return fmi3Error;
-    return twin_deserialize_state(instance, serializedState, size, FMUState, "fmi3DeserializeFMUState")
-               ? fmi3OK : fmi3Error;
-}
+QCS_FMI3_STATE_FUNCTIONS(twin_get_state, twin_set_state, twin_free_state, twin_serialized_size,
+                         twin_serialize_state, twin_deserialize_state)
 
 QCS_FMI3_NOT_IMPLEMENTED_FUNCTIONS()
 

@@ -191,34 +191,5 @@ QCS_FMI2_NO_DERIVATIVES()
 QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* a delay line never asks to stop */
 
 /* ------------------------------------------------------------------------------------------- FMU state */
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    return c && FMUstate && get_state(c, FMUstate) ? fmi2OK : fmi2Error;
-}
-
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
-    return c && set_state(c, FMUstate, "fmi2SetFMUstate") ? fmi2OK : fmi2Error;
-}
-
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
-    if (!c || !FMUstate) return fmi2Error;
-    free_state(c, FMUstate);
-    return fmi2OK;
-}
-
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
-    if (!c || !FMUstate || !size) return fmi2Error;
-    *size = delay_line_serialized_size(FMUstate);
-    return fmi2OK;
-}
-
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
-                                 size_t size) {
-    return c && FMUstate && serialize_state(c, FMUstate, (uint8_t *)serializedState, size, "fmi2SerializeFMUstate")
-               ? fmi2OK : fmi2Error;
-}
-
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
-                                   fmi2FMUstate *FMUstate) {
-    return c && FMUstate && deserialize_state(c, (const uint8_t *)serializedState, size, FMUstate,
-                                              "fmi2DeSerializeFMUstate") ? fmi2OK : fmi2Error;
-}
+QCS_FMI2_STATE_FUNCTIONS(get_state, set_state, free_state, delay_line_serialized_size, serialize_state,
+                          deserialize_state)

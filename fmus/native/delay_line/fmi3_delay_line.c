@@ -35,31 +35,9 @@ typedef struct {
 /* ------------------------------------------------------------------------------------------- instance */
 QCS_FMI3_INSTANCE_FUNCTIONS(DELAY_LINE_GUID, init_instance, free_samples)
 
-fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
-                                       fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
-    (void)toleranceDefined, (void)tolerance, (void)stopTimeDefined, (void)stopTime;
-    Instance *inst = instance;
-    if (!inst || !phase_allowed(inst, "fmi3EnterInitializationMode", IN(INSTANTIATED))) return fmi3Error;
-    inst->v.time = startTime;
-    inst->v.phase = INITIALIZATION;
-    return fmi3OK;
-}
+QCS_FMI3_INITIALIZATION_MODE(QCS_NOTHING, QCS_FMI3_READY)
 
-fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
-    Instance *inst = instance;
-    if (!inst || !phase_allowed(inst, "fmi3ExitInitializationMode", IN(INITIALIZATION))) return fmi3Error;
-    inst->v.phase = STEPPING; /* a co-simulation FMU without Event Mode enters Step Mode here */
-    return fmi3OK;
-}
-
-QCS_FMI3_TERMINATE()
-
-fmi3Status fmi3Reset(fmi3Instance instance) {
-    Instance *inst = instance;
-    if (!inst) return fmi3Error;
-    reset_instance(inst);
-    return fmi3OK;
-}
+QCS_FMI3_TERMINATE_AND_RESET(reset_instance)
 
 /* ------------------------------------------------------------------------------------------- values */
 /* The number of Float64 values at value reference vr (0: none there). */
@@ -200,36 +178,7 @@ static int step(Instance *inst, double current_time, double step_size) {
 QCS_FMI3_DO_STEP(step)
 
 /* ------------------------------------------------------------------------------------------- FMU state */
-fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
-    return instance && FMUState && get_state(instance, FMUState) ? fmi3OK : fmi3Error;
-}
-
-fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
-    return instance && set_state(instance, FMUState, "fmi3SetFMUState") ? fmi3OK : fmi3Error;
-}
-
-fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
-    if (!instance || !FMUState) return fmi3Error;
-    free_state(instance, FMUState);
-    return fmi3OK;
-}
-
-fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size) {
-    if (!instance || !FMUState || !size) return fmi3Error;
-    *size = delay_line_serialized_size(FMUState);
-    return fmi3OK;
-}
-
-fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[],
-                                 size_t size) {
-    return instance && FMUState && serialize_state(instance, FMUState, serializedState, size, "fmi3SerializeFMUState")
-               ? fmi3OK : fmi3Error;
-}
-
-fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
-                                   fmi3FMUState *FMUState) {
-    return instance && FMUState && deserialize_state(instance, serializedState, size, FMUState,
-                                                     "fmi3DeserializeFMUState") ? fmi3OK : fmi3Error;
-}
+QCS_FMI3_STATE_FUNCTIONS(get_state, set_state, free_state, delay_line_serialized_size, serialize_state,
+                          deserialize_state)
 
 QCS_FMI3_NOT_IMPLEMENTED_FUNCTIONS()
