@@ -36,10 +36,7 @@ static const TwinVariable VARIABLES[] = {
     PORT("tau", VR_TAU, TWIN_OUTPUT),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     static const fmi2Real J[3] = {0.03, 0.03, 0.05};

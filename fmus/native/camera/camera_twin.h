@@ -32,7 +32,6 @@ typedef struct {
 #define REALS(name, vr, rows, cols) {name, vr, rows, cols, TWIN_REAL, TWIN_PARAMETER, 0, 0, 0, 0, 0.0, 0.0, NULL}
 #define POSITIVE(name, vr, rows) {name, vr, rows, 0, TWIN_REAL, TWIN_PARAMETER, 0, 1, 0, 1, 0.0, 0.0, NULL}
 #define AT_LEAST_0(name, vr, type) {name, vr, 0, 0, type, TWIN_PARAMETER, 0, 1, 0, 0, 0.0, 0.0, NULL}
-#define PORT(name, vr, rows, causality) {name, vr, rows, 0, TWIN_REAL, causality, 0, 0, 0, 0, 0.0, 0.0, NULL}
 
 static const TwinVariable VARIABLES[] = {
     {"n_points", VR_N_POINTS, 0, 0, TWIN_INTEGER, TWIN_PARAMETER, 0, 1, 1, 0, 2.0, (double)CAMERA_MAX_POINTS, NULL},
@@ -51,20 +50,18 @@ static const TwinVariable VARIABLES[] = {
     AT_LEAST_0("interaction_depth", VR_INTERACTION_DEPTH, TWIN_REAL),
     AT_LEAST_0("pixel_noise", VR_PIXEL_NOISE, TWIN_REAL),
     AT_LEAST_0("seed", VR_SEED, TWIN_INTEGER),
-    PORT("p", VR_P, 3, TWIN_INPUT), PORT("eta", VR_ETA, 3, TWIN_INPUT),
-    PORT("q", VR_Q, 3, TWIN_OUTPUT), PORT("alpha", VR_ALPHA, 0, TWIN_OUTPUT),
-    PORT("features_valid", VR_FEATURES_VALID, 0, TWIN_OUTPUT), PORT("n_visible", VR_N_VISIBLE, 0, TWIN_OUTPUT),
-    PORT("u", VR_U, CAMERA_MAX_POINTS, TWIN_OUTPUT), PORT("v", VR_V, CAMERA_MAX_POINTS, TWIN_OUTPUT),
-    PORT("yv1", VR_YV1, CAMERA_MAX_POINTS, TWIN_OUTPUT), PORT("yv2", VR_YV2, CAMERA_MAX_POINTS, TWIN_OUTPUT),
-    PORT("visible", VR_VISIBLE, CAMERA_MAX_POINTS, TWIN_OUTPUT), PORT("q_star", VR_Q_STAR, 3, TWIN_OUTPUT),
-    PORT("alpha_star", VR_ALPHA_STAR, 0, TWIN_OUTPUT), PORT("z_star", VR_Z_STAR, 0, TWIN_OUTPUT),
-    PORT("L", VR_L, 2 * CAMERA_MAX_POINTS * 6, TWIN_OUTPUT),
+    TWIN_PORT("p", VR_P, 3, TWIN_INPUT), TWIN_PORT("eta", VR_ETA, 3, TWIN_INPUT),
+    TWIN_PORT("q", VR_Q, 3, TWIN_OUTPUT), TWIN_PORT("alpha", VR_ALPHA, 0, TWIN_OUTPUT),
+    TWIN_PORT("features_valid", VR_FEATURES_VALID, 0, TWIN_OUTPUT),
+    TWIN_PORT("n_visible", VR_N_VISIBLE, 0, TWIN_OUTPUT),
+    TWIN_PORT("u", VR_U, CAMERA_MAX_POINTS, TWIN_OUTPUT), TWIN_PORT("v", VR_V, CAMERA_MAX_POINTS, TWIN_OUTPUT),
+    TWIN_PORT("yv1", VR_YV1, CAMERA_MAX_POINTS, TWIN_OUTPUT), TWIN_PORT("yv2", VR_YV2, CAMERA_MAX_POINTS, TWIN_OUTPUT),
+    TWIN_PORT("visible", VR_VISIBLE, CAMERA_MAX_POINTS, TWIN_OUTPUT), TWIN_PORT("q_star", VR_Q_STAR, 3, TWIN_OUTPUT),
+    TWIN_PORT("alpha_star", VR_ALPHA_STAR, 0, TWIN_OUTPUT), TWIN_PORT("z_star", VR_Z_STAR, 0, TWIN_OUTPUT),
+    TWIN_PORT("L", VR_L, 2 * CAMERA_MAX_POINTS * 6, TWIN_OUTPUT),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     /* Section 4.5.2: the object points in N [m] and their desired normalized image positions; a Pixy-like

@@ -13,7 +13,7 @@
  * this header; define Values (plain values: `TwinValues t`, the variables by value reference; `Phase phase` and
  * `fmi2Real time` as qcs_fmi2_common.h wants them; then the model's own state); #define TWIN_DEFINE_FUNCTIONS and include this header again: it defines
  * Instance and the FMI functions, which call what the FMU defines then:
- *   twin_variables(&count)   the TwinVariable table, in the Python FMU's declaration order
+ *   twin_variables(&count)   the TwinVariable table, in the Python FMU's declaration order (TWIN_TABLE)
  *   twin_defaults(t)         the start values of the model description
  *   twin_initialize(inst, error, size)   build the model from the (checked) parameters, compute the outputs
  *   twin_retune(inst, changed, error, size)   tunable parameters changed in Step Mode (bit i: table entry i)
@@ -69,6 +69,16 @@ typedef struct {
 /* ------------------------------------------------------------------------- the table */
 /* The FMU's variables in declaration order (defined by the FMU). */
 static const TwinVariable *twin_variables(size_t *count);
+
+/* twin_variables of the FMU's table, an array of TwinVariable (expanded once, after it) */
+#define TWIN_TABLE(table)                                      \
+    static const TwinVariable *twin_variables(size_t *count) { \
+        *count = sizeof table / sizeof table[0];               \
+        return table;                                          \
+    }
+
+/* A table entry: a Real input or output, a scalar (rows 0) or a vector name[1..rows] */
+#define TWIN_PORT(name, vr, rows, causality) {name, vr, rows, 0, TWIN_REAL, causality, 0, 0, 0, 0, 0.0, 0.0, NULL}
 
 /* The table entry of a value reference (NULL: none) and, in *element, its 0-based element index. */
 static const TwinVariable *twin_variable(fmi2ValueReference vr, int *element) {

@@ -33,10 +33,7 @@ static const TwinVariable VARIABLES[] = {
     {"y", VR_Y, GAIN_SUM_NY_MAX, 0, TWIN_REAL, TWIN_OUTPUT, 0, 0, 0, 0, 0.0, 0.0, NULL},
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     t->ints[VR_NU] = 1;

@@ -33,7 +33,6 @@ typedef struct {
 #define PARAMETER(name, vr, rows, cols, type, tunable) \
     {name, vr, rows, cols, type, TWIN_PARAMETER, tunable, 0, 0, 0, 0.0, 0.0, NULL}
 #define POSITIVE(name, vr) {name, vr, 0, 0, TWIN_REAL, TWIN_PARAMETER, 0, 1, 0, 1, 0.0, 0.0, NULL}
-#define PORT(name, vr, rows, causality) {name, vr, rows, 0, TWIN_REAL, causality, 0, 0, 0, 0, 0.0, 0.0, NULL}
 
 static const TwinVariable VARIABLES[] = {
     PARAMETER("q_star", VR_Q_STAR, 3, 0, TWIN_REAL, 0),
@@ -46,18 +45,17 @@ static const TwinVariable VARIABLES[] = {
     PARAMETER("velocity_delayed", VR_VELOCITY_DELAYED, 0, 0, TWIN_BOOLEAN, 0),
     POSITIVE("mass", VR_MASS),
     POSITIVE("g", VR_G),
-    PORT("q", VR_Q, 3, TWIN_INPUT), PORT("features_valid", VR_FEATURES_VALID, 0, TWIN_INPUT),
-    PORT("alpha", VR_ALPHA, 0, TWIN_INPUT), PORT("v", VR_V, 3, TWIN_INPUT), PORT("eta", VR_ETA, 3, TWIN_INPUT),
-    PORT("psi_dot", VR_PSI_DOT, 0, TWIN_INPUT),
-    PORT("T", VR_T, 0, TWIN_OUTPUT), PORT("phi_d", VR_PHI_D, 0, TWIN_OUTPUT),
-    PORT("theta_d", VR_THETA_D, 0, TWIN_OUTPUT), PORT("psi_d_out", VR_PSI_D_OUT, 0, TWIN_OUTPUT),
-    PORT("u", VR_U, 3, TWIN_OUTPUT), PORT("mode", VR_MODE, 0, TWIN_OUTPUT), PORT("z", VR_Z, 6, TWIN_OUTPUT),
+    TWIN_PORT("q", VR_Q, 3, TWIN_INPUT), TWIN_PORT("features_valid", VR_FEATURES_VALID, 0, TWIN_INPUT),
+    TWIN_PORT("alpha", VR_ALPHA, 0, TWIN_INPUT), TWIN_PORT("v", VR_V, 3, TWIN_INPUT),
+    TWIN_PORT("eta", VR_ETA, 3, TWIN_INPUT),
+    TWIN_PORT("psi_dot", VR_PSI_DOT, 0, TWIN_INPUT),
+    TWIN_PORT("T", VR_T, 0, TWIN_OUTPUT), TWIN_PORT("phi_d", VR_PHI_D, 0, TWIN_OUTPUT),
+    TWIN_PORT("theta_d", VR_THETA_D, 0, TWIN_OUTPUT), TWIN_PORT("psi_d_out", VR_PSI_D_OUT, 0, TWIN_OUTPUT),
+    TWIN_PORT("u", VR_U, 3, TWIN_OUTPUT), TWIN_PORT("mode", VR_MODE, 0, TWIN_OUTPUT),
+    TWIN_PORT("z", VR_Z, 6, TWIN_OUTPUT),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     /* Section 4.5.2: q* = [-0.1, 0, 1] and alpha* of the Camera's default target, K = [2I, -I] in the coordinates

@@ -35,10 +35,7 @@ static const TwinVariable VARIABLES[] = {
     VECTOR("y", VR_Y, TWIN_OUTPUT), VECTOR("x", VR_X, TWIN_OUTPUT),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     t->ints[VR_NX] = t->ints[VR_NU] = t->ints[VR_NY] = 1;

@@ -28,7 +28,6 @@ typedef struct {
 /* a parameter of `rows` elements (0: a scalar), each >= 0 when nonnegative */
 #define PARAMETER(name, vr, rows, nonnegative) \
     {name, vr, rows, 0, TWIN_REAL, TWIN_PARAMETER, 0, nonnegative, 0, 0, 0.0, 0.0, NULL}
-#define PORT(name, vr, rows, causality) {name, vr, rows, 0, TWIN_REAL, causality, 0, 0, 0, 0, 0.0, 0.0, NULL}
 
 static const TwinVariable VARIABLES[] = {
     {"vicon_rate", VR_VICON_RATE, 0, 0, TWIN_REAL, TWIN_PARAMETER, 0, 1, 0, 1, 0.0, 0.0, NULL},
@@ -44,16 +43,14 @@ static const TwinVariable VARIABLES[] = {
     PARAMETER("omega_bias_random_walk", VR_OMEGA_WALK, 3, 1),
     {"noise", VR_NOISE, 0, 0, TWIN_BOOLEAN, TWIN_PARAMETER, 0, 0, 0, 0, 0.0, 0.0, NULL},
     {"seed", VR_SEED, 0, 0, TWIN_INTEGER, TWIN_PARAMETER, 0, 1, 0, 0, 0.0, 0.0, NULL},
-    PORT("p", VR_P, 3, TWIN_INPUT), PORT("eta", VR_ETA, 3, TWIN_INPUT), PORT("omega", VR_OMEGA, 3, TWIN_INPUT),
-    PORT("p_meas", VR_P_MEAS, 3, TWIN_OUTPUT), PORT("v_meas", VR_V_MEAS, 3, TWIN_OUTPUT),
-    PORT("eta_meas", VR_ETA_MEAS, 3, TWIN_OUTPUT), PORT("omega_meas", VR_OMEGA_MEAS, 3, TWIN_OUTPUT),
-    PORT("psi_dot_meas", VR_PSI_DOT_MEAS, 0, TWIN_OUTPUT),
+    TWIN_PORT("p", VR_P, 3, TWIN_INPUT), TWIN_PORT("eta", VR_ETA, 3, TWIN_INPUT),
+    TWIN_PORT("omega", VR_OMEGA, 3, TWIN_INPUT),
+    TWIN_PORT("p_meas", VR_P_MEAS, 3, TWIN_OUTPUT), TWIN_PORT("v_meas", VR_V_MEAS, 3, TWIN_OUTPUT),
+    TWIN_PORT("eta_meas", VR_ETA_MEAS, 3, TWIN_OUTPUT), TWIN_PORT("omega_meas", VR_OMEGA_MEAS, 3, TWIN_OUTPUT),
+    TWIN_PORT("psi_dot_meas", VR_PSI_DOT_MEAS, 0, TWIN_OUTPUT),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     double *r = t->reals;

@@ -30,7 +30,6 @@ typedef struct {
 #define STRING(name, vr, tunable, allowed) \
     {name, vr, 0, 0, TWIN_STRING, TWIN_PARAMETER, tunable, 0, 0, 0, 0.0, 0.0, allowed}
 #define POSITIVE(name, vr, rows) {name, vr, rows, 0, TWIN_REAL, TWIN_PARAMETER, 0, 1, 0, 1, 0.0, 0.0, NULL}
-#define PORT(name, vr, rows, causality) {name, vr, rows, 0, TWIN_REAL, causality, 0, 0, 0, 0, 0.0, 0.0, NULL}
 
 static const TwinVariable VARIABLES[] = {
     STRING("controller", VR_CONTROLLER, 0, OUTER_LOOP_CONTROLLER_NAMES),
@@ -42,20 +41,19 @@ static const TwinVariable VARIABLES[] = {
     POSITIVE("M1", VR_M1, 3), POSITIVE("L1", VR_L1, 3), POSITIVE("M2", VR_M2, 3), POSITIVE("L2", VR_L2, 3),
     POSITIVE("M3", VR_M3, 3), POSITIVE("L3", VR_L3, 3),
     {"K", VR_K, 3, 6, TWIN_REAL, TWIN_PARAMETER, 0, 0, 0, 0, 0.0, 0.0, NULL},
-    PORT("p", VR_P, 3, TWIN_INPUT), PORT("v", VR_V, 3, TWIN_INPUT), PORT("eta", VR_ETA, 3, TWIN_INPUT),
-    PORT("omega", VR_OMEGA, 3, TWIN_INPUT), PORT("psi_dot", VR_PSI_DOT, 0, TWIN_INPUT),
-    PORT("p_d", VR_P_D, 3, TWIN_INPUT), PORT("v_d", VR_V_D, 3, TWIN_INPUT), PORT("a_d", VR_A_D, 3, TWIN_INPUT),
-    PORT("psi_d", VR_PSI_D, 0, TWIN_INPUT), PORT("u_offset", VR_U_OFFSET, 3, TWIN_INPUT),
-    PORT("T", VR_T, 0, TWIN_OUTPUT), PORT("phi_d", VR_PHI_D, 0, TWIN_OUTPUT), PORT("theta_d", VR_THETA_D, 0, TWIN_OUTPUT),
-    PORT("psi_d_out", VR_PSI_D_OUT, 0, TWIN_OUTPUT), PORT("phi_m", VR_PHI_M, 0, TWIN_OUTPUT),
-    PORT("theta_m", VR_THETA_M, 0, TWIN_OUTPUT), PORT("T_max", VR_T_MAX, 0, TWIN_OUTPUT),
-    PORT("u", VR_U, 3, TWIN_OUTPUT),
+    TWIN_PORT("p", VR_P, 3, TWIN_INPUT), TWIN_PORT("v", VR_V, 3, TWIN_INPUT), TWIN_PORT("eta", VR_ETA, 3, TWIN_INPUT),
+    TWIN_PORT("omega", VR_OMEGA, 3, TWIN_INPUT), TWIN_PORT("psi_dot", VR_PSI_DOT, 0, TWIN_INPUT),
+    TWIN_PORT("p_d", VR_P_D, 3, TWIN_INPUT), TWIN_PORT("v_d", VR_V_D, 3, TWIN_INPUT),
+    TWIN_PORT("a_d", VR_A_D, 3, TWIN_INPUT),
+    TWIN_PORT("psi_d", VR_PSI_D, 0, TWIN_INPUT), TWIN_PORT("u_offset", VR_U_OFFSET, 3, TWIN_INPUT),
+    TWIN_PORT("T", VR_T, 0, TWIN_OUTPUT), TWIN_PORT("phi_d", VR_PHI_D, 0, TWIN_OUTPUT),
+    TWIN_PORT("theta_d", VR_THETA_D, 0, TWIN_OUTPUT),
+    TWIN_PORT("psi_d_out", VR_PSI_D_OUT, 0, TWIN_OUTPUT), TWIN_PORT("phi_m", VR_PHI_M, 0, TWIN_OUTPUT),
+    TWIN_PORT("theta_m", VR_THETA_M, 0, TWIN_OUTPUT), TWIN_PORT("T_max", VR_T_MAX, 0, TWIN_OUTPUT),
+    TWIN_PORT("u", VR_U, 3, TWIN_OUTPUT),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     /* Table 3.3 (k1, k2, M2, b = 0.1613 rather than the printed 0.1614, L = 0.99 M) and, for the third level of

@@ -33,7 +33,6 @@ typedef struct {
 #define POSITIVE(name, vr) {name, vr, 0, 0, TWIN_REAL, TWIN_PARAMETER, 0, 1, 0, 1, 0.0, 0.0, NULL}
 #define NONNEGATIVE(name, vr) {name, vr, 0, 0, TWIN_REAL, TWIN_PARAMETER, 0, 1, 0, 0, 0.0, 0.0, NULL}
 #define MATRIX(name, vr, rows) {name, vr, rows, 6, TWIN_REAL, TWIN_PARAMETER, 0, 0, 0, 0, 0.0, 0.0, NULL}
-#define PORT(name, vr, rows, causality) {name, vr, rows, 0, TWIN_REAL, causality, 0, 0, 0, 0, 0.0, 0.0, NULL}
 
 static const TwinVariable VARIABLES[] = {
     STRING("form", VR_FORM, PREDICTOR_FORM_NAMES),
@@ -46,18 +45,17 @@ static const TwinVariable VARIABLES[] = {
     POSITIVE("mass", VR_MASS),
     POSITIVE("g", VR_G),
     MATRIX("Ke", VR_KE, 6), MATRIX("Ke_tilde", VR_KE_TILDE, 3), MATRIX("K", VR_K, 3),
-    PORT("p_D", VR_P_D, 3, TWIN_INPUT), PORT("v_D", VR_V_D, 3, TWIN_INPUT), PORT("psi", VR_PSI, 0, TWIN_INPUT),
-    PORT("psi_dot", VR_PSI_DOT, 0, TWIN_INPUT), PORT("p_d", VR_P_DES, 3, TWIN_INPUT),
-    PORT("v_d", VR_V_DES, 3, TWIN_INPUT), PORT("a_d", VR_A_D, 3, TWIN_INPUT), PORT("u", VR_U, 3, TWIN_INPUT),
-    PORT("p_pred", VR_P_PRED, 3, TWIN_OUTPUT), PORT("v_pred", VR_V_PRED, 3, TWIN_OUTPUT),
-    PORT("u_correction", VR_U_CORRECTION, 3, TWIN_OUTPUT), PORT("z", VR_Z, 6, TWIN_OUTPUT),
-    PORT("prediction_error", VR_PREDICTION_ERROR, 6, TWIN_OUTPUT),
+    TWIN_PORT("p_D", VR_P_D, 3, TWIN_INPUT), TWIN_PORT("v_D", VR_V_D, 3, TWIN_INPUT),
+    TWIN_PORT("psi", VR_PSI, 0, TWIN_INPUT),
+    TWIN_PORT("psi_dot", VR_PSI_DOT, 0, TWIN_INPUT), TWIN_PORT("p_d", VR_P_DES, 3, TWIN_INPUT),
+    TWIN_PORT("v_d", VR_V_DES, 3, TWIN_INPUT), TWIN_PORT("a_d", VR_A_D, 3, TWIN_INPUT),
+    TWIN_PORT("u", VR_U, 3, TWIN_INPUT),
+    TWIN_PORT("p_pred", VR_P_PRED, 3, TWIN_OUTPUT), TWIN_PORT("v_pred", VR_V_PRED, 3, TWIN_OUTPUT),
+    TWIN_PORT("u_correction", VR_U_CORRECTION, 3, TWIN_OUTPUT), TWIN_PORT("z", VR_Z, 6, TWIN_OUTPUT),
+    TWIN_PORT("prediction_error", VR_PREDICTION_ERROR, 6, TWIN_OUTPUT),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     /* K_e and K~_e printed in Section 4.5.1 (LMI (4.19) in (4.43); LMIs (4.38) in (4.44)); K = -[2I, 3I] */

@@ -60,10 +60,7 @@ static const TwinVariable VARIABLES[] = {
     PORT("landed", VR_LANDED, 0, TWIN_BOOLEAN, TWIN_OUTPUT),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 /* Where the Real variables live in the model's structs: `count` doubles from value reference vr on. */
 typedef struct { int vr, count; size_t offset; } Field;

@@ -62,10 +62,7 @@ static const TwinVariable VARIABLES[] = {
     OUTPUT("psi_d_ddot", VR_PSI_D + 2, 0),
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     /* the triangle of Section 3.5.2 (NED, m) as the default vertices */

@@ -56,10 +56,7 @@ static const TwinVariable VARIABLES[] = {
     {"enabled", VR_ENABLED, 0, 0, TWIN_BOOLEAN, TWIN_PARAMETER, 1, 0, 0, 0, 0.0, 0.0, NULL},
 };
 
-static const TwinVariable *twin_variables(size_t *count) {
-    *count = sizeof VARIABLES / sizeof VARIABLES[0];
-    return VARIABLES;
-}
+TWIN_TABLE(VARIABLES)
 
 static void twin_defaults(TwinValues *t) {
     strcpy(t->strings[VR_MODEL], "von_karman");
