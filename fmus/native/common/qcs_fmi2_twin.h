@@ -13,7 +13,7 @@
  * this header; define Values (plain values: `TwinValues t`, the variables by value reference; `Phase phase` and
  * `fmi2Real time` as qcs_fmi2_common.h wants them; then the model's own state); #define TWIN_DEFINE_FUNCTIONS and include this header again: it defines
  * Instance and the FMI functions, which call what the FMU defines then:
- *   twin_variables(&count)   the TwinVariable table, in the Python FMU's declaration order
+ *   twin_variables(&count)   the TwinVariable table, in the Python FMU's declaration order (TWIN_TABLE)
  *   twin_defaults(t)         the start values of the model description
  *   twin_initialize(inst, error, size)   build the model from the (checked) parameters, compute the outputs
  *   twin_retune(inst, changed, error, size)   tunable parameters changed in Step Mode (bit i: table entry i)
@@ -69,6 +69,16 @@ typedef struct {
 /* ------------------------------------------------------------------------- the table */
 /* The FMU's variables in declaration order (defined by the FMU). */
 static const TwinVariable *twin_variables(size_t *count);
+
+/* twin_variables of the FMU's table, an array of TwinVariable (expanded once, after it) */
+#define TWIN_TABLE(table)                                      \
+    static const TwinVariable *twin_variables(size_t *count) { \
+        *count = sizeof table / sizeof table[0];               \
+        return table;                                          \
+    }
+
+/* A table entry: a Real input or output, a scalar (rows 0) or a vector name[1..rows] */
+#define TWIN_PORT(name, vr, rows, causality) {name, vr, rows, 0, TWIN_REAL, causality, 0, 0, 0, 0, 0.0, 0.0, NULL}
 
 /* The table entry of a value reference (NULL: none) and, in *element, its 0-based element index. */
 static const TwinVariable *twin_variable(fmi2ValueReference vr, int *element) {
@@ -174,6 +184,8 @@ enum { TWIN_ACCESS_TYPE = 3, TWIN_ACCESS_DECLARED = 4, TWIN_ACCESS_INPUT = 8, TW
 typedef struct {
     QCS_TWIN_INSTANCE_FIELDS
 } Instance;
+#define TWIN_NO_STATE_MEMORY "cannot allocate an FMU state"
+#define TWIN_NULL_STATE " with a null state"
 
 #endif
 
@@ -262,6 +274,130 @@ static void twin_build_access(Instance *inst) {
     }
 }
 
+/* A fresh instance (instantiation and reset): the start values, the access bits, in Instantiated. */
+static void twin_init_instance(Instance *inst) {
+    memset(&inst->v, 0, sizeof inst->v);
+    twin_defaults(&inst->v.t);
+    twin_build_access(inst);
+    inst->v.t.outputs_stale = 1;
+    inst->v.phase = INSTANTIATED;
+}
+
+/* fmiNExitInitializationMode: the outputs computed if a set left them stale, the model's warnings, Step Mode. */
+static int twin_exit_initialization(Instance *inst) {
+    if (inst->v.t.outputs_stale && !twin_initialize_outputs(inst, &inst->v.t)) return 0;
+    twin_log_warnings(inst);
+    inst->v.phase = STEPPING; /* (an FMI 3 co-simulation FMU without Event Mode enters Step Mode here) */
+    return 1;
+}
+
+/* After a set in Step Mode that changed tunable parameters: check them (by name), retune; a refusal restores
+ * the Values `before` the set. */
+static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t changed, const char *function) {
+    const TwinValues *t = &inst->v.t;
+    char error[768];
+    int ok = 1;
+    /* the shell checks the changed parameters sorted by name */
+    size_t count;
+    const TwinVariable *table = twin_variables(&count);
+    uint64_t left = changed;
+    while (ok && left) {
+        size_t first = 64;
+        for (size_t i = 0; i < count; i++)
+            if ((left >> i) & 1u && (first == 64 || strcmp(table[i].name, table[first].name) < 0)) first = i;
+        left &= ~((uint64_t)1 << first);
+        ok = twin_check_parameter(t, &table[first], error, sizeof error);
+    }
+    if (ok) ok = twin_retune(inst, changed, error, sizeof error);
+    if (!ok) {
+        inst->v = *before;
+        log_error(inst, MODEL ": %s (%s in Step Mode; the previous value is kept)", twin_one_line(error), function);
+        return 0;
+    }
+    twin_log_warnings(inst);
+    return 1;
+}
+
+/* The serialized FMU state: this header, then the Values (plain values), read back only by the same binary. */
+typedef struct { uint32_t magic, values_size; } TwinStateHeader;
+#define TWIN_SERIALIZED_SIZE (sizeof(TwinStateHeader) + sizeof(Values))
+
+/* The state's bytes into `bytes` (`size` of them; 0 and the refusal logged when too few). */
+static int twin_serialize_state(Instance *inst, const Values *state, uint8_t *bytes, size_t size,
+                                const char *function) {
+    if (size < TWIN_SERIALIZED_SIZE) {
+        log_error(inst, MODEL ": %s: %zu bytes given, the state needs %zu", function, size, TWIN_SERIALIZED_SIZE);
+        return 0;
+    }
+    const TwinStateHeader header = {TWIN_STATE_MAGIC, (uint32_t)sizeof(Values)};
+    memcpy(bytes, &header, sizeof header);
+    memcpy(bytes + sizeof header, state, sizeof(Values));
+    return 1;
+}
+
+/* The state functions' hooks (QCS_FMI2_STATE_FUNCTIONS, QCS_FMI3_STATE_FUNCTIONS): a copy of the Values. The
+ * refusals' texts are each FMI version's own (TWIN_NO_STATE_MEMORY, TWIN_NULL_STATE, defined with its Instance). */
+static int twin_get_state(Instance *inst, void **state) {
+    Values *into = *state ? *state : inst->callbacks.allocateMemory(1, sizeof(Values));
+    if (!into) {
+        log_error(inst, MODEL ": " TWIN_NO_STATE_MEMORY);
+        return 0;
+    }
+    *into = inst->v;
+    *state = into;
+    return 1;
+}
+
+static int twin_set_state(Instance *inst, const Values *state, const char *function) {
+    if (!state) {
+        log_error(inst, MODEL ": %s" TWIN_NULL_STATE, function);
+        return 0;
+    }
+    inst->v = *state;
+    return 1;
+}
+
+static void twin_free_state(Instance *inst, void **state) {
+    if (*state) inst->callbacks.freeMemory(*state);
+    *state = NULL;
+}
+
+static size_t twin_serialized_size(const Values *state) {
+    (void)state;
+    return TWIN_SERIALIZED_SIZE;
+}
+
+/* The state `size` bytes hold, into *state (allocated when NULL): 1, or 0 with the refusal logged when they
+ * are not a state this binary wrote. */
+static int twin_deserialize_state(Instance *inst, const uint8_t *bytes, size_t size, void **state,
+                                  const char *function) {
+    TwinStateHeader header;
+    Values *v = NULL;
+    int valid = size == TWIN_SERIALIZED_SIZE;
+    if (valid) {
+        memcpy(&header, bytes, sizeof header);
+        v = inst->callbacks.allocateMemory(1, sizeof(Values));
+        if (!v) return 0;
+        memcpy(v, bytes + sizeof header, sizeof(Values));
+        valid = header.magic == TWIN_STATE_MAGIC && header.values_size == sizeof(Values) &&
+                (unsigned)v->phase <= TERMINATED && twin_state_valid(v);
+        for (int i = 0; valid && i < N_VR; i++) valid = memchr(v->t.strings[i], '\0', sizeof v->t.strings[i]) != NULL;
+    }
+    if (!valid) {
+        if (v) inst->callbacks.freeMemory(v);
+        log_error(inst, MODEL ": %s: %zu bytes are not a state of this binary (it writes %zu)", function, size,
+                  TWIN_SERIALIZED_SIZE);
+        return 0;
+    }
+    if (*state) {
+        *(Values *)*state = *v;
+        inst->callbacks.freeMemory(v);
+    } else {
+        *state = v;
+    }
+    return 1;
+}
+
 #endif
 
 /* ------------------------------------------------------------------------- the FMI 2 functions */
@@ -340,33 +476,6 @@ static inline int twin_plain_access(const Instance *inst, TwinType type, const f
     return 1;
 }
 
-/* After a set in Step Mode that changed tunable parameters: check them (by name), retune; a refusal restores
- * the Values `before` the set. */
-static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t changed, const char *function) {
-    const TwinValues *t = &inst->v.t;
-    char error[768];
-    int ok = 1;
-    /* the shell checks the changed parameters sorted by name */
-    size_t count;
-    const TwinVariable *table = twin_variables(&count);
-    uint64_t left = changed;
-    while (ok && left) {
-        size_t first = 64;
-        for (size_t i = 0; i < count; i++)
-            if ((left >> i) & 1u && (first == 64 || strcmp(table[i].name, table[first].name) < 0)) first = i;
-        left &= ~((uint64_t)1 << first);
-        ok = twin_check_parameter(t, &table[first], error, sizeof error);
-    }
-    if (ok) ok = twin_retune(inst, changed, error, sizeof error);
-    if (!ok) {
-        inst->v = *before;
-        log_error(inst, MODEL ": %s (%s in Step Mode; the previous value is kept)", twin_one_line(error), function);
-        return 0;
-    }
-    twin_log_warnings(inst);
-    return 1;
-}
-
 /* The get and set functions of one type, on the TwinValues array `field` (a set in Step Mode of a tunable
  * parameter copies the whole Values first, to restore them on a refusal). */
 #define QCS_TWIN_GET_SET(TYPE, CODE, ASSIGN_GET, ASSIGN_SET)                                                   \
@@ -415,14 +524,6 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
     }
 
 #define QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()                                                                             \
-    static void twin_init_instance(Instance *inst) {                                                         \
-        memset(&inst->v, 0, sizeof inst->v);                                                                 \
-        twin_defaults(&inst->v.t);                                                                           \
-        twin_build_access(inst);                                                                             \
-        inst->v.t.outputs_stale = 1;                                                                         \
-        inst->v.phase = INSTANTIATED;                                                                        \
-    }                                                                                                        \
-                                                                                                             \
     QCS_FMI2_INSTANCE_FUNCTIONS(TWIN_GUID, twin_init_instance, QCS_NOTHING)                                  \
                                                                                                              \
     QCS_FMI2_SETUP_AND_TERMINATE()                                                                           \
@@ -438,10 +539,7 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
     fmi2Status fmi2ExitInitializationMode(fmi2Component c) {                                                 \
         Instance *inst = c;                                                                                  \
         if (!inst || !phase_allowed(inst, "fmi2ExitInitializationMode", IN(INITIALIZATION))) return fmi2Error; \
-        if (inst->v.t.outputs_stale && !twin_initialize_outputs(inst, &inst->v.t)) return fmi2Error;         \
-        twin_log_warnings(inst);                                                                             \
-        inst->v.phase = STEPPING;                                                                          \
-        return fmi2OK;                                                                                       \
+        return twin_exit_initialization(inst) ? fmi2OK : fmi2Error;                                          \
     }                                                                                                        \
                                                                                                              \
     fmi2Status fmi2Reset(fmi2Component c) {                                                                  \
@@ -472,58 +570,8 @@ static int twin_retune_or_restore(Instance *inst, const Values *before, uint64_t
 /* The status functions and the FMU state (the Values struct; serialized behind a header). */
 #define QCS_TWIN_STATUS_AND_STATE()                                                                           \
     QCS_FMI2_STATUS_FUNCTIONS(QCS_NEVER) /* a twin never asks to stop */                                      \
-    QCS_FMI2_VALUES_STATE()                                                                                   \
-    typedef struct { uint32_t magic, values_size; } TwinStateHeader;                                         \
-    fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {             \
-        if (!c || !FMUstate || !size) return fmi2Error;                                                       \
-        *size = sizeof(TwinStateHeader) + sizeof(Values);                                                     \
-        return fmi2OK;                                                                                        \
-    }                                                                                                         \
-    fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[],      \
-                                     size_t size) {                                                           \
-        Instance *inst = c;                                                                                   \
-        if (!inst || !FMUstate) return fmi2Error;                                                             \
-        const size_t needed = sizeof(TwinStateHeader) + sizeof(Values);                                      \
-        if (size < needed) {                                                                                  \
-            log_error(inst, MODEL ": fmi2SerializeFMUstate: %zu bytes given, the state needs %zu", size, needed); \
-            return fmi2Error;                                                                                 \
-        }                                                                                                     \
-        const TwinStateHeader header = {TWIN_STATE_MAGIC, (uint32_t)sizeof(Values)};                          \
-        memcpy(serializedState, &header, sizeof header);                                                      \
-        memcpy(serializedState + sizeof header, FMUstate, sizeof(Values));                                    \
-        return fmi2OK;                                                                                        \
-    }                                                                                                         \
-    fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,        \
-                                       fmi2FMUstate *FMUstate) {                                              \
-        Instance *inst = c;                                                                                   \
-        if (!inst || !FMUstate) return fmi2Error;                                                             \
-        TwinStateHeader header;                                                                               \
-        Values *v = NULL;                                                                                     \
-        int valid = size == sizeof header + sizeof(Values);                                                   \
-        if (valid) {                                                                                          \
-            memcpy(&header, serializedState, sizeof header);                                                  \
-            v = inst->callbacks.allocateMemory(1, sizeof(Values));                                            \
-            if (!v) return fmi2Error;                                                                         \
-            memcpy(v, serializedState + sizeof header, sizeof(Values));                                       \
-            valid = header.magic == TWIN_STATE_MAGIC && header.values_size == sizeof(Values) &&               \
-                    (unsigned)v->phase <= TERMINATED && twin_state_valid(v);                                 \
-            for (int i = 0; valid && i < N_VR; i++)                                                           \
-                valid = memchr(v->t.strings[i], '\0', sizeof v->t.strings[i]) != NULL;                        \
-        }                                                                                                     \
-        if (!valid) {                                                                                         \
-            if (v) inst->callbacks.freeMemory(v);                                                             \
-            log_error(inst, MODEL ": fmi2DeSerializeFMUstate: %zu bytes are not a state of this binary (it writes " \
-                      "%zu)", size, sizeof(TwinStateHeader) + sizeof(Values));                                 \
-            return fmi2Error;                                                                                 \
-        }                                                                                                     \
-        if (*FMUstate) {                                                                                      \
-            *(Values *)*FMUstate = *v;                                                                        \
-            inst->callbacks.freeMemory(v);                                                                    \
-        } else {                                                                                              \
-            *FMUstate = v;                                                                                    \
-        }                                                                                                     \
-        return fmi2OK;                                                                                        \
-    }
+    QCS_FMI2_STATE_FUNCTIONS(twin_get_state, twin_set_state, twin_free_state, twin_serialized_size,          \
+                             twin_serialize_state, twin_deserialize_state)
 
 QCS_FMI2_TWIN_FUNCTIONS_EXPANSION()
 
