@@ -54,6 +54,7 @@ nav:
       - Scenario variants: how-to/scenario-variants.md
   - Explanation:
       - How the master steps: explanation/stepping.md
+      - "FMI 2.0 and 3.0: what is supported": explanation/fmi-support.md
       - The Python components as FMI 3.0 FMUs: explanation/fmi3-python.md
       - Communication channels: explanation/channels.md
       - Scenario events: explanation/events.md
