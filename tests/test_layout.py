@@ -8,6 +8,7 @@ only the modules an import statement names."""
 from __future__ import annotations
 
 import ast
+import functools
 import re
 import shutil
 from pathlib import Path
@@ -56,30 +57,43 @@ def _target(name: str, modules: dict[str, Path]) -> str | None:
     return None
 
 
+@functools.lru_cache(maxsize=None)
+def _import_statements(source: str) -> tuple[tuple[int, str | None, tuple[str, ...], int], ...]:
+    """Every import statement of a module's source, anywhere in it: (level, the module of a from-import ('' for
+    `from . import x`; None for a plain import), the names, the line). Keyed by the text, so that the copies of
+    the package the tests below alter are parsed again only in the file they changed."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            out.append((0, None, tuple(a.name for a in node.names), node.lineno))
+        elif isinstance(node, ast.ImportFrom):
+            out.append((node.level, node.module or "", tuple(a.name for a in node.names), node.lineno))
+    return tuple(out)
+
+
 def import_graph(root: Path) -> tuple[dict[str, set[str]], list[str]]:
     """Module -> the package modules it imports, and the relative imports found (file:line)."""
     modules = module_files(root)
     graph: dict[str, set[str]] = {m: set() for m in modules}
     relative = []
     for name, path in modules.items():
-        tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
         is_package = path.name == "__init__.py"
-        for node in ast.walk(tree):
+        for level, from_module, names, lineno in _import_statements(path.read_text(encoding="utf-8")):
             targets: list[str] = []
-            if isinstance(node, ast.Import):
-                targets = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom):
-                if node.level:
-                    relative.append(f"{path.relative_to(root)}:{node.lineno}")
+            if from_module is None:
+                targets = list(names)
+            else:
+                if level:
+                    relative.append(f"{path.relative_to(root)}:{lineno}")
                     base = name.split(".") if is_package else name.split(".")[:-1]
-                    base = base[:len(base) - (node.level - 1)]
-                    module = ".".join(base + ([node.module] if node.module else []))
+                    base = base[:len(base) - (level - 1)]
+                    module = ".".join(base + ([from_module] if from_module else []))
                 else:
-                    module = node.module or ""
+                    module = from_module
                 # the package's own metadata (from orchestrator import __version__) is read by running its
                 # __init__, which every import of a submodule runs anyway: no edge, unlike its facade (run, load)
-                targets = [f"{module}.{a.name}" if f"{module}.{a.name}" in modules else module for a in node.names
-                           if not (module == PACKAGE and a.name.startswith("__"))]
+                targets = [f"{module}.{a}" if f"{module}.{a}" in modules else module for a in names
+                           if not (module == PACKAGE and a.startswith("__"))]
             for t in targets:
                 if t == PACKAGE or t.startswith(PACKAGE + "."):
                     hit = _target(t, modules)
