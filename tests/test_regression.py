@@ -135,7 +135,18 @@ def deviations(labels, want, got) -> np.ndarray:
     return np.where(both_nan, 0.0, np.abs(got - want) / scale)
 
 
-@pytest.mark.parametrize("path", scenarios(), ids=_id)
+#: compared in the slow pass only: within the compared time each is made of what a quick case compares.
+#: predictor_switched_on switches at 10 s, after STOP_TIME_FAST: its recorded rows are known_delay_no_predictor's,
+#: bit for bit (test_the_slow_only_switch_records_what_a_quick_case_does); the other two are the full plant (quick:
+#: known_delay_predictor_full_plant, section_4_6_*_full_plant) under a loop the quick pass compares on the simple
+#: plant (known_delay_no_predictor, unknown_delay)
+SLOW_PASS_ONLY = ("chapter4/section_4_5_1_predictor_switched_on",
+                  "chapter4/section_4_5_1_known_delay_no_predictor_full_plant",
+                  "chapter4/section_4_5_1_unknown_delay_full_plant")
+
+
+@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow) if _id(p) in SLOW_PASS_ONLY else p
+                                  for p in scenarios()], ids=_id)
 def test_results_equal_the_recorded_ones(path):
     stored = np.load(data_file(path))
     result = simulate(path)
@@ -154,6 +165,15 @@ def test_results_equal_the_recorded_ones(path):
         assert rows_digest(got) == rows_digest(want), f"not bit-identical with the same libm; {where}"
     else:
         assert worst <= 1.0, f"{int((dev > 1.0).sum())} values differ beyond the tolerance; {where}"
+
+
+def test_the_slow_only_switch_records_what_a_quick_case_does():
+    """Why predictor_switched_on can be left to the slow pass: over the compared time it is the quick pass's
+    known_delay_no_predictor, its event still ahead."""
+    switched, plain = (np.load(DATA / f"chapter4__section_4_5_1_{name}.npz")
+                       for name in ("predictor_switched_on", "known_delay_no_predictor"))
+    assert list(switched["labels"]) == list(plain["labels"])
+    assert rows_digest(switched["rows"]) == rows_digest(plain["rows"])
 
 
 def test_every_shipped_scenario_has_recorded_results():
