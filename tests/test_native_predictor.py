@@ -240,8 +240,18 @@ def test_the_known_delay_predictor_switched_on_in_flight_equals_the_python_run_b
     assert python.shape[0] == 61 and python.tobytes() == native.tobytes()
 
 
+#: left to the exhaustive sweep (which flies every scenario of SHIPPED whole): a predictor configuration a slow
+#: case compares on the simple plant (known_delay_no_predictor, unknown_delay, 6_circle, 6_hover), here on the
+#: full plant, which the slow case known_delay_predictor_full_plant compares it in; and predictor_switched_on,
+#: whose switch at 10 s is beyond the 1 s compared here: until then it is known_delay_no_predictor's run
+EXHAUSTIVE_ONLY = tuple(f"chapter4/section_4_{name}.yaml" for name in (
+    "5_1_known_delay_no_predictor_full_plant", "5_1_predictor_switched_on", "5_1_unknown_delay_full_plant",
+    "6_circle_full_plant", "6_hover_full_plant"))
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("scenario", [s for s in SHIPPED if s != QUICK])
+@pytest.mark.parametrize("scenario", [pytest.param(s, marks=pytest.mark.exhaustive) if s in EXHAUSTIVE_ONLY else s
+                                      for s in SHIPPED if s != QUICK])
 def test_shipped_scenarios_with_the_native_predictor_equal_the_python_ones_bit_for_bit(scenario):
     python, native = run_swapped(ROOT / "scenarios" / scenario, {PYTHON: NATIVE}, 1.0)
     assert python.shape[0] > 100 and python.tobytes() == native.tobytes()
