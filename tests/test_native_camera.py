@@ -321,9 +321,10 @@ def test_visual_servoing_with_both_twins_equals_the_python_run_bit_for_bit():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("swap", [{"Camera": "CameraC"}, {"IbvsController": "IbvsControllerC"},
+@pytest.mark.parametrize("swap", [pytest.param({"Camera": "CameraC"}, marks=pytest.mark.exhaustive),
+                                  pytest.param({"IbvsController": "IbvsControllerC"}, marks=pytest.mark.exhaustive),
                                   {"Camera": "CameraC", "IbvsController": "IbvsControllerC"}],
-                         ids=["camera", "ibvs", "both"])
+                         ids=["camera", "ibvs", "both"])  # (each alone only locates a difference "both" shows)
 def test_the_whole_visual_servoing_run_with_the_twins_equals_the_python_run_bit_for_bit(swap):
     """All 30 s (the features stay valid throughout: the lost-feature mode is the scripted tests' above)."""
     python, native = run_swapped(SCENARIO, swap, 30.0)
