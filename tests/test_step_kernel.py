@@ -138,7 +138,8 @@ def test_layouts_that_do_not_fit_are_refused(probe_fmu):
 
 SCENARIOS = [
     ("chapter3/section_3_4_hover.yaml", "stop_time=2"),  # gathered inputs from several rows
-    ("chapter4/section_4_5_1_known_delay_predictor_full_plant.yaml", "stop_time=2"),  # delays, five FMUs
+    # delays, five FMUs: 1 s holds five periods of its 0.2 s delay
+    ("chapter4/section_4_5_1_known_delay_predictor_full_plant.yaml", "stop_time=1"),
     ("chapter4/section_4_5_2_visual_servoing.yaml", "stop_time=2"),  # a camera at half the rate
 ]
 
