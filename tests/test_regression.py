@@ -135,13 +135,15 @@ def deviations(labels, want, got) -> np.ndarray:
     return np.where(both_nan, 0.0, np.abs(got - want) / scale)
 
 
-#: compared in the slow pass only: within the compared time each is made of what a quick case compares.
-#: predictor_switched_on switches at 10 s, after STOP_TIME_FAST: its recorded rows are known_delay_no_predictor's,
-#: bit for bit (test_the_slow_only_switch_records_what_a_quick_case_does); the other two are the full plant (quick:
+#: compared in the slow pass only: within the compared time each is made of what a quick case compares. The
+#: switch of predictor_switched_on (10 s) and the freeze of hover_vicon_freeze come after STOP_TIME_FAST: their
+#: recorded rows are those of the quick known_delay_no_predictor and hover, bit for bit (SAME_ROWS_AS, checked by
+#: test_the_slow_only_scenarios_record_what_a_quick_case_does); the other two are the full plant (quick:
 #: known_delay_predictor_full_plant, section_4_6_*_full_plant) under a loop the quick pass compares on the simple
 #: plant (known_delay_no_predictor, unknown_delay)
-SLOW_PASS_ONLY = ("chapter4/section_4_5_1_predictor_switched_on",
-                  "chapter4/section_4_5_1_known_delay_no_predictor_full_plant",
+SAME_ROWS_AS = {"chapter4/section_4_5_1_predictor_switched_on": "chapter4/section_4_5_1_known_delay_no_predictor",
+                "chapter3/section_3_4_hover_vicon_freeze": "chapter3/section_3_4_hover"}
+SLOW_PASS_ONLY = (*SAME_ROWS_AS, "chapter4/section_4_5_1_known_delay_no_predictor_full_plant",
                   "chapter4/section_4_5_1_unknown_delay_full_plant")
 
 
@@ -167,13 +169,13 @@ def test_results_equal_the_recorded_ones(path):
         assert worst <= 1.0, f"{int((dev > 1.0).sum())} values differ beyond the tolerance; {where}"
 
 
-def test_the_slow_only_switch_records_what_a_quick_case_does():
-    """Why predictor_switched_on can be left to the slow pass: over the compared time it is the quick pass's
-    known_delay_no_predictor, its event still ahead."""
-    switched, plain = (np.load(DATA / f"chapter4__section_4_5_1_{name}.npz")
-                       for name in ("predictor_switched_on", "known_delay_no_predictor"))
-    assert list(switched["labels"]) == list(plain["labels"])
-    assert rows_digest(switched["rows"]) == rows_digest(plain["rows"])
+@pytest.mark.parametrize("slow, quick", SAME_ROWS_AS.items())
+def test_the_slow_only_scenarios_record_what_a_quick_case_does(slow, quick):
+    """Why these can be left to the slow pass: over the compared time each is a quick case, its event still
+    ahead."""
+    left, compared = (np.load(DATA / f"{name.replace('/', '__')}.npz") for name in (slow, quick))
+    assert list(left["labels"]) == list(compared["labels"])
+    assert rows_digest(left["rows"]) == rows_digest(compared["rows"])
 
 
 def test_every_shipped_scenario_has_recorded_results():
