@@ -380,7 +380,9 @@ def _compare(scenario, stop_time):
     assert_same_runs(python, native)
 
 
-@pytest.mark.parametrize("scenario", SCENARIOS, ids=[s.split("/")[1][:-5] for s in SCENARIOS])
+# the hover's first 2 s are in the quick test of its whole 20 s below: the slow pass compares them again
+@pytest.mark.parametrize("scenario", [pytest.param(s, marks=pytest.mark.slow) if s == "chapter3/section_3_4_hover.yaml"
+                                      else s for s in SCENARIOS], ids=[s.split("/")[1][:-5] for s in SCENARIOS])
 def test_shipped_scenarios_with_the_native_plant_equal_the_python_ones_bit_for_bit(scenario):
     _compare(scenario, 2.0)
 
