@@ -39,7 +39,9 @@ def test_known_delay_without_predictor_what_the_cosimulation_shows():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("true_delay", [0.16, 0.18, 0.20])
+# the middle, D = D0, in the exhaustive pass only: the quick test_predictor.py::
+# test_unknown_delay_tracks_the_circle_with_bounded_error[0.18] flies it in the model loop (to 1e-3, not 0.02)
+@pytest.mark.parametrize("true_delay", [0.16, pytest.param(0.18, marks=pytest.mark.exhaustive), 0.20])
 def test_unknown_delay_predictor_tracks_for_every_delay_in_the_interval(tmp_path, true_delay):
     """Section 4.5.1, D0 = 0.18 s, Delta D = 0.02 s: bounded tracking of the circle with the sinusoidal height
     and yaw for true delays at both ends and the middle of [D0 - Delta D, D0 + Delta D]."""

@@ -35,10 +35,12 @@ def _q_error(r):
 
 
 SLOW = pytest.mark.slow  # the thesis' case runs in the quick suite, the others with the slow tests
+EXHAUSTIVE = [pytest.mark.slow, pytest.mark.exhaustive]
 
 
-@pytest.mark.parametrize("lam,delay", [pytest.param(0.95, 0.2, marks=SLOW), (1.0, 0.2),
-                                       pytest.param(1.05, 0.2, marks=SLOW), pytest.param(0.95, 0.27, marks=SLOW),
+# lambda's bounds at 0.2 s in the exhaustive pass only: the slow pass flies them at the larger delay 0.27 s
+@pytest.mark.parametrize("lam,delay", [pytest.param(0.95, 0.2, marks=EXHAUSTIVE), (1.0, 0.2),
+                                       pytest.param(1.05, 0.2, marks=EXHAUSTIVE), pytest.param(0.95, 0.27, marks=SLOW),
                                        pytest.param(1.05, 0.27, marks=SLOW)])
 def test_features_and_points_converge(tmp_path, lam, delay):
     """For lambda across [0.95, 1.05] and delays up to the corrected LMI (4.29) bound, 0.2709 s (the thesis
