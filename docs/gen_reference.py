@@ -429,6 +429,11 @@ and a scenario that uses one stops with a one-line error saying to install gcc (
 passes `fmpy validate` and runs under libcosim; how to use them in other tools:
 [Export to libcosim](../how-to/export-libcosim.md#the-fmus-in-other-tools).
 
+Every FMU here is also built as an FMI 3.0 co-simulation FMU (`orchestrator build --fmi 3`, the FMI 3.0 column;
+`fmi_version: 3` in a scenario): the same model with the same value references, its indexed variables `x[1]`..
+`x[n]` (and `K[1,1]`..) one array variable `x` (`K`) with its dimensions, Real as Float64 and Integer as Int32
+([FMI 2.0 and 3.0](../explanation/fmi-support.md)). The tables below list the FMI 2.0 variables.
+
 What the model descriptions tell another tool: a `unit` on every variable that has one (with
 `UnitDefinitions`), `min`/`max` on bounded parameters (a vendor annotation `<Tool name="quadrotor-cosim">` lists
 the allowed values of String parameters and the bounds that are exclusive), a `DefaultExperiment`, and outputs
@@ -450,7 +455,7 @@ def _fmu_link(name: str | None) -> str:
 
 
 def fmus_page() -> str:
-    from orchestrator.fmi.build import builtin_components, builtin_fmu_path, implementations
+    from orchestrator.fmi.build import builtin_components, builtin_fmu_path, fmi3_components, implementations
     from orchestrator.fmi.fmu import load_model
 
     out = ["# FMUs", "", GENERATED.strip(), "", _FMUS_INTRO]
@@ -458,8 +463,9 @@ def fmus_page() -> str:
     undocumented = sorted(set(names) - set(_FMU_NOTES))
     if undocumented:  # a new FMU needs its paragraph here
         raise SystemExit(f"gen_reference.py: say what {', '.join(undocumented)} is in _FMU_NOTES")
-    out += ["| FMU | what | thesis | Python | native | source FMU | what a foreign host needs |",
-            "|---|---|---|---|---|---|---|"]
+    out += ["| FMU | what | thesis | Python | native | source FMU | FMI 3.0 | what a foreign host needs |",
+            "|---|---|---|---|---|---|---|---|"]
+    fmi3 = set(fmi3_components())
     models = {}
     for name in names:
         models[name] = load_model(builtin_fmu_path(name))
@@ -467,7 +473,7 @@ def fmus_page() -> str:
         kind = implementations(name, python_version="3.x")
         out.append(f"| [{name}](#{name.lower()}) | {_cell(_description(models[name]))} | {_FMU_NOTES[name][1]} | "
                    f"{_fmu_link(kind.python)} | {_fmu_link(kind.native)} | {'yes' if kind.source_fmu else 'no'} | "
-                   f"{_cell(kind.host_needs)} |")
+                   f"{'yes' if name in fmi3 else 'no'} | {_cell(kind.host_needs)} |")
     out.append("")
     for name in names:
         model = models[name]
