@@ -11,15 +11,18 @@ from pathlib import Path
 from orchestrator.fmi import build
 
 TESTS = Path(__file__).parent
-OSCILLATOR = (TESTS / "fmi3_test_fmu" / "oscillator.c", TESTS / "fmi3_test_fmu" / "fmi3_unsupported.c")
-SAMPLER = (TESTS / "fmi3_test_fmu_clocked" / "sampler.c", TESTS / "fmi3_test_fmu" / "fmi3_unsupported.c")
+#: what the test FMUs share (fmi3_test_fmu.h): compiled with each, its header hashed with each
+SHARED = (TESTS / "fmi3_test_fmu" / "fmi3_test_fmu.c",)
+SHARED_HEADERS = (TESTS / "fmi3_test_fmu" / "fmi3_test_fmu.h",)
+OSCILLATOR = (TESTS / "fmi3_test_fmu" / "oscillator.c", *SHARED)
+SAMPLER = (TESTS / "fmi3_test_fmu_clocked" / "sampler.c", *SHARED)
 
 
 def compiled(sources: tuple[Path, ...]) -> Path:
     import fmpy
 
     digest = hashlib.sha256(repr((build.C_FLAGS, build.NATIVE_LIBRARIES)).encode())
-    for path in (*sources, *sorted((Path(fmpy.__file__).parent / "c-code").glob("fmi3*.h"))):
+    for path in (*sources, *SHARED_HEADERS, *sorted((Path(fmpy.__file__).parent / "c-code").glob("fmi3*.h"))):
         digest.update(path.name.encode() + b"\0" + path.read_bytes())
     library = build.cache_dir() / "fmi3_test_libraries" / f"{sources[0].stem}_{digest.hexdigest()[:16]}.so"
     if not library.is_file():

@@ -6,44 +6,30 @@
  * and a Boolean output (x2 > 0). Float64 arrays x0[2], u[2], x[2]; a Float32 input f; an Int32 parameter
  * stop_after: when that many steps are done, fmi3DoStep returns terminateSimulation (0: never).
  * Everything not needed for that (model exchange, scheduled execution, clocks, FMU states, the other types)
- * answers fmi3Error, so an importer that calls it is caught. */
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
-#include "fmi3Functions.h"
+ * answers fmi3Error, so an importer that calls it is caught; that and what it shares with the clocked test FMU
+ * are in fmi3_test_fmu.c. */
+#include "fmi3_test_fmu.h"
 
 #define SUBSTEPS 10
 enum { VR_TIME = 0, VR_OMEGA = 1, VR_ZETA = 2, VR_X0 = 3, VR_U = 4, VR_X = 5, VR_STEPS = 6, VR_RISING = 7,
        VR_F = 8, VR_STOP_AFTER = 9 };
-enum { INSTANTIATED, INITIALIZATION, STEP, TERMINATED };
 
 typedef struct {
-    fmi3LogMessageCallback log;
-    fmi3InstanceEnvironment env;
-    fmi3Boolean logging;
-    int mode;
-    double time, omega, zeta, x0[2], u[2], x[2];
+    TestInstance base;
+    double omega, zeta, x0[2], u[2], x[2];
     float f;
     fmi3Int32 steps, stop_after;
 } Oscillator;
 
-static void logf_(Oscillator *o, fmi3Status status, const char *fmt, ...) {
-    char text[512];
-    va_list args;
-    if (!o || !o->log || (!o->logging && status == fmi3OK)) return;
-    va_start(args, fmt);
-    vsnprintf(text, sizeof text, fmt, args);
-    va_end(args);
-    o->log(o->env, status, "logStatusError", text);
+static void start(void *fmu) {
+    Oscillator *o = fmu;
+    o->omega = 2.0;
+    o->zeta = 0.3;
+    o->x0[0] = 1.0;
 }
 
-static fmi3Status unsupported(fmi3Instance instance, const char *function) {
-    logf_((Oscillator *)instance, fmi3Error, "Oscillator3: %s is not supported by this FMU", function);
-    return fmi3Error;
-}
+const TestModel test_model = {"Oscillator3", "{5f0c7a52-9d3e-4b8a-a6f1-0e2b3c4d5e6f}", sizeof(Oscillator),
+                              fmi3False /* the FMU has no events: hasEventMode="false" */, start};
 
 /* nValues must equal what the value references hold: 2 for the arrays, 1 for scalars */
 static size_t count_of(fmi3ValueReference vr) { return vr == VR_X0 || vr == VR_U || vr == VR_X ? 2 : 1; }
@@ -53,74 +39,26 @@ static fmi3Status check_count(Oscillator *o, const char *function, const fmi3Val
     size_t n = 0;
     for (size_t i = 0; i < nvr; i++) n += count_of(vrs[i]);
     if (n != nValues) {
-        logf_(o, fmi3Error, "Oscillator3: %s: nValues = %zu, but the value references hold %zu values", function,
+        test_log(o, fmi3Error, "Oscillator3: %s: nValues = %zu, but the value references hold %zu values", function,
               nValues, n);
         return fmi3Error;
     }
     return fmi3OK;
 }
 
-const char *fmi3GetVersion(void) { return fmi3Version; }
-
-fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, size_t nCategories,
-                               const fmi3String categories[]) {
-    (void)nCategories; (void)categories;
-    ((Oscillator *)instance)->logging = loggingOn;
-    return fmi3OK;
-}
-
-fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String instantiationToken,
-                                         fmi3String resourcePath, fmi3Boolean visible, fmi3Boolean loggingOn,
-                                         fmi3Boolean eventModeUsed, fmi3Boolean earlyReturnAllowed,
-                                         const fmi3ValueReference requiredIntermediateVariables[],
-                                         size_t nRequiredIntermediateVariables,
-                                         fmi3InstanceEnvironment instanceEnvironment,
-                                         fmi3LogMessageCallback logMessage,
-                                         fmi3IntermediateUpdateCallback intermediateUpdate) {
-    (void)instanceName; (void)resourcePath; (void)visible; (void)earlyReturnAllowed;
-    (void)requiredIntermediateVariables; (void)nRequiredIntermediateVariables; (void)intermediateUpdate;
-    Oscillator *o;
-    if (!instantiationToken || strcmp(instantiationToken, "{5f0c7a52-9d3e-4b8a-a6f1-0e2b3c4d5e6f}") != 0)
-        return NULL;
-    if (eventModeUsed) return NULL; /* the FMU has no events: hasEventMode="false" */
-    o = calloc(1, sizeof *o);
-    if (!o) return NULL;
-    o->log = logMessage;
-    o->env = instanceEnvironment;
-    o->logging = loggingOn;
-    o->mode = INSTANTIATED;
-    o->omega = 2.0;
-    o->zeta = 0.3;
-    o->x0[0] = 1.0;
-    return o;
-}
-
-void fmi3FreeInstance(fmi3Instance instance) { free(instance); }
-
-fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
-                                       fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
-    Oscillator *o = instance;
-    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    if (o->mode != INSTANTIATED) return unsupported(instance, "fmi3EnterInitializationMode outside Instantiated");
-    o->time = startTime;
-    o->mode = INITIALIZATION;
-    return fmi3OK;
-}
-
 fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
     Oscillator *o = instance;
-    if (o->mode != INITIALIZATION) return unsupported(instance, "fmi3ExitInitializationMode outside Initialization");
+    if (o->base.mode != INITIALIZATION)
+        return test_unsupported(instance, "fmi3ExitInitializationMode outside Initialization");
     if (!(o->omega > 0.0)) {
-        logf_(o, fmi3Error, "Oscillator3: parameter omega = %g: must be > 0", o->omega);
+        test_log(o, fmi3Error, "Oscillator3: parameter omega = %g: must be > 0", o->omega);
         return fmi3Error;
     }
     o->x[0] = o->x0[0];
     o->x[1] = o->x0[1];
-    o->mode = STEP;
+    o->base.mode = STEP;
     return fmi3OK;
 }
-
-fmi3Status fmi3Terminate(fmi3Instance instance) { ((Oscillator *)instance)->mode = TERMINATED; return fmi3OK; }
 
 fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                           size_t nValueReferences, fmi3Float64 values[], size_t nValues) {
@@ -129,18 +67,18 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
     if (check_count(o, "fmi3GetFloat64", valueReferences, nValueReferences, nValues)) return fmi3Error;
     for (size_t i = 0; i < nValueReferences; i++) {
         switch (valueReferences[i]) {
-        case VR_TIME: values[k++] = o->time; break;
+        case VR_TIME: values[k++] = o->base.time; break;
         case VR_OMEGA: values[k++] = o->omega; break;
         case VR_ZETA: values[k++] = o->zeta; break;
         case VR_X0: values[k++] = o->x0[0]; values[k++] = o->x0[1]; break;
         case VR_U: values[k++] = o->u[0]; values[k++] = o->u[1]; break;
         case VR_X:
             /* before initialization ends the state is its start x0 */
-            values[k++] = o->mode == STEP || o->mode == TERMINATED ? o->x[0] : o->x0[0];
-            values[k++] = o->mode == STEP || o->mode == TERMINATED ? o->x[1] : o->x0[1];
+            values[k++] = o->base.mode == STEP || o->base.mode == TERMINATED ? o->x[0] : o->x0[0];
+            values[k++] = o->base.mode == STEP || o->base.mode == TERMINATED ? o->x[1] : o->x0[1];
             break;
         default:
-            logf_(o, fmi3Error, "Oscillator3: fmi3GetFloat64: no Float64 variable has value reference %u",
+            test_log(o, fmi3Error, "Oscillator3: fmi3GetFloat64: no Float64 variable has value reference %u",
                   valueReferences[i]);
             return fmi3Error;
         }
@@ -155,8 +93,9 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
     if (check_count(o, "fmi3SetFloat64", valueReferences, nValueReferences, nValues)) return fmi3Error;
     for (size_t i = 0; i < nValueReferences; i++) {
         fmi3ValueReference vr = valueReferences[i];
-        if ((vr == VR_OMEGA || vr == VR_ZETA || vr == VR_X0) && o->mode != INSTANTIATED && o->mode != INITIALIZATION) {
-            logf_(o, fmi3Error, "Oscillator3: fmi3SetFloat64: value reference %u is a fixed parameter", vr);
+        if ((vr == VR_OMEGA || vr == VR_ZETA || vr == VR_X0) &&
+            o->base.mode != INSTANTIATED && o->base.mode != INITIALIZATION) {
+            test_log(o, fmi3Error, "Oscillator3: fmi3SetFloat64: value reference %u is a fixed parameter", vr);
             return fmi3Error;
         }
         switch (vr) {
@@ -165,7 +104,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
         case VR_X0: o->x0[0] = values[k++]; o->x0[1] = values[k++]; break;
         case VR_U: o->u[0] = values[k++]; o->u[1] = values[k++]; break;
         default:
-            logf_(o, fmi3Error, "Oscillator3: fmi3SetFloat64: value reference %u cannot be set", vr);
+            test_log(o, fmi3Error, "Oscillator3: fmi3SetFloat64: value reference %u cannot be set", vr);
             return fmi3Error;
         }
     }
@@ -175,9 +114,10 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
 fmi3Status fmi3GetFloat32(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                           size_t nValueReferences, fmi3Float32 values[], size_t nValues) {
     Oscillator *o = instance;
-    if (nValueReferences != nValues) return unsupported(instance, "fmi3GetFloat32 with nValues != nValueReferences");
+    if (nValueReferences != nValues)
+        return test_unsupported(instance, "fmi3GetFloat32 with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_F) return unsupported(instance, "fmi3GetFloat32 of a non-Float32 variable");
+        if (valueReferences[i] != VR_F) return test_unsupported(instance, "fmi3GetFloat32 of a non-Float32 variable");
         values[i] = o->f;
     }
     return fmi3OK;
@@ -186,9 +126,10 @@ fmi3Status fmi3GetFloat32(fmi3Instance instance, const fmi3ValueReference valueR
 fmi3Status fmi3SetFloat32(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                           size_t nValueReferences, const fmi3Float32 values[], size_t nValues) {
     Oscillator *o = instance;
-    if (nValueReferences != nValues) return unsupported(instance, "fmi3SetFloat32 with nValues != nValueReferences");
+    if (nValueReferences != nValues)
+        return test_unsupported(instance, "fmi3SetFloat32 with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_F) return unsupported(instance, "fmi3SetFloat32 of a non-Float32 variable");
+        if (valueReferences[i] != VR_F) return test_unsupported(instance, "fmi3SetFloat32 of a non-Float32 variable");
         o->f = values[i];
     }
     return fmi3OK;
@@ -197,11 +138,11 @@ fmi3Status fmi3SetFloat32(fmi3Instance instance, const fmi3ValueReference valueR
 fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
                         fmi3Int32 values[], size_t nValues) {
     Oscillator *o = instance;
-    if (nValueReferences != nValues) return unsupported(instance, "fmi3GetInt32 with nValues != nValueReferences");
+    if (nValueReferences != nValues) return test_unsupported(instance, "fmi3GetInt32 with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
         if (valueReferences[i] == VR_STEPS) values[i] = o->steps;
         else if (valueReferences[i] == VR_STOP_AFTER) values[i] = o->stop_after;
-        else return unsupported(instance, "fmi3GetInt32 of a non-Int32 variable");
+        else return test_unsupported(instance, "fmi3GetInt32 of a non-Int32 variable");
     }
     return fmi3OK;
 }
@@ -209,10 +150,10 @@ fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
 fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
                         const fmi3Int32 values[], size_t nValues) {
     Oscillator *o = instance;
-    if (nValueReferences != nValues) return unsupported(instance, "fmi3SetInt32 with nValues != nValueReferences");
+    if (nValueReferences != nValues) return test_unsupported(instance, "fmi3SetInt32 with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_STOP_AFTER || o->mode == STEP)
-            return unsupported(instance, "fmi3SetInt32 of other than the parameter stop_after");
+        if (valueReferences[i] != VR_STOP_AFTER || o->base.mode == STEP)
+            return test_unsupported(instance, "fmi3SetInt32 of other than the parameter stop_after");
         o->stop_after = values[i];
     }
     return fmi3OK;
@@ -221,10 +162,12 @@ fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
 fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                           size_t nValueReferences, fmi3Boolean values[], size_t nValues) {
     Oscillator *o = instance;
-    if (nValueReferences != nValues) return unsupported(instance, "fmi3GetBoolean with nValues != nValueReferences");
+    if (nValueReferences != nValues)
+        return test_unsupported(instance, "fmi3GetBoolean with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_RISING) return unsupported(instance, "fmi3GetBoolean of a non-Boolean variable");
-        values[i] = (o->mode == STEP || o->mode == TERMINATED ? o->x[1] : o->x0[1]) > 0.0;
+        if (valueReferences[i] != VR_RISING)
+            return test_unsupported(instance, "fmi3GetBoolean of a non-Boolean variable");
+        values[i] = (o->base.mode == STEP || o->base.mode == TERMINATED ? o->x[1] : o->x0[1]) > 0.0;
     }
     return fmi3OK;
 }
@@ -232,7 +175,7 @@ fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueR
 fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                           size_t nValueReferences, const fmi3Boolean values[], size_t nValues) {
     (void)valueReferences; (void)nValueReferences; (void)values; (void)nValues;
-    return unsupported(instance, "fmi3SetBoolean (the Boolean variable is an output)");
+    return test_unsupported(instance, "fmi3SetBoolean (the Boolean variable is an output)");
 }
 
 fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoint,
@@ -242,19 +185,16 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
     Oscillator *o = instance;
     const double dt = communicationStepSize / SUBSTEPS, w2 = o->omega * o->omega, d = 2.0 * o->zeta * o->omega;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (o->mode != STEP) return unsupported(instance, "fmi3DoStep outside Step Mode");
+    if (o->base.mode != STEP) return test_unsupported(instance, "fmi3DoStep outside Step Mode");
     for (int i = 0; i < SUBSTEPS; i++) {
         o->x[1] += dt * (-w2 * o->x[0] - d * o->x[1] + o->u[1] + (double)o->f);
         o->x[0] += dt * (o->x[1] + o->u[0]);
     }
     o->steps += 1;
-    o->time = currentCommunicationPoint + communicationStepSize;
+    o->base.time = currentCommunicationPoint + communicationStepSize;
     *eventHandlingNeeded = fmi3False;
     *earlyReturn = fmi3False;
     *terminateSimulation = o->stop_after > 0 && o->steps >= o->stop_after;
-    *lastSuccessfulTime = o->time;
+    *lastSuccessfulTime = o->base.time;
     return fmi3OK;
 }
-
-/* the rest of the FMI 3.0 API answers fmi3Error: fmi3_unsupported.c */
-fmi3Status fmi3_test_unsupported(fmi3Instance instance, const char *function) { return unsupported(instance, function); }

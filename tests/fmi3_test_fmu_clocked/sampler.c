@@ -13,124 +13,63 @@
  * The FMU checks its importer: a tick set at another time than the one due, a doStep that crosses a tick or
  * starts at one not handled, a clocked input set while its clock is inactive, each answers fmi3Error. The model
  * description declares `tick` constant (intervalDecimal) or fixed (fmi3GetIntervalDecimal gives `period` after
- * initialization); everything else (model exchange, FMU states, other types) answers fmi3Error. */
+ * initialization); everything else (model exchange, FMU states, other types) answers fmi3Error
+ * (tests/fmi3_test_fmu/fmi3_test_fmu.c, with what it shares with the oscillator). */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
-#include "fmi3Functions.h"
+#include "../fmi3_test_fmu/fmi3_test_fmu.h"
 
 enum { VR_TIME = 0, VR_TICK = 1, VR_KP = 2, VR_KI = 3, VR_PERIOD = 4, VR_U = 5, VR_R = 6, VR_Y = 7, VR_TICKS = 8,
        VR_Z = 9, VR_TAG = 10, VR_TAG_SUM = 11, VR_SHIFT = 12, VR_SLOW = 13, VR_SLOW_TICKS = 14 };
 #define SLOW_INTERVAL 0.04 /* the output clock's intervalDecimal and shiftDecimal */
-enum { INSTANTIATED, INITIALIZATION, EVENT, STEP, TERMINATED };
 #define TAG_MAX 64
 
 typedef struct {
-    fmi3LogMessageCallback log;
-    fmi3InstanceEnvironment env;
-    fmi3Boolean logging;
-    int mode;
-    double start, time, kp, ki, period, shift, u, r, y, integral, z;
+    TestInstance base;
+    double kp, ki, period, shift, u, r, y, integral, z;
     fmi3Int32 ticks, tag_sum, slow_ticks;
     fmi3Byte tag[TAG_MAX];
     size_t tag_size;
     fmi3Boolean active, computed, interval_reported, slow_active, slow_computed;
 } Sampler;
 
-static void logf_(Sampler *s, fmi3Status status, const char *fmt, ...) {
-    char text[512];
-    va_list args;
-    if (!s || !s->log || (!s->logging && status == fmi3OK)) return;
-    va_start(args, fmt);
-    vsnprintf(text, sizeof text, fmt, args);
-    va_end(args);
-    s->log(s->env, status, "logStatusError", text);
-}
-
-static fmi3Status refuse(Sampler *s, const char *what) {
-    logf_(s, fmi3Error, "SampledPI3: %s", what);
-    return fmi3Error;
-}
-
-static fmi3Status unsupported(fmi3Instance instance, const char *function) {
-    logf_((Sampler *)instance, fmi3Error, "SampledPI3: %s is not supported by this FMU", function);
-    return fmi3Error;
-}
-
-/* the time of tick k, computed from k (never accumulated) */
-static double tick_time(const Sampler *s, fmi3Int32 k) { return s->start + s->shift + (double)k * s->period; }
-static int same_time(double a, double b) { return fabs(a - b) <= 1e-9 * (1.0 + fabs(a) + fabs(b)); }
-
-const char *fmi3GetVersion(void) { return fmi3Version; }
-
-fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, size_t nCategories,
-                               const fmi3String categories[]) {
-    (void)nCategories; (void)categories;
-    ((Sampler *)instance)->logging = loggingOn;
-    return fmi3OK;
-}
-
-fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String instantiationToken,
-                                         fmi3String resourcePath, fmi3Boolean visible, fmi3Boolean loggingOn,
-                                         fmi3Boolean eventModeUsed, fmi3Boolean earlyReturnAllowed,
-                                         const fmi3ValueReference requiredIntermediateVariables[],
-                                         size_t nRequiredIntermediateVariables,
-                                         fmi3InstanceEnvironment instanceEnvironment,
-                                         fmi3LogMessageCallback logMessage,
-                                         fmi3IntermediateUpdateCallback intermediateUpdate) {
-    (void)instanceName; (void)resourcePath; (void)visible; (void)earlyReturnAllowed;
-    (void)requiredIntermediateVariables; (void)nRequiredIntermediateVariables; (void)intermediateUpdate;
-    Sampler *s;
-    if (!instantiationToken || strcmp(instantiationToken, "{8d2b6f40-3c1e-4a57-9b0d-5e7f6a1c2b3d}") != 0)
-        return NULL;
-    if (!eventModeUsed) return NULL; /* its clock ticks in Event Mode only */
-    s = calloc(1, sizeof *s);
-    if (!s) return NULL;
-    s->log = logMessage;
-    s->env = instanceEnvironment;
-    s->logging = loggingOn;
-    s->mode = INSTANTIATED;
+static void start(void *fmu) {
+    Sampler *s = fmu;
     s->kp = 2.0;
     s->ki = 5.0;
     s->period = 0.02;
     s->r = 1.0;
     s->tag[0] = 0x0a; s->tag[1] = 0x0b; s->tag[2] = 0x0c; /* its start value, 0a0b0c */
     s->tag_size = 3;
-    return s;
 }
 
-void fmi3FreeInstance(fmi3Instance instance) { free(instance); }
+const TestModel test_model = {"SampledPI3", "{8d2b6f40-3c1e-4a57-9b0d-5e7f6a1c2b3d}", sizeof(Sampler),
+                              fmi3True /* its clock ticks in Event Mode only */, start};
 
-fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
-                                       fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
-    Sampler *s = instance;
-    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    if (s->mode != INSTANTIATED) return unsupported(instance, "fmi3EnterInitializationMode outside Instantiated");
-    s->start = s->time = startTime;
-    s->mode = INITIALIZATION;
-    return fmi3OK;
-}
+/* the time of tick k, computed from k (never accumulated) */
+static double tick_time(const Sampler *s, fmi3Int32 k) { return s->base.start + s->shift + (double)k * s->period; }
+static int same_time(double a, double b) { return fabs(a - b) <= 1e-9 * (1.0 + fabs(a) + fabs(b)); }
 
 fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
     Sampler *s = instance;
-    if (s->mode != INITIALIZATION) return unsupported(instance, "fmi3ExitInitializationMode outside Initialization");
+    if (s->base.mode != INITIALIZATION)
+        return test_unsupported(instance, "fmi3ExitInitializationMode outside Initialization");
     if (!(s->period > 0.0)) {
-        logf_(s, fmi3Error, "SampledPI3: parameter period = %g: must be > 0", s->period);
+        test_log(s, fmi3Error, "SampledPI3: parameter period = %g: must be > 0", s->period);
         return fmi3Error;
     }
     s->tag_sum = 0;
     for (size_t i = 0; i < s->tag_size; i++) s->tag_sum += (fmi3Int32)((i + 1) * s->tag[i]);
-    s->mode = EVENT; /* FMI 3.0: with eventModeUsed, co-simulation leaves initialization into Event Mode */
+    s->base.mode = EVENT; /* FMI 3.0: with eventModeUsed, co-simulation leaves initialization into Event Mode */
     return fmi3OK;
 }
 
 fmi3Status fmi3EnterEventMode(fmi3Instance instance) {
     Sampler *s = instance;
-    if (s->mode != STEP) return unsupported(instance, "fmi3EnterEventMode outside Step Mode");
-    s->mode = EVENT;
+    if (s->base.mode != STEP) return test_unsupported(instance, "fmi3EnterEventMode outside Step Mode");
+    s->base.mode = EVENT;
     return fmi3OK;
 }
 
@@ -138,14 +77,14 @@ fmi3Status fmi3SetClock(fmi3Instance instance, const fmi3ValueReference valueRef
                         const fmi3Clock values[]) {
     Sampler *s = instance;
     char text[160];
-    if (s->mode != EVENT) return refuse(s, "fmi3SetClock outside Event Mode");
+    if (s->base.mode != EVENT) return test_refuse(s, "fmi3SetClock outside Event Mode");
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_TICK) return refuse(s, "fmi3SetClock of a variable that is not a clock");
+        if (valueReferences[i] != VR_TICK) return test_refuse(s, "fmi3SetClock of a variable that is not a clock");
         if (!values[i]) continue;
-        if (!same_time(s->time, tick_time(s, s->ticks))) {
-            snprintf(text, sizeof text, "tick set at t = %.17g, but tick %d is due at t = %.17g", s->time,
+        if (!same_time(s->base.time, tick_time(s, s->ticks))) {
+            snprintf(text, sizeof text, "tick set at t = %.17g, but tick %d is due at t = %.17g", s->base.time,
                      (int)s->ticks, tick_time(s, s->ticks));
-            return refuse(s, text);
+            return test_refuse(s, text);
         }
         s->active = fmi3True;
     }
@@ -158,7 +97,7 @@ fmi3Status fmi3GetClock(fmi3Instance instance, const fmi3ValueReference valueRef
     for (size_t i = 0; i < nValueReferences; i++) {
         if (valueReferences[i] == VR_TICK) values[i] = s->active;
         else if (valueReferences[i] == VR_SLOW) values[i] = s->slow_active;
-        else return refuse(s, "fmi3GetClock of a variable that is not a clock");
+        else return test_refuse(s, "fmi3GetClock of a variable that is not a clock");
     }
     return fmi3OK;
 }
@@ -168,7 +107,8 @@ fmi3Status fmi3GetIntervalDecimal(fmi3Instance instance, const fmi3ValueReferenc
                                   fmi3IntervalQualifier qualifiers[]) {
     Sampler *s = instance;
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_TICK) return refuse(s, "fmi3GetIntervalDecimal of a variable that is not a clock");
+        if (valueReferences[i] != VR_TICK)
+            return test_refuse(s, "fmi3GetIntervalDecimal of a variable that is not a clock");
         intervals[i] = s->period;
         qualifiers[i] = s->interval_reported ? fmi3IntervalUnchanged : fmi3IntervalChanged;
     }
@@ -180,7 +120,8 @@ fmi3Status fmi3GetShiftDecimal(fmi3Instance instance, const fmi3ValueReference v
                                size_t nValueReferences, fmi3Float64 shifts[]) {
     Sampler *s = instance;
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_TICK) return refuse(s, "fmi3GetShiftDecimal of a variable that is not a clock");
+        if (valueReferences[i] != VR_TICK)
+            return test_refuse(s, "fmi3GetShiftDecimal of a variable that is not a clock");
         shifts[i] = s->shift;
     }
     return fmi3OK;
@@ -188,7 +129,7 @@ fmi3Status fmi3GetShiftDecimal(fmi3Instance instance, const fmi3ValueReference v
 
 /* the clocked partitions of the active clocks, once per Event Mode */
 static void compute(Sampler *s) {
-    if (s->mode != EVENT) return;
+    if (s->base.mode != EVENT) return;
     if (s->active && !s->computed) {
         const double e = s->r - s->u;
         s->integral += s->period * e;
@@ -202,14 +143,14 @@ static void compute(Sampler *s) {
     }
 }
 
-static double slow_time(const Sampler *s, fmi3Int32 k) { return s->start + (double)(k + 1) * SLOW_INTERVAL; }
+static double slow_time(const Sampler *s, fmi3Int32 k) { return s->base.start + (double)(k + 1) * SLOW_INTERVAL; }
 
 fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
                                     fmi3Boolean *terminateSimulation, fmi3Boolean *nominalsOfContinuousStatesChanged,
                                     fmi3Boolean *valuesOfContinuousStatesChanged, fmi3Boolean *nextEventTimeDefined,
                                     fmi3Float64 *nextEventTime) {
     Sampler *s = instance;
-    if (s->mode != EVENT) return refuse(s, "fmi3UpdateDiscreteStates outside Event Mode");
+    if (s->base.mode != EVENT) return test_refuse(s, "fmi3UpdateDiscreteStates outside Event Mode");
     compute(s);
     *discreteStatesNeedUpdate = fmi3False;
     *terminateSimulation = fmi3False;
@@ -222,13 +163,11 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
 
 fmi3Status fmi3EnterStepMode(fmi3Instance instance) {
     Sampler *s = instance;
-    if (s->mode != EVENT) return unsupported(instance, "fmi3EnterStepMode outside Event Mode");
+    if (s->base.mode != EVENT) return test_unsupported(instance, "fmi3EnterStepMode outside Event Mode");
     s->active = s->computed = s->slow_active = s->slow_computed = fmi3False;
-    s->mode = STEP;
+    s->base.mode = STEP;
     return fmi3OK;
 }
-
-fmi3Status fmi3Terminate(fmi3Instance instance) { ((Sampler *)instance)->mode = TERMINATED; return fmi3OK; }
 
 static int is_parameter(fmi3ValueReference vr) {
     return vr == VR_KP || vr == VR_KI || vr == VR_PERIOD || vr == VR_SHIFT || vr == VR_TAG;
@@ -237,10 +176,10 @@ static int is_parameter(fmi3ValueReference vr) {
 fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                           size_t nValueReferences, fmi3Float64 values[], size_t nValues) {
     Sampler *s = instance;
-    if (nValueReferences != nValues) return refuse(s, "fmi3GetFloat64 with nValues != nValueReferences");
+    if (nValueReferences != nValues) return test_refuse(s, "fmi3GetFloat64 with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
         switch (valueReferences[i]) {
-        case VR_TIME: values[i] = s->time; break;
+        case VR_TIME: values[i] = s->base.time; break;
         case VR_KP: values[i] = s->kp; break;
         case VR_KI: values[i] = s->ki; break;
         case VR_PERIOD: values[i] = s->period; break;
@@ -249,7 +188,7 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
         case VR_R: values[i] = s->r; break;
         case VR_Y: compute(s); values[i] = s->y; break;
         case VR_Z: values[i] = s->z; break;
-        default: return refuse(s, "fmi3GetFloat64 of a value reference that is not a Float64");
+        default: return test_refuse(s, "fmi3GetFloat64 of a value reference that is not a Float64");
         }
     }
     return fmi3OK;
@@ -258,14 +197,15 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
 fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                           size_t nValueReferences, const fmi3Float64 values[], size_t nValues) {
     Sampler *s = instance;
-    if (nValueReferences != nValues) return refuse(s, "fmi3SetFloat64 with nValues != nValueReferences");
+    if (nValueReferences != nValues) return test_refuse(s, "fmi3SetFloat64 with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
         fmi3ValueReference vr = valueReferences[i];
-        if (is_parameter(vr) && s->mode != INSTANTIATED && s->mode != INITIALIZATION)
-            return refuse(s, "fmi3SetFloat64: a fixed parameter set after initialization");
+        if (is_parameter(vr) && s->base.mode != INSTANTIATED && s->base.mode != INITIALIZATION)
+            return test_refuse(s, "fmi3SetFloat64: a fixed parameter set after initialization");
         /* a clocked input changes only at its clock's ticks (its start value holds before the first) */
-        if (vr == VR_R && !(s->mode == INSTANTIATED || s->mode == INITIALIZATION || (s->mode == EVENT && s->active)))
-            return refuse(s, "fmi3SetFloat64: the clocked input r set while its clock tick is inactive");
+        if (vr == VR_R &&
+            !(s->base.mode == INSTANTIATED || s->base.mode == INITIALIZATION || (s->base.mode == EVENT && s->active)))
+            return test_refuse(s, "fmi3SetFloat64: the clocked input r set while its clock tick is inactive");
         switch (vr) {
         case VR_KP: s->kp = values[i]; break;
         case VR_KI: s->ki = values[i]; break;
@@ -273,7 +213,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
         case VR_SHIFT: s->shift = values[i]; break;
         case VR_U: s->u = values[i]; break;
         case VR_R: s->r = values[i]; break;
-        default: return refuse(s, "fmi3SetFloat64 of a value reference that cannot be set");
+        default: return test_refuse(s, "fmi3SetFloat64 of a value reference that cannot be set");
         }
     }
     return fmi3OK;
@@ -282,12 +222,12 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
 fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
                         fmi3Int32 values[], size_t nValues) {
     Sampler *s = instance;
-    if (nValueReferences != nValues) return refuse(s, "fmi3GetInt32 with nValues != nValueReferences");
+    if (nValueReferences != nValues) return test_refuse(s, "fmi3GetInt32 with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
         if (valueReferences[i] == VR_TICKS) { compute(s); values[i] = s->ticks; }
         else if (valueReferences[i] == VR_SLOW_TICKS) { compute(s); values[i] = s->slow_ticks; }
         else if (valueReferences[i] == VR_TAG_SUM) values[i] = s->tag_sum;
-        else return refuse(s, "fmi3GetInt32 of a value reference that is not an Int32");
+        else return test_refuse(s, "fmi3GetInt32 of a value reference that is not an Int32");
     }
     return fmi3OK;
 }
@@ -295,11 +235,11 @@ fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
 fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
                          const size_t valueSizes[], const fmi3Binary values[], size_t nValues) {
     Sampler *s = instance;
-    if (nValueReferences != nValues) return refuse(s, "fmi3SetBinary with nValues != nValueReferences");
+    if (nValueReferences != nValues) return test_refuse(s, "fmi3SetBinary with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_TAG || (s->mode != INSTANTIATED && s->mode != INITIALIZATION))
-            return refuse(s, "fmi3SetBinary of other than the parameter tag before initialization ends");
-        if (valueSizes[i] > TAG_MAX) return refuse(s, "fmi3SetBinary: tag holds at most 64 bytes");
+        if (valueReferences[i] != VR_TAG || (s->base.mode != INSTANTIATED && s->base.mode != INITIALIZATION))
+            return test_refuse(s, "fmi3SetBinary of other than the parameter tag before initialization ends");
+        if (valueSizes[i] > TAG_MAX) return test_refuse(s, "fmi3SetBinary: tag holds at most 64 bytes");
         memcpy(s->tag, values[i], valueSizes[i]);
         s->tag_size = valueSizes[i];
     }
@@ -309,9 +249,9 @@ fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference valueRe
 fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
                          size_t valueSizes[], fmi3Binary values[], size_t nValues) {
     Sampler *s = instance;
-    if (nValueReferences != nValues) return refuse(s, "fmi3GetBinary with nValues != nValueReferences");
+    if (nValueReferences != nValues) return test_refuse(s, "fmi3GetBinary with nValues != nValueReferences");
     for (size_t i = 0; i < nValueReferences; i++) {
-        if (valueReferences[i] != VR_TAG) return refuse(s, "fmi3GetBinary of other than tag");
+        if (valueReferences[i] != VR_TAG) return test_refuse(s, "fmi3GetBinary of other than tag");
         valueSizes[i] = s->tag_size;
         values[i] = s->tag;
     }
@@ -327,33 +267,31 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
     double slow_due;
     char text[200];
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (s->mode != STEP) return unsupported(instance, "fmi3DoStep outside Step Mode");
+    if (s->base.mode != STEP) return test_unsupported(instance, "fmi3DoStep outside Step Mode");
     if (same_time(currentCommunicationPoint, due) || currentCommunicationPoint > due) {
         snprintf(text, sizeof text, "fmi3DoStep from t = %.17g: tick %d due at t = %.17g was not handled",
                  currentCommunicationPoint, (int)s->ticks, due);
-        return refuse(s, text);
+        return test_refuse(s, text);
     }
     if (end > due && !same_time(end, due)) {
         snprintf(text, sizeof text, "fmi3DoStep from t = %.17g to %.17g crosses tick %d at t = %.17g",
                  currentCommunicationPoint, end, (int)s->ticks, due);
-        return refuse(s, text);
+        return test_refuse(s, text);
     }
-    if (s->slow_active) return refuse(s, "fmi3DoStep before the event it asked for (eventHandlingNeeded) was handled");
+    if (s->slow_active)
+        return test_refuse(s, "fmi3DoStep before the event it asked for (eventHandlingNeeded) was handled");
     slow_due = slow_time(s, s->slow_ticks);
     if (end > slow_due && !same_time(end, slow_due)) {
         snprintf(text, sizeof text, "fmi3DoStep from t = %.17g to %.17g crosses output clock tick %d at t = %.17g",
                  currentCommunicationPoint, end, (int)s->slow_ticks, slow_due);
-        return refuse(s, text);
+        return test_refuse(s, text);
     }
     s->z += communicationStepSize * s->y; /* y is held between ticks: z is its exact integral */
-    s->time = end;
+    s->base.time = end;
     /* the output clock ticks at the end of this step: the importer is to enter Event Mode there */
     s->slow_active = *eventHandlingNeeded = same_time(end, slow_due);
     *earlyReturn = fmi3False;
     *terminateSimulation = fmi3False;
-    *lastSuccessfulTime = s->time;
+    *lastSuccessfulTime = s->base.time;
     return fmi3OK;
 }
-
-/* the rest of the FMI 3.0 API answers fmi3Error: tests/fmi3_test_fmu/fmi3_unsupported.c */
-fmi3Status fmi3_test_unsupported(fmi3Instance instance, const char *function) { return unsupported(instance, function); }
