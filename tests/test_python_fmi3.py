@@ -2,15 +2,12 @@
 description and our FMI 3 binary (fmus/native/pythonfmu_export/qcs_fmi3_python.c), which drives the same
 pythonfmu slave object as the FMI 2.0 binary. So every value must equal the FMI 2.0 FMU's bit for bit: element by
 element on scripted inputs (fmpy's FMI 2 and FMI 3 APIs, the arrays of FMI 3 against the indexed scalars of
-FMI 2), through the FMU state, in fmpy's own simulate_fmu, in a bare C host, and in the shipped scenarios with
-fmi_version: 3. Quick: two representative FMUs and the 1 s hover; every FMU in the slow pass; every shipped
-scenario in the exhaustive sweep."""
+FMI 2), through the FMU state, in fmpy's own simulate_fmu, in the bare FMI 3 C host tests/c_host/fmi3_host.c
+with an empty environment, and in the shipped scenarios with fmi_version: 3. Quick: two representative FMUs (one
+in the C host) and the 1 s hover; every FMU in the slow pass; every shipped scenario in the exhaustive sweep."""
 from __future__ import annotations
 
 import math
-import os
-import shutil
-import subprocess
 import zipfile
 from pathlib import Path
 
@@ -24,6 +21,8 @@ from fmpy.fmi3 import FMU3Slave
 import orchestrator
 from orchestrator.errors import UserError
 from orchestrator.fmi import build
+from tests.fmi3_c_host import assert_host_equals_fmi2_and_fmpy
+from tests.fmi3_c_host import extracted_fmus, fmi3_host  # noqa: F401 (fixtures)
 
 ROOT = Path(__file__).resolve().parents[1]
 PYTHON = [name for name, source in build.builtin_components().items() if build.implementation_of(source) == "python"]
@@ -222,76 +221,16 @@ def test_event_mode_and_early_return_are_refused_at_instantiation(tmp_path):
     assert log[1].startswith("earlyReturnAllowed = true: this FMU never returns early")
 
 
-BARE_HOST = r"""
-#include <dlfcn.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include "fmi3Functions.h"
-static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message)
-{ (void)env, (void)category; fprintf(stderr, "[%d] %s\n", (int)status, message); }
-#define NEED(T, name) T *name = (T *)dlsym(lib, #name); if (!name) { fprintf(stderr, "no %s\n", #name); return 3; }
-int main(int argc, char **argv)
-{   /* BINARY RESOURCES VR N: the n values of variable VR after initialization and each of 5 steps */
-    if (argc != 5) return 2;
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 3; }
-    NEED(fmi3InstantiateCoSimulationTYPE, fmi3InstantiateCoSimulation)
-    NEED(fmi3EnterInitializationModeTYPE, fmi3EnterInitializationMode)
-    NEED(fmi3ExitInitializationModeTYPE, fmi3ExitInitializationMode)
-    NEED(fmi3DoStepTYPE, fmi3DoStep) NEED(fmi3GetFloat64TYPE, fmi3GetFloat64)
-    NEED(fmi3TerminateTYPE, fmi3Terminate) NEED(fmi3FreeInstanceTYPE, fmi3FreeInstance)
-    fmi3ValueReference vr = (fmi3ValueReference)atoi(argv[3]);
-    size_t n = (size_t)atoi(argv[4]);
-    double values[64];
-    fmi3Instance inst = fmi3InstantiateCoSimulation("bare", "", argv[2], fmi3False, fmi3False, fmi3False,
-                                                    fmi3False, NULL, 0, NULL, logger, NULL);
-    if (!inst || fmi3EnterInitializationMode(inst, fmi3False, 0, 0.0, fmi3False, 0)
-        || fmi3ExitInitializationMode(inst)) return 4;
-    for (int k = 0; k <= 5; k++) {
-        fmi3Boolean event, stop, early;
-        double last;
-        if (k && fmi3DoStep(inst, (k - 1) * 0.01, 0.01, fmi3True, &event, &stop, &early, &last)) return 5;
-        if (fmi3GetFloat64(inst, &vr, 1, values, n)) return 6;
-        for (size_t i = 0; i < n; i++) printf("%.17g%c", values[i], i + 1 < n ? ' ' : '\n');
-    }
-    if (fmi3Terminate(inst)) return 7;
-    fmi3FreeInstance(inst);
-    dlclose(lib);
-    return 0;
-}
-"""
-
-
-@pytest.mark.slow
-def test_a_bare_c_host_runs_it_with_nothing_set_and_exits_0(tmp_path):
-    """No Python in the process until the FMU loads it (the FMI 3 binary shares the FMI 2 one's embedding), and a
-    clean exit (never finalised); the values are the FMI 2 FMU's in fmpy."""
-    gcc = shutil.which("gcc")
-    if gcc is None:
-        pytest.skip("gcc is not installed: the C host cannot be compiled")
-    (tmp_path / "host.c").write_text(BARE_HOST)
-    host = tmp_path / "host"
-    subprocess.run([gcc, "-O1", "-Wall", "-Werror", "-I", str(Path(fmpy.__file__).parent / "c-code"),
-                    str(tmp_path / "host.c"), "-o", str(host), "-ldl"], check=True, capture_output=True, text=True)
-    fmu3 = fmus("QuadrotorPlant")[1]
-    unzipped = Path(fmpy.extract(str(fmu3), str(tmp_path / "fmu")))
-    md = read_model_description(str(fmu3))
-    v = next(var for var in md.modelVariables if var.name == "v")
-    env = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp"), "LANG": "C.UTF-8"}
-    proc = subprocess.run([str(host), str(unzipped / "binaries" / "x86_64-linux" / "QuadrotorPlant.so"),
-                           str(unzipped / "resources") + "/", str(v.valueReference), "3"],
-                          capture_output=True, text=True, env=env, timeout=120)
-    assert proc.returncode == 0, proc.stderr
-    pair = Pair("QuadrotorPlant", tmp_path / "pair")  # the FMI 2 FMU in fmpy: the same steps, no inputs set
-    try:
-        expected = [pair.s2.getReal(pair.fmi2_refs(v))]
-        for k in range(5):
-            pair.s2.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
-            expected.append(pair.s2.getReal(pair.fmi2_refs(v)))
-    finally:
-        pair.close()
-    printed = np.array([[float(x) for x in line.split()] for line in proc.stdout.splitlines()])  # %.17g: exact
-    assert printed.tobytes() == np.array(expected, dtype=float).tobytes()
+@pytest.mark.parametrize("name", [pytest.param(n, marks=() if n == "QuadrotorPlant" else pytest.mark.slow)
+                                  for n in PYTHON])
+def test_the_bare_c_host_runs_it_with_an_empty_environment_as_the_fmi2_fmu_in_fmpy(fmi3_host, extracted_fmus, name):
+    """tests/c_host/fmi3_host.c with env = {} (no PATH, no PYTHONHOME, no HOME): the FMU finds its Python through
+    resources/qcs_python.txt, so nothing need be set; its parameters and start values set, its Float64 inputs
+    scripted, two rounds in one process (dlclose between them; the interpreter stays, never finalised, and the
+    second round starts its slave afresh); every output equal bit for bit to the FMI 2 FMU's in fmpy and to
+    fmpy's FMI 3 loop. MavlinkBridge runs too: its connection is empty, so it has no peer (sensor outputs
+    only)."""
+    assert_host_equals_fmi2_and_fmpy(fmi3_host, extracted_fmus, name)
 
 
 def assert_fmi3_run_equals_fmi2(scenario: Path, *settings: str):

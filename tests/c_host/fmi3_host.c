@@ -19,8 +19,8 @@
  *                                goes on unless it is fmi3Fatal
  *            get TYPE VR COUNT   printed after initialization and after every step
  *          TYPE is Float64, Float32, Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Boolean (0/1,
- *          false/true) or String (one value: the rest of the line); V... are the values of the variable VR (its
- *          array elements in row-major order), as many as it holds.
+ *          false/true) or String (one value: the rest of the line, empty when nothing follows VR); V... are the
+ *          values of the variable VR (its array elements in row-major order), as many as it holds.
  *
  * Each round dlopens the binary, runs fmi3InstantiateCoSimulation / the sets / fmi3EnterInitializationMode
  * (start 0, stop STEPS * H) / the inits / fmi3ExitInitializationMode / STEPS fmi3DoStep / fmi3Terminate /
@@ -99,8 +99,8 @@ static void allocate_values(const char *path, int line, Command *c) {
 static void parse_values(const char *path, int line, Command *c, char *rest) {
     if (c->type == T_STRING) {
         while (rest && (*rest == ' ' || *rest == '\t')) rest++;
-        if (!rest || !*rest) fail_script(path, line, "a String set needs its value (the rest of the line)", NULL);
-        c->string = strdup(rest);
+        c->string = strdup(rest ? rest : ""); /* nothing after VR: the empty String */
+        if (!c->string) fail_script(path, line, "out of memory", NULL);
         c->count = 1;
         return;
     }
