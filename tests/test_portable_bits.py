@@ -127,7 +127,8 @@ def test_a_libm_without_fma_changes_results_only_within_the_regression_tolerance
     there = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True,
                            check=True)
     assert here.stdout != there.stdout, "GLIBC_TUNABLES selected no other libm variant"
-    selected = " or ".join(["section_3_4_hover]", "known_delay_predictor]", "unknown_delay]"])
+    selected = "test_results_equal_the_recorded_ones and (" + " or ".join(
+        ["section_3_4_hover]", "known_delay_predictor]", "unknown_delay]"]) + ")"
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist",
                            "tests/test_regression.py", "-k", selected], cwd=ROOT, env=env, capture_output=True,
                           text=True, timeout=900)
