@@ -230,3 +230,37 @@ def test_the_same_system_exported_has_float32_int32_and_matrix_parameters_and_ru
     original, again = orchestrator.run(scenario), orchestrator.run(out)
     assert original.ok and again.ok and again.labels == original.labels
     assert np.asarray(again.rows).tobytes() == np.asarray(original.rows).tobytes()
+
+
+# ---------------------------------------------------------------------- Enumeration connectors
+def _with_enumeration_output(tmp: Path) -> Path:
+    """Oscillator3 declaring one more output, an Enumeration of a declared type: the model description is all an
+    export reads (the variable is never set or got)."""
+    xml = (OSCILLATOR_SOURCES / "modelDescription.xml").read_text()
+    xml = xml.replace("  <LogCategories>", '  <TypeDefinitions>\n    <EnumerationType name="Mode"><Item name="off" '
+                      'value="1"/><Item name="on" value="2"/></EnumerationType>\n  </TypeDefinitions>\n'
+                      "  <LogCategories>")
+    xml = xml.replace('    <Int32 name="stop_after"', '    <Enumeration name="mode" declaredType="Mode" '
+                      'valueReference="10" causality="output" variability="discrete" initial="exact" start="1"/>\n'
+                      '    <Int32 name="stop_after"')
+    xml = xml.replace('<Output valueReference="7" dependencies="" />',
+                      '<Output valueReference="7" dependencies="" />\n    <Output valueReference="10" dependencies=""/>')
+    assert 'name="mode"' in xml and 'valueReference="10" dependencies' in xml
+    return _zip_fmu(tmp / "Modes3.fmu", xml.encode(), compiled(OSCILLATOR), "Oscillator3")
+
+
+def test_an_enumeration_connector_is_refused_as_one_paragraph_and_an_unused_one_exports(tmp_path, capsys):
+    """SSP's Enumeration connector must name an enumeration declared in the .ssd, which the export does not write:
+    before, the export wrote one without its name and stopped on the failed schema check with a traceback."""
+    fmu = _with_enumeration_output(tmp_path)
+    scenario = tmp_path / "modes.yaml"
+    scenario.write_text(f"stop_time: 0.1\nbase_step: 0.01\ncomponents:\n  osc: {{fmu: {fmu}}}\n")
+    assert cli(["export", str(scenario), str(tmp_path / "all.ssp"), "--format", "ssp"]) == 2
+    err = capsys.readouterr().err
+    assert "osc.mode: Enumeration variables cannot be connectors of an SSP export" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1 and not (tmp_path / "all.ssp").exists()
+    scenario.write_text(scenario.read_text() + "record:\n  variables: [osc.x]\n")  # mode neither recorded nor connected
+    assert cli(["export", str(scenario), str(tmp_path / "some.ssp"), "--format", "ssp"]) == 0
+    with zipfile.ZipFile(tmp_path / "some.ssp") as z:
+        ssd = z.read("SystemStructure.ssd")
+    assert schema_problems(ssd) == [] and b'name="mode"' not in ssd

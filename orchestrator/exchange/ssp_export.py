@@ -396,7 +396,22 @@ def schema_problems(document: bytes, schema: str = "SystemStructureDescription.x
     return [f"line {e.line}: {e.message}" for e in xsd.error_log]
 
 
+def _refuse_enumeration_connectors(export: ExportSystem) -> None:
+    """An SSP Enumeration connector must name an enumeration the .ssd declares (ssc:Enumerations, with its items),
+    which this exporter does not write, nor does `orchestrator run X.ssp` read; refused here, not as an .ssd that
+    fails its schema."""
+    fmi3 = {comp.name: by_element(fmi3_variables(comp.fmu)) for comp in export.components if comp.fmi3}
+    found = [f"{comp.name}.{var}" for comp in export.components
+             for var, _, fmi_type, _ in _connectors(comp, fmi3.get(comp.name)) if fmi_type == "Enumeration"]
+    if found:
+        raise UserError(f"{', '.join(found)}: Enumeration variables cannot be connectors of an SSP export (SSP "
+                        f"declares an enumeration type with its items in the .ssd, which this exporter does not "
+                        f"write and `orchestrator run X.ssp` does not read); expected them neither connected nor "
+                        f"recorded (an Enumeration parameter is exported as its integer value)")
+
+
 def write_ssp(export: ExportSystem, out: Path) -> None:
+    _refuse_enumeration_connectors(export)
     names = _resource_names(export)
     ssd = ssd_document(export, names)
     problems = schema_problems(ssd)
