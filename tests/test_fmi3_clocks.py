@@ -337,3 +337,39 @@ record:
                                                   f"record:\n  interval: {H}\n  variables: [pi.tag]\n")
     code, err = _cli(path, fmus["tmp"])
     assert code == 2 and "pi.tag is a Binary parameter" in err
+
+
+def test_a_saved_state_restores_the_fmu_and_its_clocks_schedule(fmus):
+    """FmuInstance3.get_state keeps the FMU state and the master's side of the clocks (the next tick of each, the
+    clocked outputs last read): restored, the run goes on as it did after the save, bit for bit. The FMU itself
+    refuses a tick at any other time than the one due, so a restored FMU with the master's schedule not restored
+    would fail its next step."""
+    from orchestrator.fmi.fmi3 import open_instance
+    from tests.helpers import real_port
+
+    model = load_model(fmus["pi"])
+    inst = open_instance(model, "pi")
+    inst.setup_experiment(0.0, 1.0)
+    inst.clock_step(H, H)
+    inst.set_values({"kp": 1.5, "ki": 4.0, "u": 0.25})
+    inst.enter_initialization_mode()
+    inst.exit_initialization_mode()
+    port = real_port(model, ["y", "z", "ticks", "slow_ticks"])
+
+    def steps(first: int, n: int) -> np.ndarray:
+        rows = []
+        for k in range(first, first + n):
+            inst.do_step(k * H, H)
+            rows.append(inst.read(port).copy())
+        return np.array(rows)
+
+    try:
+        steps(0, 7)  # saved between two ticks (t = 0.06 and 0.08) and before the output clock's at 0.08
+        state = inst.get_state()
+        after_save = steps(7, 10)
+        inst.set_state(state)
+        after_restore = steps(7, 10)
+    finally:
+        inst.close()
+    assert after_restore.tobytes() == after_save.tobytes()
+    assert np.array_equal(after_save[:, 2], [4, 5, 5, 6, 6, 7, 7, 8, 8, 9])  # ticks at 0.08, 0.10, ... seen a step late

@@ -76,6 +76,29 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean tolera
 
 fmi3Status fmi3Terminate(fmi3Instance instance) { ((TestInstance *)instance)->mode = TERMINATED; return fmi3OK; }
 
+/* An FMU state is a copy of the whole instance: neither test FMU's struct holds memory of its own, so a copy is
+ * all there is to its state (the logger and environment copied back are the instance's own). */
+fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
+    void *copy = *FMUState ? *FMUState : malloc(test_model.size);
+    if (!copy) return test_refuse(instance, "fmi3GetFMUState: out of memory");
+    memcpy(copy, instance, test_model.size);
+    *FMUState = copy;
+    return fmi3OK;
+}
+
+fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
+    if (!FMUState) return test_refuse(instance, "fmi3SetFMUState: no FMU state given");
+    memcpy(instance, FMUState, test_model.size);
+    return fmi3OK;
+}
+
+fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
+    (void)instance;
+    free(*FMUState);
+    *FMUState = NULL;
+    return fmi3OK;
+}
+
 #define WEAK __attribute__((weak))
 
 WEAK fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference clockReference, fmi3Float64 activationTime) { return test_unsupported(instance, "fmi3ActivateModelPartition"); }
@@ -87,7 +110,6 @@ WEAK fmi3Status fmi3EnterEventMode(fmi3Instance instance) { return test_unsuppor
 WEAK fmi3Status fmi3EnterStepMode(fmi3Instance instance) { return test_unsupported(instance, "fmi3EnterStepMode"); }
 WEAK fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance) { return test_unsupported(instance, "fmi3EvaluateDiscreteStates"); }
 WEAK fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance) { return test_unsupported(instance, "fmi3ExitConfigurationMode"); }
-WEAK fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState* FMUState) { return test_unsupported(instance, "fmi3FreeFMUState"); }
 WEAK fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns, const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[], size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity) { return test_unsupported(instance, "fmi3GetAdjointDerivative"); }
 WEAK fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, size_t valueSizes[], fmi3Binary values[], size_t nValues) { return test_unsupported(instance, "fmi3GetBinary"); }
 WEAK fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Boolean values[], size_t nValues) { return test_unsupported(instance, "fmi3GetBoolean"); }
@@ -96,7 +118,6 @@ WEAK fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance, fmi3Flo
 WEAK fmi3Status fmi3GetContinuousStates(fmi3Instance instance, fmi3Float64 continuousStates[], size_t nContinuousStates) { return test_unsupported(instance, "fmi3GetContinuousStates"); }
 WEAK fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns, const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[], size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity) { return test_unsupported(instance, "fmi3GetDirectionalDerivative"); }
 WEAK fmi3Status fmi3GetEventIndicators(fmi3Instance instance, fmi3Float64 eventIndicators[], size_t nEventIndicators) { return test_unsupported(instance, "fmi3GetEventIndicators"); }
-WEAK fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState* FMUState) { return test_unsupported(instance, "fmi3GetFMUState"); }
 WEAK fmi3Status fmi3GetFloat32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Float32 values[], size_t nValues) { return test_unsupported(instance, "fmi3GetFloat32"); }
 WEAK fmi3Status fmi3GetInt16(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Int16 values[], size_t nValues) { return test_unsupported(instance, "fmi3GetInt16"); }
 WEAK fmi3Status fmi3GetInt64(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, fmi3Int64 values[], size_t nValues) { return test_unsupported(instance, "fmi3GetInt64"); }
@@ -125,7 +146,6 @@ WEAK fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference va
 WEAK fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Boolean values[], size_t nValues) { return test_unsupported(instance, "fmi3SetBoolean"); }
 WEAK fmi3Status fmi3SetClock(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Clock values[]) { return test_unsupported(instance, "fmi3SetClock"); }
 WEAK fmi3Status fmi3SetContinuousStates(fmi3Instance instance, const fmi3Float64 continuousStates[], size_t nContinuousStates) { return test_unsupported(instance, "fmi3SetContinuousStates"); }
-WEAK fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) { return test_unsupported(instance, "fmi3SetFMUState"); }
 WEAK fmi3Status fmi3SetFloat32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Float32 values[], size_t nValues) { return test_unsupported(instance, "fmi3SetFloat32"); }
 WEAK fmi3Status fmi3SetInt16(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Int16 values[], size_t nValues) { return test_unsupported(instance, "fmi3SetInt16"); }
 WEAK fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, const fmi3Int32 values[], size_t nValues) { return test_unsupported(instance, "fmi3SetInt32"); }

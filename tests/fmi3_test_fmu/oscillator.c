@@ -5,7 +5,8 @@
  * stepped by symplectic Euler in SUBSTEPS substeps per communication step, with an Int32 output (the steps done)
  * and a Boolean output (x2 > 0). Float64 arrays x0[2], u[2], x[2]; a Float32 input f; an Int32 parameter
  * stop_after: when that many steps are done, fmi3DoStep returns terminateSimulation (0: never).
- * Everything not needed for that (model exchange, scheduled execution, clocks, FMU states, the other types)
+ * Everything not needed for that (model exchange, scheduled execution, clocks, the other types; FMU states, which
+ * its description does not declare, are fmi3_test_fmu.c's copies of the instance)
  * answers fmi3Error, so an importer that calls it is caught; that and what it shares with the clocked test FMU
  * are in fmi3_test_fmu.c. */
 #include "fmi3_test_fmu.h"

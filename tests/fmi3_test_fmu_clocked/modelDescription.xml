@@ -9,7 +9,8 @@
   <CoSimulation
     modelIdentifier="SampledPI3"
     canHandleVariableCommunicationStepSize="true"
-    hasEventMode="true"/>
+    hasEventMode="true"
+    canGetAndSetFMUState="true"/>
   <LogCategories>
     <Category name="logStatusError" description="errors: refused values and calls"/>
   </LogCategories>

@@ -13,7 +13,8 @@
  * The FMU checks its importer: a tick set at another time than the one due, a doStep that crosses a tick or
  * starts at one not handled, a clocked input set while its clock is inactive, each answers fmi3Error. The model
  * description declares `tick` constant (intervalDecimal) or fixed (fmi3GetIntervalDecimal gives `period` after
- * initialization); everything else (model exchange, FMU states, other types) answers fmi3Error
+ * initialization); an FMU state is a copy of the instance (fmi3_test_fmu.c); everything else (model exchange,
+ * other types) answers fmi3Error
  * (tests/fmi3_test_fmu/fmi3_test_fmu.c, with what it shares with the oscillator). */
 #include <math.h>
 #include <stdio.h>
