@@ -240,6 +240,8 @@ def assert_fmi3_run_equals_fmi2(scenario: Path, *settings: str):
     versions = {orchestrator.load(scenario).raw["components"][n].get("fmu", "?"): Path(c["fmu"]).name
                 for n, c in fmi3.summary["components"].items()}
     assert all("-fmi3-" in fmu for fmu in versions.values()), versions
+    assert {c["fmi_version"] for c in fmi3.summary["components"].values()} == {"3.0"}  # summary.json says so
+    assert {c["fmi_version"] for c in fmi2.summary["components"].values()} == {"2.0"}
     assert fmi2.labels == fmi3.labels
     a, b = np.asarray(fmi2.rows, dtype=float), np.asarray(fmi3.rows, dtype=float)
     assert a.shape == b.shape and a.shape[0] > 50 and a.tobytes() == b.tobytes()

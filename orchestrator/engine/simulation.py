@@ -135,6 +135,7 @@ def summarize(system: System, master: Master | None, outcome: Outcome) -> dict:
         "real_time_factor": (sim_time / outcome.wall_time) if outcome.wall_time > 0 else None,
         "components": {
             name: {"fmu": str(c.remote or c.model.path), "model_identifier": c.model.model_identifier, "guid": c.model.guid,
+                   "fmi_version": c.model.fmi_version,
                    "generation_tool": c.model.generation_tool, "implementation": c.implementation,
                    "step_s": c.step, "seed": c.seed,
                    "feedthrough_inputs": sorted(c.feedthrough_inputs)}
