@@ -262,6 +262,7 @@ def ssd_document(export: ExportSystem, fmu_names: dict[str, str]) -> bytes:
 
     nsmap = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "osp": OSP_ANNOTATIONS, "qcs": QCS}
     fmi3 = {comp.name: by_element(fmi3_variables(comp.fmu)) for comp in export.components if comp.fmi3}
+    _refuse_enumeration_connectors(export, fmi3)
     root = etree.Element(f"{{{SSD}}}SystemStructureDescription", nsmap=nsmap, version="2.0" if fmi3 else "1.0",
                          name=export.name, generationTool=f"quadrotor-cosim {_version()}")
     system = etree.SubElement(root, f"{{{SSD}}}System", name=export.name)
@@ -396,11 +397,10 @@ def schema_problems(document: bytes, schema: str = "SystemStructureDescription.x
     return [f"line {e.line}: {e.message}" for e in xsd.error_log]
 
 
-def _refuse_enumeration_connectors(export: ExportSystem) -> None:
+def _refuse_enumeration_connectors(export: ExportSystem, fmi3: dict) -> None:
     """An SSP Enumeration connector must name an enumeration the .ssd declares (ssc:Enumerations, with its items),
     which this exporter does not write, nor does `orchestrator run X.ssp` read; refused here, not as an .ssd that
     fails its schema."""
-    fmi3 = {comp.name: by_element(fmi3_variables(comp.fmu)) for comp in export.components if comp.fmi3}
     found = [f"{comp.name}.{var}" for comp in export.components
              for var, _, fmi_type, _ in _connectors(comp, fmi3.get(comp.name)) if fmi_type == "Enumeration"]
     if found:
@@ -411,7 +411,6 @@ def _refuse_enumeration_connectors(export: ExportSystem) -> None:
 
 
 def write_ssp(export: ExportSystem, out: Path) -> None:
-    _refuse_enumeration_connectors(export)
     names = _resource_names(export)
     ssd = ssd_document(export, names)
     problems = schema_problems(ssd)
